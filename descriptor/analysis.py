@@ -38,7 +38,12 @@ depends on, reused by every sub-step:
 * structure, index, impulse-freeness: ``A, E``;
 * controllability notions, uncontrollable modes, input-decoupling zeros: ``A, E, B``;
 * observability notions, unobservable modes, output-decoupling zeros: ``A, E, C``;
-* invariant zeros, infinite zeros, properness, infinite poles of ``G``: ``A, E, B, C, D``.
+* invariant zeros, infinite zeros: ``A, E, B, C, D``;
+* properness and the infinite poles of ``G`` (the one decision that :func:`is_proper`,
+  :func:`infinite_pole_structure`, :func:`descriptor.to_ss` and :func:`descriptor.to_tf`
+  share): ``A, E`` and ``B, C`` scaled by powers of two to the norm of ``(A, E)``, so the
+  verdict depends neither on the units of the inputs and outputs nor on ``D``, which does
+  not enter the polynomial part.
 
 So a quantity never depends on data it does not involve (scaling ``C`` does not change a
 controllability verdict), and every function that reports the same quantity reports the
@@ -71,9 +76,10 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
-from ._tolerance import EPS, left_null_space, null_space, numerical_rank, rank_tolerance
+from ._elimination import eliminate_index1
+from ._tolerance import EPS, left_null_space, null_space, numerical_rank, rank_tolerance, svd
 from ._validation import nonnegative_number
-from .exceptions import ArgumentError, SingularPencilError
+from .exceptions import IllPosedError, SingularPencilError
 from .pencil import (
     PencilStructure,
     finite_infinite_split,
@@ -84,6 +90,8 @@ from .pencil import (
     sort_eigenvalues,
 )
 from .pencil._staircase import count_above, svd_full
+from .pencil.weierstrass import _real_qz
+from .system import _as_descriptor
 
 __all__ = [
     "structure",
@@ -119,24 +127,6 @@ DEFAULT_OFFSET = math.sqrt(EPS)
 # --------------------------------------------------------------------------------------------
 # small helpers
 # --------------------------------------------------------------------------------------------
-
-
-def _as_system(sys):
-    """``sys`` as a DescriptorStateSpace (StateSpace / TransferFunction are converted)."""
-    from .system import DescriptorStateSpace, dss
-
-    if isinstance(sys, DescriptorStateSpace):
-        return sys
-    try:
-        from control import StateSpace, TransferFunction
-    except ImportError:  # pragma: no cover - control is a hard dependency
-        StateSpace = TransferFunction = ()
-    if isinstance(sys, (StateSpace, TransferFunction)):
-        return dss(sys)
-    raise ArgumentError(
-        "expected a DescriptorStateSpace (or a control.StateSpace / TransferFunction), "
-        f"got {type(sys).__name__}"
-    )
 
 
 def _data(sys):
@@ -475,59 +465,111 @@ def _structure_dict(st):
 
 
 # --------------------------------------------------------------------------------------------
-# the generalized controllability staircase (private helper; see Notes of is_proper)
+# the polynomial part of G: the one properness decision (is_proper, infinite_pole_structure,
+# to_ss, to_tf)
 # --------------------------------------------------------------------------------------------
 
+#: A polynomial part of ``G`` that rests on a rank decision whose smallest kept singular
+#: value is at most ``DECISION_MARGIN * tol`` is reported as close to the threshold (in the
+#: message of :class:`~descriptor.exceptions.ImpulsiveSystemError` of
+#: :func:`descriptor.to_ss`, or by an :class:`~descriptor.exceptions.IllConditionedWarning`
+#: of :func:`descriptor.to_tf`).
+DECISION_MARGIN = 10.0
 
-def _controllable_part(F, G, B, C, tol):
+#: A Markov parameter at infinity more than ``SIGNIFICANCE`` times larger than its
+#: first-order change under perturbations within the tolerance is kept even when a rank
+#: decision of the staircases judged its part negligible (see
+#: ``_AtInfinity.significant_degrees``): a polynomial term is never dropped on such
+#: evidence.
+SIGNIFICANCE = 10.0
+
+
+def _io_scaling(A, E, B, C):
+    """Exponents ``kb, kc`` with ``||B 2^kb||_1`` and ``||C 2^kc||_1`` in ``(s/2, s]``.
+
+    ``s = max(||A||_1, ||E||_1)``.  Scaling ``B`` and ``C`` by powers of two is exact and
+    scales ``G`` by a constant, so it changes no rank decision of exact arithmetic; it
+    makes the decisions independent of the units of the inputs and outputs.
+    """
+    scale = max(np.linalg.norm(A, 1), np.linalg.norm(E, 1))
+
+    def exponent(M):
+        norm = np.linalg.norm(M, 1) if M.size else 0.0
+        if norm == 0.0 or scale == 0.0:
+            return 0
+        return int(np.floor(np.log2(scale / norm)))
+
+    return exponent(B), exponent(C)
+
+
+class _Decisions:
+    """The rank decisions of a reduction at infinity: threshold and closest kept value.
+
+    ``parent`` (another ``_Decisions``) carries over the closest decision of an earlier
+    reduction of the same problem.
+    """
+
+    def __init__(self, tol, parent=None):
+        self.tol = float(tol)
+        # (ratio, singular value, threshold)
+        self.closest = (np.inf, np.inf, self.tol) if parent is None else parent.closest
+
+    def rank(self, s, tol=None):
+        """Number of singular values above the threshold (``tol``, default the problem's)."""
+        tol = self.tol if tol is None else float(tol)
+        r = int(np.count_nonzero(s > tol))
+        if r and s[r - 1] / tol < self.closest[0]:
+            self.closest = (float(s[r - 1] / tol), float(s[r - 1]), tol)
+        return r
+
+    @property
+    def close(self):
+        """A kept singular value is within ``DECISION_MARGIN`` of its threshold."""
+        return self.closest[0] <= DECISION_MARGIN
+
+
+def _controllable_part(F, G, B, X, decisions, first_tol=None):
     """Leading part of the orthogonal controllability staircase of ``[B, F - lambda G]``.
 
-    Computes orthogonal ``Q``, ``Z`` (not returned) with
+    Computes orthogonal ``U``, ``W`` with
 
     .. code-block:: text
 
-        Q' [B, F - lambda G] diag(I, Z) = [[B1, F11 - lambda G11, F12 - lambda G12],
-                                           [0,  0,                F22 - lambda G22]]
+        U' [B, F - lambda G] diag(I, W') = [[B1, F11 - lambda G11, F12 - lambda G12],
+                                            [0,  0,                F22 - lambda G22]]
 
-    ``G11``, ``G22`` upper triangular, and ``[B1, F11 - lambda G11]`` of full row rank ``nc``
-    for every finite ``lambda`` (in staircase form with full-row-rank pivots that do not
-    depend on ``lambda``).  Returns ``(F11, G11, B1, C1)`` with ``C1`` the first ``nc``
-    columns of ``C Z``.  Rank decisions: SVDs compared with ``tol``; negligible blocks are
-    set to zero, so the result is an exact reduction of a perturbation of the data of norm
-    about ``tol`` per decision.  ``C`` may carry any rows that the column transformations
-    must act on.
+    ``G11``, ``G22`` upper triangular and ``[B1, F11 - lambda G11]`` of full row rank ``nc``
+    for every finite ``lambda`` (staircase form with full-row-rank pivots that do not
+    depend on ``lambda``).  Returns ``(F11, G11, B1, X1)`` with ``X1`` the first ``nc``
+    columns of ``X W'``; ``X`` carries any rows the column transformations must act on
+    (output rows, coupling blocks).
 
     This is the generalized controllability staircase of Varga (1990) (SLICOT TG01HD,
     MatrixPencils.jl ``sklf_rightfin!``): after one QR of ``G``, each step compresses the
     current block (``B``, then the sub-diagonal block of ``F``) by an SVD applied to the
-    rows, and restores the triangular ``G`` by an RQ factorization applied to the columns.
-    Called with the infinite block ``(F, G) = (Ei, Ai)`` it separates the part that is
-    controllable at ``lambda = 0`` of ``Ei - lambda Ai``, i.e. with ``rank [E11, B1] = nc``.
+    rows and restores the triangular ``G`` by an RQ factorization applied to the columns.
+    Rank decisions: singular values compared with the threshold of ``decisions`` (the
+    first step, on ``B``, with ``first_tol`` when given); the negligible rows are set to
+    zero, so the result is an exact reduction of a perturbation of the data of norm about
+    the threshold per decision.  Called with an infinite block ``(F, G) = (Ei, Ai)``
+    (``Ai`` nonsingular, ``Ai^{-1} Ei`` nilpotent) it separates the part that is
+    controllable at ``lambda = mu = 1/s = 0``, with ``rank [E11, B1] = nc``, from the part
+    the input does not reach.
     """
-    n = F.shape[0]
-    m = B.shape[1]
+    n, m = B.shape
     if n == 0 or m == 0:
-        return F[:0, :0], G[:0, :0], B[:0], C[:, :0]
+        return F[:0, :0], G[:0, :0], B[:0], X[:, :0]
     Q0, R0 = sla.qr(G, check_finite=False)
-    F = Q0.T @ F
-    G = np.triu(R0)
-    B = Q0.T @ B
-    C = np.array(C, dtype=float, copy=True)
-    r0 = 0
-    prev = None  # columns of the previous staircase block
+    F, G, B = Q0.T @ F, np.triu(R0), Q0.T @ B
+    X = np.array(X, dtype=float)
+    r0, prev = 0, None  # prev: the columns of the previous staircase block
     while r0 < n:
         M = B[r0:] if prev is None else F[r0:, prev]
-        U, s, _ = svd_full(M)
-        rho = count_above(s, tol)
+        U, s, _ = svd(M)
+        rho = decisions.rank(s, first_tol if prev is None else None)
         if rho == 0:
-            if prev is None:
-                B[r0:] = 0.0
-            else:
-                F[r0:, prev] = 0.0
             break
-        F[r0:] = U.T @ F[r0:]
-        G[r0:] = U.T @ G[r0:]
-        B[r0:] = U.T @ B[r0:]
+        F[r0:], G[r0:], B[r0:] = U.T @ F[r0:], U.T @ G[r0:], U.T @ B[r0:]
         if prev is None:
             B[r0 + rho :] = 0.0
         else:
@@ -537,58 +579,308 @@ def _controllable_part(F, G, B, C, tol):
         F[:, r0:] = F[:, r0:] @ W.T
         G[:r0, r0:] = G[:r0, r0:] @ W.T
         G[r0:, r0:] = np.triu(R)
-        C[:, r0:] = C[:, r0:] @ W.T
+        X[:, r0:] = X[:, r0:] @ W.T
         prev = slice(r0, r0 + rho)
         r0 += rho
-    nc = r0
-    return F[:nc, :nc], G[:nc, :nc], B[:nc], C[:, :nc]
+    return F[:r0, :r0], G[:r0, :r0], B[:r0], X[:, :r0]
 
 
-def _controllable_at_infinity_part(A, E, B, C, tol):
-    """A realization of the same transfer matrix with ``rank [E1, B1] = n1``.
+def _entry_orders(Ei, Ai, Bi, Ci, tol, b_tol, c_tol):
+    """Orders ``h_ij`` of the parts of ``(Ai, Ei)`` reached by ``Bi[:, j]`` and seen by
+    ``Ci[i]``, and the ``_Decisions`` of each entry (``decisions[i][j]``).
 
-    The finite part is deflated first by the orthogonal split (finite part first)
-    ``Q' (sE - A) Z = [[sEf - Af, sE12 - A12], [0, sEi - Ai]]``; then the controllability
-    staircase of ``[Bi, Ei - lambda Ai]`` (``Ai`` nonsingular, ``Ai^{-1} Ei`` nilpotent)
-    splits the infinite block into a part with ``rank [Ei11, Bi1] = ni1`` and a trailing
-    part without input rows and with zero lower-left blocks, which is removed (it does not
-    enter ``G``).  Since ``Ef`` is nonsingular, ``rank [E1, B1] = nf + ni1``.  Working on
-    the infinite block alone keeps the finite eigenvalues out of the Krylov sequence of
-    the staircase (their reciprocals may cluster and make its pivots small).
+    For each input column, the controllability staircase of ``[b_j, Ei - mu Ai]`` (first
+    step at ``b_tol``), then the same staircase on the dual of the reached part with all
+    the outputs (first step at ``c_tol``): what is left, of order ``h_j``, is reached by
+    ``b_j`` and seen by ``Ci``.  On it, for each output row, the dual staircase with
+    ``c_i`` alone leaves the order ``h_ij <= h_j``.  No split or rank decision on a reduced
+    pencil follows, so rounding in the reduced ``E11`` cannot turn an infinite eigenvalue
+    into a finite one; and an entry is decided within the part its column reaches and
+    all outputs see, so no entry's order exceeds that of its column.
     """
-    n = A.shape[0]
-    split = finite_infinite_split(A, E, order="finite_first", **_kw(tol))
+    p, m = Ci.shape[0], Bi.shape[1]
+    orders = np.zeros((p, m), dtype=int)
+    decisions = [[None] * m for _ in range(p)]
+    for j in range(m):
+        dc = _Decisions(tol)
+        Ec, Ac, _, Cc = _controllable_part(Ei, Ai, Bi[:, [j]], Ci, dc, b_tol)
+        Eo, Ao, Co, _ = _controllable_part(Ec.T, Ac.T, Cc.T, np.zeros((0, len(Ec))), dc, c_tol)
+        for i in range(p):
+            do = _Decisions(tol, parent=dc)
+            Er, _, _, _ = _controllable_part(Eo, Ao, Co[:, [i]], np.zeros((0, len(Eo))), do, c_tol)
+            orders[i, j] = Er.shape[0]
+            decisions[i][j] = do
+    return orders, decisions
+
+
+def _decoupling(split):
+    """``R`` of the generalized Sylvester equation that decouples the split, and ``Dif``.
+
+    ``Ef R - L Ei = -E12``, ``Af R - L Ai = -A12`` (LAPACK ``tgsyl`` on the real
+    generalized Schur form of the finite part; ``(Ai, Ei)`` is triangular already), so that
+    ``[[I, -L], [0, I]] Q^T (sE - A) Z [[I, R], [0, I]] = diag(sEf - Af, sEi - Ai)``.
+    The second value is LAPACK's estimate of the separation ``Dif[(Af, Ef), (Ai, Ei)]``
+    (Kågström and Poromaa 1996), ``inf`` when one part is empty and 0 when ``tgsyl``
+    had to perturb the problem.
+    """
+    nf, ni = split.n_finite, split.n - split.n_finite
+    if nf == 0 or ni == 0:
+        return np.zeros((nf, ni)), np.inf
+    S, T, Qf, Zf = _real_qz(split.Af, split.Ef)
+    R, _, scale, dif, info = sla.lapack.dtgsyl(
+        S,
+        np.ascontiguousarray(split.Ai),
+        -(Qf.T @ split.A12),
+        T,
+        np.ascontiguousarray(split.Ei),
+        -(Qf.T @ split.E12),
+        trans="N",
+        ijob=1,
+    )
+    if info < 0:  # pragma: no cover - an argument error would be a bug here
+        raise np.linalg.LinAlgError(f"LAPACK dtgsyl: argument {-info} had an illegal value")
+    return Zf @ (R / scale), (float(dif) if info == 0 else 0.0)
+
+
+@dataclass(frozen=True, eq=False)
+class _AtInfinity:
+    """The orthogonal split of a problem and its decoupled infinite part.
+
+    ``split`` is the finite-first split of ``sE - A`` at ``tol``; ``B``, ``C`` are ``Q^T B``
+    and ``C Z``; ``Bi``, ``Ci`` the input and the effective output matrices of the infinite
+    subsystem ``(Ai, Ei)`` (``Ci + Cf R``), scaled by the powers of two of the problem;
+    ``c_tol = tol (1 + ||R||_2)`` is the threshold of decisions on ``Ci``.
+    """
+
+    split: object
+    B: np.ndarray
+    C: np.ndarray
+    Bi: np.ndarray
+    Ci: np.ndarray
+    tol: float
+    c_tol: float
+
+    def significant_degrees(self):
+        """Degrees of the entries' polynomial parts judged from their coefficients.
+
+        The Markov parameters at infinity of the decoupled infinite subsystem,
+        ``m_k = -Ci (Ai^{-1} Ei)^k Ai^{-1} Bi`` (``N = Ai^{-1} Ei`` is exactly nilpotent in
+        the split), are compared with their first-order change under perturbations of the
+        data within the thresholds (``tol`` for ``Ai``, ``Ei``, ``Bi``; ``c_tol`` for
+        ``Ci``): with ``x_l = N^l Ai^{-1} Bi`` and ``z_l = Ci N^l Ai^{-1}``,
+        ``|dm_k| <= c_tol |x_k| + tol (|z_k| (1 + |x_0|) + sum_{l<k} |z_{k-1-l}|
+        (|x_l| + |x_{l+1}|))``.  A coefficient more than ``SIGNIFICANCE`` times larger
+        than this bound cannot be removed by a perturbation within the tolerance.  Returns
+        the ``(p, m)`` array of the largest such ``k`` (0 if none) and the smallest ratio
+        ``|m_k| / bound`` among them.
+        """
+        sp = self.split
+        nu = max(sp.infinite_divisors, default=0)
+        p, m = self.Ci.shape[0], self.Bi.shape[1]
+        degrees = np.zeros((p, m), dtype=int)
+        if nu < 2 or p == 0 or m == 0:
+            return degrees, np.inf
+        Ai, Ei = sp.Ai, sp.Ei
+        X = [sla.solve_triangular(Ai, self.Bi, check_finite=False)]
+        Z = [sla.solve_triangular(Ai, self.Ci.T, trans="T", check_finite=False).T]
+        for _ in range(1, nu):
+            X.append(sla.solve_triangular(Ai, Ei @ X[-1], check_finite=False))
+            Z.append(sla.solve_triangular(Ai, (Z[-1] @ Ei).T, trans="T", check_finite=False).T)
+        xn = [np.linalg.norm(x, axis=0) for x in X]
+        zn = [np.linalg.norm(z, axis=1) for z in Z]
+        ratio = np.inf
+        for k in range(1, nu):
+            bound = self.c_tol * xn[k][None, :] + self.tol * np.outer(zn[k], 1.0 + xn[0])
+            for j in range(k):
+                bound = bound + self.tol * np.outer(zn[k - 1 - j], xn[j] + xn[j + 1])
+            value = np.abs(self.Ci @ X[k])
+            big = value > SIGNIFICANCE * bound
+            if big.any():
+                degrees[big] = k
+                ratio = min(ratio, float(np.min(value[big] / np.maximum(bound[big], 1e-300))))
+        return degrees, ratio
+
+    def entry_orders(self):
+        """Orders ``h_ij`` and decisions of the staircases of every entry (see
+        :func:`_entry_orders`); with more inputs than outputs on the dual system (fewer
+        long staircases, the same orders in exact arithmetic)."""
+        sp = self.split
+        p, m = self.Ci.shape[0], self.Bi.shape[1]
+        if m <= p:
+            return _entry_orders(sp.Ei, sp.Ai, self.Bi, self.Ci, self.tol, None, self.c_tol)
+        orders, decisions = _entry_orders(
+            sp.Ei.T, sp.Ai.T, self.Ci.T, self.Bi.T, self.tol, self.c_tol, None
+        )
+        return orders.T, [list(row) for row in zip(*decisions, strict=True)]
+
+    def shifted_orders(self):
+        """``[t_1, t_2, ..., 0]``: ``t_k`` is the order of the part of ``(Ai, Ei)`` reached by
+        ``(Ei Ai^{-1})^k Bi`` and seen by ``Ci`` (the controllability staircase, then the
+        same on the dual), up to the first that vanishes.
+
+        ``Ai (Ai^{-1} Ei)^k Ai^{-1} = (Ei Ai^{-1})^k``, so ``t_k`` is the rank of the block
+        Hankel matrix of the Markov parameters ``m_k, m_{k+1}, ...`` at infinity, which is
+        ``rank F^{k-1}`` for a minimal realization ``(F, G, H)`` of the polynomial part
+        ``sum_k m_k mu^{-k}`` (``mu = 1/s``).  ``Ei Ai^{-1}`` is strictly block upper
+        triangular in the split, so the sequence ends after at most ``max(h_i)`` steps.
+        """
+        sp = self.split
+        Bk, t = self.Bi, []
+        for _ in range(max(sp.infinite_divisors, default=0)):
+            Bk = sp.Ei @ sla.solve_triangular(sp.Ai, Bk, check_finite=False)
+            Ec, Ac, _, Cc = _controllable_part(sp.Ei, sp.Ai, Bk, self.Ci, _Decisions(self.tol))
+            Eo, _, _, _ = _controllable_part(
+                Ec.T, Ac.T, Cc.T, np.zeros((0, Ec.shape[0])), _Decisions(self.tol), self.c_tol
+            )
+            t.append(Eo.shape[0])
+            if t[-1] == 0:
+                break
+        return t + [0]
+
+
+def _at_infinity(split, B, C, tol, kb, kc, what):
+    """The :class:`_AtInfinity` of a problem (IllPosedError when ``Dif <= tol``)."""
     nf = split.n_finite
-    if nf == n:
-        return A, E, B, C
-    Q, Z = split.Q, split.Z
-    At, Et = np.array(split.A), np.array(split.E)
-    Bt, Ct = Q.T @ B, C @ Z
-    f, i = slice(0, nf), slice(nf, n)
-    # column transformations of the infinite block also act on the coupling blocks and C
-    ext = np.vstack([At[f, i], Et[f, i], Ct[:, i]])
-    Ei1, Ai1, Bi1, ext1 = _controllable_part(Et[i, i], At[i, i], Bt[i], ext, tol)
-    ni1 = Ai1.shape[0]
-    A12, E12, Ci = ext1[:nf], ext1[nf : 2 * nf], ext1[2 * nf :]
-    n1 = nf + ni1
-    A1 = np.zeros((n1, n1))
-    E1 = np.zeros((n1, n1))
-    A1[:nf, :nf], A1[:nf, nf:], A1[nf:, nf:] = At[f, f], A12, Ai1
-    E1[:nf, :nf], E1[:nf, nf:], E1[nf:, nf:] = Et[f, f], E12, Ei1
-    B1 = np.vstack([Bt[f], Bi1])
-    C1 = np.hstack([Ct[:, f], Ci])
-    return A1, E1, B1, C1
+    Bt, Ct = split.Q.T @ B, C @ split.Z
+    R, dif = _decoupling(split)
+    if not dif > tol:
+        raise IllPosedError(
+            f"{what}: the finite and the infinite eigenvalues of sE - A are not separated at "
+            f"the rank threshold {tol:.3g}: LAPACK tgsyl estimates their separation "
+            f"Dif = {dif:.3g}, so a perturbation of the data smaller than the threshold "
+            "moves a finite eigenvalue of enormous modulus to infinity and changes the "
+            "split of the transfer matrix into its proper and polynomial parts arbitrarily; "
+            "pass an atol below Dif to trust the split as computed, or one above the small "
+            "singular values of E to treat such eigenvalues as infinite"
+        )
+    Ci = np.ldexp(Ct[:, nf:] + Ct[:, :nf] @ R, kc)
+    c_tol = tol * (1.0 + (np.linalg.norm(R, 2) if R.size else 0.0))
+    return _AtInfinity(split, Bt, Ct, np.ldexp(Bt[nf:], kb), Ci, tol, c_tol)
 
 
-def _irreducible_at_infinity(A, E, B, C, tol):
-    """A realization ``(A1, E1, B1, C1)`` of the same transfer matrix with
-    ``rank [E1, B1] = n1`` and ``rank [E1; C1] = n1`` (the uncontrollable and the
-    unobservable infinite eigenvalues removed; the second step on the dual system)."""
-    A1, E1, B1, C1 = _controllable_at_infinity_part(A, E, B, C, tol)
-    if A1.shape[0] == 0:
-        return A1, E1, B1, C1
-    Ad, Ed, Bd, Cd = _controllable_at_infinity_part(A1.T, E1.T, C1.T, B1.T, tol)
-    return Ad.T, Ed.T, Cd.T, Bd.T
+@dataclass(frozen=True, eq=False)
+class _PolynomialPart:
+    """The decision on the polynomial part of ``G`` (result of :func:`_polynomial_part`).
+
+    ``degrees[i, j]`` is the degree decided for entry ``(i, j)``: the staircase order
+    ``h_ij - 1`` (``structural``), raised to the last coefficient that no perturbation
+    within the tolerance can remove (``significant``, smallest margin ``ratio``).  For
+    index <= 1, ``elimination`` is the orthogonal elimination of the algebraic part and
+    ``inf`` is None; otherwise ``inf`` is the decoupled split.  ``infinite_divisors`` are
+    those of ``sE - A`` at ``tol``.
+    """
+
+    tol: float
+    infinite_divisors: tuple
+    elimination: object
+    inf: object
+    degrees: np.ndarray
+    structural: np.ndarray
+    significant: np.ndarray
+    ratio: float
+    decisions: tuple
+
+    @property
+    def degree(self):
+        """Degree of the polynomial part of ``G`` (0: ``G`` is proper)."""
+        return int(self.degrees.max(initial=0))
+
+    def closeness_text(self):
+        """Text for a polynomial part whose staircase decision is close to the threshold
+        (empty when none is)."""
+        p, m = self.structural.shape
+        close = [
+            self.decisions[i][j].closest
+            for i in range(p)
+            for j in range(m)
+            if self.structural[i, j] > 0 and self.decisions[i][j].close
+        ]
+        if not close:
+            return ""
+        _, value, threshold = min(close)
+        return (
+            f"; the decision rests on a singular value {value:.3g} within a factor "
+            f"{DECISION_MARGIN:g} of its rank threshold {threshold:.3g} (a larger atol may "
+            "judge it negligible)"
+        )
+
+    @property
+    def kept_by_coefficients(self):
+        """Terms the staircases judged negligible but the coefficient test kept."""
+        return bool(np.any(self.significant > self.structural))
+
+    def transfer_pole_orders(self):
+        """Orders of the poles at infinity of ``G`` (sorted), the largest equal to ``degree``.
+
+        A vector ``G`` (one input or one output) has a single pole at infinity, of order
+        ``degree``.  Otherwise, with ``t_k`` of :meth:`_AtInfinity.shifted_orders` (the
+        ranks of the powers of the state matrix of a minimal realization of the polynomial
+        part in ``mu = 1/s``), ``t_k - t_{k+1}`` poles have order ``>= k``.  The largest
+        order is the per-entry decision (the degree of the polynomial part); where the
+        rank decisions of the two computations fall on either side of the threshold, the
+        orders are capped at ``degree`` and the largest is set to it, so that every
+        function reports the one decision.
+        """
+        d = self.degree
+        if d == 0:
+            return ()
+        if min(self.degrees.shape) == 1:
+            return (d,)
+        t = self.inf.shifted_orders()
+        at_least = [max(t[k] - t[k + 1], 0) for k in range(len(t) - 1)] + [0]
+        orders = []
+        for k in range(len(at_least) - 1):  # order k + 1
+            orders += [min(k + 1, d)] * max(at_least[k] - at_least[k + 1], 0)
+        orders = sorted(orders) or [d]
+        orders[-1] = d
+        return tuple(orders)
+
+
+def _polynomial_part(A, B, C, E, *, atol, rtol, what):
+    """The one decision on the polynomial part of ``G = C (sE - A)^{-1} B + D``.
+
+    Used by :func:`is_proper`, :func:`infinite_pole_structure`, :func:`descriptor.to_ss`
+    and :func:`descriptor.to_tf`.  The threshold is ``rank_tolerance(A, E, B 2^kb,
+    C 2^kc)`` with ``B`` and ``C`` scaled by powers of two to the norm of ``(A, E)`` (see
+    :func:`_io_scaling`; ``D`` does not enter the polynomial part).  Index <= 1 (the
+    orthogonal elimination succeeds): proper.  Otherwise the finite-first split, the
+    decoupling ``R`` (IllPosedError when ``Dif <= tol``), the staircase orders of every
+    entry and the coefficient test.  A singular pencil raises SingularPencilError naming
+    ``what``.
+    """
+    n, m = B.shape
+    p = C.shape[0]
+    kb, kc = _io_scaling(A, E, B, C)
+    tol = rank_tolerance(A, E, np.ldexp(B, kb), np.ldexp(C, kc), atol=atol, rtol=rtol)
+    zeros = np.zeros((p, m), dtype=int)
+    nothing = dict(degrees=zeros, structural=zeros, significant=zeros, ratio=np.inf)
+    if n == 0:
+        return _PolynomialPart(tol, (), None, None, decisions=(), **nothing)
+    el = eliminate_index1(A, B, E, tol)
+    if el is not None:
+        return _PolynomialPart(tol, (1,) * (n - el.r), el, None, decisions=(), **nothing)
+    try:
+        split = finite_infinite_split(A, E, order="finite_first", **_kw(tol))
+    except SingularPencilError as exc:
+        raise _singular_error(exc, tol, what) from None
+    divisors = tuple(int(h) for h in split.infinite_divisors)
+    if m == 0 or p == 0:
+        return _PolynomialPart(tol, divisors, None, None, decisions=(), **nothing)
+    inf = _at_infinity(split, B, C, tol, kb, kc, what)
+    orders, decisions = inf.entry_orders()
+    structural = np.maximum(orders - 1, 0)
+    significant, ratio = inf.significant_degrees()
+    return _PolynomialPart(
+        tol,
+        divisors,
+        None,
+        inf,
+        degrees=np.maximum(structural, significant),
+        structural=structural,
+        significant=significant,
+        ratio=ratio,
+        decisions=tuple(tuple(row) for row in decisions),
+    )
 
 
 # --------------------------------------------------------------------------------------------
@@ -643,7 +935,7 @@ def structure(sys, *, atol=None, rtol=None):
     >>> st.n_finite, st.infinite_divisors, st.index, st.n_impulsive
     (0, (2,), 2, 1)
     """
-    sys = _as_system(sys)
+    sys = _as_descriptor(sys, "structure")
     A, _, _, _, E = _data(sys)
     return pencil_structure(A, E, atol=atol, rtol=rtol)
 
@@ -738,7 +1030,7 @@ def is_impulse_free(sys, *, atol=None, rtol=None):
     >>> ds.is_impulse_free(ds.dss(np.eye(2), [[0], [-1]], [[1, 0]], 0, [[0, 1], [0, 0]]))
     False
     """
-    sys = _as_system(sys)
+    sys = _as_descriptor(sys, "is_impulse_free")
     A, _, _, _, E = _data(sys)
     tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
     _check_regular(A, E, tol, "is_impulse_free")
@@ -761,7 +1053,8 @@ class InfinitePoleStructure:
         Smith-McMillan structure at infinity), from a realization without uncontrollable
         or unobservable infinite eigenvalues.  Empty exactly when ``G`` is proper.
     tol : float
-        Rank threshold of the problem (data ``A, E, B, C, D``).
+        Rank threshold of the problem (data ``A, E`` and ``B, C`` scaled by powers of two
+        to the norm of ``(A, E)``, see :func:`is_proper`).
     """
 
     infinite_divisors: tuple
@@ -804,23 +1097,15 @@ class InfinitePoleStructure:
         )
 
 
-def _infinite_poles(A, B, C, D, E, tol):
-    div = pencil_structure(A, E, **_kw(tol)).infinite_divisors
-    poles = tuple(h - 1 for h in div if h >= 2)
-    if not poles:
-        tpoles = ()
-    else:
-        Ar, Er, _, _ = _irreducible_at_infinity(A, E, B, C, tol)
-        if Ar.shape[0] == 0:
-            tpoles = ()
-        else:
-            rdiv = pencil_structure(Ar, Er, **_kw(tol)).infinite_divisors
-            tpoles = tuple(h - 1 for h in rdiv if h >= 2)
+def _infinite_poles(A, B, C, E, atol, rtol, what):
+    """The :class:`InfinitePoleStructure` from the one decision of :func:`_polynomial_part`."""
+    part = _polynomial_part(A, B, C, E, atol=atol, rtol=rtol, what=what)
+    div = part.infinite_divisors
     return InfinitePoleStructure(
-        infinite_divisors=tuple(int(h) for h in div),
-        pole_orders=tuple(int(k) for k in poles),
-        transfer_pole_orders=tuple(int(k) for k in tpoles),
-        tol=float(tol),
+        infinite_divisors=tuple(sorted(int(h) for h in div)),
+        pole_orders=tuple(sorted(int(h) - 1 for h in div if h >= 2)),
+        transfer_pole_orders=part.transfer_pole_orders(),
+        tol=float(part.tol),
     )
 
 
@@ -831,7 +1116,8 @@ def infinite_pole_structure(sys, *, atol=None, rtol=None):
     ----------
     sys : DescriptorStateSpace
     atol, rtol : float, optional
-        Tolerances of the rank decisions on ``A, E, B, C, D``.
+        Tolerances of the rank decisions: one threshold over ``A, E`` and ``B, C`` scaled
+        by powers of two to the norm of ``(A, E)`` (see :func:`is_proper`).
 
     Returns
     -------
@@ -844,24 +1130,30 @@ def infinite_pole_structure(sys, *, atol=None, rtol=None):
     ------
     SingularPencilError
         ``sE - A`` is singular at the threshold.
+    IllPosedError
+        The finite and the infinite eigenvalues are not separated at the threshold, so the
+        polynomial part of ``G`` is not determined by the data (see :func:`is_proper`).
 
     Notes
     -----
     A Jordan block of order ``h`` at infinity is an infinite pole of order ``h - 1`` of the
-    realization (SLICOT AG08BD, Verghese, Van Dooren and Kailath 1979).  Those of the
-    transfer matrix are found on a realization that is controllable and observable at
-    infinity, ``rank [E, B] = n`` and ``rank [E; C] = n``, obtained from the given one by
-    orthogonal transformations: the finite part is deflated by the finite/infinite split,
-    then the generalized controllability staircase (Varga 1990) of the reversed infinite
-    block ``[Bi, Ei - mu Ai]`` (``Ai^{-1} Ei`` nilpotent) removes the infinite eigenvalues
-    that ``B`` does not reach, and the same on the dual system those that ``C`` does not
-    see.  The removed parts are block triangular with zero input (output) rows, so ``G``
-    is unchanged.  On such a realization, in Weierstrass coordinates with fast subsystem
-    ``(N, B2, C2)``, ``(N, B2)`` is controllable and ``(N, C2)`` observable, so the
-    polynomial part ``-sum_{k>=1} s^k C2 N^k B2`` of ``G`` has the pole structure of
-    ``mu C2 (mu I - N)^{-1} B2`` at ``mu = 0``: the Jordan structure of ``N`` lowered by
-    one.  Hence the orders ``h_i - 1`` of the reduced pencil (Verghese, Van Dooren and
-    Kailath 1979), and ``G`` is proper exactly when the reduced pencil is impulse-free.
+    realization (SLICOT AG08BD, Verghese, Van Dooren and Kailath 1979).  Whether ``G`` has
+    poles at infinity, and the largest order (the degree of its polynomial part), is the
+    decision of :func:`is_proper`, which :func:`descriptor.to_ss` and
+    :func:`descriptor.to_tf` share.  The orders of the poles at infinity of ``G`` (its
+    Smith-McMillan structure at infinity) are those of a realization that is controllable
+    and observable at infinity: on the decoupled infinite subsystem ``(Ai, Ei, Bi,
+    Ci + Cf R)`` of that decision, the generalized controllability staircase (Varga 1990) of
+    ``[Bi, Ei - mu Ai]`` (``mu = 1/s``, ``Ai^{-1} Ei`` nilpotent) removes the infinite
+    eigenvalues that ``B`` does not reach, and the same on the dual those that ``C`` does
+    not see; the removed parts do not enter ``G``.  On such a realization, in Weierstrass
+    coordinates with fast subsystem ``(N, B2, C2)``, ``(N, B2)`` is controllable and
+    ``(N, C2)`` observable, so the polynomial part ``-sum_{k>=1} s^k C2 N^k B2`` of ``G``
+    has the pole structure of ``mu C2 (mu I - N)^{-1} B2`` at ``mu = 0``: the Jordan
+    structure of ``N`` lowered by one (Verghese, Van Dooren and Kailath 1979).  The
+    largest order is the degree decided by :func:`is_proper`; where the Jordan structure
+    of the reduced pencil (a further rank decision) differs from it at the threshold, the
+    orders are capped at that degree and the largest is set to it.
 
     References
     ----------
@@ -886,11 +1178,9 @@ def infinite_pole_structure(sys, *, atol=None, rtol=None):
     >>> ips.pole_orders, ips.transfer_pole_orders, ips.proper
     ((1,), (), True)
     """
-    sys = _as_system(sys)
-    A, B, C, D, E = _data(sys)
-    tol = rank_tolerance(A, E, B, C, D, atol=atol, rtol=rtol)
-    _check_regular(A, E, tol, "infinite_pole_structure")
-    return _infinite_poles(A, B, C, D, E, tol)
+    sys = _as_descriptor(sys, "infinite_pole_structure")
+    A, B, C, _, E = _data(sys)
+    return _infinite_poles(A, B, C, E, atol, rtol, "infinite_pole_structure")
 
 
 def is_proper(sys, *, atol=None, rtol=None):
@@ -898,13 +1188,17 @@ def is_proper(sys, *, atol=None, rtol=None):
 
     Proper means bounded as ``s -> infinity`` (no polynomial part).  This is not the same
     as impulse-free (:func:`is_impulse_free`): impulsive modes that the input does not
-    excite or the output does not see leave ``G`` proper.
+    excite or the output does not see leave ``G`` proper.  It is the decision of
+    :func:`descriptor.to_ss` (which succeeds exactly when this is True) and of the
+    polynomial part kept by :func:`descriptor.to_tf`.
 
     Parameters
     ----------
     sys : DescriptorStateSpace
     atol, rtol : float, optional
-        Tolerances of the rank decisions on ``A, E, B, C, D``.
+        Tolerances: one threshold ``max(atol, rtol * max ||M||_1)`` over ``A, E`` and
+        ``B, C`` scaled by powers of two to the norm of ``(A, E)`` (``D`` does not enter
+        the polynomial part).
 
     Returns
     -------
@@ -914,20 +1208,50 @@ def is_proper(sys, *, atol=None, rtol=None):
     ------
     SingularPencilError
         ``sE - A`` is singular at the threshold.
+    IllPosedError
+        (Higher index only.)  The finite and the infinite eigenvalues are not separated at
+        the threshold (LAPACK's estimate of ``Dif[(Af, Ef), (Ai, Ei)]`` is at most
+        ``tol``): a perturbation within the tolerance moves a finite eigenvalue of enormous
+        modulus to infinity, so properness is not determined by the data.
 
     Notes
     -----
-    A system with nonsingular ``E`` or index at most 1 is proper.  Otherwise the
-    uncontrollable and unobservable infinite eigenvalues are removed by orthogonal
-    staircase reductions and the remaining pencil is tested for impulse-freeness (see
-    :func:`infinite_pole_structure`); no transfer matrix coefficient is compared with a
-    threshold.
+    *Threshold.*  ``B`` and ``C`` are first scaled by powers of two so that their norms
+    are within a factor 2 of that of ``(A, E)``: exact, and ``G`` is only scaled by a
+    constant, so the verdict does not depend on the units of the inputs and outputs.
+
+    *Index <= 1* (``A22`` nonsingular in the SVD coordinates of ``E``): proper.
+
+    *Higher index.*  ``G`` has a polynomial part exactly when an impulsive mode is both
+    reachable and seen at infinity.  The orthogonal finite-first split
+    ``Q^T (sE - A) Z = [[sEf - Af, sE12 - A12], [0, sEi - Ai]]`` (``Ai^{-1} Ei`` nilpotent)
+    and the generalized Sylvester equation that removes the coupling (``R``, LAPACK
+    ``tgsyl``) give the infinite subsystem ``(Ai, Ei, Bi, Ci + Cf R)``, whose polynomial
+    part is that of ``G``; decisions on its output matrix use ``tol (1 + ||R||_2)``, the
+    image of a perturbation of ``C`` of the size of the threshold.  For each entry
+    ``(i, j)`` a controllability staircase of ``[b_j, Ei - mu Ai]`` (``mu = 1/s``) and one
+    of the dual of its reachable part with ``c_i`` keep the part that is controllable and
+    observable at infinity (Varga 1990).  Reached from one vector it is cyclic: a single
+    Jordan block at infinity whose order ``h`` is its size, with ``c N^{h-1} b != 0`` on
+    it, so the entry has a polynomial part of degree exactly ``h - 1`` (Verghese, Van
+    Dooren and Kailath 1979).  No pencil made by the reductions is split again, so
+    rounding cannot turn an infinite eigenvalue into a finite one.  Rank decisions on such
+    Krylov-type staircases are ill-conditioned for small Markov parameters of long chains
+    (a chain of order 3 whose coefficient of ``s^2`` is ``d`` has a last pivot of order
+    ``d^3``), so each Markov parameter ``m_k = -Ci' N^k Ai^{-1} Bi`` of the decoupled
+    infinite part is also compared with its first-order change under all perturbations
+    of the data within the threshold: a coefficient that no such perturbation can remove
+    is never dropped, whatever the staircase decided.  ``G`` is proper iff every entry has
+    degree 0.
 
     References
     ----------
     A. Varga, "Computation of irreducible generalized state-space realizations",
     Kybernetika 26 (1990) 89-106; DescriptorSystems.jl ``isproper``.
     G. Verghese, P. Van Dooren and T. Kailath, Int. J. Control 30 (1979) 235-243.
+    B. Kågström and P. Poromaa, "LAPACK-style algorithms and software for solving the
+    generalized Sylvester equation and estimating the separation between regular matrix
+    pairs", ACM Trans. Math. Software 22 (1996) 78-103.
 
     Examples
     --------
@@ -939,13 +1263,9 @@ def is_proper(sys, *, atol=None, rtol=None):
     >>> ds.is_proper(ds.dss(np.eye(2), [[1], [0]], [[1, 1]], 0, E))   # G(s) = -1
     True
     """
-    sys = _as_system(sys)
-    A, B, C, D, E = _data(sys)
-    tol = rank_tolerance(A, E, B, C, D, atol=atol, rtol=rtol)
-    _check_regular(A, E, tol, "is_proper")
-    if _impulse_controllable(A, E, np.zeros((A.shape[0], 0)), tol):
-        return True  # index <= 1
-    return _infinite_poles(A, B, C, D, E, tol).proper
+    sys = _as_descriptor(sys, "is_proper")
+    A, B, C, _, E = _data(sys)
+    return _polynomial_part(A, B, C, E, atol=atol, rtol=rtol, what="is_proper").degree == 0
 
 
 # --------------------------------------------------------------------------------------------
@@ -954,7 +1274,7 @@ def is_proper(sys, *, atol=None, rtol=None):
 
 
 def _prepare_ctrb(sys, atol, rtol, what, dual=False, check=False):
-    sys = _as_system(sys)
+    sys = _as_descriptor(sys, what)
     A, B, C, _, E = _data(sys)
     if dual:
         A, E, B = A.T, E.T, C.T
@@ -1895,7 +2215,7 @@ def system_zeros(sys, *, atol=None, rtol=None):
     >>> z.input_decoupling_zeros.real.round(8).tolist(), z.infinite_zero_orders
     ([-3.0], (1,))
     """
-    sys = _as_system(sys)
+    sys = _as_descriptor(sys, "system_zeros")
     A, B, C, D, E = _data(sys)
     tol = rank_tolerance(A, E, B, C, D, atol=atol, rtol=rtol)
     _check_regular(A, E, tol, "system_zeros")
@@ -2092,7 +2412,7 @@ def structure_report(sys, *, atol=None, rtol=None, offset=None):
     >>> print(str(rep).splitlines()[0])
     Descriptor system: 2 states, 1 input, 1 output, continuous time
     """
-    sys = _as_system(sys)
+    sys = _as_descriptor(sys, "structure_report")
     offset = _check_offset(offset)
     A, B, C, D, E = _data(sys)
     tol_s = rank_tolerance(A, E, atol=atol, rtol=rtol)
@@ -2110,7 +2430,7 @@ def structure_report(sys, *, atol=None, rtol=None, offset=None):
         dt=sys.dt,
         structure=st,
         impulse_free=bool(impulse_free),
-        infinite_poles=_infinite_poles(A, B, C, D, E, tol_z),
+        infinite_poles=_infinite_poles(A, B, C, E, atol, rtol, "structure_report"),
         controllability=ctrb,
         observability=obsv,
         zeros=_zeros(

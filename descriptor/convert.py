@@ -16,49 +16,48 @@ Proper versus impulse-free
 --------------------------
 A system with index <= 1 (``deg det(sE - A) = rank E``) always has a proper transfer
 matrix.  An index-2 (or higher) system can still have one, when its impulsive modes are
-not reachable from the input or not seen by the output.  :func:`to_ss` decides this by
-orthogonal rank decisions on the part of the system at infinity (controllability and
-observability staircases at ``mu = 1/s = 0``, see its Notes), checked against the
+not reachable from the input or not seen by the output.  Whether ``G`` has a polynomial
+part, and of which degree in each entry, is one decision shared with
+:func:`descriptor.is_proper` and :func:`descriptor.infinite_pole_structure` (so
+``is_proper(sys)`` is True exactly when :func:`to_ss` succeeds): orthogonal rank decisions
+on the part of the system at infinity (controllability and observability staircases at
+``mu = 1/s = 0``, see the Notes of :func:`descriptor.is_proper`), checked against the
 first-order sensitivity of the coefficients to perturbations within the tolerance (no
-coefficient is compared with a rounding-level threshold), and never drops a polynomial
-part that the data determine (SLICOT
-SB10JD, through ``slycot.sb10jd``, silently returns ``0`` for ``G(s) = s``).  Where the
-answer is not determined by the data at the tolerance it says so: an
-:class:`ImpulsiveSystemError` whose message notes a decision close to the threshold, an
-:class:`~descriptor.exceptions.IllConditionedWarning` from :func:`to_tf` (which keeps the
-term), or an :class:`~descriptor.exceptions.IllPosedError` when finite eigenvalues of
-enormous modulus cannot be separated from the infinite ones.
+coefficient is compared with a rounding-level threshold).  It never drops a polynomial
+part that the data determine (SLICOT SB10JD, through ``slycot.sb10jd``, silently returns
+``0`` for ``G(s) = s``).  Where the answer is not determined by the data at the tolerance
+it says so: an :class:`ImpulsiveSystemError` whose message notes a decision close to the
+threshold, an :class:`~descriptor.exceptions.IllConditionedWarning` from :func:`to_tf`
+(which keeps the term), or an :class:`~descriptor.exceptions.IllPosedError` when finite
+eigenvalues of enormous modulus cannot be separated from the infinite ones.
 
 Tolerances
 ----------
-One threshold per conversion, ``rank_tolerance(A, E, B 2^kb, C 2^kc, atol=atol,
-rtol=rtol)``, where ``B`` and ``C`` are first scaled by powers of two to the norm of
-``(A, E)`` (exact; ``G`` is scaled by a constant, so no exact rank changes): the decisions
-do not depend on the units of the inputs and outputs.  Decisions on the effective output
-matrix of the decoupled infinite part, ``Ci + Cf R``, use ``tol (1 + ||R||_2)``, the image
-of a perturbation of ``C`` of the size of the threshold.
+One threshold per conversion, that of :func:`descriptor.is_proper`:
+``rank_tolerance(A, E, B 2^kb, C 2^kc, atol=atol, rtol=rtol)``, where ``B`` and ``C`` are
+first scaled by powers of two to the norm of ``(A, E)`` (exact; ``G`` is scaled by a
+constant, so no exact rank changes): the decisions do not depend on the units of the
+inputs and outputs.  Decisions on the effective output matrix of the decoupled infinite
+part, ``Ci + Cf R``, use ``tol (1 + ||R||_2)``, the image of a perturbation of ``C`` of
+the size of the threshold.
 """
 
 import warnings
-from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
 from control import StateSpace, TransferFunction, ss, tf
 
-from ._elimination import eliminate_index1
-from ._tolerance import rank_tolerance, svd
+from ._tolerance import svd
+from .analysis import DECISION_MARGIN, SIGNIFICANCE, _polynomial_part
 from .exceptions import (
     ArgumentError,
     ComplexDataError,
     DimensionError,
     IllConditionedWarning,
-    IllPosedError,
     ImpulsiveSystemError,
 )
 from .interconnect import _blkdiag
-from .pencil import finite_infinite_split
-from .pencil.weierstrass import _real_qz
 from .system import DescriptorStateSpace, _as_descriptor, _converted_names
 
 __all__ = ["tf_to_dss", "to_ss", "to_tf"]
@@ -215,263 +214,22 @@ def tf_to_dss(sys):
 
 
 # ---------------------------------------------------------------------- descriptor -> SS / TF
-def _svd_elimination(A, B, C, D, E, tol):
-    """Index <= 1: ``(A, B, C, D)`` of an equal state-space system, else None.
+def _index1_state_space(el, A, B, C, D, E):
+    """``(A, B, C, D)`` of the state-space system equal to an index <= 1 system.
 
-    The orthogonal elimination of :func:`descriptor._elimination.eliminate_index1`
+    ``el`` is the orthogonal elimination of :func:`descriptor._elimination.eliminate_index1`
     (``x = Q1 x1 + F0 u``, ``S x1' = Ar x1 + Br u``), balanced by ``w = S^{1/2} x1``:
     ``w' = S^{-1/2} Ar S^{-1/2} w + S^{-1/2} Br u``,
     ``y = C Q1 S^{-1/2} w + (D + C F0) u``.  For nonsingular ``E`` the result is
     ``(E^{-1} A, E^{-1} B, C, D)``.
     """
     n = A.shape[0]
-    el = eliminate_index1(A, B, E, tol)
-    if el is None:
-        return None
     if el.r == n:
         EiAB = np.linalg.solve(E, np.hstack([A, B]))
         return EiAB[:, :n], EiAB[:, n:], C.copy(), D.copy()
     h = 1.0 / np.sqrt(el.s)
     Ar, Br, Cr = h[:, None] * el.Ar * h[None, :], h[:, None] * el.Br, (C @ el.Q1) * h[None, :]
     return Ar, Br, Cr, D + C @ el.F0
-
-
-# ---------------------------------------------------------------------- the part at infinity
-#: A polynomial part of ``G`` that rests on a rank decision whose smallest kept singular
-#: value is at most ``DECISION_MARGIN * tol`` is reported as close to the threshold (in the
-#: message of :class:`ImpulsiveSystemError` of :func:`to_ss`, or by an
-#: :class:`IllConditionedWarning` of :func:`to_tf`).
-DECISION_MARGIN = 10.0
-
-#: A Markov parameter at infinity more than ``SIGNIFICANCE`` times larger than its
-#: first-order change under perturbations within the tolerance is kept even when a rank
-#: decision of the staircases judged its part negligible (see
-#: ``_AtInfinity.significant_degrees``): a polynomial term is never dropped on such
-#: evidence.
-SIGNIFICANCE = 10.0
-
-
-def _io_scaling(A, E, B, C):
-    """Exponents ``kb, kc`` with ``||B 2^kb||_1`` and ``||C 2^kc||_1`` in ``(s/2, s]``.
-
-    ``s = max(||A||_1, ||E||_1)``.  Scaling ``B`` and ``C`` by powers of two is exact and
-    scales ``G`` by a constant, so it changes no rank decision of exact arithmetic; it
-    makes the decisions independent of the units of the inputs and outputs.
-    """
-    scale = max(np.linalg.norm(A, 1), np.linalg.norm(E, 1))
-
-    def exponent(M):
-        norm = np.linalg.norm(M, 1) if M.size else 0.0
-        if norm == 0.0 or scale == 0.0:
-            return 0
-        return int(np.floor(np.log2(scale / norm)))
-
-    return exponent(B), exponent(C)
-
-
-class _Decisions:
-    """The rank decisions of a reduction at infinity: threshold and closest kept value."""
-
-    def __init__(self, tol):
-        self.tol = float(tol)
-        self.closest = (np.inf, np.inf, self.tol)  # (ratio, singular value, threshold)
-
-    def rank(self, s, tol=None):
-        """Number of singular values above the threshold (``tol``, default the problem's)."""
-        tol = self.tol if tol is None else float(tol)
-        r = int(np.count_nonzero(s > tol))
-        if r and s[r - 1] / tol < self.closest[0]:
-            self.closest = (float(s[r - 1] / tol), float(s[r - 1]), tol)
-        return r
-
-    @property
-    def close(self):
-        """A kept singular value is within ``DECISION_MARGIN`` of its threshold."""
-        return self.closest[0] <= DECISION_MARGIN
-
-
-def _staircase_at_infinity(Ei, Ai, Bi, X, decisions, input_tol=None):
-    """Controllable part of ``[Bi, Ei - mu Ai]`` (``Ai`` nonsingular, ``Ai^{-1} Ei`` nilpotent).
-
-    Orthogonal ``U``, ``W`` with ``U^T [Bi, Ei - mu Ai] diag(I, W^T)`` in the staircase form
-    ``[[B1, E11 - mu A11, *], [0, 0, E22 - mu A22]]``, ``A11`` upper triangular and
-    ``[B1, E11]`` of full row rank ``nc``: the leading part is controllable at ``mu = 0``
-    (the only eigenvalue), the trailing part is not reached by the input.  Each step
-    compresses the current block (``Bi``, then the sub-diagonal block of ``Ei``) by an SVD
-    applied to the rows (singular values compared with the threshold of ``decisions``;
-    the negligible rows are set to zero) and restores the triangular ``Ai`` by an RQ
-    factorization applied to the columns, which also act on the rows of ``X``.
-
-    Returns ``(E11, A11, B1, (X W^T)[:, :nc])``.
-    """
-    n, m = Bi.shape
-    if n == 0 or m == 0:
-        return Ei[:0, :0], Ai[:0, :0], Bi[:0], X[:, :0]
-    Q0, R0 = sla.qr(Ai, check_finite=False)
-    F, G, B = Q0.T @ Ei, np.triu(R0), Q0.T @ Bi
-    X = np.array(X, dtype=float)
-    r0, prev = 0, None
-    while r0 < n:
-        M = B[r0:] if prev is None else F[r0:, prev]
-        U, s, _ = svd(M)
-        rho = decisions.rank(s, input_tol if prev is None else None)
-        if rho == 0:
-            break
-        F[r0:], G[r0:], B[r0:] = U.T @ F[r0:], U.T @ G[r0:], U.T @ B[r0:]
-        if prev is None:
-            B[r0 + rho :] = 0.0
-        else:
-            F[r0 + rho :, prev] = 0.0
-        R, W = sla.rq(G[r0:, r0:], check_finite=False)
-        F[:, r0:] = F[:, r0:] @ W.T
-        G[:r0, r0:] = G[:r0, r0:] @ W.T
-        G[r0:, r0:] = np.triu(R)
-        X[:, r0:] = X[:, r0:] @ W.T
-        prev = slice(r0, r0 + rho)
-        r0 += rho
-    return F[:r0, :r0], G[:r0, :r0], B[:r0], X[:, :r0]
-
-
-def _order_at_infinity(Ei, Ai, Bi, Ci, decisions, output_tol=None):
-    """Order of the part of ``(Ai, Ei, Bi, Ci)`` reachable by ``Bi`` and seen by ``Ci``.
-
-    The controllability staircase, then the same on the dual of its leading part
-    (observability); no split or rank decision on the reduced pencil follows, so rounding
-    in the reduced ``E11`` cannot turn an infinite eigenvalue into a finite one.
-    """
-    Ec, Ac, _, Cc = _staircase_at_infinity(Ei, Ai, Bi, Ci, decisions)
-    Eo, _, _, _ = _staircase_at_infinity(
-        Ec.T, Ac.T, Cc.T, np.zeros((0, Ec.shape[0])), decisions, output_tol
-    )
-    return Eo.shape[0]
-
-
-def _decoupling(split):
-    """``R`` of the generalized Sylvester equation that decouples the split, and ``Dif``.
-
-    ``Ef R - L Ei = -E12``, ``Af R - L Ai = -A12`` (LAPACK ``tgsyl`` on the real
-    generalized Schur form of the finite part; ``(Ai, Ei)`` is triangular already), so that
-    ``[[I, -L], [0, I]] Q^T (sE - A) Z [[I, R], [0, I]] = diag(sEf - Af, sEi - Ai)``.
-    The second value is LAPACK's estimate of the separation ``Dif[(Af, Ef), (Ai, Ei)]``
-    (Kågström and Poromaa 1996), ``inf`` when one part is empty and 0 when ``tgsyl``
-    had to perturb the problem.
-    """
-    nf, ni = split.n_finite, split.n - split.n_finite
-    if nf == 0 or ni == 0:
-        return np.zeros((nf, ni)), np.inf
-    S, T, Qf, Zf = _real_qz(split.Af, split.Ef)
-    R, _, scale, dif, info = sla.lapack.dtgsyl(
-        S,
-        np.ascontiguousarray(split.Ai),
-        -(Qf.T @ split.A12),
-        T,
-        np.ascontiguousarray(split.Ei),
-        -(Qf.T @ split.E12),
-        trans="N",
-        ijob=1,
-    )
-    if info < 0:  # pragma: no cover - an argument error would be a bug here
-        raise np.linalg.LinAlgError(f"LAPACK dtgsyl: argument {-info} had an illegal value")
-    return Zf @ (R / scale), (float(dif) if info == 0 else 0.0)
-
-
-@dataclass(frozen=True, eq=False)
-class _AtInfinity:
-    """The orthogonal split of a conversion problem and its decoupled infinite part.
-
-    ``split`` is the finite-first split of ``sE - A`` at ``tol``; ``B``, ``C`` are ``Q^T B``
-    and ``C Z``; ``Bi``, ``Ci`` the input and the effective output matrices of the infinite
-    subsystem ``(Ai, Ei)`` (``Ci + Cf R``), scaled by the powers of two of the problem.
-    """
-
-    split: object
-    B: np.ndarray
-    C: np.ndarray
-    Bi: np.ndarray
-    Ci: np.ndarray
-    tol: float
-    c_tol: float
-
-    def significant_degrees(self):
-        """Degrees of the entries' polynomial parts judged from their coefficients.
-
-        The Markov parameters at infinity of the decoupled infinite subsystem,
-        ``m_k = -Ci (Ai^{-1} Ei)^k Ai^{-1} Bi`` (``N = Ai^{-1} Ei`` is exactly nilpotent in
-        the split), are compared with their first-order change under perturbations of the
-        data within the thresholds (``tol`` for ``Ai``, ``Ei``, ``Bi``; ``c_tol`` for
-        ``Ci``): with ``x_l = N^l Ai^{-1} Bi`` and ``z_l = Ci N^l Ai^{-1}``,
-        ``|dm_k| <= c_tol |x_k| + tol (|z_k| (1 + |x_0|) + sum_{l<k} |z_{k-1-l}|
-        (|x_l| + |x_{l+1}|))``.  A coefficient more than ``SIGNIFICANCE`` times larger
-        than this bound cannot be removed by a perturbation within the tolerance.  Returns
-        the ``(p, m)`` array of the largest such ``k`` (0 if none) and the smallest ratio
-        ``|m_k| / bound`` among them.
-        """
-        sp = self.split
-        nu = max(sp.infinite_divisors, default=0)
-        p, m = self.Ci.shape[0], self.Bi.shape[1]
-        degrees = np.zeros((p, m), dtype=int)
-        if nu < 2 or p == 0 or m == 0:
-            return degrees, np.inf
-        Ai, Ei = sp.Ai, sp.Ei
-        X = [sla.solve_triangular(Ai, self.Bi, check_finite=False)]
-        Z = [sla.solve_triangular(Ai, self.Ci.T, trans="T", check_finite=False).T]
-        for _ in range(1, nu):
-            X.append(sla.solve_triangular(Ai, Ei @ X[-1], check_finite=False))
-            Z.append(sla.solve_triangular(Ai, (Z[-1] @ Ei).T, trans="T", check_finite=False).T)
-        xn = [np.linalg.norm(x, axis=0) for x in X]
-        zn = [np.linalg.norm(z, axis=1) for z in Z]
-        ratio = np.inf
-        for k in range(1, nu):
-            bound = self.c_tol * xn[k][None, :] + self.tol * np.outer(zn[k], 1.0 + xn[0])
-            for j in range(k):
-                bound = bound + self.tol * np.outer(zn[k - 1 - j], xn[j] + xn[j + 1])
-            value = np.abs(self.Ci @ X[k])
-            big = value > SIGNIFICANCE * bound
-            if big.any():
-                degrees[big] = k
-                ratio = min(ratio, float(np.min(value[big] / np.maximum(bound[big], 1e-300))))
-        return degrees, ratio
-
-    def orders(self, columns, rows):
-        """Orders of the parts reachable by ``Bi[:, c]`` and seen by ``Ci[r]``.
-
-        ``columns`` and ``rows`` are lists of index lists.  Returns the orders as an int
-        array of shape ``(len(rows), len(columns))`` and the ``_Decisions`` of each pair,
-        ``decisions[c][r]``.
-        """
-        sp = self.split
-        out, decisions = [], []
-        for cols in columns:
-            row_out, row_dec = [], []
-            for rws in rows:
-                d = _Decisions(self.tol)
-                row_out.append(
-                    _order_at_infinity(sp.Ei, sp.Ai, self.Bi[:, cols], self.Ci[rws], d, self.c_tol)
-                )
-                row_dec.append(d)
-            out.append(row_out)
-            decisions.append(row_dec)
-        return np.array(out, dtype=int).T.reshape(len(rows), len(columns)), decisions
-
-
-def _at_infinity(A, B, C, E, tol, kb, kc, what):
-    split = finite_infinite_split(A, E, atol=tol, rtol=0.0, order="finite_first")
-    nf = split.n_finite
-    Bt, Ct = split.Q.T @ B, C @ split.Z
-    R, dif = _decoupling(split)
-    if not dif > tol:
-        raise IllPosedError(
-            f"{what}: the finite and the infinite eigenvalues of sE - A are not separated at "
-            f"the rank threshold {tol:.3g}: LAPACK tgsyl estimates their separation "
-            f"Dif = {dif:.3g}, so a perturbation of the data smaller than the threshold "
-            "moves a finite eigenvalue of enormous modulus to infinity and changes the "
-            "split of the transfer matrix into its proper and polynomial parts arbitrarily; "
-            "pass an atol below Dif to trust the split as computed, or one above the small "
-            "singular values of E to treat such eigenvalues as infinite"
-        )
-    Ci = np.ldexp(Ct[:, nf:] + Ct[:, :nf] @ R, kc)
-    c_tol = tol * (1.0 + (np.linalg.norm(R, 2) if R.size else 0.0))
-    return _AtInfinity(split, Bt, Ct, np.ldexp(Bt[nf:], kb), Ci, tol, c_tol)
 
 
 def _laurent_coefficients(split, B, C, D):
@@ -520,26 +278,6 @@ def _balanced(A, E, B, C, D):
     h = 1.0 / np.sqrt(s)
     Ab = h[:, None] * (U.T @ A @ Vt.T) * h[None, :]
     return Ab, h[:, None] * (U.T @ B), (C @ Vt.T) * h[None, :], D
-
-
-def _closeness_text(decisions):
-    close = [d.closest for d in decisions if d.close]
-    if not close:
-        return ""
-    _, value, threshold = min(close)
-    return (
-        f"; the decision rests on a singular value {value:.3g} within a factor "
-        f"{DECISION_MARGIN:g} of its rank threshold {threshold:.3g} (a larger atol may "
-        "judge it negligible)"
-    )
-
-
-def _problem(sys, atol, rtol):
-    """Data, scaling exponents and the one threshold of a conversion problem."""
-    A, B, C, D, E = sys._data()
-    kb, kc = _io_scaling(A, E, B, C)
-    tol = rank_tolerance(A, E, np.ldexp(B, kb), np.ldexp(C, kc), atol=atol, rtol=rtol)
-    return A, B, C, D, E, kb, kc, tol
 
 
 def _names_for(sys, **extra):
@@ -591,29 +329,19 @@ def to_ss(sys, *, atol=None, rtol=None):
     elimination of the algebraic part, no inverse of a badly conditioned block beyond the
     one that defines the system.
 
-    *Higher index.*  ``G`` has a polynomial part exactly when an impulsive mode is both
-    reachable and seen at infinity, which orthogonal rank decisions settle.  The orthogonal
-    finite-first split ``Q^T (sE - A) Z = [[sEf - Af, sE12 - A12], [0, sEi - Ai]]``
-    (``Ai^{-1} Ei`` nilpotent) and the generalized Sylvester equation that removes the
-    coupling (``R``) give the infinite subsystem ``(Ai, Ei, Bi, Ci + Cf R)``, whose
-    polynomial part is that of ``G``.  For one input column ``b``, a controllability
-    staircase of ``[b, Ei - mu Ai]`` (``mu = 1/s``) and one of the dual of its reachable
-    part with the outputs keep the part that is controllable and observable at infinity
-    (Varga 1990).  Reached from one vector it is cyclic: a single Jordan block at infinity
-    whose order ``h`` is its size, and ``c N^{h-1} b != 0`` on it, so the column has a
-    polynomial part of degree exactly ``h - 1`` (Verghese, Van Dooren and Kailath 1979).
-    ``G`` is proper iff every column (or, with fewer outputs, every row) has ``h <= 1``.
-    No pencil made by the reductions is split again.  Rank decisions on Krylov-type
-    staircases are ill-conditioned for small Markov parameters of long chains (a chain of
-    order 3 whose coefficient of ``s^2`` is ``d`` has a last staircase pivot of order
-    ``d^3``), so each Markov parameter ``m_k = -Ci' N^k Ai^{-1} Bi`` of the decoupled infinite
-    part (``Ci' = Ci + Cf R``) is also compared with its first-order change under all
-    perturbations of the data within the threshold (see ``SIGNIFICANCE``): a coefficient
-    that no such perturbation can remove is never dropped, whatever the staircase
-    decided.  Both decisions use the one threshold.  The state-space data come from the
-    split alone (all finite eigenvalues are kept) by triangular solves with ``Ai`` and
-    ``Ef`` (see :func:`to_tf`), not from a Weierstrass form, so their accuracy does not
-    depend on the condition of its transformations.
+    *Higher index.*  Whether ``G`` has a polynomial part is the decision of
+    :func:`descriptor.is_proper` (see its Notes; this function raises exactly when that one
+    returns False): on the orthogonal finite-first split
+    ``Q^T (sE - A) Z = [[sEf - Af, sE12 - A12], [0, sEi - Ai]]``, decoupled by the
+    generalized Sylvester equation (``R``), the controllability and observability
+    staircases at ``mu = 1/s = 0`` of every entry of the infinite subsystem
+    ``(Ai, Ei, Bi, Ci + Cf R)`` (Varga 1990; Verghese, Van Dooren and Kailath 1979), and a
+    test of each Markov parameter at infinity against its first-order change under all
+    perturbations of the data within the threshold (see ``SIGNIFICANCE``), so that a
+    coefficient that no such perturbation can remove is never dropped.  The state-space
+    data come from the split alone (all finite eigenvalues are kept) by triangular solves
+    with ``Ai`` and ``Ef`` (see :func:`to_tf`), not from a Weierstrass form, so their
+    accuracy does not depend on the condition of its transformations.
 
     References
     ----------
@@ -650,36 +378,28 @@ def to_ss(sys, *, atol=None, rtol=None):
             sys.dt,
             **names,
         )
-    A, B, C, D, E, kb, kc, tol = _problem(sys, atol, rtol)
-    data = _svd_elimination(A, B, C, D, E, tol)
-    if data is None:
-        inf = _at_infinity(A, B, C, E, tol, kb, kc, "to_ss")
-        p, m = sys.shape
-        if m <= p:
-            orders, decisions = inf.orders([[j] for j in range(m)], [list(range(p))])
-        else:
-            orders, decisions = inf.orders([list(range(m))], [[i] for i in range(p)])
-        structural = max(int(orders.max(initial=1)) - 1, 0)
-        significant, ratio = inf.significant_degrees()
-        degree = max(structural, int(significant.max(initial=0)))
-        if degree:
-            flat = [d for row in decisions for d in row]
-            note = (
-                _closeness_text(flat)
-                if structural
-                else (
-                    "; the rank decisions of the staircases judge it negligible at the "
-                    f"threshold, but its coefficients are at least {ratio:.3g} times larger than "
-                    "their change under any perturbation within the tolerance (small Markov "
-                    "parameters of a long chain at infinity), so it is not dropped"
-                )
+    A, B, C, D, E = sys._data()
+    part = _polynomial_part(A, B, C, E, atol=atol, rtol=rtol, what="to_ss")
+    if part.degree:
+        note = (
+            part.closeness_text()
+            if part.structural.max() > 0
+            else (
+                "; the rank decisions of the staircases judge it negligible at the "
+                f"threshold, but its coefficients are at least {part.ratio:.3g} times larger "
+                "than their change under any perturbation within the tolerance (small Markov "
+                "parameters of a long chain at infinity), so it is not dropped"
             )
-            raise ImpulsiveSystemError(
-                "the system is impulsive: its transfer matrix has a polynomial part of "
-                f"degree {degree} (G is improper), so no StateSpace has the same "
-                "transfer matrix; use to_tf() for an exact (improper) TransferFunction" + note
-            )
-        Af, Ef, q, Cf, D0, _ = _laurent_coefficients(inf.split, inf.B, inf.C, D)
+        )
+        raise ImpulsiveSystemError(
+            "the system is impulsive: its transfer matrix has a polynomial part of "
+            f"degree {part.degree} (G is improper), so no StateSpace has the same "
+            "transfer matrix; use to_tf() for an exact (improper) TransferFunction" + note
+        )
+    if part.elimination is not None:
+        data = _index1_state_space(part.elimination, A, B, C, D, E)
+    else:
+        Af, Ef, q, Cf, D0, _ = _laurent_coefficients(part.inf.split, part.inf.B, part.inf.C, D)
         data = _balanced(Af, Ef, q, Cf, D0)
     return StateSpace(*data, sys.dt, remove_useless_states=False, **names)
 
@@ -745,7 +465,8 @@ def to_tf(sys, *, atol=None, rtol=None):
     with ``Ef``), ``r = (sEf - Af) p + q``, gives ``M_k = Cf p_k + Ci xi_k`` and
     ``D_0 = D + Cf p_0 + Ci xi_0``.  Entry ``(i, j)`` keeps its coefficients up to the
     degree decided for it (the staircase order ``h_ij - 1``, raised to the last
-    coefficient that no perturbation within the tolerance can remove; see :func:`to_ss`);
+    coefficient that no perturbation within the tolerance can remove; see
+    :func:`descriptor.is_proper`);
     the higher ones are rounding errors of coefficients that vanish at the tolerance.
     The strictly proper parts are converted by python-control (SLICOT TB04AD).
 
@@ -773,32 +494,27 @@ def to_tf(sys, *, atol=None, rtol=None):
     if sys.nstates == 0:
         data = (np.zeros((0, 0)), np.zeros((0, m)), np.zeros((p, 0)), sys.D.copy())
         return TransferFunction(tf(StateSpace(*data, sys.dt)), **names)
-    A, B, C, D, E, kb, kc, tol = _problem(sys, atol, rtol)
-    data = _svd_elimination(A, B, C, D, E, tol)
-    if data is not None:
+    A, B, C, D, E = sys._data()
+    part = _polynomial_part(A, B, C, E, atol=atol, rtol=rtol, what="to_tf")
+    if part.elimination is not None:
+        data = _index1_state_space(part.elimination, A, B, C, D, E)
         result = tf(StateSpace(*data, sys.dt, remove_useless_states=False))
         return TransferFunction(result, **names)
-    inf = _at_infinity(A, B, C, E, tol, kb, kc, "to_tf")
-    orders, decisions = inf.orders([[j] for j in range(m)], [[i] for i in range(p)])
-    structural = np.maximum(orders - 1, 0)
-    significant, ratio = inf.significant_degrees()
-    degrees = np.maximum(structural, significant)
-    Af, Ef, q, Cf, D0, coeffs = _laurent_coefficients(inf.split, inf.B, inf.C, D)
-    close = [decisions[j][i] for i in range(p) for j in range(m) if orders[i, j] > 1]
-    if _closeness_text(close):
+    Af, Ef, q, Cf, D0, coeffs = _laurent_coefficients(part.inf.split, part.inf.B, part.inf.C, D)
+    if part.closeness_text():
         warnings.warn(
-            f"to_tf: the polynomial part (degree {int(structural.max())}) is close to the "
-            f"rank threshold{_closeness_text(close)}",
+            f"to_tf: the polynomial part (degree {int(part.structural.max())}) is close to "
+            f"the rank threshold{part.closeness_text()}",
             IllConditionedWarning,
             stacklevel=2,
         )
-    if np.any(significant > structural) and ratio <= DECISION_MARGIN * SIGNIFICANCE:
+    if part.kept_by_coefficients and part.ratio <= DECISION_MARGIN * SIGNIFICANCE:
         warnings.warn(
             "to_tf: the rank decisions of the staircases judge polynomial terms of degree "
-            f"up to {int(significant.max())} negligible at the threshold, but their "
-            f"coefficients are at least {ratio:.3g} times larger than their change under any "
-            "perturbation within the tolerance; they are kept (an ill-conditioned rank "
-            "decision, e.g. small Markov parameters of a long chain at infinity)",
+            f"up to {int(part.significant.max())} negligible at the threshold, but their "
+            f"coefficients are at least {part.ratio:.3g} times larger than their change "
+            "under any perturbation within the tolerance; they are kept (an ill-conditioned "
+            "rank decision, e.g. small Markov parameters of a long chain at infinity)",
             IllConditionedWarning,
             stacklevel=2,
         )
@@ -806,7 +522,7 @@ def to_tf(sys, *, atol=None, rtol=None):
     den = [[None] * m for _ in range(p)]
     for i in range(p):
         for j in range(m):
-            degree = int(degrees[i, j])
+            degree = int(part.degrees[i, j])
             entry = [float(M[i, j]) for M in coeffs[:degree]]
             num[i][j], den[i][j] = _entry_tf(
                 Af, Ef, q[:, [j]], Cf[[i]], D0[[i]][:, [j]], entry, sys.dt

@@ -187,8 +187,20 @@ class PDDesign(_Design):
         singular, i.e. sends a closed-loop pole through infinity (see :func:`place_pd`).
         A value far below the expected relative errors of the model means a fragile
         design.
-
-    The other attributes are those of :class:`PlacementDesign`.
+    requested_poles, poles, uncontrollable_poles : ndarray of complex
+        The validated request, the achieved finite poles (matched to it) and the
+        uncontrollable finite eigenvalues, as in :class:`PlacementDesign`.
+    n_finite, index : int
+        Number of finite closed-loop poles and closed-loop index.
+    method : str
+        ``"knv"`` (robust eigenvectors) or ``"schur"`` (Varga's Schur method).
+    eigenvalue_condition : ndarray
+        Condition number of each achieved pole (same order as ``poles``).
+    eigen_residual, pole_backward_error, pole_error : float
+        Backward errors of the achieved eigenpairs and of the requested poles, and
+        ``max |poles - requested|``, as in :class:`PlacementDesign`.
+    tol : float
+        Rank threshold of the design problem.
     """
 
     Kp: np.ndarray = None

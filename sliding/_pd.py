@@ -26,10 +26,24 @@ is, because ``J L = 0`` and ``D > 0``).  Torques ``J^T w`` do not move the robot
 manifold (``L^T J^T = 0``) and shift the multiplier by exactly ``-w`` whatever the inertia
 (``-(J D^-1 J^T)^-1 J D^-1 J^T = -I``), so this ``Kd`` acts on the force alone with a
 model-independent gain; ``Kp`` then assigns all poles (:func:`descriptor.place_pd` with
-that ``kd``).  ``derivative="toolbox"`` keeps :func:`descriptor.place_pd`'s own choice
-(``kd="search"``: best closed-loop conditioning and gain norm), which on this model
-cancels most of the inertia with acceleration feedback (``D L + Kd_v`` small) and is
-therefore very sensitive to inertia errors; the study reports both.
+that ``kd``).  This ``Kd`` alone already puts the force mode at ``p_f``
+(``eig(A, E + B Kd)`` is ``p_f`` and the open-loop motion poles), so the proportional
+force gain ``Kp_lambda`` is left with small coupling terms.
+
+``derivative="toolbox"`` keeps :func:`descriptor.place_pd`'s own choice (``kd="search"``:
+the scale of ``E + B Kd`` that minimises the componentwise relative sensitivity of the
+poles, the reciprocal componentwise distance of ``E + B Kd`` to singularity and the gain
+norm; see :attr:`descriptor.PDDesign.singularity_distance`).  On the paper's arm it keeps
+the inertia (``D L + Kd_v`` close to ``D L``) and its linear closed loop tolerates
+parameter errors as well as the force-rate design's, but it may put part of the force
+mode into ``Kp_lambda``:
+a proportional feedback of the measured force, which closes a static loop through the
+contact force, ``lambda -> u -> lambda``, of gain ``Lambda_u Kp_lambda``
+(``Lambda_u = d lambda / d u``).  With an exact, instantaneous ``x'`` that loop is solved
+algebraically; with a sampled or lagged force reading its gain must stay below one
+(:func:`sampled_force_loop_gain`), and no derivative filter lowers the part that
+``Kp_lambda`` contributes.  The comparison study (:mod:`sliding.study`) measures both
+designs in the realizations below and uses the one that survives the 1 kHz realization.
 
 Realizations on the nonlinear plant (:class:`PDController`)
 -----------------------------------------------------------
@@ -192,6 +206,7 @@ class ForceMotionPD:
             "pole_error": float(d.pole_error),
             "max_eigenvalue_condition": float(d.max_condition),
             "cond_E_plus_BKd": float(d.cond_E_cl),
+            "singularity_distance": float(d.singularity_distance),
             "modes": d.modes,
             "method": d.method,
         }
@@ -270,7 +285,8 @@ def design_pd(
         ``m`` poles for the contact-force dynamics (real and negative for
         ``derivative="force_rate"``, which sets ``Kd`` from them).
     derivative : {"force_rate", "toolbox"}, optional
-        The derivative gain (see the module notes).
+        The derivative gain (see the module notes): ``Kd = [0, 0, J0^T diag(1 / p_f)]``
+        (default) or :func:`descriptor.place_pd`'s ``kd="search"``.
     form : {"reduced", "full"}, optional
         The linearization to design on.  Only the reduced form admits it: on the full form
         ``rank [E, B] < n`` and the toolbox refuses (``InfeasiblePlacementError``).
@@ -464,6 +480,18 @@ def filtered_loop_poles(pd, tau, system=None):
     return poles[np.argsort(-np.real(poles), kind="stable")]
 
 
+def _force_sensitivity(sys, k):
+    """``Lambda_u = -(J D^-1 J^T)^-1 J D^-1`` from a reduced-form linearization.
+
+    ``D`` is not stored; ``Lambda_u`` only needs what the reduced model determines:
+    ``[D L, -J^T] [q1''; lambda] = du`` gives ``lambda = Lambda_u du``.
+    """
+    DL = np.asarray(sys.E)[k:, k : 2 * k]
+    Jt = np.asarray(sys.A)[k:, 2 * k :]
+    M = np.hstack([DL, -Jt])
+    return np.linalg.solve(M, np.eye(M.shape[0]))[k:, :]
+
+
 def sampled_force_loop_gain(pd, tau, alpha=None, robot=None):
     """Gain of the force loop of the 1 kHz realization with the last measured force.
 
@@ -473,7 +501,11 @@ def sampled_force_loop_gain(pd, tau, alpha=None, robot=None):
     filter's direct term the next reading is ``lambda_k = -Lambda_u (Kp_f + Kd_f / tau)
     lambda_{k-1} + ...``: the sampled loop converges only when the spectral radius of
     ``Lambda_u (Kp_lambda + Kd_lambda / tau)`` is below one.  For the force-rate design
-    (``Kd_lambda = J^T / p_f``, ``Kp_lambda`` small) it is about ``1 / (|p_f| tau)``.
+    (``Kd_lambda = J^T / p_f``, ``Kp_lambda`` small) it is about ``1 / (|p_f| tau)``.  As
+    ``tau -> inf`` it tends to the spectral radius of ``Lambda_u Kp_lambda``: a design whose
+    proportional force gain alone closes that loop with a gain above one (as
+    ``derivative="toolbox"`` can) cannot be realized with the last measured force for
+    any filter.
 
     Parameters
     ----------
@@ -530,12 +562,7 @@ def sampled_force_loop_gain(pd, tau, alpha=None, robot=None):
     sys = pd.system
     k = pd.k
     if robot is None:
-        DL = np.asarray(sys.E)[k:, k : 2 * k]
-        Jt = np.asarray(sys.A)[k:, 2 * k :]
-        # D is not stored; Lambda_u only needs (J D^-1 J^T)^-1 J D^-1, which the reduced
-        # model determines: [D L, -J^T] [q1''; lambda] = du gives lambda = Lambda_u du.
-        M = np.hstack([DL, -Jt])
-        Lu = np.linalg.solve(M, np.eye(M.shape[0]))[k:, :]
+        Lu = _force_sensitivity(sys, k)
     else:
         D = robot.inertia(eq.q, alpha)
         J = robot.jacobian(eq.q)

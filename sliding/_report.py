@@ -11,8 +11,12 @@ _COLORS = {
     "smc_force_loop": "tab:orange",
     "pd": "tab:blue",
     "pd_exact": "tab:green",
+    "pd_toolbox": "tab:purple",
+    "pd_toolbox_exact": "tab:brown",
 }
 _NAMES = ("smc", "smc_force_loop", "pd", "pd_exact")
+#: The designs of the comparison tables: the four of the headline and the toolbox-default PD.
+_ALL = ("smc", "smc_force_loop", "pd", "pd_exact", "pd_toolbox", "pd_toolbox_exact")
 
 
 def _labels():
@@ -83,7 +87,7 @@ def write_figures(
     _save(fig, out / "compare_torques.png", files)
 
     fig, axes = _figure(2, 2.8)
-    for name in _NAMES:
+    for name in (n for n in _ALL if n in dist_runs):
         r = dist_runs[name]
         axes[0].plot(r.t, r.force_error[:, 0], color=_COLORS[name], label=labels[name], lw=1)
         axes[1].plot(r.t, r.motion_error[:, 0], color=_COLORS[name], lw=1)
@@ -110,7 +114,8 @@ def write_figures(
 
     fig, (ax,) = _figure()
     ax.plot(grid, mre["force_rate"], label="force-rate Kd (used)", color="tab:blue")
-    ax.plot(grid, mre["toolbox"], label="toolbox default Kd (kd='search')", color="tab:purple")
+    ax.plot(grid, mre["toolbox"], "--", label="toolbox default Kd (kd='search')",
+            color="tab:purple")  # fmt: skip
     ax.axhline(0.0, color="k", lw=0.6)
     ax.axvline(1.0, color="k", lw=0.6, ls=":")
     ax.set_yscale("symlog", linthresh=1.0)
@@ -194,6 +199,199 @@ def _img(name, figs, alt):
     return f"*(figure {name} not produced)*"
 
 
+# --------------------------------------------------------------------------- the two PD gains
+
+
+def _by_key(rows):
+    return {row["key"]: row for row in rows}
+
+
+def _levels(d):
+    """The random-error levels of a design entry, sorted by size."""
+    return sorted(d["random_relative_errors"]["levels"].values(), key=lambda e: e["relative_error"])
+
+
+def _pct(r):
+    return f"±{100 * r:g} %"
+
+
+def _outcome(row):
+    if row["stable"]:
+        return (f"stable (max \\|e\\| {_g(row['max_tracking_error_rad'])} rad, max \\|λ − λ_d\\| "
+                f"{_g(row['max_force_error'])})")  # fmt: skip
+    if row.get("diverged_at_s") is not None:
+        return f"**diverged** after {_g(row['diverged_at_s'])} s"
+    return "**unstable**"
+
+
+def _failed_realizations(rows):
+    return [row for row in rows if not row["stable"]]
+
+
+def _two_gains_finding(m):
+    """The findings bullet on the two derivative gains (wording follows the numbers)."""
+    pdm = m["pd_design"]
+    tb = pdm["toolbox_default_kd"]
+    r = m["robustness"]
+    lf, lt = _levels(pdm)[-1], _levels(tb)[-1]
+    draws = pdm["random_relative_errors"]["draws"]
+    text = (
+        "Two derivative gains, the force-rate Kd = [0, 0, J0ᵀ/p_f] and `place_pd`'s default "
+        f"(`kd='search'`), place the same poles with ||Kp|| = {_g(pdm['Kp_norm'])} and "
+        f"{_g(tb['Kp_norm'])}.  Their linear closed loops tolerate parameter errors alike: "
+        f"unstable for {_pct(lf['relative_error'])} random errors {lf['unstable']}/{draws} "
+        f"(force-rate) and {lt['unstable']}/{draws} (default), on the sweep's {r['samples']} "
+        f"plants {pdm['linear_unstable_sweep_samples']} and {tb['linear_unstable_sweep_samples']}"
+        f"; stable for uniform scalings in {_g(pdm['stable_uniform_scale_range'], 4)} and "
+        f"{_g(tb['stable_uniform_scale_range'], 4)}.  They differ in the force channel: the "
+        f"default's proportional force gain closes the loop λ → u → λ with gain "
+        f"{_g(tb['static_force_loop_gain'])} (force-rate: {_g(pdm['static_force_loop_gain'])}), "
+        f"which divides the steady force error per unit input disturbance from "
+        f"{_g(pdm['disturbance_to_force_dc_gain'])} to {_g(tb['disturbance_to_force_dc_gain'])}"
+    )
+    if "pd_toolbox_exact" in r:
+        text += (
+            f" (worst final force error over the sweep with ideal sensors "
+            f"{_g(r['pd_toolbox_exact']['worst_final_force_error'])}, against "
+            f"{_g(r['pd']['worst_final_force_error'])} for the headline PD)"
+        )
+    bad_tb = _failed_realizations(tb["realizations"])
+    bad_fr = _failed_realizations(pdm["realizations"])
+    one_khz_tb = _by_key(tb["realizations"])["filter_1kHz"]["stable"]
+    one_khz_fr = _by_key(pdm["realizations"])["filter_1kHz"]["stable"]
+    if bad_tb:
+        text += (
+            ".  That loop must not see a sampled or lagged force reading: the default "
+            + "; ".join(f"{_outcome(row)} with the {row['realization']}" for row in bad_tb)
+        )
+        if "pd_toolbox" in r:
+            text += f" ({r['pd_toolbox']['failures']} of {r['samples']} sweep plants fail at 1 kHz)"
+    if one_khz_fr and not one_khz_tb:
+        text += (
+            ".  The force-rate gain "
+            + ("runs in every realization tested" if not bad_fr else "runs at 1 kHz")
+            + ", so the headline `pd` uses it; the default is reported beside it."
+        )
+    elif one_khz_fr and one_khz_tb:
+        text += (
+            ".  Both run at 1 kHz; the headline `pd` keeps the force-rate gain and the default "
+            "is reported beside it (`pd_toolbox`, `pd_toolbox_exact`)."
+        )
+    else:
+        text += ".  See section 5 for the realizations of both."
+    return text
+
+
+def _design_table(pdm, tb, samples):
+    """The side-by-side table of the two PD designs."""
+    from .study import PD_FILTER_TAU
+
+    def key(name, digits=3):
+        return lambda d: _g(d[name], digits)
+
+    def poles(d):
+        return (", ".join(_c(z) for z in d["force_poles"]) + "; "
+                + ", ".join(_c(z) for z in d["motion_poles"]))  # fmt: skip
+
+    rows = [
+        ("Kp (N m per unit of x)", key("Kp", 4)),
+        ("Kd", key("Kd", 4)),
+        ("‖Kp‖, ‖Kd‖", lambda d: f"{_g(d['Kp_norm'])}, {_g(d['Kd_norm'])}"),
+        ("achieved force pole; motion poles", poles),
+        ("force share of the eigenvectors", key("force_share")),
+        ("pole error", key("pole_error")),
+        ("largest eigenvalue condition number", key("max_eigenvalue_condition")),
+        ("cond(E + B Kd)", key("cond_E_plus_BKd")),
+        ("componentwise singularity distance of E + B Kd", key("singularity_distance")),
+        ("inertia kept, ‖D L + Kd_v‖ / ‖D L‖", key("inertia_left_by_acceleration_feedback")),
+        ("static force-loop gain ρ(Λ_u Kp_λ)", key("static_force_loop_gain")),
+        ("its loop transfer −Λ_u Kp_λ",
+         lambda d: ", ".join(_c(z) for z in d["static_force_loop_transfer"])),
+        (f"sampled force-loop gain, τ = {PD_FILTER_TAU * 1e3:g} ms",
+         key("sampled_force_loop_gain")),
+        ("steady force error per unit input disturbance", key("disturbance_to_force_dc_gain")),
+        ("linear loop stable for uniform scalings s ∈", key("stable_uniform_scale_range", 4)),
+    ]  # fmt: skip
+    out = ["| | force-rate Kd (`pd`, `pd_exact`) | toolbox default Kd (`pd_toolbox*`) |",
+           "|---|---|---|"]  # fmt: skip
+    for label, f in rows:
+        out.append(f"| {label} | {f(pdm)} | {f(tb)} |")
+    draws = pdm["random_relative_errors"]["draws"]
+    for lf, lt in zip(_levels(pdm), _levels(tb), strict=True):
+        out.append(
+            f"| unstable linear loops, {_pct(lf['relative_error'])} random errors (of {draws}) | "
+            f"{lf['unstable']} (worst max Re {_g(lf['worst_max_real_pole'])}) | "
+            f"{lt['unstable']} (worst max Re {_g(lt['worst_max_real_pole'])}) |"
+        )
+    out.append(
+        f"| unstable linear loops on the sweep's plants (of {samples}) | "
+        f"{pdm['linear_unstable_sweep_samples']} | {tb['linear_unstable_sweep_samples']} |"
+    )
+    return "\n".join(out) + "\n"
+
+
+def _design_notes(pdm, tb):
+    poles = [complex(*z) for z in pdm["poles"]]
+    fastest = max(abs(z) for z in poles)
+    return (
+        "How to read it.  The linear closed loops under parameter errors keep the nominal "
+        "gains and linearize the plant with the true parameters; the random errors are "
+        "independent and uniform in ±r on α, β, η (the same draws for both designs).  "
+        f"‖Kp‖ is set by the motion poles: the stiffness they ask for on this inertia, "
+        f"|p1 p2| ‖D0 L0‖ = {_g(pdm['motion_stiffness_reference'])}, is of the order of both "
+        f"designs' ‖Kp‖; at the 1 kHz sampling the fastest placed pole gives Ts |p| = "
+        f"{_g(pdm['sample_time_s'] * fastest)} ≪ 1, far from the sampling limit of the motion "
+        "loop (the realizations below measure it).  The singularity distance bounds from below "
+        "the relative componentwise change of E and B that makes E + B Kd singular (a pole "
+        "through infinity); the inertia ratio is 1 when the acceleration feedback leaves the "
+        "inertia alone.  The sampled and static force-loop gains are those of the loop "
+        "λ → u → λ that a measured force closes (section 5)."
+    )
+
+
+def _realization_table(pdm, tb):
+    fr, tt = _by_key(pdm["realizations"]), _by_key(tb["realizations"])
+    out = [
+        f"Both PD gains in five realizations, on the first {_g(pdm['realization_window_s'])} s "
+        "of the paper's trajectory (nominal plant, nominal feedforward):\n",
+        "| realization | force-rate Kd | toolbox default Kd |",
+        "|---|---|---|",
+    ]
+    for key, row in fr.items():
+        out.append(f"| {row['realization']} | {_outcome(row)} | {_outcome(tt[key])} |")
+    return "\n".join(out) + "\n"
+
+
+def _realization_notes(m):
+    pdm = m["pd_design"]
+    tb = pdm["toolbox_default_kd"]
+    text = (
+        "With the last measured force λ(t_k⁻) the loop λ → u → λ becomes the iteration "
+        "λ_k = −Λ_u (Kp_λ + Kd_λ/τ) λ_(k−1) + …, which converges only when its spectral "
+        f"radius is below one: {_g(pdm['sampled_force_loop_gain'])} for the force-rate gain, "
+        f"{_g(tb['sampled_force_loop_gain'])} for the default; as τ grows it tends to "
+        f"ρ(Λ_u Kp_λ) ({_g(pdm['static_force_loop_gain'])} and "
+        f"{_g(tb['static_force_loop_gain'])}), and the sampling rate does not enter."
+    )
+    bad = _failed_realizations(tb["realizations"])
+    if bad:
+        transfer = max(z[0] for z in tb["static_force_loop_transfer"])
+        if transfer > 1:
+            text += (
+                f"  The default feeds the force reading back positively, loop transfer "
+                f"−Λ_u Kp_λ = {_g(transfer)} > 1; its force mode is stable only because the "
+                "exact derivative term closes the same loop instantly."
+            )
+        text += (
+            "  It survives only the realizations with an instantaneous force reading: "
+            "`pd_toolbox_exact` (ideal sensors) shows what it would give, `pd_toolbox` what "
+            "happens at 1 kHz."
+        )
+    else:
+        text += "  Both designs survive every realization tested."
+    return text
+
+
 def markdown(m, figs, out):
     """The text of ``report.md`` from the metrics dict ``m``."""
     from . import paper
@@ -273,16 +471,16 @@ def markdown(m, figs, out):
         "poles, the contact force becoming a dynamic mode."
     )
     a(
-        f"- The PD (poles {list(MOTION_POLES)} motion, {list(FORCE_POLES)} force) with inverse-"
-        "dynamics feedforward tracks best on every plant (worst "
+        f"- The PD (poles {list(MOTION_POLES)} motion, {list(FORCE_POLES)} force, force-rate "
+        "derivative gain) with inverse-dynamics feedforward tracks best on every plant (worst "
         f"{_g(r['pd']['worst_tracking_error_rad'])} rad) with the least chattering, but has no "
         "integral action on the force: its force error is the feedforward's "
-        f"(worst {_g(r['pd']['worst_final_force_error'])}).  The toolbox's default derivative "
-        "gain cancels the inertia and goes unstable for a 1 % parameter error; the force-rate "
-        "gain is robust.  Measuring λ' at 1 kHz requires a filter slower than the force pole "
-        f"(sampled loop gain {_g(pdm['sampled_force_loop_gain'])}), which slows the force mode "
-        "to about −1/(τ + 1/|p_f|)."
+        f"(worst {_g(r['pd']['worst_final_force_error'])}).  Measuring λ' at 1 kHz requires a "
+        f"filter slower than the force pole (sampled loop gain "
+        f"{_g(pdm['sampled_force_loop_gain'])}), which slows the force mode to about "
+        "−1/(τ + 1/|p_f|)."
     )
+    a("- " + _two_gains_finding(m))
     a("")
 
     # ---------------------------------------------------------------- setup
@@ -426,24 +624,19 @@ def markdown(m, figs, out):
       f"{', '.join(_c(z) for z in pdm['motion_poles'])} (force share of the eigenvectors "
       f"{_g(pdm['force_share'])}).\n")  # fmt: skip
     a(
-        "Derivative gain: Kd = [0, 0, J0ᵀ/p_f] acts only on λ' and only through the force "
-        "channel Jᵀ, which moves λ by a model-independent amount and not the motion; "
-        "E + B Kd is nonsingular since [D L, Jᵀ] is.  Kp then assigns all three poles "
-        f"(`place_pd(..., kd=Kd)`).  Achieved pole error {_g(pdm['pole_error'])}, largest "
-        f"eigenvalue condition number {_g(pdm['max_eigenvalue_condition'])}, cond(E + B Kd) "
-        f"= {_g(pdm['cond_E_plus_BKd'])}; Kp = {_g(pdm['Kp'], 4)}, Kd = {_g(pdm['Kd'], 4)}.\n"
+        "Two derivative gains place these poles.  The *force-rate gain* Kd = [0, 0, J0ᵀ/p_f] "
+        "acts only on λ' and only through the force channel Jᵀ, which moves λ by a "
+        "model-independent amount and not the motion (E + B Kd is nonsingular since "
+        "[D L, Jᵀ] is); Kp then assigns all three poles (`place_pd(..., kd=Kd)`).  The "
+        "*toolbox default* is `place_pd`'s own search (`kd='search'`: the scale of E + B Kd "
+        "that minimises the componentwise relative sensitivity of the poles, the reciprocal "
+        "componentwise distance of E + B Kd to singularity and the gain norm).  The headline "
+        "`pd` and `pd_exact` use the force-rate gain; `pd_toolbox` and `pd_toolbox_exact` "
+        "the default.\n"
     )
-    a(f"The toolbox's own choice (`kd='search'`, best conditioning and gain norm) places the "
-      f"same poles with ||Kp|| = {_g(tb['Kp_norm'])} (against {_g(pdm['Kp_norm'])}) and "
-      f"||Kd|| = {_g(tb['Kd_norm'])}, by acceleration feedback that cancels most of the "
-      f"inertia: ||D L + Kd_v|| / ||D L|| = {_g(tb['inertia_left_by_acceleration_feedback'])}.  "
-      f"That is fragile: with the nominal gains the linear closed loop stays stable for "
-      f"uniform parameter scalings s in {_g(tb['stable_uniform_scale_range'], 4)} only, "
-      f"against {_g(pdm['stable_uniform_scale_range'], 4)} for the force-rate gain (the whole "
-      f"range tested); on the sweep's {r['samples']} plants "
-      f"{tb['linear_unstable_sweep_samples']} (toolbox Kd) and "
-      f"{pdm['linear_unstable_sweep_samples']} (force-rate Kd) linearized closed loops are "
-      "unstable.\n")  # fmt: skip
+    a(_design_table(pdm, tb, r["samples"]))
+    a(_design_notes(pdm, tb))
+    a("")
     a(_img("pd_linear_robustness.png", figs, "linear robustness of the two PD gains"))
     a("")
 
@@ -470,6 +663,9 @@ def markdown(m, figs, out):
       "time constant.  With the filter the linear closed loop has the poles "
       f"{', '.join(_c(z) for z in pdm['linear_poles_with_filter'])}: the force pole moves "
       "from −50 to about −1/(τ + 1/|p_f|).  That is the cost of measuring x'.\n")  # fmt: skip
+    a(_realization_table(pdm, tb))
+    a(_realization_notes(m))
+    a("")
     a(
         f"Step input disturbance {dist['disturbance_Nm']} N m at t = {dist['t_step_s']} s, at "
         "rest on the final set point:\n"
@@ -483,7 +679,7 @@ def markdown(m, figs, out):
           f"{_g(d['peak_motion_error_after_step_rad'])} |")  # fmt: skip
     a("")
     a("Filter scan of the 1 kHz PD (same experiment):\n")
-    a("| τ (ms) | sampled loop gain | stable in simulation | 3 / |slowest pole| of the "
+    a("| τ (ms) | sampled loop gain | stable in simulation | 3 / \\|slowest pole\\| of the "
       "linear loop with the filter (s) | measured 5 % settling time (s) |")  # fmt: skip
     a("|---|---|---|---|---|")
     for e in dist["filter_scan"]:
@@ -491,11 +687,25 @@ def markdown(m, figs, out):
           f"{_g(e['stable_in_simulation'])} | {_g(e['predicted_force_settling_time_s'])} | "
           f"{_g(e.get('force_settling_time_s'))} |")  # fmt: skip
     a("")
-    a(
+    text = (
         "The PD has no integral action on the force: its steady force error is that of the "
         "feedforward, only delayed by the force pole, whereas the J^T force loop of the SMC "
-        "variant removes it.\n"
+        "variant removes it."
     )
+    if "pd_toolbox_exact" in dist["designs"]:
+        ratio = pdm["disturbance_to_force_dc_gain"] / tb["disturbance_to_force_dc_gain"]
+        text += (
+            f"  The toolbox default's proportional force gain divides it by {_g(ratio)} with "
+            "ideal sensors (the disturbance-to-force gains of section 4)"
+        )
+        bad = _failed_realizations(tb["realizations"])
+        if bad:
+            text += (
+                f", but that design diverges in {len(bad)} of the {len(tb['realizations'])} "
+                "realizations above"
+            )
+        text += "."
+    a(text + "\n")
     a(_img("disturbance.png", figs, "disturbance experiment"))
     a(_img("pd_filter_scan.png", figs, "filter scan"))
     a("")
@@ -516,12 +726,15 @@ def markdown(m, figs, out):
         ("max constraint drift |ψ|", "max_constraint_drift"),
         ("wall time (s)", "wall_time_s"),
     )
-    names = ("smc", "smc_force_loop", "pd", "pd_exact")
+    names = tuple(n for n in _ALL if "max_tracking_error_rad" in m.get(n, {}))
     a("| metric | " + " | ".join(DESIGN_LABELS[n] for n in names) + " |")
     a("|---|" + "---|" * len(names))
     for label, key in keys:
         a(f"| {label} | " + " | ".join(_g(m[n][key]) for n in names) + " |")
     a("")
+    if m.get("pd_toolbox", {}).get("failed"):
+        a(f"({DESIGN_LABELS['pd_toolbox']}: the run failed after "
+          f"{_g(m['pd_toolbox']['failed_at_s'])} s, `{m['pd_toolbox']['error']}`.)\n")  # fmt: skip
     a(
         "On the nominal plant the PD's feedforward is exact, so its errors are those of "
         "the integration and the sampling; the comparison that matters is the sweep below.  "
@@ -544,20 +757,21 @@ def markdown(m, figs, out):
       "the SMC its bounds; each run is the full 5 s paper trajectory.  Backend: "
       f"{r['backend']}, {_g(r['wall_time_s'])} s.\n")  # fmt: skip
     a("| design | set | worst max tracking error (rad) | median | 95 % | worst final force "
-      "error | median | 95 % | worst chattering | failures |")  # fmt: skip
-    a("|---|---|---|---|---|---|---|---|---|---|")
-    for name in ("smc", "smc_force_loop", "pd"):
+      "error | median | 95 % | worst chattering | worst control energy | failures |")  # fmt: skip
+    a("|---|---|---|---|---|---|---|---|---|---|---|")
+    for name in (n for n in _ALL if n in r):
         d = r[name]
         for part in ("within", "beyond", "all"):
             te = d["max_tracking_error_rad"][part]
             fe = d["final_force_error"][part]
             ch = d["chattering"][part]
+            ce = d["control_energy"][part]
             fails = d["failures_within_bounds"] if part == "within" else (
                 d["failures"] - d["failures_within_bounds"] if part == "beyond" else d["failures"]
             )  # fmt: skip
             a(f"| {DESIGN_LABELS[name]} | {part} | {_g(te['worst'])} | {_g(te['median'])} | "
               f"{_g(te['p95'])} | {_g(fe['worst'])} | {_g(fe['median'])} | {_g(fe['p95'])} | "
-              f"{_g(ch['worst'])} | {fails} |")  # fmt: skip
+              f"{_g(ch['worst'])} | {_g(ce['worst'])} | {fails} |")  # fmt: skip
     a("")
     bl = r["boundary_layer"]
     bu = bl["chattering_blowups"]
@@ -600,7 +814,8 @@ def markdown(m, figs, out):
     a("## Files\n")
     a("- `metrics.json`: every number of this report (nested dicts).")
     a(
-        "- `<design>_timeseries.npz` for smc, smc_force_loop, pd, pd_exact: arrays `t` (N,), "
+        "- `<design>_timeseries.npz` for smc, smc_force_loop, pd, pd_exact, pd_toolbox_exact "
+        "(and pd_toolbox when its run completes): arrays `t` (N,), "
         "`q`, `dq`, `u` (N, 2), `lam`, `lam_d`, `psi` (N, 1), `q_d` (N, 2), `info` (JSON "
         "string).  For the 1 kHz designs row k is the state at t_k, the torque u_k held from "
         "t_k on, and λ(t_k⁺) (the multiplier with u_k applied), so D(q) q'' + B q' + G = "

@@ -46,8 +46,8 @@ __all__ = [
     "run_sweep",
 ]
 
-#: The designs a sweep can run.
-DESIGNS = ("smc", "smc_force_loop", "pd", "pd_exact")
+#: The designs a sweep can run (``pd_toolbox*``: the second pair of PD gains of the config).
+DESIGNS = ("smc", "smc_force_loop", "pd", "pd_exact", "pd_toolbox", "pd_toolbox_exact")
 #: The scalar metrics kept per sample and design.
 SWEEP_METRICS = (
     "max_tracking_error_rad",
@@ -77,13 +77,17 @@ class SweepConfig:
     scale_low, scale_high : float
         Range of the scale factors ``s_i`` (see the module notes).
     pd_Kp, pd_Kd : tuple of tuple of float
-        The PD gains (from :func:`sliding.design_pd`).
+        The PD gains of ``"pd"`` and ``"pd_exact"`` (from :func:`sliding.design_pd`).
     pd_filter_tau : float
         Time constant of the PD derivative filter (s).
     k_f : float
         Gain of the force loop of ``"smc_force_loop"`` (1/s).
     t_final : float
         Length of each simulation (s; the paper's 5 s by default).
+    pd_toolbox_Kp, pd_toolbox_Kd : tuple of tuple of float, optional
+        The second pair of PD gains, run by ``"pd_toolbox"`` (1 kHz, filtered derivative)
+        and ``"pd_toolbox_exact"`` (exact loop); the study passes the design with
+        :func:`descriptor.place_pd`'s default derivative gain.  Required by those designs.
     """
 
     seed: int
@@ -97,6 +101,8 @@ class SweepConfig:
     pd_filter_tau: float
     k_f: float
     t_final: float = 5.0
+    pd_toolbox_Kp: tuple = None
+    pd_toolbox_Kd: tuple = None
 
     def __post_init__(self):
         designs = tuple(self.designs)
@@ -107,6 +113,13 @@ class SweepConfig:
                 f"{DESIGNS}"
             )
         object.__setattr__(self, "designs", designs)
+        if any(d.startswith("pd_toolbox") for d in designs) and (
+            self.pd_toolbox_Kp is None or self.pd_toolbox_Kd is None
+        ):
+            raise ArgumentError(
+                "the designs 'pd_toolbox' and 'pd_toolbox_exact' need the gains "
+                "pd_toolbox_Kp and pd_toolbox_Kd"
+            )
         if not 0 < self.scale_low < self.scale_high:
             raise ArgumentError(
                 f"need 0 < scale_low < scale_high, got {self.scale_low}, {self.scale_high}"
@@ -266,24 +279,29 @@ def make_controller(name, config, alpha_true, *, robot=None, reference=None):
     if name == "smc_force_loop":
         smc = SlidingModeController(robot, reference, Lambda2=0.0, **smc_kw)
         return ForceLoopSlidingController(smc, k_f=config.k_f), {"sample_time": 1e-3}
+    if name not in DESIGNS:
+        raise ArgumentError(f"unknown design {name!r}; choose from {DESIGNS}")
+    toolbox = name.startswith("pd_toolbox")
+    if toolbox and (config.pd_toolbox_Kp is None or config.pd_toolbox_Kd is None):
+        raise ArgumentError(f"design {name!r} needs pd_toolbox_Kp and pd_toolbox_Kd in the config")
     gains = _Gains(
-        Kp=np.asarray(config.pd_Kp, dtype=float),
-        Kd=np.asarray(config.pd_Kd, dtype=float),
+        Kp=np.asarray(config.pd_toolbox_Kp if toolbox else config.pd_Kp, dtype=float),
+        Kd=np.asarray(config.pd_toolbox_Kd if toolbox else config.pd_Kd, dtype=float),
         independent=tuple(robot.independent),
+        derivative="toolbox" if toolbox else "force_rate",
     )
-    if name == "pd":
+    if name in ("pd", "pd_toolbox"):
         ctrl = PDController(
             gains, robot, reference, derivatives="filter", alpha_hat=config.alpha_nominal,
             filter_tau=config.pd_filter_tau,
         )  # fmt: skip
         return ctrl, {"sample_time": 1e-3, "lam0_measured": lam_d0}
-    if name == "pd_exact":
-        ctrl = PDController(
-            gains, robot, reference, derivatives="exact", alpha_hat=config.alpha_nominal,
-            plant_alpha=alpha_true,
-        )  # fmt: skip
-        return ctrl, {"sample_time": None}
-    raise ArgumentError(f"unknown design {name!r}; choose from {DESIGNS}")
+    # "pd_exact", "pd_toolbox_exact"
+    ctrl = PDController(
+        gains, robot, reference, derivatives="exact", alpha_hat=config.alpha_nominal,
+        plant_alpha=alpha_true,
+    )  # fmt: skip
+    return ctrl, {"sample_time": None}
 
 
 def simulate_design(name, config, alpha_true, *, robot=None, reference=None, t_final=None):

@@ -18,8 +18,15 @@ What it does
    ``Lambda1 = 30``, so both designs ask for the same tracking bandwidth; ``-60``
    separates the second motion mode), force pole ``-50`` (a 20 ms force time constant,
    between the two motion modes, well below the 1 kHz sampling and above the trajectory's
-   1.26 rad/s), force-rate derivative gain; its robustness against the toolbox's default
-   derivative gain (linear closed loop under parameter errors).
+   1.26 rad/s), with two derivative gains side by side: the force-rate gain
+   ``Kd = [0, 0, J0^T / p_f]`` and :func:`descriptor.place_pd`'s default
+   (``kd="search"``).  Both are compared on the linear closed loop under parameter errors
+   (uniform scalings, random relative errors, the sweep's plants), on their gains, their
+   input-disturbance-to-force gain and their realizations (exact loop, measured force
+   with and without a sensor lag, sampled at 1 and 10 kHz).  The headline ``pd`` is the
+   design that survives the 1 kHz realization: the force-rate gain (the toolbox default's
+   proportional force gain closes the measured-force loop with a gain far above one, see
+   :func:`sliding.sampled_force_loop_gain`).
 4. **Implementation** on the nonlinear plant with the feedforward
    ``u_ff = hat D(q_d) q_d'' + hat B q_d' + hat G(q_d) - J(q_d)^T lambda_d`` (nominal
    parameters): the exact loop with ideal derivative measurements (continuous time) and
@@ -31,14 +38,16 @@ What it does
    (:class:`sliding.ForceLoopSlidingController`).
 6. **Comparison** of all designs on the paper's trajectory and force set-point, and a
    **Monte Carlo sweep** over the true parameters within and beyond the sliding-mode
-   bounds (:mod:`sliding._sweep`: chunked tasks on processes or Dask, seeded per sample).
+   bounds (:mod:`sliding._sweep`: chunked tasks on processes or Dask, seeded per sample),
+   with the toolbox-default PD in both realizations (``pd_toolbox``, ``pd_toolbox_exact``).
 
 Output folder
 -------------
 ``report.md`` (the account, linking the figures), ``metrics.json``, the figures
 (``paper_fig2.png`` ... ``paper_fig7.png``, ``compare_*.png``, ``disturbance.png``,
 ``pd_filter_scan.png``, ``pd_linear_robustness.png``, ``robustness_*.png``),
-``<design>_timeseries.npz`` for ``smc``, ``smc_force_loop``, ``pd``, ``pd_exact`` (arrays
+``<design>_timeseries.npz`` for ``smc``, ``smc_force_loop``, ``pd``, ``pd_exact`` and
+``pd_toolbox_exact`` (arrays
 ``t, q, dq, lam, u, q_d, lam_d, psi``, one row per sample: for the sampled designs row
 ``k`` is the state at ``t_k`` with the torque ``u_k`` applied from ``t_k`` on and
 ``lam = lambda(t_k^+)``), and ``robustness_samples.npz`` (the sweep table).
@@ -112,13 +121,22 @@ DESIGN_LABELS = {
     "smc_force_loop": "SMC + J^T force loop (1 kHz)",
     "pd": "PD (1 kHz, filtered derivative)",
     "pd_exact": "PD (exact loop, ideal sensors)",
+    "pd_toolbox": "PD, toolbox-default Kd (1 kHz, filtered derivative)",
+    "pd_toolbox_exact": "PD, toolbox-default Kd (exact loop, ideal sensors)",
 }
 _REALIZATIONS = {
     "smc": "sampled 1 kHz, last measured force (the paper's law, multiplier reading)",
     "smc_force_loop": "sampled 1 kHz; Lambda2 = 0 surface plus k_f J^T int(lambda - lambda_d)",
     "pd": "sampled 1 kHz, dirty-derivative filter on the measured force",
     "pd_exact": "continuous time, algebraic loop solved exactly (ideal q'' and lambda')",
+    "pd_toolbox": "as pd, with the gains of place_pd's default derivative gain",
+    "pd_toolbox_exact": "as pd_exact, with the gains of place_pd's default derivative gain",
 }
+#: The designs simulated on the paper's trajectory (time series saved).
+_RUN_DESIGNS = ("smc", "smc_force_loop", "pd", "pd_exact", "pd_toolbox_exact")
+#: Relative parameter errors of the random linear robustness scan, and its draws per level.
+_RANDOM_ERRORS = (0.01, 0.05, 0.10)
+_RANDOM_DRAWS = 200
 _DISTURBANCE = (1.0, 1.0)
 _DISTURBANCE_T = (0.25, 0.75)
 _FILTER_SCAN = (0.01, 0.015, 0.025, 0.04, 0.08)
@@ -137,10 +155,12 @@ class StudyResult:
         The files written.
     results : dict of str to SimulationResult
         The runs on the paper's trajectory (``smc``, ``smc_joint``, ``smc_force_loop``,
-        ``pd``, ``pd_exact``).
+        ``pd``, ``pd_exact``, ``pd_toolbox_exact``).
     sweep : SweepResult
     pd : ForceMotionPD
-        The PD design used (force-rate derivative gain).
+        The headline PD design (force-rate derivative gain).
+    pd_toolbox : ForceMotionPD
+        The same poles with :func:`descriptor.place_pd`'s default derivative gain.
     analysis : dict of str to FeedbackAnalysis
         The two linearized forms.
     wall_time : float
@@ -155,6 +175,7 @@ class StudyResult:
     pd: object
     analysis: dict
     wall_time: float
+    pd_toolbox: object = None
 
     def __repr__(self):
         return (
@@ -374,8 +395,13 @@ def _disturbance_run(name, robot, config, q_set, ref, d, *, tau=None, t_final):
 
     alpha = np.asarray(paper.ALPHA_TRUE)
     lam_d0 = np.asarray(ref(0.0).lam, dtype=float)
-    if name == "pd_exact":
-        gains = _Gains(np.asarray(config.pd_Kp), np.asarray(config.pd_Kd), robot.independent)
+    if name in ("pd_exact", "pd_toolbox_exact"):
+        toolbox = name == "pd_toolbox_exact"
+        gains = _Gains(
+            np.asarray(config.pd_toolbox_Kp if toolbox else config.pd_Kp),
+            np.asarray(config.pd_toolbox_Kd if toolbox else config.pd_Kd),
+            robot.independent,
+        )
         ctrl = PDController(
             gains, robot, ref, derivatives="exact", alpha_hat=config.alpha_nominal,
             plant_alpha=alpha, disturbance=d,
@@ -544,6 +570,123 @@ def _linear_sweep_stability(pd, robot, q0, lam0, alphas):
     return unstable
 
 
+def _random_error_stability(pds, robot, q0, lam0, seed):
+    """Linear closed loops of each design under random relative parameter errors.
+
+    For each level ``r`` of :data:`_RANDOM_ERRORS`, :data:`_RANDOM_DRAWS` plants with
+    ``alpha_i = (1 + e_i) alpha_nom,i``, ``e_i`` independent and uniform in ``[-r, r]``
+    (the same draws for every design).
+    """
+    nom = np.asarray(paper.ALPHA_TRUE, dtype=float)
+    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(2**32 - 1,)))
+    out = {name: {"draws": _RANDOM_DRAWS, "levels": {}} for name in pds}
+    for r in _RANDOM_ERRORS:
+        worst = {name: -np.inf for name in pds}
+        unstable = dict.fromkeys(pds, 0)
+        for e in rng.uniform(-r, r, size=(_RANDOM_DRAWS, nom.size)):
+            sys_ = linearize(robot, q0, lam0, form="reduced", alpha=(1.0 + e) * nom)
+            for name, pd_ in pds.items():
+                w = float(np.max(np.real(pd_.closed_loop_poles(sys_))))
+                worst[name] = max(worst[name], w)
+                unstable[name] += int(w >= 0)
+        for name in pds:
+            out[name]["levels"][f"{r:g}"] = {
+                "relative_error": r,
+                "unstable": unstable[name],
+                "worst_max_real_pole": worst[name],
+            }
+    return out
+
+
+def _force_channel(pd):
+    """Gains of the contact-force channel of a design, from its linear model.
+
+    ``static_force_loop_gain``: spectral radius of ``Lambda_u Kp_lambda``, the loop
+    ``lambda -> u -> lambda`` closed by the proportional force gain (the limit of
+    :func:`sliding.sampled_force_loop_gain` as ``tau -> inf``);
+    ``static_force_loop_transfer``: the eigenvalues of the loop transfer
+    ``-Lambda_u Kp_lambda`` (``u = -Kp_lambda lambda``), positive real ones meaning positive
+    feedback of the force reading.
+    ``disturbance_to_force_dc_gain``: ``||S_lambda (A - B Kp)^-1 B||``, the steady force
+    error per unit constant input disturbance (or torque error of the feedforward), and
+    ``open_loop_force_sensitivity`` ``||Lambda_u||``, the same without feedback.
+    ``motion_stiffness_reference``: ``|p_1 p_2| ||D0 L0||``, the stiffness that the motion
+    poles ask for on this inertia (the order of ``||Kp||``).
+    """
+    from ._pd import _force_sensitivity
+
+    sys_ = pd.system
+    A, B = np.asarray(sys_.A), np.asarray(sys_.B)
+    k = pd.k
+    Lu = _force_sensitivity(sys_, k)
+    G = Lu @ np.asarray(pd.Kp)[:, 2 * k :]
+    dc = -np.linalg.solve(A - B @ np.asarray(pd.Kp), B)[2 * k :, :]
+    DL = np.asarray(sys_.E)[k:, k : 2 * k]
+    mp = np.asarray(pd.motion_poles)
+    return {
+        "static_force_loop_gain": float(np.max(np.abs(np.linalg.eigvals(G)))),
+        "static_force_loop_transfer": _complex_list(np.linalg.eigvals(-G)),
+        "disturbance_to_force_dc_gain": float(np.linalg.norm(dc, 2)),
+        "open_loop_force_sensitivity": float(np.linalg.norm(Lu, 2)),
+        "motion_stiffness_reference": float(abs(np.prod(mp)) * np.linalg.norm(DL, 2)),
+    }
+
+
+#: The realizations of :func:`_realization_check`: key, description, controller, simulate
+#: keywords.
+_REALIZATION_CHECKS = (
+    ("exact", "exact loop, ideal q'' and λ' (continuous)", "exact", {"sample_time": None}),
+    ("filter_continuous", "filtered derivative, instantaneous force reading (continuous)",
+     "filter", {"sample_time": None}),
+    ("filter_sensor_lag_1ms", "filtered derivative, 1 ms force-sensor lag (continuous)",
+     "filter", {"sample_time": None, "sensor_tau": 1e-3}),
+    ("filter_1kHz", "filtered derivative, 1 kHz, last measured force", "filter",
+     {"sample_time": 1e-3}),
+    ("filter_10kHz", "filtered derivative, 10 kHz, last measured force", "filter",
+     {"sample_time": 1e-4}),
+)  # fmt: skip
+#: Length of the realization check on the paper's trajectory (s).
+_REALIZATION_T = 0.5
+
+
+def _realization_check(pd, robot, reference, alpha):
+    """Run ``pd`` in each realization of :data:`_REALIZATION_CHECKS` on the first
+    :data:`_REALIZATION_T` seconds of the paper's trajectory (nominal plant)."""
+    import warnings
+
+    rows = []
+    lam_d0 = np.asarray(reference(0.0).lam, dtype=float)
+    for key, text, derivatives, kw in _REALIZATION_CHECKS:
+        kw = dict(kw)
+        if derivatives == "exact":
+            ctrl = PDController(pd, robot, reference, derivatives="exact", alpha_hat=alpha,
+                                plant_alpha=alpha)  # fmt: skip
+        else:
+            ctrl = PDController(pd, robot, reference, derivatives="filter", alpha_hat=alpha,
+                                filter_tau=PD_FILTER_TAU)  # fmt: skip
+            kw["lam0_measured"] = lam_d0
+        row = {"key": key, "realization": text, "stable": False, "diverged_at_s": None,
+               "max_tracking_error_rad": None, "max_force_error": None}  # fmt: skip
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # the loop-gain warning of the Newton solve
+                res = simulate(robot, ctrl, t_final=_REALIZATION_T, alpha=alpha, q0=paper.Q0,
+                               dq0=np.zeros(robot.n), **kw)  # fmt: skip
+        except (SlidingError, ArithmeticError, np.linalg.LinAlgError) as exc:
+            t_fail = getattr(exc, "t", float("nan"))
+            row["diverged_at_s"] = _finite(t_fail)
+            row["error"] = f"{type(exc).__name__}: {exc}"
+        else:
+            fe = float(np.max(np.abs(res.force_error)))
+            row["stable"] = bool(np.all(np.isfinite(res.lam)) and fe < 100.0)
+            row["max_tracking_error_rad"] = float(np.max(np.abs(res.q - res.q_d)))
+            row["max_force_error"] = fe
+            if "max_loop_gain" in res.info:
+                row["max_loop_gain"] = _finite(res.info["max_loop_gain"])
+        rows.append(row)
+    return rows
+
+
 def _complex_list(w):
     return [[float(np.real(v)), float(np.imag(v))] for v in np.asarray(w)]
 
@@ -659,9 +802,16 @@ def run_study(
                       force_poles=FORCE_POLES, derivative="toolbox")  # fmt: skip
     grid, mre_fr, rng_fr = _stable_scale_range(pd, robot, q_design, lam0, *SCALE_RANGE)
     _, mre_tb, rng_tb = _stable_scale_range(pd_tb, robot, q_design, lam0, *SCALE_RANGE)
+    pds = {"force_rate": pd, "toolbox": pd_tb}
+    prog.stage("linear robustness to random parameter errors; the realizations of both PD gains")
+    random_errors = _random_error_stability(pds, robot, q_design, lam0, seed)
+    force_channel = {name: _force_channel(d) for name, d in pds.items()}
+    realizations = {
+        name: _realization_check(d, robot, reference, alpha_nom) for name, d in pds.items()
+    }
     config = SweepConfig(
         seed=int(seed),
-        designs=("smc", "smc_force_loop", "pd"),
+        designs=("smc", "smc_force_loop", "pd", "pd_toolbox", "pd_toolbox_exact"),
         alpha_nominal=tuple(map(float, alpha_nom)),
         alpha_bound=tuple(map(float, paper.ALPHA_BOUND)),
         scale_low=SCALE_RANGE[0],
@@ -671,13 +821,19 @@ def run_study(
         pd_filter_tau=PD_FILTER_TAU,
         k_f=FORCE_LOOP_GAIN,
         t_final=paper.T_FINAL,
+        pd_toolbox_Kp=tuple(tuple(map(float, r)) for r in pd_tb.Kp),
+        pd_toolbox_Kd=tuple(tuple(map(float, r)) for r in pd_tb.Kd),
     )
 
     # ------------------------------------------------------------ paper trajectory runs
     results = {}
-    for name in ("smc", "smc_force_loop", "pd", "pd_exact"):
+    for name in _RUN_DESIGNS:
         prog.stage(f"simulating {DESIGN_LABELS[name]} on the paper's trajectory (5 s)")
         results[name] = simulate_design(name, config, alpha_nom, robot=robot, reference=reference)
+    prog.stage(f"simulating {DESIGN_LABELS['pd_toolbox']} on the paper's trajectory (5 s)")
+    toolbox_1khz = _try_design("pd_toolbox", config, alpha_nom, robot, reference)
+    if not isinstance(toolbox_1khz, dict):
+        results["pd_toolbox"] = toolbox_1khz
     prog.stage("the paper's joint-space reading of (16) and the slow modes (erratum 9)")
     results["smc_joint"] = paper.run(force_error="joint")
     comparison = paper.comparison(
@@ -688,7 +844,11 @@ def run_study(
     # ------------------------------------------------------------ disturbance, filter
     prog.stage("force-disturbance experiment at the final set point")
     dist_runs, scan_runs, dist = _disturbance_experiment(
-        robot, config, q_design, ("smc", "smc_force_loop", "pd", "pd_exact"), prog
+        robot,
+        config,
+        q_design,
+        ("smc", "smc_force_loop", "pd", "pd_exact", "pd_toolbox_exact"),
+        prog,
     )
     for entry in dist["filter_scan"]:
         tau = entry["tau_s"]
@@ -734,10 +894,14 @@ def run_study(
             "t_final_s": paper.T_FINAL,
         },
     }
-    for name in ("smc", "smc_force_loop", "pd", "pd_exact"):
-        m[name] = design_metrics(
-            results[name], robot, label=DESIGN_LABELS[name], realization=_REALIZATIONS[name]
-        )
+    for name in (*_RUN_DESIGNS, "pd_toolbox"):
+        if name in results:
+            m[name] = design_metrics(
+                results[name], robot, label=DESIGN_LABELS[name], realization=_REALIZATIONS[name]
+            )
+    if "pd_toolbox" not in results:
+        m["pd_toolbox"] = {"label": DESIGN_LABELS["pd_toolbox"],
+                           "realization": _REALIZATIONS["pd_toolbox"], **toolbox_1khz}  # fmt: skip
     m["smc_joint_reading"] = design_metrics(
         results["smc_joint"], robot, label="SMC, joint-space reading of (16)",
         realization="sampled 1 kHz",
@@ -799,13 +963,25 @@ def run_study(
         "filter_tau_s": PD_FILTER_TAU,
         "sampled_force_loop_gain": sampled_force_loop_gain(pd, PD_FILTER_TAU),
         "linear_poles_with_filter": _complex_list(filtered_loop_poles(pd, PD_FILTER_TAU)),
+        "inertia_left_by_acceleration_feedback": _inertia_left(pd),
         "stable_uniform_scale_range": rng_fr,
         "linear_unstable_sweep_samples": lin_unstable["force_rate"],
+        "random_relative_errors": random_errors["force_rate"],
+        **force_channel["force_rate"],
+        "realizations": realizations["force_rate"],
+        "realization_window_s": _REALIZATION_T,
+        "sample_time_s": 1e-3,
         "toolbox_default_kd": {
             **pd_tb.to_dict(),
+            "force_share": pd_tb.force_share.tolist(),
+            "sampled_force_loop_gain": sampled_force_loop_gain(pd_tb, PD_FILTER_TAU),
+            "linear_poles_with_filter": _complex_list(filtered_loop_poles(pd_tb, PD_FILTER_TAU)),
             "inertia_left_by_acceleration_feedback": _inertia_left(pd_tb),
             "stable_uniform_scale_range": rng_tb,
             "linear_unstable_sweep_samples": lin_unstable["toolbox"],
+            "random_relative_errors": random_errors["toolbox"],
+            **force_channel["toolbox"],
+            "realizations": realizations["toolbox"],
         },
     }
     m["disturbance"] = dist
@@ -829,12 +1005,15 @@ def run_study(
             "chattering_blowups": {
                 d: _chattering_blowups(sweep, d, m[d]["chattering_total"], bl_gains)
                 for d in config.designs
+                if "chattering_total" in m.get(d, {})
             },
         },
     }
     files = []
     # time series
-    for name in ("smc", "smc_force_loop", "pd", "pd_exact"):
+    for name in (*_RUN_DESIGNS, "pd_toolbox"):
+        if name not in results:
+            continue
         p = out / f"{name}_timeseries.npz"
         _save_timeseries(p, results[name], name)
         files.append(p)
@@ -876,7 +1055,25 @@ def run_study(
         pd=pd,
         analysis=analysis,
         wall_time=wall,
+        pd_toolbox=pd_tb,
     )
+
+
+def _try_design(name, config, alpha, robot, reference):
+    """The 5 s run of ``name``, or a record of its failure (``failed``, ``failed_at_s``,
+    ``error``) when the simulation diverges or fails."""
+    import warnings
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return simulate_design(name, config, alpha, robot=robot, reference=reference)
+    except (SlidingError, ArithmeticError, np.linalg.LinAlgError) as exc:
+        return {
+            "failed": True,
+            "failed_at_s": _finite(getattr(exc, "t", float("nan"))),
+            "error": f"{type(exc).__name__}: {exc}",
+        }
 
 
 def _inertia_left(pd):
@@ -1028,8 +1225,13 @@ def run_study_cli(args):
         return 1
     m = res.metrics
     print(f"study written to {res.out_dir} ({len(res.files)} files, {res.wall_time:.1f} s)")
-    for name in ("smc", "smc_force_loop", "pd", "pd_exact"):
+    for name in (*_RUN_DESIGNS, "pd_toolbox"):
         d = m[name]
+        if d.get("failed"):
+            print(
+                f"  {DESIGN_LABELS[name]}: failed at t = {_fmt(d['failed_at_s'])} s ({d['error']})"
+            )
+            continue
         print(
             f"  {DESIGN_LABELS[name]:34s} max|e| = {d['max_tracking_error_rad']:.3g} rad, "
             f"|lambda(T) - lambda_d| = {d['final_force_error']:.3g}, "

@@ -45,9 +45,7 @@ MODULES = {
 _CITATION = re.compile(r"\b(19|20)\d\d\b|\[\d+\]")
 
 #: Missing sections of the current docstrings (to be emptied).
-KNOWN_GAPS = {
-    "descriptor.PDDesign": ["Attributes"],
-}
+KNOWN_GAPS = {}
 
 
 def _public_objects():

@@ -453,7 +453,14 @@ def test_stability_offset():
 
 
 def _exact_infinity(N, B2, C2):
-    """Markov parameters at infinity M_k = C2 N^k B2 (k >= 1) and what they determine."""
+    """Markov parameters at infinity M_k = C2 N^k B2 (k >= 1) and what they determine.
+
+    The polynomial part ``sum_k M_k s^k`` is ``W(mu) = sum_k M_k mu^{-k}`` in ``mu = 1/s``;
+    for a minimal realization ``(F, G, H)`` of ``W``, ``M_k = H F^{k-1} G`` and the poles at
+    infinity of ``G`` are the Jordan blocks of the nilpotent ``F``: ``rank F^k`` is the rank
+    ``r_k`` of the block Hankel matrix of ``M_{k+1}, ..., M_d``, and ``r_{k-1} - r_k`` blocks
+    have order ``>= k`` (Kalman's realization theory; Verghese, Van Dooren and Kailath 1979).
+    """
     ni = N.shape[0]
     Ns, Bs, Cs = _sym(N), _sym(B2), _sym(C2)
     M = []
@@ -465,14 +472,25 @@ def _exact_infinity(N, B2, C2):
     degree = max(nonzero, default=0)
     d = degree
     if d == 0:
-        return {"proper": True, "degree": 0, "mcmillan": 0}
+        return {"proper": True, "degree": 0, "mcmillan": 0, "orders": ()}
     p, m = C2.shape[0], B2.shape[1]
-    H = sp.zeros(d * p, d * m)
-    for i in range(d):
-        for j in range(d):
-            if i + j < d:
-                H[i * p : (i + 1) * p, j * m : (j + 1) * m] = M[i + j]
-    return {"proper": False, "degree": degree, "mcmillan": _rank(H)}
+
+    def hankel_rank(k):  # rank of the block Hankel matrix of M_{k+1}, ..., M_d
+        L = d - k
+        if L <= 0:
+            return 0
+        H = sp.zeros(L * p, L * m)
+        for i in range(L):
+            for j in range(L - i):
+                H[i * p : (i + 1) * p, j * m : (j + 1) * m] = M[k + i + j]
+        return _rank(H)
+
+    r = [hankel_rank(k) for k in range(d + 1)] + [0]
+    at_least = [r[k - 1] - r[k] for k in range(1, d + 2)]  # orders >= 1, ..., >= d + 1
+    orders = []
+    for k in range(1, d + 1):
+        orders += [k] * (at_least[k - 1] - at_least[k])
+    return {"proper": False, "degree": degree, "mcmillan": r[0], "orders": tuple(orders)}
 
 
 @given(structures(max_h=4))
@@ -487,6 +505,7 @@ def test_properness_and_poles_at_infinity(spec):
     assert ds.is_proper(sys) is want["proper"] is ips.proper
     assert ips.polynomial_degree == want["degree"]
     assert sum(ips.transfer_pole_orders) == want["mcmillan"]
+    assert ips.transfer_pole_orders == want["orders"]
     assert ds.is_impulse_free(sys) is (max(c["inf_sizes"], default=0) <= 1)
     assert ds.index(sys) == max(c["inf_sizes"], default=0)
 
@@ -497,21 +516,31 @@ def _G(A, E, B, C, s):
 
 @given(structures(max_h=4))
 def test_reduction_at_infinity_keeps_G(spec):
-    """The private reduction behind is_proper: the reduced realization is controllable
-    and observable at infinity and has the same transfer matrix (residual check)."""
+    """The private reductions behind is_proper and the poles at infinity of G: on the
+    decoupled infinite subsystem of the split, the controllability staircase and the same
+    on the dual keep a part that is controllable and observable at infinity with the same
+    transfer matrix (residual check), whose Markov parameters at infinity are those of G."""
     sys, _ = _build(spec)
     if sys is None:
         return
     A, B, C, D, E = (np.asarray(M) for M in (sys.A, sys.B, sys.C, sys.D, sys.E))
-    tol = ds._tolerance.rank_tolerance(A, E, B, C, D)
-    Ar, Er, Br, Cr = analysis._irreducible_at_infinity(A, E, B, C, tol)
+    part = analysis._polynomial_part(A, B, C, E, atol=None, rtol=None, what="test")
+    if part.inf is None:  # index <= 1: nothing at infinity to reduce
+        assert ds.index(sys) <= 1
+        return
+    inf, tol = part.inf, part.tol
+    Ei, Ai, Bi, Ci = inf.split.Ei, inf.split.Ai, inf.Bi, inf.Ci
+    dec = analysis._Decisions(tol)
+    Ec, Ac, Bc, Cc = analysis._controllable_part(Ei, Ai, Bi, Ci, dec)
+    Eo, Ao, Co, Bo = analysis._controllable_part(Ec.T, Ac.T, Cc.T, Bc.T, dec, inf.c_tol)
+    Er, Ar, Br, Cr = Eo.T, Ao.T, Bo.T, Co.T
     nr = Ar.shape[0]
     assert np.linalg.matrix_rank(np.hstack([Er, Br]), tol) == nr
-    assert np.linalg.matrix_rank(np.vstack([Er, Cr]), tol) == nr
+    assert np.linalg.matrix_rank(np.vstack([Er, Cr]), inf.c_tol) == nr
     for s in (0.3 + 1.1j, -0.7 + 0.2j, 2.1j):
-        g = _G(A, E, B, C, s)
+        g = _G(Ai, Ei, Bi, Ci, s)
         gr = _G(Ar, Er, Br, Cr, s) if nr else np.zeros_like(g)
-        kappa = np.linalg.cond(s * E - A)
+        kappa = np.linalg.cond(s * Ei - Ai)
         assert np.abs(g - gr).max() <= 1e3 * EPS * kappa * max(1.0, np.abs(g).max())
 
 
@@ -534,6 +563,25 @@ def test_polynomial_degree_of_a_chain():
     ips = ds.infinite_pole_structure(sys)
     assert ips.transfer_pole_orders == (2,) and ips.polynomial_degree == 2
     assert not ds.is_proper(sys)
+
+
+@pytest.mark.parametrize("d", [0.0, 1e8, 1e16])
+@pytest.mark.parametrize(("kb", "kc"), [(0, 0), (-12, 12), (9, -9)])
+def test_properness_depends_neither_on_D_nor_on_units(d, kb, kc):
+    """The chain G(s) = s (E = N_2, A = I, B = -e2, C = e1', exact), with B, C scaled by
+    10^kb and 10^kc and a feedthrough d: G = 10^(kb+kc) s + d is improper whatever the
+    scaling.  D does not enter the polynomial part and B, C are scaled by powers of two
+    before any rank decision, so is_proper, infinite_pole_structure and to_ss agree
+    (a threshold that grew with ||D|| judged G(s) = s + 1e16 proper)."""
+    rng = np.random.default_rng(11)
+    U, V = _random_orthogonal(2, rng), _random_orthogonal(2, rng)
+    B, C = np.array([[0.0], [-(10.0**kb)]]), np.array([[10.0**kc, 0.0]])
+    sys = ds.dss(U @ V, U @ B, C @ V, d, U @ np.eye(2, k=1) @ V)
+    assert not ds.is_proper(sys)
+    ips = ds.infinite_pole_structure(sys)
+    assert ips.transfer_pole_orders == (1,) and not ips.proper
+    with pytest.raises(ds.ImpulsiveSystemError, match="degree 1 "):
+        sys.to_ss()
 
 
 # --------------------------------------------------------------------------------------------
@@ -1060,14 +1108,3 @@ def test_tolerance_is_reported():
         ds.controllability_report(sys).tol,
         ds._tolerance.rank_tolerance(sys.A, sys.E, sys.B),
     )
-
-
-@pytest.mark.parametrize("module", ["descriptor.analysis"])
-def test_docstring_examples(module):
-    import doctest
-    import importlib
-
-    result = doctest.testmod(
-        importlib.import_module(module), optionflags=doctest.NORMALIZE_WHITESPACE
-    )
-    assert result.failed == 0

@@ -520,9 +520,8 @@ def test_decisions_do_not_depend_on_the_units_of_inputs_and_outputs(improper):
 @given(st.integers(0, 2**31 - 1))
 def test_to_ss_raises_exactly_when_is_proper_says_improper(seed):
     """Random Weierstrass structures hidden by orthogonal transformations, chains randomly
-    unreachable or unobservable (exact degree known from the canonical data): to_ss
-    raises exactly for an improper G, in agreement with an independent decision
-    (descriptor.analysis.is_proper, staircases on the whole system)."""
+    unreachable or unobservable (exact degree known from the canonical data): is_proper
+    and to_ss decide exactly the properness of the exact G, and to_ss names its degree."""
     rng = np.random.default_rng(seed)
     nf = int(rng.integers(0, 4))
     blocks = [int(h) for h in rng.integers(1, 4, size=int(rng.integers(1, 3)))]
@@ -560,6 +559,84 @@ def test_to_ss_raises_exactly_when_is_proper_says_improper(seed):
     else:
         with pytest.raises(ImpulsiveSystemError, match=f"degree {degree} "):
             G.to_ss()
+
+
+def near_threshold_system(rng, family):
+    """A system of one of four constructed families, with the exact degree of its
+    polynomial part and a flag saying that the data determine it at the default threshold.
+
+    ``integer``: :func:`hidden_weierstrass_system` with 1 to 3 unimodular factors of spread
+    1 to 3 (``cond(P0) cond(Q0)`` up to about 1e18; determined up to 1e15).  ``weight``:
+    :func:`chain_seen_with_weight` with ``eps`` from 1e-16 to 1e-8, orthogonally hidden
+    (about the threshold; determined above 1e-10).  ``long_chain``: a chain of order
+    ``h`` (3 to 5) seen through ``c = (delta, 1, ..., 1)``, ``G = -sum_k (delta + h - 1 - k)
+    s^k``, ``delta`` from 1e-12 to 1e-2 (its top coefficient ``-delta`` is determined above
+    1e-9).  ``mimo_chain``: 2 or 3 chains of orders 2 to 4 whose heads the 2 or 3 outputs
+    see with weights from 1e-9 to 1, integer ``b``, ``c`` (exact degree by sympy)."""
+    if family == "integer":
+        spread, factors = int(rng.integers(1, 4)), int(rng.integers(1, 4))
+        m, p = (int(v) for v in rng.integers(1, 3, size=2))
+        data, _, degrees, _, cond = hidden_weierstrass_system(rng, spread, factors, m, p)
+        return data, int(degrees.max()), cond <= 1e15
+    if family == "weight":
+        eps = 10.0 ** rng.uniform(-16, -8)
+        G = chain_seen_with_weight(eps)
+        U, V = orthogonal(rng, 3), orthogonal(rng, 3)
+        return (U @ G.A @ V, U @ G.B, G.C @ V, G.D, U @ G.E @ V), 1, eps > 1e-10
+    if family == "long_chain":
+        h, delta = int(rng.integers(3, 6)), 10.0 ** rng.uniform(-12, -2)
+        c = np.ones((1, h))
+        c[0, 0] = delta
+        U, V = orthogonal(rng, h), orthogonal(rng, h)
+        data = (U @ V, U @ np.ones((h, 1)), c @ V, np.zeros((1, 1)), U @ np.eye(h, k=1) @ V)
+        return data, h - 1, delta > 1e-9
+    blocks = [int(h) for h in rng.integers(2, 5, size=int(rng.integers(2, 4)))]
+    n, m = sum(blocks), int(rng.integers(2, 4))
+    N = sla.block_diag(*[np.eye(h, k=1) for h in blocks])
+    b, c = rng.integers(-2, 3, (n, m)).astype(float), rng.integers(-2, 3, (m, n)).astype(float)
+    heads = np.cumsum([0] + blocks[:-1])
+    c[:, heads] *= 10.0 ** rng.uniform(-9, 0, size=len(blocks))
+    Ns, bs = sp.Matrix(N.astype(int)), sp.Matrix(b.astype(int))
+    cs = sp.Matrix([[sp.Rational(float(x)) for x in row] for row in c])
+    degree = max([k for k in range(1, n) if any(x != 0 for x in cs * Ns**k * bs)], default=0)
+    U, V = orthogonal(rng, n), orthogonal(rng, n)
+    return (U @ V, U @ b, c @ V, np.zeros((m, m)), U @ N @ V), degree, False
+
+
+@given(
+    st.integers(0, 2**31 - 1), st.sampled_from(["integer", "weight", "long_chain", "mimo_chain"])
+)
+def test_is_proper_exactly_when_to_ss_succeeds(seed, family):
+    """One decision: on hidden systems near and beyond the rank threshold (see
+    near_threshold_system), is_proper(sys) is True exactly when to_ss succeeds, both raise
+    the same error where the data do not determine the answer (IllPosedError, or
+    SingularPencilError at the threshold of the problem when dss accepted the pencil at its
+    own), infinite_pole_structure reports the same properness with the degree to_ss names,
+    and no polynomial part that the data determine is judged proper."""
+    rng = np.random.default_rng(seed)
+    data, degree, determined = near_threshold_system(rng, family)
+    try:
+        G = ds.dss(*data)
+    except ds.SingularPencilError:  # singular at the tolerance of dss (cond ~ 1/eps)
+        return
+    try:
+        proper = ds.is_proper(G)
+    except (IllPosedError, ds.SingularPencilError) as exc:  # not determined at the threshold
+        with pytest.raises(type(exc)):
+            G.to_ss()
+        with pytest.raises(type(exc)):
+            ds.infinite_pole_structure(G)
+        return
+    ips = ds.infinite_pole_structure(G)
+    assert ips.proper is proper
+    if proper:
+        P = G.to_ss()
+        assert P.ninputs == G.ninputs and P.noutputs == G.noutputs
+    else:
+        with pytest.raises(ImpulsiveSystemError, match=f"degree {ips.polynomial_degree} "):
+            G.to_ss()
+    if determined and degree > 0:
+        assert not proper and ips.polynomial_degree >= degree
 
 
 def test_each_entry_keeps_its_own_polynomial_degree():

@@ -14,7 +14,6 @@ Reference values come from
 """
 
 import dataclasses
-import doctest
 import warnings
 
 import control as ct
@@ -619,11 +618,6 @@ def test_bad_kd_shape_and_system():
         ds.place_pd(trap_system(), [-1.0, -2.0], kd=np.zeros((2, 2)))
     with pytest.raises(ArgumentError, match="DescriptorStateSpace"):
         ds.place(np.eye(2), [-1.0])
-
-
-def test_docstring_examples():
-    result = doctest.testmod(design_module, optionflags=doctest.NORMALIZE_WHITESPACE)
-    assert result.failed == 0 and result.attempted > 0
 
 
 def test_no_warning_for_well_conditioned_problem():

@@ -9,8 +9,6 @@ arguments of the theory notes (rank [E, B] invariant under PD feedback); Baumgar
 constraint dynamics psi'' + 2 w psi' + w^2 psi = 0 (a double eigenvalue -w).
 """
 
-import doctest
-import importlib
 import math
 
 import numpy as np
@@ -33,6 +31,7 @@ from sliding import (
 from sliding.exceptions import (
     ArgumentError,
     DimensionError,
+    DivergenceError,
     NonFiniteError,
     OffManifoldError,
     SingularPartitionError,
@@ -355,11 +354,77 @@ def test_design_refuses_what_the_form_cannot_take(paper_robot):
                   derivative="magic")  # fmt: skip
 
 
-def test_toolbox_default_gain_also_places_the_poles(paper_robot):
-    d = design_pd(paper_robot, force=10.0, motion_poles=[-30, -60], force_poles=[-50],
-                  derivative="toolbox")  # fmt: skip
+@pytest.fixture(scope="module")
+def pd_toolbox(paper_robot):
+    q0 = paper_robot.complete([math.radians(15.0)])
+    return design_pd(paper_robot, q0=q0, force=10.0, motion_poles=[-30.0, -60.0],
+                     force_poles=[-50.0], derivative="toolbox")  # fmt: skip
+
+
+def test_toolbox_default_gain_also_places_the_poles(pd_toolbox):
+    d = pd_toolbox
     w = np.sort(d.closed_loop_poles(d.system).real)
     np.testing.assert_allclose(w, [-60.0, -50.0, -30.0], atol=_tolerance(d))
+    assert d.to_dict()["singularity_distance"] == d.design.singularity_distance > 0
+
+
+def test_force_rate_gain_alone_puts_the_force_mode_at_its_pole(pd_design):
+    """eig(A, E + B Kd) with Kp = 0: the force pole and the open-loop motion poles (the
+    J^T channel moves lambda by a model-independent amount, not the motion)."""
+    sys = pd_design.system
+    A, B, E = np.asarray(sys.A), np.asarray(sys.B), np.asarray(sys.E)
+    w = sla.eigvals(A, E + B @ pd_design.Kd)
+    motion = np.sort(ds.structure(sys).finite_eigenvalues.real)
+    np.testing.assert_allclose(np.sort(w.real), np.sort([-50.0, *motion]), rtol=1e-10)
+
+
+@pytest.mark.parametrize("derivative", ["force_rate", "toolbox"])
+def test_linear_loop_tolerates_uniform_parameter_scalings(paper_robot, pd_design, pd_toolbox,
+                                                          derivative):  # fmt: skip
+    """The place_pd notes: the default derivative gain on this arm keeps the inertia and
+    stays stable for parameter scalings 0.5 to 2 (as the force-rate gain does)."""
+    d = pd_design if derivative == "force_rate" else pd_toolbox
+    q0, lam0 = d.equilibrium.q, d.equilibrium.lam
+    for s in (0.5, 0.9, 0.99, 1.01, 1.1, 2.0):
+        true = linearize(paper_robot, q0, lam0, form="reduced", alpha=s * paper_robot.nominal)
+        assert np.max(d.closed_loop_poles(true).real) < 0, s
+    k = d.k
+    E, B = np.asarray(d.system.E), np.asarray(d.system.B)
+    kept = np.linalg.norm((E + B @ d.Kd)[k:, k : 2 * k]) / np.linalg.norm(E[k:, k : 2 * k])
+    assert 0.5 < kept < 2.0  # no cancellation of the inertia by acceleration feedback
+
+
+@pytest.mark.parametrize("derivative", ["force_rate", "toolbox"])
+def test_sampled_force_loop_diverges_exactly_when_its_gain_exceeds_one(
+    paper_robot, pd_design, pd_toolbox, derivative
+):
+    """The 1 kHz realization with the last measured force is the iteration
+    lambda_k = G lambda_(k-1) + ...: it diverges iff rho(G) > 1, whatever the design; as
+    tau -> inf rho(G) tends to rho(Lambda_u Kp_lambda) (Lambda_u from D and J directly)."""
+    d = pd_design if derivative == "force_rate" else pd_toolbox
+    robot = paper_robot
+    q0 = d.equilibrium.q
+    D, J = robot.inertia(q0), robot.jacobian(q0)
+    DiJt = np.linalg.solve(D, J.T)
+    Lu = -np.linalg.solve(J @ DiJt, DiJt.T)
+    static = np.max(np.abs(np.linalg.eigvals(Lu @ d.Kp[:, 2 * d.k :])))
+    assert sampled_force_loop_gain(d, 1e6) == pytest.approx(static, rel=1e-4, abs=1e-8)
+    tau = 0.04
+    gain = sampled_force_loop_gain(d, tau)
+    assert abs(gain - 1.0) > 0.2  # away from the boundary, so the test can decide
+    q_start = robot.complete(q0[robot._i1] + 1e-3, guess=q0)
+    ctrl = PDController(d, robot, _set_point(robot, q0), derivatives="filter", filter_tau=tau)
+    try:
+        res = simulate(robot, ctrl, t_final=0.2, q0=q_start, lam0_measured=[10.0])
+        diverged = not np.all(np.abs(res.force_error) < 1.0)
+    except DivergenceError:
+        diverged = True
+    assert diverged == (gain > 1.0)
+    # the exact loop (ideal sensors, continuous time) of either design is stable
+    exact = PDController(d, robot, _set_point(robot, q0), derivatives="exact",
+                         plant_alpha=robot.nominal)  # fmt: skip
+    res = simulate(robot, exact, t_final=0.2, q0=q_start, sample_time=None)
+    assert abs(res.motion_error[-1, 0]) < 1e-4 and np.max(np.abs(res.force_error)) < 1.0
 
 
 # ------------------------------------------------------------------ realizations
@@ -456,10 +521,3 @@ def test_controller_bad_inputs(paper_robot, pd_design, line_robot):
         PDController(pd_design, paper_robot, ref, derivatives="filter", filter_tau=-1.0)
     with pytest.raises(DimensionError):
         PDController(pd_design, line_robot, ref, derivatives="filter")
-
-
-@pytest.mark.parametrize("name", ["sliding.linearize", "sliding._pd", "sliding.study"])
-def test_doctests(name):
-    module = importlib.import_module(name)
-    result = doctest.testmod(module, optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
-    assert result.failed == 0

@@ -20,7 +20,7 @@ from sliding.models import PAPER_PHYSICAL
 from sliding.plant import simulate
 from sliding.study import add_study_arguments, main, run_study, run_study_cli
 
-DESIGNS = ("smc", "smc_force_loop", "pd", "pd_exact")
+DESIGNS = ("smc", "smc_force_loop", "pd", "pd_exact", "pd_toolbox_exact")
 REQUIRED = (
     "smc.max_tracking_error_rad",
     "smc.final_force_error",
@@ -111,6 +111,57 @@ def test_metrics_agree_with_the_saved_time_series(study_dir, metrics, design, pa
     assert json.loads(str(data["info"]))["design"] == design
 
 
+def test_both_pd_gains_are_measured_and_reported(study_dir, metrics):
+    """The headline pd is the force-rate design; the toolbox default is measured beside it,
+    and each realization's outcome agrees with the sampled force-loop gain (the iteration
+    lambda_k = G lambda_(k-1) converges iff rho(G) < 1)."""
+    pdm = metrics["pd_design"]
+    tb = pdm["toolbox_default_kd"]
+    assert pdm["derivative"] == "force_rate" and tb["derivative"] == "toolbox"
+    # the headline gains are the force-rate Kd = [0, 0, J0^T / p_f] (sign of p_f < 0)
+    Kd = np.asarray(pdm["Kd"])
+    assert np.all(Kd[:, :2] == 0) and np.any(Kd[:, 2] != 0)
+    for d in (pdm, tb):
+        rz = {row["key"]: row for row in d["realizations"]}
+        assert set(rz) == {"exact", "filter_continuous", "filter_sensor_lag_1ms",
+                           "filter_1kHz", "filter_10kHz"}  # fmt: skip
+        assert rz["exact"]["stable"]
+        for key in ("filter_1kHz", "filter_10kHz"):  # Ts does not enter the loop gain
+            assert rz[key]["stable"] == (d["sampled_force_loop_gain"] < 1.0)
+            if not rz[key]["stable"]:
+                assert 0 < rz[key]["diverged_at_s"] < pdm["realization_window_s"]
+        levels = d["random_relative_errors"]["levels"]
+        assert [e["relative_error"] for e in levels.values()] == [0.01, 0.05, 0.1]
+        for e in levels.values():
+            assert 0 <= e["unstable"] <= d["random_relative_errors"]["draws"]
+            assert (e["unstable"] == 0) == (e["worst_max_real_pole"] < 0)
+        assert 0 < d["singularity_distance"] <= 1
+    # the nominal 1 kHz run of the toolbox default agrees with its realization check
+    one_khz = {row["key"]: row for row in tb["realizations"]}["filter_1kHz"]["stable"]
+    assert metrics["pd_toolbox"].get("failed", False) == (not one_khz)
+    r = metrics["robustness"]
+    assert {"pd", "pd_toolbox", "pd_toolbox_exact"} <= set(r)
+    # sweep: the 1 kHz toolbox-default PD fails on a plant iff its sampled force-loop gain
+    # (at the design point, with that plant's inertia) is above one (margin: factor 2)
+    from sliding import design_pd, sampled_force_loop_gain
+
+    robot = paper.robot()
+    pd_tb = design_pd(robot, q0=np.radians(metrics["linearization"]["design_point"]["q_deg"]),
+                      force=paper.LAMBDA_D, motion_poles=[-30, -60], force_poles=[-50],
+                      derivative="toolbox")  # fmt: skip
+    sw = np.load(study_dir / "robustness_samples.npz")
+    cols = list(sw["columns"])
+    for row in sw["table"]:
+        alpha = row[cols.index("alpha") : cols.index("eta") + 1]
+        g = sampled_force_loop_gain(pd_tb, 0.04, alpha=alpha, robot=robot)
+        if not 0.5 < g < 2.0:
+            assert (row[cols.index("pd_toolbox.failed")] == 1) == (g > 1.0)
+    report = (study_dir / "report.md").read_text()
+    assert "toolbox default" in report and "force-rate" in report
+    assert "cancels the inertia" not in report and "1 % parameter error" not in report
+    assert "singularity distance" in report
+
+
 def test_erratum9_and_the_force_loop_fix(metrics):
     """On s1 ~ 0 the SMC keeps e_m ~ -Lambda2 e_f / Lambda1 != 0 and lambda != lambda_d;
     the J^T force loop (k_f = 50 1/s, 2.5 s of rest after the motion) removes both."""
@@ -176,11 +227,3 @@ def test_bad_study_arguments(tmp_path, capsys):
                               seed=0, no_progress=True)  # fmt: skip
     assert run_study_cli(args) == 2
     assert "error" in capsys.readouterr().err
-
-
-def test_doctests_of_the_force_loop():
-    import doctest
-
-    import sliding._force_loop as mod
-
-    assert doctest.testmod(mod).failed == 0

@@ -119,6 +119,35 @@ def test_bad_arguments(config):
         SweepConfig(**{**config.__dict__, "pd_filter_tau": 0.0})
 
 
+def test_second_pd_gain_pair_is_routed_like_the_first(config):
+    """``pd_toolbox``/``pd_toolbox_exact`` run the second gain pair in the realizations of
+    ``pd``/``pd_exact``: with the same gains in both pairs the metrics are identical, and
+    with other gains they differ."""
+    designs = ("pd", "pd_toolbox", "pd_exact", "pd_toolbox_exact")
+    same = SweepConfig(**{**config.__dict__, "designs": designs, "pd_toolbox_Kp": config.pd_Kp,
+                          "pd_toolbox_Kd": config.pd_Kd})  # fmt: skip
+    _, table = run_chunk(same, [1])
+    cols = same.columns()
+    for a, b in (("pd", "pd_toolbox"), ("pd_exact", "pd_toolbox_exact")):
+        for metric in SWEEP_METRICS:
+            assert table[0, cols.index(f"{a}.{metric}")] == table[0, cols.index(f"{b}.{metric}")]
+    # another second pair (Kp scaled by 1.5: still stabilizing) changes only its designs
+    Kp2 = tuple(tuple(1.5 * v for v in row) for row in config.pd_Kp)
+    other = SweepConfig(**{**same.__dict__, "pd_toolbox_Kp": Kp2})
+    _, table2 = run_chunk(other, [1])
+    n_pd = 6 + len(SWEEP_METRICS)  # the parameter columns and those of "pd"
+    np.testing.assert_array_equal(table2[0, :n_pd], table[0, :n_pd])
+    i = cols.index("pd_toolbox_exact.control_energy")
+    assert table2[0, i] != table[0, i]
+
+
+def test_second_pd_gain_pair_is_required(config):
+    with pytest.raises(ArgumentError, match="pd_toolbox_Kp"):
+        SweepConfig(**{**config.__dict__, "designs": ("pd", "pd_toolbox")})
+    with pytest.raises(ArgumentError, match="pd_toolbox_Kp"):
+        simulate_design("pd_toolbox_exact", config, np.asarray(paper.ALPHA_TRUE))
+
+
 def test_dask_local_cluster_gives_the_same_results(config):
     distributed = pytest.importorskip("dask.distributed")
     local = run_sweep(config, 4, executor="serial", chunk_size=1)
