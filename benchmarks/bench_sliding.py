@@ -89,7 +89,7 @@ def bench_simulation(quick):
     from sliding import paper
 
     paper.run(t_final=0.2)  # warm-up (model cache)
-    reps = 1 if quick else 3
+    reps = 2 if quick else 5  # best of N: the timing of one run varies by tens of per cent
     t_real = paper.T_FINAL
     walls, cpus = [], []
     for _ in range(reps):

@@ -21,6 +21,7 @@ __all__ = [
     "as_positive",
     "as_square_or_scalar",
     "solve_small",
+    "solve_lists",
 ]
 
 EPS = float(np.finfo(float).eps)
@@ -140,3 +141,50 @@ def solve_small(A, b):
     if info != 0:
         raise np.linalg.LinAlgError("singular matrix")
     return x
+
+
+def _solve3(a, b, c, d, e, f, g, h, i, r0, r1, r2):
+    """``[[a, b, c], [d, e, f], [g, h, i]] x = [r0, r1, r2]`` by Gaussian elimination with
+    partial pivoting on Python floats (unrolled: the constrained two-link arm's KKT system)."""
+    # column 1: bring the largest |entry| to the top
+    if abs(d) > abs(a) and abs(d) >= abs(g):
+        a, b, c, r0, d, e, f, r1 = d, e, f, r1, a, b, c, r0
+    elif abs(g) > abs(a):
+        a, b, c, r0, g, h, i, r2 = g, h, i, r2, a, b, c, r0
+    if a == 0.0:
+        raise np.linalg.LinAlgError("singular matrix")
+    m1, m2 = d / a, g / a
+    e, f, r1 = e - m1 * b, f - m1 * c, r1 - m1 * r0
+    h, i, r2 = h - m2 * b, i - m2 * c, r2 - m2 * r0
+    # column 2
+    if abs(h) > abs(e):
+        e, f, r1, h, i, r2 = h, i, r2, e, f, r1
+    if e == 0.0:
+        raise np.linalg.LinAlgError("singular matrix")
+    m2 = h / e
+    i, r2 = i - m2 * f, r2 - m2 * r1
+    if i == 0.0:
+        raise np.linalg.LinAlgError("singular matrix")
+    x2 = r2 / i
+    x1 = (r1 - f * x2) / e
+    return [(r0 - b * x1 - c * x2) / a, x1, x2]
+
+
+def solve_lists(flat, N):
+    """Solve ``A x = b`` given as one flat list ``[A row-major..., b...]``; ``x`` as a list.
+
+    The simulator's kernels produce ``A`` and ``b`` as Python floats.  A 3x3 system (the
+    KKT system of a two-joint arm with one constraint) is solved on them directly by the
+    unrolled elimination :func:`_solve3` (the algorithm of ``dgesv``, a third of its cost
+    once the numpy arrays are counted); other sizes go to ``dgesv``.
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        ``A`` is exactly singular (a zero pivot, as ``dgesv``'s ``info > 0``).
+    """
+    if N == 3:
+        return _solve3(*flat)
+    arr = np.array(flat)
+    N2 = N * N
+    return solve_small(arr[:N2].reshape(N, N), arr[N2:]).tolist()

@@ -99,6 +99,7 @@ G. F. Franklin, J. D. Powell, A. Emami-Naeini, *Feedback Control of Dynamic Syst
 Sec. 4.3 (the filtered derivative).
 """
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -143,7 +144,8 @@ class ForceMotionPD:
         Requested and achieved closed-loop poles (all finite).
     motion_poles, force_poles : ndarray of complex
         The achieved poles split by their eigenvectors: the ``m`` modes whose eigenvectors
-        have the largest multiplier share are the force modes.
+        have the largest total multiplier share are the force modes, a complex-conjugate
+        pair never split between the two (the contact force is real).
     force_share : ndarray
         ``|v_lambda| / ||v||`` of each achieved pole's eigenvector (same order as
         ``poles``).
@@ -222,21 +224,55 @@ class ForceMotionPD:
         )
 
 
+def _conjugate_groups(poles):
+    """Indices of ``poles`` grouped into real singletons and complex-conjugate pairs."""
+    scale = 1.0 + float(np.max(np.abs(poles), initial=0.0))
+    tol = 1e-8 * scale
+    free, groups = list(range(len(poles))), []
+    while free:
+        i = free.pop(0)
+        if abs(poles[i].imag) <= tol:
+            groups.append((i,))
+            continue
+        j = min(free, key=lambda jj: abs(poles[jj] - np.conj(poles[i])), default=None)
+        if j is None or abs(poles[j] - np.conj(poles[i])) > tol:
+            groups.append((i,))  # unpaired (cannot happen for a real design); kept alone
+        else:
+            free.remove(j)
+            groups.append((i, j))
+    return groups
+
+
+def _force_modes(share, poles, m):
+    """The ``m`` poles taken as the force modes: the largest total force share among the
+    selections that keep every complex-conjugate pair together (the contact force is
+    real, so a conjugate pair is either both force modes or both motion modes).  Falls
+    back to the ``m`` largest shares when no such selection of size ``m`` exists."""
+    groups = _conjugate_groups(poles)
+    best, best_value = None, -np.inf
+    if len(groups) <= 16:
+        for r in range(1, len(groups) + 1):
+            for combo in itertools.combinations(groups, r):
+                idx = [i for g in combo for i in g]
+                if len(idx) == m and share[idx].sum() > best_value:
+                    best, best_value = idx, float(share[idx].sum())
+    if best is None:
+        best = np.argsort(-share, kind="stable")[:m]
+    return np.sort(np.asarray(best, dtype=int))
+
+
 def _split_modes(A, E, B, Kp, Kd, poles, k, m):
     """Force share of each achieved pole's eigenvector and the motion / force split."""
     w, V = sla.eig(A - B @ Kp, E + B @ Kd)
     share = np.empty(len(poles))
-    matched = np.empty(len(poles), dtype=int)
     free = list(range(len(w)))
     for i, p in enumerate(poles):
         j = min(free, key=lambda jj: abs(w[jj] - p))
         free.remove(j)
-        matched[i] = j
         v = V[:, j]
         share[i] = float(np.linalg.norm(v[2 * k :]) / np.linalg.norm(v))
-    order = np.argsort(-share, kind="stable")
-    force_idx = np.sort(order[:m])
-    motion_idx = np.sort(order[m:])
+    force_idx = _force_modes(share, poles, m) if m else np.zeros(0, dtype=int)
+    motion_idx = np.setdiff1d(np.arange(len(poles)), force_idx)
     return share, poles[motion_idx], poles[force_idx]
 
 

@@ -319,24 +319,28 @@ class SlidingModeController(_LastEvaluation):
         robot = self.robot
         ref = self.reference(t)
         i1 = self._i1
+        dq1 = dq[i1]
         e_m = q[i1] - ref.q1
-        de_m = dq[i1] - ref.dq1
+        de_m = dq1 - ref.dq1
+        # The products use ndarray.dot, not @: for these tiny operands matmul's dispatch
+        # costs twice as much as dot's (the arithmetic is the same).  x.dot(J) is J^T x.
+        L1, L2 = self.Lambda1, self.Lambda2
         if self._joint:
-            de_f = robot._k_psiJ(q)[1].T @ lam - ref.f
+            de_f = np.asarray(lam, dtype=float).dot(robot._k_psiJ(q)[1]) - ref.f
         else:
             de_f = lam - ref.lam
-        dqr = ref.dq1 - self.Lambda1 @ e_m - self.Lambda2 @ z
-        ddqr = ref.ddq1 - self.Lambda1 @ de_m - self.Lambda2 @ de_f
-        s = dq[i1] - dqr
+        dqr = ref.dq1 - L1.dot(e_m) - L2.dot(z)
+        ddqr = ref.ddq1 - L1.dot(de_m) - L2.dot(de_f)
+        s = dq1 - dqr
         J, L, Y1 = robot._k_ctrl(q, dq, dqr, ddqr)
-        Ls = L @ s
-        sigma = Ls @ Y1
+        Ls = L.dot(s)
+        sigma = Ls.dot(Y1)
         if self._sat:
             x = sigma * self._inv_eps
             phi = self._neg_bound * np.minimum(np.maximum(x, -1.0), 1.0)
         else:
             phi = self._neg_bound * np.sign(sigma)
-        u = Y1 @ (self.alpha_nominal + phi) - Ls - J.T @ ref.lam
+        u = Y1.dot(self.alpha_nominal + phi) - Ls - ref.lam.dot(J)
         return u, s, e_m, de_m, de_f, dqr, ddqr, Y1, sigma, phi, L
 
     def output(self, t, q, dq, lam, z, ddq=None):

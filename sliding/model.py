@@ -795,7 +795,10 @@ class ConstrainedRobot:
         value of ``J2`` is ``|J2|``, for ``m > 1`` it is computed by an SVD.
         """
         Jl = J.tolist()
-        norm1 = max(sum(abs(row[j]) for row in Jl) for j in range(self.n))
+        if self.m == 1:  # one row: the column sums are the entries (the hot path)
+            norm1 = max(map(abs, Jl[0]))
+        else:
+            norm1 = max(sum(abs(row[j]) for row in Jl) for j in range(self.n))
         tol = max(self._tol_abs, self._tol_rel * max(norm1, self._J_scale))
         if self.m == 1:
             ok = abs(Jl[0][self._i2l[0]]) > tol
@@ -807,15 +810,6 @@ class ConstrainedRobot:
                 "configuration: these coordinates cannot be the dependent ones here",
                 dependent=self.dependent,
             )
-
-    def _k_L(self, J):
-        """``(L, J2)`` from the constraint Jacobian (raises if ``J2`` is singular)."""
-        self._check_J2(J)
-        J2 = J[:, self._i2]
-        L = np.zeros((self.n, self.n - self.m))
-        L[self._i1, np.arange(self.n - self.m)] = 1.0
-        L[self._i2, :] = -solve_small(J2, J[:, self._i1])
-        return L, J2
 
     def _k_ctrl(self, q, dq, dqr, ddqr):
         """``(J, L, Y1(q, q', qr1', qr1''))`` in one call (the sliding-mode law's kernel)."""
@@ -973,10 +967,10 @@ class ConstrainedRobot:
             scale = 1.0 + max(abs(v) for v in q.tolist())
             if res <= tol * scale:
                 return (q, J) if return_jacobian else q
-            _, J2 = self._k_L(J)
-            step = solve_small(J2, psi)
+            self._check_J2(J)
+            step = solve_small(J[:, self._i2], psi)
             q[self._i2] -= step
-            if float(np.max(np.abs(step))) <= tol * scale:
+            if max(map(abs, step.tolist())) <= tol * scale:
                 return (q, self._k_psiJ(q)[1]) if return_jacobian else q
         raise OffManifoldError(
             f"no point of the manifold found near {q.tolist()} (|psi| = {res:.3g})",

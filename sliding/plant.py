@@ -114,7 +114,7 @@ import numpy as np
 import scipy.linalg as sla
 from scipy.integrate import BDF, DOP853, LSODA, RK23, RK45, Radau, ode, solve_ivp
 
-from ._numerics import as_positive, as_vector, solve_small
+from ._numerics import as_positive, as_vector, solve_lists, solve_small
 from .exceptions import (
     AlgebraicLoopError,
     AlgebraicLoopWarning,
@@ -375,11 +375,15 @@ class _Plant:
         self.n_rhs = 0
 
     def solve_lists(self, ql, dql, ul, t=float("nan")):
-        """``q'' , lambda`` as one array ``[q''; lambda]`` (Python-list arguments)."""
+        """``q'' , lambda`` as one list ``[q''..., lambda...]`` (Python-list arguments).
+
+        Lists in and out: this is the simulator's inner kernel (one call per right-hand-side
+        evaluation), and for the small KKT systems of these robots numpy arrays cost more
+        than the arithmetic (:func:`~sliding._numerics.solve_lists`).
+        """
         self.n_rhs += 1
-        flat = np.array(self._kkt(ql, dql, ul, self.pl, self._cl, self.w))
         try:
-            return solve_small(flat[: self._N2].reshape(self._N, self._N), flat[self._N2 :])
+            return solve_lists(self._kkt(ql, dql, ul, self.pl, self._cl, self.w), self._N)
         except np.linalg.LinAlgError:
             raise SimulationError(
                 f"singular constrained dynamics at t = {t:.6g} s (J rank-deficient or D singular)",
@@ -390,7 +394,7 @@ class _Plant:
     def solve(self, q, dq, u, t=float("nan")):
         """``(q'', lambda)`` for the torque ``u``."""
         sol = self.solve_lists(q.tolist(), dq.tolist(), np.asarray(u).tolist(), t)
-        return sol[: self.n], sol[self.n :]
+        return np.array(sol[: self.n]), np.array(sol[self.n :])
 
     def kkt_zero(self, q, dq):
         """KKT matrix and right-hand side for ``u = 0`` (the loop solver adds ``u``)."""
@@ -405,11 +409,11 @@ class _Plant:
         """
         robot = self.robot
         psi, J = robot._k_psiJ(q)
-        Jdq = J @ dq
-        qs = 1.0 + max(abs(v) for v in q.tolist())
-        vs = (1.0 + max(abs(v) for v in dq.tolist())) * (1.0 + float(np.abs(J).max()))
+        Jdq = J.dot(dq)  # ndarray.dot: cheaper than @ on tiny operands
+        qs = 1.0 + max(map(abs, q.tolist()))
+        vs = (1.0 + max(map(abs, dq.tolist()))) * (1.0 + max(map(abs, J.ravel().tolist())))
         ptol, vtol = tol * qs, tol * vs
-        if max(abs(v) for v in psi.tolist()) <= ptol and max(abs(v) for v in Jdq.tolist()) <= vtol:
+        if max(map(abs, psi.tolist())) <= ptol and max(map(abs, Jdq.tolist())) <= vtol:
             return q, dq, False
         for _ in range(10):
             if max(abs(v) for v in psi.tolist()) <= 1e-3 * ptol:
@@ -861,7 +865,7 @@ def _record(rec, ref, t, q, dq, lam, lam_meas, u, diag):
         rec["lam_d"].append(p.lam)
     else:
         rec["q_d"].append(np.full(q.shape, np.nan))
-        rec["lam_d"].append(np.full(lam.shape, np.nan))
+        rec["lam_d"].append(np.full(np.shape(lam), np.nan))
     if "s" in diag:
         rec["s"].append(np.asarray(diag["s"], dtype=float))
     if "e_f" in diag:
@@ -906,13 +910,11 @@ def _run_sampled(
             if calls["first"] is None:
                 calls["first"] = entry
             calls["last"] = entry
-            out = np.empty(n2 + nf)
-            out[:n] = y[n:n2]
-            out[n:n2] = sol[:n]
+            out = yl[n:n2] + sol[:n]  # (q', q''): one array from one list is the cheapest
             if nf:
-                sig = np.concatenate((sol[n:], sol[:n])) if use_acc else sol[n:]
-                out[n2:] = (sig - y[n2:]) * inv_tau
-            return out
+                sig = sol[n:] + sol[:n] if use_acc else sol[n:]
+                out += [(s - f) * inv_tau for s, f in zip(sig, yl[n2:], strict=True)]
+            return np.array(out)
         except BaseException as exc:  # noqa: BLE001 - re-raised when the integrator returns
             integrate.failure = (float(t), exc)
             return np.zeros(n2 + nf)
@@ -933,7 +935,7 @@ def _run_sampled(
                         sol = pending_minus
                     else:
                         sol = plant.solve_lists(q.tolist(), dq.tolist(), ul, t)
-                    acc_meas, lam_meas = sol[:n], sol[n:]
+                    acc_meas, lam_meas = np.array(sol[:n]), np.array(sol[n:])
         except (ArithmeticError, ValueError) as exc:
             _reraise(exc, t, "the plant's equations")
         if nf:

@@ -120,9 +120,12 @@ class Reference:
         self._k = k
         if callable(lam):
             self._lam = lam
+            self._lam_const = None
         else:
             lam_c = as_vector(lam, m, "lam")
             self._lam = lambda t, _v=lam_c: _v
+            lam_c.setflags(write=False)  # shared by every ReferencePoint
+            self._lam_const = lam_c  # validated once here, not at every call
         if guess is None:
             if robot.operating_point is None:
                 raise ArgumentError("Reference needs a guess (the robot has no operating point)")
@@ -131,43 +134,56 @@ class Reference:
         self._cache_t = None
         self._cache = None
 
+    def _motion_at(self, t):
+        """``motion(t)`` as a validated ``(3, n - m)`` float array (rows ``q1, q1', q1''``)."""
+        k = self._k
+        out = self.motion(t)
+        try:  # the usual case, three sequences of length k: one conversion
+            arr = np.array(out, dtype=float)
+        except (TypeError, ValueError):
+            arr = None
+        if arr is None or arr.shape != (3, k):  # anything else reshapable to length k each
+            try:
+                q1, dq1, ddq1 = out
+                arr = np.array([np.asarray(v, dtype=float).reshape(k) for v in (q1, dq1, ddq1)])
+            except (TypeError, ValueError):
+                raise DimensionError(
+                    f"motion(t) must return (q1_d, q1_d', q1_d''), each of length n - m = {k}; "
+                    f"got {out!r} at t = {t:g}"
+                ) from None
+        # one NaN or Inf makes the sum non-finite (a Python sum: cheaper than arr.sum())
+        if not math.isfinite(sum(arr.ravel().tolist())):
+            raise NonFiniteError(f"motion(t) contains NaN or Inf at t = {t:g}")
+        return arr
+
     def __call__(self, t):
         """The :class:`ReferencePoint` at time ``t``."""
         t = float(t)
         if self._cache_t == t:
             return self._cache
         robot = self.robot
-        k = self._k
-        out = self.motion(t)
-        try:
-            q1, dq1, ddq1 = out
-            q1 = np.asarray(q1, dtype=float).reshape(k)
-            dq1 = np.asarray(dq1, dtype=float).reshape(k)
-            ddq1 = np.asarray(ddq1, dtype=float).reshape(k)
-        except (TypeError, ValueError):
-            raise DimensionError(
-                f"motion(t) must return (q1_d, q1_d', q1_d''), each of length n - m = {k}; "
-                f"got {out!r} at t = {t:g}"
-            ) from None
-        if not math.isfinite(float(np.sum(q1) + np.sum(dq1) + np.sum(ddq1))):
-            raise NonFiniteError(f"motion(t) contains NaN or Inf at t = {t:g}")
+        arr = self._motion_at(t)
+        q1, dq1, ddq1 = arr[0], arr[1], arr[2]
         q = self._last.copy()
         q[robot._i1] = q1
         q, J = robot._newton_dependent(q, return_jacobian=True)
         self._last = q
         _, L, Ld = robot._k_L_Ldot_on(q, dq1)
-        dq = L @ dq1
-        ddq = L @ ddq1 + Ld @ dq1
-        try:
-            lam = np.asarray(self._lam(t), dtype=float).reshape(robot.m)
-        except (TypeError, ValueError):
-            raise DimensionError(
-                f"lam(t) must return {robot.m} multipliers, got {self._lam(t)!r} at t = {t:g}"
-            ) from None
-        f = J.T @ lam
-        point = ReferencePoint(
-            t=t, q=q, dq=dq, ddq=ddq, lam=lam, f=f, q1=q[robot._i1], dq1=dq1, ddq1=ddq1
-        )
+        # ndarray.dot rather than @: half the dispatch cost on these tiny operands
+        dq = L.dot(dq1)
+        ddq = L.dot(ddq1) + Ld.dot(dq1)
+        if self._lam_const is not None:
+            lam = self._lam_const
+        else:
+            try:
+                lam = np.asarray(self._lam(t), dtype=float).reshape(robot.m)
+            except (TypeError, ValueError):
+                raise DimensionError(
+                    f"lam(t) must return {robot.m} multipliers, got {self._lam(t)!r} at t = {t:g}"
+                ) from None
+        f = lam.dot(J)  # J^T lambda_d
+        # q1 is the motion's q1_d itself: Newton's method changes only the dependent entries
+        point = ReferencePoint(t=t, q=q, dq=dq, ddq=ddq, lam=lam, f=f, q1=q1, dq1=dq1, ddq1=ddq1)
         self._cache_t, self._cache = t, point
         return point
 

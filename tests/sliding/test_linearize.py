@@ -328,6 +328,17 @@ def test_design_places_the_poles_on_the_linear_model(pd_design):
     assert np.real(pd_design.force_poles[0]) == pytest.approx(-50.0, abs=1e-6)
 
 
+def test_complex_motion_pair_is_not_split(paper_robot):
+    """A conjugate pair of motion poles stays together: the contact force is real, so the
+    force mode is the real pole (found by a new-user review: the pair's equal shares once
+    split it)."""
+    pd = design_pd(paper_robot, force=10.0, motion_poles=[-30 + 5j, -30 - 5j],
+                   force_poles=[-50.0])  # fmt: skip
+    np.testing.assert_allclose(pd.force_poles, [-50.0], atol=_tolerance(pd))
+    np.testing.assert_allclose(np.sort_complex(pd.motion_poles), [-30 - 5j, -30 + 5j],
+                               atol=_tolerance(pd))  # fmt: skip
+
+
 def test_pd_feedback_moves_no_uncontrollable_rank(pd_design):
     """rank [E + B Kd, B] = rank [E, B] (theory notes: [E + BKd, B] = [E, B] [[I, 0], [Kd, I]])."""
     sys = pd_design.system
