@@ -66,16 +66,17 @@ class Index1Elimination:
         return -self.V2 @ self.XB
 
 
-def eliminate_index1(A, B, E, tol):
+def eliminate_index1(A, B, E, tol, svd_E=None):
     """The elimination of :class:`Index1Elimination`, or None when the index is >= 2.
 
     ``A``, ``E`` (n x n, n >= 1) and ``B`` (n x m) are validated float arrays; ``tol`` is
     the absolute rank threshold of the whole problem (``rank E`` and ``rank A22`` are
     singular-value counts against it).  None means that ``A22`` is singular at ``tol``: the
-    pencil has index >= 2 or is singular.
+    pencil has index >= 2 or is singular.  ``svd_E`` is the full SVD ``(U, s, Vt)`` of
+    ``E`` when the caller has computed it.
     """
     n, m = B.shape
-    U, s, Vt = svd(E)
+    U, s, Vt = svd(E) if svd_E is None else svd_E
     r = int(np.count_nonzero(s > tol))
     V = Vt.T
     At, Bt = U.T @ A @ V, U.T @ B

@@ -27,8 +27,9 @@ import numpy as np
 import scipy.linalg as sla
 
 from ._elimination import eliminate_index1
-from ._tolerance import EPS, default_rtol, rank_tolerance
+from ._tolerance import EPS, default_rtol, rank_tolerance, svd
 from .exceptions import InconsistentInitialStateError, InputDerivativeError
+from .pencil._scaling import check_scaling
 
 __all__ = [
     "Decoupled",
@@ -136,7 +137,9 @@ def decouple(A, B, C, D, E, *, atol=None, rtol=None):
             rtol=rtol_d,
         )
     tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
-    el = eliminate_index1(A, B, E, tol)
+    svd_E = svd(E)
+    check_scaling(A, E, tol, atol=atol, rtol=rtol, svd_E=svd_E, what="time response")
+    el = eliminate_index1(A, B, E, tol, svd_E=svd_E)
     if el is not None:
         r = el.r
         Q1 = el.Q1
@@ -170,7 +173,7 @@ def decouple(A, B, C, D, E, *, atol=None, rtol=None):
 
     from .pencil import weierstrass
 
-    W = weierstrass(A, E, atol=atol, rtol=rtol)
+    W = weierstrass(A, E, atol=tol, rtol=0.0)  # the threshold above (diagnosed once)
     nf = int(W.n_finite)
     P, Q = np.asarray(W.P), np.asarray(W.Q)
     Qinv = np.linalg.inv(Q)

@@ -89,6 +89,7 @@ from .pencil import (
     pencil_structure,
     sort_eigenvalues,
 )
+from .pencil._scaling import check_scaling
 from .pencil._staircase import count_above, svd_full
 from .pencil.weierstrass import _real_qz
 from .system import _as_descriptor
@@ -856,7 +857,9 @@ def _polynomial_part(A, B, C, E, *, atol, rtol, what):
     nothing = dict(degrees=zeros, structural=zeros, significant=zeros, ratio=np.inf)
     if n == 0:
         return _PolynomialPart(tol, (), None, None, decisions=(), **nothing)
-    el = eliminate_index1(A, B, E, tol)
+    svd_E = svd(E)
+    check_scaling(A, E, tol, atol=atol, rtol=rtol, n=max(n, m, p), svd_E=svd_E, what=what)
+    el = eliminate_index1(A, B, E, tol, svd_E=svd_E)
     if el is not None:
         return _PolynomialPart(tol, (1,) * (n - el.r), el, None, decisions=(), **nothing)
     try:
@@ -1033,6 +1036,7 @@ def is_impulse_free(sys, *, atol=None, rtol=None):
     sys = _as_descriptor(sys, "is_impulse_free")
     A, _, _, _, E = _data(sys)
     tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
+    check_scaling(A, E, tol, atol=atol, rtol=rtol, what="is_impulse_free")
     _check_regular(A, E, tol, "is_impulse_free")
     return _impulse_controllable(A, E, np.zeros((A.shape[0], 0)), tol)
 

@@ -8,8 +8,10 @@ Subcommands
     built-in model instead, ``--list-examples`` lists them.
 
 Exit codes: 0 success, 1 a numerical failure, 2 bad input (malformed or unreadable model
-file, bad option).  Every error is reported on one line of standard error, never with a
-traceback.
+file, bad option), 141 (``128 + SIGPIPE``, as a process killed by ``SIGPIPE``) when the
+reader of the standard output closed the pipe early (``descriptor analyze M --json | head``),
+which ends the command quietly.  Every error is reported on one line of standard error,
+never with a traceback.
 
 Adding a subcommand
 -------------------
@@ -35,6 +37,7 @@ register function to :data:`SUBCOMMANDS`.  For example::
 
 import argparse
 import json
+import os
 import sys
 
 from numpy.linalg import LinAlgError
@@ -55,6 +58,8 @@ __all__ = [
 EXIT_OK = 0
 EXIT_FAILURE = 1
 EXIT_USAGE = 2
+#: Exit code when standard output is a pipe closed by its reader (``128 + SIGPIPE``).
+_EXIT_BROKEN_PIPE = 141
 
 #: Errors caused by the input (file, options): exit code 2.
 _INPUT_ERRORS = (ModelFileError, ArgumentError, SingularPencilError)
@@ -201,6 +206,20 @@ def _one_line(exc):
     return " ".join(str(exc).split()) or type(exc).__name__
 
 
+def _discard_stdout():
+    """Point the standard output at ``os.devnull`` after its reader closed the pipe.
+
+    The Python documentation's recipe for ``SIGPIPE`` (library ``signal``, "Note on
+    SIGPIPE"): the interpreter flushes ``sys.stdout`` at exit, which would raise a second
+    ``BrokenPipeError`` ("Exception ignored ...") on the unwritten buffer.
+    """
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):  # no file descriptor (captured stream)
+        pass
+
+
 def main(argv=None):
     """Entry point of the ``descriptor`` console script.
 
@@ -212,8 +231,9 @@ def main(argv=None):
     Returns
     -------
     int
-        The exit code: 0 success, 1 numerical failure, 2 bad input.  Usage errors exit
-        through ``argparse`` with code 2.
+        The exit code: 0 success, 1 numerical failure, 2 bad input, 141 when the reader of
+        the standard output closed the pipe.  Usage errors exit through ``argparse`` with
+        code 2.
     """
     parser = build_parser()
     args, extra = parser.parse_known_args(argv)
@@ -223,7 +243,12 @@ def main(argv=None):
         parser.error(f"unrecognized arguments: {' '.join(extra)}")
     prefix = f"descriptor {args.command}: error:"
     try:
-        return args.func(args)
+        code = args.func(args)
+        sys.stdout.flush()  # a closed pipe surfaces here, not at interpreter exit
+        return code
+    except BrokenPipeError:
+        _discard_stdout()
+        return _EXIT_BROKEN_PIPE
     except _INPUT_ERRORS as exc:
         print(f"{prefix} {_one_line(exc)}", file=sys.stderr)
         return EXIT_USAGE

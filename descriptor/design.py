@@ -280,6 +280,23 @@ def _poles_to_place(p, N, unc, what):
     )
 
 
+def _pd_advice(inf, n, unc):
+    """What :func:`place_pd` can do instead of :func:`place` (the decisions of place_pd)."""
+    q = inf.rank_EB
+    if not inf.pd_index_one:
+        return (
+            f"; derivative feedback (place_pd) cannot either (rank [E, B] = {q} < n = {n} "
+            "and rank [E, B, A S_EB] < n: no impulse-free closed loop)"
+        )
+    # not impulse controllable implies rank [E, B] < n (rank [E, A S, B] >= rank [E, B])
+    kept = f", the uncontrollable {fmt_poles(unc)} included" if unc.size else ""
+    return (
+        f"; derivative feedback can: rank [E, B] = {q} < n = {n}, so place_pd assigns {q} "
+        f"finite pole{'s' * (q != 1)} with an impulse-free closed loop (request {q}{kept}; "
+        f"{n - q} mode{'s' * (n - q != 1)} stay{'s' * (n - q == 1)} non-dynamic at infinity)"
+    )
+
+
 def _feasibility(A, E, B, atol, rtol):
     """``(tol, separation, infinite structure)`` of ``(A, E, B)``: the computations of
     :func:`descriptor.controllability_report` (one threshold for the whole problem)."""
@@ -711,7 +728,7 @@ def place(
             "the system is not impulse controllable (rank [E, A S, B] < n, S a basis of "
             "ker E): no proportional feedback makes the closed loop impulse-free, so the "
             f"{inf.rank_E} finite and dynamic modes cannot all be assigned"
-            + ("; derivative feedback (place_pd) can" if inf.pd_index_one else ""),
+            + _pd_advice(inf, n, unc),
             reason="not_impulse_controllable",
             uncontrollable=unc,
         )

@@ -256,9 +256,15 @@ class ConsistentInitialState:
     tol: float
 
     def __repr__(self):
+        imp = self.impulse
+        if imp.impulsive:
+            terms = ", ".join(_delta_name(i) for i in range(imp.state_coefficients.shape[0]))
+            impulse = f"impulse=[{terms}]"
+        else:
+            impulse = "no impulse"
         return (
             f"ConsistentInitialState(consistent={self.consistent}, "
-            f"distance={self.distance:.3g}, impulse_order={self.impulse.order})"
+            f"distance={self.distance:.3g}, |jump|={np.linalg.norm(imp.jump):.3g}, {impulse})"
         )
 
 

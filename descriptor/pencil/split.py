@@ -7,6 +7,7 @@ import numpy as np
 from .._tolerance import rank_tolerance
 from .._validation import as_square_pencil
 from ..exceptions import ArgumentError, SingularPencilError
+from ._scaling import check_scaling
 from ._staircase import infinite_divisors_from, reduce_pencil, right_indices_from
 
 __all__ = ["FiniteInfiniteSplit", "finite_infinite_split"]
@@ -201,6 +202,7 @@ def finite_infinite_split(A, E, *, atol=None, rtol=None, order="finite_first"):
     A, E = as_square_pencil(A, E)
     n = A.shape[0]
     tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
+    check_scaling(A, E, tol, atol=atol, rtol=rtol, what="finite_infinite_split")
     red = reduce_pencil(
         A,
         E,

@@ -27,6 +27,7 @@ from .._tolerance import rank_tolerance
 from .._validation import as_pencil
 from ..exceptions import ArgumentError, NonFiniteError
 from . import _slicot
+from ._scaling import check_scaling
 from ._staircase import (
     count_above,
     infinite_divisors_from,
@@ -518,12 +519,13 @@ def pencil_structure(A, E, *, atol=None, rtol=None, balance=False, method="stair
     """
     A, E, tol = _prepare(A, E, atol, rtol, balance)
     m, n = A.shape
+    if method not in ("staircase", "ag08bd"):
+        raise ArgumentError(f"method must be 'staircase' or 'ag08bd', got {method!r}")
+    s = svd_values(E) if m == n and n > 0 else None
+    check_scaling(A, E, tol, atol=atol, rtol=rtol, svd_E=s, what="pencil_structure")
     if method == "ag08bd":
         return _structure_ag08bd(A, E, tol)
-    if method != "staircase":
-        raise ArgumentError(f"method must be 'staircase' or 'ag08bd', got {method!r}")
-    if m == n and n > 0:
-        s = svd_values(E)
+    if s is not None:
         if count_above(s, tol) == n:
             # generic case: E nonsingular, the whole pencil is the regular finite part
             return _make_structure(_finite_eigenvalues(A, E), (), (), (), (m, n), tol)
@@ -612,6 +614,7 @@ def kronecker_like_form(A, E, *, atol=None, rtol=None):
     """
     A, E = as_pencil(A, E)
     tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
+    check_scaling(A, E, tol, atol=atol, rtol=rtol, what="kronecker_like_form")
     red = reduce_pencil(A, E, tol, accumulate=True)
     return KroneckerLikeForm(
         A=red.A,
@@ -674,6 +677,7 @@ def normal_rank(A, E, *, atol=None, rtol=None):
     """
     A, E = as_pencil(A, E)
     tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
+    check_scaling(A, E, tol, atol=atol, rtol=rtol, what="normal_rank")
     return int(A.shape[1] - len(right_indices_from(_right_blocks_only(A, E, tol))))
 
 
@@ -724,4 +728,5 @@ def is_regular(A, E, *, atol=None, rtol=None):
     if A.shape[0] != A.shape[1]:
         return False
     tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
+    check_scaling(A, E, tol, atol=atol, rtol=rtol, what="is_regular")
     return all(nu == mu for nu, mu in _right_blocks_only(A, E, tol))

@@ -6,6 +6,7 @@ give exactly one line on standard error and exit code 2.
 """
 
 import json
+import os
 import subprocess
 import sys as _sys
 
@@ -177,3 +178,26 @@ def test_console_script_subprocess(tmp_path):
     doc = json.loads(proc.stdout)
     (mode,) = doc["controllability"]["uncontrollable_eigenvalues"]
     assert abs(mode["re"] + 2.0) < 1e-12 and mode["im"] == 0.0
+
+
+def test_closed_pipe_ends_quietly(tmp_path):
+    """``descriptor analyze M --json | head -1``: the reader closes the pipe.  The standard
+    output is a pipe whose read end is closed before the process starts, so every write
+    fails with EPIPE; the process must end with exit code 141 (128 + SIGPIPE) and nothing
+    on stderr (no BrokenPipeError traceback, no "Exception ignored" at exit)."""
+    good = tmp_path / "good.npz"
+    save_model(ds.dss(np.diag([-1.0, -2.0]), [[1.0], [0.0]], [[1.0, 1.0]], 0, np.eye(2)), good)
+    read_end, write_end = os.pipe()
+    os.close(read_end)
+    try:
+        proc = subprocess.run(
+            [_sys.executable, "-m", "descriptor.cli", "analyze", str(good), "--json"],
+            stdout=write_end,
+            stderr=subprocess.PIPE,
+            text=True,
+            timeout=120,
+        )
+    finally:
+        os.close(write_end)
+    assert proc.returncode == 141, proc.stderr
+    assert proc.stderr == ""

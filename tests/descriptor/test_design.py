@@ -14,6 +14,7 @@ Reference values come from
 """
 
 import dataclasses
+import re
 import warnings
 
 import control as ct
@@ -663,3 +664,35 @@ def test_condition_numbers_bound_perturbations_index_one():
         w = pencil_structure(AK + dA, E + dE).finite_eigenvalues
         for lam, kap in zip(d.poles, d.eigenvalue_condition, strict=True):
             assert np.min(np.abs(w - lam)) <= 2 * kap * delta
+
+
+def test_place_refusal_advice_on_place_pd_is_followed():
+    """place refuses a system that is not impulse controllable (E = N_2, A = I, B = e1:
+    the review case); the message says how many poles place_pd assigns (rank [E, B] = 1).
+    Following it must succeed: the achieved finite pole is the requested one and the
+    closed loop is impulse-free."""
+    E, B = np.array([[0.0, 1.0], [0.0, 0.0]]), np.array([[1.0], [0.0]])
+    sys = ds.dss(np.eye(2), B, [[1.0, 0.0]], 0, E)
+    with pytest.raises(InfeasiblePlacementError) as info:
+        ds.place(sys, [])
+    assert info.value.reason == "not_impulse_controllable"
+    msg = str(info.value)
+    q = int(np.linalg.matrix_rank(np.hstack([E, B])))
+    assert q == 1 and f"rank [E, B] = {q}" in msg and "place_pd" in msg
+    count = int(re.search(r"request (\d+)", msg).group(1))
+    assert count == q
+    with pytest.raises(InfeasiblePlacementError):  # what the old message suggested
+        ds.place_pd(sys, [-1.0, -2.0])
+    d = ds.place_pd(sys, [-1.0, -2.0][:count])
+    assert np.allclose(d.poles, [-1.0], atol=1e-9)
+    assert d.index <= 1
+
+
+def test_place_refusal_says_when_place_pd_cannot_either():
+    """E = N_2, A = I and a zero input: rank [E, B, A S_EB] = 1 < 2, so no PD feedback
+    gives an impulse-free loop; the message of place says so, and place_pd refuses."""
+    sys = ds.dss(np.eye(2), [[0.0], [0.0]], [[1.0, 0.0]], 0, [[0.0, 1.0], [0.0, 0.0]])
+    with pytest.raises(InfeasiblePlacementError, match=r"place_pd\) cannot either"):
+        ds.place(sys, [])
+    with pytest.raises(InfeasiblePlacementError):
+        ds.place_pd(sys, [-1.0])

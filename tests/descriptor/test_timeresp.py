@@ -582,3 +582,16 @@ def test_mimo_step_impulse_markers_by_trace():
     axes = np.atleast_2d(r.plot().axes)
     marked = [[any(ln.get_marker() in "^v" for ln in ax.get_lines()) for ax in row] for row in axes]
     assert marked == [[False, True]]
+
+
+def test_consistent_initial_state_repr_is_readable():
+    """A jump without Dirac impulse (index 1) says "no impulse", not ``impulse_order=-1``;
+    an index-2 chain (E = N_2, A = I) started inconsistently shows its delta term."""
+    G = ds.dss([[-1, 0], [1, -1]], [[1], [0]], [[0, 1]], 0, [[1, 0], [0, 0]])
+    c = ds.consistent_initial_state(G, [1.0, 0.0])
+    text = repr(c)
+    assert not c.consistent and "no impulse" in text and "-1" not in text
+    assert c.impulse.order == -1 and not c.impulse.impulsive  # documented meanings kept
+    H = ds.dss(np.eye(2), [[0], [-1]], [[1, 0]], 0, [[0, 1], [0, 0]])
+    c = ds.consistent_initial_state(H, [1.0, 1.0])
+    assert c.impulse.impulsive and "impulse=[delta]" in repr(c)

@@ -1,0 +1,144 @@
+"""Scaling diagnosis of the rank threshold of a pencil ``sE - A`` (private).
+
+The tolerance policy (:mod:`descriptor._tolerance`) uses one threshold for a problem,
+``tol = max(atol, rtol * max_k ||M_k||_1)``.  When ``E`` is tiny compared with ``A`` (units of
+the states or equations far apart, e.g. henries and farads), this threshold can exceed
+singular values of ``E`` that are far above the rounding level of ``E`` itself: the pencil
+layer then declares them zero and silently loses finite poles (a wrong index, a wrong
+transfer function).  Symmetrically, when ``A`` is tiny compared with ``E``, the threshold can
+exceed singular values of ``A`` on the null spaces of ``E``, the block whose rank decides
+the first step of the infinite structure (regularity and index); elsewhere the small
+entries of ``A`` only carry small finite eigenvalues, which QZ computes without any rank
+decision, so nothing there depends on the relative scale.
+
+:func:`check_scaling` compares the threshold of the pencil with the threshold that the same
+``atol``/``rtol`` give to ``E`` alone (and to ``A`` alone) and warns
+(:class:`~descriptor.exceptions.IllConditionedWarning`) when a decision falls in between, so
+that it depends on the relative scale of ``A`` and ``E``.  With an absolute tolerance alone
+(``atol > 0``, ``rtol`` unset, as in the internal calls of the package, which pass the
+threshold of the whole problem) both thresholds coincide and nothing is checked: each
+problem is diagnosed once, where the user's tolerance becomes a threshold.
+"""
+
+import os
+import sys
+import warnings
+
+import numpy as np
+
+from .._tolerance import default_rtol, svd, svd_values
+from ..exceptions import IllConditionedWarning
+
+__all__: list[str] = []
+
+_PACKAGE_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def _user_stacklevel():
+    """Stack level of the first frame outside the :mod:`descriptor` package."""
+    frame = sys._getframe(1)
+    level = 1
+    while frame is not None and os.path.abspath(frame.f_code.co_filename).startswith(
+        _PACKAGE_DIR + os.sep
+    ):
+        frame = frame.f_back
+        level += 1
+    return level
+
+
+def own_thresholds(A, E, atol, rtol, n=None):
+    """The thresholds ``(tol_A, tol_E)`` that ``atol``/``rtol`` give to ``A`` and ``E`` alone.
+
+    ``n`` is the largest dimension of the data of the problem (default that of ``A``), so
+    that the default ``rtol`` is the one of the problem's threshold.
+    """
+    atol = 0.0 if atol is None else float(atol)
+    n = max(A.shape + E.shape) if n is None else int(n)
+    if rtol is None:
+        rtol = 0.0 if atol > 0 else default_rtol(n)
+    rtol = float(rtol)
+
+    def one(M):
+        return max(atol, rtol * (np.linalg.norm(M, 1) if M.size else 0.0))
+
+    return one(A), one(E)
+
+
+def check_scaling(A, E, tol, *, atol=None, rtol=None, n=None, svd_E=None, what=None):
+    """Warn when the threshold ``tol`` of ``(A, E)`` makes a scale-dependent decision.
+
+    Parameters
+    ----------
+    A, E : (m, n) ndarray
+        The validated pencil.
+    tol : float
+        The threshold of the problem (``rank_tolerance(A, E, ..., atol=atol, rtol=rtol)``).
+    atol, rtol : float or None
+        The user's tolerances, from which ``tol`` was computed.
+    n : int, optional
+        Largest dimension of the data of the problem (default that of ``A`` and ``E``).
+    svd_E : ndarray or tuple, optional
+        The singular values of ``E``, or its SVD ``(U, s, Vt)``, when the caller has them.
+    what : str, optional
+        Name of the calling function, put at the head of the message.
+
+    Returns
+    -------
+    bool
+        True when a warning was issued.
+
+    Notes
+    -----
+    ``E``: a singular value ``sigma_i(E)`` with ``tol_E < sigma_i(E) <= tol`` (``tol_E`` the
+    threshold of ``E`` alone) is rounding noise for the pencil but not for ``E``.  ``A``:
+    with ``U2``, ``V2`` the left and right singular vectors of ``E`` for its singular values
+    ``<= tol``, a singular value of ``U2^T A V2`` in ``(tol_A, tol]``.  The first costs
+    one SVD of ``E`` (values only, and none when the caller passes them); the second is
+    computed only when ``A`` is the smaller matrix and ``E`` is numerically singular.
+    """
+    if A.size == 0 and E.size == 0:
+        return False
+    tol_A, tol_E = own_thresholds(A, E, atol, rtol, n)
+    messages = []
+    if tol_E < tol and E.size:
+        s = svd_E[1] if isinstance(svd_E, tuple) else svd_E
+        s = svd_values(E) if s is None else np.asarray(s)
+        lost = s[(s > tol_E) & (s <= tol)]
+        if lost.size:
+            messages.append(
+                f"the rank threshold {tol:.3g} of the pencil treats as zero {lost.size} "
+                f"singular value(s) of E (the largest {lost.max():.3g}) that are significant "
+                f"for E alone (||E||_1 = {np.linalg.norm(E, 1):.3g}, threshold {tol_E:.3g}): E "
+                f"is tiny compared with A (||A||_1 = {np.linalg.norm(A, 1):.3g}), and finite "
+                "poles may be lost (a too high index, a wrong transfer function)"
+            )
+    if tol_A < tol and A.size and min(A.shape) > 0:
+        if isinstance(svd_E, tuple):
+            U, s, Vt = svd_E
+        else:
+            U, s, Vt = svd(E) if E.size else (np.eye(E.shape[0]), np.zeros(0), np.eye(E.shape[1]))
+        r = int(np.count_nonzero(s > tol))
+        if r < min(A.shape):
+            A22 = U[:, r:].T @ A @ Vt[r:].T
+            sa = svd_values(A22)
+            lost = sa[(sa > tol_A) & (sa <= tol)]
+            if lost.size:
+                messages.append(
+                    f"the rank threshold {tol:.3g} of the pencil treats as zero {lost.size} "
+                    f"singular value(s) of A on the null spaces of E (the largest "
+                    f"{lost.max():.3g}) that are significant for A alone (||A||_1 = "
+                    f"{np.linalg.norm(A, 1):.3g}, threshold {tol_A:.3g}): A is tiny compared "
+                    f"with E (||E||_1 = {np.linalg.norm(E, 1):.3g}), and the pencil may be "
+                    "judged singular or of a too high index"
+                )
+    if not messages:
+        return False
+    head = f"{what}: badly scaled data: " if what else "badly scaled data: "
+    warnings.warn(
+        head + "; ".join(messages) + ". Balance first (descriptor.balance(sys) for a system, "
+        "descriptor.balance_pencil(A, E, B, C) for the matrices, balance=True for the pencil "
+        "functions), or rescale the units of the states and equations",
+        IllConditionedWarning,
+        stacklevel=_user_stacklevel(),
+    )
+    return True

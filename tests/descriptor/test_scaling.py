@@ -1,0 +1,210 @@
+"""System balancing (:func:`descriptor.balance`) and the scaling diagnosis of the threshold.
+
+Reference values: the series RLC circuit below, whose pencil determinant and transfer
+function are computed exactly by sympy (``det(sE - A) = -(L C s^2 + R C s + 1)`` and
+``G(s) = 1 / (L C s^2 + R C s + 1)``); random systems compare the balanced transfer
+function with the original one (a diagonal scaling is a strict equivalence).
+"""
+
+import warnings
+
+import numpy as np
+import pytest
+import sympy as sp
+
+import descriptor as ds
+from descriptor.exceptions import IllConditionedWarning
+
+R, L, C = 50.0, 1e-9, 1e-12  # ohm, henry, farad: E = diag(L, C, 0) tiny next to A
+
+
+def _rlc_matrices():
+    # states: current i, capacitor voltage v_C, resistor voltage v_R; input the source u
+    # L i' = u - v_C - v_R,  C v_C' = i,  0 = v_R - R i;  output v_C
+    A = np.array([[0.0, -1, -1], [1, 0, 0], [-R, 0, 1]])
+    B = np.array([[1.0], [0], [0]])
+    Cm = np.array([[0.0, 1, 0]])
+    E = np.diag([L, C, 0.0])
+    return A, B, Cm, E
+
+
+def _rlc():
+    A, B, Cm, E = _rlc_matrices()
+    return ds.dss(A, B, Cm, 0, E)
+
+
+def _exact_rlc():
+    """The exact characteristic polynomial and transfer function (sympy, rational data)."""
+    s = sp.symbols("s")
+    r, ell, c = sp.Rational(50), sp.Rational(1, 10**9), sp.Rational(1, 10**12)
+    A = sp.Matrix([[0, -1, -1], [1, 0, 0], [-r, 0, 1]])
+    E = sp.diag(ell, c, 0)
+    B = sp.Matrix([1, 0, 0])
+    Cm = sp.Matrix([[0, 1, 0]])
+    M = s * E - A
+    det = sp.Poly(sp.expand(M.det()), s)
+    G = sp.simplify((Cm * M.LUsolve(B))[0])
+    return [float(k) for k in det.all_coeffs()], sp.lambdify(s, G, "numpy")
+
+
+def _quiet(fn, *args, **kwargs):
+    """Call ``fn`` with every IllConditionedWarning turned into an error."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", IllConditionedWarning)
+        return fn(*args, **kwargs)
+
+
+def test_exact_reference_is_the_rlc_polynomial():
+    coeffs, G = _exact_rlc()
+    assert np.allclose(coeffs, [-L * C, -R * C, -1.0], rtol=1e-15, atol=0)
+    s0 = 1e10j
+    assert abs(G(s0) - 1.0 / (L * C * s0**2 + R * C * s0 + 1)) < 1e-14
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        ds.structure,
+        ds.index,
+        lambda G: G.poles(),
+        ds.is_impulse_free,
+        ds.is_proper,
+        ds.to_ss,
+        ds.to_tf,
+        ds.infinite_pole_structure,
+        lambda G: ds.step_response(G, np.linspace(0.0, 1e-9, 5)),
+        lambda G: ds.pencil_structure(G.A, G.E),
+        lambda G: ds.kronecker_like_form(G.A, G.E),
+        lambda G: ds.finite_infinite_split(G.A, G.E),
+        lambda G: ds.weierstrass(G.A, G.E),
+    ],
+)
+def test_badly_scaled_system_warns(call):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IllConditionedWarning)
+        G = _rlc()
+    with pytest.warns(IllConditionedWarning, match=r"singular value.*of E.*descriptor\.balance"):
+        call(G)
+
+
+def test_warning_points_at_the_caller():
+    G = _rlc()
+    with pytest.warns(IllConditionedWarning) as record:
+        ds.to_tf(G)
+    assert [w.filename for w in record] == [__file__]
+
+
+def test_balanced_rlc_is_right():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IllConditionedWarning)
+        G = _rlc()
+    Gb = _quiet(ds.balance, G)
+    coeffs, G_exact = _exact_rlc()
+    assert _quiet(ds.index, Gb) == 1
+    poles = np.sort_complex(_quiet(Gb.poles))
+    roots = np.sort_complex(np.roots(coeffs))
+    assert poles.size == 2
+    assert np.all(np.abs(poles - roots) <= 1e-12 * np.abs(roots))
+    H = _quiet(ds.to_tf, Gb)
+    points = np.array([1e9j, 1e10j, 3e10j, -1e10 + 5e9j, 2e8])
+    got = np.array([complex(H(x)) for x in points])
+    want = G_exact(points)
+    assert np.all(np.abs(got - want) <= 1e-9 * np.abs(want))
+    assert _quiet(ds.is_proper, Gb)
+    # the pencil functions with balance=True agree and do not warn either
+    st = _quiet(ds.pencil_structure, G.A, G.E, balance=True)
+    assert st.index == 1 and st.n_finite == 2
+
+
+def test_balance_data_names_and_scaling():
+    A, B, Cm, E = _rlc_matrices()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IllConditionedWarning)
+        G = ds.dss(A, B, Cm, [[0.5]], E, inputs=["u"], outputs=["vC"], states=["i", "vC", "vR"])
+    Gb, dl, dr = G.balance(scaling=True)
+    assert np.allclose(Gb.A, dl[:, None] * A * dr[None, :], rtol=1e-15, atol=0)
+    assert np.allclose(Gb.E, dl[:, None] * E * dr[None, :], rtol=1e-15, atol=0)
+    assert np.allclose(Gb.B, dl[:, None] * B, rtol=1e-15, atol=0)
+    assert np.allclose(Gb.C, Cm * dr[None, :], rtol=1e-15, atol=0)
+    assert np.array_equal(Gb.D, G.D) and Gb.dt == G.dt
+    assert Gb.input_labels == ["u"] and Gb.output_labels == ["vC"]
+    assert Gb.state_labels == ["i", "vC", "vR"]
+    # the scaling is not the identity here (the data are badly scaled)
+    assert not np.allclose(dr, 1.0)
+
+
+def test_balance_discrete_and_empty():
+    G = ds.dss([[0.5, 0], [0, 0.1]], [[1.0], [1]], [[1.0, 1]], 0, np.eye(2), dt=0.1)
+    Gb = ds.balance(G)
+    assert Gb.dt == 0.1
+    assert abs(Gb(0.3) - G(0.3)) < 1e-14
+    S = ds.dss(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), [[2.0]], np.zeros((0, 0)))
+    Sb = ds.balance(S)
+    assert Sb.nstates == 0 and np.array_equal(Sb.D, [[2.0]])
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_balance_keeps_the_transfer_function(seed):
+    """Random systems with singular E, made badly scaled by diagonal row and column
+    scalings over eight decades: the balanced system has at points the G of the unscaled,
+    well-conditioned system (the scaling is a strict equivalence, so both G are equal)."""
+    rng = np.random.default_rng(seed)
+    n, m, p = int(rng.integers(3, 7)), int(rng.integers(1, 3)), int(rng.integers(1, 3))
+    r = int(rng.integers(1, n))
+    E = rng.standard_normal((n, r)) @ rng.standard_normal((r, n))
+    A = rng.standard_normal((n, n))
+    B = rng.standard_normal((n, m))
+    Cm = rng.standard_normal((p, n))
+    D = rng.standard_normal((p, m))
+    dl = 10.0 ** rng.uniform(-4, 4, n)
+    dr = 10.0 ** rng.uniform(-4, 4, n)
+    G0 = ds.dss(A, B, Cm, D, E)
+    A, E, B, Cm = dl[:, None] * A * dr, dl[:, None] * E * dr, dl[:, None] * B, Cm * dr
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IllConditionedWarning)
+        G = ds.dss(A, B, Cm, D, E)
+    Gb = ds.balance(G)
+    points = np.array([0.3j, 1.7 + 0.2j, -0.4 + 2j, 5j])
+    got, want = Gb(points), G0(points)
+    assert np.all(np.abs(got - want) <= 1e-8 * (1 + np.abs(want)))
+
+
+def test_well_scaled_system_does_not_warn():
+    """The same circuit with R = 2, L = 1, C = 1/2 (the built-in example's values)."""
+    A = np.array([[0.0, -1, -1], [1, 0, 0], [-2.0, 0, 1]])
+    E = np.diag([1.0, 0.5, 0.0])
+    G = _quiet(ds.dss, A, [[1.0], [0], [0]], [[0.0, 1, 0]], 0, E)
+    assert _quiet(ds.index, G) == 1
+    assert _quiet(G.poles).size == 2
+    _quiet(ds.to_tf, G)
+    _quiet(ds.to_ss, G)
+    _quiet(ds.is_proper, G)
+    _quiet(ds.step_response, G, np.linspace(0.0, 1.0, 5))
+    _quiet(ds.weierstrass, A, E)
+    # a high-index well-scaled chain does not warn either
+    H = _quiet(ds.dss, np.eye(3), [[0.0], [0], [-1]], [[1.0, 0, 0]], 0, np.eye(3, k=1))
+    assert _quiet(ds.index, H) == 3
+
+
+def test_absolute_tolerance_alone_is_not_diagnosed():
+    """With atol given alone the threshold is absolute: E and the pencil get the same one,
+    so no decision depends on the relative scale (this is also how the package's internal
+    calls pass the threshold of a whole problem)."""
+    A, _, _, E = _rlc_matrices()
+    st = _quiet(ds.pencil_structure, A, E, atol=1e-20)
+    assert st.index == 1 and st.n_finite == 2
+
+
+def test_tiny_a_on_the_null_space_of_e_warns():
+    """``A`` tiny next to ``E``: the block ``U2' A V2`` that decides regularity is below the
+    threshold; the pencil diag(1, 0) s - 1e-14 I is regular (det = -1e-14 (s - 1e-14)),
+    with index 1 and the finite eigenvalue 1e-14 (constructed pencil of known structure)."""
+    A, E = 1e-14 * np.eye(2), np.diag([1.0, 0.0])
+    with pytest.warns(IllConditionedWarning, match=r"singular value.*of A on the null spaces"):
+        ds.pencil_structure(A, E)
+    st = _quiet(ds.pencil_structure, A, E, balance=True)
+    assert st.regular and st.index == 1
+    assert abs(st.finite_eigenvalues[0] - 1e-14) <= 1e-12 * 1e-14
+    # small A alone, with E nonsingular, decides nothing by rank: QZ, no warning
+    st = _quiet(ds.pencil_structure, 1e-14 * np.eye(2), np.eye(2))
+    assert st.n_finite == 2
