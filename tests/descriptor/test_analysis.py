@@ -537,11 +537,19 @@ def test_reduction_at_infinity_keeps_G(spec):
     nr = Ar.shape[0]
     assert np.linalg.matrix_rank(np.hstack([Er, Br]), tol) == nr
     assert np.linalg.matrix_rank(np.vstack([Er, Cr]), inf.c_tol) == nr
+    # Each rank decision sets to zero blocks of norm <= its threshold, so the kept part is an
+    # exact reduction of data perturbed by at most n_i * thr (see _controllable_part); to
+    # first order dG = dC M^-1 B + C M^-1 dB - C M^-1 dM M^-1 B with M = sEi - Ai.
+    thr = Ai.shape[0] * max(tol, inf.c_tol)
+    nb, nc = np.linalg.norm(Bi, 2), np.linalg.norm(Ci, 2)
     for s in (0.3 + 1.1j, -0.7 + 0.2j, 2.1j):
         g = _G(Ai, Ei, Bi, Ci, s)
         gr = _G(Ar, Er, Br, Cr, s) if nr else np.zeros_like(g)
         kappa = np.linalg.cond(s * Ei - Ai)
-        assert np.abs(g - gr).max() <= 1e3 * EPS * kappa * max(1.0, np.abs(g).max())
+        minv = np.linalg.norm(np.linalg.inv(s * Ei - Ai), 2)
+        decisions = thr * minv * (nb + nc + nc * nb * minv)
+        rounding = 1e3 * EPS * kappa * max(1.0, np.abs(g).max())
+        assert np.abs(g - gr).max() <= rounding + decisions
 
 
 def test_proper_but_not_impulse_free():
