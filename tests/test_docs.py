@@ -1,6 +1,7 @@
 """The documentation: runnable pages and a complete API reference.
 
-* Every ``>>>`` snippet of the user-guide pages runs (doctest with the suite's option flags).
+* Every ``>>>`` snippet of the user-guide pages and of the README runs (doctest with the
+  suite's option flags).
 * Every public name of ``descriptor`` and ``sliding`` appears in the API reference pages.
 * The tables of the errata and verification pages agree with the test files they describe.
 
@@ -34,6 +35,14 @@ def test_the_tour_is_a_doctest_page():
 @pytest.mark.parametrize("page", DOCTEST_PAGES, ids=[p.name for p in DOCTEST_PAGES])
 def test_page_snippets_run(page):
     result = doctest.testfile(str(page), module_relative=False, optionflags=FLAGS, verbose=False)
+    assert result.attempted > 0
+    assert result.failed == 0, f"{result.failed} of {result.attempted} examples failed"
+
+
+def test_readme_snippets_run():
+    """The README's "A first look" example (its quick start is checked by CI itself)."""
+    readme = ROOT / "README.md"
+    result = doctest.testfile(str(readme), module_relative=False, optionflags=FLAGS, verbose=False)
     assert result.attempted > 0
     assert result.failed == 0, f"{result.failed} of {result.attempted} examples failed"
 
