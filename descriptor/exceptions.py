@@ -27,6 +27,8 @@ error                                     raised when
 :class:`IllPosedError`                    a structural decision is ill-posed at the rank
                                           tolerance (perturbations below the threshold
                                           change the answer)
+:class:`UnsupportedOperationError`        a python-control code path that would treat a
+                                          descriptor system as a nonlinear I/O system
 ========================================  ===============================================
 """
 
@@ -48,6 +50,7 @@ __all__ = [
     "ModelFileError",
     "SlycotError",
     "IllPosedError",
+    "UnsupportedOperationError",
     "DescriptorWarning",
     "IllConditionedWarning",
 ]
@@ -147,6 +150,17 @@ class IllPosedError(DescriptorError, LinAlgError):
     example finite eigenvalues so close to infinity that a transfer matrix cannot be split
     into its proper and polynomial parts).  The message names the quantity and the
     threshold.
+    """
+
+
+class UnsupportedOperationError(DescriptorError, TypeError, AttributeError):
+    """A python-control operation that cannot take a descriptor system.
+
+    Raised when python-control, called with a ``StateSpace`` or ``TransferFunction``
+    first, falls back to its nonlinear interconnection machinery (``control.feedback``,
+    ``control.interconnect``), which would evaluate the system as ``x' = f(x, u)`` and
+    ignore ``E``.  It is an ``AttributeError`` too, so ``hasattr`` checks behave as for a
+    missing attribute; the message names the descriptor function to use instead.
     """
 
 

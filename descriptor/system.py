@@ -23,7 +23,11 @@ itself, the class works with python-control's frequency-domain functions and mak
 functions that cannot handle it fail loudly instead.  Known exceptions: python-control's
 ``balanced_reduction``, ``h2syn`` and ``hinfsyn`` read ``sys.A ... sys.D`` without a type
 check; do not pass descriptor systems to them (convert with :meth:`~DescriptorStateSpace.to_ss`
-first when the system is impulse-free).
+first when the system is impulse-free).  When a ``StateSpace`` or ``TransferFunction`` comes
+first, ``control.feedback`` and ``control.interconnect`` fall back to python-control's
+nonlinear interconnection, which would ignore ``E``: they raise
+:class:`~descriptor.exceptions.UnsupportedOperationError`, whose message names
+:func:`descriptor.feedback` and the other exact interconnections.
 """
 
 import numbers
@@ -42,6 +46,7 @@ from .exceptions import (
     NonFiniteError,
     SingularPencilError,
     SlycotError,
+    UnsupportedOperationError,
 )
 
 __all__ = ["DescriptorStateSpace", "dss", "balance"]
@@ -687,6 +692,23 @@ class DescriptorStateSpace(LTI):
         return values[np.isfinite(values)]  # Ef is nonsingular: a guard, never a filter
 
     # ------------------------------------------------------------------ printing
+    @property
+    def params(self):
+        """Not available: raises :class:`~descriptor.exceptions.UnsupportedOperationError`.
+
+        python-control reads ``params`` only when it builds a nonlinear interconnection
+        (``control.feedback(P, G)`` with a ``StateSpace`` ``P`` first, or
+        ``control.interconnect``), which would ignore ``E``; the error says what to use
+        instead.
+        """
+        raise UnsupportedOperationError(
+            "python-control treats this descriptor system as a nonlinear I/O system here "
+            "(control.feedback / control.interconnect with a StateSpace or TransferFunction "
+            "first), which would ignore E; use descriptor.feedback(sys1, sys2), "
+            "descriptor.series / descriptor.parallel / descriptor.append, or put the "
+            "descriptor system first (G.feedback(P), G * P)"
+        )
+
     def __str__(self):
         kind = (
             "continuous time"

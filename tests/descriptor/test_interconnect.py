@@ -18,6 +18,7 @@ from descriptor.exceptions import (
     NotInvertibleError,
     SingularPencilError,
     TimebaseError,
+    UnsupportedOperationError,
 )
 
 s_tf = ct.tf("s")
@@ -234,6 +235,20 @@ def test_feedback_either_argument_order():
     np.testing.assert_allclose(
         values(ds.feedback(2.0, G_S, sign=1))[:, 0, 0], 2 / (1 - 2 * g), rtol=1e-12
     )
+
+
+def test_python_control_nonlinear_path_names_the_descriptor_function():
+    """control.feedback(StateSpace, DescriptorStateSpace) and control.interconnect fall back
+    to python-control's nonlinear interconnection, which would ignore E: a typed error that
+    names ds.feedback (and still an AttributeError, so hasattr behaves as before)."""
+    P = ct.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]])
+    with pytest.raises(UnsupportedOperationError, match="descriptor.feedback"):
+        ct.feedback(P, G_S)
+    with pytest.raises(UnsupportedOperationError, match="ignore E"):
+        ct.interconnect([G_S, P], inplist=["u[0]"], outlist=["y[0]"])
+    assert not hasattr(G_S, "params")
+    with pytest.raises(AttributeError):
+        _ = G_S.params
 
 
 def test_feedback_with_singular_loop_feedthrough_exact():
