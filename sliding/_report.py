@@ -453,27 +453,45 @@ def markdown(m, figs, out):
         f"surface the force error is traded against the position (erratum 9; final "
         f"λ − λ_d = {_g(e9['final_force_error'])}, slow mode {_g(e9['slow_mode_eigenvalue'])} "
         "1/s), and at 1 kHz its boundary layer turns into a limit cycle on light plants "
-        f"(reduced inertia below {_g(r['boundary_layer']['inertia_critical'])}: "
+        f"(the sampled surface loop is unstable below the reduced inertia "
+        f"{_g(r['boundary_layer']['inertia_critical'])}; chattering above 10× the nominal on "
         f"{bu['smc']['count']} of {r['samples']} plants here, "
-        f"{bu['smc']['count_within_bounds']} of them inside the bounds)."
+        f"{bu['smc']['count_within_bounds']} of them inside the bounds, section 7)."
     )
     a(
         "- A separate integral force loop through the constraint-force channel Jᵀ fixes the "
         f"force (final error {_g(m['smc_force_loop']['final_force_error'])} nominal, median "
         f"{_g(r['smc_force_loop']['final_force_error']['all']['median'])} over the sweep) and, "
         "with the force removed from the surface, the motion too "
-        f"({_g(m['smc_force_loop']['max_tracking_error_rad'])} rad nominal)."
+        f"({_g(m['smc_force_loop']['max_tracking_error_rad'])} rad nominal).  It keeps the "
+        "sampled boundary layer of the paper's law, so on the light plants where that layer "
+        f"chatters ({bu['smc_force_loop']['count']} of {r['samples']}) the force error stays "
+        f"large: worst final force error {_g(r['smc_force_loop']['worst_final_force_error'])}."
     )
     a(
         "- The linearized constrained robot is an index-3 descriptor system on which no P or "
-        "PD state feedback can even make the loop impulse-free (rank [E, B] < n); the "
+        "PD state feedback can even make the loop impulse-free (it is not impulse "
+        "controllable, and rank [E, B, A S_EB] < n for PD); the "
         "reduced model (14) is index 1 and C-controllable, and PD feedback places all three "
         "poles, the contact force becoming a dynamic mode."
     )
+    fl_in = r["smc_force_loop"]["worst_tracking_error_rad_within_bounds"]
+    pd_in = r["pd"]["worst_tracking_error_rad_within_bounds"]
+    within_note = (
+        f"; inside the bounds the force-loop SMC does better, worst {_g(fl_in)} against {_g(pd_in)}"
+        if fl_in < pd_in
+        else ""
+    )
     a(
         f"- The PD (poles {list(MOTION_POLES)} motion, {list(FORCE_POLES)} force, force-rate "
-        "derivative gain) with inverse-dynamics feedforward tracks best on every plant (worst "
-        f"{_g(r['pd']['worst_tracking_error_rad'])} rad) with the least chattering, but has no "
+        "derivative gain) with inverse-dynamics feedforward has a worst-case tracking error "
+        f"over the sweep of {_g(r['pd']['worst_tracking_error_rad'])} rad (SMC "
+        f"{_g(r['smc']['worst_tracking_error_rad'])}, SMC + force loop "
+        f"{_g(r['smc_force_loop']['worst_tracking_error_rad'])}"
+        f"{within_note}) and a worst-case chattering of "
+        f"{_g(r['pd']['chattering']['all']['worst'])} "
+        f"(SMC {_g(r['smc']['chattering']['all']['worst'])}, force loop "
+        f"{_g(r['smc_force_loop']['chattering']['all']['worst'])}), but has no "
         "integral action on the force: its force error is the feedforward's "
         f"(worst {_g(r['pd']['worst_final_force_error'])}).  Measuring λ' at 1 kHz requires a "
         f"filter slower than the force pole (sampled loop gain "
@@ -595,17 +613,20 @@ def markdown(m, figs, out):
     a("**Full form (index 3).**  The position constraint J δq = 0 is an algebraic equation "
       "on differential variables; B has zero rows there and in the kinematic rows, so the "
       "constraint row of E + B Kd stays zero and that of A − B Kp stays [J0, 0, 0] for "
-      "every gain.  Hence rank [E, B] = rank E = 2n < 2n + m: proportional feedback cannot "
+      "every gain.  Hence, with k joints and m constraints (n = 2k + m states), "
+      "rank [E, B] = rank E = 2k < n: proportional feedback cannot "
       "remove the impulsive modes (not impulse controllable), PD feedback cannot make all "
-      "poles finite (rank [E, B] < n) and not even the 2n allowed ones impulse-free "
+      "poles finite (rank [E, B] < n) and not even the 2k allowed ones impulse-free "
       "(rank [E, B, A S_EB] < n).  Differentiating the constraint gives J δq' = 0, which "
       "ties differential variables: the index stays ≥ 2 under any P or PD state feedback "
       f"(the smallest closed-loop index over 20 random PD gains was "
       f"{fu['random_pd_min_index']}).  The {fu['n_finite']} finite (motion) modes are "
       "R-controllable: the obstruction is entirely at infinity.\n")  # fmt: skip
     a("**Reduced form (index 1).**  The constraint is embedded, λ is fixed by the torques "
-      "through the nonsingular [D L, −Jᵀ]; B = [0; I_n] covers all n dynamic rows, so "
-      "rank [E, B] = n and the form is C-controllable.  Proportional feedback assigns the "
+      "through the nonsingular [D L, −Jᵀ]; the state is (δq¹, δq¹', δλ), n = 2(k − m) + m, "
+      "and B = [0; I_k] (one torque per joint) covers the k dynamic rows while E covers the "
+      "k − m kinematic ones, so rank [E, B] = (k − m) + k = n and the form is C-controllable.  "
+      "Proportional feedback assigns the "
       f"{re_['rank_E']} motion poles (λ stays algebraic, index 1); PD feedback assigns all "
       f"{re_['n_states']}: the derivative of λ in the feedback makes the contact force a "
       "dynamic mode with its own pole.\n")  # fmt: skip

@@ -136,8 +136,8 @@ def check_scaling(A, E, tol, *, atol=None, rtol=None, n=None, svd_E=None, what=N
     head = f"{what}: badly scaled data: " if what else "badly scaled data: "
     warnings.warn(
         head + "; ".join(messages) + ". Balance first (descriptor.balance(sys) for a system, "
-        "descriptor.balance_pencil(A, E, B, C) for the matrices, balance=True for the pencil "
-        "functions), or rescale the units of the states and equations",
+        "descriptor.balance_pencil(A, E, B, C) for the matrices, balance=True of "
+        "pencil_structure and weierstrass), or rescale the units of the states and equations",
         IllConditionedWarning,
         stacklevel=_user_stacklevel(),
     )
