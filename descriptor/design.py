@@ -54,7 +54,7 @@ from ._validation import as_matrix, nonnegative_number
 from .analysis import _infinite_structure, _separate_uncontrollable
 from .exceptions import ArgumentError, IllConditionedWarning, InfeasiblePlacementError
 
-__all__ = ["PlacementDesign", "PDDesign", "place", "place_pd"]
+__all__ = ["PlacementDesign", "PDDesign", "place", "place_pd", "pd_design_from_gains"]
 
 _METHODS = ("auto", "knv", "schur")
 _EIGENVECTORS = ("robust", "any")
@@ -193,7 +193,8 @@ class PDDesign(_Design):
     n_finite, index : int
         Number of finite closed-loop poles and closed-loop index.
     method : str
-        ``"knv"`` (robust eigenvectors) or ``"schur"`` (Varga's Schur method).
+        ``"knv"`` (robust eigenvectors), ``"schur"`` (Varga's Schur method) or ``"given"``
+        (gains from :func:`pd_design_from_gains`).
     eigenvalue_condition : ndarray
         Condition number of each achieved pole (same order as ``poles``).
     eigen_residual, pole_backward_error, pole_error : float
@@ -1033,4 +1034,87 @@ def place_pd(
     mode = _modes(q, n, inf.rank_E)
     return _finish(
         PDDesign, sys, Kp, Kd, p, unc, auto_kept, used, q, 0 if q == n else 1, mode, tol, atol, rtol
+    )
+
+
+def pd_design_from_gains(sys, Kp, Kd, poles, *, atol=None, rtol=None):
+    """The :class:`PDDesign` of given gains: closed loop, achieved poles and diagnostics.
+
+    For gains computed elsewhere (a structured design, a hand calculation, another
+    toolbox), the same verification and diagnostics as :func:`place_pd`: the closed loop
+    ``(E + B Kd) x' = (A - B Kp) x + B v`` as a :class:`DescriptorStateSpace`, its finite
+    poles matched to ``poles``, eigenvalue condition numbers, eigen-residual, rank,
+    condition number and componentwise distance to singularity of ``E + B Kd``.
+
+    Parameters
+    ----------
+    sys : DescriptorStateSpace or control.StateSpace
+        The open-loop system.
+    Kp, Kd : (m, n) array_like
+        Proportional and derivative gains (``u = -Kp x - Kd x' + v``).
+    poles : array_like of complex
+        The poles the gains are meant to assign (a self-conjugate set); the achieved finite
+        poles are matched to them and ``pole_error`` is the largest distance.
+    atol, rtol : float, optional
+        Tolerances of the rank decisions on the closed loop (see :mod:`descriptor._tolerance`).
+
+    Returns
+    -------
+    PDDesign
+        With ``method="given"``.
+
+    Raises
+    ------
+    DimensionError, NonFiniteError, ComplexDataError
+        Gains of the wrong shape or with bad entries.
+    ArgumentError
+        ``sys`` is not a system, or ``poles`` is not a self-conjugate set.
+    InfeasiblePlacementError
+        ``reason="verification_failed"``: the closed loop does not have ``len(poles)``
+        finite poles, or has index above 1 when some poles are infinite.
+
+    Notes
+    -----
+    The closed loop is analysed by the pencil layer's rank decisions, never by
+    thresholding QZ eigenvalues; the diagnostics are those of :class:`PDDesign`.
+
+    References
+    ----------
+    N. J. Higham and D. J. Higham, "Structured backward error and condition of generalized
+    eigenvalue problems", SIAM J. Matrix Anal. Appl. 20 (1998) 493-512 (the condition
+    numbers).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import descriptor as ds
+    >>> sys = ds.dss(np.eye(2), [[0], [-1]], [[1, 0]], 0, [[0, 1], [0, 0]])  # G(s) = s
+    >>> d = ds.place_pd(sys, [-1, -2])
+    >>> again = ds.pd_design_from_gains(sys, d.Kp, d.Kd, [-1, -2])
+    >>> again.method, bool(again.pole_error < 1e-12), again.modes
+    ('given', True, 'all_n')
+    """
+    sys = _system(sys)
+    p = validate_poles(poles)
+    A, B, _, _, E = (np.asarray(M) for M in sys._data())
+    n, m = B.shape
+    Kp = as_matrix(Kp, "Kp", shape=(m, n))
+    Kd = as_matrix(Kd, "Kd", shape=(m, n))
+    tol = rank_tolerance(A - B @ Kp, E + B @ Kd, atol=atol, rtol=rtol)
+    rank_E = numerical_rank(E, tol)
+    return _finish(
+        PDDesign,
+        sys,
+        Kp,
+        Kd,
+        p,
+        np.zeros(0, dtype=complex),
+        False,
+        "given",
+        p.size,
+        0 if p.size == n else 1,
+        _modes(p.size, n, rank_E),
+        tol,
+        atol,
+        rtol,
     )

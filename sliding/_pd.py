@@ -25,10 +25,14 @@ so ``E + B Kd = [[I, 0, 0], [0, D0 L0, J0^T diag(1/p_f)]]`` is nonsingular (``[D
 is, because ``J L = 0`` and ``D > 0``).  Torques ``J^T w`` do not move the robot on the
 manifold (``L^T J^T = 0``) and shift the multiplier by exactly ``-w`` whatever the inertia
 (``-(J D^-1 J^T)^-1 J D^-1 J^T = -I``), so this ``Kd`` acts on the force alone with a
-model-independent gain; ``Kp`` then assigns all poles (:func:`descriptor.place_pd` with
-that ``kd``).  This ``Kd`` alone already puts the force mode at ``p_f``
-(``eig(A, E + B Kd)`` is ``p_f`` and the open-loop motion poles), so the proportional
-force gain ``Kp_lambda`` is left with small coupling terms.
+model-independent gain.  This ``Kd`` alone already puts the force mode at ``p_f``
+(``eig(A, E + B Kd)`` is ``p_f`` and the open-loop motion poles, the force eigenvectors
+the pure multiplier directions), so ``Kp = [K_m, 0]`` has no force column: ``K_m``
+assigns the motion poles on the rows and columns that contain neither ``lambda`` nor
+``lambda'`` (:func:`descriptor.place` on that standard system, with torques along
+``D L`` that do not move the multiplier), and the closed-loop pencil is block triangular
+with exactly the requested motion and force poles, each force pole on a force mode.  The
+gains are verified and diagnosed by :func:`descriptor.pd_design_from_gains`.
 
 ``derivative="toolbox"`` keeps :func:`descriptor.place_pd`'s own choice (``kd="search"``:
 the scale of ``E + B Kd`` that minimises the componentwise relative sensitivity of the
@@ -224,6 +228,34 @@ class ForceMotionPD:
         )
 
 
+def _motion_gain(sys, k, motion_poles, method):
+    """Proportional gain on ``(q1, q1')`` that places the motion poles, the force mode kept.
+
+    The force-rate ``Kd`` acts along ``J^T`` only, and so does the multiplier in the
+    dynamic rows of the reduced form (its ``A[k:, 2k:]``).  With ``N`` an orthonormal basis
+    of the left null space of that block, the kinematic rows and ``N^T`` times the
+    dynamic rows contain neither ``lambda`` nor ``lambda'``: they are a standard system in
+    ``(q1, q1')`` (``E`` block nonsingular), on which :func:`descriptor.place` assigns the
+    motion poles with torques along ``B_dyn^{-1} D L`` (which do not move the multiplier,
+    ``Lambda_u D L = 0``).  With ``Kp = [K_m, 0]`` the closed-loop pencil is block triangular in
+    those rows: its poles are the motion poles and the force poles ``p_f`` of ``Kd``, whose
+    eigenvectors are the pure multiplier directions (``Kp e_lambda = 0``).
+    """
+    import descriptor as ds
+
+    A, B, E = np.asarray(sys.A), np.asarray(sys.B), np.asarray(sys.E)
+    U, sv, _ = np.linalg.svd(A[k:, 2 * k :])
+    rank = int(np.count_nonzero(sv > sv[0] * 1e-12)) if sv.size else 0
+    N = U[:, rank:]
+    # motion torques along B_dyn^-1 D L: they accelerate the manifold coordinates and leave
+    # the multiplier alone (lambda = Lambda_u u with Lambda_u D L = 0)
+    W, _ = np.linalg.qr(np.linalg.solve(B[k:], E[k:, k : 2 * k]))
+    rows = lambda M: np.vstack([M[:k], N.T @ M[k:]])  # noqa: E731 - the row selection
+    Em, Am, Bm = rows(E)[:, : 2 * k], rows(A)[:, : 2 * k], rows(B) @ W
+    motion = ds.dss(Am, Bm, np.zeros((0, 2 * k)), np.zeros((0, W.shape[1])), Em)
+    return W @ np.asarray(ds.place(motion, motion_poles, method=method).K)
+
+
 def _conjugate_groups(poles):
     """Indices of ``poles`` grouped into real singletons and complex-conjugate pairs."""
     scale = 1.0 + float(np.max(np.abs(poles), initial=0.0))
@@ -329,7 +361,8 @@ def design_pd(
     alpha : sequence of float, optional
         The controller's nominal parameters (default: the robot's).
     method : str, optional
-        Passed to :func:`descriptor.place_pd`.
+        Passed to :func:`descriptor.place_pd` (``derivative="toolbox"``) or to
+        :func:`descriptor.place` on the motion rows (``"force_rate"``).
 
     Returns
     -------
@@ -354,8 +387,10 @@ def design_pd(
     -----
     The closed loop ``(E + B Kd) x' = (A - B Kp) x`` is verified by the toolbox (all
     ``2k + m`` poles finite, ``E + B Kd`` nonsingular).  Which achieved pole is a force mode
-    is read off the eigenvectors (``force_poles``, ``motion_poles``): pole placement assigns
-    the set, the eigenvector choice decides which mode takes which pole.
+    is read off the eigenvectors (``force_poles``, ``motion_poles``).  The force-rate design
+    puts each force pole on a force mode by construction (module notes); with
+    ``derivative="toolbox"`` pole placement assigns the set and its eigenvector choice
+    decides which mode takes which pole.
 
     References
     ----------
@@ -406,7 +441,8 @@ def design_pd(
         J0 = robot.jacobian(eq.q)
         Kd = np.zeros((n, 2 * k + m))
         Kd[:, 2 * k :] = J0.T @ np.diag(1.0 / fp.real)
-        design = ds.place_pd(sys, poles, kd=Kd, method=method)
+        Kp = np.hstack([_motion_gain(sys, k, mp, method), np.zeros((n, m))])
+        design = ds.pd_design_from_gains(sys, Kp, Kd, poles)
     else:
         design = ds.place_pd(sys, poles, method=method)
     Kp = np.array(design.Kp)
@@ -483,7 +519,7 @@ def filtered_loop_poles(pd, tau, system=None):
     >>> from sliding import paper, design_pd, filtered_loop_poles
     >>> pd = design_pd(paper.robot(), force=10.0, motion_poles=[-30, -60], force_poles=[-50])
     >>> [round(float(p.real), 2) for p in filtered_loop_poles(pd, 0.04)]   # -1/(0.04 + 0.02)
-    [-16.67, -30.0, -59.97]
+    [-16.67, -30.0, -60.0]
     """
     import descriptor as ds
 
@@ -537,7 +573,7 @@ def sampled_force_loop_gain(pd, tau, alpha=None, robot=None):
     filter's direct term the next reading is ``lambda_k = -Lambda_u (Kp_f + Kd_f / tau)
     lambda_{k-1} + ...``: the sampled loop converges only when the spectral radius of
     ``Lambda_u (Kp_lambda + Kd_lambda / tau)`` is below one.  For the force-rate design
-    (``Kd_lambda = J^T / p_f``, ``Kp_lambda`` small) it is about ``1 / (|p_f| tau)``.  As
+    (``Kd_lambda = J^T / p_f``, ``Kp_lambda = 0``) it is ``1 / (|p_f| tau)``.  As
     ``tau -> inf`` it tends to the spectral radius of ``Lambda_u Kp_lambda``: a design whose
     proportional force gain alone closes that loop with a gain above one (as
     ``derivative="toolbox"`` can) cannot be realized with the last measured force for

@@ -96,7 +96,9 @@ A closed loop that diverges stops with a
 :class:`~sliding.exceptions.SimulationError`) that gives the time, the signal and its size:
 after every sample interval (sampled mode) or step (continuous mode) the joint positions
 and velocities must stay finite and below ``divergence_limit`` (``1e6`` rad, rad/s by
-default), and the torques, multipliers and controller states finite.  An exception inside
+default), the torques and multipliers finite and, in sampled mode, below
+``FORCE_LIMIT_FACTOR * divergence_limit`` (a force loop can diverge without moving the
+robot), and the controller states finite.  An exception inside
 the plant's right-hand side is caught before it reaches the Fortran integrators (which turn
 it into ``ValueError("Function to integrate must not return a tuple")``) and re-raised
 after the interval: an overflow or a ``math domain error`` of the model's equations as a
@@ -562,9 +564,15 @@ def _reraise(exc, t, where):
     raise err from exc
 
 
+#: Torques (N m) and multipliers beyond ``FORCE_LIMIT_FACTOR * divergence_limit`` stop a
+#: sampled run as diverged (1e12 by default).
+FORCE_LIMIT_FACTOR = 1e6
+
+
 def _check_finite_limit(t, limit, **signals):
     """Raise :class:`DivergenceError` if a signal is not finite or, for ``q`` and ``dq``,
-    beyond ``limit`` (``None``: no limit)."""
+    beyond ``limit`` (for ``u`` and ``lambda`` beyond ``FORCE_LIMIT_FACTOR * limit``;
+    ``None``: no limit)."""
     for name, v in signals.items():
         v = np.asarray(v)
         if not v.size:
@@ -584,6 +592,18 @@ def _check_finite_limit(t, limit, **signals):
             raise DivergenceError(
                 f"the closed loop diverged at t = {t:.6g} s: max |{name}| = {big:.3g} {unit} "
                 f"exceeds divergence_limit = {limit:g}",
+                t=t,
+                reason="limit",
+                signal=name,
+                value=big,
+            )
+        if limit is not None and name in ("u", "lambda") and big > FORCE_LIMIT_FACTOR * limit:
+            # a force loop can diverge without moving the robot (torques along J^T only
+            # change the multiplier): torques and multipliers have their own bound
+            raise DivergenceError(
+                f"the closed loop diverged at t = {t:.6g} s: max |{name}| = {big:.3g} "
+                f"exceeds {FORCE_LIMIT_FACTOR:g} * divergence_limit = "
+                f"{FORCE_LIMIT_FACTOR * limit:g}",
                 t=t,
                 reason="limit",
                 signal=name,
@@ -682,7 +702,8 @@ def simulate(
         Continuous mode with an ideal sensor: the force loop has no solution.
     DivergenceError
         The closed loop diverged (a :class:`~sliding.exceptions.SimulationError`): a state,
-        torque or multiplier became NaN or Inf, or a joint passed ``divergence_limit``;
+        torque or multiplier became NaN or Inf, a joint passed ``divergence_limit``, or
+        (sampled mode) a torque or multiplier passed ``FORCE_LIMIT_FACTOR`` times it;
         ``t``, ``signal`` and ``value`` say when and what.
     SimulationError
         The solver failed (``reason="integrator"``), the constrained dynamics became
@@ -964,6 +985,8 @@ def _run_sampled(
         else:  # pragma: no cover - every scipy solver starts with f(t0, y0)
             lam_plus = plant.solve_lists(y0l[:n], y0l[n:n2], ul, t)[n:]
         _record(rec, ref, t, q, dq, lam_plus, lam_meas, u, diag)
+        if limit is not None and max(map(abs, ul + list(lam_plus))) > FORCE_LIMIT_FACTOR * limit:
+            _check_finite_limit(t, limit, u=u, **{"lambda": np.asarray(lam_plus)})
         yl = y.tolist()
         if not math.isfinite(sum(yl)) or (limit is not None and max(map(abs, yl[:n2])) > limit):
             _check_finite_limit(t1, limit, q=y[:n], dq=y[n:n2], **{"sensor state": y[n2:]})

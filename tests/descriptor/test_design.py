@@ -696,3 +696,19 @@ def test_place_refusal_says_when_place_pd_cannot_either():
         ds.place(sys, [])
     with pytest.raises(InfeasiblePlacementError):
         ds.place_pd(sys, [-1.0])
+
+
+def test_pd_design_from_gains_reproduces_place_pd_and_rejects_bad_gains():
+    """Given gains get the diagnostics of place_pd (same poles, same E + B Kd measures);
+    gains of the wrong shape, or whose closed loop keeps an infinite pole, are refused."""
+    sys = trap_system()
+    d = ds.place_pd(sys, [-1.0, -2.0])
+    again = ds.pd_design_from_gains(sys, d.Kp, d.Kd, [-1.0, -2.0])
+    assert again.method == "given" and again.modes == d.modes
+    np.testing.assert_allclose(np.sort(again.poles.real), [-2.0, -1.0], atol=1e-10)
+    assert again.cond_E_cl == pytest.approx(d.cond_E_cl, rel=1e-12)
+    assert again.singularity_distance == pytest.approx(d.singularity_distance, rel=1e-12)
+    with pytest.raises(DimensionError, match="Kp"):
+        ds.pd_design_from_gains(sys, np.zeros((2, 2)), d.Kd, [-1.0, -2.0])
+    with pytest.raises(ds.InfeasiblePlacementError):  # Kd = 0 keeps E singular
+        ds.pd_design_from_gains(sys, d.Kp, np.zeros_like(d.Kd), [-1.0, -2.0])

@@ -328,6 +328,26 @@ def test_design_places_the_poles_on_the_linear_model(pd_design):
     assert np.real(pd_design.force_poles[0]) == pytest.approx(-50.0, abs=1e-6)
 
 
+@pytest.mark.parametrize("force_pole", [-10.0, -50.0, -100.0])
+def test_force_pole_lands_on_the_force_mode(paper_robot, force_pole):
+    """The force-rate design keeps the requested force pole on the contact-force mode for
+    any pole order (a new-user review found -10 assigned to a motion mode): Kp has no
+    multiplier column, so e_lambda stays the eigenvector at p_f (constructed exactly:
+    (p_f (E + B Kd) - A) e_lambda = 0 by the choice of Kd)."""
+    pd = design_pd(paper_robot, force=10.0, motion_poles=[-30, -60], force_poles=[force_pole])
+    k = pd.k
+    np.testing.assert_array_equal(pd.Kp[:, 2 * k :], 0.0)
+    np.testing.assert_allclose(pd.force_poles, [force_pole], atol=_tolerance(pd))
+    np.testing.assert_allclose(np.sort(pd.motion_poles.real), [-60.0, -30.0],
+                               atol=_tolerance(pd))  # fmt: skip
+    sys = pd.system
+    A, B, E = np.asarray(sys.A), np.asarray(sys.B), np.asarray(sys.E)
+    e = np.zeros(A.shape[0])
+    e[2 * k] = 1.0
+    r = (force_pole * (E + B @ pd.Kd) - (A - B @ pd.Kp)) @ e
+    assert np.linalg.norm(r) <= 1e-12 * (np.linalg.norm(A) + abs(force_pole) * np.linalg.norm(E))
+
+
 def test_complex_motion_pair_is_not_split(paper_robot):
     """A conjugate pair of motion poles stays together: the contact force is real, so the
     force mode is the real pole (found by a new-user review: the pair's equal shares once
@@ -419,7 +439,9 @@ def test_sampled_force_loop_diverges_exactly_when_its_gain_exceeds_one(
     DiJt = np.linalg.solve(D, J.T)
     Lu = -np.linalg.solve(J @ DiJt, DiJt.T)
     static = np.max(np.abs(np.linalg.eigvals(Lu @ d.Kp[:, 2 * d.k :])))
-    assert sampled_force_loop_gain(d, 1e6) == pytest.approx(static, rel=1e-4, abs=1e-8)
+    # rho(Lu (Kp_l + Kd_l / tau)) differs from rho(Lu Kp_l) by at most ||Lu Kd_l|| / tau
+    slack = np.linalg.norm(Lu @ d.Kd[:, 2 * d.k :], 2) / 1e6
+    assert sampled_force_loop_gain(d, 1e6) == pytest.approx(static, rel=1e-4, abs=slack + 1e-12)
     tau = 0.04
     gain = sampled_force_loop_gain(d, tau)
     assert abs(gain - 1.0) > 0.2  # away from the boundary, so the test can decide
