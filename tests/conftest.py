@@ -15,9 +15,13 @@ from hypothesis import HealthCheck, settings
 
 matplotlib.use("Agg")
 
+# The default profile (the test command, CI) is derandomized: the same 100 examples per
+# property on every machine, so a failure is reproducible; the heavy profile explores
+# fresh random examples (``pytest --heavy``).
 settings.register_profile(
     "default",
     max_examples=100,
+    derandomize=True,
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow],
     print_blob=True,
