@@ -53,6 +53,7 @@ from ._tolerance import EPS, default_rtol, numerical_rank, rank_tolerance
 from ._validation import as_matrix, nonnegative_number
 from .analysis import _infinite_structure, _separate_uncontrollable
 from .exceptions import ArgumentError, IllConditionedWarning, InfeasiblePlacementError
+from .system import _as_descriptor
 
 __all__ = ["PlacementDesign", "PDDesign", "place", "place_pd", "pd_design_from_gains"]
 
@@ -230,20 +231,6 @@ class PDDesign(_Design):
 # ------------------------------------------------------------------------------------------
 # input handling
 # ------------------------------------------------------------------------------------------
-
-
-def _system(sys):
-    from control import StateSpace
-
-    from .system import DescriptorStateSpace, dss
-
-    if isinstance(sys, StateSpace) and not isinstance(sys, DescriptorStateSpace):
-        sys = dss(sys)
-    if not isinstance(sys, DescriptorStateSpace):
-        raise ArgumentError(
-            f"a DescriptorStateSpace (or control.StateSpace) is required, got {type(sys).__name__}"
-        )
-    return sys
 
 
 def _check_options(method, eigenvectors, maxiter, weight):
@@ -595,7 +582,7 @@ def place(
 
     Parameters
     ----------
-    sys : DescriptorStateSpace or control.StateSpace
+    sys : DescriptorStateSpace, control.StateSpace or control.TransferFunction
         The system (continuous or discrete time; the algebra is the same).
     poles : array_like of complex
         ``rank E`` requested poles, a self-conjugate set (within a relative ``sqrt(eps)``:
@@ -717,7 +704,7 @@ def place(
     ...     print(exc.reason)
     wrong_number_of_poles
     """
-    sys = _system(sys)
+    sys = _as_descriptor(sys, "place")
     weight = _check_options(method, eigenvectors, maxiter, weight)
     p = validate_poles(poles)
     A, B, _, _, E = (np.asarray(M) for M in sys._data())
@@ -777,7 +764,7 @@ def place_pd(
 
     Parameters
     ----------
-    sys : DescriptorStateSpace or control.StateSpace
+    sys : DescriptorStateSpace, control.StateSpace or control.TransferFunction
         The system (continuous or discrete time).
     poles : array_like of complex
         ``n`` (or ``q = rank [E, B]`` when ``q < n``) requested poles, a self-conjugate
@@ -929,7 +916,7 @@ def place_pd(
     >>> sorted(d.poles.real.round(8).tolist()), d.modes, d.rank_E_cl
     ([-2.0, -1.0], 'all_n', 2)
     """
-    sys = _system(sys)
+    sys = _as_descriptor(sys, "place_pd")
     weight = _check_options(method, eigenvectors, maxiter, weight)
     singularity_weight = nonnegative_number(singularity_weight, "singularity_weight")
     p = validate_poles(poles)
@@ -1048,7 +1035,7 @@ def pd_design_from_gains(sys, Kp, Kd, poles, *, atol=None, rtol=None):
 
     Parameters
     ----------
-    sys : DescriptorStateSpace or control.StateSpace
+    sys : DescriptorStateSpace, control.StateSpace or control.TransferFunction
         The open-loop system.
     Kp, Kd : (m, n) array_like
         Proportional and derivative gains (``u = -Kp x - Kd x' + v``).
@@ -1094,13 +1081,13 @@ def pd_design_from_gains(sys, Kp, Kd, poles, *, atol=None, rtol=None):
     >>> again.method, bool(again.pole_error < 1e-12), again.modes
     ('given', True, 'all_n')
     """
-    sys = _system(sys)
+    sys = _as_descriptor(sys, "pd_design_from_gains")
     p = validate_poles(poles)
     A, B, _, _, E = (np.asarray(M) for M in sys._data())
     n, m = B.shape
     Kp = as_matrix(Kp, "Kp", shape=(m, n))
     Kd = as_matrix(Kd, "Kd", shape=(m, n))
-    tol = rank_tolerance(A - B @ Kp, E + B @ Kd, atol=atol, rtol=rtol)
+    tol = rank_tolerance(A, E, B, atol=atol, rtol=rtol)  # the design problem's threshold
     rank_E = numerical_rank(E, tol)
     return _finish(
         PDDesign,

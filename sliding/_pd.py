@@ -244,9 +244,10 @@ def _motion_gain(sys, k, motion_poles, method):
     import descriptor as ds
 
     A, B, E = np.asarray(sys.A), np.asarray(sys.B), np.asarray(sys.E)
-    U, sv, _ = np.linalg.svd(A[k:, 2 * k :])
-    rank = int(np.count_nonzero(sv > sv[0] * 1e-12)) if sv.size else 0
-    N = U[:, rank:]
+    m = A.shape[1] - 2 * k
+    # the multiplier block J^T has full column rank m (J2 is nonsingular, checked by the
+    # model's partition): its left null space is the trailing left singular vectors
+    N = np.linalg.svd(A[k:, 2 * k :])[0][:, m:]
     # motion torques along B_dyn^-1 D L: they accelerate the manifold coordinates and leave
     # the multiplier alone (lambda = Lambda_u u with Lambda_u D L = 0)
     W, _ = np.linalg.qr(np.linalg.solve(B[k:], E[k:, k : 2 * k]))

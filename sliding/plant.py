@@ -587,28 +587,30 @@ def _check_finite_limit(t, limit, **signals):
                 signal=name,
                 value=big,
             )
-        if limit is not None and name in ("q", "dq") and big > limit:
-            unit = "rad" if name == "q" else "rad/s"
+        if limit is None or name not in _LIMITED:
+            continue
+        # a force loop can diverge without moving the robot (torques along J^T only change
+        # the multiplier): torques and multipliers have their own, larger bound
+        unit, factor = _LIMITED[name]
+        if big > factor * limit:
+            bound = "divergence_limit" if factor == 1.0 else f"{factor:g} * divergence_limit"
             raise DivergenceError(
-                f"the closed loop diverged at t = {t:.6g} s: max |{name}| = {big:.3g} {unit} "
-                f"exceeds divergence_limit = {limit:g}",
+                f"the closed loop diverged at t = {t:.6g} s: max |{name}| = {big:.3g}{unit} "
+                f"exceeds {bound} = {factor * limit:g}",
                 t=t,
                 reason="limit",
                 signal=name,
                 value=big,
             )
-        if limit is not None and name in ("u", "lambda") and big > FORCE_LIMIT_FACTOR * limit:
-            # a force loop can diverge without moving the robot (torques along J^T only
-            # change the multiplier): torques and multipliers have their own bound
-            raise DivergenceError(
-                f"the closed loop diverged at t = {t:.6g} s: max |{name}| = {big:.3g} "
-                f"exceeds {FORCE_LIMIT_FACTOR:g} * divergence_limit = "
-                f"{FORCE_LIMIT_FACTOR * limit:g}",
-                t=t,
-                reason="limit",
-                signal=name,
-                value=big,
-            )
+
+
+#: The signals with a divergence bound: unit in messages, multiple of ``divergence_limit``.
+_LIMITED = {
+    "q": (" rad", 1.0),
+    "dq": (" rad/s", 1.0),
+    "u": ("", FORCE_LIMIT_FACTOR),
+    "lambda": ("", FORCE_LIMIT_FACTOR),
+}
 
 
 def _check_controller(controller, n):

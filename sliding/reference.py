@@ -123,7 +123,7 @@ class Reference:
             self._lam_const = None
         else:
             lam_c = as_vector(lam, m, "lam")
-            self._lam = lambda t, _v=lam_c: _v
+            self._lam = None
             lam_c.setflags(write=False)  # shared by every ReferencePoint
             self._lam_const = lam_c  # validated once here, not at every call
         if guess is None:
