@@ -23,10 +23,10 @@ Conventions
 -----------
 Pencils are written ``sE - A``.  Feedback is ``u = -Kp x - Kd x' + v`` (python-control's
 sign), so the closed loop is ``(E + B Kd) x' = (A - B Kp) x + B v``.  All rank decisions
-follow the tolerance policy documented in :mod:`descriptor._tolerance`.
+follow the tolerance policy documented in :mod:`descriptor.tolerance`.
 """
 
-from . import exceptions
+from . import exceptions, tolerance
 from .analysis import *  # noqa: F403
 from .analysis import __all__ as _analysis_all
 from .convert import *  # noqa: F403
@@ -51,6 +51,7 @@ __version__ = "0.1.0"
 
 __all__ = [
     "exceptions",
+    "tolerance",
     *_exceptions_all,
     *_pencil_all,
     *_system_all,

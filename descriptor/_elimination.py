@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._tolerance import svd, svd_values
+from .tolerance import svd, svd_values
 
 __all__ = ["Index1Elimination", "eliminate_index1"]
 

@@ -27,9 +27,9 @@ import numpy as np
 import scipy.linalg as sla
 
 from ._elimination import eliminate_index1
-from ._tolerance import EPS, default_rtol, rank_tolerance, svd
 from .exceptions import InconsistentInitialStateError, InputDerivativeError
 from .pencil._scaling import check_scaling
+from .tolerance import EPS, default_rtol, rank_tolerance, svd
 
 __all__ = [
     "Decoupled",

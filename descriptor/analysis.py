@@ -31,7 +31,7 @@ what Cobb and Dai call *impulse controllability*.
 
 Tolerances
 ----------
-Every rank decision follows :mod:`descriptor._tolerance`: one threshold per problem,
+Every rank decision follows :mod:`descriptor.tolerance`: one threshold per problem,
 ``tol = max(atol, rtol * max_k ||M_k||_1)`` over the data ``M_k`` the decided quantity
 depends on, reused by every sub-step:
 
@@ -77,7 +77,6 @@ import numpy as np
 import scipy.linalg as sla
 
 from ._elimination import eliminate_index1
-from ._tolerance import EPS, left_null_space, null_space, numerical_rank, rank_tolerance, svd
 from ._validation import nonnegative_number
 from .exceptions import IllPosedError, SingularPencilError
 from .pencil import (
@@ -93,6 +92,7 @@ from .pencil._scaling import check_scaling
 from .pencil._staircase import count_above, svd_full
 from .pencil.weierstrass import _real_qz
 from .system import _as_descriptor
+from .tolerance import EPS, left_null_space, null_space, numerical_rank, rank_tolerance, svd
 
 __all__ = [
     "structure",
@@ -899,7 +899,7 @@ def structure(sys, *, atol=None, rtol=None):
     sys : DescriptorStateSpace
         The system (a ``control.StateSpace`` or ``TransferFunction`` is converted).
     atol, rtol : float, optional
-        Tolerances of the rank decisions on ``A, E`` (see :mod:`descriptor._tolerance`).
+        Tolerances of the rank decisions on ``A, E`` (see :mod:`descriptor.tolerance`).
 
     Returns
     -------

@@ -48,7 +48,6 @@ import numpy as np
 import scipy.linalg as sla
 from control import StateSpace, TransferFunction, ss, tf
 
-from ._tolerance import svd
 from .analysis import DECISION_MARGIN, SIGNIFICANCE, _polynomial_part
 from .exceptions import (
     ArgumentError,
@@ -59,6 +58,7 @@ from .exceptions import (
 )
 from .interconnect import _blkdiag
 from .system import DescriptorStateSpace, _as_descriptor, _converted_names
+from .tolerance import svd
 
 __all__ = ["tf_to_dss", "to_ss", "to_tf"]
 
@@ -294,7 +294,7 @@ def to_ss(sys, *, atol=None, rtol=None):
     ----------
     sys : DescriptorStateSpace
     atol, rtol : float, optional
-        Rank tolerances (see :mod:`descriptor._tolerance`): one threshold
+        Rank tolerances (see :mod:`descriptor.tolerance`): one threshold
         ``max(atol, rtol * max ||M||_1)`` over ``A, E`` and ``B, C`` scaled by powers of two
         to the norm of ``(A, E)``, for every rank decision.
 

@@ -49,11 +49,11 @@ from ._placement._poles import (
     validate_poles,
 )
 from ._placement._schur import SchurBreakdown, schur_place
-from ._tolerance import EPS, default_rtol, numerical_rank, rank_tolerance
 from ._validation import as_matrix, nonnegative_number
 from .analysis import _infinite_structure, _separate_uncontrollable
 from .exceptions import ArgumentError, IllConditionedWarning, InfeasiblePlacementError
 from .system import _as_descriptor
+from .tolerance import EPS, default_rtol, numerical_rank, rank_tolerance
 
 __all__ = ["PlacementDesign", "PDDesign", "place", "place_pd", "pd_design_from_gains"]
 
@@ -602,7 +602,7 @@ def place(
         Weight of ``log ||K||`` against the log of the largest eigenvalue condition number
         in the choice of the algebraic gain (default 1; 0 ignores the gain size).
     atol, rtol : float, optional
-        Tolerances of all rank decisions (see :mod:`descriptor._tolerance`); the data of
+        Tolerances of all rank decisions (see :mod:`descriptor.tolerance`); the data of
         the problem are ``A``, ``E`` and ``B``.  The closed loop is verified with the same
         ``atol, rtol`` on its own data.
 
@@ -1043,7 +1043,7 @@ def pd_design_from_gains(sys, Kp, Kd, poles, *, atol=None, rtol=None):
         The poles the gains are meant to assign (a self-conjugate set); the achieved finite
         poles are matched to them and ``pole_error`` is the largest distance.
     atol, rtol : float, optional
-        Tolerances of the rank decisions on the closed loop (see :mod:`descriptor._tolerance`).
+        Tolerances of the rank decisions on the closed loop (see :mod:`descriptor.tolerance`).
 
     Returns
     -------

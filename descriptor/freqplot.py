@@ -162,7 +162,7 @@ def nyquist_plot(data, omega=None, **kwargs):
     Notes
     -----
     Properness is decided by :func:`~descriptor.to_ss` with the default tolerances of the
-    tolerance policy (:mod:`descriptor._tolerance`).  The encirclement count is that of
+    tolerance policy (:mod:`descriptor.tolerance`).  The encirclement count is that of
     python-control: the number of clockwise encirclements of ``-1`` by the curve ``L(s)``
     along the Nyquist contour, with ``Z = N + P`` closed-loop poles in the right half plane
     for negative unit feedback.

@@ -475,7 +475,7 @@ def feedback(sys1, sys2=1, sign=-1, *, atol=None, rtol=None, **names):
     atol, rtol : float, optional
         Tolerances of the well-posedness (regularity) test of the closed-loop pencil: one
         threshold ``max(atol, rtol * max(||A||_1, ||E||_1))`` of that pencil (see
-        :mod:`descriptor._tolerance`).
+        :mod:`descriptor.tolerance`).
     inputs, outputs, states, name : optional
         Names for the result.
 

@@ -38,7 +38,6 @@ from control import config
 from control.lti import LTI
 
 from . import _compat
-from ._tolerance import default_rtol, rank_tolerance
 from ._validation import as_matrix, is_scalar
 from .exceptions import (
     ArgumentError,
@@ -48,6 +47,7 @@ from .exceptions import (
     SlycotError,
     UnsupportedOperationError,
 )
+from .tolerance import default_rtol, rank_tolerance
 
 __all__ = ["DescriptorStateSpace", "dss", "balance"]
 
@@ -227,7 +227,7 @@ class DescriptorStateSpace(LTI):
     repr_format : str, optional
         ``'info'``, ``'eval'`` or ``'latex'`` (see ``control.iosys_repr``).
     atol, rtol : float, optional
-        Tolerances of the regularity test (see :mod:`descriptor._tolerance`).
+        Tolerances of the regularity test (see :mod:`descriptor.tolerance`).
 
     Attributes
     ----------
@@ -629,7 +629,7 @@ class DescriptorStateSpace(LTI):
         Parameters
         ----------
         atol, rtol : float, optional
-            Rank tolerance (see :mod:`descriptor._tolerance`); converted to AG08BD's
+            Rank tolerance (see :mod:`descriptor.tolerance`); converted to AG08BD's
             relative tolerance ``tol / max_k ||M_k||_1`` over the data ``A, E, B, C, D``.
 
         Returns
@@ -1025,7 +1025,7 @@ def dss(
     Notes
     -----
     Regularity is decided once, at the threshold ``max(atol, rtol * max(||A||_1,
-    ||E||_1))`` of the tolerance policy (:mod:`descriptor._tolerance`), as described in
+    ||E||_1))`` of the tolerance policy (:mod:`descriptor.tolerance`), as described in
     :class:`DescriptorStateSpace`; conversions of ``StateSpace`` and ``TransferFunction``
     objects are regular by construction and are not tested.
 

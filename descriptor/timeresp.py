@@ -772,7 +772,7 @@ def forced_response(
         rank tolerance (``100 n eps`` by default) and ``cond(Q)`` the condition number of the
         decoupling transformation: the rounding level of ``x(T[0]+)``.
     atol, rtol : float, optional
-        Tolerances of the rank decisions (see :mod:`descriptor._tolerance`).
+        Tolerances of the rank decisions (see :mod:`descriptor.tolerance`).
 
     Returns
     -------
@@ -1391,7 +1391,7 @@ def consistent_initial_state(
         Threshold on ``||x(0+) - x0||_2`` (see :func:`forced_response`).
     atol, rtol : float, optional
         Tolerances of the rank decisions of the slow/fast decoupling (one threshold for
-        the pencil, see :mod:`descriptor._tolerance`).
+        the pencil, see :mod:`descriptor.tolerance`).
 
     Returns
     -------

@@ -1,7 +1,7 @@
 """Small numerical helpers shared by :mod:`sliding` (not public).
 
 The rank threshold follows the tolerance policy of the toolbox (documented in
-:mod:`descriptor._tolerance`): one threshold ``max(atol, rtol * ||M||_1)`` per problem,
+:mod:`descriptor.tolerance`): one threshold ``max(atol, rtol * ||M||_1)`` per problem,
 ``atol = 0`` and ``rtol = 10 * n * eps`` by default, ``rtol = 0`` when only ``atol`` is
 given.  It is re-implemented here because :mod:`sliding` uses :mod:`descriptor` only
 through its public API.

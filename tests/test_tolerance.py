@@ -1,10 +1,10 @@
-"""Tests of the tolerance policy (descriptor._tolerance)."""
+"""Tests of the tolerance policy (descriptor.tolerance)."""
 
 import numpy as np
 import pytest
 
-from descriptor._tolerance import EPS, default_rtol, numerical_rank, rank_tolerance
 from descriptor.exceptions import ArgumentError
+from descriptor.tolerance import EPS, default_rtol, numerical_rank, rank_tolerance
 
 
 def test_default_is_relative_to_largest_one_norm():

@@ -3,10 +3,10 @@
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from .._tolerance import EPS
 from .._validation import as_matrix
 from ..analysis import _fmt_values
 from ..exceptions import DimensionError, InfeasiblePlacementError
+from ..tolerance import EPS
 
 __all__: list[str] = []
 

@@ -22,7 +22,7 @@ import numpy as np
 import scipy.linalg as sla
 from scipy.linalg import lapack
 
-from .._tolerance import EPS
+from ..tolerance import EPS
 
 __all__: list[str] = []
 

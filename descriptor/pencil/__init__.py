@@ -20,7 +20,7 @@ function                                  computes
 ========================================  ===============================================
 
 This subpackage never imports the system layer.  Every rank decision uses one threshold per
-problem (:mod:`descriptor._tolerance`).
+problem (:mod:`descriptor.tolerance`).
 """
 
 from .balance import balance_pencil

@@ -1,6 +1,6 @@
 """Scaling diagnosis of the rank threshold of a pencil ``sE - A`` (private).
 
-The tolerance policy (:mod:`descriptor._tolerance`) uses one threshold for a problem,
+The tolerance policy (:mod:`descriptor.tolerance`) uses one threshold for a problem,
 ``tol = max(atol, rtol * max_k ||M_k||_1)``.  When ``E`` is tiny compared with ``A`` (units of
 the states or equations far apart, e.g. henries and farads), this threshold can exceed
 singular values of ``E`` that are far above the rounding level of ``E`` itself: the pencil
@@ -26,8 +26,8 @@ import warnings
 
 import numpy as np
 
-from .._tolerance import default_rtol, svd, svd_values
 from ..exceptions import IllConditionedWarning
+from ..tolerance import default_rtol, svd, svd_values
 
 __all__: list[str] = []
 

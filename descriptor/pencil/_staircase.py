@@ -2,7 +2,7 @@
 
 Everything here works on raw float arrays that the public functions have validated, with one
 absolute rank threshold ``tol`` computed once for the whole problem by
-:func:`descriptor._tolerance.rank_tolerance`.
+:func:`descriptor.tolerance.rank_tolerance`.
 
 The reduction (Van Dooren 1979; Beelen and Van Dooren 1988) has three stages.
 
@@ -43,7 +43,7 @@ import scipy.linalg as sla
 from scipy.linalg.blas import drot
 from scipy.linalg.lapack import dgeqrf, dlartg, dormqr, dormrz, dtzrzf
 
-from .._tolerance import svd, svd_values  # noqa: F401 - re-exported to the pencil modules
+from ..tolerance import svd, svd_values  # noqa: F401 - re-exported to the pencil modules
 
 __all__: list[str] = []
 

@@ -3,7 +3,7 @@
 These are the elementary steps of every staircase algorithm (controllability and
 observability staircases, null-space bases of ``E``, the reductions of this subpackage).
 They take the absolute threshold ``tol`` of the *whole* problem, computed once by
-:func:`descriptor._tolerance.rank_tolerance`; they never derive a threshold from the block
+:func:`descriptor.tolerance.rank_tolerance`; they never derive a threshold from the block
 they are given.
 """
 
@@ -35,7 +35,7 @@ def row_compression(M, *, tol):
         The matrix to compress.
     tol : float
         Absolute threshold: singular values ``> tol`` count (use the threshold of the whole
-        problem, from :func:`descriptor._tolerance.rank_tolerance`).
+        problem, from :func:`descriptor.tolerance.rank_tolerance`).
 
     Returns
     -------

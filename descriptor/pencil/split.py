@@ -4,9 +4,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._tolerance import rank_tolerance
 from .._validation import as_square_pencil
 from ..exceptions import ArgumentError, SingularPencilError
+from ..tolerance import rank_tolerance
 from ._scaling import check_scaling
 from ._staircase import infinite_divisors_from, reduce_pencil, right_indices_from
 

@@ -13,7 +13,7 @@ the block diagonal sum of
 These numbers are invariant under strict equivalence ``(A, E) -> (U A V, U E V)``; they are
 computed here from an orthogonal staircase reduction in which every rank decision compares
 singular values with one threshold for the whole problem
-(:func:`descriptor._tolerance.rank_tolerance`).  QZ is used only on the regular finite part,
+(:func:`descriptor.tolerance.rank_tolerance`).  QZ is used only on the regular finite part,
 so infinite eigenvalues are never counted by thresholding ``beta``.
 """
 
@@ -23,9 +23,9 @@ import numpy as np
 import scipy.linalg as sla
 from numpy.linalg import LinAlgError
 
-from .._tolerance import rank_tolerance
 from .._validation import as_pencil
 from ..exceptions import ArgumentError, NonFiniteError
+from ..tolerance import rank_tolerance
 from . import _slicot
 from ._scaling import check_scaling
 from ._staircase import (
@@ -412,7 +412,7 @@ def pencil_structure(A, E, *, atol=None, rtol=None, balance=False, method="stair
     atol, rtol : float, optional
         Absolute and relative tolerance of the rank decisions; one threshold
         ``tol = max(atol, rtol * max(||A||_1, ||E||_1))`` is used for every decision (see
-        :mod:`descriptor._tolerance`).
+        :mod:`descriptor.tolerance`).
     balance : bool, optional
         Scale the pencil first by SLICOT TG01AD (:func:`balance_pencil`); the structure is
         invariant under the diagonal scaling, and the tolerance is computed on the scaled
