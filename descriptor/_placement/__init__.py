@@ -15,13 +15,19 @@ Modules
 ``_diagnostics``
     Verification of a closed loop by the pencil layer's rank decisions, eigenvalue
     condition numbers and backward errors.
+``_cores``
+    The proportional and the proportional-plus-derivative gain computations on the
+    controllable part, assembled from the modules above.
+
+Each module lists in ``__all__`` the names the others and :mod:`descriptor.design` use.
 
 Feasibility (the uncontrollable finite modes and the controllable part, ranks at
 infinity, impulse controllability, the PD index-one condition) is decided by the private
 helpers of :mod:`descriptor.analysis`, the computations behind
 :func:`descriptor.controllability_report`.
 
-Nothing here is public API; :mod:`descriptor.design` documents the algorithms.
+Nothing here is public API; :mod:`descriptor.design` (``placement.py``, ``pd.py``)
+documents the algorithms.
 """
 
 __all__: list[str] = []

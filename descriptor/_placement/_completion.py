@@ -67,7 +67,15 @@ from scipy.optimize import minimize_scalar
 
 from ._knv import real_lambda
 
-__all__: list[str] = []
+__all__ = [
+    "AlgebraicPart",
+    "derivative_gain_index_one",
+    "derivative_gain_structural",
+    "p_gains",
+    "pd_gains",
+    "singularity_ratio",
+    "svd_split",
+]
 
 #: Half-width (in decades) of the search interval of the free scale around the range of
 #: the singular values of the fixed rows.

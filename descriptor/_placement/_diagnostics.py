@@ -27,7 +27,7 @@ from ..exceptions import InfeasiblePlacementError, SingularPencilError
 from ..pencil import finite_infinite_split
 from ._poles import match
 
-__all__: list[str] = []
+__all__ = ["analyse"]
 
 
 @dataclass(frozen=True)

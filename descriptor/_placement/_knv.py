@@ -26,7 +26,7 @@ of the better of the two onto ``S(lambda)``.  All of this works on the real repr
 import numpy as np
 import scipy.linalg as sla
 
-__all__: list[str] = []
+__all__ = ["admissible_basis", "knv", "real_lambda"]
 
 
 def admissible_basis(A, E, U2, lam, dim):

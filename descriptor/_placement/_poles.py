@@ -8,7 +8,16 @@ from ..analysis import _fmt_values
 from ..exceptions import DimensionError, InfeasiblePlacementError
 from ..tolerance import EPS
 
-__all__: list[str] = []
+__all__ = [
+    "CONJ_TOL",
+    "blocks_to_poles",
+    "fmt_poles",
+    "match",
+    "max_multiplicity",
+    "pole_blocks",
+    "split_kept",
+    "validate_poles",
+]
 
 #: Relative tolerance of the self-conjugacy test and of pole multiplicities: a pole ``p``
 #: with ``|Im p| <= CONJ_TOL * max(1, |p|)`` is real, and ``p``, ``q`` form a conjugate pair

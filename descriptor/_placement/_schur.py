@@ -24,7 +24,7 @@ from scipy.linalg import lapack
 
 from ..tolerance import EPS
 
-__all__: list[str] = []
+__all__ = ["SchurBreakdown", "schur_place"]
 
 
 class SchurBreakdown(Exception):

@@ -23,7 +23,7 @@ import pytest
 import sympy as sp
 
 import descriptor as ds
-import descriptor.design as design_module
+import descriptor._placement._cores as placement_cores
 from descriptor.exceptions import (
     ArgumentError,
     DimensionError,
@@ -193,7 +193,7 @@ def test_verification_rejects_the_trap(monkeypatch):
     def trap_gains(*args, **kwargs):
         return np.array([[0.0, 1.0]]), np.zeros((1, 2))
 
-    monkeypatch.setattr(design_module, "pd_gains", trap_gains)
+    monkeypatch.setattr(placement_cores, "pd_gains", trap_gains)
     with pytest.raises(InfeasiblePlacementError, match="singular") as info:
         ds.place_pd(trap_system(), [-1.0, -2.0], method="knv")
     assert info.value.reason == "verification_failed"

@@ -1,0 +1,261 @@
+"""The design problem shared by :func:`~descriptor.place`, :func:`~descriptor.place_pd` and
+:func:`~descriptor.pd_design_from_gains`: option checks, feasibility, and the verification
+that turns gains into a design object.
+
+Every design ends in :func:`finish`, which verifies the closed loop by the pencil layer's
+rank decisions (:func:`descriptor._placement._diagnostics.analyse`) against the
+:class:`DesignProblem` (number of finite poles and index designed) and builds the
+:class:`~descriptor.PlacementDesign` or :class:`~descriptor.PDDesign`.
+"""
+
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg as sla
+
+from .._placement._completion import singularity_ratio
+from .._placement._diagnostics import analyse
+from .._placement._poles import CONJ_TOL, fmt_poles, split_kept, validate_poles
+from .._validation import nonnegative_number
+from ..analysis import _infinite_structure, _separate_uncontrollable
+from ..exceptions import ArgumentError, IllConditionedWarning, InfeasiblePlacementError
+from ..tolerance import EPS, rank_tolerance
+from .results import PDDesign, PlacementDesign
+
+__all__ = [
+    "DesignProblem",
+    "check_options",
+    "feasibility",
+    "poles_to_place",
+    "mode_name",
+    "finish",
+]
+
+_METHODS = ("auto", "knv", "schur")
+_EIGENVECTORS = ("robust", "any")
+_FEEDBACKS = ("proportional", "pd")
+
+
+def _read_only(M, dtype=float):
+    a = np.array(M, dtype=dtype)
+    a.setflags(write=False)
+    return a
+
+
+@dataclass(frozen=True, eq=False)
+class DesignProblem:
+    """What a design was asked to achieve, checked by :func:`finish`.
+
+    Attributes
+    ----------
+    sys : DescriptorStateSpace
+        The open-loop system.
+    feedback : {"proportional", "pd"}
+        ``u = -K x + v`` (a :class:`~descriptor.PlacementDesign`) or
+        ``u = -Kp x - Kd x' + v`` (a :class:`~descriptor.PDDesign`).
+    requested : ndarray of complex
+        The validated requested poles.
+    uncontrollable : ndarray of complex
+        The uncontrollable finite eigenvalues of the system.
+    auto_kept : bool
+        Whether ``uncontrollable`` were left out of the request and are kept automatically
+        (the achieved poles are then matched to ``requested`` followed by them).
+    n_finite, max_index : int
+        The designed number of finite closed-loop poles and the largest admissible
+        closed-loop index.
+    modes : str
+        ``"all_n"``, ``"finite_and_dynamic"`` or ``"rank_EB"`` (see :func:`mode_name`).
+    tol : float
+        The rank threshold of the design problem.
+    atol, rtol : float or None
+        The user's tolerances, applied again to the closed loop's own data.
+    """
+
+    sys: object = field(repr=False)
+    feedback: str
+    requested: np.ndarray
+    uncontrollable: np.ndarray
+    auto_kept: bool
+    n_finite: int
+    max_index: int
+    modes: str
+    tol: float
+    atol: object = None
+    rtol: object = None
+
+    def __post_init__(self):
+        if self.feedback not in _FEEDBACKS:
+            raise ValueError(f"feedback must be one of {_FEEDBACKS}, got {self.feedback!r}")
+
+    @property
+    def target(self):
+        """The poles the achieved ones are matched to."""
+        if self.auto_kept:
+            return np.concatenate([self.requested, self.uncontrollable])
+        return self.requested
+
+
+def check_options(method, eigenvectors, maxiter, weight):
+    """Check the options shared by :func:`~descriptor.place` and :func:`~descriptor.place_pd`;
+    the validated ``weight``."""
+    if method not in _METHODS:
+        raise ArgumentError(f"method must be one of {_METHODS}, got {method!r}")
+    if eigenvectors not in _EIGENVECTORS:
+        raise ArgumentError(f"eigenvectors must be one of {_EIGENVECTORS}, got {eigenvectors!r}")
+    if not isinstance(maxiter, (int, np.integer)) or isinstance(maxiter, bool) or maxiter < 0:
+        raise ArgumentError(f"maxiter must be an integer >= 0, got {maxiter!r}")
+    return nonnegative_number(weight, "weight")
+
+
+def poles_to_place(p, N, unc, what):
+    """The poles to assign on the controllable part (uncontrollable policy)."""
+    nu = unc.size
+    if p.size == N:
+        to_place, missing = split_kept(p, unc)
+        if missing.size:
+            raise InfeasiblePlacementError(
+                f"the system has the uncontrollable finite eigenvalues {fmt_poles(unc)}, "
+                f"which no feedback can move, and the requested poles do not include "
+                f"{fmt_poles(missing)}; include them in the request to keep them, or request "
+                f"only the {N - nu} controllable poles",
+                reason="not_r_controllable",
+                uncontrollable=unc,
+            )
+        return validate_poles(to_place), False
+    if nu and p.size == N - nu:
+        return p, True
+    expected = f"{N}" if not nu else f"{N} (or {N - nu}, the uncontrollable {fmt_poles(unc)} kept)"
+    raise InfeasiblePlacementError(
+        f"{p.size} poles requested, but {what} assigns exactly {expected}",
+        reason="wrong_number_of_poles",
+        uncontrollable=unc,
+    )
+
+
+def feasibility(A, E, B, atol, rtol):
+    """``(tol, separation, infinite structure)`` of ``(A, E, B)``: the computations of
+    :func:`descriptor.controllability_report` (one threshold for the whole problem)."""
+    tol = rank_tolerance(A, E, B, atol=atol, rtol=rtol)
+    return tol, _separate_uncontrollable(A, E, B, tol), _infinite_structure(A, E, B, tol)
+
+
+def mode_name(n_finite, n, rank_E):
+    """The ``modes`` label of a design with ``n_finite`` finite poles."""
+    if n_finite == n:
+        return "all_n"
+    if n_finite == rank_E:
+        return "finite_and_dynamic"
+    return "rank_EB"
+
+
+def closed_loop(sys, Kp, Kd):
+    """The closed loop of ``u = -Kp x - Kd x' + v`` as a :class:`DescriptorStateSpace`."""
+    from ..system import DescriptorStateSpace
+
+    A, B, C, D, E = (np.asarray(M) for M in sys._data())
+    n, m = B.shape
+    A_K = A - B @ Kp
+    E_K = E + B @ Kd
+    names = {"inputs": sys.input_labels, "outputs": sys.output_labels}
+    DKd = D @ Kd
+    if not np.any(DKd):
+        names["states"] = sys.state_labels
+        return DescriptorStateSpace._from_arrays(
+            A_K, B, C - D @ Kp, D, E_K, sys.dt, check_regular=False, names=names
+        )
+    # y = (C - D Kp) x - D Kd x' + D v: states (x, z) with z = x' (exact, 2n states)
+    Ea = np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), np.zeros((n, n))]])
+    Aa = np.block([[np.zeros((n, n)), np.eye(n)], [A_K, -E_K]])
+    Ba = np.vstack([np.zeros((n, m)), B])
+    Ca = np.hstack([C - D @ Kp, -DKd])
+    return DescriptorStateSpace._from_arrays(
+        Aa, Ba, Ca, D, Ea, sys.dt, check_regular=False, names=names
+    )
+
+
+def finish(problem, Kp, Kd, method):
+    """Verify the gains ``(Kp, Kd)`` computed by ``method`` for ``problem``; the design object.
+
+    The closed loop ``(A - B Kp, E + B Kd)`` must have ``problem.n_finite`` finite poles
+    and index ``<= problem.max_index`` by the pencil layer's rank decisions (at the user's
+    ``atol, rtol`` on the closed loop's own data), otherwise
+    :class:`~descriptor.exceptions.InfeasiblePlacementError` with
+    ``reason="verification_failed"`` is raised and no gains are returned.
+    """
+    sys, requested, unc = problem.sys, problem.requested, problem.uncontrollable
+    atol, rtol = problem.atol, problem.rtol
+    A, B, _, _, E = (np.asarray(M) for M in sys._data())
+    A_K = A - B @ Kp
+    E_K = E + B @ Kd
+    target = problem.target
+    rep = analyse(A_K, E_K, target, atol=atol, rtol=rtol)
+    if rep.n_finite != problem.n_finite or rep.index > problem.max_index:
+        raise InfeasiblePlacementError(
+            "internal verification failed: the closed loop has "
+            f"{rep.n_finite} finite poles and index {rep.index} by the rank decisions of the "
+            f"pencil layer, {problem.n_finite} finite poles and index <= {problem.max_index} "
+            "were designed (the problem is too ill-conditioned at this tolerance)",
+            reason="verification_failed",
+        )
+    poles = rep.poles
+    err = float(np.max(np.abs(poles - target))) if target.size else 0.0
+    scale = max(1.0, float(np.max(np.abs(target)))) if target.size else 1.0
+    cerr = _cluster_error(poles, target)
+    if cerr > np.sqrt(EPS) * scale:
+        warnings.warn(
+            f"the achieved closed-loop poles differ from the requested ones by up to {err:.3g} "
+            f"(cluster means by {cerr:.3g}); the largest eigenvalue condition number is "
+            f"{float(np.max(rep.condition)) if rep.condition.size else 0.0:.3g}",
+            IllConditionedWarning,
+            stacklevel=3,
+        )
+    n = A.shape[0]
+    sv = sla.svdvals(E_K) if n else np.zeros(0)
+    tolE = rank_tolerance(A_K, E_K, atol=atol, rtol=rtol)
+    rank_cl = int(np.count_nonzero(sv > tolE))
+    cond_cl = float(sv[0] / sv[-1]) if n and rank_cl == n else (np.inf if n else 1.0)
+    common = dict(
+        closed_loop=closed_loop(sys, Kp, Kd),
+        requested_poles=_read_only(requested, complex),
+        poles=_read_only(poles, complex),
+        uncontrollable_poles=_read_only(unc, complex),
+        modes=problem.modes,
+        n_finite=int(rep.n_finite),
+        index=int(rep.index),
+        method=method,
+        eigenvalue_condition=_read_only(rep.condition),
+        eigen_residual=float(rep.eigen_residual),
+        pole_backward_error=float(rep.pole_backward_error),
+        pole_error=err,
+        rank_E_cl=rank_cl,
+        cond_E_cl=cond_cl,
+        tol=float(problem.tol),
+    )
+    if problem.feedback == "proportional":
+        return PlacementDesign(K=_read_only(Kp), **common)
+    dist = 0.0
+    if n and rank_cl == n:
+        WE = np.abs(E) + np.abs(B) @ np.abs(Kd)
+        rho = singularity_ratio(np.abs(np.linalg.inv(E_K)), WE)
+        dist = 1.0 / rho  # rho >= rho(|E_K^{-1} E_K|) = 1
+    return PDDesign(
+        Kp=_read_only(Kp), Kd=_read_only(Kd), singularity_distance=float(dist), **common
+    )
+
+
+def _cluster_error(poles, target):
+    """Largest ``|mean(achieved matched to a value) - value|`` over the distinct requested
+    values: the mean of the computed eigenvalues of a multiple eigenvalue is well
+    conditioned although each of them is perturbed like ``eps^(1/k)``."""
+    if target.size == 0:
+        return 0.0
+    worst = 0.0
+    done = np.zeros(target.size, dtype=bool)
+    for i, z in enumerate(target):
+        if done[i]:
+            continue
+        same = np.abs(target - z) <= CONJ_TOL * max(1.0, abs(z))
+        done |= same
+        worst = max(worst, float(abs(np.mean(poles[same]) - z)))
+    return worst

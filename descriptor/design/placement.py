@@ -1,0 +1,205 @@
+"""Proportional pole placement, :func:`place` (``u = -K x + v``)."""
+
+import numpy as np
+
+from .._placement._cores import p_core
+from .._placement._poles import fmt_poles, validate_poles
+from ..exceptions import InfeasiblePlacementError
+from ..system import _as_descriptor
+from ._problem import DesignProblem, check_options, feasibility, finish, mode_name, poles_to_place
+
+__all__ = ["place"]
+
+
+def _pd_advice(inf, n, unc):
+    """What :func:`place_pd` can do instead of :func:`place` (the decisions of place_pd)."""
+    q = inf.rank_EB
+    if not inf.pd_index_one:
+        return (
+            f"; derivative feedback (place_pd) cannot either (rank [E, B] = {q} < n = {n} "
+            "and rank [E, B, A S_EB] < n: no impulse-free closed loop)"
+        )
+    # not impulse controllable implies rank [E, B] < n (rank [E, A S, B] >= rank [E, B])
+    kept = f", the uncontrollable {fmt_poles(unc)} included" if unc.size else ""
+    return (
+        f"; derivative feedback can: rank [E, B] = {q} < n = {n}, so place_pd assigns {q} "
+        f"finite pole{'s' * (q != 1)} with an impulse-free closed loop (request {q}{kept}; "
+        f"{n - q} mode{'s' * (n - q != 1)} stay{'s' * (n - q == 1)} non-dynamic at infinity)"
+    )
+
+
+def place(
+    sys,
+    poles,
+    *,
+    method="auto",
+    eigenvectors="robust",
+    maxiter=30,
+    weight=1.0,
+    atol=None,
+    rtol=None,
+):
+    """Proportional state feedback ``u = -K x + v`` assigning the finite poles.
+
+    Assigns the ``rank E`` finite poles of an R-controllable, impulse controllable
+    descriptor system and makes the closed loop ``E x' = (A - B K) x + B v`` impulse-free
+    (index <= 1) at the same time; the other ``n - rank E`` modes stay infinite and
+    non-dynamic.
+
+    Parameters
+    ----------
+    sys : DescriptorStateSpace, control.StateSpace or control.TransferFunction
+        The system (continuous or discrete time; the algebra is the same).
+    poles : array_like of complex
+        ``rank E`` requested poles, a self-conjugate set (within a relative ``sqrt(eps)``:
+        see Notes).  With uncontrollable finite eigenvalues, either include them (matched
+        within a relative ``1e-6``) or give only the ``rank E - n_u`` others.
+    method : {"auto", "knv", "schur"}, optional
+        ``"knv"``: robust eigenvector assignment (Kautsky-Nichols-Van Dooren on the
+        pencil); ``"schur"``: Varga's Schur method (any multiplicity); ``"auto"`` (default):
+        ``"knv"``, or ``"schur"`` when a pole is repeated more often than the rank of
+        ``B`` modulo ``ker E`` or the eigenvector matrix is numerically singular.
+    eigenvectors : {"robust", "any"}, optional
+        ``"robust"`` (default) runs the KNV sweeps; ``"any"`` keeps generic admissible
+        eigenvectors (faster, worse conditioned).
+    maxiter : int, optional
+        Maximum number of KNV sweeps (default 30).
+    weight : float, optional
+        Weight of ``log ||K||`` against the log of the largest eigenvalue condition number
+        in the choice of the algebraic gain (default 1; 0 ignores the gain size).
+    atol, rtol : float, optional
+        Tolerances of all rank decisions (see :mod:`descriptor.tolerance`); the data of
+        the problem are ``A``, ``E`` and ``B``.  The closed loop is verified with the same
+        ``atol, rtol`` on its own data.
+
+    Returns
+    -------
+    PlacementDesign
+        The gain ``K``, the verified closed loop and its diagnostics (achieved poles, their
+        condition numbers, backward errors, index, ``modes="finite_and_dynamic"``).
+
+    Raises
+    ------
+    InfeasiblePlacementError
+        ``reason="not_impulse_controllable"`` (proportional feedback cannot remove the
+        impulsive modes; see :func:`place_pd`), ``"not_r_controllable"`` (an uncontrollable
+        eigenvalue is missing from the request; attribute ``uncontrollable``),
+        ``"wrong_number_of_poles"`` (the message gives the number expected),
+        ``"not_self_conjugate"``, or ``"verification_failed"`` (the computed closed loop
+        failed the rank-decision check; no gains are returned).
+    ArgumentError
+        Bad options, or ``method="knv"`` with a pole of too high multiplicity.
+    DimensionError, NonFiniteError
+        Malformed poles.
+
+    Warns
+    -----
+    IllConditionedWarning
+        If the mean of the achieved poles matched to a requested value differs from it by
+        more than ``sqrt(eps) * max(1, max |p|)`` (an ill-conditioned placement; the mean
+        is used because the computed eigenvalues of a requested multiple pole spread like
+        ``eps^(1/k)`` even for exact gains).
+
+    Notes
+    -----
+    *Feasibility.*  With ``E = U diag(Sigma, 0) V'`` and ``S`` = the last columns of ``V``
+    (``ker E``), a gain with ``G = K S`` gives an index-one closed loop iff
+    ``A22 - B2 G`` is nonsingular (``A22 = U2' A S``, ``B2 = U2' B``), possible iff
+    ``[A22, B2]`` has full row rank, i.e. iff the system is impulse controllable
+    (``rank [E, A S, B] = n``).  Eliminating the algebraic variables then leaves a standard
+    system of order ``rank E`` whose poles ``K`` places (Fletcher, Kautsky and Nichols
+    1986; Dai 1989).  Uncontrollable finite modes (finite eigenvalues of ``[sE - A, B]``)
+    are separated first by an orthogonal transformation and kept; the separation, the
+    ranks and the impulse test are those of :func:`descriptor.controllability_report`
+    (one implementation in :mod:`descriptor.analysis`), so the two never disagree.
+
+    *Robust assignment* (``method="knv"``).  A closed-loop eigenvector for ``lambda`` lies
+    in ``S(lambda) = {v : (A - lambda E) v in Im B}``, independently of ``K``.  One vector
+    per pole is chosen by the KNV sweeps (Kautsky, Nichols and Van Dooren 1985) so that
+    ``X = [V, S]`` is well-conditioned (Kautsky, Nichols and Chu 1989 study robust
+    assignment for singular systems; the construction below, with the kernel of ``E`` as
+    fixed columns and a searched algebraic gain, is this module's); with
+    ``W = B^+ (A V - E V L)`` the gain is ``K = [W, G] X^{-1}``.  The free ``G`` fixes the
+    left eigenvectors, the rows of ``Y^{-1}`` with ``Y = [E V, A S - B G]``; it is chosen by
+    an orthogonal completion of
+    ``A22 - B2 G`` and a one-parameter search that trades the largest eigenvalue condition
+    number, the distance to a higher index ``||A - BK|| ||(A22 - B2 G)^{-1}||`` and
+    ``||K||`` (weight ``weight``).
+
+    *Schur method.*  ``G`` is fixed first (the completion with the scale nearest to the
+    open loop), the finite part of the index-one pencil is separated orthogonally, and its
+    poles are assigned one block at a time in the generalized real Schur form (Varga 1981,
+    1995): any multiplicity, no eigenvector freedom used.
+
+    *Verification.*  The closed loop ``(A - BK, E)`` is checked by the orthogonal
+    finite/infinite split of the pencil layer (rank decisions, never thresholds on QZ):
+    it must be regular with ``rank E`` finite poles and index <= 1.
+
+    *Conjugate pairs.*  A pole with ``|Im p| <= sqrt(eps) max(1, |p|)`` is taken as real;
+    two poles within ``sqrt(eps) max(1, |p|)`` of being conjugate are made exactly
+    conjugate; anything else is not self-conjugate.
+
+    References
+    ----------
+    J. Kautsky, N. K. Nichols, P. Van Dooren, "Robust pole assignment in linear state
+    feedback", Int. J. Control 41 (1985) 1129-1155.
+    J. Kautsky, N. K. Nichols, E. K.-W. Chu, "Robust pole assignment in singular control
+    systems", Linear Algebra Appl. 121 (1989) 9-37.
+    L. R. Fletcher, J. Kautsky, N. K. Nichols, "Eigenstructure assignment in descriptor
+    systems", IEEE Trans. Autom. Control 31 (1986) 1138-1141.
+    A. Varga, "A Schur method for pole assignment", IEEE Trans. Autom. Control 26 (1981)
+    517-519; "On stabilization methods of descriptor systems", Systems Control Lett. 24
+    (1995) 133-138.
+    D. J. Higham, N. J. Higham, "Structured backward error and condition of generalized
+    eigenvalue problems", SIAM J. Matrix Anal. Appl. 20 (1998) 493-512.
+
+    Examples
+    --------
+    The regularity trap of the theory notes: ``E = [[0, 1], [0, 0]]``, ``A = I``,
+    ``B = [0; 1]`` has ``rank E = 1``, so proportional feedback assigns one pole:
+
+    >>> import numpy as np
+    >>> import descriptor as ds
+    >>> sys = ds.dss(np.eye(2), [[0.0], [1.0]], np.eye(2), 0, [[0.0, 1.0], [0.0, 0.0]])
+    >>> d = ds.place(sys, [-2.0])
+    >>> d.poles.real.round(10).tolist(), d.index, d.modes
+    ([-2.0], 1, 'finite_and_dynamic')
+    >>> try:
+    ...     ds.place(sys, [-1.0, -2.0])
+    ... except ds.InfeasiblePlacementError as exc:
+    ...     print(exc.reason)
+    wrong_number_of_poles
+    """
+    sys = _as_descriptor(sys, "place")
+    weight = check_options(method, eigenvectors, maxiter, weight)
+    p = validate_poles(poles)
+    A, B, _, _, E = (np.asarray(M) for M in sys._data())
+    n, m = B.shape
+    tol, ctrl, inf = feasibility(A, E, B, atol, rtol)
+    unc = ctrl.uncontrollable
+    if not inf.impulse_controllable:
+        raise InfeasiblePlacementError(
+            "the system is not impulse controllable (rank [E, A S, B] < n, S a basis of "
+            "ker E): no proportional feedback makes the closed loop impulse-free, so the "
+            f"{inf.rank_E} finite and dynamic modes cannot all be assigned"
+            + _pd_advice(inf, n, unc),
+            reason="not_impulse_controllable",
+            uncontrollable=unc,
+        )
+    to_place, auto_kept = poles_to_place(p, inf.rank_E, unc, "proportional feedback")
+    K1, used = p_core(ctrl.A, ctrl.E, ctrl.B, to_place, tol, method, eigenvectors, maxiter, weight)
+    K = K1 @ ctrl.Z1.T
+    problem = DesignProblem(
+        sys=sys,
+        feedback="proportional",
+        requested=p,
+        uncontrollable=unc,
+        auto_kept=auto_kept,
+        n_finite=inf.rank_E,
+        max_index=1 if inf.rank_E < n else 0,
+        modes=mode_name(inf.rank_E, n, inf.rank_E),
+        tol=tol,
+        atol=atol,
+        rtol=rtol,
+    )
+    return finish(problem, K, np.zeros((m, n)), used)
