@@ -1,7 +1,7 @@
 """Orthogonal elimination of the algebraic part of an index <= 1 system (private).
 
 One kernel for :func:`descriptor.to_ss` (the equal ``StateSpace`` of an impulse-free system)
-and for the time responses (the slow/fast decoupling of :mod:`descriptor._timeresp_impulses`).
+and for the time responses (the slow/fast decoupling of :mod:`descriptor.timeresp._decoupling`).
 
 With the SVD ``E = U diag(S, 0) V^T`` (rank ``r`` decided with the threshold of the problem)
 and the coordinates ``U^T A V = [[A11, A12], [A21, A22]]``, ``U^T B = [B1; B2]``,

@@ -486,7 +486,7 @@ def test_nonuniform_grid_equals_python_control_per_segment(pair):
 
 
 def test_step_groups_merge_rounding_differences():
-    from descriptor._timeresp_impulses import step_groups
+    from descriptor.timeresp._simulation import step_groups
 
     hs, gid = step_groups(np.linspace(0, 7, 1001))  # steps differ in the last bits
     assert hs.size == 1 and hs[0] == pytest.approx(0.007, rel=1e-14)
