@@ -80,6 +80,7 @@ from control import (
     common_timebase,
 )
 
+from ._blocks import blkdiag
 from .exceptions import (
     ArgumentError,
     DimensionError,
@@ -154,18 +155,6 @@ def _identity(m, dt=None):
     return _new(z, np.zeros((0, m)), np.zeros((m, 0)), np.eye(m), z, dt)
 
 
-def _blkdiag(*mats):
-    rows = sum(M.shape[0] for M in mats)
-    cols = sum(M.shape[1] for M in mats)
-    out = np.zeros((rows, cols))
-    r = c = 0
-    for M in mats:
-        out[r : r + M.shape[0], c : c + M.shape[1]] = M
-        r += M.shape[0]
-        c += M.shape[1]
-    return out
-
-
 def _kron_identity(G, q):
     """``G ⊗ I_q`` for a SISO system ``G`` (``q`` copies on the diagonal)."""
     if q == 1:
@@ -195,7 +184,7 @@ def _sum(G1, G2):
     A1, B1, C1, D1, E1 = G1._data()
     A2, B2, C2, D2, E2 = G2._data()
     return _new(
-        _blkdiag(A1, A2), np.vstack([B1, B2]), np.hstack([C1, C2]), D1 + D2, _blkdiag(E1, E2), dt
+        blkdiag(A1, A2), np.vstack([B1, B2]), np.hstack([C1, C2]), D1 + D2, blkdiag(E1, E2), dt
     )
 
 
@@ -219,9 +208,7 @@ def _product(G1, G2):
     A2, B2, C2, D2, E2 = G2._data()
     n1, n2 = A1.shape[0], A2.shape[0]
     A = np.block([[A2, np.zeros((n2, n1))], [B1 @ C2, A1]])
-    return _new(
-        A, np.vstack([B2, B1 @ D2]), np.hstack([D1 @ C2, C1]), D1 @ D2, _blkdiag(E2, E1), dt
-    )
+    return _new(A, np.vstack([B2, B1 @ D2]), np.hstack([D1 @ C2, C1]), D1 @ D2, blkdiag(E2, E1), dt)
 
 
 def _binary(op, left, right):
@@ -449,7 +436,7 @@ def append(*systems, **names):
     parts = [_require(sys, "every operand of append") for sys in systems]
     dt = _dt(*parts)
     data = [G._data() for G in parts]
-    A, B, C, D, E = (_blkdiag(*[d[k] for d in data]) for k in range(5))
+    A, B, C, D, E = (blkdiag(*[d[k] for d in data]) for k in range(5))
     out = _new(A, B, C, D, E, dt)
     if names:
         out.update_names(**names)
@@ -568,7 +555,7 @@ def feedback(sys1, sys2=1, sign=-1, *, atol=None, rtol=None, **names):
         B = np.vstack([B1 @ KI, B2 @ D1 @ KI])
         C = np.hstack([C1 + sign * D1 @ KC1, sign * D1 @ KC2])
         D = D1 @ KI
-        E = _blkdiag(E1, E2)
+        E = blkdiag(E1, E2)
     elif m1 <= p1:  # keep u1 as algebraic state
         A = np.block(
             [
@@ -580,7 +567,7 @@ def feedback(sys1, sys2=1, sign=-1, *, atol=None, rtol=None, **names):
         B = np.vstack([np.zeros((n1 + n2, m1)), np.eye(m1)])
         C = np.hstack([C1, np.zeros((p1, n2)), D1])
         D = np.zeros((p1, m1))
-        E = _blkdiag(E1, E2, np.zeros((m1, m1)))
+        E = blkdiag(E1, E2, np.zeros((m1, m1)))
     else:  # keep y1 as algebraic state
         A = np.block(
             [
@@ -592,7 +579,7 @@ def feedback(sys1, sys2=1, sign=-1, *, atol=None, rtol=None, **names):
         B = np.vstack([B1, np.zeros((n2, m1)), D1])
         C = np.hstack([np.zeros((p1, n1 + n2)), np.eye(p1)])
         D = np.zeros((p1, m1))
-        E = _blkdiag(E1, E2, np.zeros((p1, p1)))
+        E = blkdiag(E1, E2, np.zeros((p1, p1)))
     nrank = _normal_rank_if_singular(A, E, atol, rtol)
     if nrank is not None:
         raise SingularPencilError(
@@ -676,7 +663,7 @@ def inv(sys, *, atol=None, rtol=None):
         Ai, Bi, Ci, Dinv, Ei = A - B @ Di @ C, B @ Di, -Di @ C, Di, E
     else:
         Ai = np.block([[A, B], [C, D]])
-        Ei = _blkdiag(E, np.zeros((m, m)))
+        Ei = blkdiag(E, np.zeros((m, m)))
         Bi = np.vstack([np.zeros((n, m)), -np.eye(m)])
         Ci = np.hstack([np.zeros((m, n)), np.eye(m)])
         Dinv = np.zeros((m, m))
