@@ -137,18 +137,14 @@ def place_pd(
     ``Kp`` for fast poles, so a gain term favours it; condition numbers relative to the
     closed-loop matrices (``||A_K|| + |lambda| ||E_K||``) do not see the cancellation,
     since they scale with the small ``E_K``, and neither do normwise measures of
-    ``E + BKd``, which depend on the units of the states.  Such a design goes unstable
-    for parameter errors of a fraction of a percent (the pole that ``E_K``'s near
-    singularity puts far out crosses infinity).  ``W_E`` keeps ``|E|`` however small
-    ``E + BKd`` is, so both terms grow like ``1 / sigma`` as ``sigma -> 0`` while the gain
-    falls like ``sigma``; with both terms the search leaves the cancelling region (each
-    term alone, with ``weight = 1``, balances the gain term to first order).  The gains are
-    then larger (median ``||Kp|| + ||Kd||`` 1.05 and 1.45 times those of the former
-    gain-favouring objective on the random systems of ``benchmarks/bench_place.py`` with
-    ``n = 10`` and ``40``, still 45 and 120 times below the baseline there); on the
-    two-link arm of the sliding-mode study they grow by a factor of about 600, to those of
-    a design that keeps the inertia (``||D L + Kd_v|| / ||D L||`` about 1), which stays
-    stable for parameter scalings from 0.5 to 2.
+    ``E + BKd``, which depend on the units of the states.  Such a design is fragile: a
+    small relative error of the parameters sends the pole that ``E_K``'s near singularity
+    puts far out through infinity.  ``W_E`` keeps ``|E|`` however small ``E + BKd`` is, so
+    both terms grow like ``1 / sigma`` as ``sigma -> 0`` while the gain falls like
+    ``sigma``; with both terms the search leaves the cancelling region (each term alone,
+    with ``weight = 1``, balances the gain term to first order), at the price of larger
+    gains (the measured effect on random systems and on the robot arm of the study is in
+    :doc:`/design_notes`).
 
     *C-controllable, Schur method.*  ``Kd`` is the same completion with ``V = I`` (rows of
     ``E + BKd`` orthogonal to the fixed rows ``U2' E``, scale nearest to the open loop

@@ -179,7 +179,7 @@ def _augmented_expm(J, B1, h, npoly):
         r0 = nf + j * m
         M[r0 : r0 + m, r0 + m : r0 + 2 * m] = np.eye(m)
     expM = sla.expm(M)
-    Phi = np.ascontiguousarray(expM[:nf, :nf])  # a strided view makes every product 3x slower
+    Phi = np.ascontiguousarray(expM[:nf, :nf])  # a strided view slows every product down
     Gam = expM[:nf, nf:].reshape(nf, npoly, m).transpose(1, 0, 2)
     return Phi, Gam
 
@@ -213,8 +213,8 @@ def _recurrence(Phis, gid, z0, forcing):
     """``z[k+1] = Phis[gid[k]] z[k] + forcing[k]``; z0 (nf, ntr), forcing (K, nf, ntr).
 
     Returns ``Z`` of shape ``(K + 1, nf, ntr)``.  The forcing is stored first and the
-    products added in place (no allocation per step).  (A blocked variant with
-    matrix-matrix products was measured: no faster, the loop is compute-bound.)
+    products added in place (no allocation per step).  Why the loop is not blocked: see
+    ``docs/design_notes.rst``.
     """
     nsteps = forcing.shape[0]
     nf, ntr = z0.shape
