@@ -21,6 +21,22 @@ diagnostics.  In discrete time (``E x[k+1] = A x[k] + B u[k]``) the algebra is t
 poles are the finite generalized eigenvalues, and the "derivative" term of
 :func:`place_pd` is the forward shift, ``u[k] = -Kp x[k] - Kd x[k+1] + v[k]`` (an implicit
 law that the descriptor closed loop realizes).
+
+Modules
+-------
+``placement``
+    :func:`place`.
+``pd``
+    :func:`place_pd` and :func:`pd_design_from_gains`.
+``results``
+    The design objects :class:`PlacementDesign` and :class:`PDDesign`.
+``_problem`` (private)
+    The design problem shared by the three functions: option checks, feasibility (the
+    computations of :func:`descriptor.controllability_report`) and the verification of the
+    closed loop that builds the design object.
+
+The gain computations on the controllable part and their building blocks (robust
+eigenvectors, Schur method, completions, diagnostics) are in :mod:`descriptor._placement`.
 """
 
 from .pd import pd_design_from_gains, place_pd

@@ -81,6 +81,22 @@ in discrete time; an initial state that violates the algebraic equations is repl
 the consistent state with the same slow part (``z1[0] = L X0``), recorded as an
 :class:`Impulse` without coefficients (or refused with ``strict=True``).
 
+Modules
+-------
+``responses``
+    :func:`forced_response`, :func:`step_response`, :func:`impulse_response`,
+    :func:`initial_response`.
+``consistent``
+    :func:`consistent_initial_state`.
+``results``
+    :class:`DescriptorTimeResponseData`, :class:`Impulse`, :class:`ConsistentInitialState`.
+``_arguments``, ``_engine`` (private)
+    Argument checks in python-control's conventions; the cached decoupling of a system,
+    the simulation of traces, default time vectors, lists of systems.
+``_decoupling``, ``_simulation`` (private)
+    The numerical kernels on raw arrays: the slow/fast decoupling and the simulation of
+    the smooth part, the jumps and the Dirac impulses.
+
 References
 ----------
 D. Cobb, "Controllability, observability, and duality in singular systems", IEEE Trans.
