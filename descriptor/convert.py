@@ -48,7 +48,7 @@ import numpy as np
 import scipy.linalg as sla
 from control import StateSpace, TransferFunction, ss, tf
 
-from .analysis import DECISION_MARGIN, SIGNIFICANCE, _polynomial_part
+from ._coerce import as_descriptor, converted_names
 from .exceptions import (
     ArgumentError,
     ComplexDataError,
@@ -57,7 +57,8 @@ from .exceptions import (
     ImpulsiveSystemError,
 )
 from .interconnect import _blkdiag
-from .system import DescriptorStateSpace, _as_descriptor, _converted_names
+from .pencil.infinity import DECISION_MARGIN, SIGNIFICANCE, polynomial_part
+from .system import DescriptorStateSpace
 from .tolerance import svd
 
 __all__ = ["tf_to_dss", "to_ss", "to_tf"]
@@ -206,7 +207,7 @@ def tf_to_dss(sys):
     C = np.hstack([part[2] for part in parts]) if parts else np.zeros((p, 0))
     D = P[0] + sum(part[3] for part in parts)
     E = _blkdiag(*(part[4] for part in parts))
-    names = _converted_names(sys)
+    names = converted_names(sys)
     names["states"] = None
     return DescriptorStateSpace._from_arrays(
         A, B, C, D, E, sys.dt, check_regular=False, names=names
@@ -281,7 +282,7 @@ def _balanced(A, E, B, C, D):
 
 
 def _names_for(sys, **extra):
-    names = _converted_names(sys)
+    names = converted_names(sys)
     names.pop("states", None)
     names.update(extra)
     return names
@@ -367,7 +368,7 @@ def to_ss(sys, *, atol=None, rtol=None):
     >>> Q.nstates, round(float(Q.D[0, 0]), 12)
     (0, -1.0)
     """
-    sys = _as_descriptor(sys, "to_ss")
+    sys = as_descriptor(sys, "to_ss")
     names = _names_for(sys)
     if sys.nstates == 0 or sys.ninputs == 0 or sys.noutputs == 0:
         return StateSpace(
@@ -379,7 +380,7 @@ def to_ss(sys, *, atol=None, rtol=None):
             **names,
         )
     A, B, C, D, E = sys._data()
-    part = _polynomial_part(A, B, C, E, atol=atol, rtol=rtol, what="to_ss")
+    part = polynomial_part(A, B, C, E, atol=atol, rtol=rtol, what="to_ss")
     if part.degree:
         note = (
             part.closeness_text()
@@ -483,7 +484,7 @@ def to_tf(sys, *, atol=None, rtol=None):
     >>> [float(c) for c in T.num_array[0, 0]], [float(c) for c in T.den_array[0, 0]]
     ([1.0, 0.0], [1.0])
     """
-    sys = _as_descriptor(sys, "to_tf")
+    sys = as_descriptor(sys, "to_tf")
     names = _names_for(sys)
     p, m = sys.shape
     if p == 0 or m == 0:
@@ -495,7 +496,7 @@ def to_tf(sys, *, atol=None, rtol=None):
         data = (np.zeros((0, 0)), np.zeros((0, m)), np.zeros((p, 0)), sys.D.copy())
         return TransferFunction(tf(StateSpace(*data, sys.dt)), **names)
     A, B, C, D, E = sys._data()
-    part = _polynomial_part(A, B, C, E, atol=atol, rtol=rtol, what="to_tf")
+    part = polynomial_part(A, B, C, E, atol=atol, rtol=rtol, what="to_tf")
     if part.elimination is not None:
         data = _index1_state_space(part.elimination, A, B, C, D, E)
         result = tf(StateSpace(*data, sys.dt, remove_useless_states=False))

@@ -333,11 +333,11 @@ def save_model(sys, path):
     >>> bool(np.array_equal(back.E, sys.E)), back.name
     (True, 'diff')
     """
-    from .system import _as_descriptor
+    from ._coerce import as_descriptor
 
     shown = os.fspath(path)
     fmt = _format_of(path)
-    sys = _as_descriptor(sys, "save_model")
+    sys = as_descriptor(sys, "save_model")
     mats = {k: np.array(getattr(sys, k), dtype=float) for k in ("A", "B", "C", "D", "E")}
     dt = _dt_for_file(sys.dt)
     name = str(sys.name) if sys.name else ""

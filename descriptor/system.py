@@ -38,6 +38,7 @@ from control import config
 from control.lti import LTI
 
 from . import _compat
+from ._coerce import as_descriptor, converted_names
 from ._validation import as_matrix, is_scalar
 from .exceptions import (
     ArgumentError,
@@ -1063,14 +1064,14 @@ def dss(
             }
             A, B, C, D, E = sys._data()
         elif isinstance(sys, StateSpace):
-            defaults = _converted_names(sys)
+            defaults = converted_names(sys)
             n = sys.nstates
             A, B, C, D, E = _system_data(sys.A, sys.B, sys.C, sys.D, np.eye(n))
         elif isinstance(sys, TransferFunction):
             from .convert import tf_to_dss
 
             realization = tf_to_dss(sys)
-            defaults = _converted_names(sys)
+            defaults = converted_names(sys)
             defaults["states"] = None
             A, B, C, D, E = realization._data()
         else:
@@ -1181,7 +1182,7 @@ def balance(sys, *, thresh=0.0, scaling=False):
     """
     from .pencil import balance_pencil
 
-    sys = _as_descriptor(sys, "balance")
+    sys = as_descriptor(sys, "balance")
     A, B, C, D, E = sys._data()
     if sys.nstates == 0:
         lscale = rscale = np.ones(0)
@@ -1189,37 +1190,13 @@ def balance(sys, *, thresh=0.0, scaling=False):
     else:
         (Ab, Eb, Bb, Cb), lscale, rscale = balance_pencil(A, E, B, C, thresh=thresh)
     out = DescriptorStateSpace._from_arrays(
-        Ab, Bb, Cb, D.copy(), Eb, sys.dt, check_regular=False, names=_converted_names(sys)
+        Ab, Bb, Cb, D.copy(), Eb, sys.dt, check_regular=False, names=converted_names(sys)
     )
     if scaling:
         return out, np.asarray(lscale, dtype=float), np.asarray(rscale, dtype=float)
     return out
 
 
-def _as_descriptor(sys, what):
-    """``sys`` as a DescriptorStateSpace: ``StateSpace`` and ``TransferFunction`` converted.
-
-    ``what`` names the caller in the :class:`~descriptor.exceptions.ArgumentError` raised
-    for any other type.
-    """
-    from control import StateSpace, TransferFunction
-
-    if isinstance(sys, DescriptorStateSpace):
-        return sys
-    if isinstance(sys, (StateSpace, TransferFunction)):
-        return dss(sys)
-    raise ArgumentError(
-        f"{what}: the system must be a DescriptorStateSpace, control.StateSpace or "
-        f"control.TransferFunction, got {type(sys).__name__}"
-    )
-
-
-def _converted_names(sys):
-    """Names of a system converted to another representation (python-control's rule)."""
-    generic = _compat.is_generic_name(sys)
-    return {
-        "name": sys.name if generic else _compat.extended_name(sys.name, "converted"),
-        "inputs": sys.input_labels,
-        "outputs": sys.output_labels,
-        "states": getattr(sys, "state_labels", None) if sys.nstates else None,
-    }
+# Transitional: the old private names, still imported by design.py and timeresp.py; remove
+# when they import descriptor._coerce.as_descriptor.
+_as_descriptor = as_descriptor

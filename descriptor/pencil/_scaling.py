@@ -29,7 +29,7 @@ import numpy as np
 from ..exceptions import IllConditionedWarning
 from ..tolerance import default_rtol, svd, svd_values
 
-__all__: list[str] = []
+__all__ = ["check_scaling"]
 
 _PACKAGE_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 

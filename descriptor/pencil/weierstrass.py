@@ -136,7 +136,7 @@ class WeierstrassForm:
         )
 
 
-def _real_qz(A, B):
+def real_qz(A, B):
     """Real generalized Schur form ``A = Q S Z'``, ``B = Q T Z'`` (LAPACK ``dgges``).
 
     ``dgges`` can fail to converge on very structured pencils (several Jordan blocks of one
@@ -380,7 +380,7 @@ def weierstrass(A, E, *, atol=None, rtol=None, balance=False):
     A12, E12 = sp.A12, sp.E12
     # 2. QZ of the finite part
     if nf:
-        Sf, Tf, Qf, Zf = _real_qz(Af, Ef)
+        Sf, Tf, Qf, Zf = real_qz(Af, Ef)
     else:
         Sf = Tf = Qf = Zf = np.zeros((0, 0))
     # 3. Jordan form of the nilpotent part

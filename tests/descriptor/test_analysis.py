@@ -52,9 +52,11 @@ from sympy import QQ
 from sympy.polys.matrices import DomainMatrix
 
 import descriptor as ds
-from descriptor import analysis
 from descriptor.exceptions import ArgumentError, SingularPencilError
 from descriptor.pencil import pencil_structure
+from descriptor.pencil.controllability import Decisions, controllable_part
+from descriptor.pencil.infinity import polynomial_part
+from descriptor.pencil.zeros import system_pencil
 
 EPS = np.finfo(float).eps
 S = sp.Symbol("s")
@@ -524,15 +526,15 @@ def test_reduction_at_infinity_keeps_G(spec):
     if sys is None:
         return
     A, B, C, D, E = (np.asarray(M) for M in (sys.A, sys.B, sys.C, sys.D, sys.E))
-    part = analysis._polynomial_part(A, B, C, E, atol=None, rtol=None, what="test")
+    part = polynomial_part(A, B, C, E, atol=None, rtol=None, what="test")
     if part.inf is None:  # index <= 1: nothing at infinity to reduce
         assert ds.index(sys) <= 1
         return
     inf, tol = part.inf, part.tol
     Ei, Ai, Bi, Ci = inf.split.Ei, inf.split.Ai, inf.Bi, inf.Ci
-    dec = analysis._Decisions(tol)
-    Ec, Ac, Bc, Cc = analysis._controllable_part(Ei, Ai, Bi, Ci, dec)
-    Eo, Ao, Co, Bo = analysis._controllable_part(Ec.T, Ac.T, Cc.T, Bc.T, dec, inf.c_tol)
+    dec = Decisions(tol)
+    Ec, Ac, Bc, Cc = controllable_part(Ei, Ai, Bi, Ci, dec)
+    Eo, Ao, Co, Bo = controllable_part(Ec.T, Ac.T, Cc.T, Bc.T, dec, inf.c_tol)
     Er, Ar, Br, Cr = Eo.T, Ao.T, Bo.T, Co.T
     nr = Ar.shape[0]
     assert np.linalg.matrix_rank(np.hstack([Er, Br]), tol) == nr
@@ -765,7 +767,7 @@ def _exact_system_pencil_structure(c):
     )
     from _exact import exact_structure
 
-    As, Es = analysis._system_pencil(c["A0"], c["B0"], c["C0"], c["D0"], c["E0"])
+    As, Es = system_pencil(c["A0"], c["B0"], c["C0"], c["D0"], c["E0"])
     return exact_structure(_sym(As), _sym(Es))
 
 
@@ -814,7 +816,7 @@ def test_zeros_agree_with_slicot_ag08bd(spec):
     if zz.size:
         # both are backward stable: compare by the residual smallest singular value of the
         # system pencil at our zeros, relative to its norm
-        As, Es = analysis._system_pencil(sys.A, sys.B, sys.C, sys.D, sys.E)
+        As, Es = system_pencil(sys.A, sys.B, sys.C, sys.D, sys.E)
         scale = np.linalg.norm(As, 2) + np.linalg.norm(Es, 2)
         for w in z.invariant_zeros:
             sv = np.linalg.svd(As - w * Es, compute_uv=False)
@@ -1114,5 +1116,5 @@ def test_tolerance_is_reported():
     assert ds.controllability_report(sys, atol=1e-3).tol == 1e-3
     assert math.isclose(
         ds.controllability_report(sys).tol,
-        ds._tolerance.rank_tolerance(sys.A, sys.E, sys.B),
+        ds.tolerance.rank_tolerance(sys.A, sys.E, sys.B),
     )
