@@ -36,8 +36,89 @@ __all__ = [
 ]
 
 
+class _ModesReport:
+    """Behaviour shared by :class:`ControllabilityReport` and its dual
+    :class:`ObservabilityReport` (private base, no fields of its own).
+
+    A subclass is a frozen dataclass with the fields ``n``, ``rank_E``, the rank at infinity
+    (``rank_EB`` or ``rank_EC``), the finite modes (``uncontrollable_eigenvalues`` or
+    ``unobservable_eigenvalues``), the R-, impulse and stabilization verdicts, ``discrete``,
+    ``offset`` and ``tol``, in this order.  Its vocabulary names them: ``_ABLE``
+    (``"controllable"``), ``_UNABLE`` (``"uncontrollable"``), ``_RANK`` (the rank field),
+    ``_PAIR`` (the matrix of the rank, ``"[E, B]"``), ``_STAB`` (``"stabilizable"``) and
+    ``_TITLE`` (the heading of ``str``).  All the texts and the dictionary follow from it.
+    """
+
+    _ABLE = _UNABLE = _RANK = _PAIR = _STAB = _TITLE = ""
+
+    def _get(self, name):
+        return getattr(self, name)
+
+    @property
+    def _modes(self):
+        return self._get(f"{self._UNABLE}_eigenvalues")
+
+    def _at_infinity(self):
+        return self._get(self._RANK) == self.n
+
+    def _complete(self):
+        return self._get(f"r_{self._ABLE}") and self._at_infinity()
+
+    def _unstable_modes(self):
+        w = self._modes
+        return w[unstable_mask(w, self.discrete, self.offset)]
+
+    def to_dict(self):
+        """JSON-serializable dictionary (complex numbers as ``{"re": x, "im": y}``)."""
+        able, unable = self._ABLE, self._UNABLE
+        return {
+            "n": int(self.n),
+            "rank_E": int(self.rank_E),
+            self._RANK: int(self._get(self._RANK)),
+            f"r_{able}": bool(self._get(f"r_{able}")),
+            f"impulse_{able}": bool(self._get(f"impulse_{able}")),
+            f"{able}_at_infinity": bool(self._at_infinity()),
+            f"c_{able}": bool(self._complete()),
+            self._STAB: bool(self._get(self._STAB)),
+            f"{unable}_eigenvalues": complex_list(self._modes),
+            f"unstable_{unable}_eigenvalues": complex_list(self._unstable_modes()),
+            "discrete": bool(self.discrete),
+            "offset": float(self.offset),
+            "tol": float(self.tol),
+        }
+
+    def _lines(self):
+        able, unable = self._ABLE, self._UNABLE
+        return [
+            f"R-{able}: {yes_no(self._get(f'r_{able}'))}; {unable} finite modes: "
+            f"{format_values(self._modes)}",
+            f"impulse {able}: {yes_no(self._get(f'impulse_{able}'))}",
+            f"{able} at infinity (rank {self._PAIR} = {self._get(self._RANK)} of {self.n}): "
+            f"{yes_no(self._at_infinity())}",
+            f"C-{able}: {yes_no(self._complete())}",
+            f"{self._STAB}: {yes_no(self._get(self._STAB))}",
+        ]
+
+    def __str__(self):
+        return "\n".join(
+            [f"{self._TITLE} (rank tolerance {self.tol:.3g})"]
+            + ["  " + line for line in self._lines()]
+        )
+
+    def __repr__(self):
+        able, unable = self._ABLE, self._UNABLE
+        return (
+            f"{type(self).__name__}(r_{able}={self._get(f'r_{able}')}, "
+            f"impulse_{able}={self._get(f'impulse_{able}')},\n"
+            f"    {able}_at_infinity={self._at_infinity()}, "
+            f"c_{able}={self._complete()}, {self._STAB}={self._get(self._STAB)},\n"
+            f"    {unable}_eigenvalues={format_values(self._modes)}, "
+            f"n={self.n}, rank_E={self.rank_E}, {self._RANK}={self._get(self._RANK)})"
+        )
+
+
 @dataclass(frozen=True, eq=False, repr=False)
-class ControllabilityReport:
+class ControllabilityReport(_ModesReport):
     """Controllability of a descriptor system (result of :func:`controllability_report`).
 
     Attributes
@@ -60,6 +141,9 @@ class ControllabilityReport:
         Rank threshold of the problem (data ``A, E, B``).
     """
 
+    _ABLE, _UNABLE, _RANK, _PAIR = "controllable", "uncontrollable", "rank_EB", "[E, B]"
+    _STAB, _TITLE = "stabilizable", "Controllability"
+
     n: int
     rank_E: int
     rank_EB: int
@@ -74,70 +158,22 @@ class ControllabilityReport:
     @property
     def controllable_at_infinity(self):
         """``rank [E, B] = n``."""
-        return self.rank_EB == self.n
+        return self._at_infinity()
 
     @property
     def c_controllable(self):
         """R-controllable and controllable at infinity."""
-        return self.r_controllable and self.controllable_at_infinity
+        return self._complete()
 
     @property
     def unstable_uncontrollable_eigenvalues(self):
         """The uncontrollable finite modes that are not stable (they prevent
         stabilization)."""
-        w = self.uncontrollable_eigenvalues
-        return w[unstable_mask(w, self.discrete, self.offset)]
-
-    def to_dict(self):
-        """JSON-serializable dictionary (complex numbers as ``{"re": x, "im": y}``)."""
-        return {
-            "n": int(self.n),
-            "rank_E": int(self.rank_E),
-            "rank_EB": int(self.rank_EB),
-            "r_controllable": bool(self.r_controllable),
-            "impulse_controllable": bool(self.impulse_controllable),
-            "controllable_at_infinity": bool(self.controllable_at_infinity),
-            "c_controllable": bool(self.c_controllable),
-            "stabilizable": bool(self.stabilizable),
-            "uncontrollable_eigenvalues": complex_list(self.uncontrollable_eigenvalues),
-            "unstable_uncontrollable_eigenvalues": complex_list(
-                self.unstable_uncontrollable_eigenvalues
-            ),
-            "discrete": bool(self.discrete),
-            "offset": float(self.offset),
-            "tol": float(self.tol),
-        }
-
-    def _lines(self):
-        return [
-            f"R-controllable: {yes_no(self.r_controllable)}; uncontrollable finite modes: "
-            f"{format_values(self.uncontrollable_eigenvalues)}",
-            f"impulse controllable: {yes_no(self.impulse_controllable)}",
-            f"controllable at infinity (rank [E, B] = {self.rank_EB} of {self.n}): "
-            f"{yes_no(self.controllable_at_infinity)}",
-            f"C-controllable: {yes_no(self.c_controllable)}",
-            f"stabilizable: {yes_no(self.stabilizable)}",
-        ]
-
-    def __str__(self):
-        return "\n".join(
-            [f"Controllability (rank tolerance {self.tol:.3g})"]
-            + ["  " + line for line in self._lines()]
-        )
-
-    def __repr__(self):
-        return (
-            f"ControllabilityReport(r_controllable={self.r_controllable}, "
-            f"impulse_controllable={self.impulse_controllable},\n"
-            f"    controllable_at_infinity={self.controllable_at_infinity}, "
-            f"c_controllable={self.c_controllable}, stabilizable={self.stabilizable},\n"
-            f"    uncontrollable_eigenvalues={format_values(self.uncontrollable_eigenvalues)}, "
-            f"n={self.n}, rank_E={self.rank_E}, rank_EB={self.rank_EB})"
-        )
+        return self._unstable_modes()
 
 
 @dataclass(frozen=True, eq=False, repr=False)
-class ObservabilityReport:
+class ObservabilityReport(_ModesReport):
     """Observability of a descriptor system (result of :func:`observability_report`).
 
     Attributes
@@ -160,6 +196,9 @@ class ObservabilityReport:
         Rank threshold of the problem (data ``A, E, C``).
     """
 
+    _ABLE, _UNABLE, _RANK, _PAIR = "observable", "unobservable", "rank_EC", "[E; C]"
+    _STAB, _TITLE = "detectable", "Observability"
+
     n: int
     rank_E: int
     rank_EC: int
@@ -174,65 +213,17 @@ class ObservabilityReport:
     @property
     def observable_at_infinity(self):
         """``rank [E; C] = n``."""
-        return self.rank_EC == self.n
+        return self._at_infinity()
 
     @property
     def c_observable(self):
         """R-observable and observable at infinity."""
-        return self.r_observable and self.observable_at_infinity
+        return self._complete()
 
     @property
     def unstable_unobservable_eigenvalues(self):
         """The unobservable finite modes that are not stable (they prevent detection)."""
-        w = self.unobservable_eigenvalues
-        return w[unstable_mask(w, self.discrete, self.offset)]
-
-    def to_dict(self):
-        """JSON-serializable dictionary (complex numbers as ``{"re": x, "im": y}``)."""
-        return {
-            "n": int(self.n),
-            "rank_E": int(self.rank_E),
-            "rank_EC": int(self.rank_EC),
-            "r_observable": bool(self.r_observable),
-            "impulse_observable": bool(self.impulse_observable),
-            "observable_at_infinity": bool(self.observable_at_infinity),
-            "c_observable": bool(self.c_observable),
-            "detectable": bool(self.detectable),
-            "unobservable_eigenvalues": complex_list(self.unobservable_eigenvalues),
-            "unstable_unobservable_eigenvalues": complex_list(
-                self.unstable_unobservable_eigenvalues
-            ),
-            "discrete": bool(self.discrete),
-            "offset": float(self.offset),
-            "tol": float(self.tol),
-        }
-
-    def _lines(self):
-        return [
-            f"R-observable: {yes_no(self.r_observable)}; unobservable finite modes: "
-            f"{format_values(self.unobservable_eigenvalues)}",
-            f"impulse observable: {yes_no(self.impulse_observable)}",
-            f"observable at infinity (rank [E; C] = {self.rank_EC} of {self.n}): "
-            f"{yes_no(self.observable_at_infinity)}",
-            f"C-observable: {yes_no(self.c_observable)}",
-            f"detectable: {yes_no(self.detectable)}",
-        ]
-
-    def __str__(self):
-        return "\n".join(
-            [f"Observability (rank tolerance {self.tol:.3g})"]
-            + ["  " + line for line in self._lines()]
-        )
-
-    def __repr__(self):
-        return (
-            f"ObservabilityReport(r_observable={self.r_observable}, "
-            f"impulse_observable={self.impulse_observable},\n"
-            f"    observable_at_infinity={self.observable_at_infinity}, "
-            f"c_observable={self.c_observable}, detectable={self.detectable},\n"
-            f"    unobservable_eigenvalues={format_values(self.unobservable_eigenvalues)}, "
-            f"n={self.n}, rank_E={self.rank_E}, rank_EC={self.rank_EC})"
-        )
+        return self._unstable_modes()
 
 
 def _ctrb_fields(A, E, B, tol, discrete, offset, what):
