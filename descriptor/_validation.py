@@ -6,7 +6,7 @@ import numpy as np
 
 from .exceptions import ArgumentError, ComplexDataError, DimensionError, NonFiniteError
 
-__all__ = ["as_matrix", "as_square_pencil", "as_pencil"]
+__all__ = ["as_matrix", "as_square_pencil", "as_pencil", "is_empty", "system_data"]
 
 
 def as_matrix(value, name, *, shape=None, allow_complex=False):
@@ -94,3 +94,65 @@ def nonnegative_number(value, name):
     if not np.isfinite(x) or x < 0:
         raise ArgumentError(f"{name} must be a finite number >= 0, got {value!r}")
     return x
+
+
+def is_empty(M):
+    try:
+        return np.size(M) == 0
+    except (ValueError, TypeError):  # ragged data: let as_matrix raise the typed error
+        return False
+
+
+def system_data(A, B, C, D, E):
+    """Validate ``A, B, C, D, E`` and return float arrays of consistent shapes."""
+    if E is None:
+        raise ArgumentError("E is required: dss(A, B, C, D, E); for E = I pass numpy.eye(n)")
+    if np.ndim(E) == 0:
+        raise ArgumentError(
+            f"E must be an n x n matrix, got the scalar {E!r}.  The 5th positional argument "
+            "of dss is E (MATLAB's dss(A, B, C, D, E) order), not the sampling time of "
+            "python-control's ss(A, B, C, D, dt): pass the timebase by keyword, "
+            "dss(A, B, C, D, E, dt=...); for a one-state system write E as [[e]]"
+        )
+
+    A = np.zeros((0, 0)) if is_empty(A) else as_matrix(A, "A")
+    n = A.shape[0]
+    if A.shape != (n, n):
+        raise DimensionError(f"A must be square (n x n), got shape {A.shape}")
+    E = np.zeros((0, 0)) if (n == 0 and is_empty(E)) else as_matrix(E, "E")
+    if E.shape != (n, n):
+        raise DimensionError(f"E must have the shape of A, ({n}, {n}), got shape {E.shape}")
+
+    def oriented(M, name, column):
+        try:
+            arr = np.asarray(M)
+        except (ValueError, TypeError):
+            return as_matrix(M, name)  # raises the typed error
+        if arr.ndim == 1 and arr.size == n:
+            M = np.reshape(arr, (n, 1) if column else (1, n))
+        return as_matrix(M, name)
+
+    if n == 0:
+        D = as_matrix(D, "D")
+        for M, name in ((B, "B"), (C, "C")):
+            if not is_empty(M):
+                raise DimensionError(f"{name} must be empty for a system without states (A)")
+        p, m = D.shape
+        return A, np.zeros((0, m)), np.zeros((p, 0)), D, E
+
+    B = oriented(B, "B", column=True)
+    if B.shape[0] != n:
+        raise DimensionError(f"B must have {n} rows (n x m), got shape {B.shape}")
+    C = oriented(C, "C", column=False)
+    if C.shape[1] != n:
+        raise DimensionError(f"C must have {n} columns (p x n), got shape {C.shape}")
+    m, p = B.shape[1], C.shape[0]
+    if is_scalar(D) and D == 0:
+        D = np.zeros((p, m))
+    D = as_matrix(D, "D")
+    if D.shape != (p, m):
+        raise DimensionError(
+            f"D must have shape (p, m) = ({p}, {m}) (p rows of C, m columns of B), "
+            f"got shape {D.shape}"
+        )
+    return A, B, C, D, E

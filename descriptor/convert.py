@@ -48,6 +48,7 @@ import numpy as np
 import scipy.linalg as sla
 from control import StateSpace, TransferFunction, ss, tf
 
+from ._arithmetic import blkdiag
 from ._coerce import as_descriptor, converted_names
 from .exceptions import (
     ArgumentError,
@@ -56,7 +57,6 @@ from .exceptions import (
     IllConditionedWarning,
     ImpulsiveSystemError,
 )
-from .interconnect import _blkdiag
 from .pencil.infinity import DECISION_MARGIN, SIGNIFICANCE, polynomial_part
 from .system import DescriptorStateSpace
 from .tolerance import svd
@@ -202,11 +202,11 @@ def tf_to_dss(sys):
     if deg >= 1:
         by_rows = _chain_size(P, axis=1) < _chain_size(P, axis=2)
         parts.append(_polynomial_chain(P, by_rows))
-    A = _blkdiag(*(part[0] for part in parts))
+    A = blkdiag(*(part[0] for part in parts))
     B = np.vstack([part[1] for part in parts]) if parts else np.zeros((0, m))
     C = np.hstack([part[2] for part in parts]) if parts else np.zeros((p, 0))
     D = P[0] + sum(part[3] for part in parts)
-    E = _blkdiag(*(part[4] for part in parts))
+    E = blkdiag(*(part[4] for part in parts))
     names = converted_names(sys)
     names["states"] = None
     return DescriptorStateSpace._from_arrays(

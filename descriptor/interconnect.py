@@ -72,22 +72,23 @@ sums, products, inverses and feedback of descriptor systems).
 import numbers
 
 import numpy as np
-from control import (
-    FrequencyResponseData,
-    InputOutputSystem,
-    StateSpace,
-    TransferFunction,
-    common_timebase,
-)
 
+from ._arithmetic import (
+    blkdiag,
+    common_dt,
+    kron_identity,
+    new_system,
+    require,
+    system_product,
+    system_sum,
+)
 from .exceptions import (
     ArgumentError,
     DimensionError,
     NotInvertibleError,
     SingularPencilError,
-    TimebaseError,
 )
-from .system import DescriptorStateSpace, _is_regular_pencil, _system_data
+from .pencil.regularity import is_regular_pencil
 
 __all__ = ["feedback", "series", "parallel", "append", "inv", "negate"]
 
@@ -97,166 +98,15 @@ __all__ = ["feedback", "series", "parallel", "append", "inv", "negate"]
 ELIMINATION_COND_LIMIT = 1e2
 
 
-# ---------------------------------------------------------------------- conversion
-def _as_dss(obj):
-    """``obj`` as a DescriptorStateSpace, or None when the type is not supported."""
-    if isinstance(obj, DescriptorStateSpace):
-        return obj
-    if isinstance(obj, (StateSpace, TransferFunction)):
-        from .system import dss
-
-        return dss(obj)
-    if isinstance(obj, (bool, np.bool_)):
-        return None
-    if isinstance(obj, (numbers.Number, np.number)) or (
-        isinstance(obj, np.ndarray) and obj.dtype != object
-    ):
-        D = np.atleast_2d(np.asarray(obj))
-        if D.ndim != 2:
-            raise DimensionError(f"a gain must be a scalar or a 2-D array, got shape {D.shape}")
-        A, B, C, D, E = _system_data([], [], [], D, [])
-        return DescriptorStateSpace._from_arrays(A, B, C, D, E, None, check_regular=False)
-    return None
-
-
-def _require(obj, role):
-    sys = _as_dss(obj)
-    if sys is None:
-        raise ArgumentError(
-            f"{role} must be a DescriptorStateSpace, control.StateSpace, "
-            f"control.TransferFunction, array or scalar, got {type(obj).__name__}"
-        )
-    return sys
-
-
-def _dt(*systems):
-    dt = systems[0].dt
-    for sys in systems[1:]:
-        try:
-            dt = common_timebase(dt, sys.dt)
-        except ValueError:
-            raise TimebaseError(
-                f"cannot interconnect systems with timebases dt={dt!r} and dt={sys.dt!r} "
-                "(0 is continuous time, True or a positive number discrete time)"
-            ) from None
-    return dt
-
-
-def _new(A, B, C, D, E, dt, *, check_regular=False, atol=None, rtol=None):
-    return DescriptorStateSpace._from_arrays(
-        A, B, C, D, E, dt, check_regular=check_regular, atol=atol, rtol=rtol
-    )
-
-
-def _identity(m, dt=None):
-    """The static gain ``I_m``."""
-    z = np.zeros((0, 0))
-    return _new(z, np.zeros((0, m)), np.zeros((m, 0)), np.eye(m), z, dt)
-
-
-def _blkdiag(*mats):
-    rows = sum(M.shape[0] for M in mats)
-    cols = sum(M.shape[1] for M in mats)
-    out = np.zeros((rows, cols))
-    r = c = 0
-    for M in mats:
-        out[r : r + M.shape[0], c : c + M.shape[1]] = M
-        r += M.shape[0]
-        c += M.shape[1]
-    return out
-
-
-def _kron_identity(G, q):
-    """``G ⊗ I_q`` for a SISO system ``G`` (``q`` copies on the diagonal)."""
-    if q == 1:
-        return G
-    I = np.eye(q)
-    A, B, C, D, E = G._data()
-    return _new(np.kron(I, A), np.kron(I, B), np.kron(I, C), np.kron(I, D), np.kron(I, E), G.dt)
-
-
-def _broadcast(G, p, m):
-    """A SISO ``G`` applied to every entry: ``G * ones((p, m))`` with ``n`` states."""
-    A, B, C, D, E = G._data()
-    return _new(A, B @ np.ones((1, m)), np.ones((p, 1)) @ C, D * np.ones((p, m)), E, G.dt)
-
-
-# ---------------------------------------------------------------------- sums and products
-def _sum(G1, G2):
-    if G1.issiso() and not G2.issiso():
-        G1 = _broadcast(G1, *G2.shape)
-    elif G2.issiso() and not G1.issiso():
-        G2 = _broadcast(G2, *G1.shape)
-    if G1.shape != G2.shape:
-        raise DimensionError(
-            f"cannot add systems of shapes (outputs, inputs) {G1.shape} and {G2.shape}"
-        )
-    dt = _dt(G1, G2)
-    A1, B1, C1, D1, E1 = G1._data()
-    A2, B2, C2, D2, E2 = G2._data()
-    return _new(
-        _blkdiag(A1, A2), np.vstack([B1, B2]), np.hstack([C1, C2]), D1 + D2, _blkdiag(E1, E2), dt
-    )
-
-
-def _product(G1, G2):
-    """``G1 * G2``: the output of ``G2`` drives ``G1``."""
-    if G1.issiso() and not G2.issiso():
-        if G1.nstates and G2.nstates == 0 and G2.ninputs < G2.noutputs:
-            return _product(G2, _kron_identity(G1, G2.ninputs))  # g K = K (g I_m)
-        G1 = _kron_identity(G1, G2.noutputs)
-    elif G2.issiso() and not G1.issiso():
-        if G2.nstates and G1.nstates == 0 and G1.noutputs < G1.ninputs:
-            return _product(_kron_identity(G2, G1.noutputs), G1)  # K g = (g I_p) K
-        G2 = _kron_identity(G2, G1.ninputs)
-    if G1.ninputs != G2.noutputs:
-        raise DimensionError(
-            f"cannot multiply: the left factor has {G1.ninputs} inputs, the right factor "
-            f"{G2.noutputs} outputs"
-        )
-    dt = _dt(G1, G2)
-    A1, B1, C1, D1, E1 = G1._data()
-    A2, B2, C2, D2, E2 = G2._data()
-    n1, n2 = A1.shape[0], A2.shape[0]
-    A = np.block([[A2, np.zeros((n2, n1))], [B1 @ C2, A1]])
-    return _new(
-        A, np.vstack([B2, B1 @ D2]), np.hstack([D1 @ C2, C1]), D1 @ D2, _blkdiag(E2, E1), dt
-    )
-
-
-def _binary(op, left, right):
-    """The operators of DescriptorStateSpace; NotImplemented for foreign types."""
-    G1, G2 = _as_dss(left), _as_dss(right)
-    if G1 is None or G2 is None:
-        other = right if G2 is None else left
-        if isinstance(other, InputOutputSystem) and not isinstance(other, FrequencyResponseData):
-            # a NonlinearIOSystem would try to treat the descriptor system as its own kind
-            raise ArgumentError(
-                f"a DescriptorStateSpace cannot be combined with a {type(other).__name__}; "
-                "supported: DescriptorStateSpace, StateSpace, TransferFunction, "
-                "FrequencyResponseData, arrays and scalars"
-            )
-        return NotImplemented  # e.g. FrequencyResponseData: its reflected method runs
-    if op == "add":
-        return _sum(G1, G2)
-    if op == "sub":
-        return _sum(G1, -G2)
-    if op == "mul":
-        return _product(G1, G2)
-    if op == "div":
-        return _product(G1, inv(G2))  # a SISO inverse is promoted to g^-1 I by _product
-    raise AssertionError(op)  # pragma: no cover
-
-
 # ---------------------------------------------------------------------- public functions
 def _combine(fname, step, systems, names):
     """Fold ``systems`` left to right with ``step(result, next)``; then apply ``names``."""
     if not systems:
         raise ArgumentError(f"{fname} needs at least one system")
     role = f"every operand of {fname}"
-    out = _require(systems[0], role)
+    out = require(systems[0], role)
     for sys in systems[1:]:
-        out = step(out, _require(sys, role))
+        out = step(out, require(sys, role))
     if names:
         out.update_names(**names)
     return out
@@ -315,7 +165,7 @@ def series(*systems, **names):
     >>> round(abs(complex(G(1j))), 12)
     0.707106781187
     """
-    return _combine("series", lambda out, sys: _product(sys, out), systems, names)
+    return _combine("series", lambda out, sys: system_product(sys, out), systems, names)
 
 
 def parallel(*systems, **names):
@@ -365,7 +215,7 @@ def parallel(*systems, **names):
     >>> complex(G(2j))
     (1+2j)
     """
-    return _combine("parallel", _sum, systems, names)
+    return _combine("parallel", system_sum, systems, names)
 
 
 def negate(sys, **names):
@@ -400,7 +250,7 @@ def negate(sys, **names):
     >>> complex(G(2j)), G.nstates
     (-2j, 2)
     """
-    out = -_require(sys, "sys")
+    out = -require(sys, "sys")
     if names:
         out.update_names(**names)
     return out
@@ -446,11 +296,11 @@ def append(*systems, **names):
     """
     if not systems:
         raise ArgumentError("append needs at least one system")
-    parts = [_require(sys, "every operand of append") for sys in systems]
-    dt = _dt(*parts)
+    parts = [require(sys, "every operand of append") for sys in systems]
+    dt = common_dt(*parts)
     data = [G._data() for G in parts]
-    A, B, C, D, E = (_blkdiag(*[d[k] for d in data]) for k in range(5))
-    out = _new(A, B, C, D, E, dt)
+    A, B, C, D, E = (blkdiag(*[d[k] for d in data]) for k in range(5))
+    out = new_system(A, B, C, D, E, dt)
     if names:
         out.update_names(**names)
     return out
@@ -524,8 +374,8 @@ def feedback(sys1, sys2=1, sign=-1, *, atol=None, rtol=None, **names):
     ...
     descriptor.exceptions.SingularPencilError: feedback: the closed loop is not well-posed...
     """
-    G1 = _require(sys1, "sys1")
-    G2 = _require(sys2, "sys2")
+    G1 = require(sys1, "sys1")
+    G2 = require(sys2, "sys2")
     if isinstance(sign, (bool, np.bool_)) or not isinstance(sign, (numbers.Real, np.number)):
         raise ArgumentError(f"sign must be a real number, got {sign!r}")
     sign = float(sign)
@@ -534,20 +384,20 @@ def feedback(sys1, sys2=1, sign=-1, *, atol=None, rtol=None, **names):
             raise DimensionError(
                 f"a SISO feedback path needs a square forward path, got shape {G1.shape}"
             )
-        G2 = _kron_identity(G2, G1.ninputs)
+        G2 = kron_identity(G2, G1.ninputs)
     elif G1.issiso() and not G2.issiso():
         if G2.ninputs != G2.noutputs:
             raise DimensionError(
                 f"a SISO forward path needs a square feedback path, got shape {G2.shape}"
             )
-        G1 = _kron_identity(G1, G2.ninputs)
+        G1 = kron_identity(G1, G2.ninputs)
     m1, p1 = G1.ninputs, G1.noutputs
     if G2.ninputs != p1 or G2.noutputs != m1:
         raise DimensionError(
             f"feedback needs sys2 with {p1} inputs and {m1} outputs (sys1 has {m1} inputs "
             f"and {p1} outputs), got sys2 with {G2.ninputs} inputs and {G2.noutputs} outputs"
         )
-    dt = _dt(G1, G2)
+    dt = common_dt(G1, G2)
     A1, B1, C1, D1, E1 = G1._data()
     A2, B2, C2, D2, E2 = G2._data()
     n1, n2 = A1.shape[0], A2.shape[0]
@@ -568,7 +418,7 @@ def feedback(sys1, sys2=1, sign=-1, *, atol=None, rtol=None, **names):
         B = np.vstack([B1 @ KI, B2 @ D1 @ KI])
         C = np.hstack([C1 + sign * D1 @ KC1, sign * D1 @ KC2])
         D = D1 @ KI
-        E = _blkdiag(E1, E2)
+        E = blkdiag(E1, E2)
     elif m1 <= p1:  # keep u1 as algebraic state
         A = np.block(
             [
@@ -580,7 +430,7 @@ def feedback(sys1, sys2=1, sign=-1, *, atol=None, rtol=None, **names):
         B = np.vstack([np.zeros((n1 + n2, m1)), np.eye(m1)])
         C = np.hstack([C1, np.zeros((p1, n2)), D1])
         D = np.zeros((p1, m1))
-        E = _blkdiag(E1, E2, np.zeros((m1, m1)))
+        E = blkdiag(E1, E2, np.zeros((m1, m1)))
     else:  # keep y1 as algebraic state
         A = np.block(
             [
@@ -592,7 +442,7 @@ def feedback(sys1, sys2=1, sign=-1, *, atol=None, rtol=None, **names):
         B = np.vstack([B1, np.zeros((n2, m1)), D1])
         C = np.hstack([np.zeros((p1, n1 + n2)), np.eye(p1)])
         D = np.zeros((p1, m1))
-        E = _blkdiag(E1, E2, np.zeros((p1, p1)))
+        E = blkdiag(E1, E2, np.zeros((p1, p1)))
     nrank = _normal_rank_if_singular(A, E, atol, rtol)
     if nrank is not None:
         raise SingularPencilError(
@@ -602,7 +452,7 @@ def feedback(sys1, sys2=1, sign=-1, *, atol=None, rtol=None, **names):
             normal_rank=nrank,
             size=A.shape[0],
         )
-    out = _new(A, B, C, D, E, dt)
+    out = new_system(A, B, C, D, E, dt)
     if names:
         out.update_names(**names)
     return out
@@ -610,7 +460,7 @@ def feedback(sys1, sys2=1, sign=-1, *, atol=None, rtol=None, **names):
 
 def _normal_rank_if_singular(A, E, atol, rtol):
     """None when ``sE - A`` is regular (or empty), else its normal rank."""
-    if _is_regular_pencil(A, E, atol=atol, rtol=rtol):
+    if is_regular_pencil(A, E, atol=atol, rtol=rtol):
         return None
     from .pencil import normal_rank
 
@@ -663,7 +513,7 @@ def inv(sys, *, atol=None, rtol=None):
     >>> complex(Gi(2j))
     (1+2j)
     """
-    G = _require(sys, "sys")
+    G = require(sys, "sys")
     p, m = G.shape
     if p != m:
         raise NotInvertibleError(
@@ -676,7 +526,7 @@ def inv(sys, *, atol=None, rtol=None):
         Ai, Bi, Ci, Dinv, Ei = A - B @ Di @ C, B @ Di, -Di @ C, Di, E
     else:
         Ai = np.block([[A, B], [C, D]])
-        Ei = _blkdiag(E, np.zeros((m, m)))
+        Ei = blkdiag(E, np.zeros((m, m)))
         Bi = np.vstack([np.zeros((n, m)), -np.eye(m)])
         Ci = np.hstack([np.zeros((m, n)), np.eye(m)])
         Dinv = np.zeros((m, m))
@@ -686,4 +536,4 @@ def inv(sys, *, atol=None, rtol=None):
             f"the {m} x {m} transfer matrix is not invertible: its normal rank is "
             f"{nrank - Ai.shape[0] + m} < {m} (det G(s) vanishes identically)"
         )
-    return _new(Ai, Bi, Ci, Dinv, Ei, G.dt)
+    return new_system(Ai, Bi, Ci, Dinv, Ei, G.dt)

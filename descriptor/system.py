@@ -39,28 +39,22 @@ from control.lti import LTI
 
 from . import _compat
 from ._coerce import as_descriptor, converted_names
-from ._validation import as_matrix, is_scalar
+from ._validation import system_data
 from .exceptions import (
     ArgumentError,
     DimensionError,
     NonFiniteError,
-    SingularPencilError,
-    SlycotError,
     UnsupportedOperationError,
 )
+from .pencil._slicot import ag08bd
+from .pencil.evaluation import diagonal_blocks, shifted_schur_solve
+from .pencil.regularity import is_regular_pencil, singular_pencil_error
 from .tolerance import default_rtol, rank_tolerance
 
 __all__ = ["DescriptorStateSpace", "dss", "balance"]
 
 # Sentinel: "dt not given" (python-control: default_dt, or None for a static gain).
 _DEFAULT_DT = object()
-
-
-def _is_empty(M):
-    try:
-        return np.size(M) == 0
-    except (ValueError, TypeError):  # ragged data: let as_matrix raise the typed error
-        return False
 
 
 def _check_dt(dt, static=False):
@@ -81,126 +75,10 @@ def _check_dt(dt, static=False):
     )
 
 
-def _system_data(A, B, C, D, E):
-    """Validate ``A, B, C, D, E`` and return float arrays of consistent shapes."""
-    if E is None:
-        raise ArgumentError("E is required: dss(A, B, C, D, E); for E = I pass numpy.eye(n)")
-    if np.ndim(E) == 0:
-        raise ArgumentError(
-            f"E must be an n x n matrix, got the scalar {E!r}.  The 5th positional argument "
-            "of dss is E (MATLAB's dss(A, B, C, D, E) order), not the sampling time of "
-            "python-control's ss(A, B, C, D, dt): pass the timebase by keyword, "
-            "dss(A, B, C, D, E, dt=...); for a one-state system write E as [[e]]"
-        )
-
-    A = np.zeros((0, 0)) if _is_empty(A) else as_matrix(A, "A")
-    n = A.shape[0]
-    if A.shape != (n, n):
-        raise DimensionError(f"A must be square (n x n), got shape {A.shape}")
-    E = np.zeros((0, 0)) if (n == 0 and _is_empty(E)) else as_matrix(E, "E")
-    if E.shape != (n, n):
-        raise DimensionError(f"E must have the shape of A, ({n}, {n}), got shape {E.shape}")
-
-    def oriented(M, name, column):
-        try:
-            arr = np.asarray(M)
-        except (ValueError, TypeError):
-            return as_matrix(M, name)  # raises the typed error
-        if arr.ndim == 1 and arr.size == n:
-            M = np.reshape(arr, (n, 1) if column else (1, n))
-        return as_matrix(M, name)
-
-    if n == 0:
-        D = as_matrix(D, "D")
-        for M, name in ((B, "B"), (C, "C")):
-            if not _is_empty(M):
-                raise DimensionError(f"{name} must be empty for a system without states (A)")
-        p, m = D.shape
-        return A, np.zeros((0, m)), np.zeros((p, 0)), D, E
-
-    B = oriented(B, "B", column=True)
-    if B.shape[0] != n:
-        raise DimensionError(f"B must have {n} rows (n x m), got shape {B.shape}")
-    C = oriented(C, "C", column=False)
-    if C.shape[1] != n:
-        raise DimensionError(f"C must have {n} columns (p x n), got shape {C.shape}")
-    m, p = B.shape[1], C.shape[0]
-    if is_scalar(D) and D == 0:
-        D = np.zeros((p, m))
-    D = as_matrix(D, "D")
-    if D.shape != (p, m):
-        raise DimensionError(
-            f"D must have shape (p, m) = ({p}, {m}) (p rows of C, m columns of B), "
-            f"got shape {D.shape}"
-        )
-    return A, B, C, D, E
-
-
 def _readonly(M):
     M = np.array(M, dtype=float)  # own copy
     M.flags.writeable = False
     return M
-
-
-#: Point ``s0 = CERTIFICATE_POINT * ||A||_1 / ||E||_1`` of the regularity certificate.
-CERTIFICATE_POINT = 0.6180339887498949
-
-
-def _regularity_certificate(A, E, tol):
-    """True when one matrix ``s0 E - A`` proves ``sE - A`` regular at the threshold ``tol``.
-
-    ``det(s0 E - A) != 0`` proves regularity.  With a margin it proves it for every
-    pencil within the threshold: if ``(A + dA, E + dE)`` were singular, then
-    ``sigma_min(s0 E - A) <= ||dA||_2 + |s0| ||dE||_2``; the staircase of the pencil layer
-    declares a pencil singular only for perturbations of norm at most ``n * tol`` (each of
-    at most ``n`` rank decisions drops singular values ``<= tol``).  So
-    ``sigma_min(s0 E - A) > n * tol * (1 + |s0|)`` settles regularity at ``tol`` with one
-    SVD of an ``n x n`` matrix, a fraction of the cost of the staircase; otherwise (``s0``
-    close to an eigenvalue, or a pencil close to a singular one) nothing is concluded.
-    """
-    n = A.shape[0]
-    normA, normE = np.linalg.norm(A, 1), np.linalg.norm(E, 1)
-    s0 = CERTIFICATE_POINT * (normA / normE if normE > 0 and normA > 0 else 1.0)
-    try:
-        smin = sla.svdvals(s0 * E - A, check_finite=False)[-1]
-    except np.linalg.LinAlgError:  # pragma: no cover - gesdd convergence failure
-        return False
-    return bool(smin > n * tol * (1.0 + abs(s0)))
-
-
-def _is_regular_pencil(A, E, *, atol=None, rtol=None):
-    """Regularity of the square pencil ``sE - A`` at the tolerance (internal fast path).
-
-    The certificate :func:`_regularity_certificate` first; the orthogonal staircase of
-    :func:`descriptor.pencil.is_regular` only when it concludes nothing, so the answer is
-    the staircase's whenever the pencil is not clearly regular.  Empty pencils are regular.
-    """
-    if A.shape[0] == 0:
-        return True
-    tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
-    if _regularity_certificate(A, E, tol):
-        return True
-    from .pencil import is_regular
-
-    return bool(is_regular(A, E, atol=tol, rtol=0.0))  # same threshold; no scaling warning
-
-
-def _singular_pencil_error(A, E, what, atol=None, rtol=None):
-    """A SingularPencilError for the square pencil ``sE - A``, with its normal rank."""
-    from .pencil import normal_rank
-    from .pencil._scaling import check_scaling
-
-    tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
-    check_scaling(A, E, tol, atol=atol, rtol=rtol, what=what)
-    nrank = int(normal_rank(A, E, atol=tol, rtol=0.0))
-    n = A.shape[0]
-    rank_text = f" (normal rank {nrank} < {n})"
-    return SingularPencilError(
-        f"{what}: the pencil sE - A is singular{rank_text}, det(sE - A) vanishes "
-        "identically and the transfer matrix does not exist",
-        normal_rank=nrank,
-        size=n,
-    )
 
 
 class DescriptorStateSpace(LTI):
@@ -308,7 +186,7 @@ class DescriptorStateSpace(LTI):
         atol=None,
         rtol=None,
     ):
-        A, B, C, D, E = _system_data(A, B, C, D, E)
+        A, B, C, D, E = system_data(A, B, C, D, E)
         self._init_from_arrays(
             A,
             B,
@@ -340,8 +218,8 @@ class DescriptorStateSpace(LTI):
         rtol=None,
     ):
         n, m, p = A.shape[0], B.shape[1], C.shape[0]
-        if check_regular and not _is_regular_pencil(A, E, atol=atol, rtol=rtol):
-            raise _singular_pencil_error(A, E, "dss", atol, rtol)
+        if check_regular and not is_regular_pencil(A, E, atol=atol, rtol=rtol):
+            raise singular_pencil_error(A, E, "dss", atol, rtol)
         self._A, self._B, self._C, self._D, self._E = (_readonly(M) for M in (A, B, C, D, E))
         self._cache = {}
         names = {} if names is None else names
@@ -409,18 +287,12 @@ class DescriptorStateSpace(LTI):
         """Real generalized Schur form of (A, E) and its diagonal blocks, computed once."""
         if "schur" not in self._cache:
             TA, TE, Q, Z = sla.qz(self._A, self._E, output="real")
-            n = TA.shape[0]
-            blocks, i = [], 0
-            while i < n:
-                size = 2 if i + 1 < n and TA[i + 1, i] != 0 else 1
-                blocks.append((i, size))
-                i += size
             self._cache["schur"] = (
                 TA,
                 TE,
                 Q.T @ self._B,
                 self._C @ Z,
-                tuple(blocks),
+                diagonal_blocks(TA),
                 np.linalg.norm(self._A, 1),
                 np.linalg.norm(self._E, 1),
             )
@@ -434,7 +306,7 @@ class DescriptorStateSpace(LTI):
             return np.broadcast_to(self._D[:, :, None], (p, m, npts)).astype(complex)
         TA, TE, Bt, Ct, blocks, normA, normE = self._schur()
         level = default_rtol(n) * (np.abs(x) * normE + normA)
-        X, singular = _shifted_schur_solve(TA, TE, blocks, Bt, x, level)
+        X, singular = shifted_schur_solve(TA, TE, blocks, Bt, x, level)
         Xr = X.reshape(n, m * npts)
         out = (Ct @ Xr.view(float)).view(complex).reshape(p, m, npts) + self._D[:, :, None]
         if np.any(singular):
@@ -618,14 +490,15 @@ class DescriptorStateSpace(LTI):
 
         The zeros are the finite eigenvalues of the regular part (in the Kronecker sense)
         of the system pencil ``S(s) = [[A - sE, B], [C, D]]``, extracted by SLICOT AG08BD
-        (``slycot.ag08bd``) for square and non-square systems.  They include the input and
-        output decoupling zeros of non-minimal realizations (invariant zeros), as
-        ``control.StateSpace.zeros``.  A system without inputs has the zeros of
-        ``[A - sE; C]``, its output decoupling zeros (the unobservable finite modes); a
-        system without outputs those of ``[A - sE, B]``, its input decoupling zeros (the
-        uncontrollable finite modes); with neither, the zeros are the finite poles.  This
-        is what SLICOT AB08ND / AG08BD compute with ``M = 0`` or ``P = 0`` and what
-        DescriptorSystems.jl ``gzero`` returns.
+        (``slycot.ag08bd``, through the checked wrapper of the pencil layer) for square and
+        non-square systems.  They include the input and output decoupling zeros of
+        non-minimal realizations (invariant zeros), as ``control.StateSpace.zeros``.  A
+        system without inputs has the zeros of ``[A - sE; C]``, its output decoupling zeros
+        (the unobservable finite modes); a system without outputs those of
+        ``[A - sE, B]``, its input decoupling zeros (the uncontrollable finite modes); with
+        neither, the zeros are the finite poles.  This is what SLICOT AB08ND / AG08BD
+        compute with ``M = 0`` or ``P = 0`` and what DescriptorSystems.jl ``gzero``
+        returns.
 
         Parameters
         ----------
@@ -671,8 +544,6 @@ class DescriptorStateSpace(LTI):
         n, m, p = self.nstates, self.ninputs, self.noutputs
         if n == 0:
             return np.zeros(0, dtype=complex)
-        from slycot import ag08bd
-
         A, B, C, D, E = self._data()
         scale = max(np.linalg.norm(M, 1) for M in (A, E, B, C, D) if M.size)
         tol_abs = rank_tolerance(A, E, B, C, D, atol=atol, rtol=rtol)
@@ -681,12 +552,8 @@ class DescriptorStateSpace(LTI):
             B, D, m = np.zeros((n, 1)), np.zeros((p, 1)), 1
         if p == 0:  # a zero output row: an L_0^T block
             C, D, p = np.zeros((1, n)), np.zeros((1, m)), 1
-        try:
-            Af, Ef, *_ = ag08bd(
-                n, n, m, p, A.copy(), E.copy(), B.copy(), C.copy(), D.copy(), equil="N", tol=tol
-            )
-        except Exception as exc:  # slycot raises its own error types
-            raise SlycotError(f"SLICOT AG08BD failed to compute the zeros: {exc}") from None
+        out = ag08bd(A, E, B, C, D, tol=tol, equil=False)
+        Af, Ef = out["Af"], out["Ef"]
         if Af.size == 0:
             return np.zeros(0, dtype=complex)
         values = sla.eigvals(Af, Ef).astype(complex)
@@ -781,48 +648,49 @@ class DescriptorStateSpace(LTI):
         return DescriptorStateSpace._from_arrays(A, B, -C, -D, E, self.dt, check_regular=False)
 
     def __add__(self, other):
-        from .interconnect import _binary
+        from ._arithmetic import binary
 
-        return _binary("add", self, other)
+        return binary("add", self, other)
 
     def __radd__(self, other):
-        from .interconnect import _binary
+        from ._arithmetic import binary
 
-        return _binary("add", other, self)
+        return binary("add", other, self)
 
     def __sub__(self, other):
-        from .interconnect import _binary
+        from ._arithmetic import binary
 
-        return _binary("sub", self, other)
+        return binary("sub", self, other)
 
     def __rsub__(self, other):
-        from .interconnect import _binary
+        from ._arithmetic import binary
 
-        return _binary("sub", other, self)
+        return binary("sub", other, self)
 
     def __mul__(self, other):
-        from .interconnect import _binary
+        from ._arithmetic import binary
 
-        return _binary("mul", self, other)
+        return binary("mul", self, other)
 
     def __rmul__(self, other):
-        from .interconnect import _binary
+        from ._arithmetic import binary
 
-        return _binary("mul", other, self)
+        return binary("mul", other, self)
 
     def __truediv__(self, other):
-        from .interconnect import _binary
+        from ._arithmetic import binary
 
-        return _binary("div", self, other)
+        return binary("div", self, other)
 
     def __rtruediv__(self, other):
-        from .interconnect import _binary
+        from ._arithmetic import binary
 
-        return _binary("div", other, self)
+        return binary("div", other, self)
 
     def __pow__(self, k):
         """Integer power (``sys**-1`` is the inverse system)."""
-        from .interconnect import _identity, inv
+        from ._arithmetic import identity
+        from .interconnect import inv
 
         if isinstance(k, (bool, np.bool_)) or not isinstance(k, (numbers.Integral)):
             raise ArgumentError(f"the exponent must be an integer, got {k!r}")
@@ -831,7 +699,7 @@ class DescriptorStateSpace(LTI):
                 f"powers need a square system, this one is {self.noutputs} x {self.ninputs}"
             )
         if k == 0:
-            return _identity(self.ninputs, self.dt)
+            return identity(self.ninputs, self.dt)
         base = self if k > 0 else inv(self)
         out = base
         for _ in range(abs(int(k)) - 1):
@@ -890,93 +758,6 @@ class DescriptorStateSpace(LTI):
         from .convert import to_tf
 
         return to_tf(self, atol=atol, rtol=rtol)
-
-
-_PANEL = 32  # rows per panel of the blocked back substitution
-
-
-def _panels(blocks, size=_PANEL):
-    """Group consecutive diagonal blocks into panels of about ``size`` rows."""
-    panels, current, rows = [], [], 0
-    for block in blocks:
-        current.append(block)
-        rows += block[1]
-        if rows >= size:
-            panels.append(tuple(current))
-            current, rows = [], 0
-    if current:
-        panels.append(tuple(current))
-    return panels
-
-
-def _couple(TA, TE, rows, cols, X, x, rhs):
-    """``rhs -= (x TE[rows, cols] - TA[rows, cols]) X[cols]`` over all points at once.
-
-    One real matrix product (complex data seen as pairs of reals) of the stacked
-    ``[TE; TA]`` rows with the solved unknowns.
-    """
-    (r0, r1), (c0, c1) = rows, cols
-    if c1 <= c0:
-        return
-    m, npts = X.shape[1:]
-    tail = X[c0:c1].reshape(c1 - c0, m * npts).view(float)
-    W = np.vstack([TE[r0:r1, c0:c1], TA[r0:r1, c0:c1]])
-    prod = (W @ tail).view(complex).reshape(2, r1 - r0, m, npts)
-    rhs -= x * prod[0] - prod[1]
-
-
-def _shifted_schur_solve(TA, TE, blocks, R, x, level):
-    """Solve ``(x_k TE - TA) X_k = R`` for all points ``x_k`` at once.
-
-    ``(TA, TE)`` is a real generalized Schur form (``TA`` quasi-upper triangular with the
-    diagonal ``blocks`` of size 1 or 2, ``TE`` upper triangular), ``R`` is real (n x m),
-    ``x`` complex (npts,).  Blocked back substitution from the bottom: for each panel of
-    about 32 rows the coupling with the rows already solved is one real matrix product over
-    all points and columns (BLAS 3), then the panel's 1 x 1 and 2 x 2 diagonal blocks are
-    solved in turn, a 2 x 2 block by Gaussian elimination with partial pivoting.  A pivot
-    of modulus at most ``level`` (per point) marks the point singular.
-
-    Returns
-    -------
-    X : (n, m, npts) complex ndarray
-    singular : (npts,) bool ndarray
-    """
-    n, m = R.shape
-    npts = x.size
-    X = np.empty((n, m, npts), dtype=complex)
-    singular = np.zeros(npts, dtype=bool)
-    for panel in reversed(_panels(blocks)):
-        p0 = panel[0][0]
-        p1 = panel[-1][0] + panel[-1][1]
-        rhs_panel = np.broadcast_to(R[p0:p1, :, None], (p1 - p0, m, npts)).astype(complex)
-        _couple(TA, TE, (p0, p1), (p1, n), X, x, rhs_panel)
-        for r0, size in reversed(panel):
-            r1 = r0 + size
-            rhs = rhs_panel[r0 - p0 : r1 - p0]
-            _couple(TA, TE, (r0, r1), (r1, p1), X, x, rhs)
-            if size == 1:
-                d = x * TE[r0, r0] - TA[r0, r0]
-                bad = np.abs(d) <= level
-                X[r0] = rhs[0] / np.where(bad, 1.0, d)
-            else:
-                i, j = r0, r0 + 1
-                a11, a12 = x * TE[i, i] - TA[i, i], x * TE[i, j] - TA[i, j]
-                a21, a22 = x * TE[j, i] - TA[j, i], x * TE[j, j] - TA[j, j]
-                swap = np.abs(a21) > np.abs(a11)
-                p11, p12 = np.where(swap, a21, a11), np.where(swap, a22, a12)
-                q21, q22 = np.where(swap, a11, a21), np.where(swap, a12, a22)
-                top = np.where(swap, rhs[1], rhs[0])
-                bottom = np.where(swap, rhs[0], rhs[1])
-                bad1 = np.abs(p11) <= level
-                p11 = np.where(bad1, 1.0, p11)
-                ell = q21 / p11
-                u22 = q22 - ell * p12
-                bad2 = np.abs(u22) <= level
-                bad = bad1 | bad2
-                X[j] = (bottom - ell * top) / np.where(bad2, 1.0, u22)
-                X[i] = (top - p12 * X[j]) / p11
-            singular |= bad
-    return X, singular
 
 
 def dss(
@@ -1066,7 +847,7 @@ def dss(
         elif isinstance(sys, StateSpace):
             defaults = converted_names(sys)
             n = sys.nstates
-            A, B, C, D, E = _system_data(sys.A, sys.B, sys.C, sys.D, np.eye(n))
+            A, B, C, D, E = system_data(sys.A, sys.B, sys.C, sys.D, np.eye(n))
         elif isinstance(sys, TransferFunction):
             from .convert import tf_to_dss
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from ..exceptions import SlycotError
 
-__all__: list[str] = []
+__all__ = ["ag08bd", "tg01ad"]
 
 
 def _slycot():
@@ -29,12 +29,25 @@ def _padded(M, rows, cols):
     return out
 
 
-def ag08bd(A, E, tol=0.0, equil=False):
-    """Kronecker structure of the pencil ``A - lambda E`` by SLICOT AG08BD with ``m = p = 0``.
+def ag08bd(A, E, B=None, C=None, D=None, *, tol=0.0, equil=False):
+    """Kronecker structure of the system pencil ``[[A - lambda E, B], [C, D]]`` by SLICOT
+    AG08BD.
 
-    AG08BD reduces the system pencil ``[[A - lambda E, B], [C, D]]``; with ``m = p = 0`` the
-    system pencil is the pencil itself (``B``, ``C``, ``D`` are not referenced, but slycot's
-    wrapper still needs 1 x 1 placeholders).
+    Without ``B``, ``C``, ``D`` (``m = p = 0``) the system pencil is the pencil
+    ``A - lambda E`` itself (``B``, ``C``, ``D`` are not referenced, but slycot's wrapper
+    still needs 1 x 1 placeholders).
+
+    Parameters
+    ----------
+    A, E : (l, n) ndarray
+    B : (l, m) ndarray, optional
+    C : (p, n) ndarray, optional
+    D : (p, m) ndarray, optional
+        Given together (``m = p = 0`` when omitted).
+    tol : float, optional
+        AG08BD's relative rank tolerance, in ``[0, 1)``.
+    equil : bool, optional
+        Let AG08BD balance the system pencil first (``EQUIL = 'S'``).
 
     Returns
     -------
@@ -48,28 +61,39 @@ def ag08bd(A, E, tol=0.0, equil=False):
     Raises
     ------
     SlycotError
-        If AG08BD reports an error.
+        If the arguments are inconsistent or AG08BD reports an error.
     """
     slycot = _slycot()
     l, n = A.shape
     if not 0.0 <= tol < 1.0:
         raise SlycotError(f"AG08BD needs a relative tolerance in [0, 1), got {tol!r}")
+    if B is None:
+        m = p = 0
+        B, C, D = np.zeros((l, 0)), np.zeros((0, n)), np.zeros((0, 0))
+    else:
+        m, p = B.shape[1], C.shape[0]
+        if B.shape[0] != l or C.shape[1] != n or D.shape != (p, m):
+            raise SlycotError(
+                f"AG08BD: inconsistent system pencil, A {A.shape}, B {B.shape}, C {C.shape}, "
+                f"D {D.shape}"
+            )
+    what = f"a {l}x{n} pencil" if m == p == 0 else f"a system pencil with {l}x{n} A"
     try:
         Af, Ef, nrank, niz, infz, kronr, infe, kronl = slycot.ag08bd(
             l,
             n,
-            0,
-            0,
+            m,
+            p,
             _padded(A, l, n),
             _padded(E, l, n),
-            np.zeros((max(l, 1), 1), order="F"),
-            np.zeros((1, max(n, 1)), order="F"),
-            np.zeros((1, 1), order="F"),
+            _padded(B, l, m),
+            _padded(C, p, n),
+            _padded(D, p, m),
             equil="S" if equil else "N",
             tol=float(tol),
         )
     except Exception as exc:  # slycot raises its own exception types (and ValueError)
-        raise SlycotError(f"SLICOT AG08BD failed on a {l}x{n} pencil: {exc}") from None
+        raise SlycotError(f"SLICOT AG08BD failed on {what}: {exc}") from None
     return {
         "Af": np.array(Af, dtype=float),
         "Ef": np.array(Ef, dtype=float),

@@ -4,7 +4,7 @@ import numpy as np
 
 from .._validation import as_matrix, as_pencil, nonnegative_number
 from ..exceptions import DimensionError
-from . import _slicot
+from ._slicot import tg01ad
 
 __all__ = ["balance_pencil"]
 
@@ -73,7 +73,7 @@ def balance_pencil(A, E, B=None, C=None, *, thresh=0.0):
         raise DimensionError(f"B must have {l} rows (as A), got shape {Bm.shape}")
     if C is not None and Cm.shape[1] != n:
         raise DimensionError(f"C must have {n} columns (as A), got shape {Cm.shape}")
-    Ab, Eb, Bb, Cb, lscale, rscale = _slicot.tg01ad(A, E, Bm, Cm, thresh=thresh)
+    Ab, Eb, Bb, Cb, lscale, rscale = tg01ad(A, E, Bm, Cm, thresh=thresh)
     if B is None and C is None:
         return (Ab, Eb), lscale, rscale
     return (Ab, Eb, None if B is None else Bb, None if C is None else Cb), lscale, rscale

@@ -26,8 +26,8 @@ from numpy.linalg import LinAlgError
 from .._validation import as_pencil
 from ..exceptions import ArgumentError, NonFiniteError
 from ..tolerance import rank_tolerance
-from . import _slicot
 from ._scaling import check_scaling
+from ._slicot import ag08bd
 from ._staircase import (
     count_above,
     infinite_divisors_from,
@@ -547,7 +547,7 @@ def _structure_ag08bd(A, E, tol):
         rel = 1.0 - 1e-12
     if rel == 0.0 and scale > 0:
         rel = np.finfo(float).tiny  # AG08BD would replace 0 by its own default
-    out = _slicot.ag08bd(A, E, tol=rel)
+    out = ag08bd(A, E, tol=rel)
     return _make_structure(
         _finite_eigenvalues(out["Af"], out["Ef"]),
         out["infe"],

@@ -391,14 +391,14 @@ def test_regularity_is_tested_only_where_it_can_fail(monkeypatch):
 
     G = mimo(1)  # built (and tested) before counting
     calls = []
-    original = system._is_regular_pencil
+    original = system.is_regular_pencil
 
     def counting(A, E, **kw):
         calls.append(A.shape[0])
         return original(A, E, **kw)
 
-    monkeypatch.setattr(system, "_is_regular_pencil", counting)
-    monkeypatch.setattr(interconnect, "_is_regular_pencil", counting)
+    monkeypatch.setattr(system, "is_regular_pencil", counting)
+    monkeypatch.setattr(interconnect, "is_regular_pencil", counting)
     for build in (
         lambda: G * G + G - 2.0,
         lambda: ds.series(G, G, np.eye(2)),

@@ -311,7 +311,7 @@ def test_regularity_certificate_agrees_with_the_staircase(seed, n, log_scale):
     right null vector, hidden by random orthogonal transformations) rejected, at any scale;
     the fast path answers as descriptor.pencil.is_regular."""
     from descriptor.pencil import is_regular
-    from descriptor.system import _is_regular_pencil
+    from descriptor.pencil.regularity import is_regular_pencil
 
     rng = np.random.default_rng(seed)
     scale = 10.0**log_scale
@@ -319,11 +319,11 @@ def test_regularity_certificate_agrees_with_the_staircase(seed, n, log_scale):
     U, V = orthogonal(rng, n), orthogonal(rng, n)
     E = U @ np.diag(np.r_[rng.uniform(0.5, 2.0, r), np.zeros(n - r)]) @ V
     A = scale * rng.standard_normal((n, n))
-    assert _is_regular_pencil(A, E) is bool(is_regular(A, E)) is True
+    assert is_regular_pencil(A, E) is bool(is_regular(A, E)) is True
     A[:, 0], E[:, 0] = 0.0, 0.0  # a common null vector: det(sE - A) = 0 for all s
     W = orthogonal(rng, n)
     A, E = A @ W, E @ W
-    assert _is_regular_pencil(A, E) is bool(is_regular(A, E)) is False
+    assert is_regular_pencil(A, E) is bool(is_regular(A, E)) is False
     with pytest.raises(SingularPencilError):
         ds.dss(A, np.ones((n, 1)), np.ones((1, n)), 0, E)
 
