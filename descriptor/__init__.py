@@ -7,13 +7,16 @@ Layers
 ------
 :mod:`descriptor.pencil`
     Pencil algorithms on raw matrices: regularity, Kronecker and Weierstrass structure,
-    staircase reductions, the finite/infinite split.  Knows nothing about systems.
+    staircase reductions, the finite/infinite split, and the kernels that the system layer
+    shares (controllability staircase, decisions at infinity, zeros, evaluation).  Knows
+    nothing about systems.
 :mod:`descriptor.system`
     :class:`DescriptorStateSpace` and the factory :func:`dss`.
 :mod:`descriptor.interconnect`, :mod:`descriptor.convert`
     Exact interconnections and conversions.
 :mod:`descriptor.analysis`
-    Controllability and observability notions, zeros, reports.
+    Controllability and observability notions, zeros, reports (thin wrappers of the
+    pencil kernels).
 :mod:`descriptor.design`
     Proportional and proportional-plus-derivative pole placement.
 :mod:`descriptor.timeresp`

@@ -28,11 +28,13 @@ DEFAULT_OFFSET = math.sqrt(EPS)
 
 
 def matrices(sys):
+    """``A, B, C, D, E`` of a system as float arrays."""
     A, B, C, D, E = sys.A, sys.B, sys.C, sys.D, sys.E
     return (np.asarray(M, dtype=float) for M in (A, B, C, D, E))
 
 
 def is_discrete(sys):
+    """True for a discrete-time system (``dt`` True or positive; ``None`` is continuous)."""
     return bool(sys.isdtime(strict=True))
 
 

@@ -21,6 +21,23 @@ function                                  computes
 
 This subpackage never imports the system layer.  Every rank decision uses one threshold per
 problem (:mod:`descriptor.tolerance`).
+
+Shared kernels
+--------------
+The system layer also calls the following modules, which take matrices and thresholds and
+are not re-exported here (their ``__all__`` lists the shared names; they are internal API):
+
+* :mod:`descriptor.pencil.controllability` -- the controllability staircase and the
+  separation of the uncontrollable finite modes (analysis and design);
+* :mod:`descriptor.pencil.infinity` -- rank tests at infinity and the one decision on the
+  polynomial part of the transfer matrix (analysis, conversions, design);
+* :mod:`descriptor.pencil.zeros` -- the system pencil and its zeros;
+* :mod:`descriptor.pencil.regularity` -- the fast regularity test of a system's pencil and
+  the errors for singular pencils;
+* :mod:`descriptor.pencil.evaluation` -- the blocked solve on a generalized Schur form behind
+  ``sys(s)``;
+* ``_slicot`` (one checked wrapper per SLICOT routine) and ``_scaling`` (the scaling
+  diagnosis of a threshold).
 """
 
 from .balance import balance_pencil
