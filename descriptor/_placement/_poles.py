@@ -3,8 +3,8 @@
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from .._results import format_values
 from .._validation import as_matrix
-from ..analysis import _fmt_values
 from ..exceptions import DimensionError, InfeasiblePlacementError
 from ..tolerance import EPS
 
@@ -32,7 +32,7 @@ KEEP_TOL = 1e-6
 def fmt_poles(w, limit=8):
     """Short readable list of complex numbers for messages and reprs (the format of the
     analysis reports)."""
-    return _fmt_values(np.ravel(w), limit=limit)
+    return format_values(np.ravel(w), limit=limit)
 
 
 def validate_poles(poles):

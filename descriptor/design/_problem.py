@@ -18,8 +18,9 @@ from .._placement._completion import singularity_ratio
 from .._placement._diagnostics import analyse
 from .._placement._poles import CONJ_TOL, fmt_poles, split_kept, validate_poles
 from .._validation import nonnegative_number
-from ..analysis import _infinite_structure, _separate_uncontrollable
 from ..exceptions import ArgumentError, IllConditionedWarning, InfeasiblePlacementError
+from ..pencil.controllability import separate_uncontrollable
+from ..pencil.infinity import infinite_structure
 from ..tolerance import EPS, rank_tolerance
 from .results import PDDesign, PlacementDesign
 
@@ -137,7 +138,7 @@ def feasibility(A, E, B, atol, rtol):
     """``(tol, separation, infinite structure)`` of ``(A, E, B)``: the computations of
     :func:`descriptor.controllability_report` (one threshold for the whole problem)."""
     tol = rank_tolerance(A, E, B, atol=atol, rtol=rtol)
-    return tol, _separate_uncontrollable(A, E, B, tol), _infinite_structure(A, E, B, tol)
+    return tol, separate_uncontrollable(A, E, B, tol), infinite_structure(A, E, B, tol)
 
 
 def mode_name(n_finite, n, rank_E):

@@ -4,12 +4,12 @@
 
 import numpy as np
 
+from .._coerce import as_descriptor
 from .._placement._completion import derivative_gain_index_one
 from .._placement._cores import p_core, pd_core
 from .._placement._poles import validate_poles
 from .._validation import as_matrix, nonnegative_number
 from ..exceptions import ArgumentError, InfeasiblePlacementError
-from ..system import _as_descriptor
 from ..tolerance import numerical_rank, rank_tolerance
 from ._problem import DesignProblem, check_options, feasibility, finish, mode_name, poles_to_place
 
@@ -187,7 +187,7 @@ def place_pd(
     >>> sorted(d.poles.real.round(8).tolist()), d.modes, d.rank_E_cl
     ([-2.0, -1.0], 'all_n', 2)
     """
-    sys = _as_descriptor(sys, "place_pd")
+    sys = as_descriptor(sys, "place_pd")
     weight = check_options(method, eigenvectors, maxiter, weight)
     singularity_weight = nonnegative_number(singularity_weight, "singularity_weight")
     p = validate_poles(poles)
@@ -361,7 +361,7 @@ def pd_design_from_gains(sys, Kp, Kd, poles, *, atol=None, rtol=None):
     >>> again.method, bool(again.pole_error < 1e-12), again.modes
     ('given', True, 'all_n')
     """
-    sys = _as_descriptor(sys, "pd_design_from_gains")
+    sys = as_descriptor(sys, "pd_design_from_gains")
     p = validate_poles(poles)
     A, B, _, _, E = (np.asarray(M) for M in sys._data())
     n, m = B.shape

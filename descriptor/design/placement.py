@@ -2,10 +2,10 @@
 
 import numpy as np
 
+from .._coerce import as_descriptor
 from .._placement._cores import p_core
 from .._placement._poles import fmt_poles, validate_poles
 from ..exceptions import InfeasiblePlacementError
-from ..system import _as_descriptor
 from ._problem import DesignProblem, check_options, feasibility, finish, mode_name, poles_to_place
 
 __all__ = ["place"]
@@ -170,7 +170,7 @@ def place(
     ...     print(exc.reason)
     wrong_number_of_poles
     """
-    sys = _as_descriptor(sys, "place")
+    sys = as_descriptor(sys, "place")
     weight = check_options(method, eigenvectors, maxiter, weight)
     p = validate_poles(poles)
     A, B, _, _, E = (np.asarray(M) for M in sys._data())

@@ -9,8 +9,8 @@ import numpy as np
 from control import StateSpace, TimeResponseList, TransferFunction
 
 from .. import _compat
+from .._coerce import as_descriptor
 from ..exceptions import ArgumentError, DescriptorWarning
-from ..system import _as_descriptor
 from ._arguments import aliases, discrete_grid
 from ._decoupling import decouple
 from ._simulation import simulate_continuous, simulate_discrete
@@ -125,7 +125,7 @@ def prepare(sys, fname, atol, rtol):
     A Weierstrass decoupling (index >= 2, the expensive case) is kept in the system's cache
     (its matrices are read-only), so that several responses of one system compute it once.
     """
-    sys = _as_descriptor(sys, fname)
+    sys = as_descriptor(sys, fname)
     cache = getattr(sys, "_cache", None)
     key = ("timeresp.decouple", atol, rtol)
     if isinstance(cache, dict) and key in cache:
