@@ -6,7 +6,15 @@ import numpy as np
 
 from .exceptions import ArgumentError, ComplexDataError, DimensionError, NonFiniteError
 
-__all__ = ["as_matrix", "as_square_pencil", "as_pencil", "is_empty", "system_data"]
+__all__ = [
+    "as_matrix",
+    "as_square_pencil",
+    "as_pencil",
+    "is_scalar",
+    "nonnegative_number",
+    "is_empty",
+    "system_data",
+]
 
 
 def as_matrix(value, name, *, shape=None, allow_complex=False):

@@ -22,8 +22,9 @@ Modules
 Each module lists in ``__all__`` the names the others and :mod:`descriptor.design` use.
 
 Feasibility (the uncontrollable finite modes and the controllable part, ranks at
-infinity, impulse controllability, the PD index-one condition) is decided by the private
-helpers of :mod:`descriptor.analysis`, the computations behind
+infinity, impulse controllability, the PD index-one condition) is decided by the shared
+kernels of the pencil layer (:mod:`descriptor.pencil.controllability`,
+:mod:`descriptor.pencil.infinity`), the computations behind
 :func:`descriptor.controllability_report`.
 
 Nothing here is public API; :mod:`descriptor.design` (``placement.py``, ``pd.py``)

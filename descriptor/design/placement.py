@@ -111,7 +111,7 @@ def place(
     1986; Dai 1989).  Uncontrollable finite modes (finite eigenvalues of ``[sE - A, B]``)
     are separated first by an orthogonal transformation and kept; the separation, the
     ranks and the impulse test are those of :func:`descriptor.controllability_report`
-    (one implementation in :mod:`descriptor.analysis`), so the two never disagree.
+    (one implementation in :mod:`descriptor.pencil.controllability`), so the two never disagree.
 
     *Robust assignment* (``method="knv"``).  A closed-loop eigenvector for ``lambda`` lies
     in ``S(lambda) = {v : (A - lambda E) v in Im B}``, independently of ``K``.  One vector
