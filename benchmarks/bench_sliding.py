@@ -48,7 +48,7 @@ def bench_construction():
 
 
 def bench_kernels(robot):
-    from sliding.model import _row
+    from sliding.derivation import _row
 
     sym = robot.symbolic
     q, dq = robot.operating_point, np.array([0.3, 0.0])

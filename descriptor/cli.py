@@ -15,27 +15,31 @@ never with a traceback.
 
 Adding a subcommand
 -------------------
-Write a function ``register_<name>(subparsers)`` that creates the parser with
+A subcommand is a function ``register(subparsers)`` that creates its parser with
 ``subparsers.add_parser("<name>", help=...)``, adds its arguments and sets the handler with
-``parser.set_defaults(func=handler)``; ``handler(args)`` returns the exit code.  Import
-heavy modules inside the handler (so that ``descriptor --help`` stays fast and
-:mod:`descriptor` never imports :mod:`sliding` at import time), raise
-:class:`~descriptor.exceptions.DescriptorError` subclasses for bad input, and append the
-register function to :data:`SUBCOMMANDS`.  For example::
+``parser.set_defaults(func=handler)``; ``handler(args)`` returns the exit code.  Raise
+:class:`~descriptor.exceptions.DescriptorError` subclasses for bad input (or report the
+error on one line of standard error and return the exit code).
 
-    def register_study(subparsers):
-        p = subparsers.add_parser("study", help="the sliding-mode / PD comparison study")
-        p.add_argument("--out", default="study")
-        p.set_defaults(func=_run_study)
+The built-in subcommands are listed in :data:`SUBCOMMANDS`.  Another package adds one
+without :mod:`descriptor` knowing it: it declares the register function in the
+entry-point group :data:`ENTRY_POINT_GROUP` of its ``pyproject.toml``::
 
-    def _run_study(args):
-        from sliding.study import main as study_main   # imported only when run
-        return study_main(args)
+    [project.entry-points."descriptor.commands"]
+    hello = "mypackage.cli:register"
 
-    SUBCOMMANDS.append(register_study)
+and ``descriptor hello`` works once the package is installed (``pip install -e .`` again
+after editing the entry points).  The entry points are read with :mod:`importlib.metadata`;
+a plugin is imported only when its subcommand runs (or for ``descriptor <name> --help``),
+so ``descriptor --help`` stays fast and lists it by name.  A plugin that cannot be loaded
+(missing module, error at import, no such function) gives a one-line error naming the
+entry point and exit code 1, never a traceback; an unknown subcommand gives a one-line
+error and exit code 2.  Data flows one way: :mod:`descriptor` never imports the packages
+that extend it.
 """
 
 import argparse
+import importlib.metadata
 import json
 import os
 import sys
@@ -48,8 +52,9 @@ __all__ = [
     "main",
     "build_parser",
     "register_analyze",
-    "register_study",
     "SUBCOMMANDS",
+    "ENTRY_POINT_GROUP",
+    "plugin_commands",
     "EXIT_OK",
     "EXIT_FAILURE",
     "EXIT_USAGE",
@@ -145,41 +150,85 @@ def run_analyze(args):
     return EXIT_OK
 
 
+#: Register functions of the built-in subcommands, in the order of ``descriptor --help``.
+SUBCOMMANDS = [register_analyze]
+
+#: Entry-point group in which other packages register subcommands (see the module notes).
+ENTRY_POINT_GROUP = "descriptor.commands"
+
+
 # --------------------------------------------------------------------------------------------
-# descriptor study
+# subcommands of other packages (entry points)
 # --------------------------------------------------------------------------------------------
 
 
-def register_study(subparsers):
-    """Add the ``study`` subcommand (the sliding-mode / PD comparison study).
+def _entry_points():
+    """The installed entry points of :data:`ENTRY_POINT_GROUP` (a seam for the tests)."""
+    return importlib.metadata.entry_points(group=ENTRY_POINT_GROUP)
 
-    The options are parsed by :func:`sliding.study.main`, imported only when the subcommand
-    runs, so that ``descriptor --help`` stays fast and :mod:`descriptor` never imports
-    :mod:`sliding` at import time (data flows from ``sliding`` to ``descriptor``).
+
+def plugin_commands():
+    """The subcommands that installed packages register, by name.
+
+    Returns
+    -------
+    dict of str to importlib.metadata.EntryPoint
+        One entry point per subcommand name, in the order of their names; a second entry
+        point with the same name (a package installed twice) is ignored.  A name that a
+        built-in subcommand (:data:`SUBCOMMANDS`) uses stays the built-in one.
+
+    Examples
+    --------
+    >>> from descriptor.cli import plugin_commands
+    >>> all(isinstance(name, str) for name in plugin_commands())
+    True
     """
-    p = subparsers.add_parser(
-        "study",
-        help="comparison study of the sliding-mode and PD designs on the paper's example",
-        description=(
-            "Run the comparison study: sliding-mode reproduction of the paper's Section IV, "
-            "linearization into a descriptor system and its analysis, PD design, comparison "
-            "and a Monte Carlo robustness sweep. Options: --quick, --out DIR, --samples N, "
-            "--scheduler ADDRESS, --seed S, --no-progress (see 'descriptor study --help')."
-        ),
-        add_help=False,
+    found = {}
+    for ep in sorted(_entry_points(), key=lambda e: e.name):
+        found.setdefault(ep.name, ep)
+    return found
+
+
+def _one_line(exc):
+    return " ".join(str(exc).split()) or type(exc).__name__
+
+
+def _broken_plugin(ep, exc):
+    """A handler that reports the plugin ``ep`` that could not be loaded."""
+    message = (
+        f"cannot load this subcommand (entry point '{ep.name} = {ep.value}' of the group "
+        f"'{ENTRY_POINT_GROUP}'): {type(exc).__name__}: {_one_line(exc)}"
     )
-    p.add_argument("study_args", nargs=argparse.REMAINDER, help=argparse.SUPPRESS)
-    p.set_defaults(func=_run_study)
+
+    def handler(args):
+        print(f"descriptor {ep.name}: error: {message}", file=sys.stderr)
+        return EXIT_FAILURE
+
+    return handler
 
 
-def _run_study(args):
-    from sliding.study import main as study_main  # imported only when run
-
-    return study_main(args.study_args)
-
-
-#: Register functions of the subcommands, in the order of ``descriptor --help``.
-SUBCOMMANDS = [register_analyze, register_study]
+def _add_plugin(subparsers, ep, load):
+    """Add the subcommand of entry point ``ep``: its own parser when ``load`` is true, else
+    a placeholder that names it in ``descriptor --help`` without importing it."""
+    if ep.name in subparsers.choices:  # a built-in subcommand keeps its name
+        return
+    if not load:
+        subparsers.add_parser(
+            ep.name,
+            help=f"provided by {ep.module} (see: descriptor {ep.name} --help)",
+            add_help=False,
+        )
+        return
+    try:
+        register = ep.load()
+        if not callable(register):
+            raise TypeError(f"{ep.value} is not a function")
+        register(subparsers)
+    except Exception as exc:  # any failure of a plugin: import, missing name, its register
+        if ep.name not in subparsers.choices:
+            subparsers.add_parser(ep.name, add_help=False)
+        # its arguments are not parsed: the handler reports the plugin
+        subparsers.choices[ep.name].set_defaults(func=_broken_plugin(ep, exc), _broken=True)
 
 
 # --------------------------------------------------------------------------------------------
@@ -187,8 +236,20 @@ SUBCOMMANDS = [register_analyze, register_study]
 # --------------------------------------------------------------------------------------------
 
 
-def build_parser():
-    """Return the argument parser of the ``descriptor`` command."""
+def build_parser(load=None):
+    """Return the argument parser of the ``descriptor`` command.
+
+    Parameters
+    ----------
+    load : collection of str, optional
+        The subcommands of other packages (:func:`plugin_commands`) whose plugin is
+        imported to build their parser; the others get a placeholder that only names them.
+        Default: all of them.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+    """
     from . import __version__
 
     parser = argparse.ArgumentParser(
@@ -199,11 +260,18 @@ def build_parser():
     subparsers = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for register in SUBCOMMANDS:
         register(subparsers)
+    for name, ep in plugin_commands().items():
+        _add_plugin(subparsers, ep, load is None or name in load)
+    parser.set_defaults(_commands=tuple(subparsers.choices))
     return parser
 
 
-def _one_line(exc):
-    return " ".join(str(exc).split()) or type(exc).__name__
+def _command_of(argv):
+    """The subcommand named in ``argv`` (its first argument that is not an option)."""
+    for arg in argv:
+        if not arg.startswith("-"):
+            return arg
+    return None
 
 
 def _discard_stdout():
@@ -235,11 +303,20 @@ def main(argv=None):
         the standard output closed the pipe.  Usage errors exit through ``argparse`` with
         code 2.
     """
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    command = _command_of(argv)
+    parser = build_parser(load=() if command is None else (command,))
+    known = parser.get_default("_commands")
+    if command is not None and command not in known:
+        print(
+            f"descriptor: error: unknown command {command!r} (commands: {', '.join(known)}; "
+            f"other packages add commands through the entry-point group "
+            f"'{ENTRY_POINT_GROUP}': is the package that provides it installed?)",
+            file=sys.stderr,
+        )
+        return EXIT_USAGE
     args, extra = parser.parse_known_args(argv)
-    if getattr(args, "study_args", None) is not None:
-        args.study_args = extra + args.study_args  # ``descriptor study`` parses its own options
-    elif extra:
+    if extra and not getattr(args, "_broken", False):
         parser.error(f"unrecognized arguments: {' '.join(extra)}")
     prefix = f"descriptor {args.command}: error:"
     try:

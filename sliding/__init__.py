@@ -33,41 +33,41 @@ Where things are:
 
 The function :func:`linearize` shadows its module here: ``sliding.linearize`` is the
 function, and the module's other names are imported from it
-(``from sliding.linearize import FORMS, OUTPUTS``).  :mod:`sliding` uses :mod:`descriptor`
+(``from sliding.linearization import FORMS, OUTPUTS``).  :mod:`sliding` uses :mod:`descriptor`
 only through its public API.
 """
 
 import importlib
 
 from . import exceptions, models, paper
-from ._force_loop import *  # noqa: F403
-from ._force_loop import __all__ as _force_loop_all
-from ._pd import *  # noqa: F403
-from ._pd import __all__ as _pd_all
 from .controller import *  # noqa: F403
 from .controller import __all__ as _controller_all
-from .linearize import (  # the function sliding.linearize shadows the module's name here
-    Equilibrium,
-    FeedbackAnalysis,
-    equilibrium,
-    feedback_analysis,
-    linearize,
-)
+from .derivation import *  # noqa: F403
+from .derivation import __all__ as _derivation_all
+from .force_loop import *  # noqa: F403
+from .force_loop import __all__ as _force_loop_all
+from .linearization import Equilibrium, FeedbackAnalysis, equilibrium, feedback_analysis, linearize
 from .model import *  # noqa: F403
 from .model import __all__ as _model_all
+from .pd import *  # noqa: F403
+from .pd import __all__ as _pd_all
 from .plant import *  # noqa: F403
 from .plant import __all__ as _plant_all
 from .reference import *  # noqa: F403
 from .reference import __all__ as _reference_all
+from .results import *  # noqa: F403
+from .results import __all__ as _results_all
 
 __all__ = [
     "exceptions",
     "models",
     "paper",
     *_model_all,
+    *_derivation_all,
     *_reference_all,
     *_controller_all,
     *_plant_all,
+    *_results_all,
     "linearize",
     "equilibrium",
     "feedback_analysis",

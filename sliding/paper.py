@@ -456,7 +456,7 @@ def slow_mode(force_error="multiplier", *, alpha=None, t=4.0, robot_kwargs=None,
 
 
 def figures(result):
-    """The paper's Figs. 2-7 for a :class:`~sliding.plant.SimulationResult`.
+    """The paper's Figs. 2-7 for a :class:`~sliding.results.SimulationResult`.
 
     Parameters
     ----------
@@ -475,7 +475,7 @@ def figures(result):
     Raises
     ------
     ArgumentError
-        ``result`` is not a :class:`~sliding.plant.SimulationResult`.
+        ``result`` is not a :class:`~sliding.results.SimulationResult`.
     DimensionError
         A run of a robot other than a two-joint arm with one constraint.
 
@@ -495,7 +495,7 @@ def figures(result):
     """
     from matplotlib.figure import Figure
 
-    from .plant import SimulationResult
+    from .results import SimulationResult
 
     if not isinstance(result, SimulationResult):
         raise ArgumentError(
@@ -569,7 +569,7 @@ def comparison(results=None, *, with_slow_mode=True):
     ------
     ArgumentError
         ``results`` has keys other than ``"multiplier"`` and ``"joint"`` or values that
-        are not :class:`~sliding.plant.SimulationResult`.
+        are not :class:`~sliding.results.SimulationResult`.
 
     References
     ----------
@@ -588,7 +588,7 @@ def comparison(results=None, *, with_slow_mode=True):
     >>> bool(cmp["max_tracking_error_joint1"]["ours"] < 0.06)
     True
     """
-    from .plant import SimulationResult
+    from .results import SimulationResult
 
     results = dict(results or {})
     bad = sorted(set(results) - {"multiplier", "joint"})

@@ -110,12 +110,19 @@ gives ``reason="integrator"`` with its return code explained.
 import math
 import time
 import warnings
-from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.linalg as sla
-from scipy.integrate import BDF, DOP853, LSODA, RK23, RK45, Radau, ode, solve_ivp
+from scipy.integrate import solve_ivp
 
+from ._integration import (
+    _IVP_SOLVERS,
+    _ODE_SOLVERS,
+    FORCE_LIMIT_FACTOR,
+    _check_finite_limit,
+    _IntervalIntegrator,
+    _reraise,
+)
 from ._numerics import as_positive, as_vector, solve_lists, solve_small
 from .exceptions import (
     AlgebraicLoopError,
@@ -125,17 +132,11 @@ from .exceptions import (
     DivergenceError,
     NonFiniteError,
     SimulationError,
-    SlidingError,
 )
 from .model import require_robot
+from .results import SimulationResult, _metrics
 
-__all__ = [
-    "simulate",
-    "ClosedLoop",
-    "SimulationResult",
-    "SimulationMetrics",
-    "OpenLoop",
-]
+__all__ = ["simulate", "ClosedLoop", "OpenLoop"]
 
 
 class OpenLoop:
@@ -213,153 +214,6 @@ class OpenLoop:
         return np.zeros(0)
 
 
-@dataclass(frozen=True)
-class SimulationMetrics:
-    """Summary metrics of a simulation (all computed from the recorded samples).
-
-    Attributes
-    ----------
-    max_tracking_error, rms_tracking_error : ndarray, (n,)
-        ``max_t |q - q_d|`` and its RMS, per joint (rad).
-    final_force_error : ndarray, (m,)
-        ``|lambda - lambda_d|`` at the final time.
-    max_force_error, rms_force_error : ndarray, (m,)
-        Over the whole run.
-    rms_torque : ndarray, (n,)
-        RMS of ``u`` per joint.
-    control_energy : float
-        ``int u^T u dt`` (trapezoidal on the samples; exact for a zero-order hold).
-    chattering : ndarray, (n,)
-        Total variation ``sum_k |u_{k+1} - u_k|`` per joint.
-    constraint_drift : float
-        ``max_t max |psi(q)|``.
-    velocity_drift : float
-        ``max_t max |J(q) q'|``.
-    """
-
-    max_tracking_error: np.ndarray
-    rms_tracking_error: np.ndarray
-    final_force_error: np.ndarray
-    max_force_error: np.ndarray
-    rms_force_error: np.ndarray
-    rms_torque: np.ndarray
-    control_energy: float
-    chattering: np.ndarray
-    constraint_drift: float
-    velocity_drift: float
-
-    def as_dict(self):
-        """Plain ``dict`` of floats / lists (for tables and JSON)."""
-        out = {}
-        for k, v in self.__dict__.items():
-            out[k] = v.tolist() if isinstance(v, np.ndarray) else float(v)
-        return out
-
-    def __repr__(self):
-        def fmt(v):
-            return np.array2string(np.asarray(v), precision=4) if np.ndim(v) else f"{v:.4g}"
-
-        body = ", ".join(f"{k}={fmt(v)}" for k, v in self.__dict__.items())
-        return f"SimulationMetrics({body})"
-
-
-@dataclass(frozen=True, eq=False)
-class SimulationResult:
-    """Time series and metrics of one simulation (frozen).
-
-    Attributes
-    ----------
-    t : ndarray, (N,)
-        Sample instants (sampled mode) or output instants (continuous mode).
-    q, dq : ndarray, (N, n)
-    lam : ndarray, (N, m)
-        Plant multipliers with the torque ``u`` of the same row applied (``lambda(t_k^+)``).
-    lam_measured : ndarray, (N, m)
-        What the controller saw.
-    u : ndarray, (N, n)
-        Torque applied from that instant on.
-    s : ndarray or None, (N, n - m)
-        Sliding surface, when the controller reports one.
-    motion_error : ndarray, (N, n)
-        ``q - q_d``.
-    force_error : ndarray, (N, m)
-        ``lambda - lambda_d``.
-    e_f : ndarray or None
-        The controller's accumulated force error (its state), when reported.
-    q_d, lam_d : ndarray
-        Reference.
-    psi, Jdq : ndarray
-        Constraint residuals ``psi(q)`` (N, m) and ``J(q) q'`` (N, m).
-    metrics : SimulationMetrics
-    info : dict
-        Realization and solver details: ``mode``, ``sample_time``, ``sensor_tau``,
-        ``method``, ``rtol``, ``atol``, ``baumgarte``, ``projection``, ``wall_time``,
-        ``n_rhs`` (plant right-hand-side evaluations), ``n_controller`` (controller
-        evaluations), ``max_loop_gain``.
-    """
-
-    t: np.ndarray
-    q: np.ndarray
-    dq: np.ndarray
-    lam: np.ndarray
-    lam_measured: np.ndarray
-    u: np.ndarray
-    s: object
-    motion_error: np.ndarray
-    force_error: np.ndarray
-    e_f: object
-    q_d: np.ndarray
-    lam_d: np.ndarray
-    psi: np.ndarray
-    Jdq: np.ndarray
-    metrics: SimulationMetrics
-    info: dict = field(default_factory=dict)
-
-    def __repr__(self):
-        m = self.metrics
-        return (
-            f"SimulationResult({self.info.get('mode', '?')}, t=[{self.t[0]:g}, {self.t[-1]:g}], "
-            f"N={self.t.size}, max_tracking_error={np.round(m.max_tracking_error, 5).tolist()}, "
-            f"final_force_error={np.round(m.final_force_error, 5).tolist()}, "
-            f"constraint_drift={m.constraint_drift:.2e}, "
-            f"wall_time={self.info.get('wall_time', float('nan')):.3g} s)"
-        )
-
-
-# --------------------------------------------------------------------------- helpers
-
-
-def _metrics(t, q, dq, lam, u, q_d, lam_d, psi, Jdq):
-    em = q - q_d
-    ef = lam - lam_d
-    if t.size > 1:
-        w = np.gradient(t)  # trapezoid-like weights for RMS
-        w = w / np.sum(w)
-    else:
-        w = np.ones(1)
-
-    def rms(x):
-        return np.sqrt(np.sum(w[:, None] * x**2, axis=0))
-
-    if t.size > 1:
-        dt = np.diff(t)
-        energy = float(np.sum(dt * np.sum(u[:-1] ** 2, axis=1)))
-    else:
-        energy = 0.0
-    return SimulationMetrics(
-        max_tracking_error=np.max(np.abs(em), axis=0),
-        rms_tracking_error=rms(em),
-        final_force_error=np.abs(ef[-1]),
-        max_force_error=np.max(np.abs(ef), axis=0),
-        rms_force_error=rms(ef),
-        rms_torque=rms(u),
-        control_energy=energy,
-        chattering=np.sum(np.abs(np.diff(u, axis=0)), axis=0),
-        constraint_drift=float(np.max(np.abs(psi))),
-        velocity_drift=float(np.max(np.abs(Jdq))),
-    )
-
-
 class _Plant:
     """The numeric plant: true parameters, stabilisation, KKT solve, projection."""
 
@@ -429,188 +283,6 @@ class _Plant:
         DiJt = solve_small(D, J.T)
         dq = dq - DiJt @ solve_small(J @ DiJt, Jdq)
         return q, dq, True
-
-
-#: ``solve_ivp`` solver classes (driven directly, one object per sample interval).
-_IVP_SOLVERS = {
-    "RK23": RK23,
-    "RK45": RK45,
-    "DOP853": DOP853,
-    "Radau": Radau,
-    "BDF": BDF,
-    "LSODA": LSODA,
-}
-#: Integrators of ``scipy.integrate.ode`` (Fortran codes, restarted at every sample).
-_ODE_SOLVERS = ("dopri5", "dop853", "lsoda", "vode")
-
-
-class _IntervalIntegrator:
-    """Integrate ``y' = fun(t, y, u)`` over one sample interval with a scipy solver.
-
-    ``scipy.integrate.ode`` integrators are restarted at every sample with
-    ``set_initial_value`` (the torque changes there); ``solve_ivp``'s ``OdeSolver``
-    classes are constructed per interval and stepped directly.  In both cases the first
-    step is the whole interval and the error control subdivides it when needed.
-
-    An exception raised by ``fun`` cannot cross the Fortran codes of ``scipy.integrate.ode``
-    (``dopri5``, ``dop853`` and ``vode`` keep calling back and finally report a misleading
-    ``ValueError("Function to integrate must not return a tuple")``).  So ``fun`` must be
-    guarded: it catches its first exception, stores ``(t, exception)`` in
-    :attr:`failure` and returns zeros from then on (the code then finishes the interval at
-    once); the stored exception is raised when the integrator returns, as a
-    :class:`~sliding.exceptions.SimulationError` for an arithmetic error
-    (:func:`_simulation_error`) and unchanged otherwise.  (The guard lives in ``fun``
-    itself: a wrapper would cost one more Python call per evaluation.)
-    """
-
-    def __init__(self, fun, method, rtol, atol, Ts):
-        self.fun = fun
-        self.method = method
-        self.rtol, self.atol = rtol, atol
-        self.failure = None
-        if method in _ODE_SOLVERS:
-            self._ode = ode(fun).set_integrator(
-                method, rtol=rtol, atol=atol, first_step=Ts, nsteps=100000
-            )
-        else:
-            self._cls = _IVP_SOLVERS[method]
-
-    def _raise_failure(self):
-        if self.failure is not None:
-            t, exc = self.failure
-            self.failure = None
-            _reraise(exc, t, "the plant's equations")
-
-    def __call__(self, t0, t1, y0, u):
-        if self.method in _ODE_SOLVERS:
-            r = self._ode
-            r.set_initial_value(y0, t0).set_f_params(u)
-            y = r.integrate(t1)
-            self._raise_failure()
-            if not r.successful():
-                raise SimulationError(
-                    f"the integrator {self.method} failed at t = {r.t:.6g} s (return code "
-                    f"{r.get_return_code()}: {_ODE_CODES.get(r.get_return_code(), 'failure')})",
-                    t=float(r.t),
-                    reason="integrator",
-                )
-            return y
-        solver = self._cls(
-            lambda t, y: self.fun(t, y, u),
-            t0,
-            y0,
-            t1,
-            rtol=self.rtol,
-            atol=self.atol,
-            first_step=t1 - t0,
-        )
-        while solver.status == "running" and self.failure is None:
-            solver.step()
-        self._raise_failure()
-        if solver.status == "failed":
-            raise SimulationError(
-                f"the integrator {self.method} failed at t = {solver.t:.6g} s "
-                f"({solver.message if hasattr(solver, 'message') else 'step failure'})",
-                t=float(solver.t),
-                reason="integrator",
-            )
-        return solver.y
-
-
-#: Meaning of the negative return codes of the ``scipy.integrate.ode`` integrators.
-_ODE_CODES = {
-    -1: "too many steps (or, for vode, excess work)",
-    -2: "tolerances too small (or excess accuracy requested)",
-    -3: "step size became too small",
-    -4: "the problem is probably stiff (or repeated error-test failures)",
-    -5: "repeated convergence failures",
-    -6: "an error weight became zero",
-}
-
-
-def _is_arithmetic(exc):
-    """An exception of a numerical evaluation gone out of range (not a bug, not a typed
-    error): an ``ArithmeticError`` (overflow, division by zero) or :mod:`math`'s
-    ``ValueError("math domain error")``."""
-    if isinstance(exc, SlidingError):
-        return False
-    if isinstance(exc, ArithmeticError):
-        return True
-    return isinstance(exc, ValueError) and "math domain error" in str(exc)
-
-
-def _simulation_error(exc, t, where):
-    """The exception to raise for ``exc`` caught at time ``t`` while evaluating ``where``.
-
-    Arithmetic errors become a :class:`SimulationError` (``reason="arithmetic"``); typed
-    errors of :mod:`sliding`, interrupts and other exceptions (bugs) are returned as they
-    are.
-    """
-    if _is_arithmetic(exc):
-        return SimulationError(
-            f"{where} could not be evaluated at t = {t:.6g} s ({type(exc).__name__}: {exc}): "
-            "the state has diverged or left the domain of the model",
-            t=t,
-            reason="arithmetic",
-        )
-    return exc
-
-
-def _reraise(exc, t, where):
-    """Raise :func:`_simulation_error` of ``exc`` (chained to it when it is a new error)."""
-    err = _simulation_error(exc, t, where)
-    if err is exc:
-        raise exc
-    raise err from exc
-
-
-#: Torques (N m) and multipliers beyond ``FORCE_LIMIT_FACTOR * divergence_limit`` stop a
-#: sampled run as diverged (1e12 by default).
-FORCE_LIMIT_FACTOR = 1e6
-
-
-def _check_finite_limit(t, limit, **signals):
-    """Raise :class:`DivergenceError` if a signal is not finite or, for ``q`` and ``dq``,
-    beyond ``limit`` (for ``u`` and ``lambda`` beyond ``FORCE_LIMIT_FACTOR * limit``;
-    ``None``: no limit)."""
-    for name, v in signals.items():
-        v = np.asarray(v)
-        if not v.size:
-            continue
-        big = float(np.max(np.abs(v)))
-        if not math.isfinite(big):
-            raise DivergenceError(
-                f"the closed loop diverged at t = {t:.6g} s: {name} is not finite "
-                f"({np.asarray(v).tolist()})",
-                t=t,
-                reason="non_finite",
-                signal=name,
-                value=big,
-            )
-        if limit is None or name not in _LIMITED:
-            continue
-        # a force loop can diverge without moving the robot (torques along J^T only change
-        # the multiplier): torques and multipliers have their own, larger bound
-        unit, factor = _LIMITED[name]
-        if big > factor * limit:
-            bound = "divergence_limit" if factor == 1.0 else f"{factor:g} * divergence_limit"
-            raise DivergenceError(
-                f"the closed loop diverged at t = {t:.6g} s: max |{name}| = {big:.3g}{unit} "
-                f"exceeds {bound} = {factor * limit:g}",
-                t=t,
-                reason="limit",
-                signal=name,
-                value=big,
-            )
-
-
-#: The signals with a divergence bound: unit in messages, multiple of ``divergence_limit``.
-_LIMITED = {
-    "q": (" rad", 1.0),
-    "dq": (" rad/s", 1.0),
-    "u": ("", FORCE_LIMIT_FACTOR),
-    "lambda": ("", FORCE_LIMIT_FACTOR),
-}
 
 
 def _check_controller(controller, n):

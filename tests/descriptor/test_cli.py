@@ -5,10 +5,12 @@ same model (the report functions are tested in test_analysis.py); malformed file
 give exactly one line on standard error and exit code 2.
 """
 
+import importlib.metadata
 import json
 import os
 import subprocess
 import sys as _sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -151,6 +153,131 @@ def test_a_new_subcommand_registers_in_a_few_lines(monkeypatch, capsys):
     assert code == 0 and out == "hello descriptor\n"
     code, _, _ = run(capsys, "analyze", "--list-examples")
     assert code == 0
+
+
+def _entry_point(name, value):
+    return importlib.metadata.EntryPoint(name=name, value=value, group=cli.ENTRY_POINT_GROUP)
+
+
+@pytest.fixture
+def plugins(monkeypatch, tmp_path):
+    """Install fake entry points: ``plugins(hello="module:function", ...)``; a module
+    ``hello_plugin`` with a working ``register`` and a failing ``broken`` is importable."""
+    (tmp_path / "hello_plugin.py").write_text(
+        "def register(subparsers):\n"
+        "    p = subparsers.add_parser('hello', help='say hello')\n"
+        "    p.add_argument('--name', default='world')\n"
+        "    p.set_defaults(func=lambda args: print(f'hello {args.name}') or 0)\n"
+        "\n"
+        "def broken(subparsers):\n"
+        "    raise RuntimeError('the plugin is broken')\n"
+    )
+    monkeypatch.syspath_prepend(str(tmp_path))
+
+    def install(**eps):
+        found = [_entry_point(name, value) for name, value in eps.items()]
+        monkeypatch.setattr(cli, "_entry_points", lambda: found)
+
+    return install
+
+
+def test_a_subcommand_registers_through_an_entry_point(plugins, capsys):
+    plugins(hello="hello_plugin:register")
+    assert list(cli.plugin_commands()) == ["hello"]
+    code, out, err = run(capsys, "hello", "--name", "plugin")
+    assert code == 0 and out == "hello plugin\n" and err == ""
+    with pytest.raises(SystemExit) as info:
+        cli.main(["--help"])
+    assert info.value.code == 0
+    out, _ = capsys.readouterr()
+    assert "hello" in out and "analyze" in out
+
+
+def test_plugins_are_imported_only_when_their_subcommand_runs(plugins, capsys):
+    """A plugin that cannot be imported does not disturb the other subcommands."""
+    plugins(nothing="no_such_module_anywhere:register")
+    code, out, err = run(capsys, "analyze", "--list-examples")
+    assert code == 0 and err == ""
+    with pytest.raises(SystemExit):
+        cli.main(["--help"])
+    out, _ = capsys.readouterr()
+    assert "nothing" in out and "no_such_module_anywhere" in out
+
+
+@pytest.mark.parametrize(
+    "value, needle",
+    [
+        ("no_such_module_anywhere:register", "ModuleNotFoundError"),
+        ("hello_plugin:no_such_function", "AttributeError"),
+        ("hello_plugin:broken", "RuntimeError: the plugin is broken"),
+    ],
+)
+def test_a_broken_plugin_gives_one_line_and_exit_code_1(plugins, capsys, value, needle):
+    plugins(study=value)
+    for argv in (["study"], ["study", "--quick", "--out", "x"]):
+        code, out, err = run(capsys, *argv)
+        assert code == 1 and out == ""
+        lines = err.strip().splitlines()
+        assert len(lines) == 1, err
+        assert lines[0].startswith("descriptor study: error: cannot load this subcommand")
+        assert f"study = {value}" in lines[0] and needle in lines[0]
+        assert "Traceback" not in err
+
+
+def test_an_unknown_subcommand_gives_one_line_and_exit_code_2(plugins, capsys):
+    plugins()
+    code, out, err = run(capsys, "study", "--quick")
+    assert code == 2 and out == ""
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and "unknown command 'study'" in lines[0]
+    assert cli.ENTRY_POINT_GROUP in lines[0]
+
+
+def test_a_plugin_does_not_replace_a_builtin_subcommand(plugins, capsys):
+    plugins(analyze="no_such_module_anywhere:register")
+    code, out, err = run(capsys, "analyze", "--list-examples")
+    assert code == 0 and err == "" and "rlc" in out
+
+
+def _declared_entry_points():
+    tomllib = pytest.importorskip("tomllib")  # Python >= 3.11
+    root = Path(__file__).resolve().parents[2]
+    with open(root / "pyproject.toml", "rb") as f:
+        project = tomllib.load(f)["project"]
+    return project.get("entry-points", {}).get(cli.ENTRY_POINT_GROUP, {})
+
+
+def test_the_declared_study_plugin_builds_its_parser(monkeypatch, capsys):
+    """The entry point of pyproject.toml (what ``pip install`` records) loads and builds
+    ``descriptor study``: its help lists the study's options."""
+    declared = _declared_entry_points()
+    assert "study" in declared
+    found = [_entry_point(name, value) for name, value in declared.items()]
+    monkeypatch.setattr(cli, "_entry_points", lambda: found)
+    with pytest.raises(SystemExit) as info:
+        cli.main(["study", "--help"])
+    assert info.value.code == 0
+    out, err = capsys.readouterr()
+    for option in ("--quick", "--out", "--samples", "--scheduler", "--seed", "--no-progress"):
+        assert option in out
+    with pytest.raises(SystemExit) as info:
+        cli.main(["study", "--samples", "many"])
+    assert info.value.code == 2
+    assert "--samples" in capsys.readouterr().err
+
+
+def test_the_installed_metadata_declares_the_plugins():
+    """The installed distribution (``pip install -e .``) has the entry points of
+    pyproject.toml; an environment installed before they were declared must be
+    reinstalled for ``descriptor study`` to exist."""
+    try:
+        dist = importlib.metadata.distribution("descriptor-toolbox")
+    except importlib.metadata.PackageNotFoundError:
+        pytest.skip("descriptor-toolbox is not installed (run from a source tree)")
+    installed = {ep.name: ep.value for ep in dist.entry_points.select(group=cli.ENTRY_POINT_GROUP)}
+    if not installed:
+        pytest.skip("the installed metadata predates the entry points: pip install -e .")
+    assert installed == _declared_entry_points()
 
 
 def test_console_script_subprocess(tmp_path):

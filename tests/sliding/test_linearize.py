@@ -1,5 +1,5 @@
 """Linearization of constrained robots, the descriptor analysis, the PD design and its
-realizations (sliding.linearize, sliding._pd).
+realizations (sliding.linearize, sliding.pd).
 
 Reference values: finite differences of the nonlinear model evaluated through the robot's
 own compiled numerics (an independent path from the symbolic Jacobians); the index of
@@ -36,7 +36,7 @@ from sliding.exceptions import (
     OffManifoldError,
     SingularPartitionError,
 )
-from sliding.linearize import _jacobian_functions
+from sliding.linearization import _jacobian_functions
 from sliding.plant import ClosedLoop, simulate
 from sliding.reference import Reference
 

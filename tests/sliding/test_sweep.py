@@ -1,4 +1,4 @@
-"""The Monte Carlo sweep (sliding._sweep): seeding, chunking, executors, Dask, failures.
+"""The Monte Carlo sweep (sliding.study._sweep): seeding, chunking, executors, Dask, failures.
 
 Reference: the sweep's contract (results depend only on the seed and the sample index)
 and the sliding-mode bounds of the paper (|alpha_i| < bar alpha_i, Section IV).
@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 from sliding import design_pd, paper
-from sliding._sweep import (
+from sliding.exceptions import ArgumentError, DivergenceError
+from sliding.study._sweep import (
     SWEEP_METRICS,
     SweepConfig,
     run_chunk,
@@ -20,7 +21,6 @@ from sliding._sweep import (
     simulate_design,
     summarize,
 )
-from sliding.exceptions import ArgumentError, DivergenceError
 
 
 @pytest.fixture(scope="module")

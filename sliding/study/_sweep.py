@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .exceptions import ArgumentError, SlidingError
+from ..exceptions import ArgumentError, SlidingError
 
 __all__ = [
     "DESIGNS",
@@ -241,7 +241,7 @@ def _setup():
     """The paper's robot and a memoizing reference, built once per process."""
     st = _WORKER.get("setup")
     if st is None:
-        from . import paper
+        from .. import paper
 
         robot = paper.robot()
         st = (robot, _MemoReference(paper.reference(robot)))
@@ -258,10 +258,10 @@ def make_controller(name, config, alpha_true, *, robot=None, reference=None):
         The second item holds the :func:`sliding.plant.simulate` keywords of the design's
         realization (``sample_time``, ``lam0_measured``).
     """
-    from . import paper
-    from ._force_loop import ForceLoopSlidingController
-    from ._pd import PDController
-    from .controller import SlidingModeController
+    from .. import paper
+    from ..controller import SlidingModeController
+    from ..force_loop import ForceLoopSlidingController
+    from ..pd import PDController
 
     if robot is None or reference is None:
         robot, reference = _setup()
@@ -306,8 +306,8 @@ def make_controller(name, config, alpha_true, *, robot=None, reference=None):
 
 def simulate_design(name, config, alpha_true, *, robot=None, reference=None, t_final=None):
     """Simulate design ``name`` on the plant with the true parameters ``alpha_true``."""
-    from . import paper
-    from .plant import simulate
+    from .. import paper
+    from ..plant import simulate
 
     if robot is None or reference is None:
         robot, reference = _setup()
@@ -319,7 +319,7 @@ def simulate_design(name, config, alpha_true, *, robot=None, reference=None, t_f
 
 
 def scalar_metrics(result):
-    """The :data:`SWEEP_METRICS` of one :class:`~sliding.plant.SimulationResult`."""
+    """The :data:`SWEEP_METRICS` of one :class:`~sliding.results.SimulationResult`."""
     m = result.metrics
     return {
         "max_tracking_error_rad": float(np.max(m.max_tracking_error)),

@@ -20,7 +20,7 @@ _ALL = ("smc", "smc_force_loop", "pd", "pd_exact", "pd_toolbox", "pd_toolbox_exa
 
 
 def _labels():
-    from .study import DESIGN_LABELS
+    from .config import DESIGN_LABELS
 
     return DESIGN_LABELS
 
@@ -44,7 +44,7 @@ def write_figures(
     out, *, robot, results, dist_runs, scan_runs, sweep, grid, mre, t_step, bl_gains=None
 ):
     """Write every figure of the study into ``out``; return their paths."""
-    from . import paper
+    from .. import paper
 
     labels = _labels()
     files = []
@@ -284,7 +284,7 @@ def _two_gains_finding(m):
 
 def _design_table(pdm, tb, samples):
     """The side-by-side table of the two PD designs."""
-    from .study import PD_FILTER_TAU
+    from .config import PD_FILTER_TAU
 
     def key(name, digits=3):
         return lambda d: _g(d[name], digits)
@@ -394,8 +394,8 @@ def _realization_notes(m):
 
 def markdown(m, figs, out):
     """The text of ``report.md`` from the metrics dict ``m``."""
-    from . import paper
-    from .study import (
+    from .. import paper
+    from .config import (
         DESIGN_LABELS,
         FORCE_LOOP_GAIN,
         FORCE_POLES,
@@ -573,7 +573,7 @@ def markdown(m, figs, out):
     a(f"Equilibrium at rest at the final set point q = ({dp['q_deg'][0]:.4g}°, "
       f"{dp['q_deg'][1]:.4g}°) holding λ0 = {dp['lambda0']} (joint-space force "
       f"f = Jᵀ λ0), holding torques u0 = G(q0) − J(q0)ᵀ λ0 = {_g(dp['u0'], 5)} N m.  Exact "
-      "Jacobians (sympy), `sliding.linearize.linearize`.\n")  # fmt: skip
+      "Jacobians (sympy), `sliding.linearization.linearize`.\n")  # fmt: skip
     a("| | full form | reduced form (14) |")
     a("|---|---|---|")
     rows = (

@@ -1,64 +1,5 @@
-"""The comparison study: sliding mode (paper) against PD descriptor feedback.
+"""The pipeline of the comparison study: :func:`run_study` (see :mod:`sliding.study`)."""
 
-:func:`run_study` runs the whole study on the paper's example and writes its output
-folder; :func:`main` (``descriptor study``) is its command line.
-
-What it does
-------------
-1. **Sliding-mode reproduction**: the paper's law (Section IV, sampled at 1 kHz; see
-   :mod:`sliding.paper`), Figs. 2-7, the paper's two numbers next to ours, and the slow
-   mode of erratum 9.
-2. **Linearization and analysis** at the final set point (``q1 = 15 deg``,
-   ``lambda = lambda_d = 10``): the full index-3 form and the reduced form (14)
-   (:func:`sliding.linearize.linearize`), their structure and every controllability
-   notion, and what proportional and PD feedback can do on each, as the toolbox's rank
-   tests decide (:func:`sliding.linearize.feedback_analysis`).
-3. **PD design** on the reduced form (:func:`sliding.design_pd`): motion poles
-   ``-30, -60`` (the dominant ``-30`` equals the sliding-mode surface gain
-   ``Lambda1 = 30``, so both designs ask for the same tracking bandwidth; ``-60``
-   separates the second motion mode), force pole ``-50`` (a 20 ms force time constant,
-   between the two motion modes, well below the 1 kHz sampling and above the trajectory's
-   1.26 rad/s), with two derivative gains side by side: the force-rate gain
-   ``Kd = [0, 0, J0^T / p_f]`` and :func:`descriptor.place_pd`'s default
-   (``kd="search"``).  Both are compared on the linear closed loop under parameter errors
-   (uniform scalings, random relative errors, the sweep's plants), on their gains, their
-   input-disturbance-to-force gain and their realizations (exact loop, measured force
-   with and without a sensor lag, sampled at 1 and 10 kHz).  The headline ``pd`` is the
-   design that survives the 1 kHz realization: the force-rate gain (the toolbox default's
-   proportional force gain closes the measured-force loop with a gain far above one, see
-   :func:`sliding.sampled_force_loop_gain`).
-4. **Implementation** on the nonlinear plant with the feedforward
-   ``u_ff = hat D(q_d) q_d'' + hat B q_d' + hat G(q_d) - J(q_d)^T lambda_d`` (nominal
-   parameters): the exact loop with ideal derivative measurements (continuous time) and
-   the 1 kHz realization with dirty-derivative filters (``tau = 40 ms``: the sampled force
-   loop has gain ``1 / (|p_f| tau) = 0.5 < 1``); the cost of the filter (force-disturbance
-   experiment, filter scan).
-5. **The sliding-mode variant** that fixes erratum 9: a pure motion surface
-   (``Lambda2 = 0``) plus an integral force loop through ``J^T`` with ``k_f = 50 1/s``
-   (:class:`sliding.ForceLoopSlidingController`).
-6. **Comparison** of all designs on the paper's trajectory and force set-point, and a
-   **Monte Carlo sweep** over the true parameters within and beyond the sliding-mode
-   bounds (:mod:`sliding._sweep`: chunked tasks on processes or Dask, seeded per sample),
-   with the toolbox-default PD in both realizations (``pd_toolbox``, ``pd_toolbox_exact``).
-
-Output folder
--------------
-``report.md`` (the account, linking the figures), ``metrics.json``, the figures
-(``paper_fig2.png`` ... ``paper_fig7.png``, ``compare_*.png``, ``disturbance.png``,
-``pd_filter_scan.png``, ``pd_linear_robustness.png``, ``robustness_*.png``),
-``<design>_timeseries.npz`` for ``smc``, ``smc_force_loop``, ``pd``, ``pd_exact`` and
-``pd_toolbox_exact`` (arrays
-``t, q, dq, lam, u, q_d, lam_d, psi``, one row per sample: for the sampled designs row
-``k`` is the state at ``t_k`` with the torque ``u_k`` applied from ``t_k`` on and
-``lam = lambda(t_k^+)``), and ``robustness_samples.npz`` (the sweep table).
-
-``metrics.json`` is nested: a dotted name such as ``smc.max_tracking_error_rad`` means
-``metrics["smc"]["max_tracking_error_rad"]``.  Tracking errors are in rad (maximum over
-the joints), force errors in multiplier units (``lambda``, as the paper's Fig. 4;
-``f2 = -2 l1 l2 sin(q2*) lambda``).
-"""
-
-import argparse
 import json
 import math
 import sys
@@ -68,9 +9,14 @@ from pathlib import Path
 
 import numpy as np
 
-from . import paper
-from ._numerics import as_real
-from ._pd import PDController, design_pd, filtered_loop_poles, sampled_force_loop_gain
+from .. import paper
+from .._numerics import as_real
+from ..exceptions import ArgumentError, DimensionError, SlidingError
+from ..linearization import FORMS, feedback_analysis, linearize
+from ..models import PAPER_PHYSICAL
+from ..pd import PDController, design_pd, filtered_loop_poles, sampled_force_loop_gain
+from ..plant import simulate
+from ..reference import Reference
 from ._sweep import (
     SweepConfig,
     _MemoReference,
@@ -78,63 +24,23 @@ from ._sweep import (
     run_sweep,
     simulate_design,
 )
-from .exceptions import ArgumentError, DimensionError, SimulationError, SlidingError
-from .linearize import FORMS, feedback_analysis, linearize
-from .models import PAPER_PHYSICAL
-from .plant import simulate
-from .reference import Reference
+from .config import (
+    DEFAULT_SAMPLES,
+    DESIGN_LABELS,
+    DESIGN_Q1_DEG,
+    FORCE_LOOP_GAIN,
+    FORCE_POLES,
+    MOTION_POLES,
+    PD_FILTER_TAU,
+    QUICK_SAMPLES,
+    REALIZATION_CHECKS,
+    SCALE_RANGE,
+)
+from .config import REALIZATIONS as _REALIZATIONS
+from .config import RUN_DESIGNS as _RUN_DESIGNS
 
-__all__ = [
-    "StudyResult",
-    "run_study",
-    "design_metrics",
-    "add_study_arguments",
-    "run_study_cli",
-    "main",
-    "DESIGN_LABELS",
-    "MOTION_POLES",
-    "FORCE_POLES",
-    "PD_FILTER_TAU",
-    "FORCE_LOOP_GAIN",
-    "DESIGN_Q1_DEG",
-    "DEFAULT_SAMPLES",
-    "QUICK_SAMPLES",
-    "SCALE_RANGE",
-]
+__all__ = ["StudyResult", "run_study", "design_metrics"]
 
-#: Final set point of the paper's trajectory, where the PD design linearizes (deg).
-DESIGN_Q1_DEG = 15.0
-#: PD poles (1/s): motion on the manifold, contact force.
-MOTION_POLES = (-30.0, -60.0)
-FORCE_POLES = (-50.0,)
-#: Time constant of the PD derivative filter of the 1 kHz realization (s).
-PD_FILTER_TAU = 0.04
-#: Gain of the integral force loop of the sliding-mode variant (1/s).
-FORCE_LOOP_GAIN = 50.0
-#: Range of the scale factors of the true parameters in the sweep.
-SCALE_RANGE = (0.5, 2.0)
-DEFAULT_SAMPLES = 200
-QUICK_SAMPLES = 16
-#: The designs and their names in the report.
-DESIGN_LABELS = {
-    "smc": "SMC (paper, 1 kHz)",
-    "smc_force_loop": "SMC + J^T force loop (1 kHz)",
-    "pd": "PD (1 kHz, filtered derivative)",
-    "pd_exact": "PD (exact loop, ideal sensors)",
-    "pd_toolbox": "PD, toolbox-default Kd (1 kHz, filtered derivative)",
-    "pd_toolbox_exact": "PD, toolbox-default Kd (exact loop, ideal sensors)",
-}
-_REALIZATIONS = {
-    "smc": "sampled 1 kHz, last measured force (the paper's law, multiplier reading)",
-    "smc_force_loop": "sampled 1 kHz; Lambda2 = 0 surface plus k_f J^T int(lambda - lambda_d)",
-    "pd": "sampled 1 kHz, dirty-derivative filter on the measured force",
-    "pd_exact": "continuous time, algebraic loop solved exactly (ideal q'' and lambda')",
-    "pd_toolbox": "as pd, with the gains of place_pd's default derivative gain",
-    "pd_toolbox_exact": "as pd_exact, with the gains of place_pd's default derivative gain",
-}
-#: The designs simulated on the paper's trajectory (time series saved).
-_RUN_DESIGNS = ("smc", "smc_force_loop", "pd", "pd_exact", "pd_toolbox_exact")
-#: Relative parameter errors of the random linear robustness scan, and its draws per level.
 _RANDOM_ERRORS = (0.01, 0.05, 0.10)
 _RANDOM_DRAWS = 200
 _DISTURBANCE = (1.0, 1.0)
@@ -259,7 +165,7 @@ def design_metrics(result, robot, *, label=None, realization=None, after=0.1):
     Raises
     ------
     ArgumentError
-        ``result`` is not a :class:`~sliding.plant.SimulationResult`, ``after`` is not a
+        ``result`` is not a :class:`~sliding.results.SimulationResult`, ``after`` is not a
         finite number.
     DimensionError
         ``robot`` has another number of joints than the run.
@@ -279,7 +185,7 @@ def design_metrics(result, robot, *, label=None, realization=None, after=0.1):
     >>> d["label"], d["samples"], bool(d["max_constraint_drift"] < 1e-9)
     ('SMC', 101, True)
     """
-    from .plant import SimulationResult
+    from ..results import SimulationResult
 
     if not isinstance(result, SimulationResult):
         raise ArgumentError(f"result must be a SimulationResult, got {type(result).__name__}")
@@ -613,7 +519,7 @@ def _force_channel(pd):
     ``motion_stiffness_reference``: ``|p_1 p_2| ||D0 L0||``, the stiffness that the motion
     poles ask for on this inertia (the order of ``||Kp||``).
     """
-    from ._pd import _force_sensitivity
+    from ..pd import _force_sensitivity
 
     sys_ = pd.system
     A, B = np.asarray(sys_.A), np.asarray(sys_.B)
@@ -632,19 +538,7 @@ def _force_channel(pd):
     }
 
 
-#: The realizations of :func:`_realization_check`: key, description, controller, simulate
-#: keywords.
-_REALIZATION_CHECKS = (
-    ("exact", "exact loop, ideal q'' and λ' (continuous)", "exact", {"sample_time": None}),
-    ("filter_continuous", "filtered derivative, instantaneous force reading (continuous)",
-     "filter", {"sample_time": None}),
-    ("filter_sensor_lag_1ms", "filtered derivative, 1 ms force-sensor lag (continuous)",
-     "filter", {"sample_time": None, "sensor_tau": 1e-3}),
-    ("filter_1kHz", "filtered derivative, 1 kHz, last measured force", "filter",
-     {"sample_time": 1e-3}),
-    ("filter_10kHz", "filtered derivative, 10 kHz, last measured force", "filter",
-     {"sample_time": 1e-4}),
-)  # fmt: skip
+_REALIZATION_CHECKS = REALIZATION_CHECKS
 #: Length of the realization check on the paper's trajectory (s).
 _REALIZATION_T = 0.5
 
@@ -1021,7 +915,7 @@ def run_study(
     np.savez_compressed(p, table=sweep.table, columns=np.array(config.columns()))
     files.append(p)
     # figures and report
-    from . import _report
+    from . import report as _report
 
     figs = _report.write_figures(
         out,
@@ -1094,207 +988,3 @@ def _json_default(o):
     if isinstance(o, complex):
         return [o.real, o.imag]
     raise TypeError(f"not JSON serializable: {type(o).__name__}")
-
-
-# --------------------------------------------------------------------------- command line
-
-
-def add_study_arguments(parser):
-    """Add the options of ``descriptor study`` to an ``argparse`` parser.
-
-    ``--quick``, ``--out DIR``, ``--samples N``, ``--scheduler ADDRESS``, ``--seed S``,
-    ``--no-progress``.  Register the subcommand with ``add_study_arguments(sub)`` and
-    ``sub.set_defaults(func=run_study_cli)``.
-
-    Parameters
-    ----------
-    parser : argparse.ArgumentParser
-        The parser (or subparser) to extend.
-
-    Returns
-    -------
-    argparse.ArgumentParser
-        The same parser.
-
-    Raises
-    ------
-    argparse.ArgumentError
-        The parser already has one of these options.
-
-    References
-    ----------
-    The study page of the documentation (``docs/study.rst``): what the options control.
-
-    Examples
-    --------
-    >>> import argparse
-    >>> from sliding.study import add_study_arguments
-    >>> p = add_study_arguments(argparse.ArgumentParser(prog="descriptor study"))
-    >>> a = p.parse_args(["--quick", "--samples", "8"])
-    >>> a.quick, a.samples, a.out, a.scheduler
-    (True, 8, 'study-output', None)
-    """
-    parser.add_argument(
-        "--quick",
-        action="store_true",
-        help=f"short run: the full 5 s simulations, {QUICK_SAMPLES} robustness samples",
-    )
-    parser.add_argument("--out", default="study-output", metavar="DIR",
-                        help="output folder (default: study-output)")  # fmt: skip
-    parser.add_argument(
-        "--samples",
-        type=_nonnegative_int,
-        default=None,
-        metavar="N",
-        help=f"robustness samples (default {DEFAULT_SAMPLES}, {QUICK_SAMPLES} with --quick)",
-    )
-    parser.add_argument(
-        "--scheduler",
-        default=None,
-        metavar="ADDRESS",
-        help="run the robustness sweep on this Dask scheduler (needs the 'dask' extra)",
-    )
-    parser.add_argument("--seed", type=int, default=0, metavar="S",
-                        help="seed of the robustness sweep (default 0)")  # fmt: skip
-    parser.add_argument("--no-progress", action="store_true",
-                        help="no progress messages on standard error")  # fmt: skip
-    return parser
-
-
-def _nonnegative_int(text):
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
-    if v < 0:
-        raise argparse.ArgumentTypeError(f"must be >= 0, got {v}")
-    return v
-
-
-def run_study_cli(args):
-    """Run the study from parsed arguments; print where the output went.
-
-    Parameters
-    ----------
-    args : argparse.Namespace
-        With the attributes of :func:`add_study_arguments` (``quick``, ``out``,
-        ``samples``, ``scheduler``, ``seed``, ``no_progress``).
-
-    Returns
-    -------
-    int
-        0 on success, 1 on a numerical failure (the message on standard error), 2 on bad
-        input.
-
-    Raises
-    ------
-    AttributeError
-        ``args`` lacks one of the attributes.
-    KeyboardInterrupt
-        Interrupted (not caught; the output folder is then incomplete).
-
-    References
-    ----------
-    The study page of the documentation (``docs/study.rst``).
-
-    Examples
-    --------
-    Bad input is reported on standard error with the exit status 2:
-
-    >>> import argparse
-    >>> from sliding.study import add_study_arguments, run_study_cli
-    >>> parser = add_study_arguments(argparse.ArgumentParser(prog="descriptor study"))
-    >>> args = parser.parse_args(["--seed", "-1", "--no-progress"])
-    >>> run_study_cli(args)
-    2
-    """
-    try:
-        res = run_study(
-            quick=bool(args.quick),
-            out_dir=args.out,
-            samples=args.samples,
-            scheduler=args.scheduler,
-            seed=int(args.seed),
-            progress=not getattr(args, "no_progress", False),
-        )
-    except ArgumentError as exc:
-        print(f"descriptor study: error: {exc}", file=sys.stderr)
-        return 2
-    except (SlidingError, SimulationError, np.linalg.LinAlgError, ArithmeticError) as exc:
-        print(f"descriptor study: failed: {exc}", file=sys.stderr)
-        return 1
-    m = res.metrics
-    print(f"study written to {res.out_dir} ({len(res.files)} files, {res.wall_time:.1f} s)")
-    for name in (*_RUN_DESIGNS, "pd_toolbox"):
-        d = m[name]
-        if d.get("failed"):
-            print(
-                f"  {DESIGN_LABELS[name]}: failed at t = {_fmt(d['failed_at_s'])} s ({d['error']})"
-            )
-            continue
-        print(
-            f"  {DESIGN_LABELS[name]:34s} max|e| = {d['max_tracking_error_rad']:.3g} rad, "
-            f"|lambda(T) - lambda_d| = {d['final_force_error']:.3g}, "
-            f"TV(u) = {d['chattering_total']:.3g}"
-        )
-    r = m["robustness"]
-    print(
-        f"  robustness: {r['samples']} samples, worst max|e| SMC "
-        f"{_fmt(r['smc']['worst_tracking_error_rad'])} rad, PD "
-        f"{_fmt(r['pd']['worst_tracking_error_rad'])} rad"
-    )
-    return 0
-
-
-def _fmt(v):
-    return "n/a" if v is None else f"{v:.3g}"
-
-
-def main(argv=None):
-    """``descriptor study`` as a standalone entry point (``python -m sliding.study``).
-
-    Parameters
-    ----------
-    argv : list of str, optional
-        The arguments (default: ``sys.argv[1:]``).
-
-    Returns
-    -------
-    int
-        The exit status of :func:`run_study_cli` (0 success, 1 numerical failure, 2 bad
-        input).
-
-    Raises
-    ------
-    SystemExit
-        From ``argparse`` for ``--help`` (status 0) and for malformed options (status 2,
-        with the usage on standard error).
-
-    References
-    ----------
-    The study page of the documentation (``docs/study.rst``).
-
-    Examples
-    --------
-    >>> from sliding.study import main
-    >>> try:
-    ...     main(["--samples", "many"])
-    ... except SystemExit as exc:
-    ...     print("exit status", exc.code)
-    exit status 2
-    """
-    parser = argparse.ArgumentParser(
-        prog="descriptor study",
-        description=(
-            "Sliding-mode force/motion control of the paper's constrained two-link arm "
-            "against PD descriptor feedback: reproduction, linearization and analysis, PD "
-            "design, comparison and a Monte Carlo robustness sweep."
-        ),
-    )
-    add_study_arguments(parser)
-    args = parser.parse_args(argv)
-    return run_study_cli(args)
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

@@ -203,7 +203,7 @@ def equilibrium(robot, q0=None, force=None, *, alpha=None, torque_limit=None, at
     --------
     >>> import numpy as np
     >>> from sliding import paper
-    >>> from sliding.linearize import equilibrium
+    >>> from sliding.linearization import equilibrium
     >>> robot = paper.robot()
     >>> eq = equilibrium(robot, force=10.0)
     >>> bool(np.allclose(eq.u, robot.gravity(eq.q) - robot.jacobian(eq.q).T @ eq.lam))
@@ -279,7 +279,7 @@ def _compile_full(sym):
     F = D * sp.Matrix(a) + sp.Matrix(sym.B) * sp.Matrix(dq) + sp.Matrix(sym.G) - Jt_lam
     qv, dqv = sp.Matrix(q), sp.Matrix(dq)
     out = (F.jacobian(qv), F.jacobian(dqv), D, J, Jt_lam.jacobian(qv))
-    from .model import _lambdify
+    from .derivation import _lambdify
 
     return _lambdify([q, dq, a, lam, p, c], tuple(sp.ImmutableMatrix(M) for M in out))
 
@@ -300,7 +300,7 @@ def _compile_reduced(sym, red):
     F = D * L * sp.Matrix(a1) + B1 * sp.Matrix(v1) + sp.Matrix(sym.G) - Jt_lam
     qv = sp.Matrix(q)
     out = (F.jacobian(qv), F.jacobian(sp.Matrix(v1)), D * L, J, L, Jt_lam.jacobian(qv))
-    from .model import _lambdify
+    from .derivation import _lambdify
 
     return _lambdify([q, v1, a1, lam, p, c], tuple(sp.ImmutableMatrix(M) for M in out))
 
@@ -424,7 +424,7 @@ def linearize(
     --------
     >>> import descriptor as ds
     >>> from sliding import paper
-    >>> from sliding.linearize import linearize
+    >>> from sliding.linearization import linearize
     >>> robot = paper.robot()
     >>> full = linearize(robot, force=10.0, form="full")
     >>> red = linearize(robot, force=10.0, form="reduced")
@@ -678,7 +678,7 @@ def feedback_analysis(sys, *, name=None, random_trials=0, seed=0, atol=None, rto
     Examples
     --------
     >>> from sliding import paper
-    >>> from sliding.linearize import linearize, feedback_analysis
+    >>> from sliding.linearization import linearize, feedback_analysis
     >>> robot = paper.robot()
     >>> full = feedback_analysis(linearize(robot, force=10.0, form="full"))
     >>> red = feedback_analysis(linearize(robot, force=10.0, form="reduced"))

@@ -2,7 +2,7 @@
 
 Design (:func:`design_pd`)
 --------------------------
-The reduced model (14) linearized at rest (:func:`sliding.linearize.linearize`,
+The reduced model (14) linearized at rest (:func:`sliding.linearization.linearize`,
 ``form="reduced"``), state ``x = (dq1, dq1', dlambda)``, is C-controllable for a
 nonredundant robot with independent contact constraints: ``rank [E, B] = 2k + m`` since
 ``B = [0; I_n]`` covers the ``n`` dynamic rows.  So PD feedback
@@ -112,7 +112,7 @@ import scipy.linalg as sla
 from ._numerics import as_positive, as_vector, solve_small
 from .controller import _LastEvaluation
 from .exceptions import AlgebraicLoopError, ArgumentError, DimensionError, NonFiniteError
-from .linearize import equilibrium, linearize
+from .linearization import equilibrium, linearize
 from .model import require_robot
 
 __all__ = [
@@ -382,7 +382,7 @@ def design_pd(
     DimensionError, NonFiniteError
         Poles not given as a 1-D sequence, or with NaN or Inf.
     OffManifoldError, SingularPartitionError
-        As :func:`sliding.linearize.linearize`.
+        As :func:`sliding.linearization.linearize`.
 
     Notes
     -----

@@ -1,0 +1,204 @@
+"""The ODE integrators of the simulator and its checks of a failing run (not public).
+
+:func:`sliding.simulate` integrates the constrained dynamics between samples with the
+solvers of :mod:`scipy.integrate` (``solve_ivp`` methods, or the ``ode`` codes for long
+runs), turns their failures into :mod:`sliding.exceptions` errors with the time of the
+failure, and stops a diverging run (:class:`~sliding.exceptions.DivergenceError`) when a
+signal leaves its limit.  The choices are described in the module notes of
+:mod:`sliding.plant`.
+"""
+
+import math
+
+import numpy as np
+from scipy.integrate import BDF, DOP853, LSODA, RK23, RK45, Radau, ode
+
+from .exceptions import (
+    DivergenceError,
+    SimulationError,
+    SlidingError,
+)
+
+__all__ = []
+
+
+#: ``solve_ivp`` solver classes (driven directly, one object per sample interval).
+_IVP_SOLVERS = {
+    "RK23": RK23,
+    "RK45": RK45,
+    "DOP853": DOP853,
+    "Radau": Radau,
+    "BDF": BDF,
+    "LSODA": LSODA,
+}
+#: Integrators of ``scipy.integrate.ode`` (Fortran codes, restarted at every sample).
+_ODE_SOLVERS = ("dopri5", "dop853", "lsoda", "vode")
+
+
+class _IntervalIntegrator:
+    """Integrate ``y' = fun(t, y, u)`` over one sample interval with a scipy solver.
+
+    ``scipy.integrate.ode`` integrators are restarted at every sample with
+    ``set_initial_value`` (the torque changes there); ``solve_ivp``'s ``OdeSolver``
+    classes are constructed per interval and stepped directly.  In both cases the first
+    step is the whole interval and the error control subdivides it when needed.
+
+    An exception raised by ``fun`` cannot cross the Fortran codes of ``scipy.integrate.ode``
+    (``dopri5``, ``dop853`` and ``vode`` keep calling back and finally report a misleading
+    ``ValueError("Function to integrate must not return a tuple")``).  So ``fun`` must be
+    guarded: it catches its first exception, stores ``(t, exception)`` in
+    :attr:`failure` and returns zeros from then on (the code then finishes the interval at
+    once); the stored exception is raised when the integrator returns, as a
+    :class:`~sliding.exceptions.SimulationError` for an arithmetic error
+    (:func:`_simulation_error`) and unchanged otherwise.  (The guard lives in ``fun``
+    itself: a wrapper would cost one more Python call per evaluation.)
+    """
+
+    def __init__(self, fun, method, rtol, atol, Ts):
+        self.fun = fun
+        self.method = method
+        self.rtol, self.atol = rtol, atol
+        self.failure = None
+        if method in _ODE_SOLVERS:
+            self._ode = ode(fun).set_integrator(
+                method, rtol=rtol, atol=atol, first_step=Ts, nsteps=100000
+            )
+        else:
+            self._cls = _IVP_SOLVERS[method]
+
+    def _raise_failure(self):
+        if self.failure is not None:
+            t, exc = self.failure
+            self.failure = None
+            _reraise(exc, t, "the plant's equations")
+
+    def __call__(self, t0, t1, y0, u):
+        if self.method in _ODE_SOLVERS:
+            r = self._ode
+            r.set_initial_value(y0, t0).set_f_params(u)
+            y = r.integrate(t1)
+            self._raise_failure()
+            if not r.successful():
+                raise SimulationError(
+                    f"the integrator {self.method} failed at t = {r.t:.6g} s (return code "
+                    f"{r.get_return_code()}: {_ODE_CODES.get(r.get_return_code(), 'failure')})",
+                    t=float(r.t),
+                    reason="integrator",
+                )
+            return y
+        solver = self._cls(
+            lambda t, y: self.fun(t, y, u),
+            t0,
+            y0,
+            t1,
+            rtol=self.rtol,
+            atol=self.atol,
+            first_step=t1 - t0,
+        )
+        while solver.status == "running" and self.failure is None:
+            solver.step()
+        self._raise_failure()
+        if solver.status == "failed":
+            raise SimulationError(
+                f"the integrator {self.method} failed at t = {solver.t:.6g} s "
+                f"({solver.message if hasattr(solver, 'message') else 'step failure'})",
+                t=float(solver.t),
+                reason="integrator",
+            )
+        return solver.y
+
+
+#: Meaning of the negative return codes of the ``scipy.integrate.ode`` integrators.
+_ODE_CODES = {
+    -1: "too many steps (or, for vode, excess work)",
+    -2: "tolerances too small (or excess accuracy requested)",
+    -3: "step size became too small",
+    -4: "the problem is probably stiff (or repeated error-test failures)",
+    -5: "repeated convergence failures",
+    -6: "an error weight became zero",
+}
+
+
+def _is_arithmetic(exc):
+    """An exception of a numerical evaluation gone out of range (not a bug, not a typed
+    error): an ``ArithmeticError`` (overflow, division by zero) or :mod:`math`'s
+    ``ValueError("math domain error")``."""
+    if isinstance(exc, SlidingError):
+        return False
+    if isinstance(exc, ArithmeticError):
+        return True
+    return isinstance(exc, ValueError) and "math domain error" in str(exc)
+
+
+def _simulation_error(exc, t, where):
+    """The exception to raise for ``exc`` caught at time ``t`` while evaluating ``where``.
+
+    Arithmetic errors become a :class:`SimulationError` (``reason="arithmetic"``); typed
+    errors of :mod:`sliding`, interrupts and other exceptions (bugs) are returned as they
+    are.
+    """
+    if _is_arithmetic(exc):
+        return SimulationError(
+            f"{where} could not be evaluated at t = {t:.6g} s ({type(exc).__name__}: {exc}): "
+            "the state has diverged or left the domain of the model",
+            t=t,
+            reason="arithmetic",
+        )
+    return exc
+
+
+def _reraise(exc, t, where):
+    """Raise :func:`_simulation_error` of ``exc`` (chained to it when it is a new error)."""
+    err = _simulation_error(exc, t, where)
+    if err is exc:
+        raise exc
+    raise err from exc
+
+
+#: Torques (N m) and multipliers beyond ``FORCE_LIMIT_FACTOR * divergence_limit`` stop a
+#: sampled run as diverged (1e12 by default).
+FORCE_LIMIT_FACTOR = 1e6
+
+
+def _check_finite_limit(t, limit, **signals):
+    """Raise :class:`DivergenceError` if a signal is not finite or, for ``q`` and ``dq``,
+    beyond ``limit`` (for ``u`` and ``lambda`` beyond ``FORCE_LIMIT_FACTOR * limit``;
+    ``None``: no limit)."""
+    for name, v in signals.items():
+        v = np.asarray(v)
+        if not v.size:
+            continue
+        big = float(np.max(np.abs(v)))
+        if not math.isfinite(big):
+            raise DivergenceError(
+                f"the closed loop diverged at t = {t:.6g} s: {name} is not finite "
+                f"({np.asarray(v).tolist()})",
+                t=t,
+                reason="non_finite",
+                signal=name,
+                value=big,
+            )
+        if limit is None or name not in _LIMITED:
+            continue
+        # a force loop can diverge without moving the robot (torques along J^T only change
+        # the multiplier): torques and multipliers have their own, larger bound
+        unit, factor = _LIMITED[name]
+        if big > factor * limit:
+            bound = "divergence_limit" if factor == 1.0 else f"{factor:g} * divergence_limit"
+            raise DivergenceError(
+                f"the closed loop diverged at t = {t:.6g} s: max |{name}| = {big:.3g}{unit} "
+                f"exceeds {bound} = {factor * limit:g}",
+                t=t,
+                reason="limit",
+                signal=name,
+                value=big,
+            )
+
+
+#: The signals with a divergence bound: unit in messages, multiple of ``divergence_limit``.
+_LIMITED = {
+    "q": (" rad", 1.0),
+    "dq": (" rad/s", 1.0),
+    "u": ("", FORCE_LIMIT_FACTOR),
+    "lambda": ("", FORCE_LIMIT_FACTOR),
+}
