@@ -42,7 +42,7 @@ import numpy as np
 import scipy.linalg as sla
 import sympy as sp
 
-from ._numerics import RTOL_FACTOR, as_positive, as_vector, rank_threshold, solve_small
+from ._numerics import as_positive, as_vector, default_rtol, rank_threshold, solve_small
 from .derivation import (
     _as_column,
     _as_symbols,
@@ -113,8 +113,9 @@ class ConstrainedRobot:
     constraint_tol : float, optional
         Largest ``|psi(q)|`` accepted on the manifold (default ``1e-8``).
     atol, rtol : float, optional
-        Tolerances of the rank decisions on ``J`` and ``J2`` (toolbox policy:
-        ``max(atol, rtol * ||J||_1)``, ``rtol = 10 n eps`` by default).
+        Tolerances of the rank decisions on ``J`` and ``J2`` (the toolbox policy of
+        :mod:`descriptor.tolerance`: ``max(atol, rtol * ||J||_1)``; by default
+        ``rtol = 10 n eps``, :mod:`sliding`'s factor).
 
     Raises
     ------
@@ -271,7 +272,7 @@ class ConstrainedRobot:
             raise ArgumentError(f"tolerances must be nonnegative, got atol={atol}, rtol={rtol}")
         self._tol_abs = 0.0 if atol is None else float(atol)
         if rtol is None:
-            rtol = 0.0 if self._tol_abs > 0 else RTOL_FACTOR * n * np.finfo(float).eps
+            rtol = 0.0 if self._tol_abs > 0 else default_rtol(n)
         self._tol_rel = float(rtol)
         self.operating_point = None
         self._J_scale = 0.0
