@@ -72,7 +72,8 @@ from .config import (
     SCALE_RANGE,
     StudyConfig,
 )
-from .run import StudyResult, design_metrics, run_study
+from .metrics import design_metrics
+from .run import StudyResult, run_study
 
 __all__ = [
     "StudyResult",

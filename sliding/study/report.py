@@ -1,168 +1,20 @@
-"""Figures and the markdown report of the comparison study (:mod:`sliding.study`)."""
+"""The markdown report of the comparison study (``report.md``), built section by section.
+
+Each ``_section_*`` function returns the lines of one section from the metrics document
+(written once from the stages' typed results, :mod:`sliding.study.metrics`) and the
+:class:`~sliding.study.StudyConfig`; :data:`SECTIONS` lists them in order.
+"""
 
 import math
 
 import numpy as np
 
-__all__ = ["write_figures", "markdown"]
+from .. import paper
 
-_COLORS = {
-    "smc": "tab:red",
-    "smc_force_loop": "tab:orange",
-    "pd": "tab:blue",
-    "pd_exact": "tab:green",
-    "pd_toolbox": "tab:purple",
-    "pd_toolbox_exact": "tab:brown",
-}
-_NAMES = ("smc", "smc_force_loop", "pd", "pd_exact")
+__all__ = ["markdown", "SECTIONS"]
+
 #: The designs of the comparison tables: the four of the headline and the toolbox-default PD.
 _ALL = ("smc", "smc_force_loop", "pd", "pd_exact", "pd_toolbox", "pd_toolbox_exact")
-
-
-def _labels():
-    from .config import DESIGN_LABELS
-
-    return DESIGN_LABELS
-
-
-def _figure(rows=1, height=3.2):
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(7.0, height * rows), layout="constrained")
-    axes = [fig.add_subplot(rows, 1, i + 1) for i in range(rows)]
-    for ax in axes:
-        ax.grid(True, alpha=0.3)
-    return fig, axes
-
-
-def _save(fig, path, files):
-    fig.savefig(path, dpi=110)
-    files.append(path)
-
-
-def write_figures(
-    out, *, robot, results, dist_runs, scan_runs, sweep, grid, mre, t_step, bl_gains=None
-):
-    """Write every figure of the study into ``out``; return their paths."""
-    from .. import paper
-
-    labels = _labels()
-    files = []
-    for key, fig in paper.figures(results["smc"]).items():
-        _save(fig, out / f"paper_{key}.png", files)
-
-    fig, (ax,) = _figure()
-    for name in _NAMES:
-        r = results[name]
-        e = np.abs(r.motion_error[:, 0])
-        ax.semilogy(r.t, np.maximum(e, 1e-12), color=_COLORS[name], label=labels[name], lw=1)
-    ax.set_title("Tracking error of joint 1 on the paper's trajectory")
-    ax.set_xlabel("t (s)")
-    ax.set_ylabel("|q1 - q1_d| (rad)")
-    ax.set_ylim(1e-9, 1.0)
-    ax.legend(fontsize=8)
-    _save(fig, out / "compare_tracking.png", files)
-
-    fig, (ax,) = _figure()
-    for name in _NAMES:
-        r = results[name]
-        ax.plot(r.t, r.lam[:, 0], color=_COLORS[name], label=labels[name], lw=1)
-    ax.axhline(paper.LAMBDA_D, color="k", ls="--", lw=0.8, label="lambda_d")
-    ax.set_ylim(paper.LAMBDA_D - 2.5, paper.LAMBDA_D + 2.5)
-    ax.set_title("Contact force (multiplier lambda) on the paper's trajectory")
-    ax.set_xlabel("t (s)")
-    ax.set_ylabel("lambda")
-    ax.legend(fontsize=8)
-    _save(fig, out / "compare_force.png", files)
-
-    fig, axes = _figure(2, 2.8)
-    for k, ax in enumerate(axes):
-        for name in _NAMES:
-            r = results[name]
-            ax.plot(r.t, r.u[:, k], color=_COLORS[name], label=labels[name], lw=0.8)
-        ax.set_ylabel(f"u{k + 1} (N m)")
-    axes[0].set_title("Joint torques on the paper's trajectory")
-    axes[1].set_xlabel("t (s)")
-    axes[0].legend(fontsize=7)
-    _save(fig, out / "compare_torques.png", files)
-
-    fig, axes = _figure(2, 2.8)
-    for name in (n for n in _ALL if n in dist_runs):
-        r = dist_runs[name]
-        axes[0].plot(r.t, r.force_error[:, 0], color=_COLORS[name], label=labels[name], lw=1)
-        axes[1].plot(r.t, r.motion_error[:, 0], color=_COLORS[name], lw=1)
-    for ax in axes:
-        ax.axvline(t_step, color="k", lw=0.6, ls=":")
-    axes[0].set_title("Step input disturbance (1, 1) N m at rest on the final set point")
-    axes[0].set_ylabel("lambda - lambda_d")
-    axes[1].set_ylabel("q1 - q1_d (rad)")
-    axes[1].set_xlabel("t (s)")
-    axes[0].legend(fontsize=7)
-    _save(fig, out / "disturbance.png", files)
-
-    fig, (ax,) = _figure()
-    r = dist_runs["pd_exact"]
-    ax.plot(r.t, r.force_error[:, 0], color="k", lw=1.2, label="exact loop (ideal sensors)")
-    for tau, res in sorted(scan_runs.items()):
-        ax.plot(res.t, res.force_error[:, 0], lw=0.9, label=f"1 kHz, filter tau = {tau * 1e3:g} ms")
-    ax.axvline(t_step, color="k", lw=0.6, ls=":")
-    ax.set_title("PD force response: the cost of measuring lambda' (stable filters only)")
-    ax.set_xlabel("t (s)")
-    ax.set_ylabel("lambda - lambda_d")
-    ax.legend(fontsize=7)
-    _save(fig, out / "pd_filter_scan.png", files)
-
-    fig, (ax,) = _figure()
-    ax.plot(grid, mre["force_rate"], label="force-rate Kd (used)", color="tab:blue")
-    ax.plot(grid, mre["toolbox"], "--", label="toolbox default Kd (kd='search')",
-            color="tab:purple")  # fmt: skip
-    ax.axhline(0.0, color="k", lw=0.6)
-    ax.axvline(1.0, color="k", lw=0.6, ls=":")
-    ax.set_yscale("symlog", linthresh=1.0)
-    ax.set_title("Linear closed loop with nominal gains, plant parameters s * alpha_nom")
-    ax.set_xlabel("scale s of (alpha, beta, eta)")
-    ax.set_ylabel("max Re(pole) (1/s)")
-    ax.legend(fontsize=8)
-    _save(fig, out / "pd_linear_robustness.png", files)
-
-    cols = sweep.config.columns()
-    tab = sweep.table
-    if tab.shape[0]:
-        ratio = tab[:, cols.index("bound_ratio")]
-        for metric, fname, ylabel in (
-            ("max_tracking_error_rad", "robustness_tracking.png", "max |q - q_d| (rad)"),
-            ("final_force_error", "robustness_force.png", "|lambda(T) - lambda_d|"),
-        ):
-            fig, (ax,) = _figure()
-            for name in sweep.config.designs:
-                y = tab[:, cols.index(f"{name}.{metric}")]
-                ax.scatter(ratio, np.maximum(y, 1e-9), s=10, color=_COLORS[name],
-                           label=labels[name], alpha=0.8)  # fmt: skip
-                failed = tab[:, cols.index(f"{name}.failed")] == 1
-                if np.any(failed):
-                    ax.scatter(ratio[failed], np.full(failed.sum(), 1.0), marker="x",
-                               color=_COLORS[name])  # fmt: skip
-            ax.axvline(1.0, color="k", lw=0.8, ls="--")
-            ax.set_yscale("log")
-            ax.set_xlabel("bound ratio max_i alpha_i / bar alpha_i  (< 1: within the SMC bounds)")
-            ax.set_ylabel(ylabel)
-            ax.set_title(f"Monte Carlo sweep ({tab.shape[0]} plants): {metric}")
-            ax.legend(fontsize=8)
-            _save(fig, out / fname, files)
-        if bl_gains is not None:
-            fig, (ax,) = _figure()
-            for name in sweep.config.designs:
-                y = tab[:, cols.index(f"{name}.chattering")]
-                ax.scatter(bl_gains, y, s=10, color=_COLORS[name], label=labels[name], alpha=0.8)
-            ax.axvline(2.0, color="k", lw=0.8, ls="--")
-            ax.set_yscale("log")
-            ax.set_xlabel("sampled boundary-layer gain Ts S / A(alpha_true)  (> 2: unstable)")
-            ax.set_ylabel("total variation of u (N m)")
-            ax.set_title("Chattering against the 1 kHz boundary-layer gain")
-            ax.legend(fontsize=8)
-            _save(fig, out / "robustness_chattering.png", files)
-    return files
-
 
 # --------------------------------------------------------------------------- markdown
 
@@ -282,9 +134,8 @@ def _two_gains_finding(m):
     return text
 
 
-def _design_table(pdm, tb, samples):
-    """The side-by-side table of the two PD designs."""
-    from .config import PD_FILTER_TAU
+def _design_table(pdm, tb, samples, tau):
+    """The side-by-side table of the two PD designs (``tau``: the filter time constant)."""
 
     def key(name, digits=3):
         return lambda d: _g(d[name], digits)
@@ -307,7 +158,7 @@ def _design_table(pdm, tb, samples):
         ("static force-loop gain ρ(Λ_u Kp_λ)", key("static_force_loop_gain")),
         ("its loop transfer −Λ_u Kp_λ",
          lambda d: ", ".join(_c(z) for z in d["static_force_loop_transfer"])),
-        (f"sampled force-loop gain, τ = {PD_FILTER_TAU * 1e3:g} ms",
+        (f"sampled force-loop gain, τ = {tau * 1e3:g} ms",
          key("sampled_force_loop_gain")),
         ("steady force error per unit input disturbance", key("disturbance_to_force_dc_gain")),
         ("linear loop stable for uniform scalings s ∈", key("stable_uniform_scale_range", 4)),
@@ -392,20 +243,10 @@ def _realization_notes(m):
     return text
 
 
-def markdown(m, figs, out):
-    """The text of ``report.md`` from the metrics dict ``m``."""
-    from .. import paper
-    from .config import (
-        DESIGN_LABELS,
-        FORCE_LOOP_GAIN,
-        FORCE_POLES,
-        MOTION_POLES,
-        PD_FILTER_TAU,
-    )
-
+def _section_intro(m, figs, config):
+    """The title and the opening paragraph."""
     L = []
     a = L.append
-    mo = m["model"]
     a("# Sliding mode versus PD descriptor feedback on the paper's constrained arm\n")
     a(
         "Study of *Force/Motion Control of Constrained Robots Using Sliding Mode* (Section IV "
@@ -420,15 +261,24 @@ def markdown(m, figs, out):
     a(f"Wall time of this run: {m['timing']['wall_time_s']:.1f} s "
       f"({m['robustness']['samples']} robustness samples, backend "
       f"{m['robustness']['backend']}).\n")  # fmt: skip
+    return L
 
-    # ---------------------------------------------------------------- headline
+
+def _section_headline(m, figs, config):
+    """Headline numbers and the findings."""
+    L = []
+    a = L.append
+    r = m["robustness"]
+    bu = r["boundary_layer"]["chattering_blowups"]
+    pdm = m["pd_design"]
+    labels = config.labels
     a("## Headline numbers (paper's trajectory, nominal plant)\n")
     a("| design | max tracking error (rad) | final force error | RMS force error | "
       "control energy | chattering TV(u) | max constraint drift |")  # fmt: skip
     a("|---|---|---|---|---|---|---|")
     for name in ("smc", "smc_force_loop", "pd", "pd_exact"):
         d = m[name]
-        a(f"| {DESIGN_LABELS[name]} | {_g(d['max_tracking_error_rad'])} | "
+        a(f"| {labels[name]} | {_g(d['max_tracking_error_rad'])} | "
           f"{_g(d['final_force_error'])} | {_g(d['rms_force_error'])} | "
           f"{_g(d['control_energy'])} | {_g(d['chattering_total'])} | "
           f"{_g(d['max_constraint_drift'])} |")  # fmt: skip
@@ -483,7 +333,8 @@ def markdown(m, figs, out):
         else ""
     )
     a(
-        f"- The PD (poles {list(MOTION_POLES)} motion, {list(FORCE_POLES)} force, force-rate "
+        f"- The PD (poles {list(config.motion_poles)} motion, {list(config.force_poles)} force, "
+        "force-rate "
         "derivative gain) with inverse-dynamics feedforward has a worst-case tracking error "
         f"over the sweep of {_g(r['pd']['worst_tracking_error_rad'])} rad (SMC "
         f"{_g(r['smc']['worst_tracking_error_rad'])}, SMC + force loop "
@@ -500,8 +351,15 @@ def markdown(m, figs, out):
     )
     a("- " + _two_gains_finding(m))
     a("")
+    return L
 
-    # ---------------------------------------------------------------- setup
+
+def _section_setup(m, figs, config):
+    """The set-up: the model, the trajectory and the designs."""
+    L = []
+    a = L.append
+    mo = m["model"]
+    labels = config.labels
     a("## Set-up\n")
     a(
         f"Two-link arm on the circle x² + y² = r² (Section IV; errata 2, 3, 10): l1 = {mo['l1']}, "
@@ -517,12 +375,16 @@ def markdown(m, figs, out):
     a("| design | realization |")
     a("|---|---|")
     for name in ("smc", "smc_force_loop", "pd", "pd_exact"):
-        a(f"| {DESIGN_LABELS[name]} | {m[name]['realization']} |")
+        a(f"| {labels[name]} | {m[name]['realization']} |")
     a("")
+    return L
 
-    # ---------------------------------------------------------------- reproduction
+
+def _section_reproduction(m, figs, config):
+    """Section 1: the sliding-mode reproduction of the paper."""
+    L = []
+    a = L.append
     pc = m["paper_comparison"]
-    e9 = m["erratum9"]["smc"]
     a("## 1. Sliding-mode reproduction\n")
     a(f"Maximum tracking error of joint 1: paper {pc['max_tracking_error_joint1_rad']['paper']} "
       f"rad, ours {_g(pc['max_tracking_error_joint1_rad']['ours'])} rad (joint-space reading "
@@ -534,8 +396,14 @@ def markdown(m, figs, out):
     for k in range(2, 8):
         a(_img(f"paper_fig{k}.png", figs, f"paper Fig. {k}"))
     a("")
+    return L
 
-    # ---------------------------------------------------------------- erratum 9
+
+def _section_erratum9(m, figs, config):
+    """Section 2: erratum 9 (the slow mode of the paper's law) and the fix."""
+    L = []
+    a = L.append
+    e9 = m["erratum9"]["smc"]
     fl = m["erratum9"]["smc_force_loop"]
     a("## 2. Erratum 9: one surface cannot drive both errors to zero, and the fix\n")
     a(f"At t = 5 s the SMC is on its surface (s1 = {_g(e9['final_sliding_surface'])}, "
@@ -557,7 +425,7 @@ def markdown(m, figs, out):
       "inertia, because −(J D⁻¹ Jᵀ)⁻¹ J D⁻¹ Jᵀ = −I.  With ū the paper's law with Λ2 = 0 "
       "(a pure motion surface s1 = e_m' + Λ1 e_m) and v = k_f ξ, ξ' = λ − λ_d, the force "
       "error e = ξ' = λ(ū) − λ_d − k_f ξ obeys e' = −k_f e + d/dt λ(ū): it decays at the "
-      f"rate k_f = {FORCE_LOOP_GAIN:g} 1/s whatever the motion torques do, a constant "
+      f"rate k_f = {config.force_loop_gain:g} 1/s whatever the motion torques do, a constant "
       "offset of λ(ū) leaves no steady error, and the motion is untouched.  In torque terms "
       "u = ū − Jᵀ(λ_d − k_f ∫(λ − λ_d) dt) with ū without its −Jᵀλ_d: the sign matters, "
       "u = ū − Jᵀ(λ_d + k_f ∫(λ − λ_d) dt) gives e' = +k_f e + … and diverges.  "
@@ -565,8 +433,13 @@ def markdown(m, figs, out):
       f"trajectory: final e_m = {_g(fl['final_motion_error_rad'])} rad and λ − λ_d = "
       f"{_g(fl['final_force_error'])}, against {_g(e9['final_motion_error_rad'])} rad and "
       f"{_g(e9['final_force_error'])} for the original law.\n")  # fmt: skip
+    return L
 
-    # ---------------------------------------------------------------- linearization
+
+def _section_linearization(m, figs, config):
+    """Section 3: linearization and analysis."""
+    L = []
+    a = L.append
     lz = m["linearization"]
     a("## 3. Linearization and analysis\n")
     dp = lz["design_point"]
@@ -630,12 +503,21 @@ def markdown(m, figs, out):
       f"{re_['rank_E']} motion poles (λ stays algebraic, index 1); PD feedback assigns all "
       f"{re_['n_states']}: the derivative of λ in the feedback makes the contact force a "
       "dynamic mode with its own pole.\n")  # fmt: skip
+    return L
 
-    # ---------------------------------------------------------------- PD design
+
+def _section_pd_design(m, figs, config):
+    """Section 4: the PD design."""
+    L = []
+    a = L.append
+    r = m["robustness"]
+    pdm = m["pd_design"]
+    tb = pdm["toolbox_default_kd"]
     pdm = m["pd_design"]
     tb = pdm["toolbox_default_kd"]
     a("## 4. PD design (`sliding.design_pd`, `descriptor.place_pd`)\n")
-    a(f"Poles: motion {list(MOTION_POLES)}, force {list(FORCE_POLES)} (1/s).  The dominant "
+    a(f"Poles: motion {list(config.motion_poles)}, force {list(config.force_poles)} (1/s).  "
+      "The dominant "
       f"motion pole −30 equals the SMC's surface gain Λ1 = {paper.LAMBDA1}, so both designs "
       "ask for the same tracking bandwidth; −60 keeps the second motion mode well separated "
       "and the gains moderate.  The force pole −50 (time constant 20 ms) lies between them, "
@@ -658,13 +540,21 @@ def markdown(m, figs, out):
         "`pd` and `pd_exact` use the force-rate gain; `pd_toolbox` and `pd_toolbox_exact` "
         "the default.\n"
     )
-    a(_design_table(pdm, tb, r["samples"]))
+    a(_design_table(pdm, tb, r["samples"], config.pd_filter_tau))
     a(_design_notes(pdm, tb))
     a("")
     a(_img("pd_linear_robustness.png", figs, "linear robustness of the two PD gains"))
     a("")
+    return L
 
-    # ---------------------------------------------------------------- implementation
+
+def _section_implementation(m, figs, config):
+    """Section 5: the implementation on the nonlinear plant."""
+    L = []
+    a = L.append
+    pdm = m["pd_design"]
+    tb = pdm["toolbox_default_kd"]
+    labels = config.labels
     dist = m["disturbance"]
     a("## 5. Implementation on the nonlinear plant\n")
     a(
@@ -680,7 +570,8 @@ def markdown(m, figs, out):
         "γ], regular because E + B Kd is; λ becomes a state of the closed loop.  Continuous "
         "time."
     )
-    a(f"- *1 kHz with a dirty-derivative filter* s/(τ s + 1), τ = {PD_FILTER_TAU * 1e3:g} ms, "
+    a("- *1 kHz with a dirty-derivative filter* s/(τ s + 1), "
+      f"τ = {config.pd_filter_tau * 1e3:g} ms, "
       "on the measured force (the last sample, λ(t_k⁻)).  The sampled force loop then has "
       f"the static gain |Λ_u (Kp_λ + Kd_λ/τ)| = {_g(pdm['sampled_force_loop_gain'])} "
       "(≈ 1/(|p_f| τ)); it must stay below one, so the filter must be slower than the force "
@@ -698,7 +589,7 @@ def markdown(m, figs, out):
       "error (s) | peak motion error (rad) |")  # fmt: skip
     a("|---|---|---|---|---|")
     for name, d in dist["designs"].items():
-        a(f"| {DESIGN_LABELS[name]} | {_g(d['peak_force_error_after_step'])} | "
+        a(f"| {labels[name]} | {_g(d['peak_force_error_after_step'])} | "
           f"{_g(d['final_force_error'])} | {_g(d['force_settling_time_s'])} | "
           f"{_g(d['peak_motion_error_after_step_rad'])} |")  # fmt: skip
     a("")
@@ -733,8 +624,14 @@ def markdown(m, figs, out):
     a(_img("disturbance.png", figs, "disturbance experiment"))
     a(_img("pd_filter_scan.png", figs, "filter scan"))
     a("")
+    return L
 
-    # ---------------------------------------------------------------- comparison
+
+def _section_comparison(m, figs, config):
+    """Section 6: the comparison on the paper's trajectory."""
+    L = []
+    a = L.append
+    labels = config.labels
     a("## 6. Comparison on the paper's trajectory\n")
     keys = (
         ("max tracking error (rad)", "max_tracking_error_rad"),
@@ -751,13 +648,13 @@ def markdown(m, figs, out):
         ("wall time (s)", "wall_time_s"),
     )
     names = tuple(n for n in _ALL if "max_tracking_error_rad" in m.get(n, {}))
-    a("| metric | " + " | ".join(DESIGN_LABELS[n] for n in names) + " |")
+    a("| metric | " + " | ".join(labels[n] for n in names) + " |")
     a("|---|" + "---|" * len(names))
     for label, key in keys:
         a(f"| {label} | " + " | ".join(_g(m[n][key]) for n in names) + " |")
     a("")
     if m.get("pd_toolbox", {}).get("failed"):
-        a(f"({DESIGN_LABELS['pd_toolbox']}: the run failed after "
+        a(f"({labels['pd_toolbox']}: the run failed after "
           f"{_g(m['pd_toolbox']['failed_at_s'])} s, `{m['pd_toolbox']['error']}`.)\n")  # fmt: skip
     a(
         "On the nominal plant the PD's feedforward is exact, so its errors are those of "
@@ -769,8 +666,16 @@ def markdown(m, figs, out):
                    ("compare_torques.png", "torques")):  # fmt: skip
         a(_img(f, figs, alt))
     a("")
+    return L
 
-    # ---------------------------------------------------------------- robustness
+
+def _section_robustness(m, figs, config):
+    """Section 7: the Monte Carlo sweep."""
+    L = []
+    a = L.append
+    r = m["robustness"]
+    bu = r["boundary_layer"]["chattering_blowups"]
+    labels = config.labels
     a("## 7. Robustness: Monte Carlo over the true parameters\n")
     a(f"{r['samples']} plants (seed {r['seed']}; sample i from SeedSequence(seed, "
       "spawn_key=(i,)), so the numbers do not depend on the number of workers).  Even "
@@ -793,7 +698,7 @@ def markdown(m, figs, out):
             fails = d["failures_within_bounds"] if part == "within" else (
                 d["failures"] - d["failures_within_bounds"] if part == "beyond" else d["failures"]
             )  # fmt: skip
-            a(f"| {DESIGN_LABELS[name]} | {part} | {_g(te['worst'])} | {_g(te['median'])} | "
+            a(f"| {labels[name]} | {part} | {_g(te['worst'])} | {_g(te['median'])} | "
               f"{_g(te['p95'])} | {_g(fe['worst'])} | {_g(fe['median'])} | {_g(fe['p95'])} | "
               f"{_g(ch['worst'])} | {_g(ce['worst'])} | {fails} |")  # fmt: skip
     a("")
@@ -833,8 +738,13 @@ def markdown(m, figs, out):
     a(_img("robustness_force.png", figs, "robustness: force"))
     a(_img("robustness_chattering.png", figs, "robustness: chattering"))
     a("")
+    return L
 
-    # ---------------------------------------------------------------- files
+
+def _section_files(m, figs, config):
+    """The files of the output folder."""
+    L = []
+    a = L.append
     a("## Files\n")
     a("- `metrics.json`: every number of this report (nested dicts).")
     a(
@@ -848,5 +758,30 @@ def markdown(m, figs, out):
     a("- `robustness_samples.npz`: the sweep table (`table`, `columns`).")
     a("- The figures linked above.")
     a("")
-    del out
+    return L
+
+
+#: The sections of ``report.md``, in order: each builds its lines from the metrics (the
+#: document written from the typed results of the stages) and the configuration.
+SECTIONS = (
+    _section_intro,
+    _section_headline,
+    _section_setup,
+    _section_reproduction,
+    _section_erratum9,
+    _section_linearization,
+    _section_pd_design,
+    _section_implementation,
+    _section_comparison,
+    _section_robustness,
+    _section_files,
+)
+
+
+def markdown(m, figs, config):
+    """The text of ``report.md``: the :data:`SECTIONS` from the metrics ``m`` (the
+    ``metrics.json`` document), the figures written ``figs`` and the configuration."""
+    L = []
+    for section in SECTIONS:
+        L.extend(section(m, figs, config))
     return "\n".join(L) + "\n"

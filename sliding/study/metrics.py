@@ -1,0 +1,329 @@
+"""The metrics of the comparison study: ``metrics.json`` written once from the typed results.
+
+:func:`study_metrics` builds the document section by section (``model``, the designs'
+runs, ``paper_comparison``, ``erratum9``, ``linearization``, ``pd_design``,
+``disturbance``, ``robustness``, ``timing``) from the results of the stages
+(:mod:`sliding.study.stages`); :func:`write_metrics` writes it.  A dotted name such as
+``smc.max_tracking_error_rad`` means ``metrics["smc"]["max_tracking_error_rad"]``.
+"""
+
+import json
+import math
+
+import numpy as np
+
+from .. import paper
+from .._numerics import as_real
+from ..exceptions import ArgumentError, DimensionError
+from ..linearization import FORMS
+from ..models import PAPER_PHYSICAL
+from .experiments import _chattering_blowups, _finite, _inertia_left
+
+__all__ = ["design_metrics", "study_metrics", "write_metrics", "save_timeseries"]
+
+SCHEMA = (
+    "nested dicts: a dotted name such as smc.max_tracking_error_rad means "
+    "metrics['smc']['max_tracking_error_rad']; tracking errors in rad (max over the "
+    "joints), force errors in multiplier units lambda (f2 = -2 l1 l2 sin(q2*) lambda)"
+)
+
+
+def design_metrics(result, robot, *, label=None, realization=None, after=0.1):
+    """The metrics of one run, recomputed from its time series.
+
+    Parameters
+    ----------
+    result : SimulationResult
+    robot : ConstrainedRobot
+        For the constraint residual ``psi(q)``.
+    label, realization : str, optional
+    after : float, optional
+        ``max_force_error_after`` ignores the first ``after`` seconds (the initial force
+        transient of a controller that starts with a zero force reading).
+
+    Returns
+    -------
+    dict
+        ``max_tracking_error_rad`` (``max_t max_i |q_i - q_d,i|``), ``rms_tracking_error_rad``,
+        ``final_tracking_error_rad``, ``final_force_error`` (``|lambda(T) - lambda_d|``),
+        ``max_force_error``, ``max_force_error_after``, ``rms_force_error``,
+        ``control_energy`` (``int u^T u dt``), ``rms_torque``, ``max_torque``,
+        ``chattering`` (total variation of each ``u_i``), ``chattering_total``,
+        ``max_constraint_drift`` (``max |psi(q)|``), ``max_velocity_drift``, ``wall_time_s``.
+
+    Raises
+    ------
+    ArgumentError
+        ``result`` is not a :class:`~sliding.results.SimulationResult`, ``after`` is not a
+        finite number.
+    DimensionError
+        ``robot`` has another number of joints than the run.
+
+    References
+    ----------
+    "Force/Motion Control of Constrained Robots Using Sliding Mode" (the seed paper),
+    Section IV (the tracking and force errors it reports); the chattering measure (total
+    variation of the torque) as in J.-J. E. Slotine, W. Li, *Applied Nonlinear Control*,
+    Prentice Hall, 1991, Ch. 7.
+
+    Examples
+    --------
+    >>> from sliding import paper
+    >>> from sliding.study import design_metrics
+    >>> d = design_metrics(paper.run(t_final=0.1), paper.robot(), label="SMC")
+    >>> d["label"], d["samples"], bool(d["max_constraint_drift"] < 1e-9)
+    ('SMC', 101, True)
+    """
+    from ..results import SimulationResult
+
+    if not isinstance(result, SimulationResult):
+        raise ArgumentError(f"result must be a SimulationResult, got {type(result).__name__}")
+    if robot.n != result.q.shape[1]:
+        raise DimensionError(
+            f"the run has {result.q.shape[1]} joints, the robot {robot.n}: not its robot"
+        )
+    after = as_real(after, "after")
+    t, q, lam, u = result.t, result.q, result.lam, result.u
+    e = q - result.q_d
+    ef = lam - result.lam_d
+    m = result.metrics
+    psi = np.array([robot.constraint(qk) for qk in q])
+    sel = t >= after
+    out = {
+        "label": label,
+        "realization": realization,
+        "max_tracking_error_rad": float(np.max(np.abs(e))),
+        "max_tracking_error_joint1_rad": float(np.max(np.abs(e[:, 0]))),
+        "rms_tracking_error_rad": float(np.sqrt(np.sum(m.rms_tracking_error**2))),
+        "final_tracking_error_rad": float(np.max(np.abs(e[-1]))),
+        "final_force_error": float(np.max(np.abs(ef[-1]))),
+        "max_force_error": float(np.max(np.abs(ef))),
+        "max_force_error_after": float(np.max(np.abs(ef[sel]))) if np.any(sel) else None,
+        "max_force_error_after_s": float(after),
+        "rms_force_error": float(np.sqrt(np.sum(m.rms_force_error**2))),
+        "control_energy": float(m.control_energy),
+        "rms_torque": [float(v) for v in m.rms_torque],
+        "max_torque": [float(v) for v in np.max(np.abs(u), axis=0)],
+        "chattering": [float(v) for v in m.chattering],
+        "chattering_total": float(np.sum(m.chattering)),
+        "max_constraint_drift": float(np.max(np.abs(psi))),
+        "max_velocity_drift": float(m.velocity_drift),
+        "samples": int(t.size),
+        "wall_time_s": _finite(result.info.get("wall_time", float("nan"))),
+    }
+    return out
+
+
+def model_metrics(s):
+    """The ``model`` section: the paper's physical set and parameters."""
+    robot, alpha_nom = s.robot, s.alpha_nominal
+    return {
+        **{k: float(v) for k, v in PAPER_PHYSICAL.items()},
+        "r": float({sym.name: v for sym, v in robot.constants.items()}["r"]),
+        "alpha": float(alpha_nom[0]),
+        "beta": float(alpha_nom[1]),
+        "eta": float(alpha_nom[2]),
+        "q2_star_deg": math.degrees(paper.Q0[1]),
+        "lambda_d": paper.LAMBDA_D,
+        "alpha_bound": list(paper.ALPHA_BOUND),
+        "t_final_s": paper.T_FINAL,
+    }
+
+
+def run_metrics(config, s, runs):
+    """The sections of the designs' runs on the paper's trajectory (one per design)."""
+    out = {}
+    for name in (*config.run_designs, "pd_toolbox"):
+        if name in runs.results:
+            out[name] = design_metrics(
+                runs.results[name],
+                s.robot,
+                label=config.labels[name],
+                realization=config.realizations[name],
+            )
+    if "pd_toolbox" not in runs.results:
+        out["pd_toolbox"] = {
+            "label": config.labels["pd_toolbox"],
+            "realization": config.realizations["pd_toolbox"],
+            **runs.toolbox_failure,
+        }
+    out["smc_joint_reading"] = design_metrics(
+        runs.results["smc_joint"],
+        s.robot,
+        label="SMC, joint-space reading of (16)",
+        realization="sampled 1 kHz",
+    )
+    return out
+
+
+def paper_comparison_metrics(runs):
+    """The ``paper_comparison`` section: the paper's two numbers next to ours."""
+    c = runs.comparison
+    return {
+        key: {
+            "paper": paper.PAPER_NUMBERS[number],
+            "ours": c[number]["ours"],
+            "ours_joint_reading": c[number]["ours_joint_reading"],
+        }
+        for key, number in (
+            ("max_tracking_error_joint1_rad", "max_tracking_error_joint1"),
+            ("final_force_error", "final_force_error"),
+        )
+    }
+
+
+def erratum9_metrics(config, runs):
+    """The ``erratum9`` section: the slow mode of the paper's law and the force-loop fix."""
+    smc = runs.results["smc"]
+    slow = runs.slow_modes
+    i_last = smc.t >= smc.t[-1] - 1.0
+    e_f_final = float(smc.e_f[-1, 0])
+    fl = runs.results["smc_force_loop"]
+    return {
+        "smc": {
+            "final_sliding_surface": float(smc.s[-1, 0]),
+            "max_abs_sliding_surface_last_second": float(np.max(np.abs(smc.s[i_last, 0]))),
+            "final_motion_error_rad": float(smc.motion_error[-1, 0]),
+            "final_accumulated_force_error": e_f_final,
+            "minus_lambda2_e_f_over_lambda1_rad": -paper.LAMBDA2 * e_f_final / paper.LAMBDA1,
+            "final_force_error": float(smc.force_error[-1, 0]),
+            "slow_mode_eigenvalue": slow["multiplier"].slow_eigenvalue,
+            "slow_mode_time_constant_s": 1.0 / abs(slow["multiplier"].slow_eigenvalue),
+            "equilibrium_q1_deg": float(math.degrees(slow["multiplier"].q[0])),
+            "desired_q1_deg": config.design_q1_deg,
+            "joint_reading_slow_mode_eigenvalue": slow["joint"].slow_eigenvalue,
+        },
+        "smc_force_loop": {
+            "final_motion_error_rad": float(fl.motion_error[-1, 0]),
+            "final_force_error": float(fl.force_error[-1, 0]),
+            "k_f": config.force_loop_gain,
+        },
+    }
+
+
+def linearization_metrics(s, lin, design):
+    """The ``linearization`` section: the design point and both forms' analysis."""
+    forms = {}
+    for f in FORMS:
+        d_ = lin.analysis[f].to_dict()
+        d_["state"] = list(lin.systems[f].state_labels)
+        forms[f] = d_
+    return {
+        "design_point": {
+            "q_deg": [math.degrees(v) for v in s.q_design],
+            "lambda0": s.lam0,
+            "u0": design.pd.equilibrium.u.tolist(),
+        },
+        **forms,
+    }
+
+
+def _pd_entry(config, design, sweep, gain, *, headline):
+    d = design.designs[gain]
+    out = {**d.to_dict(), "force_share": d.force_share.tolist()}
+    if headline:
+        out["filter_tau_s"] = config.pd_filter_tau
+    out.update(
+        {
+            "sampled_force_loop_gain": design.sampled_force_loop_gain[gain],
+            "linear_poles_with_filter": design.linear_poles_with_filter[gain],
+            "inertia_left_by_acceleration_feedback": _inertia_left(d),
+            "stable_uniform_scale_range": design.stable_scale_range[gain],
+            "linear_unstable_sweep_samples": sweep.linear_unstable[gain],
+            "random_relative_errors": design.random_errors[gain],
+            **design.force_channel[gain],
+            "realizations": design.realizations[gain],
+        }
+    )
+    return out
+
+
+def pd_design_metrics(config, design, sweep):
+    """The ``pd_design`` section: the headline design, with the toolbox default inside."""
+    return {
+        **_pd_entry(config, design, sweep, "force_rate", headline=True),
+        "realization_window_s": config.realization_window,
+        "sample_time_s": config.sample_time,
+        "toolbox_default_kd": _pd_entry(config, design, sweep, "toolbox", headline=False),
+    }
+
+
+def robustness_metrics(config, sweep, designs_metrics):
+    """The ``robustness`` section: the sweep's summary and the sampled boundary layer."""
+    sw = sweep.sweep.summary
+    cfg = sweep.sweep.config
+    return {
+        "samples": sw["samples"],
+        "seed": int(config.seed),
+        "within_bounds": sw["within_bounds"],
+        "beyond_bounds": sw["beyond_bounds"],
+        "scale_range": list(config.scale_range),
+        "bound_ratio_range": sw["bound_ratio_range"],
+        "backend": sweep.sweep.backend,
+        "wall_time_s": sweep.sweep.wall_time,
+        **{d: sw[d] for d in cfg.designs},
+        "boundary_layer": {
+            "rate_S": sweep.boundary_layer_rate,
+            "sampled_gain_nominal": sweep.boundary_layer_nominal,
+            "alpha_critical": sweep.alpha_critical,
+            "inertia_critical": config.sample_time * sweep.boundary_layer_rate / 2.0,
+            "stability_limit": 2.0,
+            "chattering_blowups": {
+                d: _chattering_blowups(
+                    sweep.sweep,
+                    d,
+                    designs_metrics[d]["chattering_total"],
+                    sweep.boundary_layer_gains,
+                )
+                for d in cfg.designs
+                if "chattering_total" in designs_metrics.get(d, {})
+            },
+        },
+    }
+
+
+def study_metrics(config, s, lin, design, runs, dist, sweep):
+    """The whole ``metrics.json`` document (without ``timing``) from the stages' results."""
+    m = {"schema": SCHEMA, "model": model_metrics(s)}
+    m.update(run_metrics(config, s, runs))
+    m["paper_comparison"] = paper_comparison_metrics(runs)
+    m["erratum9"] = erratum9_metrics(config, runs)
+    m["linearization"] = linearization_metrics(s, lin, design)
+    m["pd_design"] = pd_design_metrics(config, design, sweep)
+    m["disturbance"] = dist.summary
+    m["robustness"] = robustness_metrics(config, sweep, m)
+    return m
+
+
+def write_metrics(path, metrics):
+    """Write ``metrics`` as JSON (numpy scalars and arrays as numbers and lists)."""
+    path.write_text(json.dumps(metrics, indent=2, default=_json_default), encoding="utf-8")
+    return path
+
+
+def save_timeseries(path, result, name, labels):
+    """Write the time series of one run (``<design>_timeseries.npz``)."""
+    info = {"design": name, "label": labels.get(name, name)}
+    info.update({k: v for k, v in result.info.items() if isinstance(v, (int, float, str))})
+    np.savez_compressed(
+        path,
+        t=result.t,
+        q=result.q,
+        dq=result.dq,
+        lam=result.lam,
+        u=result.u,
+        q_d=result.q_d,
+        lam_d=result.lam_d,
+        psi=result.psi,
+        info=np.array(json.dumps(info)),
+    )
+
+
+def _json_default(o):
+    if isinstance(o, np.generic):
+        return o.item()
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, complex):
+        return [o.real, o.imag]
+    raise TypeError(f"not JSON serializable: {type(o).__name__}")
