@@ -18,7 +18,15 @@ from sliding import ForceLoopSlidingController, paper
 from sliding.exceptions import ArgumentError
 from sliding.models import PAPER_PHYSICAL
 from sliding.plant import simulate
-from sliding.study import add_study_arguments, main, run_study, run_study_cli
+from sliding.study import (
+    DEFAULT_CONFIG,
+    StudyConfig,
+    add_study_arguments,
+    main,
+    run_study,
+    run_study_cli,
+)
+from sliding.study.report import SECTIONS, markdown
 
 DESIGNS = ("smc", "smc_force_loop", "pd", "pd_exact", "pd_toolbox_exact")
 REQUIRED = (
@@ -227,3 +235,27 @@ def test_bad_study_arguments(tmp_path, capsys):
                               seed=0, no_progress=True)  # fmt: skip
     assert run_study_cli(args) == 2
     assert "error" in capsys.readouterr().err
+
+
+def test_the_report_is_built_from_the_metrics_document(study_dir, metrics):
+    """report.md is a function of metrics.json (the serialization of the stages' typed
+    results) and the configuration: rebuilt from the saved file, it is the saved report."""
+    figs = sorted(study_dir.glob("*.png"))
+    config = DEFAULT_CONFIG.replace(samples=2, seed=3, quick=True)
+    text = markdown(metrics, figs, config)
+    assert text == (study_dir / "report.md").read_text(encoding="utf-8")
+    headings = [line for line in text.splitlines() if line.startswith("## ")]
+    assert len(headings) == len(SECTIONS) - 1  # the first section has the title (# ...)
+    assert headings[0].startswith("## Headline") and headings[-1] == "## Files"
+
+
+def test_study_config_is_frozen_and_checked(tmp_path):
+    cfg = DEFAULT_CONFIG.replace(motion_poles=(-20.0, -40.0))
+    assert cfg.motion_poles == (-20.0, -40.0) and DEFAULT_CONFIG.motion_poles == (-30.0, -60.0)
+    assert cfg.design_q1 == pytest.approx(math.radians(cfg.design_q1_deg))
+    with pytest.raises(AttributeError):
+        cfg.samples = 3
+    assert set(cfg.labels) >= set(cfg.run_designs) | set(cfg.sweep_designs)
+    assert isinstance(cfg, StudyConfig)
+    with pytest.raises(ArgumentError, match="StudyConfig"):
+        run_study(config={"samples": 2}, out_dir=tmp_path)

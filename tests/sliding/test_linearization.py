@@ -1,5 +1,5 @@
 """Linearization of constrained robots, the descriptor analysis, the PD design and its
-realizations (sliding.linearize, sliding.pd).
+realizations (sliding.linearization, sliding.pd).
 
 Reference values: finite differences of the nonlinear model evaluated through the robot's
 own compiled numerics (an independent path from the symbolic Jacobians); the index of
