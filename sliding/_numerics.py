@@ -1,10 +1,9 @@
 """Small numerical helpers shared by :mod:`sliding` (not public).
 
 The rank threshold is the tolerance policy of the toolbox, :mod:`descriptor.tolerance`
-(public): one threshold ``max(atol, rtol * ||M||_1)`` per problem, ``atol = 0`` by default,
-``rtol = 0`` when only ``atol`` is given.  :mod:`sliding`'s default relative tolerance is
-``RTOL_FACTOR * n * eps`` with its own factor 10 (the toolbox default is
-``descriptor.tolerance.RTOL_FACTOR = 100``), passed explicitly as ``rtol``.
+(public): one threshold ``max(atol, rtol * ||M||_1)`` per problem, ``atol = 0`` and
+``rtol = descriptor.tolerance.default_rtol(n)`` (``100 n eps``) by default, ``rtol = 0`` when
+only ``atol`` is given.
 """
 
 import math
@@ -12,13 +11,12 @@ import math
 import numpy as np
 from scipy.linalg import lapack as sla_lapack
 
-from descriptor.tolerance import EPS, rank_tolerance
+from descriptor.tolerance import rank_tolerance
 
 from .exceptions import ArgumentError, DimensionError, NonFiniteError
 
 __all__ = [
     "rank_threshold",
-    "default_rtol",
     "as_vector",
     "as_real",
     "as_positive",
@@ -27,21 +25,13 @@ __all__ = [
     "solve_lists",
 ]
 
-#: Multiple of ``n * eps`` of :mod:`sliding`'s default relative tolerance.
-RTOL_FACTOR = 10.0
-
-
-def default_rtol(n):
-    """:mod:`sliding`'s default relative tolerance ``RTOL_FACTOR * max(n, 1) * eps``."""
-    return RTOL_FACTOR * max(int(n), 1) * EPS
-
 
 def rank_threshold(matrix, atol=None, rtol=None):
     """Threshold below which a singular value of ``matrix`` counts as zero.
 
-    :func:`descriptor.tolerance.rank_tolerance` of ``matrix`` with :mod:`sliding`'s default
-    ``rtol = default_rtol(n)`` (``n`` the largest dimension of ``matrix``) when neither
-    ``rtol`` nor a positive ``atol`` is given.
+    :func:`descriptor.tolerance.rank_tolerance` of ``matrix`` (the toolbox default
+    ``rtol = descriptor.tolerance.default_rtol(n)``, ``n`` the largest dimension of
+    ``matrix``), with :mod:`sliding`'s error type.
 
     Raises
     ------
@@ -51,8 +41,6 @@ def rank_threshold(matrix, atol=None, rtol=None):
     matrix = np.atleast_2d(np.asarray(matrix, dtype=float))
     if atol is not None and atol < 0 or rtol is not None and rtol < 0:
         raise ArgumentError(f"tolerances must be nonnegative, got atol={atol}, rtol={rtol}")
-    if rtol is None and not (atol is not None and atol > 0):
-        rtol = default_rtol(max(matrix.shape))
     return rank_tolerance(matrix, atol=atol, rtol=rtol)
 
 

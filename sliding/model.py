@@ -42,7 +42,9 @@ import numpy as np
 import scipy.linalg as sla
 import sympy as sp
 
-from ._numerics import as_positive, as_vector, default_rtol, rank_threshold, solve_small
+from descriptor.tolerance import default_rtol
+
+from ._numerics import as_positive, as_vector, rank_threshold, solve_small
 from .derivation import (
     _as_column,
     _as_symbols,
@@ -114,8 +116,8 @@ class ConstrainedRobot:
         Largest ``|psi(q)|`` accepted on the manifold (default ``1e-8``).
     atol, rtol : float, optional
         Tolerances of the rank decisions on ``J`` and ``J2`` (the toolbox policy of
-        :mod:`descriptor.tolerance`: ``max(atol, rtol * ||J||_1)``; by default
-        ``rtol = 10 n eps``, :mod:`sliding`'s factor).
+        :mod:`descriptor.tolerance`: ``max(atol, rtol * ||J||_1)``, by default
+        ``rtol = descriptor.tolerance.default_rtol(n)``, ``100 n eps``).
 
     Raises
     ------
