@@ -1,16 +1,17 @@
 """Small numerical helpers shared by :mod:`sliding` (not public).
 
-The rank threshold follows the tolerance policy of the toolbox (documented in
-:mod:`descriptor.tolerance`): one threshold ``max(atol, rtol * ||M||_1)`` per problem,
-``atol = 0`` and ``rtol = 10 * n * eps`` by default, ``rtol = 0`` when only ``atol`` is
-given.  It is re-implemented here because :mod:`sliding` uses :mod:`descriptor` only
-through its public API.
+The rank threshold is the tolerance policy of the toolbox, :mod:`descriptor.tolerance`
+(public): one threshold ``max(atol, rtol * ||M||_1)`` per problem, ``atol = 0`` and
+``rtol = descriptor.tolerance.default_rtol(n)`` (``100 n eps``) by default, ``rtol = 0`` when
+only ``atol`` is given.
 """
 
 import math
 
 import numpy as np
 from scipy.linalg import lapack as sla_lapack
+
+from descriptor.tolerance import rank_tolerance
 
 from .exceptions import ArgumentError, DimensionError, NonFiniteError
 
@@ -24,20 +25,23 @@ __all__ = [
     "solve_lists",
 ]
 
-EPS = float(np.finfo(float).eps)
-RTOL_FACTOR = 10.0
-
 
 def rank_threshold(matrix, atol=None, rtol=None):
-    """Threshold below which a singular value of ``matrix`` counts as zero."""
+    """Threshold below which a singular value of ``matrix`` counts as zero.
+
+    :func:`descriptor.tolerance.rank_tolerance` of ``matrix`` (the toolbox default
+    ``rtol = descriptor.tolerance.default_rtol(n)``, ``n`` the largest dimension of
+    ``matrix``), with :mod:`sliding`'s error type.
+
+    Raises
+    ------
+    ArgumentError
+        ``atol`` or ``rtol`` is negative.
+    """
     matrix = np.atleast_2d(np.asarray(matrix, dtype=float))
     if atol is not None and atol < 0 or rtol is not None and rtol < 0:
         raise ArgumentError(f"tolerances must be nonnegative, got atol={atol}, rtol={rtol}")
-    if rtol is None:
-        rtol = 0.0 if (atol is not None and atol > 0) else RTOL_FACTOR * max(matrix.shape) * EPS
-    atol = 0.0 if atol is None else float(atol)
-    scale = float(np.max(np.sum(np.abs(matrix), axis=0))) if matrix.size else 0.0
-    return max(atol, rtol * scale)
+    return rank_tolerance(matrix, atol=atol, rtol=rtol)
 
 
 def as_vector(value, length, name):

@@ -1,0 +1,259 @@
+"""The pipeline of the comparison study: :func:`run_study` runs the stages of
+:mod:`sliding.study.stages` in order, writes ``metrics.json`` once from their typed
+results (:mod:`sliding.study.metrics`), the time series, the figures and the report."""
+
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..exceptions import ArgumentError
+from . import stages
+from .config import DEFAULT_CONFIG, QUICK_SAMPLES, StudyConfig
+from .figures import write_figures
+from .metrics import save_timeseries, study_metrics, write_metrics
+from .report import markdown
+
+__all__ = ["StudyResult", "run_study"]
+
+
+@dataclass(frozen=True, eq=False)
+class StudyResult:
+    """Everything :func:`run_study` computed.
+
+    Attributes
+    ----------
+    out_dir : pathlib.Path
+    metrics : dict
+        The content of ``metrics.json``.
+    files : tuple of pathlib.Path
+        The files written.
+    results : dict of str to SimulationResult
+        The runs on the paper's trajectory (``smc``, ``smc_joint``, ``smc_force_loop``,
+        ``pd``, ``pd_exact``, ``pd_toolbox_exact``).
+    sweep : SweepResult
+    pd : ForceMotionPD
+        The headline PD design (force-rate derivative gain).
+    pd_toolbox : ForceMotionPD
+        The same poles with :func:`descriptor.place_pd`'s default derivative gain.
+    analysis : dict of str to FeedbackAnalysis
+        The two linearized forms.
+    wall_time : float
+        Seconds.
+    config : StudyConfig
+        The configuration of the run.
+    """
+
+    out_dir: Path
+    metrics: dict
+    files: tuple
+    results: dict
+    sweep: object
+    pd: object
+    analysis: dict
+    wall_time: float
+    pd_toolbox: object = None
+    config: object = None
+
+    def __repr__(self):
+        return (
+            f"StudyResult(out_dir={str(self.out_dir)!r}, files={len(self.files)}, "
+            f"samples={self.metrics['robustness']['samples']}, wall_time={self.wall_time:.1f} s)"
+        )
+
+
+# --------------------------------------------------------------------------- progress
+
+
+class _Progress:
+    """Stage messages and a text progress bar on standard error."""
+
+    def __init__(self, enabled, stream=None):
+        self.enabled = bool(enabled)
+        self.stream = sys.stderr if stream is None else stream
+        self.t0 = time.perf_counter()
+        self._tty = bool(getattr(self.stream, "isatty", lambda: False)())
+        self._last_pct = -1
+        self._bar_t0 = None
+
+    def stage(self, text):
+        if self.enabled:
+            elapsed = time.perf_counter() - self.t0
+            print(f"[study {elapsed:6.1f} s] {text}", file=self.stream, flush=True)
+
+    def bar(self, done, total):
+        if not self.enabled or total <= 0:
+            return
+        if done == 0 or self._bar_t0 is None:
+            self._bar_t0 = time.perf_counter()
+        frac = done / total
+        pct = int(100 * frac)
+        if not self._tty and pct < 100 and pct - self._last_pct < 10:
+            return
+        self._last_pct = pct
+        elapsed = time.perf_counter() - self._bar_t0
+        eta = elapsed * (1 - frac) / frac if frac > 0 else float("nan")
+        width = 30
+        filled = int(width * frac)
+        line = (
+            f"  sweep [{'#' * filled}{'.' * (width - filled)}] {done}/{total} samples, "
+            f"{elapsed:5.0f} s elapsed" + (f", ETA {eta:4.0f} s" if 0 < frac < 1 else "")
+        )
+        end = "\r" if self._tty and done < total else "\n"
+        print(line, end=end, file=self.stream, flush=True)
+
+
+def run_study(
+    *,
+    quick=False,
+    out_dir="study-output",
+    samples=None,
+    executor=None,
+    client=None,
+    scheduler=None,
+    seed=0,
+    progress=True,
+    config=None,
+):
+    """Run the comparison study on the paper's example and write the output folder.
+
+    Parameters
+    ----------
+    quick : bool, optional
+        Keep every 5 s simulation of the paper's set-up but run only
+        :data:`QUICK_SAMPLES` robustness samples (instead of ``config.samples``,
+        :data:`DEFAULT_SAMPLES` by default).
+    out_dir : str or path-like, optional
+        Output folder (created; existing files are overwritten).
+    samples : int, optional
+        Number of Monte Carlo samples (overrides ``quick``).
+    executor : concurrent.futures.Executor or "serial", optional
+        Where the sweep runs (default: a process pool over all cores).
+    client : dask.distributed.Client, optional
+        Run the sweep on this Dask cluster.
+    scheduler : str, optional
+        Address of a Dask scheduler (a client is created for the sweep).
+    seed : int, optional
+        Seed of the sweep (sample ``i`` uses ``SeedSequence(seed, spawn_key=(i,))``).
+    progress : bool, optional
+        Stage messages and a progress bar on standard error.
+    config : StudyConfig, optional
+        The study's choices (default :data:`DEFAULT_CONFIG`); ``quick``, ``samples`` and
+        ``seed`` override its fields.
+
+    Returns
+    -------
+    StudyResult
+
+    Raises
+    ------
+    ArgumentError
+        ``samples`` not a nonnegative integer, ``seed`` not an integer; ``dask`` missing
+        for ``client``/``scheduler``.
+    SimulationError
+        A run on the paper's trajectory fails (none does with the study's designs).
+    OSError
+        ``out_dir`` cannot be created or written.
+
+    Notes
+    -----
+    See the module notes for the steps, the choices and the files.  The default run takes
+    about three minutes of two cores (the sweep: 200 plants x 3 designs x 5 s simulated at
+    1 kHz), ``quick=True`` about 20 s.  A sweep sample whose simulation fails (most often
+    a :class:`~sliding.exceptions.DivergenceError` beyond the bounds) is counted as a
+    failure of that design, not raised.
+
+    References
+    ----------
+    "Force/Motion Control of Constrained Robots Using Sliding Mode" (the seed paper),
+    Sections III-IV (the sliding-mode law and the example).
+    "Synthesis of Proportional-Plus-Derivative Feedbacks for Descriptor Systems" (the seed
+    paper of :func:`descriptor.place_pd`) and A. Bunse-Gerstner, V. Mehrmann, N. K.
+    Nichols, SIAM J. Matrix Anal. Appl. 13 (1992) 46-67 (the PD design).
+    N. H. McClamroch, D. Wang, IEEE Trans. Autom. Control 33 (1988) 419-426 (the
+    reduced model that is linearized).
+
+    Examples
+    --------
+    >>> from sliding.study import run_study
+    >>> res = run_study(quick=True, samples=2, out_dir="study-quick",
+    ...                 progress=False)  # doctest: +SKIP
+    >>> res.metrics["linearization"]["full"]["index"]  # doctest: +SKIP
+    3
+    """
+    t_start = time.perf_counter()
+    if samples is not None and (
+        isinstance(samples, bool) or not isinstance(samples, int | np.integer) or samples < 0
+    ):
+        raise ArgumentError(f"samples must be a nonnegative integer, got {samples!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise ArgumentError(f"seed must be a nonnegative integer, got {seed!r}")
+    config = DEFAULT_CONFIG if config is None else config
+    if not isinstance(config, StudyConfig):
+        raise ArgumentError(f"config must be a StudyConfig, got {type(config).__name__}")
+    n_samples = (
+        int(samples) if samples is not None else (QUICK_SAMPLES if quick else config.samples)
+    )
+    config = config.replace(samples=n_samples, seed=int(seed), quick=bool(quick))
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    prog = _Progress(progress)
+    s = stages.setup(config)
+
+    prog.stage("linearization and analysis of both descriptor forms")
+    lin = stages.linearization_stage(config, s)
+    prog.stage("PD design by descriptor pole placement")
+    design = stages.pd_design_stage(config, s, prog)
+    runs = stages.trajectory_stage(config, s, design, prog)
+    prog.stage("force-disturbance experiment at the final set point")
+    dist = stages.disturbance_stage(config, s, design, runs, prog)
+    sweep = stages.sweep_stage(
+        config, s, design, runs, prog, executor=executor, client=client, scheduler=scheduler
+    )
+
+    prog.stage("writing metrics, time series, figures and the report")
+    m = study_metrics(config, s, lin, design, runs, dist, sweep)
+    results = runs.results
+    files = []
+    for name in (*config.run_designs, "pd_toolbox"):
+        if name in results:
+            p = out / f"{name}_timeseries.npz"
+            save_timeseries(p, results[name], name, config.labels)
+            files.append(p)
+    p = out / "robustness_samples.npz"
+    np.savez_compressed(p, table=sweep.sweep.table, columns=np.array(sweep.sweep.config.columns()))
+    files.append(p)
+    figs = write_figures(
+        out,
+        labels=config.labels,
+        results=results,
+        dist_runs=dist.runs,
+        scan_runs=dist.scan_runs,
+        sweep=sweep.sweep,
+        grid=design.scale_grid,
+        mre=design.max_real_pole,
+        t_step=dist.t_step,
+        bl_gains=sweep.boundary_layer_gains,
+    )
+    files += figs
+    wall = time.perf_counter() - t_start
+    m["timing"] = {"wall_time_s": wall, "quick": bool(quick)}
+    p = out / "report.md"
+    p.write_text(markdown(m, figs, config), encoding="utf-8")
+    files.append(p)
+    files.append(write_metrics(out / "metrics.json", m))
+    prog.stage(f"done in {wall:.1f} s: {out}")
+    return StudyResult(
+        out_dir=out,
+        metrics=m,
+        files=tuple(files),
+        results=results,
+        sweep=sweep.sweep,
+        pd=design.pd,
+        analysis=lin.analysis,
+        wall_time=wall,
+        pd_toolbox=design.pd_toolbox,
+        config=config,
+    )
