@@ -40,8 +40,13 @@ from .freqplot import __all__ as _freqplot_all
 from .interconnect import *  # noqa: F403
 from .interconnect import __all__ as _interconnect_all
 from .io import list_examples, load_example, load_model, save_model
+
+# optimal control and estimation (issue 15)
+from .optimal import *  # noqa: F403
+from .optimal import __all__ as _optimal_all
 from .pencil import *  # noqa: F403
 from .pencil import __all__ as _pencil_all
+from .pencil.riccati import RiccatiError, RiccatiSolution
 from .system import *  # noqa: F403
 from .system import __all__ as _system_all
 from .timeresp import *  # noqa: F403
@@ -65,4 +70,8 @@ __all__ = [
     "save_model",
     "list_examples",
     "load_example",
+    # optimal control and estimation (issue 15)
+    *_optimal_all,
+    "RiccatiError",
+    "RiccatiSolution",
 ]

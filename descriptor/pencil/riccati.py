@@ -1,0 +1,668 @@
+"""Generalized algebraic Riccati equations with a possibly singular ``E`` (matrices in and out).
+
+For ``E x' = A x + B u`` (continuous time) or ``E x[k+1] = A x[k] + B u[k]`` (discrete time)
+and the cost
+
+.. math::
+
+    J = \\int_0^\\infty \\begin{bmatrix} x \\\\ u \\end{bmatrix}^T
+        \\begin{bmatrix} Q & N \\\\ N^T & R \\end{bmatrix}
+        \\begin{bmatrix} x \\\\ u \\end{bmatrix} dt
+    \\qquad \\Bigl(\\text{or } \\sum_{k \\ge 0}\\Bigr),
+
+:func:`generalized_care` and :func:`generalized_dare` compute the optimal state feedback
+``u = -K x`` over the feedbacks whose closed loop ``(E, A - B K)`` is regular, impulse-free
+(causal in discrete time) and stable, together with a symmetric ``X`` from which the
+optimal cost follows: ``J = (E x0)^T X (E x0)`` for a consistent initial state ``x0``.
+
+Nonsingular ``E``
+    ``X`` is the stabilizing solution of the generalized Riccati equation
+
+    .. math::
+
+        A^T X E + E^T X A - (E^T X B + N) R^{-1} (B^T X E + N^T) + Q = 0,
+        \\qquad K = R^{-1} (B^T X E + N^T)
+
+    (discrete: ``A^T X A - E^T X E - (A^T X B + N)(R + B^T X B)^{-1}(B^T X A + N^T) + Q = 0``,
+    ``K = (R + B^T X B)^{-1} (B^T X A + N^T)``), solved as it stands.
+
+Singular ``E`` (the reduction of Cobb 1983 and Bender and Laub 1987)
+    1. SVD ``E = U diag(Sigma, 0) V^T`` (rank ``r`` decided with the threshold of the problem),
+       ``x = V1 x1 + V2 x2``.  In these coordinates ``U2^T (A - B K) V2`` is the algebraic
+       block; the closed loop is impulse-free exactly when it is nonsingular.
+    2. A preliminary feedback ``u = -K0 x + v``, ``K0 = G V2^T``, makes the algebraic block
+       ``A22 - B2 G`` nonsingular: ``G = 0`` when ``A22`` already is (index <= 1); otherwise
+       (index >= 2) ``G`` changes ``A22`` only on the range of ``B2`` so that the new rows are
+       orthogonal to the fixed ones (those outside the range of ``B2``), with the orthogonal
+       polar factor of the old rows and a scale within the range of the fixed ones.  It
+       exists iff ``rank [A22, B2] = n - r``: impulse controllability (Dai 1989).
+    3. The algebraic equations ``0 = A21 x1 + (A22 - B2 G) x2 + B2 v`` give
+       ``x2 = -(XA x1 + XB v)``, so the state and the input are linear in ``(x1, v)``,
+       ``x = (V1 - V2 XA) x1 - V2 XB v``, ``u = G XA x1 + (I + G XB) v``; the dynamic part
+       ``Sigma x1' = Ar x1 + Br v`` and the weights ``[[Qr, Nr], [Nr^T, Rr]] = Z^T W Z``
+       (``Z`` the map ``(x1, v) -> (x, u)``) form a problem with nonsingular ``Sigma`` and a
+       cross term ``Nr`` created by the algebraic equations even when ``N = 0``.
+    4. Its stabilizing solution ``Xr`` and gain ``Kr`` give ``K = K0 + Kr V1^T`` and
+       ``X = U1 Xr U1^T``.  ``K`` keeps the algebraic block ``A22 - B2 G``, so the closed loop
+       is impulse-free, and its finite poles are those of ``(Sigma, Ar - Br Kr)``.
+
+    Every impulse-free trajectory of every admissible closed loop is a trajectory of the
+    reduced system (with ``v = u + K0 x``), and conversely, so the reduced optimum is the
+    optimum over the admissible feedbacks, whatever ``K0``.  The gain on ``ker E`` is not
+    unique (any ``G`` with ``A22 - B2 G`` nonsingular gives the same closed-loop
+    trajectories): for index <= 1 the returned ``K`` vanishes on ``ker E``, which makes it
+    covariant under changes of units; for index >= 2 it is ``K0`` there.
+
+Only orthogonal transformations, one solve with the algebraic block and a solver for the
+reduced (nonsingular) problem are used: SLICOT SG02AD through slycot (the method of
+deflating subspaces on the extended pencil, no inversion of ``Rr``; SB02MT/SB02MD, as
+python-control, when ``E = I`` and ``N = 0``) or :func:`scipy.linalg.solve_continuous_are` /
+:func:`scipy.linalg.solve_discrete_are`.  The result is verified before it is returned:
+the closed-loop finite poles must be stable, and the relative residuals of the reduced
+Riccati equation, of the closed-loop dynamics on the consistent subspace and of the cost
+identity in the original data are reported (an :class:`~descriptor.exceptions.
+IllConditionedWarning` above ``sqrt(eps)``, an error above ``1e-4``).
+
+References
+----------
+D. J. Cobb, "Descriptor variable systems and optimal state regulation", IEEE Trans. Automat.
+Control 28 (1983) 601-611.
+D. J. Bender and A. J. Laub, "The linear-quadratic optimal regulator for descriptor systems",
+IEEE Trans. Automat. Control 32 (1987) 672-688.
+L. Dai, *Singular Control Systems*, LNCIS 118, Springer 1989.
+P. Van Dooren, "A generalized eigenvalue approach for solving Riccati equations", SIAM J. Sci.
+Stat. Comput. 2 (1981) 121-135.
+W. F. Arnold and A. J. Laub, "Generalized eigenproblem algorithms and software for algebraic
+Riccati equations", Proc. IEEE 72 (1984) 1746-1754.
+"""
+
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+
+from .._validation import as_matrix
+from ..analysis import _separate_uncontrollable  # moves with issue 12
+from ..exceptions import (
+    ArgumentError,
+    DescriptorError,
+    DimensionError,
+    IllConditionedWarning,
+)
+from ..tolerance import EPS, default_rtol, numerical_rank, rank_tolerance, svd, svd_values
+from .structure import sort_eigenvalues
+
+__all__ = ["RiccatiError", "RiccatiSolution", "generalized_care", "generalized_dare"]
+
+_METHODS = (None, "slycot", "scipy")
+
+#: Relative residual above which the result is reported with an IllConditionedWarning.
+WARN_RESIDUAL = float(np.sqrt(EPS))
+#: Relative residual above which the result is rejected (it solves no nearby problem).
+MAX_RESIDUAL = 1e-4
+
+
+class RiccatiError(DescriptorError, np.linalg.LinAlgError):
+    """An optimal control or estimation problem without a (stabilizing) solution.
+
+    ``numpy.linalg.LinAlgError`` (and so ``ValueError``) too.
+
+    Attributes
+    ----------
+    reason : str
+        ``"R_not_positive_definite"``, ``"not_impulse_controllable"``,
+        ``"not_stabilizable"``, ``"reduced_R_not_positive_definite"`` (the cost does not
+        weigh the variables that the algebraic equations turn into inputs),
+        ``"no_stabilizing_solution"`` or ``"inaccurate"``; for the estimation problems the
+        duals ``"RN_not_positive_definite"``, ``"not_impulse_observable"``,
+        ``"not_detectable"``.
+    uncontrollable : numpy.ndarray
+        The unstable uncontrollable (or, for estimation, unobservable) finite modes, for
+        ``reason="not_stabilizable"`` / ``"not_detectable"``.
+    """
+
+    def __init__(self, message, *, reason="", uncontrollable=()):
+        super().__init__(message)
+        self.reason = reason
+        self.uncontrollable = np.asarray(uncontrollable, dtype=complex)
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class RiccatiSolution:
+    """Result of :func:`generalized_care` / :func:`generalized_dare`.
+
+    Attributes
+    ----------
+    X : (n, n) ndarray
+        Symmetric; the optimal cost of a consistent initial state is ``(E x0)^T X (E x0)``.
+        For nonsingular ``E`` the stabilizing solution of the generalized Riccati equation;
+        for singular ``E`` it is ``U1 Xr U1^T`` (zero on the left null space of ``E``).
+    K : (m, n) ndarray
+        Optimal gain, ``u = -K x``.
+    poles : (r,) ndarray
+        Finite poles of the closed loop ``(E, A - B K)`` (sorted).
+    rank_E : int
+        Rank of ``E`` (number of finite closed-loop poles).
+    index : int
+        1 when ``E`` is singular and ``U2^T A V2`` nonsingular, 0 when ``E`` is
+        nonsingular, 2 for "at least 2" (a preliminary feedback was needed).
+    preliminary_gain : (m, n) ndarray
+        ``K0``, zero unless the open loop has index >= 2.
+    riccati_residual : float
+        Relative residual of the (reduced) Riccati equation.
+    closed_loop_residual : float
+        Relative residuals of the closed-loop dynamics ``(A - B K) P = E P Acl`` on the
+        consistent subspace ``P`` and of the cost identity (Lyapunov equation of ``K``) in
+        the original data (0 for nonsingular ``E``).
+    discrete : bool
+    method : str
+        Solver of the nonsingular problem: ``"slycot"`` or ``"scipy"``.
+    tol : float
+        Rank threshold used.
+    """
+
+    X: np.ndarray
+    K: np.ndarray
+    poles: np.ndarray
+    rank_E: int
+    index: int
+    preliminary_gain: np.ndarray
+    riccati_residual: float
+    closed_loop_residual: float
+    discrete: bool
+    method: str
+    tol: float
+
+    def __repr__(self):
+        kind = "dare" if self.discrete else "care"
+        return (
+            f"RiccatiSolution({kind}, n={self.X.shape[0]}, m={self.K.shape[0]}, "
+            f"rank_E={self.rank_E}, index={'>=2' if self.index >= 2 else self.index}, "
+            f"method={self.method!r}, riccati_residual={self.riccati_residual:.2g}, "
+            f"closed_loop_residual={self.closed_loop_residual:.2g})"
+        )
+
+
+# ------------------------------------------------------------------------------------------
+# validation
+# ------------------------------------------------------------------------------------------
+
+
+def _symmetric(M, name):
+    scale = np.linalg.norm(M, 1)
+    if np.linalg.norm(M - M.T, 1) > default_rtol(M.shape[0]) * scale:
+        raise ArgumentError(f"{name} must be symmetric")
+    return (M + M.T) / 2
+
+
+def _positive_definite(M, name, reason, extra=""):
+    """Raise RiccatiError unless the symmetric ``M`` is positive definite relative to its
+    scale: ``lambda_min > RTOL_FACTOR * m * eps * ||M||_2``."""
+    if M.size == 0:
+        return
+    w = np.linalg.eigvalsh(M)
+    thr = default_rtol(M.shape[0]) * max(abs(w[0]), abs(w[-1]))
+    if not w[0] > thr:
+        raise RiccatiError(
+            f"{name} must be positive definite: its smallest eigenvalue is {w[0]:.3g} "
+            f"(threshold {thr:.3g}, relative to its norm){extra}",
+            reason=reason,
+        )
+
+
+def _validate(A, E, B, Q, R, N):
+    A = as_matrix(A, "A")
+    n = A.shape[0]
+    A = as_matrix(A, "A", shape=(n, n))
+    E = np.eye(n) if E is None else as_matrix(E, "E", shape=(n, n))
+    B = as_matrix(B, "B", shape=(n, None))
+    m = B.shape[1]
+    if m == 0:
+        raise DimensionError("the problem needs at least one input (B has no columns)")
+    Q = _symmetric(as_matrix(Q, "Q", shape=(n, n)), "Q")
+    R = _symmetric(as_matrix(R, "R", shape=(m, m)), "R")
+    N = np.zeros((n, m)) if N is None else as_matrix(N, "N", shape=(n, m))
+    _positive_definite(R, "R", "R_not_positive_definite")
+    return A, E, B, Q, R, N
+
+
+# ------------------------------------------------------------------------------------------
+# the nonsingular problem
+# ------------------------------------------------------------------------------------------
+
+
+def _slycot_solve(discrete, A, E, B, Q, R, N, identity_E, zero_N):
+    import slycot
+    from slycot.exceptions import SlycotResultWarning
+
+    n, m = B.shape
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", category=SlycotResultWarning)
+        if not discrete and identity_E and zero_N:
+            # python-control's path for lqr(A, B, Q, R): SB02MT + SB02MD (Hamiltonian Schur)
+            G = slycot.sb02mt(n, m, B, R)[-1]
+            X = slycot.sb02md(n, A.copy(), G, Q.copy(), "C", sort="S")[0]
+        else:
+            out = slycot.sg02ad(
+                "D" if discrete else "C",
+                "B",
+                "N",
+                "U",
+                "Z" if zero_N else "N",
+                "N",
+                "S",
+                "R",
+                n,
+                m,
+                0,
+                A.copy(),
+                E.copy(),
+                B.copy(),
+                Q.copy(),
+                R.copy(),
+                N.copy(),
+            )
+            X = out[1]
+    return np.asarray(X, dtype=float)
+
+
+def _scipy_solve(discrete, A, E, B, Q, R, N, identity_E, zero_N):
+    e = None if identity_E else E
+    s = None if zero_N else N
+    if discrete:
+        return sla.solve_discrete_are(A, B, Q, R, e=e, s=s)
+    return sla.solve_continuous_are(A, B, Q, R, e=e, s=s)
+
+
+def _gain(discrete, A, E, B, R, N, X):
+    if discrete:
+        XB = X @ B
+        return sla.solve(R + B.T @ XB, XB.T @ A + N.T, assume_a="sym")
+    return sla.solve(R, B.T @ X @ E + N.T, assume_a="sym")
+
+
+def _riccati_residual(discrete, A, E, B, Q, R, N, X, K):
+    """Relative residual of the (generalized) Riccati equation at ``(X, K)``."""
+    if discrete:
+        t1, t2 = A.T @ X @ A, E.T @ X @ E
+        t3 = (A.T @ X @ B + N) @ K
+        res = t1 - t2 - t3 + Q
+        den = np.linalg.norm(t1) + np.linalg.norm(t2) + np.linalg.norm(t3) + np.linalg.norm(Q)
+    else:
+        t1 = A.T @ X @ E
+        t3 = (E.T @ X @ B + N) @ K
+        res = t1 + t1.T - t3 + Q
+        den = 2 * np.linalg.norm(t1) + np.linalg.norm(t3) + np.linalg.norm(Q)
+    return float(np.linalg.norm(res) / den) if den > 0 else 0.0
+
+
+def _solve_nonsingular(discrete, A, E, B, Q, R, N, method):
+    """``(X, K, method)`` of the problem with nonsingular ``E``, or None on solver failure."""
+    identity_E = bool(np.array_equal(E, np.eye(E.shape[0])))
+    zero_N = not np.any(N)
+    if method is None:
+        try:
+            import slycot  # noqa: F401
+
+            method = "slycot"
+        except ImportError:  # pragma: no cover - slycot is a hard dependency
+            method = "scipy"
+    solver = _slycot_solve if method == "slycot" else _scipy_solve
+    try:
+        X = solver(discrete, A, E, B, Q, R, N, identity_E, zero_N)
+    except Exception:  # noqa: BLE001 - LinAlgError, SlycotArithmeticError, warnings as errors
+        return None, None, method
+    if not np.all(np.isfinite(X)):
+        return None, None, method
+    X = (X + X.T) / 2
+    return X, _gain(discrete, A, E, B, R, N, X), method
+
+
+# ------------------------------------------------------------------------------------------
+# the reduction of a singular E
+# ------------------------------------------------------------------------------------------
+
+
+def _algebraic_gain(A22, B2, A, tol):
+    """``G`` with ``A22 - B2 G`` nonsingular (zero when ``A22`` is), see the module notes."""
+    k, m = B2.shape
+    if k == 0 or svd_values(A22)[-1] > tol:
+        return np.zeros((m, k))
+    Ub, sb, Vbt = svd(B2)
+    rho = int(np.count_nonzero(sb > tol))
+    Ub1, Ub2, Vb1 = Ub[:, :rho], Ub[:, rho:], Vbt[:rho].T
+    F0, Gfix = Ub1.T @ A22, Ub2.T @ A22
+    if Gfix.shape[0]:
+        _, gs, gvt = svd(Gfix)
+        Nb = gvt[k - rho :].T
+        gs = gs[gs > tol]
+    else:
+        Nb, gs = np.eye(k), np.zeros(0)
+    Uc, sc, Vct = svd(F0 @ Nb)
+    Om = Uc @ Vct
+    mean = float(sc.mean()) if sc.size else 0.0
+    if gs.size:
+        sigma = float(np.clip(mean, gs.min(), gs.max())) if mean > tol else float(gs.max())
+    else:
+        sigma = mean if mean > tol else float(svd_values(A)[0]) or 1.0
+    F = sigma * Om @ Nb.T
+    return Vb1 @ ((F0 - F) / sb[:rho, None])
+
+
+@dataclass(frozen=True, eq=False)
+class _Reduction:
+    U1: np.ndarray
+    V1: np.ndarray
+    V2: np.ndarray
+    sigma: np.ndarray
+    G: np.ndarray
+    Ar: np.ndarray
+    Br: np.ndarray
+    Qr: np.ndarray
+    Rr: np.ndarray
+    Nr: np.ndarray
+    Z: np.ndarray  # (x1, v) -> (x, u)
+    index: int
+
+
+def _reduce(A, E, B, Q, R, N, tol, svd_E):
+    n, m = B.shape
+    U, s, Vt = svd_E
+    r = int(np.count_nonzero(s > tol))
+    V = Vt.T
+    At, Bt = U.T @ A @ V, U.T @ B
+    A22, B2 = At[r:, r:], Bt[r:]
+    if numerical_rank(np.hstack([A22, B2]), tol) < n - r:
+        raise RiccatiError(
+            "the system is not impulse controllable: rank [U2' A V2, U2' B] < n - rank E "
+            f"= {n - r} (U2, V2 null bases of E' and E; rank threshold {tol:.3g}), so no "
+            "state feedback makes the closed loop impulse-free",
+            reason="not_impulse_controllable",
+        )
+    G = _algebraic_gain(A22, B2, A, tol)
+    index = 1 if not np.any(G) else 2
+    A12 = At[:r, r:] - Bt[:r] @ G
+    A22g = A22 - B2 @ G
+    if svd_values(A22g)[-1] <= tol:  # pragma: no cover - only at the rank boundary
+        raise RiccatiError(
+            "the impulse controllability test is ill-posed at the rank threshold "
+            f"{tol:.3g}: no well-defined impulse-eliminating feedback",
+            reason="not_impulse_controllable",
+        )
+    X = np.linalg.solve(A22g, np.hstack([At[r:, :r], B2]))
+    XA, XB = X[:, :r], X[:, r:]
+    V1, V2 = V[:, :r], V[:, r:]
+    Z = np.block([[V1 - V2 @ XA, -V2 @ XB], [G @ XA, np.eye(m) + G @ XB]])
+    W = np.block([[Q, N], [N.T, R]])
+    Wr = Z.T @ W @ Z
+    Wr = (Wr + Wr.T) / 2
+    return _Reduction(
+        U1=U[:, :r],
+        V1=V1,
+        V2=V2,
+        sigma=s[:r],
+        G=G,
+        Ar=At[:r, :r] - A12 @ XA,
+        Br=Bt[:r] - A12 @ XB,
+        Qr=Wr[:r, :r],
+        Rr=Wr[r:, r:],
+        Nr=Wr[:r, r:],
+        Z=Z,
+        index=index,
+    )
+
+
+def _closed_loop_residual(discrete, A, B, Q, R, N, K, red, Xr, Kr):
+    """Residuals of ``(A - B K) P = U1 (Ar - Br Kr)`` and of the cost identity."""
+    Sg = np.diag(red.sigma)
+    Acl = red.Ar - red.Br @ Kr
+    XU = red.Z @ np.vstack([np.eye(Acl.shape[0]), -Kr])
+    P, KP = XU[: A.shape[0]], -XU[A.shape[0] :]
+    AK = A - B @ K
+    d = AK @ P - red.U1 @ Acl
+    den1 = (np.linalg.norm(A) + np.linalg.norm(B) * np.linalg.norm(K)) * np.linalg.norm(P)
+    QK = P.T @ Q @ P - P.T @ N @ KP - KP.T @ N.T @ P + KP.T @ R @ KP
+    if discrete:
+        t1, t2 = Acl.T @ Xr @ Acl, Sg @ Xr @ Sg
+        lyap = t1 - t2 + QK
+        den2 = np.linalg.norm(t1) + np.linalg.norm(t2) + np.linalg.norm(QK)
+    else:
+        t1 = Acl.T @ Xr @ Sg
+        lyap = t1 + t1.T + QK
+        den2 = 2 * np.linalg.norm(t1) + np.linalg.norm(QK)
+    r1 = np.linalg.norm(d) / den1 if den1 > 0 else 0.0
+    r2 = np.linalg.norm(lyap) / den2 if den2 > 0 else 0.0
+    return float(max(r1, r2))
+
+
+# ------------------------------------------------------------------------------------------
+# diagnosis and verification
+# ------------------------------------------------------------------------------------------
+
+
+def _unstable(w, discrete):
+    w = np.asarray(w, dtype=complex)
+    return np.abs(w) >= 1.0 if discrete else w.real >= 0.0
+
+
+def _fmt(w):
+    return "[" + ", ".join(f"{complex(z).real:.4g}{complex(z).imag:+.4g}j" for z in w) + "]"
+
+
+def _no_solution(discrete, Ar, Er, Br, tol, detail):
+    """The RiccatiError for a failed solve: not stabilizable, or no stabilizing solution."""
+    tol_r = max(tol, rank_tolerance(Ar, Er, Br))
+    modes = _separate_uncontrollable(Ar, Er, Br, tol_r, "lqr").uncontrollable
+    bad = modes[_unstable(modes, discrete)]
+    region = "|z| >= 1" if discrete else "Re s >= 0"
+    if bad.size:
+        raise RiccatiError(
+            f"the system is not stabilizable: the uncontrollable finite modes {_fmt(bad)} "
+            f"lie in {region} (finite eigenvalues of [sE - A, B]), so no feedback makes the "
+            "closed loop stable",
+            reason="not_stabilizable",
+            uncontrollable=bad,
+        )
+    curve = "unit circle" if discrete else "imaginary axis"
+    raise RiccatiError(
+        f"no stabilizing solution: {detail}; the system is stabilizable, so the "
+        f"Hamiltonian (extended) pencil has eigenvalues on or too close to the {curve} "
+        "(a mode there that the cost does not weigh, i.e. (Q, A) not detectable, or "
+        "indefinite weights)",
+        reason="no_stabilizing_solution",
+    )
+
+
+def _check(discrete, poles, res, Ar, Er, Br, tol):
+    if np.any(_unstable(poles, discrete)) or not np.all(np.isfinite(poles)):
+        _no_solution(discrete, Ar, Er, Br, tol, "the solver returned a non-stabilizing solution")
+    if res > MAX_RESIDUAL:
+        raise RiccatiError(
+            f"the computed solution is inaccurate: relative residual {res:.3g} > "
+            f"{MAX_RESIDUAL:g} (the problem is too ill-conditioned for this solver; try the "
+            "other method)",
+            reason="inaccurate",
+        )
+    if res > WARN_RESIDUAL:
+        warnings.warn(
+            f"Riccati solution with a relative residual {res:.3g} > sqrt(eps): "
+            "ill-conditioned problem",
+            IllConditionedWarning,
+            stacklevel=4,
+        )
+
+
+def _finite_poles(Acl, Ecl):
+    if Acl.shape[0] == 0:
+        return np.zeros(0, dtype=complex)
+    return np.asarray(sort_eigenvalues(sla.eigvals(Acl, Ecl)), dtype=complex)
+
+
+# ------------------------------------------------------------------------------------------
+# public kernels
+# ------------------------------------------------------------------------------------------
+
+
+def _solve(discrete, A, E, B, Q, R, N, atol, rtol, method):
+    if method not in _METHODS:
+        raise ArgumentError(f"method must be one of {_METHODS}, got {method!r}")
+    A, E, B, Q, R, N = _validate(A, E, B, Q, R, N)
+    n, m = B.shape
+    tol = rank_tolerance(A, E, B, atol=atol, rtol=rtol)
+    svd_E = svd(E)
+    r = int(np.count_nonzero(svd_E[1] > tol))
+    if r == n:
+        X, K, used = _solve_nonsingular(discrete, A, E, B, Q, R, N, method)
+        if X is None:
+            _no_solution(discrete, A, E, B, tol, "the Riccati solver failed")
+        poles = _finite_poles(A - B @ K, E)
+        res = _riccati_residual(discrete, A, E, B, Q, R, N, X, K)
+        _check(discrete, poles, res, A, E, B, tol)
+        return RiccatiSolution(
+            X=X,
+            K=K,
+            poles=poles,
+            rank_E=n,
+            index=0,
+            preliminary_gain=np.zeros((m, n)),
+            riccati_residual=res,
+            closed_loop_residual=0.0,
+            discrete=discrete,
+            method=used,
+            tol=tol,
+        )
+    red = _reduce(A, E, B, Q, R, N, tol, svd_E)
+    Er = np.diag(red.sigma)
+    _positive_definite(
+        red.Rr,
+        "the input weight of the reduced problem",
+        "reduced_R_not_positive_definite",
+        extra=(
+            ": the cost does not weigh the directions in which the algebraic equations "
+            "move the state without a cost (for index >= 2, the components of x that act "
+            "as derivatives of the input need a weight in Q)"
+        ),
+    )
+    if r == 0:
+        Xr, Kr, used = np.zeros((0, 0)), np.zeros((m, 0)), method or "slycot"
+    else:
+        Xr, Kr, used = _solve_nonsingular(
+            discrete, red.Ar, Er, red.Br, red.Qr, red.Rr, red.Nr, method
+        )
+        if Xr is None:
+            _no_solution(discrete, red.Ar, Er, red.Br, tol, "the Riccati solver failed")
+    K = red.G @ red.V2.T + Kr @ red.V1.T
+    poles = _finite_poles(red.Ar - red.Br @ Kr, Er)
+    res = (
+        _riccati_residual(discrete, red.Ar, Er, red.Br, red.Qr, red.Rr, red.Nr, Xr, Kr)
+        if r
+        else 0.0
+    )
+    cl = _closed_loop_residual(discrete, A, B, Q, R, N, K, red, Xr, Kr) if r else 0.0
+    _check(discrete, poles, max(res, cl), red.Ar, Er, red.Br, tol)
+    X = red.U1 @ Xr @ red.U1.T
+    return RiccatiSolution(
+        X=(X + X.T) / 2,
+        K=K,
+        poles=poles,
+        rank_E=r,
+        index=red.index,
+        preliminary_gain=red.G @ red.V2.T,
+        riccati_residual=res,
+        closed_loop_residual=cl,
+        discrete=discrete,
+        method=used,
+        tol=tol,
+    )
+
+
+def generalized_care(A, E, B, Q, R, N=None, *, atol=None, rtol=None, method=None):
+    """Optimal feedback and Riccati solution of ``E x' = A x + B u`` with ``E`` possibly singular.
+
+    Minimizes ``J = int_0^inf x'Qx + u'Ru + 2 x'Nu dt`` over the state feedbacks
+    ``u = -K x`` whose closed loop ``(E, A - B K)`` is regular, impulse-free and stable.
+    Nonsingular ``E``: ``X`` is the stabilizing solution of
+    ``A'XE + E'XA - (E'XB + N) R^{-1} (B'XE + N') + Q = 0`` and ``K = R^{-1}(B'XE + N')``.
+    Singular ``E``: the reduction of the module notes (:mod:`descriptor.pencil.riccati`).
+    In both cases the optimal cost of a consistent initial state is
+    ``J = (E x0)' X (E x0)``.
+
+    Parameters
+    ----------
+    A, E : (n, n) array_like
+        The pencil ``sE - A``; ``E=None`` means the identity.
+    B : (n, m) array_like
+        Input matrix (``m >= 1``).
+    Q : (n, n) array_like
+        Symmetric state weight.
+    R : (m, m) array_like
+        Symmetric positive definite input weight.
+    N : (n, m) array_like, optional
+        Cross weight (default 0).
+    atol, rtol : float, optional
+        Tolerances of the rank decisions on ``A, E, B`` (:mod:`descriptor.tolerance`):
+        ``rank E``, impulse controllability, the index of the algebraic block.
+    method : {None, "slycot", "scipy"}, optional
+        Solver of the nonsingular (reduced) problem: SLICOT SG02AD (SB02MD for ``E = I``,
+        ``N = 0``) or scipy's ``solve_continuous_are``.  Default slycot.
+
+    Returns
+    -------
+    RiccatiSolution
+        ``X``, ``K``, the closed-loop finite ``poles`` and the verification residuals.
+
+    Raises
+    ------
+    RiccatiError
+        ``reason`` ``"R_not_positive_definite"``, ``"not_impulse_controllable"``,
+        ``"not_stabilizable"`` (with the unstable uncontrollable modes),
+        ``"reduced_R_not_positive_definite"``, ``"no_stabilizing_solution"`` or
+        ``"inaccurate"``.
+    DimensionError, NonFiniteError, ArgumentError
+        Bad shapes or entries, non-symmetric ``Q`` or ``R``, unknown ``method``.
+
+    Examples
+    --------
+    Index one: ``x1' = a x1 + x2``, ``0 = -x2 + u``; the cost ``q x1^2 + x2^2 + u^2`` is
+    ``q x1^2 + 2 u^2`` on the trajectories, so ``X11 = 2 (a + sqrt(a^2 + q/2))``.
+
+    >>> import numpy as np
+    >>> from descriptor.pencil.riccati import generalized_care
+    >>> a, q = 1.0, 6.0
+    >>> A = np.array([[a, 1.0], [0.0, -1.0]]); E = np.diag([1.0, 0.0])
+    >>> sol = generalized_care(A, E, [[0.0], [1.0]], np.diag([q, 1.0]), [[1.0]])
+    >>> bool(np.isclose(sol.X[0, 0], 2 * (a + np.sqrt(a**2 + q / 2))))
+    True
+    >>> sol.K.round(12), sol.poles.round(12)
+    (array([[3., 0.]]), array([-2.+0.j]))
+    """
+    return _solve(False, A, E, B, Q, R, N, atol, rtol, method)
+
+
+def generalized_dare(A, E, B, Q, R, N=None, *, atol=None, rtol=None, method=None):
+    """Optimal feedback and Riccati solution of ``E x[k+1] = A x[k] + B u[k]``, ``E`` possibly
+    singular.
+
+    Minimizes ``J = sum_k x'Qx + u'Ru + 2 x'Nu`` over the state feedbacks ``u = -K x`` with a
+    regular, causal (impulse-free) and stable closed loop ``(E, A - B K)``.  Nonsingular
+    ``E``: ``X`` is the stabilizing solution of
+    ``A'XA - E'XE - (A'XB + N)(R + B'XB)^{-1}(B'XA + N') + Q = 0`` and
+    ``K = (R + B'XB)^{-1}(B'XA + N')``.  Singular ``E``: the reduction of the module notes
+    (the algebraic equations hold at every step, so the reduced problem is the same as in
+    continuous time).  The optimal cost of a consistent initial state is
+    ``(E x0)' X (E x0)``.
+
+    Parameters and results are those of :func:`generalized_care` (the scipy solver is
+    ``solve_discrete_are``; slycot always uses SG02AD).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from descriptor.pencil.riccati import generalized_dare
+    >>> A = np.array([[1.2, 1.0], [0.0, -1.0]]); E = np.diag([1.0, 0.0])
+    >>> sol = generalized_dare(A, E, [[0.0], [1.0]], np.eye(2), [[1.0]])
+    >>> bool(abs(sol.poles[0]) < 1), sol.rank_E
+    (True, 1)
+    """
+    return _solve(True, A, E, B, Q, R, N, atol, rtol, method)
