@@ -238,9 +238,10 @@ def lqr(*args, N=None, E=None, method=None, atol=None, rtol=None):
         ``J = (E x0)' S (E x0)``.  For nonsingular ``E``, ``S`` is the stabilizing
         solution of ``A'SE + E'SA - (E'SB + N) R^{-1} (B'SE + N') + Q = 0`` and
         ``K = R^{-1}(B'SE + N')`` (MATLAB's ``lqr`` with ``E``); for ``E = I`` the usual
-        ``J = x0' S x0``.  For singular ``E`` it is ``U1 Xr U1'`` with ``Xr`` the
-        solution of the reduced problem (see :mod:`descriptor.pencil.riccati`), zero on the
-        left null space of ``E``.
+        ``J = x0' S x0``.  For singular ``E`` only ``E'SE`` is determined (the cost form); the
+        returned ``S`` is ``U1 Xr U1'`` with ``Xr`` the solution of the reduced problem
+        (see :mod:`descriptor.pencil.riccati`), zero on the orthogonal complement of the
+        range of ``E``.
     E : ndarray
         The closed-loop finite poles (``rank E`` of them), sorted.
 

@@ -137,7 +137,8 @@ class RiccatiSolution:
     X : (n, n) ndarray
         Symmetric; the optimal cost of a consistent initial state is ``(E x0)^T X (E x0)``.
         For nonsingular ``E`` the stabilizing solution of the generalized Riccati equation;
-        for singular ``E`` it is ``U1 Xr U1^T`` (zero on the left null space of ``E``).
+        for singular ``E`` only ``E^T X E`` is determined (the cost form), and ``X`` is
+        ``U1 Xr U1^T``, zero on the orthogonal complement of the range of ``E``.
     K : (m, n) ndarray
         Optimal gain, ``u = -K x``.
     poles : (r,) ndarray
