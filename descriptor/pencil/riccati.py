@@ -34,7 +34,8 @@ Singular ``E`` (the reduction of Cobb 1983 and Bender and Laub 1987)
        ``A22 - B2 G`` nonsingular: ``G = 0`` when ``A22`` already is (index <= 1); otherwise
        (index >= 2) ``G`` changes ``A22`` only on the range of ``B2`` so that the new rows are
        orthogonal to the fixed ones (those outside the range of ``B2``), with the orthogonal
-       polar factor of the old rows and a scale within the range of the fixed ones.  It
+       polar factor of the old rows and a scale that balances, in the reduced input weight,
+       the cost of the state components moved by the input against ``R``.  It
        exists iff ``rank [A22, B2] = n - r``: impulse controllability (Dai 1989).
     3. The algebraic equations ``0 = A21 x1 + (A22 - B2 G) x2 + B2 v`` give
        ``x2 = -(XA x1 + XB v)``, so the state and the input are linear in ``(x1, v)``,
@@ -325,30 +326,39 @@ def _solve_nonsingular(discrete, A, E, B, Q, R, N, method):
 # ------------------------------------------------------------------------------------------
 
 
-def _algebraic_gain(A22, B2, A, tol):
-    """``G`` with ``A22 - B2 G`` nonsingular (zero when ``A22`` is), see the module notes."""
+def _algebraic_gain(A22, B2, V2, Q, R, A, tol):
+    """``G`` with ``A22 - B2 G`` nonsingular (zero when ``A22`` is), see the module notes.
+
+    ``G`` changes the rows ``Ub1' A22`` of the algebraic block in the range of ``B2`` into
+    ``sigma Omega N'`` (``N`` an orthonormal basis of the null space of the fixed rows
+    ``Ub2' A22``, ``Omega`` the orthogonal polar factor of ``Ub1' A22 N``).  The reduced
+    input ``v`` then moves the state by ``-P2 v / sigma`` in the directions that the index-2
+    chains turn into inputs (``P2 = V2 N Omega' diag(sb) Vb1'``), and ``sigma`` balances
+    the weight of that move against the input weight,
+    ``sigma^2 = ||P2' Q P2|| / ||Vb1' R Vb1||``, so that the input weight ``Rr`` of the
+    reduced problem is as well conditioned as the weights allow (the closed-loop
+    trajectories do not depend on ``sigma``).
+    """
     k, m = B2.shape
     if k == 0 or svd_values(A22)[-1] > tol:
         return np.zeros((m, k))
     Ub, sb, Vbt = svd(B2)
     rho = int(np.count_nonzero(sb > tol))
     Ub1, Ub2, Vb1 = Ub[:, :rho], Ub[:, rho:], Vbt[:rho].T
+    sb = sb[:rho]
     F0, Gfix = Ub1.T @ A22, Ub2.T @ A22
     if Gfix.shape[0]:
-        _, gs, gvt = svd(Gfix)
-        Nb = gvt[k - rho :].T
-        gs = gs[gs > tol]
+        Nb = svd(Gfix)[2][k - rho :].T
     else:
-        Nb, gs = np.eye(k), np.zeros(0)
-    Uc, sc, Vct = svd(F0 @ Nb)
+        Nb = np.eye(k)
+    Uc, _, Vct = svd(F0 @ Nb)
     Om = Uc @ Vct
-    mean = float(sc.mean()) if sc.size else 0.0
-    if gs.size:
-        sigma = float(np.clip(mean, gs.min(), gs.max())) if mean > tol else float(gs.max())
-    else:
-        sigma = mean if mean > tol else float(svd_values(A)[0]) or 1.0
+    P2 = V2 @ Nb @ Om.T @ (sb[:, None] * Vb1.T)
+    wq = float(svd_values(P2.T @ Q @ P2)[0])
+    wr = float(svd_values(Vb1.T @ R @ Vb1)[0])
+    sigma = np.sqrt(wq / wr) if wq > 0 else float(svd_values(A)[0]) or 1.0
     F = sigma * Om @ Nb.T
-    return Vb1 @ ((F0 - F) / sb[:rho, None])
+    return Vb1 @ ((F0 - F) / sb[:, None])
 
 
 @dataclass(frozen=True, eq=False)
@@ -381,7 +391,7 @@ def _reduce(A, E, B, Q, R, N, tol, svd_E):
             "state feedback makes the closed loop impulse-free",
             reason="not_impulse_controllable",
         )
-    G = _algebraic_gain(A22, B2, A, tol)
+    G = _algebraic_gain(A22, B2, V[:, r:], Q, R, A, tol)
     index = 1 if not np.any(G) else 2
     A12 = At[:r, r:] - Bt[:r] @ G
     A22g = A22 - B2 @ G
