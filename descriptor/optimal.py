@@ -385,7 +385,11 @@ def lqe(*args, NN=None, E=None, method=None, atol=None, rtol=None):
         The dual Riccati solution: for nonsingular ``E`` the stabilizing solution of
         ``A P E' + E P A' - (E P C' + G NN) RN^{-1} (C P E' + NN' G') + G QN G' = 0``,
         ``L = (E P C' + G NN) RN^{-1}``, and the steady-state covariance of the estimation
-        error ``x - x_e``; for singular ``E`` the dual of :func:`lqr`'s ``S``.
+        error ``x - x_e``.  For singular ``E`` the error has components in ``ker E`` driven
+        directly by the noises (of unbounded variance); ``P = Pi cov(x - x_e) Pi`` is the
+        steady-state covariance of its orthogonal projection onto ``(ker E)^perp``
+        (``Pi = V1 V1'``, ``E = U1 Sigma V1'``), zero on ``ker E`` (the dual of :func:`lqr`'s
+        ``S``).
     E : ndarray
         The finite poles of the estimator error dynamics ``(E, A - L C)``.
 

@@ -23,6 +23,9 @@ from descriptor.pencil.riccati import RiccatiError, generalized_care, generalize
 
 METHODS = ("slycot", "scipy")
 
+#: hypothesis examples: more with ``pytest --heavy`` (the heavy profile)
+HEAVY = settings.default.max_examples > 100
+
 
 def _rel(a, b):
     return float(np.abs(np.asarray(a) - np.asarray(b)).max() / max(np.abs(b).max(), 1e-300))
@@ -229,7 +232,7 @@ def test_index1_scalar_closed_form(a, q, r):
 # ------------------------------------------------------------------------------------------
 
 
-@settings(max_examples=25)
+@settings(max_examples=500 if HEAVY else 25)
 @given(
     seed=st.integers(0, 2**31),
     orders=st.sampled_from([(1,), (1, 1), (2,), (1, 3)]),
@@ -273,7 +276,7 @@ def test_units_do_not_change_the_answer(seed, orders, discrete, exps):
 # ------------------------------------------------------------------------------------------
 
 
-@settings(max_examples=30)
+@settings(max_examples=500 if HEAVY else 30)
 @given(
     seed=st.integers(0, 2**31),
     orders=st.sampled_from([(2,), (3,), (1, 2), (2, 3)]),
