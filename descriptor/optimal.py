@@ -224,8 +224,10 @@ def lqr(*args, N=None, E=None, method=None, atol=None, rtol=None):
     N : (n, m) array_like, optional
         Cross weight (positional or keyword; default 0).
     method : {None, "slycot", "scipy"}, optional
-        Solver of the nonsingular (reduced) Riccati equation: SLICOT SG02AD / SB02MD
-        (default) or scipy's ``solve_continuous_are``.
+        Solver of the nonsingular (reduced) Riccati equation: SLICOT SG02AD / SB02MD or
+        scipy's ``solve_continuous_are``.  Default (None): SLICOT, then scipy if SLICOT's
+        solution fails the verification (stable closed loop, residual); python-control's
+        ``lqr`` returns SLICOT's solution unchecked.
     atol, rtol : float, optional
         Tolerances of the rank decisions on ``A, E, B`` (:mod:`descriptor.tolerance`).
 

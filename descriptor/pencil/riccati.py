@@ -58,7 +58,8 @@ Only orthogonal transformations, one solve with the algebraic block and a solver
 reduced (nonsingular) problem are used: SLICOT SG02AD through slycot (the method of
 deflating subspaces on the extended pencil, no inversion of ``Rr``; SB02MT/SB02MD, as
 python-control, when ``E = I`` and ``N = 0``) or :func:`scipy.linalg.solve_continuous_are` /
-:func:`scipy.linalg.solve_discrete_are`.  The result is verified before it is returned:
+:func:`scipy.linalg.solve_discrete_are` (balanced; used by default when the SLICOT solution
+fails the verification).  The result is verified before it is returned:
 the closed-loop finite poles must be stable, and the relative residuals of the reduced
 Riccati equation, of the closed-loop dynamics on the consistent subspace and of the cost
 identity in the original data are reported (an :class:`~descriptor.exceptions.
@@ -300,25 +301,29 @@ def _riccati_residual(discrete, A, E, B, Q, R, N, X, K):
 
 
 def _solve_nonsingular(discrete, A, E, B, Q, R, N, method):
-    """``(X, K, method)`` of the problem with nonsingular ``E``, or None on solver failure."""
+    """``(X, K)`` of the problem with nonsingular ``E`` by ``method``, or None on failure."""
     identity_E = bool(np.array_equal(E, np.eye(E.shape[0])))
     zero_N = not np.any(N)
-    if method is None:
-        try:
-            import slycot  # noqa: F401
-
-            method = "slycot"
-        except ImportError:  # pragma: no cover - slycot is a hard dependency
-            method = "scipy"
     solver = _slycot_solve if method == "slycot" else _scipy_solve
     try:
         X = solver(discrete, A, E, B, Q, R, N, identity_E, zero_N)
     except Exception:  # noqa: BLE001 - LinAlgError, SlycotArithmeticError, warnings as errors
-        return None, None, method
+        return None
     if not np.all(np.isfinite(X)):
-        return None, None, method
+        return None
     X = (X + X.T) / 2
-    return X, _gain(discrete, A, E, B, R, N, X), method
+    return X, _gain(discrete, A, E, B, R, N, X)
+
+
+def _methods(method):
+    """The solvers to try: the one asked for, or slycot then scipy (default)."""
+    if method is not None:
+        return (method,)
+    try:
+        import slycot  # noqa: F401
+    except ImportError:  # pragma: no cover - slycot is a hard dependency
+        return ("scipy",)
+    return ("slycot", "scipy")
 
 
 # ------------------------------------------------------------------------------------------
@@ -461,8 +466,9 @@ def _fmt(w):
     return "[" + ", ".join(f"{complex(z).real:.4g}{complex(z).imag:+.4g}j" for z in w) + "]"
 
 
-def _no_solution(discrete, Ar, Er, Br, tol, detail):
-    """The RiccatiError for a failed solve: not stabilizable, or no stabilizing solution."""
+def _no_solution(discrete, Ar, Er, Br, tol, detail, *, inaccurate=None, tried=""):
+    """The RiccatiError for a failed solve: not stabilizable, an inaccurate solution, or no
+    stabilizing solution."""
     tol_r = max(tol, rank_tolerance(Ar, Er, Br))
     modes = _separate_uncontrollable(Ar, Er, Br, tol_r, "lqr").uncontrollable
     bad = modes[_unstable(modes, discrete)]
@@ -475,6 +481,14 @@ def _no_solution(discrete, Ar, Er, Br, tol, detail):
             reason="not_stabilizable",
             uncontrollable=bad,
         )
+    if inaccurate is not None:
+        raise RiccatiError(
+            f"the computed solution is inaccurate: relative residual {inaccurate:.3g} > "
+            f"{MAX_RESIDUAL:g} with the {tried} solver (the problem is too ill-conditioned: "
+            "nearly uncontrollable unstable modes or a Hamiltonian pencil with eigenvalues "
+            "close to the imaginary axis give a huge or ill-conditioned solution)",
+            reason="inaccurate",
+        )
     curve = "unit circle" if discrete else "imaginary axis"
     raise RiccatiError(
         f"no stabilizing solution: {detail}; the system is stabilizable, so the "
@@ -485,23 +499,33 @@ def _no_solution(discrete, Ar, Er, Br, tol, detail):
     )
 
 
-def _check(discrete, poles, res, Ar, Er, Br, tol):
-    if np.any(_unstable(poles, discrete)) or not np.all(np.isfinite(poles)):
-        _no_solution(discrete, Ar, Er, Br, tol, "the solver returned a non-stabilizing solution")
-    if res > MAX_RESIDUAL:
-        raise RiccatiError(
-            f"the computed solution is inaccurate: relative residual {res:.3g} > "
-            f"{MAX_RESIDUAL:g} (the problem is too ill-conditioned for this solver; try the "
-            "other method)",
-            reason="inaccurate",
-        )
-    if res > WARN_RESIDUAL:
-        warnings.warn(
-            f"Riccati solution with a relative residual {res:.3g} > sqrt(eps): "
-            "ill-conditioned problem",
-            IllConditionedWarning,
-            stacklevel=4,
-        )
+def _verified(discrete, attempt, methods, Ar, Er, Br, tol):
+    """The first result of ``attempt(method)`` (None or ``(..., poles, residual)``) that has
+    stable finite poles and a residual <= MAX_RESIDUAL; a RiccatiError naming the failed
+    test otherwise."""
+    inaccurate = None
+    for method in methods:
+        out = attempt(method)
+        if out is None:
+            continue
+        poles, res = out[-2], out[-1]
+        if np.any(_unstable(poles, discrete)) or not np.all(np.isfinite(poles)):
+            continue
+        if res > MAX_RESIDUAL:
+            inaccurate = res if inaccurate is None else min(inaccurate, res)
+            continue
+        if res > WARN_RESIDUAL:
+            warnings.warn(
+                f"Riccati solution with a relative residual {res:.3g} > sqrt(eps): "
+                "ill-conditioned problem",
+                IllConditionedWarning,
+                stacklevel=4,
+            )
+        return method, out
+    tried = " and ".join(methods)
+    if inaccurate is not None:
+        _no_solution(discrete, Ar, Er, Br, tol, "", inaccurate=inaccurate, tried=tried)
+    _no_solution(discrete, Ar, Er, Br, tol, f"the {tried} solver found none")
 
 
 def _finite_poles(Acl, Ecl):
@@ -523,13 +547,18 @@ def _solve(discrete, A, E, B, Q, R, N, atol, rtol, method):
     tol = rank_tolerance(A, E, B, atol=atol, rtol=rtol)
     svd_E = svd(E)
     r = int(np.count_nonzero(svd_E[1] > tol))
+    methods = _methods(method)
     if r == n:
-        X, K, used = _solve_nonsingular(discrete, A, E, B, Q, R, N, method)
-        if X is None:
-            _no_solution(discrete, A, E, B, tol, "the Riccati solver failed")
-        poles = _finite_poles(A - B @ K, E)
-        res = _riccati_residual(discrete, A, E, B, Q, R, N, X, K)
-        _check(discrete, poles, res, A, E, B, tol)
+
+        def attempt(how):
+            out = _solve_nonsingular(discrete, A, E, B, Q, R, N, how)
+            if out is None:
+                return None
+            X, K = out
+            poles = _finite_poles(A - B @ K, E)
+            return X, K, poles, _riccati_residual(discrete, A, E, B, Q, R, N, X, K)
+
+        used, (X, K, poles, res) = _verified(discrete, attempt, methods, A, E, B, tol)
         return RiccatiSolution(
             X=X,
             K=K,
@@ -555,23 +584,26 @@ def _solve(discrete, A, E, B, Q, R, N, atol, rtol, method):
             "as derivatives of the input need a weight in Q)"
         ),
     )
-    if r == 0:
-        Xr, Kr, used = np.zeros((0, 0)), np.zeros((m, 0)), method or "slycot"
-    else:
-        Xr, Kr, used = _solve_nonsingular(
-            discrete, red.Ar, Er, red.Br, red.Qr, red.Rr, red.Nr, method
-        )
-        if Xr is None:
-            _no_solution(discrete, red.Ar, Er, red.Br, tol, "the Riccati solver failed")
-    K = red.G @ red.V2.T + Kr @ red.V1.T
-    poles = _finite_poles(red.Ar - red.Br @ Kr, Er)
-    res = (
-        _riccati_residual(discrete, red.Ar, Er, red.Br, red.Qr, red.Rr, red.Nr, Xr, Kr)
-        if r
-        else 0.0
+
+    def attempt(how):
+        if r == 0:
+            Xr, Kr = np.zeros((0, 0)), np.zeros((m, 0))
+        else:
+            out = _solve_nonsingular(discrete, red.Ar, Er, red.Br, red.Qr, red.Rr, red.Nr, how)
+            if out is None:
+                return None
+            Xr, Kr = out
+        K = red.G @ red.V2.T + Kr @ red.V1.T
+        poles = _finite_poles(red.Ar - red.Br @ Kr, Er)
+        if r == 0:
+            return Xr, K, 0.0, 0.0, poles, 0.0
+        res = _riccati_residual(discrete, red.Ar, Er, red.Br, red.Qr, red.Rr, red.Nr, Xr, Kr)
+        cl = _closed_loop_residual(discrete, A, B, Q, R, N, K, red, Xr, Kr)
+        return Xr, K, res, cl, poles, max(res, cl)
+
+    used, (Xr, K, res, cl, poles, _) = _verified(
+        discrete, attempt, methods, red.Ar, Er, red.Br, tol
     )
-    cl = _closed_loop_residual(discrete, A, B, Q, R, N, K, red, Xr, Kr) if r else 0.0
-    _check(discrete, poles, max(res, cl), red.Ar, Er, red.Br, tol)
     X = red.U1 @ Xr @ red.U1.T
     return RiccatiSolution(
         X=(X + X.T) / 2,
@@ -616,7 +648,8 @@ def generalized_care(A, E, B, Q, R, N=None, *, atol=None, rtol=None, method=None
         ``rank E``, impulse controllability, the index of the algebraic block.
     method : {None, "slycot", "scipy"}, optional
         Solver of the nonsingular (reduced) problem: SLICOT SG02AD (SB02MD for ``E = I``,
-        ``N = 0``) or scipy's ``solve_continuous_are``.  Default slycot.
+        ``N = 0``) or scipy's ``solve_continuous_are``.  Default (None): slycot, and scipy
+        when slycot's solution fails the verification (stable poles, residual).
 
     Returns
     -------
