@@ -15,11 +15,12 @@ and hidden by random transformations with singular values in ``[1, 10]``; the we
   coordinates outside the timing (python-control calls SG02AD there too, because of the
   cross term).
 
-Printed per size: the median time of each over the systems (best of three runs per
-system), their ratio (goal <= 1.5), the largest relative distance between the closed-loop
-poles of the two, the relative difference of the costs ``(E x0)' S (E x0)`` and
-``xs' S_s xs`` of random consistent initial states, and the relative Riccati residuals
-(``descriptor``'s own reduced residual, and that of the baseline's equation).  A baseline
+Printed per size: the median time of each over the systems (best of 7 (n = 50) or 3
+(n = 200) interleaved runs per system), their ratio (goal <= 1.5), the largest relative
+distance between the closed-loop poles of the two, the relative difference of the costs
+``(E x0)' S (E x0)`` and ``xs' S_s xs`` of random consistent initial states, and the
+relative Riccati residuals (``descriptor``'s own reduced residual, and that of the
+baseline's equation).  A baseline
 gain whose closed loop is not stable is counted (python-control does not check; with
 ``J + 0.3 I``, many unstable and nearly uncontrollable modes, SG02AD returned destabilizing
 gains, which ``descriptor.lqr`` detects and replaces by scipy's solution).
@@ -68,13 +69,18 @@ def problem(rng, n):
     return (A, B, E, Q, R, N), red, Z, nf
 
 
-def best_of(f, repeats=3):
-    best, out = np.inf, None
+def best_of(f, g, repeats=7):
+    """Best times of ``f`` and ``g`` over ``repeats`` interleaved runs (the machine load
+    changes during a run; interleaving exposes both to the same load)."""
+    tf, tg = np.inf, np.inf
     for _ in range(repeats):
         t0 = time.perf_counter()
-        out = f()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
+        out_f = f()
+        t1 = time.perf_counter()
+        out_g = g()
+        t2 = time.perf_counter()
+        tf, tg = min(tf, t1 - t0), min(tg, t2 - t1)
+    return (tf, out_f), (tg, out_g)
 
 
 def pole_distance(a, b):
@@ -113,8 +119,11 @@ def main():
         for _ in range(count):
             (A, B, E, Q, R, N), red, Z, nf = problem(rng, n)
             sys = ds.dss(A, B, np.eye(n), 0, E)
-            t_ds, (K, S, poles) = best_of(lambda: ds.lqr(sys, Q, R, N))  # noqa: B023
-            t_ct, (Ks, Ss, poles_s) = best_of(lambda: ct.lqr(*red))  # noqa: B023
+            (t_ds, (K, S, poles)), (t_ct, (Ks, Ss, poles_s)) = best_of(
+                lambda: ds.lqr(sys, Q, R, N),  # noqa: B023
+                lambda: ct.lqr(*red),  # noqa: B023
+                repeats=7 if n <= 50 else 3,
+            )
             sol = ds.pencil.riccati.generalized_care(A, E, B, Q, R, N)
             x0 = rng.standard_normal((n, 3))
             xs = (Z @ x0)[:nf]
