@@ -27,6 +27,12 @@ Nonsingular ``E``
     ``K = (R + B^T X B)^{-1} (B^T X A + N^T)``), solved as it stands.
 
 Singular ``E`` (the reduction of Cobb 1983 and Bender and Laub 1987)
+    0. Unless an absolute ``atol`` is given, the data are first scaled by powers of two
+       (exactly): the inputs by ``diag(R)^(-1/2)``, the equations and states by SLICOT TG01AD
+       on ``(A, E, B, diag(Q)^(1/2))``; the steps below and their rank decisions (threshold
+       of the scaled data) then do not depend on the units, and the results are scaled back.
+       Without it, a reduction of index 3 lost up to five digits on data scaled by
+       ``10^(+-2)``; with it, it agrees with the unscaled problem to about ``1e-12``.
     1. SVD ``E = U diag(Sigma, 0) V^T`` (rank ``r`` decided with the threshold of the problem),
        ``x = V1 x1 + V2 x2``.  In these coordinates ``U2^T (A - B K) V2`` is the algebraic
        block; the closed loop is impulse-free exactly when it is nonsingular.
@@ -336,10 +342,12 @@ def _algebraic_gain(A22, B2, V2, Q, R, A, tol):
 
     ``G`` changes the rows ``Ub1' A22`` of the algebraic block in the range of ``B2`` into
     ``sigma Omega N'`` (``N`` an orthonormal basis of the null space of the fixed rows
-    ``Ub2' A22``, ``Omega`` the orthogonal polar factor of ``Ub1' A22 N``).  The reduced
-    input ``v`` then moves the state by ``-P2 v / sigma`` in the directions that the index-2
-    chains turn into inputs (``P2 = V2 N Omega' diag(sb) Vb1'``), and ``sigma`` balances
-    the weight of that move against the input weight,
+    ``Ub2' A22``, ``Omega`` the orthogonal polar factor of ``Ub1' A22 N``) with the rows
+    scaled by the singular values ``sb`` of ``B2``: ``sigma diag(sb) Omega N'``.  The reduced
+    input ``v`` then moves the state by ``-P2 v / sigma`` in the directions that the chains
+    of index >= 2 turn into inputs, with ``P2 = V2 N Omega' Vb1'`` (orthonormal columns: the
+    same gain in every direction, whatever the conditioning of ``B2``), and ``sigma``
+    balances the weight of that move against the input weight,
     ``sigma^2 = ||P2' Q P2|| / ||Vb1' R Vb1||``, so that the input weight ``Rr`` of the
     reduced problem is as well conditioned as the weights allow (the closed-loop
     trajectories do not depend on ``sigma``).
@@ -358,11 +366,11 @@ def _algebraic_gain(A22, B2, V2, Q, R, A, tol):
         Nb = np.eye(k)
     Uc, _, Vct = svd(F0 @ Nb)
     Om = Uc @ Vct
-    P2 = V2 @ Nb @ Om.T @ (sb[:, None] * Vb1.T)
+    P2 = V2 @ Nb @ Om.T @ Vb1.T
     wq = float(svd_values(P2.T @ Q @ P2)[0])
     wr = float(svd_values(Vb1.T @ R @ Vb1)[0])
     sigma = np.sqrt(wq / wr) if wq > 0 else float(svd_values(A)[0]) or 1.0
-    F = sigma * Om @ Nb.T
+    F = sigma * sb[:, None] * (Om @ Nb.T)
     return Vb1 @ ((F0 - F) / sb[:, None])
 
 
@@ -539,40 +547,54 @@ def _finite_poles(Acl, Ecl):
 # ------------------------------------------------------------------------------------------
 
 
-def _solve(discrete, A, E, B, Q, R, N, atol, rtol, method):
-    if method not in _METHODS:
-        raise ArgumentError(f"method must be one of {_METHODS}, got {method!r}")
-    A, E, B, Q, R, N = _validate(A, E, B, Q, R, N)
+def _pow2(x):
+    return 2.0 ** np.round(np.log2(x))
+
+
+def _balance(A, E, B, Q, R, N):
+    """Diagonal scalings by powers of two (exact): inputs by ``diag(R)^(-1/2)``, equations
+    and states by SLICOT TG01AD on ``(A, E, B Du, diag(Q)^(1/2))``.  Returns the scaled data
+    and ``(dl, dr, du)``: ``Ab = Dl A Dr``, ``Eb = Dl E Dr``, ``Bb = Dl B Du``,
+    ``Qb = Dr Q Dr``, ``Rb = Du R Du``, ``Nb = Dr N Du``."""
+    from .balance import balance_pencil
+
+    du = _pow2(1.0 / np.sqrt(np.diag(R)))
+    Bu = B * du
+    C = np.diag(np.sqrt(np.abs(np.diag(Q))))
+    _, dl, dr = balance_pencil(A, E, Bu, C)
+    dl, dr = _pow2(dl), _pow2(dr)
+    data = (
+        dl[:, None] * A * dr,
+        dl[:, None] * E * dr,
+        dl[:, None] * Bu,
+        dr[:, None] * Q * dr,
+        du[:, None] * R * du,
+        dr[:, None] * N * du,
+    )
+    return data, (dl, dr, du)
+
+
+def _direct(discrete, A, E, B, Q, R, N, tol, methods):
+    """The nonsingular-E problem as it stands: ``(X, K, poles, res, cl, index, K0, used)``."""
     n, m = B.shape
-    tol = rank_tolerance(A, E, B, atol=atol, rtol=rtol)
-    svd_E = svd(E)
-    r = int(np.count_nonzero(svd_E[1] > tol))
-    methods = _methods(method)
-    if r == n:
 
-        def attempt(how):
-            out = _solve_nonsingular(discrete, A, E, B, Q, R, N, how)
-            if out is None:
-                return None
-            X, K = out
-            poles = _finite_poles(A - B @ K, E)
-            return X, K, poles, _riccati_residual(discrete, A, E, B, Q, R, N, X, K)
+    def attempt(how):
+        out = _solve_nonsingular(discrete, A, E, B, Q, R, N, how)
+        if out is None:
+            return None
+        X, K = out
+        poles = _finite_poles(A - B @ K, E)
+        return X, K, poles, _riccati_residual(discrete, A, E, B, Q, R, N, X, K)
 
-        used, (X, K, poles, res) = _verified(discrete, attempt, methods, A, E, B, tol)
-        return RiccatiSolution(
-            X=X,
-            K=K,
-            poles=poles,
-            rank_E=n,
-            index=0,
-            preliminary_gain=np.zeros((m, n)),
-            riccati_residual=res,
-            closed_loop_residual=0.0,
-            discrete=discrete,
-            method=used,
-            tol=tol,
-        )
+    used, (X, K, poles, res) = _verified(discrete, attempt, methods, A, E, B, tol)
+    return X, K, poles, res, 0.0, 0, np.zeros((m, n)), used
+
+
+def _reduced(discrete, A, E, B, Q, R, N, tol, methods, svd_E):
+    """The singular-E problem by the reduction: the fields of :func:`_direct`."""
+    m = B.shape[1]
     red = _reduce(A, E, B, Q, R, N, tol, svd_E)
+    r = red.sigma.size
     Er = np.diag(red.sigma)
     _positive_definite(
         red.Rr,
@@ -605,13 +627,47 @@ def _solve(discrete, A, E, B, Q, R, N, atol, rtol, method):
         discrete, attempt, methods, red.Ar, Er, red.Br, tol
     )
     X = red.U1 @ Xr @ red.U1.T
+    return (X + X.T) / 2, K, poles, res, cl, red.index, red.G @ red.V2.T, used
+
+
+def _solve(discrete, A, E, B, Q, R, N, atol, rtol, method):
+    if method not in _METHODS:
+        raise ArgumentError(f"method must be one of {_METHODS}, got {method!r}")
+    A, E, B, Q, R, N = _validate(A, E, B, Q, R, N)
+    n = A.shape[0]
+    tol = rank_tolerance(A, E, B, atol=atol, rtol=rtol)
+    svd_E = svd(E)
+    r = int(np.count_nonzero(svd_E[1] > tol))
+    methods = _methods(method)
+    if r == n:
+        out = _direct(discrete, A, E, B, Q, R, N, tol, methods)
+    elif atol is not None:
+        # an absolute tolerance refers to the units of the data: no balancing
+        out = _reduced(discrete, A, E, B, Q, R, N, tol, methods, svd_E)
+    else:
+        data, (dl, dr, du) = _balance(A, E, B, Q, R, N)
+        tol = rank_tolerance(*data[:3], rtol=rtol)
+        svd_b = svd(data[1])
+        if int(np.count_nonzero(svd_b[1] > tol)) == n:  # pragma: no cover - rank boundary
+            out = _direct(discrete, *data, tol, methods)
+        else:
+            out = _reduced(discrete, *data, tol, methods, svd_b)
+        X, K, poles, res, cl, index, K0, used = out
+        # only E'XE is determined: the representative zero on range(E)^perp (U1 U1' X U1 U1')
+        U1 = svd_E[0][:, :r]
+        X = U1 @ (U1.T @ (dl[:, None] * X * dl) @ U1) @ U1.T
+        X = (X + X.T) / 2
+        K = du[:, None] * K / dr
+        K0 = du[:, None] * K0 / dr
+        out = (X, K, poles, res, cl, index, K0, used)
+    X, K, poles, res, cl, index, K0, used = out
     return RiccatiSolution(
-        X=(X + X.T) / 2,
+        X=X,
         K=K,
         poles=poles,
-        rank_E=r,
-        index=red.index,
-        preliminary_gain=red.G @ red.V2.T,
+        rank_E=poles.size if r < n else n,
+        index=index,
+        preliminary_gain=K0,
         riccati_residual=res,
         closed_loop_residual=cl,
         discrete=discrete,
@@ -645,7 +701,8 @@ def generalized_care(A, E, B, Q, R, N=None, *, atol=None, rtol=None, method=None
         Cross weight (default 0).
     atol, rtol : float, optional
         Tolerances of the rank decisions on ``A, E, B`` (:mod:`descriptor.tolerance`):
-        ``rank E``, impulse controllability, the index of the algebraic block.
+        ``rank E``, impulse controllability, the index of the algebraic block (for singular
+        ``E`` on the balanced data of step 0, unless ``atol`` is given).
     method : {None, "slycot", "scipy"}, optional
         Solver of the nonsingular (reduced) problem: SLICOT SG02AD (SB02MD for ``E = I``,
         ``N = 0``) or scipy's ``solve_continuous_are``.  Default (None): slycot, and scipy
