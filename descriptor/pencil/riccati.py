@@ -69,7 +69,7 @@ fails the verification).  The result is verified before it is returned:
 the closed-loop finite poles must be stable, and the relative residuals of the reduced
 Riccati equation, of the closed-loop dynamics on the consistent subspace and of the cost
 identity in the original data are reported (an :class:`~descriptor.exceptions.
-IllConditionedWarning` above ``sqrt(eps)``, an error above ``1e-4``).
+IllConditionedWarning` above ``1e-10``, an error above ``1e-4``).
 
 References
 ----------
@@ -98,15 +98,17 @@ from ..exceptions import (
     DimensionError,
     IllConditionedWarning,
 )
-from ..tolerance import EPS, default_rtol, numerical_rank, rank_tolerance, svd, svd_values
+from ..tolerance import default_rtol, numerical_rank, rank_tolerance, svd, svd_values
 from .structure import sort_eigenvalues
 
 __all__ = ["RiccatiError", "RiccatiSolution", "generalized_care", "generalized_dare"]
 
 _METHODS = (None, "slycot", "scipy")
 
-#: Relative residual above which the result is reported with an IllConditionedWarning.
-WARN_RESIDUAL = float(np.sqrt(EPS))
+#: Relative residual above which the result is reported with an IllConditionedWarning:
+#: well-conditioned problems give 1e-16 - 1e-13 (n up to 200); on random index-2 problems a
+#: closed-loop residual of 1e-8 came with a relative error of 6e-7 in ``X``.
+WARN_RESIDUAL = 1e-10
 #: Relative residual above which the result is rejected (it solves no nearby problem).
 MAX_RESIDUAL = 1e-4
 
@@ -524,8 +526,8 @@ def _verified(discrete, attempt, methods, Ar, Er, Br, tol):
             continue
         if res > WARN_RESIDUAL:
             warnings.warn(
-                f"Riccati solution with a relative residual {res:.3g} > sqrt(eps): "
-                "ill-conditioned problem",
+                f"Riccati solution with a relative residual {res:.3g} > {WARN_RESIDUAL:g}: "
+                "ill-conditioned problem or reduction, digits may be lost",
                 IllConditionedWarning,
                 stacklevel=4,
             )

@@ -13,6 +13,7 @@ from _lqr_cases import Case, is_impulse_free, match
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+import descriptor as ds
 from descriptor._placement._stabilize import stabilizing_gain
 from descriptor.exceptions import ArgumentError, InfeasiblePlacementError
 from descriptor.tolerance import rank_tolerance
@@ -92,9 +93,11 @@ def test_property_closed_loop_stable_and_minimal_change(seed, orders):
     case = Case(rng, nf=4, orders=orders, m=2)
     sdeg = -0.1
     st_, lam = _run(case, sdeg)
-    assert is_impulse_free(case.A - case.B @ st_.K, case.E)
+    # gains up to 1e5 (impulsive modes reflected from far right): the toolbox's rank test
+    cl = ds.dss(case.A - case.B @ st_.K, case.B, np.eye(case.n), 0, case.E)
+    assert ds.is_impulse_free(cl)
     assert lam.size == np.linalg.matrix_rank(case.E)
-    assert np.all(lam.real <= sdeg + 1e-8)
+    assert np.all(lam.real <= sdeg + 1e-8 * max(1.0, np.abs(lam).max()))
     if max(orders) <= 1:
         J = np.linalg.eigvals(case.J)
         assert match(st_.kept, J[J.real <= sdeg]) < 1e-8
