@@ -184,6 +184,34 @@ def test_against_even_pencil(orders, seed, discrete):
     assert (w.conj() @ sol.X @ w).real == pytest.approx(ref, rel=1e-8)
 
 
+@settings(max_examples=300 if HEAVY else 12)
+@given(
+    seed=st.integers(0, 2**31),
+    nf=st.integers(1, 5),
+    orders=st.sampled_from([(1,), (1, 1), (2,), (3,), (1, 2), (2, 2)]),
+    m=st.integers(1, 3),
+    discrete=st.booleans(),
+)
+def test_property_against_even_pencil(seed, nf, orders, m, discrete):
+    """Random cases: poles and the cost form agree with the even pencil's stable deflating
+    subspace (index 1-3, continuous and discrete time, 1-3 inputs)."""
+    rng = np.random.default_rng(seed)
+    m = max(m, len(orders)) if max(orders) > 1 else m  # impulse controllable generically
+    case = Case(rng, nf=nf, orders=orders, m=m)
+    A, E, B, Q, R, N = case.data
+    if discrete:
+        A = A / (1.0 + np.abs(np.linalg.eigvals(case.J)).max())
+    kernel = generalized_dare if discrete else generalized_care
+    sol = kernel(A, E, B, Q, R, N)
+    X1, X2, X3, lam = even_pencil_solution(A, E, B, Q, R, N, discrete=discrete)
+    assume(lam.size == sol.rank_E)  # the test's finite/infinite split of QZ values
+    assert match(sol.poles, lam) < 1e-6
+    c = rng.standard_normal(lam.size)
+    w = E @ X1 @ c
+    ref = (c @ X2.conj().T @ E @ X1 @ c).real
+    assert (w.conj() @ sol.X @ w).real == pytest.approx(ref, rel=1e-6)
+
+
 @pytest.mark.parametrize("orders", [(2,), (3,), (1, 2, 3)])
 def test_high_index_loop_is_impulse_free_and_stable(orders):
     from _lqr_cases import is_impulse_free
