@@ -38,10 +38,9 @@ Singular ``E`` (the reduction of Cobb 1983 and Bender and Laub 1987)
        block; the closed loop is impulse-free exactly when it is nonsingular.
     2. A preliminary feedback ``u = -K0 x + v``, ``K0 = G V2^T``, makes the algebraic block
        ``A22 - B2 G`` nonsingular: ``G = 0`` when ``A22`` already is (index <= 1); otherwise
-       (index >= 2) ``G`` changes ``A22`` only on the range of ``B2`` so that the new rows are
-       orthogonal to the fixed ones (those outside the range of ``B2``), with the orthogonal
-       polar factor of the old rows and a scale that balances, in the reduced input weight,
-       the cost of the state components moved by the input against ``R``.  It
+       (index >= 2) ``G`` is the minimum-norm gain that changes ``A22`` on its null space
+       only, with a scale that balances, in the reduced input weight, the cost of the state
+       components moved by the input against ``R``.  It
        exists iff ``rank [A22, B2] = n - r``: impulse controllability (Dai 1989).
     3. The algebraic equations ``0 = A21 x1 + (A22 - B2 G) x2 + B2 v`` give
        ``x2 = -(XA x1 + XB v)``, so the state and the input are linear in ``(x1, v)``,
@@ -342,38 +341,35 @@ def _methods(method):
 def _algebraic_gain(A22, B2, V2, Q, R, A, tol):
     """``G`` with ``A22 - B2 G`` nonsingular (zero when ``A22`` is), see the module notes.
 
-    ``G`` changes the rows ``Ub1' A22`` of the algebraic block in the range of ``B2`` into
-    ``sigma Omega N'`` (``N`` an orthonormal basis of the null space of the fixed rows
-    ``Ub2' A22``, ``Omega`` the orthogonal polar factor of ``Ub1' A22 N``) with the rows
-    scaled by the singular values ``sb`` of ``B2``: ``sigma diag(sb) Omega N'``.  The reduced
-    input ``v`` then moves the state by ``-P2 v / sigma`` in the directions that the chains
-    of index >= 2 turn into inputs, with ``P2 = V2 N Omega' Vb1'`` (orthonormal columns: the
-    same gain in every direction, whatever the conditioning of ``B2``), and ``sigma``
-    balances the weight of that move against the input weight,
-    ``sigma^2 = ||P2' Q P2|| / ||Vb1' R Vb1||``, so that the input weight ``Rr`` of the
-    reduced problem is as well conditioned as the weights allow (the closed-loop
-    trajectories do not depend on ``sigma``).
+    With the SVD ``A22 = Ua diag(sa, 0) Va'`` (``d`` zero singular values at ``tol``;
+    ``Ua2``, ``Va2`` the null vectors) and ``M = Ua2' B2`` (``d x m``, of full row rank
+    exactly when the system is impulse controllable), ``G = -tau M^+ Va2'`` changes ``A22``
+    on its null space only, by the minimum-norm gain: in the bases ``(Ua1, Ua2)``,
+    ``(Va1, Va2)`` the algebraic block becomes ``[[diag(sa), *], [0, tau I]]``.  The reduced
+    input ``v`` then moves the state by ``-P2 v / tau`` with ``P2 = V2 Va2 M`` (the components
+    that the chains of index >= 2 turn into inputs), and ``tau`` balances the weight of that
+    move against the input weight, ``tau^2 = ||P2' Q P2|| / ||Vm' R Vm||`` (``Vm`` an
+    orthonormal basis of the row space of ``M``), so that the input weight ``Rr`` of the
+    reduced problem is as well conditioned as the weights allow.  The closed-loop
+    trajectories do not depend on ``tau``.
     """
     k, m = B2.shape
-    if k == 0 or svd_values(A22)[-1] > tol:
+    if k == 0:
+        return np.zeros((m, 0))
+    Ua, sa, Vat = svd(A22)
+    d = k - int(np.count_nonzero(sa > tol))
+    if d == 0:
         return np.zeros((m, k))
-    Ub, sb, Vbt = svd(B2)
-    rho = int(np.count_nonzero(sb > tol))
-    Ub1, Ub2, Vb1 = Ub[:, :rho], Ub[:, rho:], Vbt[:rho].T
-    sb = sb[:rho]
-    F0, Gfix = Ub1.T @ A22, Ub2.T @ A22
-    if Gfix.shape[0]:
-        Nb = svd(Gfix)[2][k - rho :].T
-    else:
-        Nb = np.eye(k)
-    Uc, _, Vct = svd(F0 @ Nb)
-    Om = Uc @ Vct
-    P2 = V2 @ Nb @ Om.T @ Vb1.T
+    Ua2, Va2 = Ua[:, k - d :], Vat[k - d :].T
+    M = Ua2.T @ B2
+    Um, sm, Vmt = svd(M)
+    Vm = Vmt[:d].T
+    Mp = Vm @ (Um.T / sm[:d, None])
+    P2 = V2 @ Va2 @ M
     wq = float(svd_values(P2.T @ Q @ P2)[0])
-    wr = float(svd_values(Vb1.T @ R @ Vb1)[0])
-    sigma = np.sqrt(wq / wr) if wq > 0 else float(svd_values(A)[0]) or 1.0
-    F = sigma * sb[:, None] * (Om @ Nb.T)
-    return Vb1 @ ((F0 - F) / sb[:, None])
+    wr = float(svd_values(Vm.T @ R @ Vm)[0])
+    tau = np.sqrt(wq / wr) if wq > 0 else float(svd_values(A)[0]) or 1.0
+    return -tau * Mp @ Va2.T
 
 
 @dataclass(frozen=True, eq=False)
