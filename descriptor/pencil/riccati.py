@@ -105,8 +105,9 @@ __all__ = ["RiccatiError", "RiccatiSolution", "generalized_care", "generalized_d
 _METHODS = (None, "slycot", "scipy")
 
 #: Relative residual above which the result is reported with an IllConditionedWarning:
-#: well-conditioned problems give 1e-16 - 1e-13 (n up to 200); on random index-2 problems a
-#: closed-loop residual of 1e-8 came with a relative error of 6e-7 in ``X``.
+#: well-conditioned problems give 1e-16 - 1e-13 (n up to 200); with an earlier, poorly
+#: scaled choice of the algebraic gain, a closed-loop residual of 1e-8 on a random index-2
+#: problem came with a relative error of 6e-7 in ``X``.
 WARN_RESIDUAL = 1e-10
 #: Relative residual above which the result is rejected (it solves no nearby problem).
 MAX_RESIDUAL = 1e-4

@@ -322,9 +322,7 @@ def test_no_random_admissible_gain_has_a_lower_cost(seed, orders, size):
     w = E @ rng.standard_normal(case.n)
     best = w @ sol.X @ w
     opt, _ = closed_loop_cost(A, E, B, Q, R, N, sol.K, w)
-    # the accuracy of S itself is tested on fixed cases (1e-8); rare index-2 draws of the
-    # heavy profile lose up to 6e-7 (flagged by an IllConditionedWarning)
-    assert opt == pytest.approx(best, rel=1e-6)
+    assert opt == pytest.approx(best, rel=1e-8)
     D = rng.standard_normal(sol.K.shape)
     K = sol.K + 10.0**size * np.linalg.norm(sol.K) / np.linalg.norm(D) * D
     AK = A - B @ K
