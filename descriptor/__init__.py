@@ -44,12 +44,12 @@ from .interconnect import *  # noqa: F403
 from .interconnect import __all__ as _interconnect_all
 from .io import list_examples, load_example, load_model, save_model
 
-# optimal control and estimation (issue 15)
+# optimal control and estimation
 from .optimal import *  # noqa: F403
 from .optimal import __all__ as _optimal_all
 from .pencil import *  # noqa: F403
 from .pencil import __all__ as _pencil_all
-from .pencil.riccati import RiccatiError, RiccatiSolution
+from .pencil.riccati import RiccatiSolution
 from .system import *  # noqa: F403
 from .system import __all__ as _system_all
 from .timeresp import *  # noqa: F403
@@ -73,8 +73,7 @@ __all__ = [
     "save_model",
     "list_examples",
     "load_example",
-    # optimal control and estimation (issue 15)
+    # optimal control and estimation
     *_optimal_all,
-    "RiccatiError",
     "RiccatiSolution",
 ]

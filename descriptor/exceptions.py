@@ -50,6 +50,7 @@ __all__ = [
     "ModelFileError",
     "SlycotError",
     "IllPosedError",
+    "RiccatiError",
     "UnsupportedOperationError",
     "DescriptorWarning",
     "IllConditionedWarning",
@@ -140,6 +141,33 @@ class ModelFileError(DescriptorError, ValueError):
 
 class SlycotError(DescriptorError, LinAlgError):
     """A SLICOT routine (called through slycot) reported a numerical failure."""
+
+
+class RiccatiError(DescriptorError, LinAlgError):
+    """An optimal control or estimation problem without a (stabilizing) solution.
+
+    ``numpy.linalg.LinAlgError`` (and so ``ValueError``) too.
+
+    Attributes
+    ----------
+    reason : str
+        ``"R_not_positive_definite"``, ``"not_impulse_controllable"``,
+        ``"not_stabilizable"``, ``"reduced_R_not_positive_definite"`` (the cost does not
+        weigh the variables that the algebraic equations turn into inputs),
+        ``"no_stabilizing_solution"`` or ``"inaccurate"``; for the estimation problems the
+        duals ``"RN_not_positive_definite"``, ``"not_impulse_observable"``,
+        ``"not_detectable"``.
+    uncontrollable : numpy.ndarray
+        The unstable uncontrollable (or, for estimation, unobservable) finite modes, for
+        ``reason="not_stabilizable"`` / ``"not_detectable"``.
+    """
+
+    def __init__(self, message, *, reason="", uncontrollable=()):
+        import numpy as np
+
+        super().__init__(message)
+        self.reason = reason
+        self.uncontrollable = np.asarray(uncontrollable, dtype=complex)
 
 
 class IllPosedError(DescriptorError, LinAlgError):

@@ -62,10 +62,11 @@ L. Dai, *Singular Control Systems*, LNCIS 118, Springer 1989.
 import numpy as np
 from control import LTI
 
+from ._coerce import as_descriptor
 from ._validation import as_matrix
-from .exceptions import ArgumentError, DimensionError, TimebaseError
-from .pencil.riccati import RiccatiError, generalized_care, generalized_dare
-from .system import DescriptorStateSpace, _as_descriptor  # moves with issue 12
+from .exceptions import ArgumentError, DimensionError, RiccatiError, TimebaseError
+from .pencil.riccati import generalized_care, generalized_dare
+from .system import DescriptorStateSpace
 
 __all__ = ["lqr", "dlqr", "lqe", "dlqe", "lqg", "care", "dare"]
 
@@ -104,7 +105,7 @@ def _regulator_data(args, N, E, what, discrete):
         raise TypeError(f"{what} needs a system or the matrices A and B")
     forms = f"{what}(sys, Q, R[, N]) or {what}(A, B, Q, R[, N], E=...)"
     if _is_system(args[0]):
-        sys = _as_descriptor(args[0], what)
+        sys = as_descriptor(args[0], what)
         if E is not None:
             raise ArgumentError(f"{what}: E is taken from the system; do not pass E=")
         _check_timebase(sys, what, discrete)
@@ -130,7 +131,7 @@ def _estimator_data(args, NN, E, what, discrete):
         raise TypeError(f"{what} needs a system or the matrices A, G and C")
     forms = f"{what}(sys, QN, RN[, NN]) or {what}(A, G, C, QN, RN[, NN], E=...)"
     if _is_system(args[0]):
-        sys = _as_descriptor(args[0], what)
+        sys = as_descriptor(args[0], what)
         if E is not None:
             raise ArgumentError(f"{what}: E is taken from the system; do not pass E=")
         _check_timebase(sys, what, discrete)
@@ -288,7 +289,7 @@ def lqr(*args, N=None, E=None, method=None, atol=None, rtol=None):
     (array([-1.5+0.j]), array([[6., 0.],
            [0., 0.]]))
     """
-    if args and _is_system(args[0]) and _discrete(_as_descriptor(args[0], "lqr")):
+    if args and _is_system(args[0]) and _discrete(as_descriptor(args[0], "lqr")):
         return dlqr(*args, N=N, E=E, method=method, atol=atol, rtol=rtol)
     A, B, E, Q, R, N = _regulator_data(args, N, E, "lqr", False)
     sol = generalized_care(A, E, B, Q, R, N, atol=atol, rtol=rtol, method=method)
@@ -326,6 +327,13 @@ def dlqr(*args, N=None, E=None, method=None, atol=None, rtol=None):
     ------
     RiccatiError, TimebaseError, DimensionError, NonFiniteError, ArgumentError
         As for :func:`lqr`; TimebaseError for a continuous-time system.
+
+    References
+    ----------
+    D. J. Bender and A. J. Laub, "The linear-quadratic optimal regulator for descriptor
+    systems", IEEE Trans. Automat. Control 32 (1987) 672-688.
+    D. J. Bender and A. J. Laub, "The linear-quadratic optimal regulator for descriptor
+    systems: discrete-time case", Automatica 23 (1987) 71-85.
 
     Examples
     --------
@@ -403,6 +411,13 @@ def lqe(*args, NN=None, E=None, method=None, atol=None, rtol=None):
         ``"no_stabilizing_solution"``, ``"reduced_R_not_positive_definite"``,
         ``"inaccurate"``.
 
+    References
+    ----------
+    D. J. Cobb, "Descriptor variable systems and optimal state regulation", IEEE Trans.
+    Automat. Control 28 (1983) 601-611 (the regulator whose dual this is).
+    R. Nikoukhah, A. S. Willsky and B. C. Levy, "Kalman filtering and Riccati equations for
+    descriptor systems", IEEE Trans. Automat. Control 37 (1992) 1325-1342.
+
     Examples
     --------
     >>> import numpy as np
@@ -413,7 +428,7 @@ def lqe(*args, NN=None, E=None, method=None, atol=None, rtol=None):
     >>> bool(E[0].real < 0), L.shape
     (True, (2, 1))
     """
-    if args and _is_system(args[0]) and _discrete(_as_descriptor(args[0], "lqe")):
+    if args and _is_system(args[0]) and _discrete(as_descriptor(args[0], "lqe")):
         return dlqe(*args, NN=NN, E=E, method=method, atol=atol, rtol=rtol)
     data = _estimator_data(args, NN, E, "lqe", False)
     return _estimate(generalized_care, "lqe", *data, method, atol, rtol)
@@ -430,7 +445,40 @@ def dlqe(*args, NN=None, E=None, method=None, atol=None, rtol=None):
     problem, as ``control.dlqe`` for ``E = I`` (``L = (A P C' + G NN)(C P C' + RN)^{-1}``,
     ``P`` the a priori error covariance).
 
-    Parameters and results are those of :func:`lqe` for a discrete-time system.
+    Parameters
+    ----------
+    sys : DescriptorStateSpace or control.StateSpace
+        The discrete-time plant.
+    A, G, C : array_like
+        Alternatively the matrices, with ``E`` as a keyword (default identity).
+    QN, RN : array_like
+        Process and measurement noise covariances; ``RN`` positive definite.
+    NN : array_like, optional
+        Cross covariance (default 0).
+    method, atol, rtol
+        As for :func:`lqr`.
+
+    Returns
+    -------
+    L : (n, p) ndarray
+        The estimator gain.
+    P : (n, n) ndarray
+        The dual Riccati solution (see :func:`lqe`).
+    E : ndarray
+        The finite poles of the error dynamics ``(E, A - L C)``, inside the unit circle.
+
+    Raises
+    ------
+    RiccatiError
+        The reasons of :func:`lqe`.
+    DimensionError, NonFiniteError, ArgumentError, TimebaseError
+
+    References
+    ----------
+    D. J. Cobb, "Descriptor variable systems and optimal state regulation", IEEE Trans.
+    Automat. Control 28 (1983) 601-611 (the regulator whose dual this is).
+    R. Nikoukhah, A. S. Willsky and B. C. Levy, "Kalman filtering and Riccati equations for
+    descriptor systems", IEEE Trans. Automat. Control 37 (1992) 1325-1342.
 
     Examples
     --------
@@ -493,6 +541,13 @@ def lqg(sys, Q, R, QN, RN, *, N=None, NN=None, method=None, atol=None, rtol=None
     RiccatiError
         From :func:`lqr` or :func:`lqe`.
 
+    References
+    ----------
+    D. J. Cobb, "Descriptor variable systems and optimal state regulation", IEEE Trans.
+    Automat. Control 28 (1983) 601-611.
+    R. Nikoukhah, A. S. Willsky and B. C. Levy, "Kalman filtering and Riccati equations for
+    descriptor systems", IEEE Trans. Automat. Control 37 (1992) 1325-1342.
+
     Examples
     --------
     >>> import numpy as np
@@ -504,7 +559,7 @@ def lqg(sys, Q, R, QN, RN, *, N=None, NN=None, method=None, atol=None, rtol=None
     >>> bool(np.all(cl.poles().real < 0)), cl.poles().size
     (True, 2)
     """
-    sys = _as_descriptor(sys, "lqg")
+    sys = as_descriptor(sys, "lqg")
     discrete = _discrete(sys)
     A, B, C, D, E = (np.asarray(M, dtype=float) for M in sys._data())
     if C.shape[0] == 0:
@@ -581,6 +636,13 @@ def care(A, B, Q, R=None, S=None, E=None, *, stabilizing=True, method=None, atol
         No stabilizing solution (see :func:`lqr` for the reasons); ArgumentError for
         ``stabilizing=False``.
 
+    References
+    ----------
+    W. F. Arnold and A. J. Laub, "Generalized eigenproblem algorithms and software for
+    algebraic Riccati equations", Proc. IEEE 72 (1984) 1746-1754 (SLICOT SG02AD).
+    D. J. Bender and A. J. Laub, IEEE Trans. Automat. Control 32 (1987) 672-688 (the
+    reduction for singular ``E``).
+
     Examples
     --------
     >>> import numpy as np
@@ -605,7 +667,42 @@ def dare(A, B, Q, R, S=None, E=None, *, stabilizing=True, method=None, atol=None
 
     ``G = (R + B^T X B)^{-1}(B^T X A + S^T)``, ``L`` the eigenvalues of ``(E, A - B G)``;
     a singular ``E`` is handled by the reduction of :mod:`descriptor.pencil.riccati`.
-    Arguments and results as for :func:`care`.
+
+    Parameters
+    ----------
+    A, B, Q, R : array_like
+        ``n x n``, ``n x m``, ``n x n`` (``Q`` symmetric), ``m x m`` (symmetric positive
+        definite).
+    S : array_like, optional
+        ``n x m`` cross term (default 0).
+    E : array_like, optional
+        ``n x n``, possibly singular (default identity).
+    stabilizing : bool, optional
+        Only True (the stabilizing solution) is supported.
+    method, atol, rtol
+        As for :func:`lqr`.
+
+    Returns
+    -------
+    X : (n, n) ndarray
+        The solution (for singular ``E`` as in :func:`care`).
+    L : ndarray
+        The closed-loop finite eigenvalues, inside the unit circle.
+    G : (m, n) ndarray
+        The gain.
+
+    Raises
+    ------
+    RiccatiError
+        No stabilizing solution (see :func:`lqr` for the reasons); ArgumentError for
+        ``stabilizing=False``.
+
+    References
+    ----------
+    W. F. Arnold and A. J. Laub, "Generalized eigenproblem algorithms and software for
+    algebraic Riccati equations", Proc. IEEE 72 (1984) 1746-1754 (SLICOT SG02AD).
+    D. J. Bender and A. J. Laub, IEEE Trans. Automat. Control 32 (1987) 672-688 (the
+    reduction for singular ``E``).
 
     Examples
     --------

@@ -42,9 +42,9 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
-from ..analysis import _separate_uncontrollable  # moves with issue 12
 from ..exceptions import ArgumentError, InfeasiblePlacementError
 from ..pencil import finite_infinite_split
+from ..pencil.controllability import separate_uncontrollable
 from ..tolerance import numerical_rank, svd
 from ._completion import AlgebraicPart
 from ._schur import SchurBreakdown, schur_place
@@ -190,7 +190,7 @@ def stabilizing_gain(A, E, B, sdeg, tol, *, discrete=False, poles=None):
     K = K0
     if moved.size:
         B2 = (Qs.T @ Bf)[k:]
-        unc = _separate_uncontrollable(SS[k:, k:], TT[k:, k:], B2, tol).uncontrollable
+        unc = separate_uncontrollable(SS[k:, k:], TT[k:, k:], B2, tol).uncontrollable
         if unc.size:
             raise InfeasiblePlacementError(
                 "the system is not stabilizable by state feedback: the uncontrollable "

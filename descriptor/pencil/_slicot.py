@@ -6,11 +6,13 @@ these wrappers pass correctly sized placeholders and map every failure to
 :class:`descriptor.exceptions.SlycotError`.
 """
 
+import warnings
+
 import numpy as np
 
 from ..exceptions import SlycotError
 
-__all__ = ["ag08bd", "tg01ad"]
+__all__ = ["ag08bd", "tg01ad", "sb02md", "sg02ad"]
 
 
 def _slycot():
@@ -145,3 +147,63 @@ def tg01ad(A, E, B, C, thresh=0.0):
         np.array(lscale[:l], dtype=float),
         np.array(rscale[:n], dtype=float),
     )
+
+
+def _strict(routine, call, what):
+    """Run ``call()``; a slycot exception or result warning becomes a SlycotError."""
+    from slycot.exceptions import SlycotResultWarning
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", category=SlycotResultWarning)
+        try:
+            return call()
+        except Exception as exc:
+            raise SlycotError(f"SLICOT {routine} failed on {what}: {exc}") from None
+
+
+def sb02md(A, B, Q, R):
+    """Stabilizing solution ``X`` of ``A'X + XA - XBR^{-1}B'X + Q = 0`` by SLICOT SB02MT +
+    SB02MD (Hamiltonian Schur method, python-control's path for ``lqr(A, B, Q, R)``)."""
+    slycot = _slycot()
+    n, m = B.shape
+    what = f"a CARE of order {n} with {m} inputs"
+
+    def call():
+        G = slycot.sb02mt(n, m, B.copy(), R.copy())[-1]
+        return slycot.sb02md(n, A.copy(), G, Q.copy(), "C", sort="S")[0]
+
+    return np.asarray(_strict("SB02MD", call, what), dtype=float)
+
+
+def sg02ad(A, E, B, Q, R, N, *, discrete):
+    """Stabilizing solution ``X`` of the generalized continuous (``discrete=False``)
+    or discrete Riccati equation with cross term ``N`` and nonsingular ``E`` by SLICOT
+    SG02AD (generalized Schur method on the extended pencil)."""
+    slycot = _slycot()
+    n, m = B.shape
+    zero_N = not np.any(N)
+    what = f"a {'discrete' if discrete else 'continuous'} Riccati equation of order {n}"
+
+    def call():
+        out = slycot.sg02ad(
+            "D" if discrete else "C",
+            "B",
+            "N",
+            "U",
+            "Z" if zero_N else "N",
+            "N",
+            "S",
+            "R",
+            n,
+            m,
+            0,
+            A.copy(),
+            E.copy(),
+            B.copy(),
+            Q.copy(),
+            R.copy(),
+            N.copy(),
+        )
+        return out[1]
+
+    return np.asarray(_strict("SG02AD", call, what), dtype=float)

@@ -90,14 +90,15 @@ import numpy as np
 import scipy.linalg as sla
 
 from .._validation import as_matrix
-from ..analysis import _separate_uncontrollable  # moves with issue 12
 from ..exceptions import (
     ArgumentError,
-    DescriptorError,
     DimensionError,
     IllConditionedWarning,
+    RiccatiError,
 )
 from ..tolerance import default_rtol, numerical_rank, rank_tolerance, svd, svd_values
+from . import _slicot
+from .controllability import separate_uncontrollable
 from .structure import sort_eigenvalues
 
 __all__ = ["RiccatiError", "RiccatiSolution", "generalized_care", "generalized_dare"]
@@ -111,31 +112,6 @@ _METHODS = (None, "slycot", "scipy")
 WARN_RESIDUAL = 1e-10
 #: Relative residual above which the result is rejected (it solves no nearby problem).
 MAX_RESIDUAL = 1e-4
-
-
-class RiccatiError(DescriptorError, np.linalg.LinAlgError):
-    """An optimal control or estimation problem without a (stabilizing) solution.
-
-    ``numpy.linalg.LinAlgError`` (and so ``ValueError``) too.
-
-    Attributes
-    ----------
-    reason : str
-        ``"R_not_positive_definite"``, ``"not_impulse_controllable"``,
-        ``"not_stabilizable"``, ``"reduced_R_not_positive_definite"`` (the cost does not
-        weigh the variables that the algebraic equations turn into inputs),
-        ``"no_stabilizing_solution"`` or ``"inaccurate"``; for the estimation problems the
-        duals ``"RN_not_positive_definite"``, ``"not_impulse_observable"``,
-        ``"not_detectable"``.
-    uncontrollable : numpy.ndarray
-        The unstable uncontrollable (or, for estimation, unobservable) finite modes, for
-        ``reason="not_stabilizable"`` / ``"not_detectable"``.
-    """
-
-    def __init__(self, message, *, reason="", uncontrollable=()):
-        super().__init__(message)
-        self.reason = reason
-        self.uncontrollable = np.asarray(uncontrollable, dtype=complex)
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -244,38 +220,9 @@ def _validate(A, E, B, Q, R, N):
 
 
 def _slycot_solve(discrete, A, E, B, Q, R, N, identity_E, zero_N):
-    import slycot
-    from slycot.exceptions import SlycotResultWarning
-
-    n, m = B.shape
-    with warnings.catch_warnings():
-        warnings.simplefilter("error", category=SlycotResultWarning)
-        if not discrete and identity_E and zero_N:
-            # python-control's path for lqr(A, B, Q, R): SB02MT + SB02MD (Hamiltonian Schur)
-            G = slycot.sb02mt(n, m, B, R)[-1]
-            X = slycot.sb02md(n, A.copy(), G, Q.copy(), "C", sort="S")[0]
-        else:
-            out = slycot.sg02ad(
-                "D" if discrete else "C",
-                "B",
-                "N",
-                "U",
-                "Z" if zero_N else "N",
-                "N",
-                "S",
-                "R",
-                n,
-                m,
-                0,
-                A.copy(),
-                E.copy(),
-                B.copy(),
-                Q.copy(),
-                R.copy(),
-                N.copy(),
-            )
-            X = out[1]
-    return np.asarray(X, dtype=float)
+    if not discrete and identity_E and zero_N:
+        return _slicot.sb02md(A, B, Q, R)
+    return _slicot.sg02ad(A, E, B, Q, R, N, discrete=discrete)
 
 
 def _scipy_solve(discrete, A, E, B, Q, R, N, identity_E, zero_N):
@@ -477,7 +424,7 @@ def _no_solution(discrete, Ar, Er, Br, tol, detail, *, inaccurate=None, tried=""
     """The RiccatiError for a failed solve: not stabilizable, an inaccurate solution, or no
     stabilizing solution."""
     tol_r = max(tol, rank_tolerance(Ar, Er, Br))
-    modes = _separate_uncontrollable(Ar, Er, Br, tol_r, "lqr").uncontrollable
+    modes = separate_uncontrollable(Ar, Er, Br, tol_r, "lqr").uncontrollable
     bad = modes[_unstable(modes, discrete)]
     region = "|z| >= 1" if discrete else "Re s >= 0"
     if bad.size:

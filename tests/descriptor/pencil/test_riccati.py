@@ -18,8 +18,8 @@ from _lqr_cases import Case, closed_loop_cost, even_pencil_solution, index1_refe
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from descriptor.exceptions import ArgumentError, DimensionError, NonFiniteError
-from descriptor.pencil.riccati import RiccatiError, generalized_care, generalized_dare
+from descriptor.exceptions import ArgumentError, DimensionError, NonFiniteError, RiccatiError
+from descriptor.pencil.riccati import generalized_care, generalized_dare
 
 METHODS = ("slycot", "scipy")
 
