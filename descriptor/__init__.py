@@ -66,3 +66,11 @@ __all__ = [
     "list_examples",
     "load_example",
 ]
+
+# minimal realizations, additive decompositions, discretization (issue 13)
+from .discretization import *  # noqa: E402, F403
+from .discretization import __all__ as _discretization_all  # noqa: E402
+from .realization import *  # noqa: E402, F403
+from .realization import __all__ as _realization_all  # noqa: E402
+
+__all__ += [*_realization_all, *_discretization_all]

@@ -890,6 +890,42 @@ class DescriptorStateSpace(LTI):
 
         return to_tf(self, atol=atol, rtol=rtol)
 
+    def minreal(self, tol=None):
+        """Minimal realization (see :func:`descriptor.minimal_realization`).
+
+        Called by ``control.minimal_realization(sys, tol)``; ``tol`` is a relative tolerance.
+        """
+        from .realization import minimal_realization
+
+        return minimal_realization(self, tol)
+
+    def sample(
+        self,
+        Ts,
+        method="zoh",
+        alpha=None,
+        prewarp_frequency=None,
+        name=None,
+        copy_names=True,
+        **kwargs,
+    ):
+        """Discretize with sampling time ``Ts`` (see :func:`descriptor.sample_system`).
+
+        Called by ``control.sample_system(sys, Ts, ...)`` (python-control's signature).
+        """
+        from .discretization import sample_system
+
+        return sample_system(
+            self,
+            Ts,
+            method,
+            alpha=alpha,
+            prewarp_frequency=prewarp_frequency,
+            name=name,
+            copy_names=copy_names,
+            **kwargs,
+        )
+
 
 _PANEL = 32  # rows per panel of the blocked back substitution
 
