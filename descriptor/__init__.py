@@ -68,9 +68,11 @@ __all__ = [
 ]
 
 # minimal realizations, additive decompositions, discretization (issue 13)
+from .decomposition import *  # noqa: E402, F403
+from .decomposition import __all__ as _decomposition_all  # noqa: E402
 from .discretization import *  # noqa: E402, F403
 from .discretization import __all__ as _discretization_all  # noqa: E402
 from .realization import *  # noqa: E402, F403
 from .realization import __all__ as _realization_all  # noqa: E402
 
-__all__ += [*_realization_all, *_discretization_all]
+__all__ += [*_realization_all, *_decomposition_all, *_discretization_all]
