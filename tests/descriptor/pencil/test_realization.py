@@ -1,0 +1,169 @@
+"""Kernels of descriptor.pencil.realization and descriptor.pencil.decomposition.
+
+References: the SLICOT documentation example of TG01HD (controllability staircase, NCONT = 3,
+NIUCON = 1, staircase row dimensions (2, 1)); constructed pencils of known structure
+(controllable / uncontrollable blocks hidden by random orthogonal transformations); the
+generalized Sylvester equation checked by its residual.
+"""
+
+import numpy as np
+import pytest
+
+from descriptor.pencil.decomposition import block_diagonalize, ordered_finite_schur
+from descriptor.pencil.realization import (
+    RankDecision,
+    controllable_part,
+    irreducible_reduction,
+    observable_part,
+    remove_nondynamic_modes,
+    transfer_values,
+)
+from descriptor.tolerance import rank_tolerance
+
+# SLICOT TG01HD documentation example (doc/TG01HD.html, SLICOT-Reference), JOBCON = 'C'
+TG01HD_A = np.array(
+    [
+        [2, 0, 2, 0, -1, 3, 1],
+        [0, 1, 0, 0, 1, 0, 0],
+        [0, 0, 0, 1, 0, 0, 1],
+        [0, 0, 2, 0, -1, 3, 1],
+        [0, 0, 0, 1, 0, 0, 1],
+        [0, 1, 0, 0, 1, 0, 0],
+        [0, 0, 0, 1, 0, 0, 1],
+    ],
+    float,
+)
+TG01HD_E = np.array(
+    [
+        [0, 0, 1, 0, 0, 0, 0],
+        [0, 0, 0, 0, 0, 1, 0],
+        [0, 0, 0, 0, 0, 0, 1],
+        [0, 0, 0, 0, 0, 0, 1],
+        [0, 0, 0, 1, 0, 0, 0],
+        [0, 0, 1, 0, -1, 0, 0],
+        [1, 3, 0, 2, 0, 0, 0],
+    ],
+    float,
+)
+TG01HD_B = np.array([[2, 1, 0], [0, 0, 0], [0, 0, 0], [0, 0, 0], [0, 0, 0], [0, 0, 0], [1, 2, 3]], float)
+TG01HD_C = np.array([[1, 0, 0, 1, 0, 0, 1], [0, -1, 1, 0, -1, 1, 0]], float)
+
+
+def _g(A, E, B, C, D, pts):
+    return transfer_values(A, E, B, C, D, pts)[0]
+
+
+PTS = np.array([0.3 + 1.1j, -0.7 + 0.4j, 1.9j])
+
+
+def test_tg01hd_example_controllable_part():
+    A, E, B, C = TG01HD_A, TG01HD_E, TG01HD_B, TG01HD_C
+    tol = rank_tolerance(A, E, B)
+    A1, E1, B1, C1, dec1 = controllable_part(A, E, B, C, tol)
+    A2, E2, B2, C2, dec2 = controllable_part(A1, E1, B1, C1, tol, infinite=True)
+    assert A2.shape == (3, 3)  # NCONT = 3
+    assert A1.shape[0] - A2.shape[0] == 1  # NIUCON = 1
+    assert [d.rank for d in dec2 if d.rank] == [2, 1]  # RTAU = (2, 1)
+    D = np.zeros((2, 3))
+    np.testing.assert_allclose(_g(A2, E2, B2, C2, D, PTS), _g(A, E, B, C, D, PTS), atol=1e-12)
+
+
+def _hidden_controllable(rng, nc, nu, m, p):
+    """(A, E, B, C) with a controllable part of order nc and an uncontrollable one of
+    order nu (B = 0 there, no coupling into it), hidden by orthogonal Q, Z."""
+    n = nc + nu
+    A = rng.standard_normal((n, n))
+    E = np.eye(n) + 0.3 * np.triu(rng.standard_normal((n, n)), 1)
+    A[nc:, :nc] = 0.0
+    E[nc:, :nc] = 0.0
+    B = np.vstack([rng.standard_normal((nc, m)), np.zeros((nu, m))])
+    C = rng.standard_normal((p, n))
+    Q = np.linalg.qr(rng.standard_normal((n, n)))[0]
+    Z = np.linalg.qr(rng.standard_normal((n, n)))[0]
+    return Q @ A @ Z, Q @ E @ Z, Q @ B, C @ Z
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_hidden_uncontrollable_part_is_found(seed):
+    rng = np.random.default_rng(seed)
+    A, E, B, C = _hidden_controllable(rng, 5, 3, 2, 2)
+    tol = rank_tolerance(A, E, B)
+    A1, E1, B1, C1, dec = controllable_part(A, E, B, C, tol)
+    assert A1.shape == (5, 5)
+    assert all(isinstance(d, RankDecision) for d in dec)
+    assert dec[-1].rank == 0 and dec[-1].largest_dropped < 1e-12
+    D = np.zeros((2, 2))
+    np.testing.assert_allclose(_g(A1, E1, B1, C1, D, PTS), _g(A, E, B, C, D, PTS), atol=1e-10)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_observable_part_is_the_dual(seed):
+    rng = np.random.default_rng(10 + seed)
+    A, E, B, C = _hidden_controllable(rng, 4, 2, 2, 3)
+    tol = rank_tolerance(A, E, B, C)
+    # the dual system (A', E', C', B') has the hidden uncontrollable part unobservable
+    Ac, Ec, Bc, Cc, _ = controllable_part(A, E, B, C, tol)
+    A1, E1, B1, C1, _ = observable_part(A.T, E.T, C.T, B.T, tol)
+    assert A1.shape == (4, 4)
+    np.testing.assert_allclose(A1, Ac.T)
+    np.testing.assert_allclose(B1, Cc.T)
+
+
+def test_irreducible_reduction_removes_an_unobservable_infinite_chain():
+    # G(s) = 1/(s+1) plus an infinite chain of length 2 that the output does not see
+    A = np.diag([-1.0, 1.0, 1.0])
+    E = np.zeros((3, 3))
+    E[0, 0] = 1.0
+    E[1, 2] = 1.0
+    B = np.array([[1.0], [0.0], [1.0]])
+    C = np.array([[1.0, 0.0, 0.0]])
+    (A1, E1, B1, C1), removed, _ = irreducible_reduction(A, E, B, C, 1e-12)
+    assert A1.shape == (1, 1)
+    assert dict(removed)["infinite observability"] == 2
+    np.testing.assert_allclose(E1[0, 0] / A1[0, 0], -1.0)
+
+
+def test_remove_nondynamic_modes_residualizes_into_D():
+    # x1' = -x1 + x2, 0 = -x2 + u, y = x1 + 2 x2: G = 1/(s+1) + 2
+    A = np.array([[-1.0, 1.0], [0.0, -1.0]])
+    E = np.diag([1.0, 0.0])
+    B = np.array([[0.0], [1.0]])
+    C = np.array([[1.0, 2.0]])
+    D = np.zeros((1, 1))
+    (A1, E1, B1, C1, D1), dec, cond = remove_nondynamic_modes(A, E, B, C, D, 1e-12)
+    assert A1.shape == (1, 1) and cond >= 1.0
+    np.testing.assert_allclose(D1, [[2.0]])
+    np.testing.assert_allclose(_g(A1, E1, B1, C1, D1, PTS), _g(A, E, B, C, D, PTS), atol=1e-14)
+    assert [d.rank for d in dec] == [1, 1]
+
+
+def test_rank_decision_margins():
+    d = RankDecision("s", 0, 1e-12, 1, 2, 5e-10, 1e-16)
+    assert d.fragile_kept and not d.fragile_dropped and d.gap == pytest.approx(5e6)
+    d = RankDecision("s", 0, 1e-12, 1, 2, 1.0, 5e-13)
+    assert d.fragile_dropped and not d.fragile_kept
+    assert "dropped sigma" in d.describe()
+    assert not RankDecision("s", 0, 1e-12, 1, 2, 1.0, 1e-16).fragile
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_block_diagonalize_residual(seed):
+    rng = np.random.default_rng(seed)
+    n1, n2 = 4, 3
+    A11 = rng.standard_normal((n1, n1)) - 3 * np.eye(n1)
+    A22 = rng.standard_normal((n2, n2)) + 3 * np.eye(n2)
+    E11, E22 = np.eye(n1), np.eye(n2)
+    E22[0, 0] = 0.0  # an infinite eigenvalue in the second block
+    A12, E12 = rng.standard_normal((n1, n2)), rng.standard_normal((n1, n2))
+    L, R, dif, res = block_diagonalize(A11, E11, A22, E22, A12, E12)
+    np.testing.assert_allclose(A11 @ R - L @ A22, -A12, atol=1e-12)
+    np.testing.assert_allclose(E11 @ R - L @ E22, -E12, atol=1e-12)
+    assert dif > 0 and res < 1e-14
+
+
+def test_ordered_finite_schur_selects():
+    A = np.diag([1.0, -2.0, 3.0, -4.0])
+    AA, EE, Q, Z, k = ordered_finite_schur(A, np.eye(4), lambda lam: lam.real < 0)
+    assert k == 2
+    np.testing.assert_allclose(np.sort(np.diag(AA)[:2] / np.diag(EE)[:2]), [-4.0, -2.0])
+    np.testing.assert_allclose(Q @ AA @ Z.T, A, atol=1e-14)

@@ -1,0 +1,327 @@
+"""Minimal and irreducible realizations (descriptor.minimal_realization, ...).
+
+References, each named at its test:
+
+* SLICOT documentation example of TG01JD (doc/TG01JD.html, SLICOT-Reference): order 9 -> 7,
+  eliminated eigenvalues per phase (0, 0, 2, 0);
+* constructed systems of known minimal order: a minimal part (finite modes with E = I and
+  nilpotent chains realizing s^(k-1)) padded with uncontrollable finite modes, unobservable
+  infinite chains and non-dynamic modes, hidden by random orthogonal transformations;
+* exact transfer matrices by sympy (``_references.exact_tf``) for small integer systems;
+* python-control's ``minimal_realization`` (SLICOT TB01PD) on E = I systems.
+"""
+
+import warnings
+
+import control as ct
+import numpy as np
+import pytest
+import sympy as sp
+from _references import S, exact_tf, orthogonal
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import descriptor as ds
+from descriptor.exceptions import ArgumentError, IllConditionedWarning, SingularPencilError
+
+s = ct.tf("s")
+PTS = np.array([0.37 + 1.3j, -0.8 + 0.45j, 2.1j, 0.05 - 0.9j])
+
+
+def close(G1, G2, pts=PTS, rtol=1e-9):
+    a, b = G1(pts, squeeze=False), G2(pts, squeeze=False)
+    return bool(np.max(np.abs(a - b)) <= rtol * max(1.0, np.max(np.abs(b))))
+
+
+# ------------------------------------------------------------------ constructed systems
+def padded_system(rng, nf, chains, n_unc, n_unobs_chain, n_nd, m, p, *, scales=(1, 1, 1)):
+    """A system of known minimal order ``nf + sum(chains)``, padded and hidden.
+
+    Minimal part: finite modes (E = I, random A, B, C), and one nilpotent chain of size k
+    per entry of ``chains`` (E = shift, A = I, driven at its last state, seen at its
+    first: it realizes c b^T s^(k-1)); at most min(m, p) chains, with independent b's and
+    c's.  Padding: ``n_unc`` uncontrollable finite modes (B = 0, not driven by anything),
+    an unobservable infinite chain of length ``n_unobs_chain`` (C = 0, influencing
+    nothing), ``n_nd`` non-dynamic modes (E = 0, driven by the others, influencing only
+    the output).  Hidden by random orthogonal Q, Z; then time, inputs and outputs scaled
+    by ``scales = (t, b, c)``.
+    """
+    assert len(chains) <= min(m, p)
+    blocks_A, blocks_E = [], []
+    nmin = nf + sum(chains)
+    # minimal part
+    Af = rng.standard_normal((nf, nf)) - 0.5 * np.eye(nf)
+    blocks_A.append(Af)
+    blocks_E.append(np.eye(nf))
+    for k in chains:
+        blocks_A.append(np.eye(k))
+        blocks_E.append(np.eye(k, k, 1))
+    Bmin = np.zeros((nmin, m))
+    Cmin = np.zeros((p, nmin))
+    Bmin[:nf] = rng.standard_normal((nf, m))
+    Cmin[:, :nf] = rng.standard_normal((p, nf))
+    bs = orthogonal(rng, m)[: len(chains)] if chains else np.zeros((0, m))
+    cs = orthogonal(rng, p)[:, : len(chains)] if chains else np.zeros((p, 0))
+    off = nf
+    for i, k in enumerate(chains):
+        Bmin[off + k - 1] = bs[i]
+        Cmin[:, off] = cs[:, i]
+        Cmin[:, off : off + k] += 0.3 * rng.standard_normal((p, k))
+        off += k
+    # padding
+    sizes = [nmin, n_unc, n_unobs_chain, n_nd]
+    n = sum(sizes)
+    A = np.zeros((n, n))
+    E = np.zeros((n, n))
+    B = np.zeros((n, m))
+    C = np.zeros((p, n))
+    i0, i1, i2, i3 = np.cumsum([0] + sizes[:-1])
+    mn, un, oc, nd = (slice(a, a + b) for a, b in zip((i0, i1, i2, i3), sizes, strict=True))
+    import scipy.linalg as sla
+
+    A[mn, mn] = sla.block_diag(*blocks_A) if blocks_A else np.zeros((0, 0))
+    E[mn, mn] = sla.block_diag(*blocks_E) if blocks_E else np.zeros((0, 0))
+    B[mn], C[:, mn] = Bmin, Cmin
+    # uncontrollable finite modes: influence the minimal part and the output
+    A[un, un] = rng.standard_normal((n_unc, n_unc)) - 2 * np.eye(n_unc)
+    E[un, un] = np.eye(n_unc)
+    A[mn, un] = rng.standard_normal((nmin, n_unc))
+    C[:, un] = rng.standard_normal((p, n_unc))
+    # unobservable infinite chain: driven by the input and by the minimal part
+    A[oc, oc] = np.eye(n_unobs_chain)
+    E[oc, oc] = np.eye(n_unobs_chain, n_unobs_chain, 1)
+    A[oc, mn] = rng.standard_normal((n_unobs_chain, nmin))
+    B[oc] = rng.standard_normal((n_unobs_chain, m))
+    # non-dynamic modes: driven by the minimal part and the input, seen only by the output
+    A[nd, nd] = np.eye(n_nd) + 0.2 * rng.standard_normal((n_nd, n_nd))
+    A[nd, mn] = rng.standard_normal((n_nd, nmin))
+    B[nd] = rng.standard_normal((n_nd, m))
+    C[:, nd] = rng.standard_normal((p, n_nd))
+    D = rng.standard_normal((p, m))
+    Q, Z = orthogonal(rng, n), orthogonal(rng, n)
+    t, b, c = scales
+    return ds.dss(Q @ A @ Z, Q @ B * b, C @ Z * c, D * b * c, Q @ E @ Z / t), nmin
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_padded_systems_come_back_at_the_minimal_order(seed):
+    rng = np.random.default_rng(seed)
+    G, nmin = padded_system(rng, 4, [3, 2], 3, 2, 2, 2, 2)
+    Gm, rep = ds.minimal_realization(G, report=True)
+    assert Gm.nstates == nmin == 9
+    assert rep.order_in == G.nstates and rep.order == nmin
+    assert sum(k for _, k in rep.removed) == G.nstates - nmin
+    assert close(Gm, G)
+
+
+def test_irreducible_keeps_nondynamic_modes():
+    rng = np.random.default_rng(3)
+    G, nmin = padded_system(rng, 3, [2], 0, 0, 0, 1, 1)
+    # add a controllable and observable non-dynamic mode: G + 5 realized by E = 0
+    H = ds.append(G, ds.dss([[-1.0]], [[1.0]], [[5.0]], 0, [[0.0]]))
+    H = H[[0], [0]] + H[[1], [1]]  # parallel connection, one input
+    Hi = ds.irreducible_realization(H)
+    Hm = ds.minimal_realization(H)
+    assert Hm.nstates == nmin
+    assert Hi.nstates >= nmin
+    assert close(Hi, H) and close(Hm, H)
+
+
+# ------------------------------------------------------------------ the issue's orders
+def test_order_of_s_is_two():
+    Gm = ds.minimal_realization(ds.dss(s))
+    assert Gm.nstates == 2 and close(Gm, ds.dss(s))
+
+
+def test_order_of_first_order_plus_derivative_is_three():
+    G = ds.dss(1 / (s + 1) + s)
+    # inflate: parallel with a zero system built from cancelling parts
+    H = G + ds.dss(s) - ds.dss(s)
+    Gm = ds.minimal_realization(H)
+    assert H.nstates > 3 and Gm.nstates == 3 and close(Gm, G)
+
+
+def test_static_gain_through_nondynamic_modes_goes_into_D():
+    A = -np.eye(3)
+    E = np.zeros((3, 3))
+    B = np.array([[1.0], [2.0], [0.0]])
+    C = np.array([[1.0, 1.0, 4.0]])
+    G = ds.dss(A, B, C, 0.5, E)  # G = 0.5 + 1 + 2 = 3.5
+    Gm = ds.minimal_realization(G)
+    assert Gm.nstates == 0
+    np.testing.assert_allclose(Gm.D, [[3.5]], rtol=1e-14)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_G_times_inverse_is_a_static_identity(seed):
+    rng = np.random.default_rng(seed)
+    G, _ = padded_system(rng, 3, [2], 1, 0, 1, 2, 2)
+    H = G * G.inv()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IllConditionedWarning)
+        Hm = ds.minimal_realization(H)
+    assert Hm.nstates == 0
+    np.testing.assert_allclose(Hm.D, np.eye(2), atol=1e-8)
+
+
+def test_SISO_improper_inverse_product():
+    G = ds.dss(1 / (s + 1) + s)
+    Hm = ds.minimal_realization(G * G.inv())
+    assert Hm.nstates == 0
+    np.testing.assert_allclose(Hm.D, [[1.0]], atol=1e-10)
+
+
+# ------------------------------------------------------------------ SLICOT TG01JD
+def tg01jd_example():
+    A = np.zeros((9, 9))
+    A[0, :2] = [-2, -3]
+    A[1, 0] = 1
+    A[2, 2:4] = [-2, -3]
+    A[3, 2] = 1
+    for i in range(4, 9):
+        A[i, i] = 1
+    E = np.zeros((9, 9))
+    for i in range(4):
+        E[i, i] = 1
+    E[5, 4] = E[7, 6] = E[8, 7] = 1
+    B = np.array(
+        [[1, 0], [0, 0], [0, 1], [0, 0], [-1, 0], [0, 0], [0, -1], [0, 0], [0, 0]], float
+    )
+    C = np.array([[1, 0, 1, -3, 0, 1, 0, 2, 0], [0, 1, 1, 3, 0, 1, 0, 0, 1]], float)
+    return A, E, B, C
+
+
+def test_slicot_tg01jd_example():
+    A, E, B, C = tg01jd_example()
+    G = ds.dss(A, B, C, 0, E)
+    Gi, rep = ds.irreducible_realization(G, report=True)
+    assert Gi.nstates == 7  # "Order of reduced system = 7"
+    assert [k for _, k in rep.removed] == [0, 0, 2, 0]  # phases 1-4
+    assert close(Gi, G)
+    assert ds.minimal_realization(G).nstates == 7
+
+
+# ------------------------------------------------------------------ exact (sympy) cases
+def test_exact_transfer_matrix_sympy():
+    # integer system: G(s) = s + 1/(s+2) padded with an uncontrollable mode at -1 and a
+    # non-dynamic unobservable mode
+    A = np.array([[1, 0, 0, 0, 0], [0, 1, 0, 0, 0], [0, 0, -2, 0, 1], [0, 0, 0, 1, 0], [0, 0, 0, 0, -1]], float)
+    E = np.diag([0.0, 0, 1, 0, 1])
+    E[0, 1] = 1
+    B = np.array([[0], [-1], [1], [2], [0]], float)
+    C = np.array([[1, 0, 1, 0, 3]], float)
+    exact = exact_tf(A, E, B, C, np.zeros((1, 1)))[0, 0]
+    assert sp.simplify(exact - (S + 1 / (S + 2))) == 0
+    Gm = ds.minimal_realization(ds.dss(A, B, C, 0, E))
+    assert Gm.nstates == 3
+    f = sp.lambdify(S, exact)
+    for z in PTS:
+        assert abs(complex(Gm(z)) - complex(f(z))) < 1e-12 * abs(f(z))
+
+
+# ------------------------------------------------------------------ python-control
+@pytest.mark.parametrize("seed", range(4))
+def test_same_order_as_python_control_on_state_space_systems(seed):
+    rng = np.random.default_rng(100 + seed)
+    n1, n2 = 5, 3
+    # controllable-observable part plus an uncontrollable part, hidden (E = I)
+    A = np.block(
+        [[rng.standard_normal((n1, n1)), rng.standard_normal((n1, n2))],
+         [np.zeros((n2, n1)), rng.standard_normal((n2, n2))]]
+    )
+    B = np.vstack([rng.standard_normal((n1, 2)), np.zeros((n2, 2))])
+    C = rng.standard_normal((2, n1 + n2))
+    Q = orthogonal(rng, n1 + n2)
+    P = ct.ss(Q @ A @ Q.T, Q @ B, C @ Q.T, 0)
+    ref = ct.minimal_realization(P, verbose=False)
+    Gm = ds.minimal_realization(ds.dss(P))
+    assert Gm.nstates == ref.nstates == n1
+    assert close(Gm, ds.dss(ref))
+
+
+def test_control_minimal_realization_calls_minreal(capsys):
+    G = ds.dss(1 / (s + 1) + s) + ds.dss(s) - ds.dss(s)
+    Gm = ct.minimal_realization(G, verbose=False)
+    assert isinstance(Gm, ds.DescriptorStateSpace) and Gm.nstates == 3
+    assert G.minreal().nstates == 3
+
+
+# ------------------------------------------------------------------ decisions and warnings
+def test_report_records_every_decision():
+    rng = np.random.default_rng(7)
+    G, nmin = padded_system(rng, 3, [2], 2, 1, 1, 2, 2)
+    Gm, rep = ds.minimal_realization(G, report=True)
+    assert rep.decisions and all(d.threshold == rep.threshold for d in rep.decisions)
+    assert all(d.smallest_kept > d.threshold >= d.largest_dropped for d in rep.decisions)
+    assert rep.mismatch <= 100
+    assert "->" in repr(rep) and "removed" in str(rep)
+
+
+def test_weak_coupling_warns_with_the_states_concerned():
+    # a mode reached through an input of size 1e-11: kept, within 1e3 of the threshold
+    A = np.diag([-1.0, -2.0])
+    B = np.array([[1.0], [1e-11]])
+    C = np.array([[1.0, 1.0]])
+    G = ds.dss(A, B, C, 0, np.eye(2))
+    with pytest.warns(IllConditionedWarning, match="states concerned"):
+        Gm, rep = ds.minimal_realization(G, report=True)
+    assert rep.fragile
+
+
+def test_verbose_prints(capsys):
+    ds.minimal_realization(ds.dss(s), verbose=True)
+    assert "order 2 -> 2" in capsys.readouterr().out
+
+
+# ------------------------------------------------------------------ bad input
+def test_singular_at_the_threshold_is_a_typed_error():
+    G = ds.dss(np.diag([1.0, 1e-8]), [[1.0], [1.0]], [[1.0, 1.0]], 0, np.diag([1.0, 1e-9]))
+    with pytest.raises(SingularPencilError, match="singular"):
+        ds.minimal_realization(G, atol=1e-3)
+
+
+def test_bad_tolerances():
+    G = ds.dss(s)
+    with pytest.raises(ArgumentError):
+        ds.minimal_realization(G, tol=-1)
+    with pytest.raises(ArgumentError):
+        ds.minimal_realization(G, tol=1e-9, rtol=1e-9)
+    with pytest.raises(ArgumentError):
+        ds.minimal_realization("not a system")
+
+
+def test_empty_and_discrete_systems():
+    G = ds.dss(np.zeros((0, 0)), np.zeros((0, 2)), np.zeros((1, 0)), [[1.0, 2.0]], np.zeros((0, 0)))
+    assert ds.minimal_realization(G).nstates == 0
+    Gd = ds.dss([[0.5, 0], [0, 0.2]], [[1.0], [0.0]], [[1.0, 1.0]], 0, np.eye(2), dt=0.1)
+    Gm = ds.minimal_realization(Gd)
+    assert Gm.nstates == 1 and Gm.dt == 0.1 and close(Gm, Gd)
+
+
+# ------------------------------------------------------------------ property test
+N_EXAMPLES = max(settings.default.max_examples // 5, 10)
+
+
+@settings(max_examples=N_EXAMPLES)
+@given(
+    seed=st.integers(0, 2**31 - 1),
+    nf=st.integers(0, 5),
+    chains=st.lists(st.integers(2, 3), max_size=2),
+    n_unc=st.integers(0, 3),
+    n_unobs=st.integers(0, 2),
+    n_nd=st.integers(0, 2),
+    exps=st.tuples(st.integers(-6, 6), st.integers(-6, 6), st.integers(-6, 6)),
+)
+def test_property_padded_hidden_scaled(seed, nf, chains, n_unc, n_unobs, n_nd, exps):
+    rng = np.random.default_rng(seed)
+    m = p = 2
+    scales = tuple(10.0**e for e in exps)
+    G, nmin = padded_system(rng, nf, chains, n_unc, n_unobs, n_nd, m, p, scales=scales)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IllConditionedWarning)
+        Gm = ds.minimal_realization(G)
+    assert Gm.nstates == nmin
+    t = scales[0]
+    pts = PTS * t  # points on the time scale of the system
+    a, b = Gm(pts, squeeze=False), G(pts, squeeze=False)
+    assert np.max(np.abs(a - b)) <= 1e-7 * max(np.max(np.abs(b)), 1e-300)
