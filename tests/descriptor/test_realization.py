@@ -184,9 +184,7 @@ def tg01jd_example():
     for i in range(4):
         E[i, i] = 1
     E[5, 4] = E[7, 6] = E[8, 7] = 1
-    B = np.array(
-        [[1, 0], [0, 0], [0, 1], [0, 0], [-1, 0], [0, 0], [0, -1], [0, 0], [0, 0]], float
-    )
+    B = np.array([[1, 0], [0, 0], [0, 1], [0, 0], [-1, 0], [0, 0], [0, -1], [0, 0], [0, 0]], float)
     C = np.array([[1, 0, 1, -3, 0, 1, 0, 2, 0], [0, 1, 1, 3, 0, 1, 0, 0, 1]], float)
     return A, E, B, C
 
@@ -205,7 +203,10 @@ def test_slicot_tg01jd_example():
 def test_exact_transfer_matrix_sympy():
     # integer system: G(s) = s + 1/(s+2) padded with an uncontrollable mode at -1 and a
     # non-dynamic unobservable mode
-    A = np.array([[1, 0, 0, 0, 0], [0, 1, 0, 0, 0], [0, 0, -2, 0, 1], [0, 0, 0, 1, 0], [0, 0, 0, 0, -1]], float)
+    A = np.array(
+        [[1, 0, 0, 0, 0], [0, 1, 0, 0, 0], [0, 0, -2, 0, 1], [0, 0, 0, 1, 0], [0, 0, 0, 0, -1]],
+        float,
+    )
     E = np.diag([0.0, 0, 1, 0, 1])
     E[0, 1] = 1
     B = np.array([[0], [-1], [1], [2], [0]], float)
@@ -226,8 +227,10 @@ def test_same_order_as_python_control_on_state_space_systems(seed):
     n1, n2 = 5, 3
     # controllable-observable part plus an uncontrollable part, hidden (E = I)
     A = np.block(
-        [[rng.standard_normal((n1, n1)), rng.standard_normal((n1, n2))],
-         [np.zeros((n2, n1)), rng.standard_normal((n2, n2))]]
+        [
+            [rng.standard_normal((n1, n1)), rng.standard_normal((n1, n2))],
+            [np.zeros((n2, n1)), rng.standard_normal((n2, n2))],
+        ]
     )
     B = np.vstack([rng.standard_normal((n1, 2)), np.zeros((n2, 2))])
     C = rng.standard_normal((2, n1 + n2))
