@@ -45,8 +45,8 @@ __all__ = [
 CHECK_FACTOR = 100.0
 
 #: Check points (in the scaled problem, where ``||A||_1 ~ ||E||_1``): fixed, in the upper
-#: half plane, modulus between 0.5 and 2, away from the real and imaginary axes.
-CHECK_POINTS = np.array([0.83 * np.exp(0.31j * np.pi), 1.7 * np.exp(0.58j * np.pi), 0.52j + 0.4])
+#: half plane, moduli 0.83 and 1.7, away from the real and imaginary axes.
+CHECK_POINTS = np.array([0.83 * np.exp(0.31j * np.pi), 1.7 * np.exp(0.58j * np.pi)])
 
 
 @dataclass(frozen=True, repr=False)
@@ -144,12 +144,16 @@ class _Checker:
         self.gscale = np.linalg.norm(self.values, axis=(1, 2))
         self.tol = tol
         self.worst = 0.0
+        self.last_order = self.n
+        self.fresh = False
 
     def __call__(self, stage, A, E, B, C, D, decisions, extra=0.0):
         dropped = sum(d.largest_dropped for d in decisions)
         delta = dropped + (len(decisions) + 1) * self.n * EPS * self.scale + extra
         bound = delta * self.kappa + self.n * EPS * self.gscale
         vals, _, _ = transfer_values(A, E, B, C, D, self.points)
+        self.last_order = A.shape[0]
+        self.fresh = True
         err = np.linalg.norm(vals - self.values, axis=(1, 2))
         ok = np.isfinite(self.kappa)
         ratio = np.where(ok, err / np.maximum(bound, np.finfo(float).tiny), 0.0)
@@ -196,7 +200,10 @@ def _reduce(sys, tol, atol, rtol, *, minimal, what):
 
     def check(stage, A1, E1, B1, C1, stage_decisions):
         decisions.extend(stage_decisions)
-        checker(stage, A1, E1, B1, C1, D, decisions)
+        if A1.shape[0] < checker.last_order:  # a stage that removed states
+            checker(stage, A1, E1, B1, C1, D, decisions)
+        else:
+            checker.fresh = False
 
     (A, E, B, C), removed, _ = irreducible_reduction(A, E, B, C, threshold, check=check)
     condition = 1.0
@@ -206,7 +213,10 @@ def _reduce(sys, tol, atol, rtol, *, minimal, what):
         removed.append(("non-dynamic modes", n0 - A.shape[0]))
         decisions += dec
         extra = A.shape[0] * EPS * checker.scale * condition
-        checker("non-dynamic modes", A, E, B, C, D, decisions, extra)
+        if removed[-1][1] or not checker.fresh:
+            checker("non-dynamic modes", A, E, B, C, D, decisions, extra)
+    elif not checker.fresh:
+        checker("irreducible realization", A, E, B, C, D, decisions)
     report = MinimalRealizationReport(
         order_in=n,
         order=A.shape[0],

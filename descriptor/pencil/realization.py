@@ -24,12 +24,14 @@ exact reduction of a perturbation of the data of norm at most the sum of the lar
 dropped singular values.
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
+from scipy.linalg.lapack import dgeqrf, dormqr
 
-from ..tolerance import svd
+from ..tolerance import svd, svd_values
 
 __all__ = [
     "RankDecision",
@@ -133,6 +135,145 @@ def _decide(s, tol, stage, step, states_removed):
     return r, RankDecision(stage, step, float(tol), r, int(s.size), kept, dropped, states_removed)
 
 
+#: Orders above which the staircase uses Givens rotations (``O(n^3)``) instead of dense
+#: SVD / RQ steps (``O(n^4 / m)`` in BLAS-3 operations, faster for small orders).
+GIVENS_ABOVE = 60
+
+
+def _staircase_dense(F, G, B, C, tol, stage, decisions):
+    """Dense staircase steps: SVD of the pivot on the rows, RQ of ``G`` on the columns."""
+    n = F.shape[0]
+    r0, prev, step = 0, None, 0
+    while r0 < n:
+        M = B[r0:] if prev is None else F[r0:, prev]
+        if M.shape[1] == 0:
+            break
+        U, s, _ = svd(M)
+        rho, dec = _decide(s, tol, stage, step, 0)
+        decisions.append(dec)
+        step += 1
+        if rho == 0:
+            break
+        F[r0:] = U.T @ F[r0:]
+        G[r0:, r0:] = U.T @ G[r0:, r0:]
+        B[r0:] = U.T @ B[r0:]
+        if prev is None:
+            B[r0 + rho :] = 0.0
+        else:
+            F[r0 + rho :, prev] = 0.0
+        if r0 + rho < n:
+            R, W = sla.rq(G[r0:, r0:], check_finite=False)
+            F[:, r0:] = F[:, r0:] @ W.T
+            G[:r0, r0:] = G[:r0, r0:] @ W.T
+            G[r0:, r0:] = np.triu(R)
+            C[:, r0:] = C[:, r0:] @ W.T
+        prev = slice(r0, r0 + rho)
+        r0 += rho
+    return F, G, B, C, r0
+
+
+def _staircase_identity(F, G, B, C, tol, stage, decisions):
+    """Staircase steps for ``G = g I``: each row transformation is applied as a similarity.
+
+    The rows of the pivot are compressed by the ``rho`` Householder reflectors that map its
+    leading left singular vectors to the leading coordinates (LAPACK ``dgeqrf`` /
+    ``dormqr``), applied on both sides, so ``G = I`` is kept: ``O(n^2 rho)`` flops per step,
+    ``O(n^3)`` in all (the standard staircase of SLICOT TB01PD).
+    """
+    n = F.shape[0]
+    r0, prev, step = 0, None, 0
+    while r0 < n:
+        M = B[r0:] if prev is None else F[r0:, prev]
+        if M.shape[1] == 0:
+            break
+        U, s, _ = svd(M, full_matrices=False)
+        rho, dec = _decide(s, tol, stage, step, 0)
+        decisions.append(dec)
+        step += 1
+        if rho == 0:
+            break
+        N = n - r0
+        if rho < N:
+            qr, tau, _, info = dgeqrf(U[:, :rho])
+            lwork = max(1, 64 * n)
+            F[r0:] = dormqr("L", "T", qr, tau, F[r0:], lwork)[0]
+            F[:, r0:] = dormqr("R", "N", qr, tau, F[:, r0:], lwork)[0]
+            B[r0:] = dormqr("L", "T", qr, tau, B[r0:], max(1, 64 * B.shape[1]))[0]
+            if C.shape[0]:
+                C[:, r0:] = dormqr("R", "N", qr, tau, C[:, r0:], max(1, 64 * C.shape[0]))[0]
+            if prev is None:
+                B[r0 + rho :] = 0.0
+            else:
+                F[r0 + rho :, prev] = 0.0
+        prev = slice(r0, r0 + rho)
+        r0 += rho
+    return F, G, B, C, r0
+
+
+def _staircase_givens(F, G, B, C, tol, stage, decisions):
+    """Staircase steps by rotations that keep ``G`` upper triangular (SLICOT TG01HD style).
+
+    Each step rotates the columns of the pivot block by the right singular vectors of its
+    SVD (the input columns for the first step, undone at the end), so that its leading
+    ``rho`` columns have full column rank and the others are dropped, then annihilates
+    those columns below the pivot rows by rotations of adjacent rows, bottom up; each
+    row rotation makes one entry below the diagonal of ``G``, removed at once by a
+    rotation of the two adjacent state columns.  ``O(n)`` flops per rotation and about
+    ``n * nc`` rotations: ``O(n^2 nc)`` in all.
+    """
+    n, m = B.shape
+    X = np.hstack([B, F])  # pivot blocks are column blocks of [B, F]
+    Vin = np.eye(m)
+    r0, pc, step = 0, slice(0, m), 0
+    while r0 < n:
+        M = X[r0:, pc]
+        if M.shape[1] == 0:
+            break
+        # the full V (w x w); thin U unless the pivot is wider than tall (then small)
+        _, s, Vt = svd(M, full_matrices=M.shape[0] < M.shape[1])
+        rho, dec = _decide(s, tol, stage, step, 0)
+        decisions.append(dec)
+        step += 1
+        if rho == 0:
+            break
+        X[:, pc] = X[:, pc] @ Vt.T
+        if pc.start == 0:
+            Vin = Vt @ Vin
+        else:
+            st = slice(pc.start - m, pc.stop - m)
+            G[:, st] = G[:, st] @ Vt.T
+            C[:, st] = C[:, st] @ Vt.T
+        X[r0:, pc.start + rho : pc.stop] = 0.0
+        c0 = pc.start
+        for j in range(rho):
+            col = c0 + j
+            for i in range(n - 1, r0 + j, -1):
+                b = X[i, col]
+                if b == 0.0:
+                    continue
+                a = X[i - 1, col]
+                r = math.hypot(a, b)
+                c, sn = a / r, b / r
+                rot = np.array([[c, sn], [-sn, c]])
+                X[i - 1 : i + 1, c0:] = rot @ X[i - 1 : i + 1, c0:]
+                X[i, col] = 0.0
+                G[i - 1 : i + 1, i - 1 :] = rot @ G[i - 1 : i + 1, i - 1 :]
+                g1, g2 = G[i, i - 1], G[i, i]
+                if g1 == 0.0:
+                    continue
+                r2 = math.hypot(g1, g2)
+                c2, s2 = g2 / r2, g1 / r2
+                crot = np.array([[c2, s2], [-s2, c2]])
+                G[: i + 1, i - 1 : i + 1] = G[: i + 1, i - 1 : i + 1] @ crot
+                G[i, i - 1] = 0.0
+                X[:, m + i - 1 : m + i + 1] = X[:, m + i - 1 : m + i + 1] @ crot
+                C[:, i - 1 : i + 1] = C[:, i - 1 : i + 1] @ crot
+        pc = slice(m + r0, m + r0 + rho)
+        r0 += rho
+    B = X[:, :m] @ Vin
+    return X[:, m:], G, B, C, r0
+
+
 def controllable_part(A, E, B, C, tol, *, infinite=False, stage=None):
     """Leading controllable part of the orthogonal staircase of ``[B, A - sE]``.
 
@@ -190,37 +331,16 @@ def controllable_part(A, E, B, C, tol, *, infinite=False, stage=None):
     decisions = []
     if n == 0:
         return A[:0, :0], E[:0, :0], B[:0], C[:, :0], decisions
-    Q0, R0 = sla.qr(G, check_finite=False)
-    F = Q0.T @ F
-    G = np.triu(R0)
-    B = Q0.T @ B
     C = np.array(C, dtype=float)
-    r0, prev, step = 0, None, 0
-    while r0 < n:
-        M = B[r0:] if prev is None else F[r0:, prev]
-        if M.shape[1] == 0:
-            break
-        U, s, _ = svd(M)
-        rho, dec = _decide(s, tol, stage, step, 0)
-        decisions.append(dec)
-        step += 1
-        if rho == 0:
-            break
-        F[r0:] = U.T @ F[r0:]
-        G[r0:, r0:] = U.T @ G[r0:, r0:]
-        B[r0:] = U.T @ B[r0:]
-        if prev is None:
-            B[r0 + rho :] = 0.0
-        else:
-            F[r0 + rho :, prev] = 0.0
-        if r0 + rho < n:
-            R, W = sla.rq(G[r0:, r0:], check_finite=False)
-            F[:, r0:] = F[:, r0:] @ W.T
-            G[:r0, r0:] = G[:r0, r0:] @ W.T
-            G[r0:, r0:] = np.triu(R)
-            C[:, r0:] = C[:, r0:] @ W.T
-        prev = slice(r0, r0 + rho)
-        r0 += rho
+    if G[0, 0] != 0.0 and np.array_equal(G, G[0, 0] * np.eye(n)):
+        # G = g I: a similarity staircase keeps it (Householder reflectors, O(n^3))
+        F, B, G = np.array(F, dtype=float), np.array(B, dtype=float), np.array(G, dtype=float)
+        kernel = _staircase_identity
+    else:
+        Q0, R0 = sla.qr(G, check_finite=False)
+        F, G, B = Q0.T @ F, np.triu(R0), Q0.T @ B
+        kernel = _staircase_dense if n <= GIVENS_ABOVE else _staircase_givens
+    F, G, B, C, r0 = kernel(F, G, B, C, tol, stage, decisions)
     nc = r0
     # which states hinge on each decision
     done = 0
@@ -308,6 +428,15 @@ def irreducible_reduction(A, E, B, C, tol, *, check=None):
     data = (A, E, B, C)
     for stage, dual, infinite in STAGES:
         n0 = data[0].shape[0]
+        if infinite and n0:
+            # no infinite eigenvalue when E is nonsingular: nothing to remove at infinity
+            r, dec = _decide(svd_values(data[1]), tol, stage + " (rank E)", 0, 0)
+            if r == n0:
+                decisions.append(dec)
+                removed.append((stage, 0))
+                if check is not None:
+                    check(stage, *data, [dec])
+                continue
         kernel = observable_part if dual else controllable_part
         *data, dec = kernel(*data, tol, infinite=infinite, stage=stage)
         data = tuple(data)
