@@ -7,17 +7,18 @@ Two families of padded systems of order ``n`` (default 400) with ``m`` inputs an
     nilpotent chains of length 3 realizing ``c b' s^2``), padded with ``0.3 n``
     uncontrollable finite modes (coupled into the minimal part, seen by the output),
     unobservable infinite chains of length 3 over ``0.15 n`` states (driven by the
-    uncontrollable modes) and ``0.15 n`` non-dynamic modes (driven by the uncontrollable modes, seen by the
-    output).  The padding is not reached through the inputs: a reachable part made of a
-    random system of order ~0.7 n with m inputs is numerically uncontrollable (its
-    staircase pivots fall to the rounding level), and no tolerance recovers its order;
+    uncontrollable modes) and ``0.15 n`` non-dynamic modes (driven by the uncontrollable
+    modes, seen by the output).  The padding is not reached through the inputs: a
+    reachable part made of a random system of order ~0.7 n with m inputs is numerically
+    uncontrollable (its staircase pivots fall to the rounding level), and no tolerance
+    recovers its order;
 (b) state space (E = I): a minimal part of order ``0.6 n`` plus ``0.4 n`` uncontrollable
     modes, for the comparison with ``control.minimal_realization`` (SLICOT TB01PD).
 
 It times ``minimal_realization`` (with its residual checks), one ``scipy.linalg.qz`` of the
 pencil (the cost floor named by the performance goal: at most twice its time) and, for (b),
 python-control; it prints the orders found and the accuracy ``max_k ||G_r(s_k) - G(s_k)|| /
-||G(s_k)||`` at 8 random points.  Timings are the best of ``--repeat`` interleaved rounds
+||G(s_k)||`` at 8 points of modulus 8.  Timings are the best of ``--repeat`` interleaved rounds
 in the same run (the machine may be shared: compare ratios, not seconds).
 
 Run: ``.venv/bin/python benchmarks/bench_minreal.py [--n 400] [--m 4] [--repeat 2]``.
@@ -128,7 +129,9 @@ def main():
     parser.add_argument("--repeat", type=int, default=2)
     args = parser.parse_args()
     rng = np.random.default_rng(0)
-    pts = 1j * np.logspace(-1, 1, 8) + 0.1
+    # |s| > ||A||_2 (~3.2): the evaluation of G is well conditioned there (near the origin
+    # the test systems' chains make G of size 3^(n/m) and every evaluation inaccurate)
+    pts = 8.0 * np.exp(1j * np.linspace(0.2, 2.9, 8))
     warnings.simplefilter("ignore", IllConditionedWarning)
 
     G, nmin = descriptor_case(args.n, args.m, rng)

@@ -315,9 +315,14 @@ def controllable_part(A, E, B, C, tol, *, infinite=False, stage=None):
     -----
     Generalized controllability staircase of Varga (1990) (SLICOT TG01HD): after one QR
     factorization of ``G``, each step compresses the current block (``B``, then the
-    sub-diagonal block of ``F``) by an SVD applied to the rows and restores the upper
-    triangular ``G`` by an RQ factorization applied to the columns.  ``O(n^4 / m)`` flops
-    in BLAS-3 operations for ``m`` inputs (``n / m`` steps).
+    sub-diagonal block of ``F``) by an SVD (the rank decision) and restores the upper
+    triangular ``G`` by transformations of the columns.  Three implementations of the
+    same step: for ``G = g I`` the compression is applied as a similarity (Householder
+    reflectors, ``O(n^2 m)`` per step, ``O(n^3)`` in all, as SLICOT TB01PD); for orders
+    above ``GIVENS_ABOVE`` the pivot is annihilated by rotations of adjacent rows, each
+    followed by one rotation of two columns that restores the triangular ``G``
+    (``O(n)`` flops per rotation, ``O(n^2 nc)`` in all); for small orders one dense SVD and
+    one RQ factorization per step (BLAS-3, ``O(n^4 / m)``).
 
     References
     ----------

@@ -169,3 +169,82 @@ def test_ordered_finite_schur_selects():
     assert k == 2
     np.testing.assert_allclose(np.sort(np.diag(AA)[:2] / np.diag(EE)[:2]), [-4.0, -2.0])
     np.testing.assert_allclose(Q @ AA @ Z.T, A, atol=1e-14)
+
+
+def _staircase_case(rng, k, nu, m, singular_E):
+    """Order ``k`` controllable part (block lower bidiagonal A with pivots 3 I, far from
+    uncontrollable) plus ``nu`` unreachable modes, hidden by Q (A, E) Z; E = I when
+    ``singular_E`` is False (Z = Q'), else E = Q Z (not the identity, not triangular)."""
+    nb = k // m
+    A = np.zeros((k + nu, k + nu))
+    A[:k, :k] = 3.0 * np.kron(np.eye(nb, k=-1), np.eye(m))
+    A[:k, :k] += np.kron(np.eye(nb), 0.05 * np.ones((m, m)))
+    A[k:, k:] = rng.standard_normal((nu, nu)) - 2 * np.eye(nu)
+    A[:k, k:] = 0.3 * rng.standard_normal((k, nu))
+    A[k:, :k] = 0.0
+    B = np.zeros((k + nu, m))
+    B[:m] = np.eye(m)
+    C = rng.standard_normal((2, k + nu))
+    n = k + nu
+    E = np.eye(n)
+    Q, Z = orthogonal_pair(rng, n)
+    if not singular_E:
+        Z = Q.T  # E = I kept (the Householder kernel); otherwise E = Q Z (Givens kernel)
+    return Q @ A @ Z, Q @ E @ Z, Q @ B, C @ Z
+
+
+def orthogonal_pair(rng, n):
+    return (
+        np.linalg.qr(rng.standard_normal((n, n)))[0],
+        np.linalg.qr(rng.standard_normal((n, n)))[0],
+    )
+
+
+@pytest.mark.parametrize("singular_E", [False, True], ids=["E=I", "E=QZ"])
+def test_givens_identity_and_dense_kernels_agree(singular_E, monkeypatch):
+    import descriptor.pencil.realization as R
+
+    rng = np.random.default_rng(4)
+    A, E, B, C = _staircase_case(rng, 48, 24, 4, singular_E)
+    tol = rank_tolerance(A, E, B)
+    results = {}
+    for name, limit in (("dense", 10**9), ("fast", -1)):
+        monkeypatch.setattr(R, "GIVENS_ABOVE", limit)
+        A1, E1, B1, C1, dec = R.controllable_part(A, E, B, C, tol)
+        # the finite stage may keep uncontrollable infinite eigenvalues (the E-null
+        # states of the unreachable part): the infinite stage removes them
+        results[name] = R.controllable_part(A1, E1, B1, C1, tol, infinite=True)
+    D = np.zeros((2, 4))
+    g0 = _g(A, E, B, C, D, PTS)
+    for A1, E1, B1, C1, _ in results.values():
+        assert A1.shape[0] == 48
+        # G carries 3^11 / s^12 terms: its evaluation has a condition of about 1e6
+        np.testing.assert_allclose(_g(A1, E1, B1, C1, D, PTS), g0, rtol=1e-6 * 3**11 / 1e3)
+    assert results["dense"][0].shape == results["fast"][0].shape
+    assert [d.rank for d in results["dense"][-1]] == [d.rank for d in results["fast"][-1]]
+
+
+@pytest.mark.xfail(
+    reason="known limitation: an unreachable block with both finite and infinite "
+    "eigenvalues, hidden by orthogonal transformations, can leave staircase noise within "
+    "a factor 10 of the threshold at n ~ 70; the finite stage then keeps states (a "
+    "non-minimal order, with an IllConditionedWarning, the transfer matrix exact)",
+    strict=False,
+)
+def test_unreachable_block_with_finite_and_infinite_eigenvalues():
+    import warnings
+
+    import descriptor as ds
+
+    rng = np.random.default_rng(2)
+    A, E, B, C = _staircase_case(rng, 48, 24, 4, True)
+    n = A.shape[0]
+    Q, Z = orthogonal_pair(rng, n)
+    E = np.eye(n)
+    E[np.arange(49, n, 5), np.arange(49, n, 5)] = 0.0  # unreachable algebraic states
+    E = Q @ E @ Z
+    A = Q @ A @ Z
+    B, C = Q @ B, C @ Z
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert ds.minimal_realization(ds.dss(A, B, C, 0, E)).nstates <= 48
