@@ -18,8 +18,9 @@ Two families of padded systems of order ``n`` (default 400) with ``m`` inputs an
 It times ``minimal_realization`` (with its residual checks), one ``scipy.linalg.qz`` of the
 pencil (the cost floor named by the performance goal: at most twice its time) and, for (b),
 python-control; it prints the orders found and the accuracy ``max_k ||G_r(s_k) - G(s_k)|| /
-||G(s_k)||`` at 8 points of modulus 8.  Timings are the best of ``--repeat`` interleaved rounds
-in the same run (the machine may be shared: compare ratios, not seconds).
+||G(s_k)||`` at 8 points with ``|s + 0.1| = 3``.  Timings are the best of ``--repeat``
+interleaved rounds in the same run (the machine may be shared: compare ratios, not
+seconds).
 
 Run: ``.venv/bin/python benchmarks/bench_minreal.py [--n 400] [--m 4] [--repeat 2]``.
 """
@@ -129,9 +130,10 @@ def main():
     parser.add_argument("--repeat", type=int, default=2)
     args = parser.parse_args()
     rng = np.random.default_rng(0)
-    # |s| > ||A||_2 (~3.2): the evaluation of G is well conditioned there (near the origin
-    # the test systems' chains make G of size 3^(n/m) and every evaluation inaccurate)
-    pts = 8.0 * np.exp(1j * np.linspace(0.2, 2.9, 8))
+    # |s + 0.1| = 3, the gain of the chains of the test systems: there G and its
+    # evaluation are well conditioned (near the origin G has entries of size 3^(n/m),
+    # far out of size (3/|s|)^(n/m))
+    pts = -0.1 + 3.0 * np.exp(1j * np.linspace(0.2, 2.9, 8))
     warnings.simplefilter("ignore", IllConditionedWarning)
 
     G, nmin = descriptor_case(args.n, args.m, rng)
