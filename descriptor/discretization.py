@@ -386,7 +386,8 @@ def sample_system(
     A, B, C, D, E = (np.array(M, dtype=float) for M in sys._data())
     n = A.shape[0]
     tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
-    if n and not _is_regular_pencil(A, E, atol=tol, rtol=0.0):
+    given = atol is not None or rtol is not None  # else regular by construction
+    if n and given and not _is_regular_pencil(A, E, atol=tol, rtol=0.0):
         from .pencil import normal_rank
 
         nrank = int(normal_rank(A, E, atol=tol, rtol=0.0))

@@ -184,7 +184,10 @@ def _reduce(sys, tol, atol, rtol, *, minimal, what):
     kb, kc = _exponent(B, scale), _exponent(C, scale)
     B, C, D = np.ldexp(B, kb), np.ldexp(C, kc), np.ldexp(D, kb + kc)
     threshold = rank_tolerance(A, E, B, C, atol=atol, rtol=rtol)
-    if n and not _is_regular_pencil(A, E, atol=threshold, rtol=0.0):
+    # a DescriptorStateSpace is regular at the default tolerance (checked when it was
+    # built); other tolerances get their own check
+    given = atol is not None or rtol is not None
+    if n and given and not _is_regular_pencil(A, E, atol=threshold, rtol=0.0):
         from .pencil import normal_rank
 
         nrank = int(normal_rank(A, E, atol=threshold, rtol=0.0))

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
+from scipy.linalg.blas import drot
 from scipy.linalg.lapack import dgeqrf, dormqr
 
 from ..tolerance import svd, svd_values
@@ -222,7 +223,8 @@ def _staircase_givens(F, G, B, C, tol, stage, decisions):
     ``n * nc`` rotations: ``O(n^2 nc)`` in all.
     """
     n, m = B.shape
-    X = np.hstack([B, F])  # pivot blocks are column blocks of [B, F]
+    X = np.ascontiguousarray(np.hstack([B, F]))  # pivot blocks: column blocks of [B, F]
+    G = np.ascontiguousarray(G)
     Vin = np.eye(m)
     r0, pc, step = 0, slice(0, m), 0
     while r0 < n:
@@ -254,10 +256,10 @@ def _staircase_givens(F, G, B, C, tol, stage, decisions):
                 a = X[i - 1, col]
                 r = math.hypot(a, b)
                 c, sn = a / r, b / r
-                rot = np.array([[c, sn], [-sn, c]])
-                X[i - 1 : i + 1, c0:] = rot @ X[i - 1 : i + 1, c0:]
+                # rows are contiguous (C order): BLAS drot in place
+                drot(X[i - 1, c0:], X[i, c0:], c, sn, overwrite_x=1, overwrite_y=1)
                 X[i, col] = 0.0
-                G[i - 1 : i + 1, i - 1 :] = rot @ G[i - 1 : i + 1, i - 1 :]
+                drot(G[i - 1, i - 1 :], G[i, i - 1 :], c, sn, overwrite_x=1, overwrite_y=1)
                 g1, g2 = G[i, i - 1], G[i, i]
                 if g1 == 0.0:
                     continue
