@@ -10,14 +10,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._coerce import as_descriptor
 from .exceptions import ArgumentError, IllPosedError, SingularPencilError
 from .pencil import finite_infinite_split
 from .pencil.decomposition import block_diagonalize, ordered_finite_schur
 from .pencil.realization import transfer_values
-from .system import (
-    DescriptorStateSpace,
-    _as_descriptor,  # moves with issue 12
-)
+from .system import DescriptorStateSpace
 from .tolerance import EPS, rank_tolerance
 
 __all__ = ["AdditiveDecomposition", "additive_decomposition"]
@@ -146,7 +144,7 @@ def additive_decomposition(
     """
     if kind not in _KINDS:
         raise ArgumentError(f"kind must be one of {_KINDS}, got {kind!r}")
-    sys = _as_descriptor(sys, "additive_decomposition")
+    sys = as_descriptor(sys, "additive_decomposition")
     discrete = bool(sys.isdtime(strict=True))
     if alpha is None:
         alpha = 1.0 if discrete else 0.0

@@ -21,6 +21,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from . import _compat
+from ._coerce import as_descriptor
 from ._elimination import eliminate_index1
 from .exceptions import (
     ArgumentError,
@@ -31,11 +32,8 @@ from .exceptions import (
     TimebaseError,
 )
 from .pencil.realization import transfer_values
-from .system import (
-    DescriptorStateSpace,
-    _as_descriptor,  # moves with issue 12
-    _is_regular_pencil,  # moves with issue 12
-)
+from .pencil.regularity import is_regular_pencil
+from .system import DescriptorStateSpace
 from .tolerance import EPS, rank_tolerance, svd
 
 __all__ = ["sample_system"]
@@ -380,14 +378,14 @@ def sample_system(
     >>> bool(abs(Gd.dcgain() - 1) < 1e-12), Gd.dt
     (True, 0.5)
     """
-    sys = _as_descriptor(sys, "sample_system")
+    sys = as_descriptor(sys, "sample_system")
     Ts, alpha = _check_args(sys, Ts, method, alpha, prewarp_frequency)
     names, states = _names(sys, name, copy_names, dict(kwargs))
     A, B, C, D, E = (np.array(M, dtype=float) for M in sys._data())
     n = A.shape[0]
     tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
     given = atol is not None or rtol is not None  # else regular by construction
-    if n and given and not _is_regular_pencil(A, E, atol=tol, rtol=0.0):
+    if n and given and not is_regular_pencil(A, E, atol=tol, rtol=0.0):
         from .pencil import normal_rank
 
         nrank = int(normal_rank(A, E, atol=tol, rtol=0.0))

@@ -22,17 +22,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._coerce import as_descriptor
 from .exceptions import ArgumentError, IllConditionedWarning, IllPosedError, SingularPencilError
 from .pencil.realization import (
     irreducible_reduction,
     remove_nondynamic_modes,
     transfer_values,
 )
-from .system import (
-    DescriptorStateSpace,
-    _as_descriptor,  # moves with issue 12
-    _is_regular_pencil,  # moves with issue 12
-)
+from .pencil.regularity import is_regular_pencil
+from .system import DescriptorStateSpace
 from .tolerance import EPS, rank_tolerance
 
 __all__ = [
@@ -173,7 +171,7 @@ class _Checker:
 
 
 def _reduce(sys, tol, atol, rtol, *, minimal, what):
-    sys = _as_descriptor(sys, what)
+    sys = as_descriptor(sys, what)
     atol, rtol = _tolerances(tol, atol, rtol)
     A, B, C, D, E = (np.array(M, dtype=float) for M in sys._data())
     n = A.shape[0]
@@ -187,7 +185,7 @@ def _reduce(sys, tol, atol, rtol, *, minimal, what):
     # a DescriptorStateSpace is regular at the default tolerance (checked when it was
     # built); other tolerances get their own check
     given = atol is not None or rtol is not None
-    if n and given and not _is_regular_pencil(A, E, atol=threshold, rtol=0.0):
+    if n and given and not is_regular_pencil(A, E, atol=threshold, rtol=0.0):
         from .pencil import normal_rank
 
         nrank = int(normal_rank(A, E, atol=threshold, rtol=0.0))

@@ -7,7 +7,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from ..tolerance import EPS
-from .weierstrass import _real_qz
+from .weierstrass import real_qz
 
 __all__ = ["block_diagonalize", "ordered_finite_schur"]
 
@@ -63,8 +63,8 @@ def block_diagonalize(A11, E11, A22, E22, A12, E12):
     n1, n2 = A11.shape[0], A22.shape[0]
     if n1 == 0 or n2 == 0:
         return np.zeros((n1, n2)), np.zeros((n1, n2)), float("inf"), 0.0
-    S1, T1, Q1, Z1 = _real_qz(A11, E11)
-    S2, T2, Q2, Z2 = _real_qz(A22, E22)
+    S1, T1, Q1, Z1 = real_qz(A11, E11)
+    S2, T2, Q2, Z2 = real_qz(A22, E22)
     Rt, Lt, scale, dif, info = sla.lapack.dtgsyl(
         np.ascontiguousarray(S1),
         np.ascontiguousarray(S2),
