@@ -66,3 +66,8 @@ __all__ = [
     "list_examples",
     "load_example",
 ]
+
+# norms, Gramians and balanced reduction (issue 14)
+from .norms import h2norm, linfnorm, norm, system_norm  # noqa: E402
+
+__all__ += ["linfnorm", "h2norm", "system_norm", "norm"]

@@ -53,6 +53,7 @@ __all__ = [
     "UnsupportedOperationError",
     "DescriptorWarning",
     "IllConditionedWarning",
+    "InfiniteNormWarning",
 ]
 
 
@@ -170,3 +171,8 @@ class DescriptorWarning(UserWarning):
 
 class IllConditionedWarning(DescriptorWarning):
     """A result that is usable but computed from ill-conditioned data."""
+
+
+class InfiniteNormWarning(DescriptorWarning):
+    """A system norm is infinite; the message says why (polynomial part, pole on the
+    stability boundary, unstable poles, or a nonzero ``G(inf)`` for the H2 norm)."""

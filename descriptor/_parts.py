@@ -1,0 +1,126 @@
+"""The proper and polynomial parts of a descriptor system, for norms and reduction (private).
+
+:func:`proper_reduction` gives the exact state-space realization ``(A, B, C, D0)`` of the
+proper part of ``G`` together with the coefficients of its polynomial part, from the one
+decision on the polynomial part shared with :func:`descriptor.is_proper` and
+:func:`descriptor.to_ss`; :func:`minimal_part` removes the uncontrollable and unobservable
+modes of a state-space system by the orthogonal staircases of :mod:`descriptor.analysis`.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+
+# moves with issue 12
+from .analysis import _polynomial_part, _separate_uncontrollable
+
+# moves with issue 12
+from .convert import _balanced, _index1_state_space
+from .pencil.decouple import decouple_finite_infinite
+from .tolerance import EPS, default_rtol
+
+__all__ = ["ProperReduction", "proper_reduction", "minimal_part", "on_boundary"]
+
+#: Relative half-width of the cone around the stability boundary in which a pole counts as
+#: on it: ``|Re p| <= AXIS_RTOL |p| + rtol ||A||_1`` (continuous time) or
+#: ``||p| - 1| <= AXIS_RTOL + rtol ||A||_1`` (discrete time, ``A`` of the state-space
+#: realization), with ``rtol`` the default of the tolerance policy.  ``sqrt(eps)``, the
+#: stability offset of DescriptorSystems.jl, made relative to the pole.
+AXIS_RTOL = float(np.sqrt(EPS))
+
+
+@dataclass(frozen=True, eq=False)
+class ProperReduction:
+    """The proper part ``C (sI - A)^{-1} B + D0`` and the polynomial part of ``G``.
+
+    ``markov[k - 1]`` is the coefficient of ``s^k`` (``k >= 1``) of the polynomial part
+    (only computed on request); ``degree`` is the decided degree (0: ``G`` is proper).
+    ``d_scale`` is the size of the terms whose sum is ``D0`` (for the decision ``D0 = 0``),
+    ``tol`` the rank threshold of the decision.
+    """
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D0: np.ndarray
+    degree: int
+    markov: tuple
+    d_scale: float
+    tol: float
+
+
+def proper_reduction(A, B, C, D, E, *, atol=None, rtol=None, what, markov=False):
+    """The :class:`ProperReduction` of ``C (sE - A)^{-1} B + D`` (validated float arrays).
+
+    Index <= 1: the orthogonal elimination of the algebraic part (:func:`descriptor.to_ss`).
+    Otherwise the finite-first split decoupled by a generalized Sylvester equation: the
+    finite part ``Cf (sEf - Af)^{-1} Bf`` (``Ef`` removed by its SVD, as :func:`to_ss`), and
+    the infinite part ``Ci (sEi - Ai)^{-1} Bi = -sum_k Ci N^k Ai^{-1} Bi s^k``
+    (``N = Ai^{-1} Ei`` nilpotent), whose constant term goes into ``D0``.
+    """
+    n, m = B.shape
+    p = C.shape[0]
+    part = _polynomial_part(A, B, C, E, atol=atol, rtol=rtol, what=what)
+    dn = float(np.linalg.norm(D, 1)) if D.size else 0.0
+    if n == 0 or m == 0 or p == 0:
+        return ProperReduction(
+            np.zeros((0, 0)), np.zeros((0, m)), np.zeros((p, 0)), D.copy(), 0, (), dn, part.tol
+        )
+    if part.elimination is not None:
+        el = part.elimination
+        Ar, Br, Cr, D0 = _index1_state_space(el, A, B, C, D, E)
+        cv = C @ el.V2
+        d_scale = dn + (float(np.linalg.norm(cv, 1) * np.linalg.norm(el.XB, 1)) if cv.size else 0)
+        return ProperReduction(Ar, Br, Cr, D0, 0, (), d_scale, part.tol)
+    split = part.inf.split if part.inf is not None else None
+    d = decouple_finite_infinite(A, E, B, C, split=split, atol=part.tol, rtol=0.0)
+    X = sla.solve_triangular(d.A2, d.B2, check_finite=False) if d.n2 else np.zeros((0, m))
+    M0 = -d.C2 @ X
+    d_scale = dn + float(np.linalg.norm(d.C2, 1) * np.linalg.norm(X, 1)) if d.n2 else dn
+    coeffs = []
+    if markov and part.degree:
+        Xk = X
+        for _ in range(1, part.degree + 1):
+            Xk = sla.solve_triangular(d.A2, d.E2 @ Xk, check_finite=False)
+            coeffs.append(-d.C2 @ Xk)
+    Ar, Br, Cr, D0 = _balanced(d.A1, d.E1, d.B1, d.C1, D + M0)
+    return ProperReduction(Ar, Br, Cr, D0, part.degree, tuple(coeffs), d_scale, part.tol)
+
+
+def minimal_part(A, B, C, tol):
+    """Controllable and observable part of ``(A, B, C)`` (``E = I``), as ``(A, B, C)``.
+
+    The R-controllable part by the orthogonal staircase of
+    :func:`descriptor.analysis._separate_uncontrollable`, then the same on the dual; the
+    result has a nonsingular ``E`` block, removed by its SVD.
+    """
+    n = A.shape[0]
+    if n == 0:
+        return A, B, C
+    sc = _separate_uncontrollable(A, np.eye(n), B, tol)
+    A1, E1, B1, C1 = sc.A, sc.E, sc.B, C @ sc.Z1
+    so = _separate_uncontrollable(A1.T, E1.T, C1.T, tol)
+    A2, E2, C2, B2 = so.A.T, so.E.T, so.B.T, so.Z1.T @ B1
+    Ab, Bb, Cb, _ = _balanced(A2, E2, B2, C2, np.zeros((C.shape[0], B.shape[1])))
+    return Ab, Bb, Cb
+
+
+def on_boundary(poles, A, *, discrete):
+    """Mask of the poles on the stability boundary (see ``AXIS_RTOL``)."""
+    poles = np.asarray(poles, dtype=complex)
+    n = A.shape[0]
+    abs_tol = default_rtol(n) * (float(np.linalg.norm(A, 1)) if n else 0.0)
+    if discrete:
+        return np.abs(np.abs(poles) - 1.0) <= AXIS_RTOL + abs_tol
+    return np.abs(poles.real) <= AXIS_RTOL * np.abs(poles) + abs_tol
+
+
+def unstable(poles, A, *, discrete):
+    """Mask of the poles on or outside the stability boundary."""
+    poles = np.asarray(poles, dtype=complex)
+    if discrete:
+        out = np.abs(poles) > 1.0
+    else:
+        out = poles.real > 0
+    return out | on_boundary(poles, A, discrete=discrete)
