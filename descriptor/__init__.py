@@ -69,5 +69,7 @@ __all__ = [
 
 # norms, Gramians and balanced reduction (issue 14)
 from .norms import h2norm, linfnorm, norm, system_norm  # noqa: E402
+from .reduction import balanced_reduction, gram, hsvd, lyap  # noqa: E402
 
-__all__ += ["linfnorm", "h2norm", "system_norm", "norm"]
+__all__ += ["linfnorm", "h2norm", "system_norm", "norm", "lyap", "gram", "hsvd"]
+__all__ += ["balanced_reduction"]

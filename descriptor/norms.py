@@ -371,7 +371,9 @@ def h2norm(sys, *, atol=None, rtol=None):
             bad = poles[unstable(poles, Ar, discrete=discrete)]
             if bad.size:
                 where = (
-                    "on or outside the unit circle" if discrete else "in the closed right half plane"
+                    "on or outside the unit circle"
+                    if discrete
+                    else "in the closed right half plane"
                 )
                 _warn(
                     f"the H2 norm is infinite: the system is unstable, poles {where}: "

@@ -309,9 +309,7 @@ def decouple_stable_unstable(A, E, B, C, *, discrete=False, offset=0.0):
     n = A.shape[0]
     if n == 0:
         z = np.zeros((0, 0))
-        return DecoupledSystem(
-            z, z, B[:0], C[:, :0], z, z, B[:0], C[:, :0], z, z, z, z, np.inf
-        )
+        return DecoupledSystem(z, z, B[:0], C[:, :0], z, z, B[:0], C[:, :0], z, z, z, z, np.inf)
 
     if discrete:
 

@@ -1,0 +1,464 @@
+"""Gramians, Hankel singular values and balanced reduction of descriptor systems.
+
+======================================  ===================================================
+function                                computes
+======================================  ===================================================
+:func:`lyap`                            ``A X E^T + E X A^T + Q = 0`` (python-control's
+                                        ``lyap``), the projected form for singular ``E``
+:func:`gram`                            proper and improper controllability and
+                                        observability Gramians (Stykel 2004)
+:func:`hsvd`                            proper and improper Hankel singular values
+:func:`balanced_reduction`              balanced truncation / singular perturbation of the
+                                        proper stable part; unstable and polynomial parts
+                                        kept exactly
+======================================  ===================================================
+
+Definitions (Stykel 2004)
+-------------------------
+With the finite/infinite decoupling ``W^T (sE - A) T = diag(sEf - Af, sEi - Ai)``
+(:func:`descriptor.pencil.decouple.decouple_finite_infinite`; ``T = [T1, T2]``,
+``W = [W1, W2]``), ``Bf = W1^T B``, ``Cf = C T1``, ``Bi = W2^T B``, ``Ci = C T2`` and the
+nilpotent ``N = Ai^{-1} Ei``:
+
+* proper Gramians ``Gpc = T1 Pf T1^T``, ``Gpo = W1 Qf W1^T`` with
+  ``Af Pf Ef^T + Ef Pf Af^T + Bf Bf^T = 0`` and ``Af^T Qf Ef + Ef^T Qf Af + Cf^T Cf = 0``
+  (the projected generalized Lyapunov equations; discrete-time equations for ``dt != 0``);
+  proper Hankel singular values ``sqrt(eig(Gpc E^T Gpo E))``, those of the proper part of
+  ``G`` (``control.hsvd`` for ``E = I``);
+* improper Gramians ``Gic = T2 Pi T2^T``, ``Gio = W2 Qi W2^T`` with
+  ``Pi = sum_k N^k X X^T (N^k)^T`` (``X = Ai^{-1} Bi``) and
+  ``Ai^T Qi Ai = sum_k (Ci N^k)^T (Ci N^k)``; improper Hankel singular values
+  ``sqrt(eig(Gic A^T Gio A))``, the singular values of the block Hankel matrix of the
+  Markov parameters at infinity.  Their number of nonzero values is the order of a minimal
+  realization of the infinite part (2 for ``G = s``).
+
+References
+----------
+T. Stykel, "Gramian-based model reduction for descriptor systems", Math. Control Signals
+Systems 16 (2004) 297-319.
+T. Penzl, "Numerical solution of generalized Lyapunov equations", Adv. Comput. Math. 8
+(1998) 33-48.
+A. J. Laub, M. T. Heath, C. C. Paige and R. C. Ward, "Computation of system balancing
+transformations and other applications of simultaneous diagonalization algorithms", IEEE
+Trans. Automat. Control 32 (1987) 115-122 (square-root method).
+Y. Liu and B. D. O. Anderson, "Singular perturbation approximation of balanced systems",
+Int. J. Control 50 (1989) 1379-1405.
+"""
+
+import numbers
+import warnings
+
+import numpy as np
+import scipy.linalg as sla
+
+from ._parts import on_boundary
+from .exceptions import ArgumentError, DimensionError, IllConditionedWarning
+from .pencil.decouple import (
+    decouple_finite_infinite,
+    decouple_stable_unstable,
+    schur_eigenvalues,
+)
+from .pencil.lyapunov import generalized_lyapunov, lyapunov_cholesky, projected_lyapunov
+
+# moves with issue 12
+from .system import DescriptorStateSpace, _as_descriptor
+from .tolerance import default_rtol, numerical_rank, rank_tolerance, svd_values
+
+__all__ = ["lyap", "gram", "hsvd", "balanced_reduction"]
+
+_PARTS = ("proper", "improper")
+
+
+def lyap(A, Q, C=None, E=None, *, atol=None, rtol=None):
+    """Solve ``A X + X A^T + Q = 0`` or ``A X E^T + E X A^T + Q = 0`` (python-control's ``lyap``).
+
+    For singular ``E`` (rank decided by :mod:`descriptor.tolerance` on ``(A, E)``) the
+    projected equation of Stykel, ``A X E^T + E X A^T = -Pl Q Pl^T`` with
+    ``X = Pr X Pr^T`` (``Pl``, ``Pr`` the spectral projectors onto the finite deflating
+    subspaces), is solved instead (:func:`descriptor.pencil.lyapunov.projected_lyapunov`).
+
+    Parameters
+    ----------
+    A : (n, n) array_like
+    Q : (n, n) array_like
+        Symmetric.
+    C : (n, n) array_like, optional
+        Sylvester form ``A X + X Q + C = 0`` (only with ``E`` None), as python-control.
+    E : (n, n) array_like, optional
+    atol, rtol : float, optional
+        Tolerances of the rank decision on ``E`` and of the finite/infinite split.
+
+    Returns
+    -------
+    X : (n, n) ndarray
+
+    Raises
+    ------
+    IllPosedError
+        The equation is singular (``lambda_i + lambda_j = 0`` for finite eigenvalues).
+    ArgumentError
+        Bad shapes or a Sylvester form with ``E``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import descriptor as ds
+    >>> ds.lyap([[-1.0]], [[2.0]]).tolist()
+    [[1.0]]
+    >>> X = ds.lyap(np.diag([-1.0, 1.0]), np.eye(2), E=np.diag([1.0, 0.0]))  # projected
+    >>> X.round(12).tolist()
+    [[0.5, 0.0], [0.0, 0.0]]
+    """
+    A = np.atleast_2d(np.asarray(A, dtype=float))
+    n = A.shape[0]
+    if A.shape != (n, n):
+        raise DimensionError(f"lyap: A must be square, got shape {A.shape}")
+    Q = np.atleast_2d(np.asarray(Q, dtype=float))
+    if C is not None:
+        if E is not None:
+            raise ArgumentError("lyap: the Sylvester form (C given) takes no E")
+        C = np.atleast_2d(np.asarray(C, dtype=float))
+        X = sla.solve_sylvester(A, Q, -C)
+        return X
+    if Q.shape != (n, n):
+        raise DimensionError(f"lyap: Q must have the shape {(n, n)} of A, got {Q.shape}")
+    if E is None:
+        return generalized_lyapunov(A, Q, np.eye(n))
+    E = np.atleast_2d(np.asarray(E, dtype=float))
+    if E.shape != (n, n):
+        raise DimensionError(f"lyap: E must have the shape {(n, n)} of A, got {E.shape}")
+    tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
+    if numerical_rank(E, tol) == n:
+        return generalized_lyapunov(A, Q, E)
+    return projected_lyapunov(A, E, Q, atol=tol, rtol=0.0)
+
+
+def _decoupled(sys, atol, rtol, what):
+    sys = _as_descriptor(sys, what)
+    A, B, C, _, E = (np.asarray(M, dtype=float) for M in sys._data())
+    tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
+    d = decouple_finite_infinite(A, E, B, C, atol=tol, rtol=0.0)
+    return sys, d, bool(sys.isdtime(strict=True))
+
+
+def _stable_check(d, discrete, what):
+    ev = schur_eigenvalues(d.A1, d.E1)
+    if discrete:
+        bad = np.abs(ev) >= 1.0
+    else:
+        bad = ev.real >= 0
+    bad |= on_boundary(ev, d.A1, discrete=discrete)
+    if bad.any():
+        raise ArgumentError(
+            f"{what}: the proper Gramians need a stable system; unstable finite poles: "
+            + ", ".join(f"{complex(z):.6g}" for z in ev[bad][:10])
+        )
+
+
+def _improper_factors(d):
+    """``K = [X, N X, ...]`` and ``O = [Ci; Ci N; ...]`` of the infinite part."""
+    ni = d.n2
+    m, p = d.B2.shape[1], d.C2.shape[0]
+    if ni == 0:
+        return np.zeros((0, 0)), np.zeros((0, 0))
+    Ai, Ei = d.A2, d.E2
+    X = sla.solve_triangular(Ai, d.B2, check_finite=False)
+    Ks, Os = [X], [d.C2]
+    for _ in range(ni - 1):
+        X = sla.solve_triangular(Ai, Ei @ X, check_finite=False)
+        Oc = sla.solve_triangular(Ai, (Os[-1] @ Ei).T, trans="T", check_finite=False).T
+        if not (X.any() or Oc.any()):
+            break  # N is block strictly triangular in the staircase: its powers vanish exactly
+        Ks.append(X)
+        Os.append(Oc)
+    K = np.hstack(Ks) if m else np.zeros((ni, 0))
+    O = np.vstack(Os) if p else np.zeros((0, ni))
+    return K, O
+
+
+def gram(sys, type="c", *, part="proper", atol=None, rtol=None):  # noqa: A002
+    """Proper or improper controllability / observability Gramian of a descriptor system.
+
+    Parameters
+    ----------
+    sys : DescriptorStateSpace
+    type : {"c", "o"}
+        Controllability or observability Gramian (python-control's ``gram`` keyword).
+    part : {"proper", "improper"}, optional
+        Stykel's proper Gramians (default; for ``E = I`` those of ``control.gram``) or the
+        improper ones (see the module documentation).
+    atol, rtol : float, optional
+        Tolerances of the finite/infinite split.
+
+    Returns
+    -------
+    (n, n) ndarray
+        In the coordinates of ``sys``: ``Gpc`` satisfies
+        ``A Gpc E^T + E Gpc A^T = -Pl B B^T Pl^T``, ``Gpc = Pr Gpc Pr^T``;
+        ``Gpo`` satisfies ``A^T Gpo E + E^T Gpo A = -Pr^T C^T C Pr``, ``Gpo = Pl^T Gpo Pl``.
+
+    Raises
+    ------
+    ArgumentError
+        An unknown ``type`` or ``part``, or (proper Gramians) an unstable finite part.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import descriptor as ds
+    >>> G = ds.dss([[-1.0, 0], [0, 1]], [[1], [1]], [[1, 1]], 0, np.diag([1.0, 0]))
+    >>> ds.gram(G, "c").round(12).tolist()
+    [[0.5, 0.0], [0.0, 0.0]]
+    >>> ds.gram(G, "c", part="improper").round(12).tolist()
+    [[0.0, 0.0], [0.0, 1.0]]
+    """
+    if type not in ("c", "o"):
+        raise ArgumentError(f"gram: type must be 'c' or 'o', got {type!r}")
+    if part not in _PARTS:
+        raise ArgumentError(f"gram: part must be one of {_PARTS}, got {part!r}")
+    sys, d, discrete = _decoupled(sys, atol, rtol, "gram")
+    n = sys.nstates
+    if part == "proper":
+        if d.n1 == 0:
+            return np.zeros((n, n))
+        _stable_check(d, discrete, "gram")
+        if type == "c":
+            U = lyapunov_cholesky(d.A1, d.E1, d.B1, discrete=discrete)
+            F = d.T1 @ U
+        else:
+            L = lyapunov_cholesky(d.A1, d.E1, d.C1, discrete=discrete, trans=True)
+            F = d.W1 @ L
+        return F @ F.T
+    if d.n2 == 0:
+        return np.zeros((n, n))
+    K, O = _improper_factors(d)
+    if type == "c":
+        F = d.T2 @ K
+    else:
+        F = d.W2 @ sla.solve_triangular(d.A2, O.T, trans="T", check_finite=False)
+    return F @ F.T
+
+
+def _proper_factors(A, E, B, C, discrete):
+    U = lyapunov_cholesky(A, E, B, discrete=discrete)
+    L = lyapunov_cholesky(A, E, C, discrete=discrete, trans=True)
+    Z, s, Yt = sla.svd(L.T @ E @ U, lapack_driver="gesvd")
+    return U, L, Z, s, Yt.T
+
+
+def hsvd(sys, *, part="proper", atol=None, rtol=None):
+    """Hankel singular values of a descriptor system (descending).
+
+    Parameters
+    ----------
+    sys : DescriptorStateSpace
+    part : {"proper", "improper"}, optional
+        ``"proper"`` (default): those of the proper part of ``G`` (``control.hsvd`` for
+        ``E = I``); an unstable finite part contributes ``inf`` for each unstable pole (as
+        MATLAB's ``hsvd``), followed by the values of the stable part.  ``"improper"``:
+        the singular values of the block Hankel matrix of the Markov parameters at
+        infinity, whose number of nonzero values is the order of a minimal realization of
+        the infinite part.
+    atol, rtol : float, optional
+        Tolerances of the finite/infinite split.
+
+    Returns
+    -------
+    ndarray
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import descriptor as ds
+    >>> Gs = ds.dss(np.eye(2), [[0], [-1]], [[1, 0]], 0, [[0, 1], [0, 0]])   # G = s
+    >>> ds.hsvd(Gs, part="improper").round(12).tolist()
+    [1.0, 1.0]
+    >>> G = ds.dss([[-1.0]], [[1.0]], [[1.0]], 0, [[1.0]])
+    >>> ds.hsvd(G).round(12).tolist()
+    [0.5]
+    """
+    if part not in _PARTS:
+        raise ArgumentError(f"hsvd: part must be one of {_PARTS}, got {part!r}")
+    sys, d, discrete = _decoupled(sys, atol, rtol, "hsvd")
+    if part == "improper":
+        if d.n2 == 0:
+            return np.zeros(0)
+        K, O = _improper_factors(d)
+        if K.size == 0 or O.size == 0:
+            return np.zeros(d.n2)
+        s = svd_values(O @ K)
+        return np.concatenate([s, np.zeros(max(d.n2 - s.size, 0))])[: d.n2]
+    if d.n1 == 0:
+        return np.zeros(0)
+    su = decouple_stable_unstable(d.A1, d.E1, d.B1, d.C1, discrete=discrete)
+    _check_boundary(su, discrete, "hsvd")
+    s = np.zeros(0)
+    if su.n1:
+        s = _proper_factors(su.A1, su.E1, su.B1, su.C1, discrete)[3]
+    return np.concatenate([np.full(su.n2, np.inf), s])
+
+
+def _check_boundary(su, discrete, what):
+    ev = schur_eigenvalues(su.A2, su.E2)
+    on = on_boundary(ev, su.A2, discrete=discrete)
+    if on.any():
+        raise ArgumentError(
+            f"{what}: poles on the stability boundary ("
+            + ", ".join(f"{complex(z):.6g}" for z in ev[on][:10])
+            + "): the stable/unstable decomposition is not defined"
+        )
+
+
+def _spa(A, B, C, r, discrete):
+    """Singular perturbation approximation of a balanced ``(A, B, C)`` at order ``r``."""
+    A11, A12, A21, A22 = A[:r, :r], A[:r, r:], A[r:, :r], A[r:, r:]
+    B1, B2, C1, C2 = B[:r], B[r:], C[:, :r], C[:, r:]
+    M = (np.eye(A22.shape[0]) - A22) if discrete else -A22
+    # continuous: x2 = -A22^{-1}(A21 x1 + B2 u); discrete: x2 = (I - A22)^{-1}(A21 x1 + B2 u)
+    lu = sla.lu_factor(M, check_finite=False)
+    Y = sla.lu_solve(lu, np.hstack([A21, B2]), check_finite=False)
+    Ya, Yb = Y[:, :r], Y[:, r:]
+    return A11 + A12 @ Ya, B1 + A12 @ Yb, C1 + C2 @ Ya, C2 @ Yb
+
+
+def balanced_reduction(sys, orders, method="truncate", *, atol=None, rtol=None):
+    """Balanced reduction of a descriptor system (python-control's ``balanced_reduction``).
+
+    The polynomial part of ``G`` is kept exactly and realized minimally (improper Hankel
+    singular values above the threshold); the proper stable part is reduced by the
+    square-root balanced truncation of Stykel (2004); the unstable part is kept (as
+    MATLAB's ``balred``).  Then ``G - Gr`` is proper and stable, and for
+    ``method="truncate"``
+
+    .. math::
+
+        \\sigma_{r+1} \\le \\lVert G - G_r \\rVert_\\infty \\le 2 \\sum_{i > r} \\sigma_i
+
+    with the proper Hankel singular values ``sigma_i`` of the stable part.
+
+    Parameters
+    ----------
+    sys : DescriptorStateSpace
+    orders : int
+        Number of states of the proper (finite) part kept, unstable ones included.
+    method : {"truncate", "matchdc"}, optional
+        Balanced truncation, or the singular perturbation approximation of the balanced
+        realization (``G(0)``, resp. ``G(1)`` in discrete time, is kept).
+    atol, rtol : float, optional
+        Tolerances of the finite/infinite split (:mod:`descriptor.tolerance`); the same
+        relative tolerance decides which Hankel singular values are zero.
+
+    Returns
+    -------
+    DescriptorStateSpace
+        ``orders`` finite states (fewer, with an :class:`IllConditionedWarning`, when the
+        stable part has fewer nonzero Hankel singular values) and the minimal infinite
+        part; a constant polynomial part is folded into ``D``.
+
+    Raises
+    ------
+    ArgumentError
+        ``orders`` is not an integer, is negative, below the number of unstable poles or
+        above the order of the finite part; an unknown method; poles on the stability
+        boundary.
+
+    Notes
+    -----
+    Square-root method: with Cholesky factors ``Pf = U U^T`` and ``Qf = L L^T`` of the proper
+    Gramians of the stable part (SLICOT SG03BD) and the SVD ``L^T Ef U = Z diag(sigma) Y^T``,
+    ``Tl = S1^{-1/2} Z1^T L^T``, ``Tr = U Y1 S1^{-1/2}`` and the reduced part
+    ``(Tl Af Tr, I, Tl Bf, Cf Tr)``.  The infinite part is truncated the same way with the
+    factors ``K = [X, N X, ...]`` and ``O Ai^{-1}`` of its Gramians (which keeps all its
+    Markov parameters).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import descriptor as ds
+    >>> A = np.diag([-1.0, -10.0, -100.0, 1.0]); E = np.diag([1.0, 1, 1, 0])
+    >>> G = ds.dss(A, np.ones((4, 1)), np.ones((1, 4)), 0, E)   # 3 poles and G(inf) = -1
+    >>> Gr = ds.balanced_reduction(G, 2)
+    >>> Gr.nstates, bool(abs(Gr(0) - G(0)) < 0.2)
+    (2, True)
+    """
+    if not isinstance(orders, numbers.Integral) or isinstance(orders, bool):
+        raise ArgumentError(f"balanced_reduction: orders must be an integer, got {orders!r}")
+    if method not in ("truncate", "matchdc"):
+        raise ArgumentError(
+            f"balanced_reduction: method must be 'truncate' or 'matchdc', got {method!r}"
+        )
+    sys, d, discrete = _decoupled(sys, atol, rtol, "balanced_reduction")
+    D = np.array(sys.D, dtype=float)
+    nf = d.n1
+    if orders < 0 or orders > nf:
+        raise ArgumentError(
+            f"balanced_reduction: orders must be between 0 and the order {nf} of the finite "
+            f"part, got {orders}"
+        )
+    su = decouple_stable_unstable(d.A1, d.E1, d.B1, d.C1, discrete=discrete)
+    _check_boundary(su, discrete, "balanced_reduction")
+    nu = su.n2
+    if orders < nu:
+        raise ArgumentError(
+            f"balanced_reduction: the system has {nu} unstable poles, which are kept: orders "
+            f"must be at least {nu}, got {orders}"
+        )
+    r = orders - nu
+    blocks = []  # (A, E, B, C)
+    rt = default_rtol(max(sys.nstates, 1)) if rtol is None else float(rtol)
+    if su.n1:
+        U, L, Z, s, Y = _proper_factors(su.A1, su.E1, su.B1, su.C1, discrete)
+        nnz = int(np.count_nonzero(s > rt * s[0])) if s.size and s[0] > 0 else 0
+        if r > nnz:
+            warnings.warn(
+                f"balanced_reduction: the stable part has only {nnz} nonzero Hankel singular "
+                f"values at the relative threshold {rt:.3g}; {nnz} stable states are kept "
+                f"instead of {r}",
+                IllConditionedWarning,
+                stacklevel=2,
+            )
+            r = nnz
+        k = r if method == "truncate" else nnz
+        if k:
+            h = 1.0 / np.sqrt(s[:k])
+            Tl = h[:, None] * (Z[:, :k].T @ L.T)
+            Tr = (U @ Y[:, :k]) * h[None, :]
+            Ab, Bb, Cb = Tl @ su.A1 @ Tr, Tl @ su.B1, su.C1 @ Tr
+            if method == "matchdc" and r < k:
+                Ab, Bb, Cb, Dadd = _spa(Ab, Bb, Cb, r, discrete)
+                D = D + Dadd
+            if r:
+                blocks.append((Ab, np.eye(r), Bb, Cb))
+    if nu:
+        blocks.append((su.A2, su.E2, su.B2, su.C2))
+    if d.n2:
+        K, O = _improper_factors(d)
+        Oa = sla.solve_triangular(d.A2, O.T, trans="T", check_finite=False).T  # O Ai^{-1}
+        if K.size and O.size:
+            Zi, si, Yit = sla.svd(O @ K, lapack_driver="gesvd")
+            thr = rt * max(np.linalg.norm(O, 2) * np.linalg.norm(K, 2), 0.0)
+            ki = int(np.count_nonzero(si > thr))
+        else:
+            ki = 0
+        if ki:
+            h = 1.0 / np.sqrt(si[:ki])
+            Tl = h[:, None] * (Zi[:, :ki].T @ Oa)
+            Tr = (K @ Yit[:ki].T) * h[None, :]
+            Ai, Ei, Bi, Ci = np.eye(ki), Tl @ d.E2 @ Tr, Tl @ d.B2, d.C2 @ Tr
+            if np.linalg.norm(Ei, 1) <= rt * np.linalg.norm(d.E2, 1) * ki:
+                D = D - Ci @ Bi  # only a constant: fold it into D
+            else:
+                blocks.append((Ai, Ei, Bi, Ci))
+    m, p = D.shape[1], D.shape[0]
+    if blocks:
+        Ar = sla.block_diag(*[b[0] for b in blocks])
+        Er = sla.block_diag(*[b[1] for b in blocks])
+        Br = np.vstack([b[2] for b in blocks])
+        Cr = np.hstack([b[3] for b in blocks])
+    else:
+        Ar = Er = np.zeros((0, 0))
+        Br, Cr = np.zeros((0, m)), np.zeros((p, 0))
+    return DescriptorStateSpace._from_arrays(
+        Ar, Br, Cr, D, Er, sys.dt, check_regular=False,
+        names={"inputs": sys.input_labels, "outputs": sys.output_labels},
+    )  # fmt: skip
