@@ -70,14 +70,16 @@ def proper_reduction(A, B, C, D, E, *, atol=None, rtol=None, what, markov=False)
     if part.elimination is not None:
         el = part.elimination
         Ar, Br, Cr, D0 = _index1_state_space(el, A, B, C, D, E)
-        cv = C @ el.V2
-        d_scale = dn + (float(np.linalg.norm(cv, 1) * np.linalg.norm(el.XB, 1)) if cv.size else 0)
+        # D0 = D - (C V2) XB; rounding in C V2 is of the order eps ||C|| (V2 orthonormal)
+        d_scale = dn + float(np.linalg.norm(C, 1) * np.linalg.norm(el.XB, 1))
         return ProperReduction(Ar, Br, Cr, D0, 0, (), d_scale, part.tol)
     split = part.inf.split if part.inf is not None else None
     d = decouple_finite_infinite(A, E, B, C, split=split, atol=part.tol, rtol=0.0)
     X = sla.solve_triangular(d.A2, d.B2, check_finite=False) if d.n2 else np.zeros((0, m))
     M0 = -d.C2 @ X
-    d_scale = dn + float(np.linalg.norm(d.C2, 1) * np.linalg.norm(X, 1)) if d.n2 else dn
+    # D0 = D - (C T2) X; rounding in C T2 is of the order eps ||C|| ||T2||
+    scale_c2 = float(np.linalg.norm(C, 1) * np.linalg.norm(d.T2, 1)) if d.n2 else 0.0
+    d_scale = dn + scale_c2 * (float(np.linalg.norm(X, 1)) if d.n2 else 0.0)
     coeffs = []
     if markov and part.degree:
         Xk = X

@@ -1,0 +1,389 @@
+"""Tests of descriptor.norms and descriptor.reduction (issue 14).
+
+References used: closed forms (derived in the comments), python-control 0.10 / slycot on the
+same systems with E = I, exact proper reductions computed here by hand, dense frequency
+sweeps (lower bounds), and the published test value of DescriptorSystems.jl
+(``test/test_analysis.jl``, testset "gl2norm & gh2norm").
+"""
+
+import warnings
+
+import control as ct
+import numpy as np
+import pytest
+
+import descriptor as ds
+from descriptor.exceptions import ArgumentError, InfiniteNormWarning
+from descriptor.pencil.lyapunov import projected_lyapunov
+
+RNG = np.random.default_rng(20261221)
+
+
+def _hide(sys, rng, cond=10.0):
+    """The same transfer matrix through random nonsingular left and right transformations."""
+    n = sys.nstates
+
+    def mat():
+        U = np.linalg.qr(rng.standard_normal((n, n)))[0]
+        V = np.linalg.qr(rng.standard_normal((n, n)))[0]
+        return U @ np.diag(np.geomspace(1.0, cond, n)) @ V
+
+    L, R = mat(), mat()
+    return ds.dss(L @ sys.A @ R, L @ sys.B, sys.C @ R, sys.D, L @ sys.E @ R, dt=sys.dt)
+
+
+def _index1_closed_form():
+    """1 / ((s + 1)(s + 2)): x1' = -x1 + x2, x2' = -2 x2 + x3, 0 = -x3 + u, y = x1."""
+    A = np.array([[-1.0, 1, 0], [0, -2, 1], [0, 0, -1]])
+    return ds.dss(A, [[0], [0], [1]], [[1, 0, 0]], 0, np.diag([1.0, 1, 0]))
+
+
+def _random_index1(n, m, p, rng, nalg=None, feedthrough=True):
+    """Stable index-1 system in SVD coordinates and its exact reduction (by hand)."""
+    nalg = n // 3 if nalg is None else nalg
+    r = n - nalg
+    A11 = ct.rss(r, 1, 1).A if r else np.zeros((0, 0))
+    A = rng.standard_normal((n, n))
+    A[:r, :r] = A11
+    A[r:, r:] = rng.standard_normal((nalg, nalg)) + 3 * np.eye(nalg)
+    # make the reduced matrix stable: shift the slow part after the elimination
+    A12, A21, A22 = A[:r, r:], A[r:, :r], A[r:, r:]
+    Ared = A11 - A12 @ np.linalg.solve(A22, A21)
+    shift = max(np.linalg.eigvals(Ared).real.max(), 0) + 0.5
+    A[:r, :r] -= shift * np.eye(r)
+    B = rng.standard_normal((n, m))
+    C = rng.standard_normal((p, n))
+    D = rng.standard_normal((p, m)) if feedthrough else np.zeros((p, m))
+    E = np.diag([1.0] * r + [0.0] * nalg)
+    A11 = A[:r, :r]
+    X = np.linalg.solve(A22, np.hstack([A21, B[r:]]))
+    red = ct.ss(
+        A11 - A12 @ X[:, :r],
+        B[:r] - A12 @ X[:, r:],
+        C[:, :r] - C[:, r:] @ X[:, :r],
+        D - C[:, r:] @ X[:, r:],
+    )
+    return ds.dss(A, B, C, D, E), red
+
+
+def _stable_ss(n, m, p, rng, dt=0):
+    """A well-conditioned random stable state-space system (``control.rss`` can return
+    state matrices of condition 1e10, whose norms no method gets to 1e-9)."""
+    blocks = []
+    k = 0
+    while k < n:
+        if k + 1 < n and rng.random() < 0.6:
+            a, b = -rng.uniform(0.05, 2.0), rng.uniform(0.2, 10.0)
+            blocks.append(np.array([[a, b], [-b, a]]))
+            k += 2
+        else:
+            blocks.append(np.array([[-rng.uniform(0.1, 5.0)]]))
+            k += 1
+    import scipy.linalg as sla
+
+    V = np.linalg.qr(rng.standard_normal((n, n)))[0] @ np.diag(np.geomspace(1, 3, n))
+    A = V @ sla.block_diag(*blocks) @ np.linalg.inv(V)
+    if dt:
+        A = sla.expm(A * dt)
+    return ct.ss(A, rng.standard_normal((n, m)), rng.standard_normal((p, n)),
+                 rng.standard_normal((p, m)), dt)  # fmt: skip
+
+
+def _sweep(sys, w):
+    return np.array([np.linalg.svd(np.atleast_2d(sys(1j * x)), compute_uv=False)[0] for x in w])
+
+
+# ------------------------------------------------------------------ closed forms
+
+
+def test_closed_form_index1_hinf_and_h2():
+    G = _index1_closed_form()
+    g, w = ds.linfnorm(G)
+    assert g == pytest.approx(0.5, rel=1e-14) and w == 0.0
+    assert ds.h2norm(G) == pytest.approx(1 / np.sqrt(12), rel=1e-13)
+    assert ds.system_norm(G, "inf") == pytest.approx(0.5, rel=1e-14)
+    assert ds.norm(G, 2) == pytest.approx(1 / np.sqrt(12), rel=1e-13)
+    Gh = _hide(G, np.random.default_rng(1))
+    assert ds.linfnorm(Gh)[0] == pytest.approx(0.5, rel=1e-12)
+    assert ds.h2norm(Gh) == pytest.approx(1 / np.sqrt(12), rel=1e-11)
+
+
+def test_descriptorsystems_jl_gh2norm_value():
+    # DescriptorSystems.jl test/test_analysis.jl: gh2norm(dss(a, b, c, d)) = 14.19727086450068
+    # and the same after the left transformation e (Julia's dss(A, E, B, C, D) order)
+    a = np.array([[-1.0, 2], [-3, -2]])
+    b = np.array([[2.0, 3, 4], [1, 2, 3]])
+    c = np.array([[1.0, 4], [2, 2], [1, 3]])
+    d = np.zeros((3, 3))
+    ref = 1.419727086450068e01
+    assert ds.h2norm(ds.dss(a, b, c, d, np.eye(2))) == pytest.approx(ref, rel=1e-14)
+    e = np.random.default_rng(7).random((2, 2)) + np.eye(2)
+    assert ds.h2norm(ds.dss(e @ a, e @ b, c, d, e)) == pytest.approx(ref, rel=1e-12)
+
+
+def test_static_and_empty_systems():
+    G = ds.dss(np.zeros((0, 0)), np.zeros((0, 2)), np.zeros((1, 0)), [[3.0, 4.0]], np.zeros((0, 0)))
+    assert ds.linfnorm(G) == (5.0, 0.0)
+    with pytest.warns(InfiniteNormWarning, match="G\\(inf\\)"):
+        assert ds.h2norm(G) == np.inf
+
+
+# ------------------------------------------------------------------ against python-control
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_state_space_against_python_control(seed):
+    P = _stable_ss(10, 2, 3, np.random.default_rng(seed))
+    G = ds.dss(P)
+    g, w = ds.linfnorm(G)
+    gref, wref = ct.linfnorm(P, 1e-13)
+    assert g == pytest.approx(gref, rel=1e-9)
+    # certified: the value is sigma_max at the returned frequency
+    assert g == pytest.approx(np.linalg.svd(P(1j * w), compute_uv=False)[0], rel=1e-11)
+    with pytest.warns(InfiniteNormWarning, match="G\\(inf\\)"):
+        assert ds.system_norm(G, 2) == np.inf  # D != 0
+    P0 = ct.ss(P.A, P.B, P.C, 0 * P.D)
+    assert ds.system_norm(ds.dss(P0), 2) == pytest.approx(ct.system_norm(P0, 2), rel=1e-10)
+    h = ct.hsvd(P).real
+    assert np.allclose(ds.hsvd(G), h, rtol=0, atol=1e-8 * h[0])
+    assert np.allclose(ds.gram(G, "c"), ct.gram(P, "c"), atol=1e-10 * np.abs(ct.gram(P, "c")).max())
+    assert np.allclose(ds.gram(G, "o"), ct.gram(P, "o"), atol=1e-10 * np.abs(ct.gram(P, "o")).max())
+    for method in ("truncate", "matchdc"):
+        Pr = ct.balanced_reduction(P, 4, method=method)
+        Gr = ds.balanced_reduction(G, 4, method=method)
+        assert Gr.nstates == 4
+        pts = 1j * np.logspace(-2, 2, 9)
+        err = max(np.abs(Pr(s) - Gr(s)).max() for s in pts)
+        assert err <= 1e-8 * max(np.abs(Pr(s)).max() for s in pts)
+
+
+def test_discrete_state_space_against_python_control():
+    P = _stable_ss(8, 2, 2, np.random.default_rng(3), dt=0.1)
+    G = ds.dss(P)
+    g, w = ds.linfnorm(G)
+    gref, wref = ct.linfnorm(P, 1e-13)
+    assert g == pytest.approx(gref, rel=1e-9)
+    z = np.exp(1j * w * 0.1)
+    assert g == pytest.approx(np.linalg.svd(P(z), compute_uv=False)[0], rel=1e-12)
+    assert ds.h2norm(G) == pytest.approx(ct.system_norm(P, 2), rel=1e-10)
+    w = np.linspace(0, np.pi / 0.1, 2001)
+    sweep = max(np.linalg.svd(P(np.exp(1j * x * 0.1)), compute_uv=False)[0] for x in w)
+    assert sweep <= g * (1 + 1e-10)
+
+
+def test_discrete_anticausal_closed_form():
+    # G(z) = z + 1 / (z - 1/2): impulse response g_{-1} = 1, g_k = 2^{1-k} (k >= 1):
+    # ||G||_2^2 = 1 + 4/3; on |z| = 1 the peak is 3 at z = 1 (theta = 0)
+    Gz = ds.dss(np.eye(2), [[0], [-1]], [[1, 0]], 0, [[0, 1], [0, 0]], dt=True)
+    G = Gz + ds.dss([[0.5]], [[1]], [[1]], 0, [[1]], dt=True)
+    assert ds.h2norm(G) == pytest.approx(np.sqrt(1 + 4 / 3), rel=1e-13)
+    g, w = ds.linfnorm(G)
+    assert g == pytest.approx(3.0, rel=1e-12) and w == pytest.approx(0.0, abs=1e-6)
+
+
+# ------------------------------------------------------------------ index 1 vs exact reduction
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_index1_against_exact_reduction(seed):
+    rng = np.random.default_rng(100 + seed)
+    np.random.seed(seed)
+    G, P = _random_index1(15, 2, 2, rng)
+    G = _hide(G, rng)
+    g, w = ds.linfnorm(G)
+    gref, _ = ct.linfnorm(P, 1e-13)
+    assert g == pytest.approx(gref, rel=1e-9)
+    wsw = np.concatenate([[0.0], np.logspace(-3, 3, 400)])
+    assert _sweep(G, wsw).max() <= g * (1 + 1e-10)
+    # strictly proper version: finite H2 equal to python-control's
+    G2, P2 = _random_index1(12, 2, 3, rng, feedthrough=False)
+    D0 = P2.D
+    G2 = ds.dss(G2.A, G2.B, G2.C, G2.D - D0, G2.E)  # cancel G(inf) to rounding
+    P2 = ct.ss(P2.A, P2.B, P2.C, 0 * D0)
+    assert ds.h2norm(_hide(G2, rng)) == pytest.approx(ct.system_norm(P2, 2), rel=1e-9)
+
+
+# ------------------------------------------------------------------ infinite cases
+
+
+def test_infinite_improper():
+    Gs = ds.dss(np.eye(2), [[0], [-1]], [[1, 0]], 0, [[0, 1], [0, 0]])  # G = s
+    with pytest.warns(InfiniteNormWarning, match="degree 1"):
+        assert ds.linfnorm(Gs) == (np.inf, np.inf)
+    with pytest.warns(InfiniteNormWarning, match="improper"):
+        assert ds.h2norm(Gs) == np.inf
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert ds.system_norm(Gs, "inf", print_warning=False) == np.inf
+
+
+def test_infinite_pole_on_axis_and_unstable():
+    G = ds.dss([[0.0, 1], [-4, 0]], [[0], [1]], [[1, 0]], 0, np.eye(2))
+    with pytest.warns(InfiniteNormWarning, match="frequency 2"):
+        g, w = ds.linfnorm(G)
+    assert g == np.inf and w == pytest.approx(2.0)
+    with pytest.warns(InfiniteNormWarning, match="unstable"):
+        assert ds.h2norm(G) == np.inf
+    # unstable without axis poles: L-infinity finite (python-control semantics)
+    U = ds.dss([[1.0]], [[1.0]], [[1.0]], 0, [[1.0]])
+    assert ds.linfnorm(U)[0] == pytest.approx(1.0, rel=1e-13)
+    with pytest.warns(InfiniteNormWarning, match="unstable"):
+        assert ds.h2norm(U) == np.inf
+
+
+def test_uncontrollable_axis_pole_does_not_count():
+    G = ds.dss(np.diag([-1.0, 0.0, -2.0]), [[1], [0], [1]], [[1, 1, 1]], 0, np.diag([1.0, 1, 0]))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", InfiniteNormWarning)
+        g, _ = ds.linfnorm(G)
+        assert ds.h2norm(ds.dss(G.A, G.B, G.C, [[-0.5]], G.E)) == pytest.approx(np.sqrt(0.5))
+    # G = 1/(s+1) + 1/2 (0 = -2 x3 + u); the mode at 0 is not excited
+    assert g == pytest.approx(1.5, rel=1e-13)
+
+
+def test_h2_feedthrough_decision():
+    G = _index1_closed_form()
+    Gd = ds.dss(G.A, G.B, G.C, [[1e-3]], G.E)
+    with pytest.warns(InfiniteNormWarning, match="G\\(inf\\)"):
+        assert ds.h2norm(Gd) == np.inf
+    # a G(inf) that cancels to rounding counts as zero: D = -C2 A22^{-1} B2 exactly
+    A = np.array([[-1.0, 0.3], [0.7, 0.3]])
+    H = ds.dss(A, [[1.0], [0.1]], [[1.0, 0.1]], [[0.1 * 0.1 / 0.3]], np.diag([1.0, 0.0]))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", InfiniteNormWarning)
+        assert np.isfinite(ds.h2norm(H))
+
+
+# ------------------------------------------------------------------ scalings
+
+
+def test_state_time_io_scaling():
+    rng = np.random.default_rng(5)
+    np.random.seed(5)
+    G, _ = _random_index1(12, 2, 2, rng)
+    g0, w0 = ds.linfnorm(G)
+    h0 = ds.h2norm(ds.dss(G.A, G.B, G.C, 0 * G.D, G.E)) if False else None
+    n = G.nstates
+    for k in (-4, 0, 4):
+        T = np.diag(np.logspace(-abs(k), abs(k), n)) if k else np.eye(n)
+        S = np.diag(np.logspace(abs(k), -abs(k), n)) if k else np.eye(n)
+        Gs = ds.dss(S @ G.A @ T, S @ G.B, G.C @ T, G.D, S @ G.E @ T)
+        g, w = ds.linfnorm(Gs)
+        assert g == pytest.approx(g0, rel=1e-9) and w == pytest.approx(w0, rel=1e-6, abs=1e-9)
+    for a in (1e-4, 1e4):  # G_a(s) = G(s / a): same value, frequency a w0
+        Ga = ds.dss(a * G.A, a * G.B, G.C, G.D, G.E)
+        g, w = ds.linfnorm(Ga)
+        assert g == pytest.approx(g0, rel=1e-9) and w == pytest.approx(a * w0, rel=1e-6)
+    for b in (1e-6, 1e6):  # I/O scaling scales the value only
+        g, w = ds.linfnorm(ds.dss(G.A, G.B * b, G.C, G.D * b, G.E))
+        assert g == pytest.approx(b * g0, rel=1e-9) and w == pytest.approx(w0, rel=1e-6)
+    del h0
+
+
+def test_h2_state_scaling():
+    G = _index1_closed_form()
+    for k in (1e-4, 1.0, 1e4):
+        T = np.diag([k, 1.0, 1 / k])
+        Gs = ds.dss(G.A @ T, G.B, G.C @ T, G.D, G.E @ T)
+        assert ds.h2norm(Gs) == pytest.approx(1 / np.sqrt(12), rel=1e-12)
+        assert ds.linfnorm(Gs)[0] == pytest.approx(0.5, rel=1e-12)
+
+
+# ------------------------------------------------------------------ Gramians, HSV, lyap
+
+
+def test_improper_hsv_counts_and_gramian_equations():
+    Gs = ds.dss(np.eye(2), [[0], [-1]], [[1, 0]], 0, [[0, 1], [0, 0]])
+    hs = ds.hsvd(Gs, part="improper")
+    assert np.count_nonzero(hs > 1e-12) == 2
+    # index-1 closed form: no polynomial part, M0 = 0: all improper HSVs zero
+    assert np.allclose(ds.hsvd(_index1_closed_form(), part="improper"), 0)
+    # proper Gramians of a hidden system satisfy the projected equations
+    rng = np.random.default_rng(3)
+    G = _hide(_index1_closed_form(), rng)
+    A, B, C, E = G.A, G.B, G.C, G.E
+    P = ds.gram(G, "c")
+    Q = ds.gram(G, "o")
+    Pc = projected_lyapunov(A, E, B @ B.T)
+    Po = projected_lyapunov(A, E, C.T @ C, trans=True)
+    assert np.allclose(P, Pc, atol=1e-10 * np.abs(P).max())
+    assert np.allclose(Q, Po, atol=1e-10 * np.abs(Q).max())
+    hsv = np.sqrt(np.sort(np.linalg.eigvals(P @ E.T @ Q @ E).real)[::-1][:2])
+    assert np.allclose(ds.hsvd(G), hsv, rtol=1e-8)
+
+
+def test_lyap_forms():
+    rng = np.random.default_rng(2)
+    A = rng.standard_normal((5, 5)) - 5 * np.eye(5)
+    Q = np.eye(5)
+    X = ds.lyap(A, Q)
+    assert np.allclose(X, ct.lyap(A, Q), atol=1e-12)
+    E = np.eye(5) + 0.1 * rng.standard_normal((5, 5))
+    X = ds.lyap(A, Q, E=E)
+    assert np.linalg.norm(A @ X @ E.T + E @ X @ A.T + Q) < 1e-12
+    Es = np.diag([1.0, 1, 1, 0, 0])
+    X = ds.lyap(A, Q, E=Es)
+    # projected: the residual lies in the infinite deflating part only
+    assert np.allclose(X, projected_lyapunov(A, Es, Q))
+
+
+# ------------------------------------------------------------------ balanced reduction
+
+
+def _order50_with_polynomial_part(rng):
+    np.random.seed(50)
+    P = ds.dss(ct.rss(46, 2, 2))
+    # polynomial part: 2 s-terms (a Jordan block of size 2 per input) and a constant
+    N = np.zeros((4, 4))
+    N[0, 1] = N[2, 3] = 1.0
+    Bi = np.array([[0, 0], [-1, 0], [0, 0], [0, -1.0]])
+    Ci = np.array([[1.0, 0, 0.5, 0], [0, 0.3, 1, 0]])
+    Pi = ds.dss(np.eye(4), Bi, Ci, 0, N)
+    return _hide(P + Pi, rng, cond=5.0)
+
+
+def test_balanced_truncation_error_bounds():
+    rng = np.random.default_rng(11)
+    G = _order50_with_polynomial_part(rng)
+    hs = ds.hsvd(G)
+    w = np.concatenate([[0.0], np.logspace(-2, 2, 120)])
+    for r in (4, 12):
+        Gr = ds.balanced_reduction(G, r)
+        Err = G - Gr
+        sweep = _sweep(Err, w).max()
+        e, _ = ds.linfnorm(Err)
+        assert sweep <= e * (1 + 1e-9)
+        assert hs[r] * (1 - 1e-8) <= e <= 2 * hs[r:].sum() * (1 + 1e-8)
+        # the polynomial part is kept exactly: G - Gr is proper
+        assert ds.is_proper(Err)
+    Gm = ds.balanced_reduction(G, 8, method="matchdc")
+    assert np.allclose(Gm(0), G(0), atol=1e-8 * np.abs(G(0)).max())
+
+
+def test_balanced_reduction_keeps_unstable_part():
+    A = np.diag([-1.0, -10.0, -100.0, 2.0, 1.0])
+    E = np.diag([1.0, 1, 1, 1, 0])
+    G = ds.dss(A, np.ones((5, 1)), np.ones((1, 5)), 0, E)
+    Gr = ds.balanced_reduction(G, 2)
+    assert np.any(np.isclose(Gr.poles(), 2.0))
+    with pytest.raises(ArgumentError, match="unstable"):
+        ds.balanced_reduction(G, 0)
+    with pytest.raises(ArgumentError):
+        ds.hsvd(ds.dss([[0.0]], [[1.0]], [[1.0]], 0, [[1.0]]))
+    assert np.isinf(ds.hsvd(G)[0])
+
+
+def test_bad_arguments():
+    G = _index1_closed_form()
+    with pytest.raises(ArgumentError):
+        ds.system_norm(G, 3)
+    with pytest.raises(ArgumentError):
+        ds.linfnorm(G, tol=0)
+    with pytest.raises(ArgumentError):
+        ds.balanced_reduction(G, 1.5)
+    with pytest.raises(ArgumentError):
+        ds.balanced_reduction(G, 5)
+    with pytest.raises(ArgumentError):
+        ds.gram(G, "x")
+    with pytest.raises(ArgumentError):
+        ds.hsvd(G, part="both")
