@@ -42,7 +42,7 @@ def _random_index1(n, m, p, rng, nalg=None, feedthrough=True):
     """Stable index-1 system in SVD coordinates and its exact reduction (by hand)."""
     nalg = n // 3 if nalg is None else nalg
     r = n - nalg
-    A11 = ct.rss(r, 1, 1).A if r else np.zeros((0, 0))
+    A11 = _stable_ss(r, 1, 1, rng).A if r else np.zeros((0, 0))
     A = rng.standard_normal((n, n))
     A[:r, :r] = A11
     A[r:, r:] = rng.standard_normal((nalg, nalg)) + 3 * np.eye(nalg)
@@ -187,7 +187,6 @@ def test_discrete_anticausal_closed_form():
 @pytest.mark.parametrize("seed", range(4))
 def test_index1_against_exact_reduction(seed):
     rng = np.random.default_rng(100 + seed)
-    np.random.seed(seed)
     G, P = _random_index1(15, 2, 2, rng)
     G = _hide(G, rng)
     g, w = ds.linfnorm(G)
@@ -259,7 +258,6 @@ def test_h2_feedthrough_decision():
 
 def test_state_time_io_scaling():
     rng = np.random.default_rng(5)
-    np.random.seed(5)
     G, _ = _random_index1(12, 2, 2, rng)
     g0, w0 = ds.linfnorm(G)
     h0 = ds.h2norm(ds.dss(G.A, G.B, G.C, 0 * G.D, G.E)) if False else None
@@ -331,8 +329,7 @@ def test_lyap_forms():
 
 
 def _order50_with_polynomial_part(rng):
-    np.random.seed(50)
-    P = ds.dss(ct.rss(46, 2, 2))
+    P = ds.dss(_stable_ss(46, 2, 2, rng))
     # polynomial part: 2 s-terms (a Jordan block of size 2 per input) and a constant
     N = np.zeros((4, 4))
     N[0, 1] = N[2, 3] = 1.0
