@@ -82,39 +82,123 @@ class LinfNorm:
         return bool(np.isfinite(self.upper))
 
 
-def frequency_evaluator(A, B, C, D):
-    """A function ``w -> sigma_max(G(j w))`` for arrays of frequencies (one complex Schur form).
+def _schur_blocks(T):
+    n = T.shape[0]
+    blocks, i = [], 0
+    while i < n:
+        size = 2 if i + 1 < n and T[i + 1, i] != 0 else 1
+        blocks.append((i, size))
+        i += size
+    return blocks
 
-    ``G(jw) = C (jwI - A)^{-1} B + D`` is evaluated with the complex Schur form
-    ``A = U T U^H`` computed once, one triangular solve per frequency.
+
+def _shifted_solve(T, blocks, Bt, shifts):
+    """``X[:, :, k] = (shifts[k] I - T)^{-1} Bt`` for a real quasi-triangular ``T``.
+
+    Block back substitution vectorized over the shifts: ``O(n^2 m N)`` work in ``n``
+    steps, each 2 x 2 diagonal block inverted in closed form.
+    """
+    n, m = Bt.shape
+    N = shifts.size
+    X = np.zeros((n, m, N), dtype=complex)
+    for i, size in reversed(blocks):
+        rhs = np.broadcast_to(Bt[i : i + size, :, None], (size, m, N)).astype(complex)
+        if i + size < n:
+            rhs = rhs + np.einsum("ij,jmk->imk", T[i : i + size, i + size :], X[i + size :])
+        if size == 1:
+            X[i] = rhs[0] / (shifts[None, :] - T[i, i])
+        else:
+            a, b, c, d = T[i, i], T[i, i + 1], T[i + 1, i], T[i + 1, i + 1]
+            s11, s22 = shifts - a, shifts - d  # (sI - Tii) = [[s - a, -b], [-c, s - d]]
+            det = s11 * s22 - b * c
+            X[i] = (s22[None, :] * rhs[0] + b * rhs[1]) / det[None, :]
+            X[i + 1] = (c * rhs[0] + s11[None, :] * rhs[1]) / det[None, :]
+    return X
+
+
+def frequency_evaluator(A, B, C, D):
+    """A function ``w -> sigma_max(G(j w))`` for arrays of frequencies (one real Schur form).
+
+    ``G(jw) = C (jwI - A)^{-1} B + D`` is evaluated with the real Schur form
+    ``A = U T U^T`` computed once and a block back substitution vectorized over the
+    frequencies (backward stable per frequency).  ``inf`` frequencies give ``||D||_2``.
     """
     n = A.shape[0]
+    dn = float(svd_values(D)[0]) if D.size else 0.0
     if n == 0:
-        s0 = svd_values(D)[0] if D.size else 0.0
 
         def const(w):
-            return np.full(np.shape(np.atleast_1d(w)), s0)
+            return np.full(np.shape(np.atleast_1d(w)), dn)
 
         return const
-    T, U = sla.schur(A.astype(complex), output="complex", check_finite=False)
-    Bt = U.conj().T @ B
+    T, U = sla.schur(A, output="real", check_finite=False)
+    blocks = _schur_blocks(T)
+    Bt = U.T @ B
     Ct = C @ U
 
     def values(w):
         w = np.atleast_1d(np.asarray(w, dtype=float))
-        out = np.empty(w.shape)
-        for k, wk in enumerate(w):
-            if not np.isfinite(wk):
-                out[k] = svd_values(D)[0] if D.size else 0.0
-                continue
-            M = -T.copy()
-            M[np.diag_indices(n)] += 1j * wk
-            X = sla.solve_triangular(M, Bt, check_finite=False)
-            G = Ct @ X + D
-            out[k] = svd_values(G)[0] if G.size else 0.0
+        out = np.full(w.shape, dn)
+        fin = np.isfinite(w)
+        if fin.any():
+            X = _shifted_solve(T, blocks, Bt, 1j * w[fin])
+            G = np.einsum("pn,nmk->kpm", Ct, X) + D[None, :, :]
+            out[fin] = np.linalg.svd(G, compute_uv=False)[:, 0]
         return out
 
     return values
+
+
+def _modal_screen(A, B, C, D, poles, V, extra):
+    """Frequencies near the peak from the (possibly ill-conditioned) modal form.
+
+    ``G(jw) ~ Cm diag(1 / (jw - p)) Bm + D`` with ``Cm = C V``, ``Bm = V^{-1} B``: cheap
+    (``O(n p m)`` per frequency) on a grid around every pole (``|Im p| + k |Re p|``, the
+    width of its resonance) and a logarithmic grid; only used to choose where the accurate
+    evaluation looks, never as a value.  Returns a few locally refined frequencies.
+    """
+    try:
+        Bm = np.linalg.solve(V, B)
+    except np.linalg.LinAlgError:  # pragma: no cover - defective A
+        return np.asarray(extra, float)
+    Cm = C @ V
+
+    def sig(w):
+        w = np.atleast_1d(w)
+        R = 1.0 / (1j * w[:, None] - poles[None, :])  # (N, n)
+        G = np.einsum("pn,kn,nm->kpm", Cm, R, Bm) + D[None]
+        return np.linalg.svd(G, compute_uv=False)[:, 0]
+
+    wi, wr = np.abs(poles.imag), np.abs(poles.real)
+    offs = np.array([-2.0, -1.0, -0.5, -0.2, 0.0, 0.2, 0.5, 1.0, 2.0])
+    grid = (wi[:, None] + wr[:, None] * offs[None, :]).ravel()
+    mags = np.abs(poles)
+    mags = mags[mags > 0]
+    lo, hi = (mags.min() / 10, mags.max() * 10) if mags.size else (1e-3, 1e3)
+    grid = np.concatenate([[0.0], grid, mags, np.geomspace(lo, hi, 60), np.asarray(extra, float)])
+    grid = np.unique(grid[np.isfinite(grid) & (grid >= 0)])
+    vals = sig(grid)
+    if not np.isfinite(vals).all():
+        return grid
+    order = np.argsort(vals)[::-1][:4]
+    out = [grid[k] for k in order]
+    for k in order:  # golden-section refinement between the neighbours of the grid point
+        a = grid[k - 1] if k > 0 else grid[k]
+        b = grid[k + 1] if k + 1 < grid.size else grid[k]
+        gr = (np.sqrt(5) - 1) / 2
+        x1, x2 = b - gr * (b - a), a + gr * (b - a)
+        f1, f2 = sig(x1)[0], sig(x2)[0]
+        for _ in range(40):
+            if f1 > f2:
+                b, x2, f2 = x2, x1, f1
+                x1 = b - gr * (b - a)
+                f1 = sig(x1)[0]
+            else:
+                a, x1, f1 = x1, x2, f2
+                x2 = a + gr * (b - a)
+                f2 = sig(x2)[0]
+        out.append((a + b) / 2)
+    return np.array(out)
 
 
 def _level_set_eigenvalues(A, B, C, D, gamma):
@@ -220,9 +304,10 @@ def linf_norm(A, B, C, D, *, tol=1e-10, candidates=()):
     if n == 0 or B.shape[1] == 0 or C.shape[0] == 0 or not (B.any() and C.any()):
         return LinfNorm(dn, 0.0 if n == 0 else np.inf, dn, 0)
     sigma = frequency_evaluator(A, B, C, D)
-    poles = sla.eigvals(A, check_finite=False)
+    poles, V = sla.eig(A, check_finite=False)
     rho = float(np.linalg.norm(A, 1))
     w0 = np.concatenate([[0.0], np.abs(poles), np.abs(poles.imag), np.asarray(candidates, float)])
+    w0 = np.concatenate([w0, _modal_screen(A, B, C, D, poles, V, w0)])
     w0 = np.unique(w0[np.isfinite(w0)])
     v0 = sigma(w0)
     k = int(np.argmax(v0))
