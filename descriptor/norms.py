@@ -200,6 +200,12 @@ def linfnorm(sys, tol=1e-10, *, atol=None, rtol=None):
     local peak, the result is certified by the absence of imaginary eigenvalues of the
     level-set pencil above it (:func:`descriptor.pencil.norms.linf_norm`).
 
+    References
+    ----------
+    S. Boyd and V. Balakrishnan, Systems Control Lett. 15 (1990) 1-7.
+    N. A. Bruinsma and M. Steinbuch, Systems Control Lett. 14 (1990) 287-293.
+    P. Benner, V. Sima and M. Voigt, IEEE Trans. Automat. Control 57 (2012) 233-238.
+
     Examples
     --------
     ``1 / ((s + 1)(s + 2))`` as an index-1 descriptor system (``x2 = x1 / (s + 2)`` kept as
@@ -329,6 +335,13 @@ def h2norm(sys, *, atol=None, rtol=None):
     InfiniteNormWarning
         The norm is infinite; the message says why.
 
+    Raises
+    ------
+    SingularPencilError, IllPosedError
+        As :func:`descriptor.is_proper`.
+    ArgumentError
+        Not a system.
+
     Notes
     -----
     From the observability Gramian of the proper part (Stykel 2004): with the exact
@@ -426,6 +439,12 @@ def system_norm(sys, p=2, *, tol=1e-10, print_warning=True, atol=None, rtol=None
     ------
     ArgumentError
         ``p`` is not 2 or "inf".
+
+    References
+    ----------
+    S. Boyd and V. Balakrishnan, Systems Control Lett. 15 (1990) 1-7.
+    N. A. Bruinsma and M. Steinbuch, Systems Control Lett. 14 (1990) 287-293.
+    P. Benner, V. Sima and M. Voigt, IEEE Trans. Automat. Control 57 (2012) 233-238.
 
     Examples
     --------

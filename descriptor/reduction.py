@@ -99,6 +99,12 @@ def lyap(A, Q, C=None, E=None, *, atol=None, rtol=None):
     ArgumentError
         Bad shapes or a Sylvester form with ``E``.
 
+    References
+    ----------
+    T. Penzl, "Numerical solution of generalized Lyapunov equations", Adv. Comput. Math. 8
+    (1998) 33-48.
+    T. Stykel, Linear Algebra Appl. 349 (2002) 155-185.
+
     Examples
     --------
     >>> import numpy as np
@@ -202,6 +208,11 @@ def gram(sys, type="c", *, part="proper", atol=None, rtol=None):  # noqa: A002
     ArgumentError
         An unknown ``type`` or ``part``, or (proper Gramians) an unstable finite part.
 
+    References
+    ----------
+    T. Stykel, "Gramian-based model reduction for descriptor systems", Math. Control
+    Signals Systems 16 (2004) 297-319.
+
     Examples
     --------
     >>> import numpy as np
@@ -265,6 +276,16 @@ def hsvd(sys, *, part="proper", atol=None, rtol=None):
     Returns
     -------
     ndarray
+
+    Raises
+    ------
+    ArgumentError
+        An unknown ``part``, or poles on the stability boundary (``part="proper"``).
+
+    References
+    ----------
+    T. Stykel, "Gramian-based model reduction for descriptor systems", Math. Control
+    Signals Systems 16 (2004) 297-319.
 
     Examples
     --------
@@ -370,6 +391,13 @@ def balanced_reduction(sys, orders, method="truncate", *, atol=None, rtol=None):
     ``(Tl Af Tr, I, Tl Bf, Cf Tr)``.  The infinite part is truncated the same way with the
     factors ``K = [X, N X, ...]`` and ``O Ai^{-1}`` of its Gramians (which keeps all its
     Markov parameters).
+
+    References
+    ----------
+    T. Stykel, Math. Control Signals Systems 16 (2004) 297-319.
+    A. J. Laub, M. T. Heath, C. C. Paige and R. C. Ward, IEEE Trans. Automat. Control 32
+    (1987) 115-122.
+    Y. Liu and B. D. O. Anderson, Int. J. Control 50 (1989) 1379-1405.
 
     Examples
     --------
