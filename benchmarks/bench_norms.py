@@ -61,6 +61,12 @@ def index1_system(n, rng, m=2, p=2):
     return G
 
 
+def baseline_linf(G):
+    """python-control's L-infinity norm on the exact proper reduction (included)."""
+    P = ds.to_ss(G)
+    return P, ct.linfnorm(P, 1e-10)
+
+
 def sweep_max(P, w):
     return max(np.linalg.svd(P(1j * x), compute_uv=False)[0] for x in w)
 
@@ -69,7 +75,7 @@ def main():
     rng = np.random.default_rng(14)
     for n in (120, 400):
         G = index1_system(n, rng)
-        t_base, (P, ref) = best_of(lambda G=G: (lambda P: (P, ct.linfnorm(P, 1e-10)))(ds.to_ss(G)))
+        t_base, (P, ref) = best_of(lambda G=G: baseline_linf(G))
         t_ds, (g, w) = best_of(lambda G=G: ds.linfnorm(G))
         # strictly proper version for H2: G(inf) = D0 cancelled
         D0 = P.D
