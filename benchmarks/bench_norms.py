@@ -12,15 +12,24 @@ Accuracy of the L-infinity norms against a certified reference: the descriptor r
 checked against ``sigma_max`` at its frequency (a lower bound) and a dense sweep, and
 AB13DD's value against the same.  Prints times and ratios (descriptor time / baseline time;
 the goal is <= 1.5).
+
+BLAS runs single-threaded (``OPENBLAS_NUM_THREADS=1`` unless set): on a shared machine
+multithreaded LAPACK calls on matrices of a few hundred rows were measured 5-10x slower
+than single-threaded ones, which would make the ratios meaningless.
 """
 
-import time
+import os
 
-import control as ct
-import numpy as np
-import scipy.linalg as sla
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-import descriptor as ds
+import time  # noqa: E402
+
+import control as ct  # noqa: E402
+import numpy as np  # noqa: E402
+import scipy.linalg as sla  # noqa: E402
+
+import descriptor as ds  # noqa: E402
 
 REPEAT = 2
 

@@ -113,13 +113,28 @@ def _check_tol(tol):
 
 def _boundary_poles(A, B, C, tol, *, discrete):
     """Poles on the stability boundary of the controllable and observable part of
-    ``(A, B, C)`` (``E = I``), and that part (reduced only when needed)."""
-    poles = sla.eigvals(A, check_finite=False) if A.size else np.zeros(0, complex)
+    ``(A, B, C)`` (``E = I``), that part (reduced only when needed) and the eigenvalues
+    and eigenvectors of its ``A``."""
+    if A.shape[0] == 0:
+        return np.zeros(0, complex), (A, B, C), None
+    poles, V = sla.eig(A, check_finite=False)
     if not on_boundary(poles, A, discrete=discrete).any():
-        return np.zeros(0, complex), (A, B, C)
+        return np.zeros(0, complex), (A, B, C), (poles, V)
     A, B, C = minimal_part(A, B, C, tol)
-    poles = sla.eigvals(A, check_finite=False) if A.size else np.zeros(0, complex)
-    return poles[on_boundary(poles, A, discrete=discrete)], (A, B, C)
+    if A.shape[0] == 0:
+        return np.zeros(0, complex), (A, B, C), None
+    poles, V = sla.eig(A, check_finite=False)
+    return poles[on_boundary(poles, A, discrete=discrete)], (A, B, C), (poles, V)
+
+
+def _sigma_at(sys, s):
+    """``sigma_max(G(s))`` of the original system by one LU solve (backward stable)."""
+    A, B, C, D, E = sys._data()
+    try:
+        X = np.linalg.solve(s * E - A, B.astype(complex))
+    except np.linalg.LinAlgError:
+        return np.inf
+    return _sigma_max(C @ X + D)
 
 
 def _verify(value, original, what):
@@ -135,7 +150,7 @@ def _verify(value, original, what):
 
 def _linf_state_space(A, B, C, D, tol, rank_tol, what):
     """``(gpeak, w)`` of ``C (sI - A)^{-1} B + D`` or inf with a warning."""
-    bad, (A, B, C) = _boundary_poles(A, B, C, rank_tol, discrete=False)
+    bad, (A, B, C), eig = _boundary_poles(A, B, C, rank_tol, discrete=False)
     if bad.size:
         p = bad[np.argmax(np.abs(bad.imag))]
         w = abs(p.imag)
@@ -145,7 +160,7 @@ def _linf_state_space(A, B, C, D, tol, rank_tol, what):
             what,
         )
         return np.inf, w
-    res = linf_norm(A, B, C, D, tol=tol)
+    res = linf_norm(A, B, C, D, tol=tol, eig=eig)
     return res.gpeak, res.fpeak
 
 
@@ -241,7 +256,7 @@ def linfnorm(sys, tol=1e-10, *, atol=None, rtol=None):
     rank_tol = rank_tolerance(red.A, np.eye(red.A.shape[0]), red.B, red.C, atol=atol, rtol=rtol)
     g, w = _linf_state_space(red.A, red.B, red.C, red.D0, tol, rank_tol, "linfnorm")
     if np.isfinite(g) and np.isfinite(w):
-        orig = _sigma_max(sys(1j * w, squeeze=False, warn_infinite=False))
+        orig = _sigma_at(sys, 1j * w)
         _verify(g, orig, "linfnorm")
         g = max(orig, g) if np.isfinite(orig) else g
     return float(g), float(w)
@@ -291,7 +306,7 @@ def _linf_discrete(sys, A, B, C, D, E, tol, atol, rtol):
     Dc = D - C @ Bc
     res = linf_norm(Ac, Bc, Cc, Dc, tol=tol)
     theta = 2.0 * np.arctan(res.fpeak) if np.isfinite(res.fpeak) else np.pi
-    orig = _sigma_max(sys(np.exp(1j * theta), squeeze=False, warn_infinite=False))
+    orig = _sigma_at(sys, np.exp(1j * theta))
     _verify(res.gpeak, orig, "linfnorm")
     g = max(orig, res.gpeak) if np.isfinite(orig) else res.gpeak
     return float(g), float(theta / dt)
@@ -405,7 +420,7 @@ def h2norm(sys, *, atol=None, rtol=None):
         return np.inf
     value2 = 0.0
     if nr:
-        L = lyapunov_cholesky(Ar, np.eye(nr), Cr, discrete=discrete, trans=True)
+        L = lyapunov_cholesky(Ar, None, Cr, discrete=discrete, trans=True)
         value2 = float(np.linalg.norm(L.T @ Br) ** 2)
     if discrete:
         value2 += float(np.linalg.norm(red.D0) ** 2)

@@ -51,7 +51,12 @@ import warnings
 import numpy as np
 import scipy.linalg as sla
 
+# moves with issue 12
+from ._elimination import eliminate_index1
 from ._parts import on_boundary
+
+# moves with issue 12
+from .convert import _index1_state_space
 from .exceptions import ArgumentError, DimensionError, IllConditionedWarning
 from .pencil.decouple import (
     decouple_finite_infinite,
@@ -147,6 +152,22 @@ def _decoupled(sys, atol, rtol, what):
     return sys, d, bool(sys.isdtime(strict=True))
 
 
+def _finite_part(sys, atol, rtol, what):
+    """``(Af, Ef, Bf, Cf, D, d)``: the finite part of ``G`` and the decoupling ``d`` (None
+    for index <= 1, where the orthogonal elimination of :func:`descriptor.to_ss` gives the
+    finite part directly, with ``Ef = I`` and the constant of the algebraic part in ``D``)."""
+    sys = _as_descriptor(sys, what)
+    A, B, C, D, E = (np.asarray(M, dtype=float) for M in sys._data())
+    n = A.shape[0]
+    tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
+    el = eliminate_index1(A, B, E, tol) if n else None
+    if el is not None:
+        Ar, Br, Cr, D0 = _index1_state_space(el, A, B, C, D, E)
+        return sys, (Ar, np.eye(el.r), Br, Cr, D0, None)
+    d = decouple_finite_infinite(A, E, B, C, atol=tol, rtol=0.0)
+    return sys, (d.A1, d.E1, d.B1, d.C1, D, d)
+
+
 def _stable_check(d, discrete, what):
     ev = schur_eigenvalues(d.A1, d.E1)
     if discrete:
@@ -233,11 +254,12 @@ def gram(sys, type="c", *, part="proper", atol=None, rtol=None):  # noqa: A002
         if d.n1 == 0:
             return np.zeros((n, n))
         _stable_check(d, discrete, "gram")
+        f = _schur_fact(d.A1, d.E1)
         if type == "c":
-            U = lyapunov_cholesky(d.A1, d.E1, d.B1, discrete=discrete)
+            U = lyapunov_cholesky(d.A1, d.E1, d.B1, discrete=discrete, fact=f)
             F = d.T1 @ U
         else:
-            L = lyapunov_cholesky(d.A1, d.E1, d.C1, discrete=discrete, trans=True)
+            L = lyapunov_cholesky(d.A1, d.E1, d.C1, discrete=discrete, trans=True, fact=f)
             F = d.W1 @ L
         return F @ F.T
     if d.n2 == 0:
@@ -250,9 +272,18 @@ def gram(sys, type="c", *, part="proper", atol=None, rtol=None):  # noqa: A002
     return F @ F.T
 
 
+def _schur_fact(A, E):
+    """``(A, E)`` in real generalized Schur form as SLICOT's factorization (Q = Z = I)."""
+    n = A.shape[0]
+    return (A, E, np.eye(n), np.eye(n))
+
+
 def _proper_factors(A, E, B, C, discrete):
-    U = lyapunov_cholesky(A, E, B, discrete=discrete)
-    L = lyapunov_cholesky(A, E, C, discrete=discrete, trans=True)
+    """Cholesky factors of the proper Gramians of ``(A, E)`` in real generalized Schur form
+    and the SVD ``L^T E U = Z diag(s) Y^T``."""
+    f = _schur_fact(A, E)
+    U = lyapunov_cholesky(A, E, B, discrete=discrete, fact=f)
+    L = lyapunov_cholesky(A, E, C, discrete=discrete, trans=True, fact=f)
     Z, s, Yt = sla.svd(L.T @ E @ U, lapack_driver="gesvd")
     return U, L, Z, s, Yt.T
 
@@ -300,8 +331,10 @@ def hsvd(sys, *, part="proper", atol=None, rtol=None):
     """
     if part not in _PARTS:
         raise ArgumentError(f"hsvd: part must be one of {_PARTS}, got {part!r}")
-    sys, d, discrete = _decoupled(sys, atol, rtol, "hsvd")
+    sys = _as_descriptor(sys, "hsvd")
+    discrete = bool(sys.isdtime(strict=True))
     if part == "improper":
+        sys, d, discrete = _decoupled(sys, atol, rtol, "hsvd")
         if d.n2 == 0:
             return np.zeros(0)
         K, O = _improper_factors(d)
@@ -309,9 +342,10 @@ def hsvd(sys, *, part="proper", atol=None, rtol=None):
             return np.zeros(d.n2)
         s = svd_values(O @ K)
         return np.concatenate([s, np.zeros(max(d.n2 - s.size, 0))])[: d.n2]
-    if d.n1 == 0:
+    _, (Af, Ef, Bf, Cf, _, _) = _finite_part(sys, atol, rtol, "hsvd")
+    if Af.shape[0] == 0:
         return np.zeros(0)
-    su = decouple_stable_unstable(d.A1, d.E1, d.B1, d.C1, discrete=discrete)
+    su = decouple_stable_unstable(Af, Ef, Bf, Cf, discrete=discrete)
     _check_boundary(su, discrete, "hsvd")
     s = np.zeros(0)
     if su.n1:
@@ -415,15 +449,16 @@ def balanced_reduction(sys, orders, method="truncate", *, atol=None, rtol=None):
         raise ArgumentError(
             f"balanced_reduction: method must be 'truncate' or 'matchdc', got {method!r}"
         )
-    sys, d, discrete = _decoupled(sys, atol, rtol, "balanced_reduction")
-    D = np.array(sys.D, dtype=float)
-    nf = d.n1
+    sys, (Af, Ef, Bf, Cf, D, d) = _finite_part(sys, atol, rtol, "balanced_reduction")
+    discrete = bool(sys.isdtime(strict=True))
+    D = np.array(D, dtype=float)
+    nf = Af.shape[0]
     if orders < 0 or orders > nf:
         raise ArgumentError(
             f"balanced_reduction: orders must be between 0 and the order {nf} of the finite "
             f"part, got {orders}"
         )
-    su = decouple_stable_unstable(d.A1, d.E1, d.B1, d.C1, discrete=discrete)
+    su = decouple_stable_unstable(Af, Ef, Bf, Cf, discrete=discrete)
     _check_boundary(su, discrete, "balanced_reduction")
     nu = su.n2
     if orders < nu:
@@ -459,7 +494,7 @@ def balanced_reduction(sys, orders, method="truncate", *, atol=None, rtol=None):
                 blocks.append((Ab, np.eye(r), Bb, Cb))
     if nu:
         blocks.append((su.A2, su.E2, su.B2, su.C2))
-    if d.n2:
+    if d is not None and d.n2:
         K, O = _improper_factors(d)
         Oa = sla.solve_triangular(d.A2, O.T, trans="T", check_finite=False).T  # O Ai^{-1}
         if K.size and O.size:

@@ -31,6 +31,7 @@ Linear Algebra Appl. 349 (2002) 155-185.
 import warnings
 
 import numpy as np
+import scipy.linalg as sla
 
 from ..exceptions import ArgumentError, IllConditionedWarning, IllPosedError, SlycotError
 from ..tolerance import EPS
@@ -179,6 +180,7 @@ def lyapunov_cholesky(A, E, B, *, discrete=False, trans=False, fact=None):
     ----------
     A, E : (n, n) array_like
         A stable pencil (all eigenvalues in the open left half plane, resp. unit disc).
+        ``E=None`` is the identity (SLICOT SB03OD, one real Schur form of ``A``).
     B : array_like
     discrete, trans : bool, optional
     fact : tuple, optional
@@ -208,9 +210,10 @@ def lyapunov_cholesky(A, E, B, *, discrete=False, trans=False, fact=None):
     >>> float((U @ U.T)[0, 0])
     2.0
     """
-    from slycot import sg03bd
+    from slycot import sb03od, sg03bd
     from slycot.exceptions import SlycotError as _SE
 
+    identity = E is None
     A, E = _square(A, E)
     n = A.shape[0]
     B = np.atleast_2d(np.asarray(B, dtype=float))
@@ -222,19 +225,28 @@ def lyapunov_cholesky(A, E, B, *, discrete=False, trans=False, fact=None):
         if B.shape[1] != n:
             raise ArgumentError(f"B must have {n} columns, got shape {B.shape}")
         m = B.shape[0]
-        Bwork = np.zeros((max(m, n), n))
-        Bwork[:m] = B
         flag = "N"
+        F0 = B  # the equation needs F0^T F0 = B^T B only
     else:
         if B.shape[0] != n:
             raise ArgumentError(f"B must have {n} rows, got shape {B.shape}")
         m = B.shape[1]
-        Bwork = np.zeros((n, max(m, n)))
-        Bwork[:, :m] = B
         flag = "T"
+        F0 = B.T
+    # an n x n factor with the same F0^T F0 (slycot's wrappers need an n x n array): the
+    # R of a QR factorization when m > n, zero padding otherwise
+    Bwork = np.zeros((n, n))
+    if m > n:
+        Bwork[:] = sla.qr(F0, mode="r", check_finite=False)[0][:n]
+    else:
+        Bwork[:m] = F0
+    if not trans:
+        Bwork = Bwork.T.copy()
     if m == 0:
         return np.zeros((n, n))
-    if fact is None:
+    if identity and fact is None:
+        args = None
+    elif fact is None:
         args = (A.copy(), E.copy(), np.zeros((n, n)), np.zeros((n, n)), "N")
     else:
         S, T, Q, Z = fact
@@ -242,13 +254,19 @@ def lyapunov_cholesky(A, E, B, *, discrete=False, trans=False, fact=None):
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error")
-            U, scale, _ = sg03bd(
-                n, m, args[0], args[1], args[2], args[3], Bwork, "D" if discrete else "C",
-                args[4], flag, _SG03BD_LDWORK(n),
-            )  # fmt: skip
+            if args is None:  # E = I: SLICOT SB03OD (one real Schur form)
+                U, scale, _ = sb03od(
+                    n, n, A.copy(), np.zeros((n, n)), Bwork, "D" if discrete else "C", "N",
+                    flag, _SG03BD_LDWORK(n),
+                )  # fmt: skip
+            else:
+                U, scale, _ = sg03bd(
+                    n, n, args[0], args[1], args[2], args[3], Bwork, "D" if discrete else "C",
+                    args[4], flag, _SG03BD_LDWORK(n),
+                )  # fmt: skip
     except _SE as exc:
         info = getattr(exc, "info", None)
-        if info in (5, 6):
+        if info in (5, 6) or (args is None and info in (2, 3)):
             raise IllPosedError(
                 "lyapunov_cholesky: the pencil is not stable, so the Lyapunov equation has "
                 "no positive semidefinite solution"
@@ -256,7 +274,7 @@ def lyapunov_cholesky(A, E, B, *, discrete=False, trans=False, fact=None):
         raise SlycotError(f"lyapunov_cholesky: SLICOT SG03BD failed: {exc}") from None
     except Warning as exc:
         raise IllPosedError(
-            f"lyapunov_cholesky: the pencil is (nearly) singular (SLICOT SG03BD: {exc})"
+            f"lyapunov_cholesky: the pencil is not stable or (nearly) singular (SLICOT: {exc})"
         ) from None
     U = np.triu(U[:n, :n]) / scale
     # X = U^T U for 'N', X = U U^T for 'T': return the factor F with X = F F^T

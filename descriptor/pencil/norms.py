@@ -243,7 +243,7 @@ def _imaginary(ev):
     return np.unique(np.round(w, 15)) if w.size else w
 
 
-def linf_norm(A, B, C, D, *, tol=1e-10, candidates=()):
+def linf_norm(A, B, C, D, *, tol=1e-10, candidates=(), eig=None):
     """Certified L-infinity norm of ``C (sI - A)^{-1} B + D`` (continuous time).
 
     Parameters
@@ -257,6 +257,8 @@ def linf_norm(A, B, C, D, *, tol=1e-10, candidates=()):
         values below ``MIN_TOL = 1e-13`` are raised to it).
     candidates : sequence of float, optional
         Extra frequencies where ``sigma_max`` is evaluated to start the iteration.
+    eig : tuple, optional
+        ``(poles, V)``, the eigenvalues and right eigenvectors of ``A``, when computed.
 
     Returns
     -------
@@ -304,7 +306,7 @@ def linf_norm(A, B, C, D, *, tol=1e-10, candidates=()):
     if n == 0 or B.shape[1] == 0 or C.shape[0] == 0 or not (B.any() and C.any()):
         return LinfNorm(dn, 0.0 if n == 0 else np.inf, dn, 0)
     sigma = frequency_evaluator(A, B, C, D)
-    poles, V = sla.eig(A, check_finite=False)
+    poles, V = sla.eig(A, check_finite=False) if eig is None else eig
     rho = float(np.linalg.norm(A, 1))
     w0 = np.concatenate([[0.0], np.abs(poles), np.abs(poles.imag), np.asarray(candidates, float)])
     w0 = np.concatenate([w0, _modal_screen(A, B, C, D, poles, V, w0)])
