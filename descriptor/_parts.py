@@ -20,7 +20,14 @@ from .convert import _balanced, _index1_state_space
 from .pencil.decouple import decouple_finite_infinite
 from .tolerance import EPS, default_rtol
 
-__all__ = ["ProperReduction", "proper_reduction", "minimal_part", "on_boundary"]
+__all__ = [
+    "ProperReduction",
+    "proper_reduction",
+    "minimal_part",
+    "minimal_descriptor_part",
+    "on_boundary",
+    "unstable",
+]
 
 #: Relative half-width of the cone around the stability boundary in which a pole counts as
 #: on it: ``|Re p| <= AXIS_RTOL |p| + rtol ||A||_1`` (continuous time) or
@@ -106,6 +113,17 @@ def minimal_part(A, B, C, tol):
     A2, E2, C2, B2 = so.A.T, so.E.T, so.B.T, so.Z1.T @ B1
     Ab, Bb, Cb, _ = _balanced(A2, E2, B2, C2, np.zeros((C.shape[0], B.shape[1])))
     return Ab, Bb, Cb
+
+
+def minimal_descriptor_part(A, E, B, C, tol, what):
+    """R-controllable and R-observable part ``(A, E, B, C)`` of a descriptor system.
+
+    The infinite part is kept; the staircases of ``analysis._separate_uncontrollable``.
+    """
+    sc = _separate_uncontrollable(A, E, B, tol, what)
+    A1, E1, B1, C1 = sc.A, sc.E, sc.B, C @ sc.Z1
+    so = _separate_uncontrollable(A1.T, E1.T, C1.T, tol, what)
+    return so.A.T, so.E.T, so.Z1.T @ B1, so.B.T
 
 
 def on_boundary(poles, A, *, discrete):

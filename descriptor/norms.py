@@ -66,8 +66,15 @@ import warnings
 import numpy as np
 import scipy.linalg as sla
 
-from ._parts import minimal_part, on_boundary, proper_reduction, unstable
+from ._parts import (
+    minimal_descriptor_part,
+    minimal_part,
+    on_boundary,
+    proper_reduction,
+    unstable,
+)
 from .exceptions import ArgumentError, IllConditionedWarning, InfiniteNormWarning
+from .pencil import pencil_structure
 from .pencil.lyapunov import lyapunov_cholesky
 from .pencil.norms import linf_norm
 
@@ -270,14 +277,8 @@ def _linf_discrete(sys, A, B, C, D, E, tol, atol, rtol):
     poles = np.asarray(sys.poles(atol=atol, rtol=rtol), dtype=complex)
     bad = poles[np.abs(np.abs(poles) - 1.0) <= on_circle_tol(n)]
     if bad.size:
-        # 2 checks: the controllable and observable part only
-        from .analysis import _separate_uncontrollable  # moves with issue 12
-
-        sc = _separate_uncontrollable(A, E, B, tol_r, "linfnorm")
-        A1, E1, B1, C1 = sc.A, sc.E, sc.B, C @ sc.Z1
-        so = _separate_uncontrollable(A1.T, E1.T, C1.T, tol_r, "linfnorm")
-        A, E, C, B = so.A.T, so.E.T, so.B.T, so.Z1.T @ B1
-        from .pencil import pencil_structure
+        # the controllable and observable part only
+        A, E, B, C = minimal_descriptor_part(A, E, B, C, tol_r, "linfnorm")
 
         fin = np.asarray(
             pencil_structure(A, E, atol=tol_r, rtol=0.0).finite_eigenvalues, dtype=complex

@@ -384,3 +384,18 @@ def test_bad_arguments():
         ds.gram(G, "x")
     with pytest.raises(ArgumentError):
         ds.hsvd(G, part="both")
+
+
+def test_discrete_unit_circle_poles():
+    # 1 / (z - 1/2) plus a mode at z = -1 that the input does not reach: finite norms
+    G = ds.dss(np.diag([0.5, -1.0]), [[1], [0]], [[1, 1]], 0, np.eye(2), dt=0.5)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", InfiniteNormWarning)
+        g, w = ds.linfnorm(G)
+        assert g == pytest.approx(2.0, rel=1e-13) and w == pytest.approx(0.0, abs=1e-9)
+        assert ds.h2norm(G) == pytest.approx(np.sqrt(4 / 3), rel=1e-13)
+    # reached and seen: infinite, at the frequency pi / dt
+    H = ds.dss(np.diag([0.5, -1.0]), [[1], [1]], [[1, 1]], 0, np.eye(2), dt=0.5)
+    with pytest.warns(InfiniteNormWarning, match="unit circle"):
+        g, w = ds.linfnorm(H)
+    assert g == np.inf and w == pytest.approx(np.pi / 0.5)
