@@ -21,6 +21,12 @@ Layers
     Proportional and proportional-plus-derivative pole placement.
 :mod:`descriptor.timeresp`
     Time responses, impulsive behaviour included.
+:mod:`descriptor.realization`, :mod:`descriptor.decomposition`, :mod:`descriptor.discretization`
+    Minimal and irreducible realizations, additive decompositions, sampling.
+:mod:`descriptor.norms`, :mod:`descriptor.reduction`
+    H2 and L-infinity norms, Gramians, Hankel singular values, balanced reduction.
+:mod:`descriptor.optimal`
+    LQR, Kalman filter, LQG and generalized Riccati equations.
 
 Conventions
 -----------
@@ -34,8 +40,12 @@ from .analysis import *  # noqa: F403
 from .analysis import __all__ as _analysis_all
 from .convert import *  # noqa: F403
 from .convert import __all__ as _convert_all
+from .decomposition import *  # noqa: F403
+from .decomposition import __all__ as _decomposition_all
 from .design import *  # noqa: F403
 from .design import __all__ as _design_all
+from .discretization import *  # noqa: F403
+from .discretization import __all__ as _discretization_all
 from .exceptions import *  # noqa: F403
 from .exceptions import __all__ as _exceptions_all
 from .freqplot import *  # noqa: F403
@@ -43,13 +53,17 @@ from .freqplot import __all__ as _freqplot_all
 from .interconnect import *  # noqa: F403
 from .interconnect import __all__ as _interconnect_all
 from .io import list_examples, load_example, load_model, save_model
-
-# optimal control and estimation
+from .norms import *  # noqa: F403
+from .norms import __all__ as _norms_all
 from .optimal import *  # noqa: F403
 from .optimal import __all__ as _optimal_all
 from .pencil import *  # noqa: F403
 from .pencil import __all__ as _pencil_all
 from .pencil.riccati import RiccatiSolution
+from .realization import *  # noqa: F403
+from .realization import __all__ as _realization_all
+from .reduction import *  # noqa: F403
+from .reduction import __all__ as _reduction_all
 from .system import *  # noqa: F403
 from .system import __all__ as _system_all
 from .timeresp import *  # noqa: F403
@@ -73,17 +87,11 @@ __all__ = [
     "save_model",
     "list_examples",
     "load_example",
-    # optimal control and estimation
+    *_realization_all,
+    *_decomposition_all,
+    *_discretization_all,
+    *_norms_all,
+    *_reduction_all,
     *_optimal_all,
     "RiccatiSolution",
 ]
-
-# minimal realizations, additive decompositions, discretization (issue 13)
-from .decomposition import *  # noqa: E402, F403
-from .decomposition import __all__ as _decomposition_all  # noqa: E402
-from .discretization import *  # noqa: E402, F403
-from .discretization import __all__ as _discretization_all  # noqa: E402
-from .realization import *  # noqa: E402, F403
-from .realization import __all__ as _realization_all  # noqa: E402
-
-__all__ += [*_realization_all, *_decomposition_all, *_discretization_all]

@@ -32,7 +32,7 @@ import numpy as np
 
 from .tolerance import svd, svd_values
 
-__all__ = ["Index1Elimination", "eliminate_index1"]
+__all__ = ["Index1Elimination", "eliminate_index1", "index1_state_space", "balanced_state_space"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -99,3 +99,31 @@ def eliminate_index1(A, B, E, tol, svd_E=None):
         Ar=At[:r, :r] - A12 @ XA,
         Br=Bt[:r] - A12 @ XB,
     )
+
+
+def index1_state_space(el, A, B, C, D, E):
+    """``(A, B, C, D)`` of the state-space system equal to an index <= 1 system.
+
+    ``el`` is the orthogonal elimination of :func:`eliminate_index1`
+    (``x = Q1 x1 + F0 u``, ``S x1' = Ar x1 + Br u``), balanced by ``w = S^{1/2} x1``:
+    ``w' = S^{-1/2} Ar S^{-1/2} w + S^{-1/2} Br u``,
+    ``y = C Q1 S^{-1/2} w + (D + C F0) u``.  For nonsingular ``E`` the result is
+    ``(E^{-1} A, E^{-1} B, C, D)``.
+    """
+    n = A.shape[0]
+    if el.r == n:
+        EiAB = np.linalg.solve(E, np.hstack([A, B]))
+        return EiAB[:, :n], EiAB[:, n:], C.copy(), D.copy()
+    h = 1.0 / np.sqrt(el.s)
+    Ar, Br, Cr = h[:, None] * el.Ar * h[None, :], h[:, None] * el.Br, (C @ el.Q1) * h[None, :]
+    return Ar, Br, Cr, D + C @ el.F0
+
+
+def balanced_state_space(A, E, B, C, D):
+    """``(A, B, C, D)`` of ``C (sE - A)^{-1} B + D`` with ``E`` removed by its SVD."""
+    if A.shape[0] == 0:
+        return A, B, C, D
+    U, s, Vt = svd(E)
+    h = 1.0 / np.sqrt(s)
+    Ab = h[:, None] * (U.T @ A @ Vt.T) * h[None, :]
+    return Ab, h[:, None] * (U.T @ B), (C @ Vt.T) * h[None, :], D

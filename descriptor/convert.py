@@ -50,6 +50,7 @@ from control import StateSpace, TransferFunction, ss, tf
 
 from ._arithmetic import blkdiag
 from ._coerce import as_descriptor, converted_names
+from ._elimination import balanced_state_space, index1_state_space
 from .exceptions import (
     ArgumentError,
     ComplexDataError,
@@ -59,7 +60,6 @@ from .exceptions import (
 )
 from .pencil.infinity import DECISION_MARGIN, SIGNIFICANCE, polynomial_part
 from .system import DescriptorStateSpace
-from .tolerance import svd
 
 __all__ = ["tf_to_dss", "to_ss", "to_tf"]
 
@@ -215,24 +215,6 @@ def tf_to_dss(sys):
 
 
 # ---------------------------------------------------------------------- descriptor -> SS / TF
-def _index1_state_space(el, A, B, C, D, E):
-    """``(A, B, C, D)`` of the state-space system equal to an index <= 1 system.
-
-    ``el`` is the orthogonal elimination of :func:`descriptor._elimination.eliminate_index1`
-    (``x = Q1 x1 + F0 u``, ``S x1' = Ar x1 + Br u``), balanced by ``w = S^{1/2} x1``:
-    ``w' = S^{-1/2} Ar S^{-1/2} w + S^{-1/2} Br u``,
-    ``y = C Q1 S^{-1/2} w + (D + C F0) u``.  For nonsingular ``E`` the result is
-    ``(E^{-1} A, E^{-1} B, C, D)``.
-    """
-    n = A.shape[0]
-    if el.r == n:
-        EiAB = np.linalg.solve(E, np.hstack([A, B]))
-        return EiAB[:, :n], EiAB[:, n:], C.copy(), D.copy()
-    h = 1.0 / np.sqrt(el.s)
-    Ar, Br, Cr = h[:, None] * el.Ar * h[None, :], h[:, None] * el.Br, (C @ el.Q1) * h[None, :]
-    return Ar, Br, Cr, D + C @ el.F0
-
-
 def _laurent_coefficients(split, B, C, D):
     """Finite part, ``D0`` and polynomial coefficients from the finite-first split.
 
@@ -269,16 +251,6 @@ def _laurent_coefficients(split, B, C, D):
     D0 = D + Cf @ p[0] + Ci @ xi[0]
     coeffs = tuple(Cf @ p[k] + Ci @ xi[k] for k in range(1, nu))
     return Af, Ef, rhs, Cf, D0, coeffs  # rhs = q = r_0 + Af p_0
-
-
-def _balanced(A, E, B, C, D):
-    """``(A, B, C, D)`` of ``C (sE - A)^{-1} B + D`` with ``E`` removed by its SVD."""
-    if A.shape[0] == 0:
-        return A, B, C, D
-    U, s, Vt = svd(E)
-    h = 1.0 / np.sqrt(s)
-    Ab = h[:, None] * (U.T @ A @ Vt.T) * h[None, :]
-    return Ab, h[:, None] * (U.T @ B), (C @ Vt.T) * h[None, :], D
 
 
 def _names_for(sys, **extra):
@@ -398,16 +370,16 @@ def to_ss(sys, *, atol=None, rtol=None):
             "transfer matrix; use to_tf() for an exact (improper) TransferFunction" + note
         )
     if part.elimination is not None:
-        data = _index1_state_space(part.elimination, A, B, C, D, E)
+        data = index1_state_space(part.elimination, A, B, C, D, E)
     else:
         Af, Ef, q, Cf, D0, _ = _laurent_coefficients(part.inf.split, part.inf.B, part.inf.C, D)
-        data = _balanced(Af, Ef, q, Cf, D0)
+        data = balanced_state_space(Af, Ef, q, Cf, D0)
     return StateSpace(*data, sys.dt, remove_useless_states=False, **names)
 
 
 def _entry_tf(A, E, b, c, d, coeffs, dt):
     """Numerator and denominator (highest power first) of one entry."""
-    Ab, Bb, Cb, Db = _balanced(A, E, b, c, d)
+    Ab, Bb, Cb, Db = balanced_state_space(A, E, b, c, d)
     if Ab.shape[0]:
         T = tf(StateSpace(Ab, Bb, Cb, Db, dt, remove_useless_states=False))
         num = np.asarray(T.num_array[0, 0], dtype=float)
@@ -498,7 +470,7 @@ def to_tf(sys, *, atol=None, rtol=None):
     A, B, C, D, E = sys._data()
     part = polynomial_part(A, B, C, E, atol=atol, rtol=rtol, what="to_tf")
     if part.elimination is not None:
-        data = _index1_state_space(part.elimination, A, B, C, D, E)
+        data = index1_state_space(part.elimination, A, B, C, D, E)
         result = tf(StateSpace(*data, sys.dt, remove_useless_states=False))
         return TransferFunction(result, **names)
     Af, Ef, q, Cf, D0, coeffs = _laurent_coefficients(part.inf.split, part.inf.B, part.inf.C, D)

@@ -12,7 +12,7 @@ import numpy as np
 
 from ..exceptions import SlycotError
 
-__all__ = ["ag08bd", "tg01ad", "sb02md", "sg02ad"]
+__all__ = ["ag08bd", "tg01ad", "sb02md", "sg02ad", "sg03ad", "sb03od", "sg03bd", "SlicotFailure"]
 
 
 def _slycot():
@@ -207,3 +207,47 @@ def sg02ad(A, E, B, Q, R, N, *, discrete):
         return out[1]
 
     return np.asarray(_strict("SG02AD", call, what), dtype=float)
+
+
+class SlicotFailure(SlycotError):
+    """A SLICOT routine's error (``info`` set) or result warning (``warning`` True), for the
+    callers that map particular ``info`` values to errors of their own."""
+
+    def __init__(self, message, *, info=None, warning=False):
+        super().__init__(message)
+        self.info = info
+        self.warning = warning
+
+
+def _raw(routine, *args):
+    """``slycot.<routine>(*args)`` with its exceptions and result warnings as
+    :class:`SlicotFailure`."""
+    slycot = _slycot()
+    from slycot.exceptions import SlycotError as _SlycotLibraryError
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        try:
+            return getattr(slycot, routine)(*args)
+        except _SlycotLibraryError as exc:
+            raise SlicotFailure(
+                f"SLICOT {routine.upper()} failed: {exc}", info=getattr(exc, "info", None)
+            ) from None
+        except Warning as exc:
+            raise SlicotFailure(f"SLICOT {routine.upper()}: {exc}", warning=True) from None
+
+
+def sg03ad(*args):
+    """SLICOT SG03AD (generalized Lyapunov equation, Bartels-Stewart), slycot's arguments."""
+    return _raw("sg03ad", *args)
+
+
+def sb03od(*args):
+    """SLICOT SB03OD (Cholesky factor of a Lyapunov solution), slycot's arguments."""
+    return _raw("sb03od", *args)
+
+
+def sg03bd(*args):
+    """SLICOT SG03BD (Cholesky factor of a generalized Lyapunov solution), slycot's
+    arguments."""
+    return _raw("sg03bd", *args)
