@@ -64,6 +64,8 @@ from .realization import *  # noqa: F403
 from .realization import __all__ as _realization_all
 from .reduction import *  # noqa: F403
 from .reduction import __all__ as _reduction_all
+from .scaling import *  # noqa: F403
+from .scaling import __all__ as _scaling_all
 from .system import *  # noqa: F403
 from .system import __all__ as _system_all
 from .timeresp import *  # noqa: F403
@@ -77,6 +79,7 @@ __all__ = [
     *_exceptions_all,
     *_pencil_all,
     *_system_all,
+    *_scaling_all,
     *_interconnect_all,
     *_convert_all,
     *_freqplot_all,
