@@ -17,9 +17,22 @@ def frozen(values, dtype=complex):
 
 
 def format_complex(z, digits=6):
+    """``z`` with ``digits`` significant digits relative to its own modulus.
+
+    A part smaller than ``10**-digits * |z|`` is below the printed precision and is
+    omitted (``1 + 1e-17j`` prints as ``1``), but a small number keeps its digits
+    (``-1e-9 + 2e-9j`` prints as ``-1e-09+2e-09j``, not ``0``): the format does not depend
+    on the units.
+    """
     z = complex(z)
-    re = round(z.real, digits) + 0.0
-    im = round(z.imag, digits) + 0.0
+    mag = abs(z)
+    if not np.isfinite(mag):
+        re, im = z.real, z.imag
+    else:
+        cut = 10.0 ** (-digits) * mag
+        re = z.real if abs(z.real) >= cut else 0.0
+        im = z.imag if abs(z.imag) >= cut else 0.0
+    re, im = re + 0.0, im + 0.0
     if im == 0:
         return f"{re:.{digits}g}"
     sign = "+" if im > 0 else "-"

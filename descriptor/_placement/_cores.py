@@ -22,7 +22,7 @@ from ._completion import (
     svd_split,
 )
 from ._knv import admissible_basis, knv
-from ._poles import blocks_to_poles, max_multiplicity, pole_blocks
+from ._poles import blocks_to_poles, max_multiplicity, pole_blocks, pole_floor
 from ._schur import SchurBreakdown, schur_place
 
 __all__ = ["p_core", "pd_core"]
@@ -58,7 +58,7 @@ def p_core(A, E, B, poles, tol, method, eigenvectors, maxiter, weight):
     if S.shape[1] and not U2.shape[1]:
         d0 = S.shape[1]
     rho_eff = rho - d0
-    mult = max_multiplicity(poles)
+    mult = max_multiplicity(poles, pole_floor(A, E))
     if method == "knv" and mult > rho_eff:
         raise ArgumentError(
             f"method='knv' cannot assign a pole of multiplicity {mult}: eigenvector methods "
@@ -110,7 +110,7 @@ def pd_core(A, E, B, poles, tol, method, kd, eigenvectors, maxiter, weight, sing
     blocks = pole_blocks(poles)
     U1, _, _, U2, _ = svd_split(B, tol)
     rho = U1.shape[1]
-    mult = max_multiplicity(poles)
+    mult = max_multiplicity(poles, pole_floor(A, E))
     if method == "knv" and mult > rho:
         raise ArgumentError(
             f"method='knv' cannot assign a pole of multiplicity {mult} with rank B = {rho}; "

@@ -6,10 +6,12 @@ from scipy.optimize import linear_sum_assignment
 from .._results import format_values
 from .._validation import as_matrix
 from ..exceptions import DimensionError, InfeasiblePlacementError
-from ..tolerance import EPS
+from ..tolerance import EPS, default_rtol
 
 __all__ = [
     "CONJ_TOL",
+    "KEEP_TOL",
+    "pole_floor",
     "blocks_to_poles",
     "fmt_poles",
     "match",
@@ -20,13 +22,33 @@ __all__ = [
 ]
 
 #: Relative tolerance of the self-conjugacy test and of pole multiplicities: a pole ``p``
-#: with ``|Im p| <= CONJ_TOL * max(1, |p|)`` is real, and ``p``, ``q`` form a conjugate pair
-#: (or are equal) when ``|p - conj(q)| <= CONJ_TOL * max(1, |p|)``.
+#: with ``|Im p| <= CONJ_TOL * |p| + floor`` is real, and ``p``, ``q`` form a conjugate pair
+#: (or are equal) when ``|p - conj(q)| <= CONJ_TOL * max(|p|, |q|) + floor``, with ``floor``
+#: the problem's own resolution :func:`pole_floor` (never an absolute ``max(1, |p|)``: the
+#: decisions do not depend on the time unit).
 CONJ_TOL = float(np.sqrt(EPS))
 
 #: Relative distance within which a requested pole is taken to be an uncontrollable
-#: eigenvalue (kept, not placed): ``|p - lambda_u| <= KEEP_TOL * max(1, |lambda_u|)``.
+#: eigenvalue (kept, not placed): ``|p - lambda_u| <= KEEP_TOL * max(|p|, |lambda_u|) + floor``.
 KEEP_TOL = 1e-6
+
+
+def pole_floor(A, E):
+    """The resolution of eigenvalues of the pencil ``sE - A`` at its own scale,
+    ``RTOL_FACTOR n eps ||A||_1 / ||E||_1`` (0 for empty data or ``E = 0``).
+
+    Pole-set decisions (equal, real, kept) are relative to the poles and never finer than
+    this floor: it scales with the time unit (``A -> a A`` multiplies it by ``a``), so the
+    decisions are invariant under time scaling, and it is about the accuracy of a computed
+    eigenvalue of the problem.
+    """
+    A, E = np.asarray(A), np.asarray(E)
+    if A.size == 0 or E.size == 0:
+        return 0.0
+    nE = float(np.linalg.norm(E, 1))
+    if nE == 0.0:
+        return 0.0
+    return default_rtol(A.shape[0]) * float(np.linalg.norm(A, 1)) / nE
 
 
 def fmt_poles(w, limit=8):
@@ -35,8 +57,12 @@ def fmt_poles(w, limit=8):
     return format_values(np.ravel(w), limit=limit)
 
 
-def validate_poles(poles):
+def validate_poles(poles, floor=0.0):
     """Requested poles as a 1-D complex array, conjugate pairs made exact.
+
+    ``floor`` is the problem's eigenvalue resolution (:func:`pole_floor`): a pole is real
+    when ``|Im p| <= CONJ_TOL |p| + floor``, and a pair is conjugate within
+    ``CONJ_TOL max(|p|, |q|) + floor``.
 
     Raises
     ------
@@ -50,8 +76,8 @@ def validate_poles(poles):
     if arr.ndim == 2 and min(arr.shape) > 1:
         raise DimensionError(f"poles must be a vector, got an array of shape {arr.shape}")
     p = arr.astype(complex).ravel().copy()
-    scale = np.maximum(1.0, np.abs(p))
-    p[np.abs(p.imag) <= CONJ_TOL * scale] = p[np.abs(p.imag) <= CONJ_TOL * scale].real
+    real = np.abs(p.imag) <= CONJ_TOL * np.abs(p) + floor
+    p[real] = p[real].real
     pos = [i for i in range(p.size) if p[i].imag > 0]
     neg = [i for i in range(p.size) if p[i].imag < 0]
     if len(pos) != len(neg):
@@ -66,7 +92,7 @@ def validate_poles(poles):
         rows, cols = linear_sum_assignment(cost)
         for i, j in zip(rows, cols, strict=True):
             a, b = pos[i], neg[j]
-            if cost[i, j] > CONJ_TOL * max(1.0, abs(p[a])):
+            if cost[i, j] > CONJ_TOL * max(abs(p[a]), abs(p[b])) + floor:
                 raise InfeasiblePlacementError(
                     f"the requested poles {fmt_poles(p)} are not a self-conjugate set: "
                     f"{fmt_poles([p[a]])} has no conjugate partner (nearest "
@@ -111,12 +137,13 @@ def blocks_to_poles(blocks):
     return np.array(out, dtype=complex)
 
 
-def max_multiplicity(p):
-    """Largest number of requested poles equal within :data:`CONJ_TOL`."""
+def max_multiplicity(p, floor=0.0):
+    """Largest number of requested poles equal within :data:`CONJ_TOL` (relative, with the
+    problem's resolution ``floor``, see :func:`pole_floor`)."""
     p = np.asarray(p, dtype=complex)
     best = 0
     for z in p:
-        close = np.abs(p - z) <= CONJ_TOL * max(1.0, abs(z))
+        close = np.abs(p - z) <= CONJ_TOL * np.maximum(np.abs(p), abs(z)) + floor
         best = max(best, int(np.count_nonzero(close)))
     return best
 
@@ -134,11 +161,12 @@ def match(achieved, requested):
     return perm
 
 
-def split_kept(requested, uncontrollable):
+def split_kept(requested, uncontrollable, floor=0.0):
     """Match the uncontrollable eigenvalues against the requested poles.
 
     Returns ``(to_place, missing)``: the requested poles that remain after removing one
-    match per uncontrollable eigenvalue (within :data:`KEEP_TOL`), and the uncontrollable
+    match per uncontrollable eigenvalue (within :data:`KEEP_TOL`, relative, with the
+    problem's resolution ``floor``), and the uncontrollable
     eigenvalues that have no match.
     """
     requested = np.asarray(requested, dtype=complex)
@@ -149,7 +177,8 @@ def split_kept(requested, uncontrollable):
         return requested, unc
     cost = np.abs(unc[:, None] - requested[None, :])
     rows, cols = linear_sum_assignment(cost)
-    ok = cost[rows, cols] <= KEEP_TOL * np.maximum(1.0, np.abs(unc[rows]))
+    size = np.maximum(np.abs(unc[rows]), np.abs(requested[cols]))
+    ok = cost[rows, cols] <= KEEP_TOL * size + floor
     taken = np.zeros(requested.size, dtype=bool)
     taken[cols[ok]] = True
     missing = np.ones(unc.size, dtype=bool)

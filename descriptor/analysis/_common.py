@@ -10,7 +10,7 @@ import numpy as np
 from .._coerce import as_descriptor
 from .._validation import nonnegative_number
 from ..pencil.regularity import check_regular
-from ..tolerance import EPS, rank_tolerance
+from ..tolerance import EPS, default_rtol, rank_tolerance
 
 __all__ = [
     "DEFAULT_OFFSET",
@@ -18,12 +18,17 @@ __all__ = [
     "is_discrete",
     "unstable_mask",
     "check_offset",
+    "unit_exponent",
+    "mode_floor",
     "prepare_ctrb",
 ]
 
-#: Default stability-boundary offset: a finite mode ``lambda`` is stable when
-#: ``Re lambda < -offset`` (continuous time) or ``|lambda| < 1 - offset`` (discrete time).
-#: The value ``sqrt(eps)`` is that of DescriptorSystems.jl (``isstable``, ``gpoleinfo``).
+#: Default stability-boundary offset ``beta``.  Discrete time: a mode is stable when
+#: ``|lambda| < 1 - beta`` (DescriptorSystems.jl's ``sqrt(eps)``, ``isstable``).  Continuous
+#: time, the default is relative (an absolute offset would depend on the time unit): stable
+#: when ``Re lambda < -(beta |lambda| + floor)``, ``floor = RTOL_FACTOR n eps ||A||_1 /
+#: ||E||_1`` the eigenvalue resolution of the problem; both terms scale with the time unit.
+#: A user's ``offset`` is absolute (``Re lambda < -offset``), in the units of the data.
 DEFAULT_OFFSET = math.sqrt(EPS)
 
 
@@ -38,25 +43,79 @@ def is_discrete(sys):
     return bool(sys.isdtime(strict=True))
 
 
-def unstable_mask(eigs, discrete, offset):
-    """Boolean mask of the modes that are not strictly inside the stability region."""
+def unstable_mask(eigs, discrete, offset, floor=0.0):
+    """Boolean mask of the modes that are not strictly inside the stability region.
+
+    ``offset`` is a float (absolute: ``Re lambda >= -offset`` is unstable) or None for
+    the relative default (``Re lambda >= -(DEFAULT_OFFSET |lambda| + floor)``, see
+    :data:`DEFAULT_OFFSET`; ``floor`` the problem's resolution, :func:`mode_floor`).
+    """
     eigs = np.asarray(eigs, dtype=complex)
     if discrete:
-        return np.abs(eigs) >= 1.0 - offset
+        return np.abs(eigs) >= 1.0 - (DEFAULT_OFFSET if offset is None else offset)
+    if offset is None:
+        return eigs.real >= -(DEFAULT_OFFSET * np.abs(eigs) + floor)
     return eigs.real >= -offset
 
 
+def mode_floor(A, E):
+    """``RTOL_FACTOR n eps ||A||_1 / ||E||_1``: the resolution of the finite eigenvalues of
+    ``sE - A`` at the problem's own scale (0 without finite eigenvalues)."""
+    A, E = np.asarray(A), np.asarray(E)
+    # 1- and inf-norms: the same floor for a problem and its dual (transposed) data
+    nE = max(float(np.linalg.norm(E, 1)), float(np.linalg.norm(E, np.inf))) if E.size else 0.0
+    if nE == 0.0:
+        return 0.0
+    nA = max(float(np.linalg.norm(A, 1)), float(np.linalg.norm(A, np.inf))) if A.size else 0.0
+    return default_rtol(A.shape[0]) * nA / nE
+
+
 def check_offset(offset):
-    return DEFAULT_OFFSET if offset is None else nonnegative_number(offset, "offset")
+    """None (the relative default, see :data:`DEFAULT_OFFSET`) or a checked number."""
+    return None if offset is None else nonnegative_number(offset, "offset")
+
+
+def unit_exponent(M, A, E, atol=None):
+    """``k`` with ``||M 2^k||_1`` in ``(s/2, s]``, ``s = max(||A||_1, ||E||_1)`` (0 for zero
+    data or a user ``atol``, which is absolute in the units of the data).
+
+    Scaling the inputs ``B`` (or the outputs ``C``) by a power of two is exact and changes
+    no controllability (observability) property, so the rank decisions on ``[sE - A, B]``
+    are made on ``B 2^k``: they do not depend on the units of the inputs (outputs), and a
+    large ``B`` does not raise the threshold of the decisions on ``sE - A``.
+    """
+    if atol is not None and float(atol) > 0:
+        return 0
+    M = np.asarray(M)
+    norm = float(np.linalg.norm(M, 1)) if M.size else 0.0
+    scale = max(
+        float(np.linalg.norm(np.asarray(A), 1)) if np.size(A) else 0.0,
+        float(np.linalg.norm(np.asarray(E), 1)) if np.size(E) else 0.0,
+    )
+    if norm == 0.0 or scale == 0.0 or not np.isfinite(norm):
+        return 0
+    return int(np.floor(np.log2(scale / norm)))
 
 
 def prepare_ctrb(sys, atol, rtol, what, dual=False, check=False):
+    """``(sys, A, E, B, tol, pencil_tol)`` of a controllability question (or, ``dual``, the
+    observability question on ``(A^T, E^T, C^T)``).
+
+    ``B`` (``C^T``) is scaled by ``2^k`` (:func:`unit_exponent`); ``tol`` is the threshold
+    of ``A, E`` and the scaled ``B`` (``C``), computed on the original orientation (the
+    transposition changes 1-norms), and ``pencil_tol = rank_tolerance(A, E)`` decides the
+    regularity and the finite/infinite split of ``sE - A`` alone.
+    """
     sys = as_descriptor(sys, what)
     A, B, C, _, E = matrices(sys)
+    M = C if dual else B
+    M = np.ldexp(M, unit_exponent(M, A, E, atol))
+    tol = rank_tolerance(A, E, M, atol=atol, rtol=rtol)
+    pencil_tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
     if dual:
-        A, E, B = A.T, E.T, C.T
-    # the tolerance is that of the original data (transposition changes the 1-norm)
-    tol = rank_tolerance(sys.A, sys.E, sys.C if dual else sys.B, atol=atol, rtol=rtol)
+        A, E, B = A.T, E.T, M.T
+    else:
+        B = M
     if check:
-        check_regular(A, E, tol, what)
-    return sys, A, E, B, tol
+        check_regular(A, E, pencil_tol, what)
+    return sys, A, E, B, tol, pencil_tol

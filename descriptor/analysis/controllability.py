@@ -10,7 +10,7 @@ import numpy as np
 
 from ..pencil.controllability import uncontrollable_modes
 from ..pencil.infinity import impulse_controllable, rank_EB
-from ._common import check_offset, is_discrete, prepare_ctrb, unstable_mask
+from ._common import check_offset, is_discrete, mode_floor, prepare_ctrb, unstable_mask
 
 __all__ = [
     "is_r_controllable",
@@ -91,8 +91,8 @@ def is_r_controllable(sys, *, atol=None, rtol=None):
     >>> ds.is_r_controllable(sys), ds.is_impulse_controllable(sys)
     (False, True)
     """
-    _, A, E, B, tol = prepare_ctrb(sys, atol, rtol, "is_r_controllable")
-    return uncontrollable_modes(A, E, B, tol, "is_r_controllable").size == 0
+    _, A, E, B, tol, ptol = prepare_ctrb(sys, atol, rtol, "is_r_controllable")
+    return uncontrollable_modes(A, E, B, tol, "is_r_controllable", ptol).size == 0
 
 
 def is_impulse_controllable(sys, *, atol=None, rtol=None):
@@ -150,7 +150,7 @@ def is_impulse_controllable(sys, *, atol=None, rtol=None):
     >>> ds.is_impulse_controllable(ds.dss(np.eye(2), [[1], [0]], C, 0, E))
     False
     """
-    _, A, E, B, tol = prepare_ctrb(sys, atol, rtol, "is_impulse_controllable", check=True)
+    _, A, E, B, tol, ptol = prepare_ctrb(sys, atol, rtol, "is_impulse_controllable", check=True)
     return impulse_controllable(A, E, B, tol)
 
 
@@ -197,8 +197,8 @@ def is_c_controllable(sys, *, atol=None, rtol=None):
     >>> ds.is_c_controllable(ds.dss(np.eye(2), [[0], [1]], C, 0, E))   # rank [E, B] = 2
     True
     """
-    _, A, E, B, tol = prepare_ctrb(sys, atol, rtol, "is_c_controllable")
-    if uncontrollable_modes(A, E, B, tol, "is_c_controllable").size:
+    _, A, E, B, tol, ptol = prepare_ctrb(sys, atol, rtol, "is_c_controllable")
+    if uncontrollable_modes(A, E, B, tol, "is_c_controllable", ptol).size:
         return False
     return rank_EB(E, B, tol) == A.shape[0]
 
@@ -258,9 +258,9 @@ def is_stabilizable(sys, *, atol=None, rtol=None, offset=None):
     False
     """
     offset = check_offset(offset)
-    sys, A, E, B, tol = prepare_ctrb(sys, atol, rtol, "is_stabilizable")
-    modes = uncontrollable_modes(A, E, B, tol, "is_stabilizable")
-    if np.any(unstable_mask(modes, is_discrete(sys), offset)):
+    sys, A, E, B, tol, ptol = prepare_ctrb(sys, atol, rtol, "is_stabilizable")
+    modes = uncontrollable_modes(A, E, B, tol, "is_stabilizable", ptol)
+    if np.any(unstable_mask(modes, is_discrete(sys), offset, mode_floor(A, E))):
         return False
     return impulse_controllable(A, E, B, tol)
 
@@ -304,8 +304,8 @@ def is_r_observable(sys, *, atol=None, rtol=None):
     >>> ds.is_r_observable(ds.dss(A, np.ones((2, 1)), C, 0, np.eye(2)))
     False
     """
-    _, A, E, B, tol = prepare_ctrb(sys, atol, rtol, "is_r_observable", dual=True)
-    return uncontrollable_modes(A, E, B, tol, "is_r_observable").size == 0
+    _, A, E, B, tol, ptol = prepare_ctrb(sys, atol, rtol, "is_r_observable", dual=True)
+    return uncontrollable_modes(A, E, B, tol, "is_r_observable", ptol).size == 0
 
 
 def is_impulse_observable(sys, *, atol=None, rtol=None):
@@ -351,7 +351,9 @@ def is_impulse_observable(sys, *, atol=None, rtol=None):
     >>> ds.is_impulse_observable(ds.dss(np.eye(2), B, [[0, 1]], 0, E))
     False
     """
-    _, A, E, B, tol = prepare_ctrb(sys, atol, rtol, "is_impulse_observable", dual=True, check=True)
+    _, A, E, B, tol, ptol = prepare_ctrb(
+        sys, atol, rtol, "is_impulse_observable", dual=True, check=True
+    )
     return impulse_controllable(A, E, B, tol)
 
 
@@ -392,8 +394,8 @@ def is_c_observable(sys, *, atol=None, rtol=None):
     >>> ds.is_c_observable(ds.dss(np.eye(2), B, [[1, 0]], 0, E))
     True
     """
-    _, A, E, B, tol = prepare_ctrb(sys, atol, rtol, "is_c_observable", dual=True)
-    if uncontrollable_modes(A, E, B, tol, "is_c_observable").size:
+    _, A, E, B, tol, ptol = prepare_ctrb(sys, atol, rtol, "is_c_observable", dual=True)
+    if uncontrollable_modes(A, E, B, tol, "is_c_observable", ptol).size:
         return False
     return rank_EB(E, B, tol) == A.shape[0]
 
@@ -440,8 +442,8 @@ def is_detectable(sys, *, atol=None, rtol=None, offset=None):
     False
     """
     offset = check_offset(offset)
-    sys, A, E, B, tol = prepare_ctrb(sys, atol, rtol, "is_detectable", dual=True)
-    modes = uncontrollable_modes(A, E, B, tol, "is_detectable")
-    if np.any(unstable_mask(modes, is_discrete(sys), offset)):
+    sys, A, E, B, tol, ptol = prepare_ctrb(sys, atol, rtol, "is_detectable", dual=True)
+    modes = uncontrollable_modes(A, E, B, tol, "is_detectable", ptol)
+    if np.any(unstable_mask(modes, is_discrete(sys), offset, mode_floor(A, E))):
         return False
     return impulse_controllable(A, E, B, tol)

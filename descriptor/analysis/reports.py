@@ -24,7 +24,16 @@ from ..pencil.infinity import (
 from ..pencil.regularity import check_regular
 from ..pencil.zeros import SystemZeros, zeros_of
 from ..tolerance import rank_tolerance
-from ._common import check_offset, is_discrete, matrices, prepare_ctrb, unstable_mask
+from ._common import (
+    DEFAULT_OFFSET,
+    check_offset,
+    is_discrete,
+    matrices,
+    mode_floor,
+    prepare_ctrb,
+    unit_exponent,
+    unstable_mask,
+)
 
 __all__ = [
     "ControllabilityReport",
@@ -66,7 +75,9 @@ class _ModesReport:
 
     def _unstable_modes(self):
         w = self._modes
-        return w[unstable_mask(w, self.discrete, self.offset)]
+        if self.offset_floor is None:  # a user's (absolute) offset
+            return w[unstable_mask(w, self.discrete, self.offset)]
+        return w[unstable_mask(w, self.discrete, None, self.offset_floor)]
 
     def to_dict(self):
         """JSON-serializable dictionary (complex numbers as ``{"re": x, "im": y}``)."""
@@ -136,9 +147,16 @@ class ControllabilityReport(_ModesReport):
     discrete : bool
         True for a discrete-time system (stability region ``|z| < 1``).
     offset : float
-        Stability-boundary offset used for ``stabilizable``.
+        Stability-boundary offset used for ``stabilizable``: absolute when given by the
+        user, the relative default :data:`descriptor.analysis._common.DEFAULT_OFFSET`
+        otherwise (see ``offset_floor``).
     tol : float
-        Rank threshold of the problem (data ``A, E, B``).
+        Rank threshold of the problem (data ``A, E`` and ``B`` scaled by a power of two to
+        the norm of the pencil, so that the units of the inputs do not matter).
+    offset_floor : float or None
+        None for a user's (absolute) offset; otherwise the default is relative: a mode is
+        stable when ``Re lambda < -(offset |lambda| + offset_floor)`` (continuous time),
+        ``offset_floor`` the eigenvalue resolution ``100 n eps ||A|| / ||E||``.
     """
 
     _ABLE, _UNABLE, _RANK, _PAIR = "controllable", "uncontrollable", "rank_EB", "[E, B]"
@@ -154,6 +172,7 @@ class ControllabilityReport(_ModesReport):
     discrete: bool
     offset: float
     tol: float
+    offset_floor: object = None
 
     @property
     def controllable_at_infinity(self):
@@ -191,9 +210,12 @@ class ObservabilityReport(_ModesReport):
     discrete : bool
         True for a discrete-time system.
     offset : float
-        Stability-boundary offset used for ``detectable``.
+        Stability-boundary offset used for ``detectable`` (see ``offset_floor``).
     tol : float
-        Rank threshold of the problem (data ``A, E, C``).
+        Rank threshold of the problem (data ``A, E`` and ``C`` scaled by a power of two to
+        the norm of the pencil).
+    offset_floor : float or None
+        See :class:`ControllabilityReport`.
     """
 
     _ABLE, _UNABLE, _RANK, _PAIR = "observable", "unobservable", "rank_EC", "[E; C]"
@@ -209,6 +231,7 @@ class ObservabilityReport(_ModesReport):
     discrete: bool
     offset: float
     tol: float
+    offset_floor: object = None
 
     @property
     def observable_at_infinity(self):
@@ -226,10 +249,11 @@ class ObservabilityReport(_ModesReport):
         return self._unstable_modes()
 
 
-def _ctrb_fields(A, E, B, tol, discrete, offset, what):
-    modes = uncontrollable_modes(A, E, B, tol, what)
+def _ctrb_fields(A, E, B, tol, ptol, discrete, offset, what):
+    modes = uncontrollable_modes(A, E, B, tol, what, ptol)
     inf = infinite_structure(A, E, B, tol)
-    unstable = bool(np.any(unstable_mask(modes, discrete, offset)))
+    floor = None if offset is not None else mode_floor(A, E)
+    unstable = bool(np.any(unstable_mask(modes, discrete, offset, floor or 0.0)))
     return {
         "n": int(A.shape[0]),
         "rank_E": inf.rank_E,
@@ -239,8 +263,9 @@ def _ctrb_fields(A, E, B, tol, discrete, offset, what):
         "impulse": inf.impulse_controllable,
         "stab": bool(inf.impulse_controllable and not unstable),
         "discrete": bool(discrete),
-        "offset": float(offset),
+        "offset": float(DEFAULT_OFFSET if offset is None else offset),
         "tol": float(tol),
+        "offset_floor": floor,
     }
 
 
@@ -295,8 +320,8 @@ def controllability_report(sys, *, atol=None, rtol=None, offset=None):
     (True, 3, False, True)
     """
     offset = check_offset(offset)
-    sys, A, E, B, tol = prepare_ctrb(sys, atol, rtol, "controllability_report")
-    f = _ctrb_fields(A, E, B, tol, is_discrete(sys), offset, "controllability_report")
+    sys, A, E, B, tol, ptol = prepare_ctrb(sys, atol, rtol, "controllability_report")
+    f = _ctrb_fields(A, E, B, tol, ptol, is_discrete(sys), offset, "controllability_report")
     return ControllabilityReport(
         n=f["n"],
         rank_E=f["rank_E"],
@@ -308,6 +333,7 @@ def controllability_report(sys, *, atol=None, rtol=None, offset=None):
         discrete=f["discrete"],
         offset=f["offset"],
         tol=f["tol"],
+        offset_floor=f["offset_floor"],
     )
 
 
@@ -351,8 +377,8 @@ def observability_report(sys, *, atol=None, rtol=None, offset=None):
     (True, False, 1, False)
     """
     offset = check_offset(offset)
-    sys, A, E, B, tol = prepare_ctrb(sys, atol, rtol, "observability_report", dual=True)
-    f = _ctrb_fields(A, E, B, tol, is_discrete(sys), offset, "observability_report")
+    sys, A, E, B, tol, ptol = prepare_ctrb(sys, atol, rtol, "observability_report", dual=True)
+    f = _ctrb_fields(A, E, B, tol, ptol, is_discrete(sys), offset, "observability_report")
     return ObservabilityReport(
         n=f["n"],
         rank_E=f["rank_E"],
@@ -364,6 +390,7 @@ def observability_report(sys, *, atol=None, rtol=None, offset=None):
         discrete=f["discrete"],
         offset=f["offset"],
         tol=f["tol"],
+        offset_floor=f["offset_floor"],
     )
 
 
@@ -552,8 +579,9 @@ def structure_report(sys, *, atol=None, rtol=None, offset=None):
     check_regular(A, E, tol_s, "structure_report")
     st = pencil_structure(A, E, atol=tol_s, rtol=0.0)
     impulse_free = impulse_controllable(A, E, np.zeros((A.shape[0], 0)), tol_s)
-    tol_z = rank_tolerance(A, E, B, C, D, atol=atol, rtol=rtol)
-    check_regular(A, E, tol_z, "structure_report")
+    kb, kc = unit_exponent(B, A, E, atol), unit_exponent(C, A, E, atol)
+    Bz, Cz, Dz = np.ldexp(B, kb), np.ldexp(C, kc), np.ldexp(D, kb + kc)
+    tol_z = rank_tolerance(A, E, Bz, Cz, Dz, atol=atol, rtol=rtol)
     ctrb = controllability_report(sys, atol=atol, rtol=rtol, offset=offset)
     obsv = observability_report(sys, atol=atol, rtol=rtol, offset=offset)
     return StructureReport(
@@ -568,9 +596,9 @@ def structure_report(sys, *, atol=None, rtol=None, offset=None):
         observability=obsv,
         zeros=zeros_of(
             A,
-            B,
-            C,
-            D,
+            Bz,
+            Cz,
+            Dz,
             E,
             tol_z,
             atol,

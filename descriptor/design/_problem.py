@@ -16,7 +16,7 @@ import scipy.linalg as sla
 
 from .._placement._completion import singularity_ratio
 from .._placement._diagnostics import analyse
-from .._placement._poles import CONJ_TOL, fmt_poles, split_kept, validate_poles
+from .._placement._poles import CONJ_TOL, fmt_poles, pole_floor, split_kept, validate_poles
 from .._validation import nonnegative_number
 from ..exceptions import ArgumentError, IllConditionedWarning, InfeasiblePlacementError
 from ..pencil.controllability import separate_uncontrollable
@@ -26,6 +26,7 @@ from .results import PDDesign, PlacementDesign
 
 __all__ = [
     "DesignProblem",
+    "Scaling",
     "check_options",
     "feasibility",
     "poles_to_place",
@@ -109,11 +110,12 @@ def check_options(method, eigenvectors, maxiter, weight):
     return nonnegative_number(weight, "weight")
 
 
-def poles_to_place(p, N, unc, what):
-    """The poles to assign on the controllable part (uncontrollable policy)."""
+def poles_to_place(p, N, unc, what, floor=0.0):
+    """The poles to assign on the controllable part (uncontrollable policy); ``floor`` is the
+    problem's eigenvalue resolution (:func:`descriptor._placement._poles.pole_floor`)."""
     nu = unc.size
     if p.size == N:
-        to_place, missing = split_kept(p, unc)
+        to_place, missing = split_kept(p, unc, floor)
         if missing.size:
             raise InfeasiblePlacementError(
                 f"the system has the uncontrollable finite eigenvalues {fmt_poles(unc)}, "
@@ -123,7 +125,7 @@ def poles_to_place(p, N, unc, what):
                 reason="not_r_controllable",
                 uncontrollable=unc,
             )
-        return validate_poles(to_place), False
+        return validate_poles(to_place, floor), False
     if nu and p.size == N - nu:
         return p, True
     expected = f"{N}" if not nu else f"{N} (or {N - nu}, the uncontrollable {fmt_poles(unc)} kept)"
@@ -134,11 +136,63 @@ def poles_to_place(p, N, unc, what):
     )
 
 
+def _power_of_two(ratio):
+    """The power of two nearest below a positive ``ratio`` (1 for 0, inf or nan)."""
+    if not np.isfinite(ratio) or ratio <= 0.0:
+        return 1.0
+    return float(2.0 ** np.floor(np.log2(ratio)))
+
+
+@dataclass(frozen=True)
+class Scaling:
+    """The units in which a design is computed: ``A_s = time * A``, ``B_s = input * B``.
+
+    Both factors are powers of two (exact scalings) with ``||A_s||_1`` and ``||B_s||_1`` in
+    ``(s/2, s]``, ``s = ||E||_1`` (or ``||A_s||_1`` for ``B`` when ``E = 0``), so that the
+    rank decisions and the pole-set decisions of the design do not depend on the units of
+    time and of the inputs.  Poles scale with ``time``; the gains of the scaled problem
+    map back by :meth:`gains`.  With a user ``atol`` (an absolute threshold in the units of
+    the data) both factors are 1.
+    """
+
+    time: float = 1.0
+    input: float = 1.0
+
+    @classmethod
+    def of(cls, A, E, B, atol):
+        if atol is not None and float(atol) > 0:
+            return cls()
+        nA = float(np.linalg.norm(A, 1)) if A.size else 0.0
+        nE = float(np.linalg.norm(E, 1)) if E.size else 0.0
+        nB = float(np.linalg.norm(B, 1)) if B.size else 0.0
+        t = _power_of_two(nE / nA) if nA > 0 and nE > 0 else 1.0
+        s = max(nE, t * nA)
+        b = _power_of_two(s / nB) if nB > 0 and s > 0 else 1.0
+        return cls(time=t, input=b)
+
+    def data(self, A, E, B):
+        """``(A_s, E, B_s)``."""
+        return self.time * np.asarray(A), np.asarray(E), self.input * np.asarray(B)
+
+    def gains(self, Kp, Kd):
+        """Gains of the original data from those of the scaled data:
+        ``A_s - B_s Kp_s = time (A - B Kp)`` with ``Kp = input Kp_s / time``, and
+        ``E + B_s Kd_s = E + B Kd`` with ``Kd = input Kd_s``."""
+        return Kp * (self.input / self.time), Kd * self.input
+
+
 def feasibility(A, E, B, atol, rtol):
-    """``(tol, separation, infinite structure)`` of ``(A, E, B)``: the computations of
-    :func:`descriptor.controllability_report` (one threshold for the whole problem)."""
-    tol = rank_tolerance(A, E, B, atol=atol, rtol=rtol)
-    return tol, separate_uncontrollable(A, E, B, tol), infinite_structure(A, E, B, tol)
+    """``(tol, separation, infinite structure, scaling)`` of ``(A, E, B)``: the computations of
+    :func:`descriptor.controllability_report` (one threshold for the whole problem), on the
+    data in the units of :class:`Scaling` (the separation's ``uncontrollable`` in these
+    units too; divide by ``scaling.time``)."""
+    sc = Scaling.of(A, E, B, atol)
+    As, Es, Bs = sc.data(A, E, B)
+    tol = rank_tolerance(As, Es, Bs, atol=atol, rtol=rtol)
+    sep = separate_uncontrollable(
+        As, Es, Bs, tol, pencil_tol=rank_tolerance(As, Es, atol=atol, rtol=rtol)
+    )
+    return tol, sep, infinite_structure(As, Es, Bs, tol), sc
 
 
 def mode_name(n_finite, n, rank_E):
@@ -200,10 +254,10 @@ def finish(problem, Kp, Kd, method):
             reason="verification_failed",
         )
     poles = rep.poles
+    floor = pole_floor(A, E)
     err = float(np.max(np.abs(poles - target))) if target.size else 0.0
-    scale = max(1.0, float(np.max(np.abs(target)))) if target.size else 1.0
-    cerr = _cluster_error(poles, target)
-    if cerr > np.sqrt(EPS) * scale:
+    cerr = _cluster_error(poles, target, floor)
+    if cerr > np.sqrt(EPS) * _pole_size(target) + floor:
         warnings.warn(
             f"the achieved closed-loop poles differ from the requested ones by up to {err:.3g} "
             f"(cluster means by {cerr:.3g}); the largest eigenvalue condition number is "
@@ -245,10 +299,16 @@ def finish(problem, Kp, Kd, method):
     )
 
 
-def _cluster_error(poles, target):
+def _pole_size(target):
+    """The scale of a pole set (its largest modulus, 0 for none)."""
+    return float(np.max(np.abs(target))) if target.size else 0.0
+
+
+def _cluster_error(poles, target, floor=0.0):
     """Largest ``|mean(achieved matched to a value) - value|`` over the distinct requested
     values: the mean of the computed eigenvalues of a multiple eigenvalue is well
-    conditioned although each of them is perturbed like ``eps^(1/k)``."""
+    conditioned although each of them is perturbed like ``eps^(1/k)``.  Requested values
+    are equal within :data:`CONJ_TOL` relative, with the problem's resolution ``floor``."""
     if target.size == 0:
         return 0.0
     worst = 0.0
@@ -256,7 +316,7 @@ def _cluster_error(poles, target):
     for i, z in enumerate(target):
         if done[i]:
             continue
-        same = np.abs(target - z) <= CONJ_TOL * max(1.0, abs(z))
+        same = np.abs(target - z) <= CONJ_TOL * np.maximum(np.abs(target), abs(z)) + floor
         done |= same
         worst = max(worst, float(abs(np.mean(poles[same]) - z)))
     return worst

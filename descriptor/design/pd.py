@@ -7,11 +7,19 @@ import numpy as np
 from .._coerce import as_descriptor
 from .._placement._completion import derivative_gain_index_one
 from .._placement._cores import p_core, pd_core
-from .._placement._poles import validate_poles
+from .._placement._poles import pole_floor, validate_poles
 from .._validation import as_matrix, nonnegative_number
 from ..exceptions import ArgumentError, InfeasiblePlacementError
 from ..tolerance import numerical_rank, rank_tolerance
-from ._problem import DesignProblem, check_options, feasibility, finish, mode_name, poles_to_place
+from ._problem import (
+    DesignProblem,
+    Scaling,
+    check_options,
+    feasibility,
+    finish,
+    mode_name,
+    poles_to_place,
+)
 
 __all__ = ["place_pd", "pd_design_from_gains"]
 
@@ -190,14 +198,15 @@ def place_pd(
     sys = as_descriptor(sys, "place_pd")
     weight = check_options(method, eigenvectors, maxiter, weight)
     singularity_weight = nonnegative_number(singularity_weight, "singularity_weight")
-    p = validate_poles(poles)
     A, B, _, _, E = (np.asarray(M) for M in sys._data())
+    floor = pole_floor(A, E)
+    p = validate_poles(poles, floor)
     n, m = B.shape
     if not isinstance(kd, str):
         Kd_user = as_matrix(kd, "kd", shape=(m, n))
         E_K = E + B @ Kd_user
-        tol, ctrl, inf = feasibility(A, E_K, B, atol, rtol)
-        unc = ctrl.uncontrollable
+        tol, ctrl, inf, sc = feasibility(A, E_K, B, atol, rtol)
+        unc = ctrl.uncontrollable / sc.time
         if not inf.impulse_controllable:
             raise InfeasiblePlacementError(
                 "with the given kd, (E + B kd, A, B) is not impulse controllable: no "
@@ -205,11 +214,11 @@ def place_pd(
                 reason="not_impulse_controllable",
                 uncontrollable=unc,
             )
-        to_place, auto_kept = poles_to_place(p, inf.rank_E, unc, "PD feedback with this kd")
+        to_place, auto_kept = poles_to_place(p, inf.rank_E, unc, "PD feedback with this kd", floor)
         K1, used = p_core(
-            ctrl.A, ctrl.E, ctrl.B, to_place, tol, method, eigenvectors, maxiter, weight
+            ctrl.A, ctrl.E, ctrl.B, sc.time * to_place, tol, method, eigenvectors, maxiter, weight
         )
-        Kp = K1 @ ctrl.Z1.T
+        Kp = sc.gains(K1 @ ctrl.Z1.T, 0.0)[0]
         mode = mode_name(inf.rank_E, n, numerical_rank(E, tol))
         problem = DesignProblem(
             sys=sys,
@@ -227,8 +236,8 @@ def place_pd(
         return finish(problem, Kp, Kd_user, used)
     if kd not in ("search", "min_norm"):
         raise ArgumentError(f"kd must be 'search', 'min_norm' or an m x n array, got {kd!r}")
-    tol, ctrl, inf = feasibility(A, E, B, atol, rtol)
-    unc = ctrl.uncontrollable
+    tol, ctrl, inf, sc = feasibility(A, E, B, atol, rtol)
+    unc = ctrl.uncontrollable / sc.time
     q = inf.rank_EB
     if q < n and p.size == n:
         raise InfeasiblePlacementError(
@@ -250,7 +259,8 @@ def place_pd(
             reason="not_impulse_controllable",
             uncontrollable=unc,
         )
-    to_place, auto_kept = poles_to_place(p, q, unc, "PD feedback")
+    to_place, auto_kept = poles_to_place(p, q, unc, "PD feedback", floor)
+    to_place = sc.time * to_place
     if q == n:
         Kp1, Kd1, used = pd_core(
             ctrl.A,
@@ -285,8 +295,7 @@ def place_pd(
             maxiter,
             weight,
         )
-    Kp = Kp1 @ ctrl.Z1.T
-    Kd = Kd1 @ ctrl.Z1.T
+    Kp, Kd = sc.gains(Kp1 @ ctrl.Z1.T, Kd1 @ ctrl.Z1.T)
     mode = mode_name(q, n, inf.rank_E)
     problem = DesignProblem(
         sys=sys,
@@ -362,12 +371,13 @@ def pd_design_from_gains(sys, Kp, Kd, poles, *, atol=None, rtol=None):
     ('given', True, 'all_n')
     """
     sys = as_descriptor(sys, "pd_design_from_gains")
-    p = validate_poles(poles)
     A, B, _, _, E = (np.asarray(M) for M in sys._data())
+    p = validate_poles(poles, pole_floor(A, E))
     n, m = B.shape
     Kp = as_matrix(Kp, "Kp", shape=(m, n))
     Kd = as_matrix(Kd, "Kd", shape=(m, n))
-    tol = rank_tolerance(A, E, B, atol=atol, rtol=rtol)  # the design problem's threshold
+    # the design problem's threshold, in the units of Scaling (independent of B's unit)
+    tol = rank_tolerance(*Scaling.of(A, E, B, atol).data(A, E, B), atol=atol, rtol=rtol)
     rank_E = numerical_rank(E, tol)
     problem = DesignProblem(
         sys=sys,

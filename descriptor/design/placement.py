@@ -4,7 +4,7 @@ import numpy as np
 
 from .._coerce import as_descriptor
 from .._placement._cores import p_core
-from .._placement._poles import fmt_poles, validate_poles
+from .._placement._poles import fmt_poles, pole_floor, validate_poles
 from ..exceptions import InfeasiblePlacementError
 from ._problem import DesignProblem, check_options, feasibility, finish, mode_name, poles_to_place
 
@@ -172,11 +172,12 @@ def place(
     """
     sys = as_descriptor(sys, "place")
     weight = check_options(method, eigenvectors, maxiter, weight)
-    p = validate_poles(poles)
     A, B, _, _, E = (np.asarray(M) for M in sys._data())
+    floor = pole_floor(A, E)
+    p = validate_poles(poles, floor)
     n, m = B.shape
-    tol, ctrl, inf = feasibility(A, E, B, atol, rtol)
-    unc = ctrl.uncontrollable
+    tol, ctrl, inf, sc = feasibility(A, E, B, atol, rtol)
+    unc = ctrl.uncontrollable / sc.time
     if not inf.impulse_controllable:
         raise InfeasiblePlacementError(
             "the system is not impulse controllable (rank [E, A S, B] < n, S a basis of "
@@ -186,9 +187,11 @@ def place(
             reason="not_impulse_controllable",
             uncontrollable=unc,
         )
-    to_place, auto_kept = poles_to_place(p, inf.rank_E, unc, "proportional feedback")
-    K1, used = p_core(ctrl.A, ctrl.E, ctrl.B, to_place, tol, method, eigenvectors, maxiter, weight)
-    K = K1 @ ctrl.Z1.T
+    to_place, auto_kept = poles_to_place(p, inf.rank_E, unc, "proportional feedback", floor)
+    K1, used = p_core(
+        ctrl.A, ctrl.E, ctrl.B, sc.time * to_place, tol, method, eigenvectors, maxiter, weight
+    )
+    K = sc.gains(K1 @ ctrl.Z1.T, 0.0)[0]
     problem = DesignProblem(
         sys=sys,
         feedback="proportional",

@@ -61,13 +61,18 @@ class Separation:
     uncontrollable: np.ndarray
 
 
-def separate_uncontrollable(A, E, B, tol, what=None):
+def separate_uncontrollable(A, E, B, tol, what=None, pencil_tol=None):
     """The one computation of the uncontrollable finite modes (the finite eigenvalues of
     ``[sE - A, B]``) and of the controllable part, used by every controllability and
     observability function of :mod:`descriptor.analysis` and by :mod:`descriptor.design`.
 
     Notes
     -----
+    *Thresholds.*  ``tol`` decides the ranks of ``[sE - A, B]``; ``pencil_tol`` (default
+    ``tol``) the finite/infinite split and the regularity of ``sE - A`` alone, with the
+    threshold of the pencil's own data (``rank_tolerance(A, E)``): a threshold that
+    includes ``B`` would judge a regular pencil singular when ``B`` is large.
+
     *Deflation of the infinite part.*  The orthogonal split
     ``Q' (sE - A) Z = [[sEi - Ai, *], [0, sEf - Af]]`` (infinite part first) makes
     ``[sE - A, B]`` equivalent to ``[[sEi - Ai, *, Bi], [0, sEf - Af, Bf]]``; ``sEi - Ai`` is
@@ -110,12 +115,13 @@ def separate_uncontrollable(A, E, B, tol, what=None):
     n, m = B.shape
     if n == 0:
         return Separation(A, E, B, np.eye(0), np.zeros(0, dtype=complex))
+    ptol = tol if pencil_tol is None else float(pencil_tol)
     try:
-        sp = finite_infinite_split(A, E, order="infinite_first", atol=tol, rtol=0.0)
+        sp = finite_infinite_split(A, E, order="infinite_first", atol=ptol, rtol=0.0)
         Q, Z, ni = sp.Q, sp.Z, sp.n_infinite
     except SingularPencilError as exc:
         if what is not None:
-            raise needs_regular_error(exc, tol, what) from None
+            raise needs_regular_error(exc, ptol, what) from None
         sp, Q, Z, ni = None, np.eye(n), np.eye(n), 0
     At, Et, Bt = Q.T @ A @ Z, Q.T @ E @ Z, Q.T @ B
     f = slice(ni, n)
@@ -211,9 +217,9 @@ def _schur_alpha_beta(AA, EE):
     return alpha, beta
 
 
-def uncontrollable_modes(A, E, B, tol, what):
+def uncontrollable_modes(A, E, B, tol, what, pencil_tol=None):
     """The uncontrollable finite modes of a regular system (SingularPencilError otherwise)."""
-    return separate_uncontrollable(A, E, B, tol, what).uncontrollable
+    return separate_uncontrollable(A, E, B, tol, what, pencil_tol).uncontrollable
 
 
 #: A polynomial part of ``G`` that rests on a rank decision whose smallest kept singular
