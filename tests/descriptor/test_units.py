@@ -1,0 +1,237 @@
+"""Answers that do not depend on units (issue 17, "Wrong answers to remove").
+
+References: each reproducer is a constructed system whose answer is known exactly (diagonal
+pencils, the eigenvalues of the requested poles); the property tests use the hidden-structure
+systems of ``test_analysis.py`` and ``test_design_cases.py`` (canonical Weierstrass or block
+triangular blocks hidden by random transformations), whose verdicts are exact by
+construction.  The invariances checked are those of the mathematics: ``A -> a A`` multiplies
+the finite poles by ``a`` and changes no verdict; ``B -> b B`` and ``C -> c C`` change
+neither poles nor verdicts.
+"""
+
+import os
+import sys
+import warnings
+
+import numpy as np
+import pytest
+import scipy.linalg as sla
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import descriptor as ds
+from descriptor.exceptions import IllConditionedWarning, InfeasiblePlacementError
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from test_analysis import (  # noqa: E402
+    _build,
+    assert_same_eigenvalues,
+    exact_control_verdicts,
+    structures,
+)
+from test_design_cases import make_case, random_poles  # noqa: E402
+
+HEAVY = settings.default.max_examples > 100
+FEW = settings(max_examples=settings.default.max_examples if HEAVY else 40, deadline=None)
+
+
+def _rel_pole_error(achieved, requested):
+    """Largest relative distance of the requested poles to the matched achieved ones."""
+    achieved = np.asarray(achieved, dtype=complex)
+    requested = np.asarray(requested, dtype=complex)
+    cost = np.abs(requested[:, None] - achieved[None, :])
+    from scipy.optimize import linear_sum_assignment
+
+    r, c = linear_sum_assignment(cost)
+    return float(np.max(cost[r, c] / np.abs(requested[r])))
+
+
+def _closed_loop_poles(A, E, B, Kp, Kd):
+    w = sla.eigvals(A - B @ Kp, E + B @ Kd)
+    return w[np.isfinite(w)]
+
+
+# --------------------------------------------------------------------------------------------
+# the reproducers of issue 17
+# --------------------------------------------------------------------------------------------
+
+A1, E1, B1 = np.diag([-1.0, 1.0]), np.diag([1.0, 0.0]), np.ones((2, 1))
+
+
+def test_two_distinct_slow_poles_are_placed():
+    """-1e-9 and -2e-9 are distinct poles (before: a double pole, achieved -3e-8, +2.8e-8)."""
+    G = ds.dss(A1, B1, [[1.0, 1.0]], 0, E1)
+    req = [-1e-9, -2e-9]
+    d = ds.place_pd(G, req)
+    w = _closed_loop_poles(A1, E1, B1, d.Kp, d.Kd)
+    assert w.size == 2 and np.all(w.real < 0)
+    # the eigenvalues of this problem are resolved to about eps ||A|| / ||E|| = 2e-16
+    # absolutely, i.e. 1e-7 relatively at 1e-9; the achieved error is within that class
+    assert _rel_pole_error(w, req) < 1e-3
+
+
+def test_slow_complex_pair_stays_complex():
+    G = ds.dss(A1, B1, [[1.0, 1.0]], 0, E1)
+    req = [-1e-9 + 2e-9j, -1e-9 - 2e-9j]
+    d = ds.place_pd(G, req)
+    w = _closed_loop_poles(A1, E1, B1, d.Kp, d.Kd)
+    assert np.all(np.abs(w.imag) > 1e-9)
+    assert _rel_pole_error(w, req) < 1e-3
+
+
+def test_unpaired_slow_complex_pole_is_rejected():
+    G = ds.dss(A1, B1, [[1.0, 1.0]], 0, E1)
+    with pytest.raises(InfeasiblePlacementError) as exc:
+        ds.place_pd(G, [-1e-9 + 2e-9j, -1e-9 - 2.5e-9j])
+    assert exc.value.reason == "not_self_conjugate"
+
+
+def test_request_omitting_a_slow_uncontrollable_mode_is_infeasible():
+    """The mode -1e-9 is not reached by B; requesting -3e-9 instead is infeasible (before:
+    -3e-9 was taken for the kept -1e-9, then an ill-conditioning warning)."""
+    A = np.diag([-1e-9, -1.0, 1.0])
+    E = np.diag([1.0, 1.0, 0.0])
+    B = np.array([[0.0], [1.0], [1.0]])
+    G = ds.dss(A, B, np.ones((1, 3)), 0, E)
+    with pytest.raises(InfeasiblePlacementError) as exc:
+        ds.place_pd(G, [-3e-9, -1.0, -2.0])
+    assert exc.value.reason == "not_r_controllable"
+    # keeping it exactly is fine
+    d = ds.place_pd(G, [-1e-9, -1.0, -2.0])
+    assert _rel_pole_error(d.poles, [-1e-9, -1.0, -2.0]) < 1e-6
+
+
+def _large_input_system():
+    A = 1e-9 * np.diag([-1.0, 1.0])
+    B = 1e6 * np.ones((2, 1))
+    return A, E1, B, ds.dss(A, B, [[1.0, 1.0]], 0, E1)
+
+
+def test_large_input_does_not_make_the_pencil_singular():
+    """``det(sE - A) = -1e-9 (s + 1e-9)`` is not zero: every analysis accepts the system
+    (before: SingularPencilError from the threshold of A, E and B)."""
+    A, E, B, G = _large_input_system()
+    rep = ds.controllability_report(G)
+    assert rep.r_controllable and rep.impulse_controllable and rep.c_controllable
+    assert ds.is_r_controllable(G) and ds.is_impulse_controllable(G) and ds.is_c_controllable(G)
+    assert ds.is_stabilizable(G)
+    srep = ds.structure_report(G)
+    assert srep.index == 0 or srep.index == 1
+    z = ds.system_zeros(G)
+    # G(s) = 1e6 * (1/(s + 1e-9) - 1e9): one finite zero at s = 0 (1e6 (1 - 1e9 s - 1)...)
+    # checked as a rank drop of the system pencil
+    S = np.block([[A - 0 * E, B], [np.array([[1.0, 1.0]]), np.zeros((1, 1))]])
+    for zz in z.invariant_zeros:
+        Sz = np.block([[A - zz * E, B], [np.array([[1.0, 1.0]]), np.zeros((1, 1))]])
+        sv = sla.svdvals(Sz / np.abs(S).max(axis=0))
+        assert sv[-1] <= 1e-8 * sv[0]
+
+
+def test_large_input_placement():
+    """``place`` assigns the requested pole (before: K = 0 and the open-loop pole);
+    ``place_pd`` both poles (before: a pole at +0.01)."""
+    A, E, B, G = _large_input_system()
+    d = ds.place(G, [-2e-9])
+    w = _closed_loop_poles(A, E, B, d.K, np.zeros((1, 2)))
+    assert _rel_pole_error(w, [-2e-9]) < 1e-6
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", IllConditionedWarning)
+        d = ds.place_pd(G, [-1e-9, -2e-9])
+    w = _closed_loop_poles(A, E, B, d.Kp, d.Kd)
+    assert w.size == 2 and _rel_pole_error(w, [-1e-9, -2e-9]) < 1e-6
+
+
+def test_slow_stable_uncontrollable_mode_is_stabilizable():
+    """An uncontrollable mode at -1e-9 is stable (before: unstable by the absolute offset
+    sqrt(eps)); at 0 it is not; an explicit offset stays absolute."""
+    A = np.diag([-1e-9, 1.0])
+    B = np.array([[0.0], [1.0]])
+    G = ds.dss(A, B, np.ones((1, 2)), 0, np.eye(2))
+    assert ds.is_stabilizable(G)
+    assert ds.controllability_report(G).stabilizable
+    assert ds.is_detectable(ds.dss(A, np.ones((2, 1)), B.T, 0, np.eye(2)))
+    assert not ds.is_stabilizable(G, offset=1e-6)
+    G0 = ds.dss(np.diag([0.0, 1.0]), B, np.ones((1, 2)), 0, np.eye(2))
+    assert not ds.is_stabilizable(G0)
+    assert ds.controllability_report(G0).unstable_uncontrollable_eigenvalues.size == 1
+
+
+def test_small_poles_are_printed_with_their_digits():
+    G = ds.dss([[-1e-9, 2e-9], [-2e-9, -1e-9]], np.ones((2, 1)), np.ones((1, 2)), 0, np.eye(2))
+    text = str(ds.structure_report(G))
+    assert "[-1e-09+2e-09j, -1e-09-2e-09j]" in text
+    assert "[0, 0]" not in text
+
+
+# --------------------------------------------------------------------------------------------
+# properties: invariance under the units of time, inputs and outputs
+# --------------------------------------------------------------------------------------------
+
+
+def _scaled(sys, a=1.0, b=1.0, c=1.0):
+    return ds.dss(a * sys.A, b * sys.B, c * sys.C, b * c * sys.D, sys.E, dt=sys.dt)
+
+
+def _verdicts(sys):
+    return (
+        ds.is_r_controllable(sys),
+        ds.is_impulse_controllable(sys),
+        ds.is_c_controllable(sys),
+        ds.is_stabilizable(sys),
+        ds.is_r_observable(sys),
+        ds.is_impulse_observable(sys),
+        ds.is_c_observable(sys),
+        ds.is_detectable(sys),
+    )
+
+
+@FEW
+@given(structures(), st.integers(-9, 9), st.integers(-6, 6), st.integers(-6, 6))
+def test_verdicts_do_not_depend_on_units(spec, ka, kb, kc):
+    sys0, c = _build(spec)
+    if sys0 is None:
+        return
+    want = exact_control_verdicts(c["J"], c["B1"], c["N"], c["B2"])
+    unc = np.asarray(c["unc"], dtype=complex)
+    stab = want["impulse"] and bool(np.all(unc.real < 0))
+    ref = _verdicts(sys0)
+    assert ref[:4] == (want["r"], want["impulse"], want["c"], stab)
+    a, b, cc = 10.0**ka, 10.0**kb, 10.0**kc
+    sys1 = _scaled(sys0, a, b, cc)
+    assert _verdicts(sys1) == ref
+    rep = ds.controllability_report(sys1)
+    assert rep.rank_EB == want["rank_EB"]
+    # the uncontrollable modes scale with the time unit
+    assert_same_eigenvalues(rep.uncontrollable_eigenvalues / a, unc, "uncontrollable modes")
+    # regularity and index of the pencil (the index of N)
+    assert ds.index(sys1) == max(c["inf_sizes"], default=0)
+
+
+@FEW
+@given(
+    st.integers(0, 10_000),
+    st.integers(2, 4),
+    st.integers(1, 2),
+    st.integers(-9, 9),
+    st.integers(-6, 6),
+    st.booleans(),
+)
+def test_placements_do_not_depend_on_units(seed, nc, m, ka, kb, pd):
+    r = nc if not pd else nc - 1
+    case = make_case(seed, nc, m, r, min(m, nc))
+    poles = random_poles(seed, case.rank_EB if pd else case.rank_E)
+    a, b = 10.0**ka, 10.0**kb
+    A, E, B = case.A, case.E, case.B
+    errs = []
+    for A_, B_, p_ in ((A, B, poles), (a * A, b * B, a * poles)):
+        G = ds.dss(A_, B_, np.ones((1, A.shape[0])), 0, E)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", IllConditionedWarning)
+            d = ds.place_pd(G, p_) if pd else ds.place(G, p_)
+        Kp = d.Kp if pd else d.K
+        Kd = d.Kd if pd else np.zeros_like(Kp)
+        w = _closed_loop_poles(A_, E, B_, Kp, Kd)
+        assert w.size == p_.size
+        errs.append(_rel_pole_error(w, p_))
+    assert errs[0] < 1e-6
+    assert errs[1] < max(1e-6, 1e3 * errs[0])
