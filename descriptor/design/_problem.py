@@ -150,9 +150,9 @@ class Scaling:
     ``input`` is a power of two (an exact scaling) with ``||B_s||_1`` in ``(s/2, s]``,
     ``s = max(||A||_1, ||E||_1)``, so that the rank decisions of the design do not depend on
     the unit of the inputs (and a large ``B`` does not raise the threshold of the decisions
-    on ``sE - A``); ``time`` is 1 (see :meth:`of`), the class maps a time scaling too.  Poles scale with ``time``; the gains of the scaled problem
-    map back by :meth:`gains`.  With a user ``atol`` (an absolute threshold in the units of
-    the data) both factors are 1.
+    on ``sE - A``); ``time`` is 1 (see :meth:`of`), the class maps a time scaling too.
+    Poles scale with ``time``; the gains of the scaled problem map back by :meth:`gains`.
+    With a user ``atol`` (an absolute threshold in the units of the data) both factors are 1.
     """
 
     time: float = 1.0

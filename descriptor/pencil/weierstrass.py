@@ -9,6 +9,7 @@ import scipy.linalg as sla
 
 from .._validation import as_matrix, as_square_pencil
 from ..exceptions import ArgumentError, DimensionError, IllConditionedWarning
+from ..tolerance import EPS
 from ._staircase import svd_full, svd_values
 from .split import FiniteInfiniteSplit, finite_infinite_split
 
@@ -207,7 +208,10 @@ def nilpotent_jordan_form(N0, sizes):
     NonFiniteError, ComplexDataError
         ``N0`` has NaN/Inf or complex entries.
     ArgumentError
-        ``sizes`` are not integers, or they do not add up to the order of ``N0``.
+        ``sizes`` are not integers, or they do not add up to the order of ``N0``, or they
+        are not the Jordan block sizes of ``N0``: the computed basis is verified,
+        ``||N0 T - T N||_F <= sqrt(eps) ||N0||_F ||T||_F`` and ``T`` numerically
+        nonsingular (``cond(T) < 1 / sqrt(eps)``), otherwise the sizes are rejected.
 
     Notes
     -----
@@ -280,8 +284,25 @@ def nilpotent_jordan_form(N0, sizes):
             for _ in range(j - 1):
                 chain.append(M @ chain[-1])
             chains.extend(chain[::-1])
-    T_st = np.column_stack(chains)
-    return U @ T_st, _jordan_nilpotent(blocks), blocks
+    T = U @ np.column_stack(chains)
+    N = _jordan_nilpotent(blocks)
+    _verify_jordan_basis(N0, T, N, blocks)
+    return T, N, blocks
+
+
+def _verify_jordan_basis(N0, T, N, blocks):
+    """Reject block sizes that are not those of ``N0`` (residual and rank of ``T``)."""
+    bound = np.sqrt(EPS)
+    res = float(np.linalg.norm(N0 @ T - T @ N))
+    scale = float(np.linalg.norm(N0)) * float(np.linalg.norm(T))
+    sv = sla.svdvals(T)
+    if not (res <= bound * scale) or not (sv[-1] > bound * sv[0]):
+        raise ArgumentError(
+            f"the block sizes {blocks} are not the Jordan structure of N0: the basis built "
+            f"for them has the residual ||N0 T - T N|| = {res:.3g} (relative "
+            f"{res / scale if scale else np.inf:.3g}) and cond(T) = "
+            f"{sv[0] / sv[-1] if sv[-1] > 0 else np.inf:.3g}"
+        )
 
 
 def weierstrass(A, E, *, atol=None, rtol=None, balance=False):
