@@ -270,10 +270,16 @@ def singularity_ratio(abs_inv, WE):
     return float(np.max(np.abs(np.linalg.eigvals(abs_inv @ WE))))
 
 
-def pd_gains(A, E, B, Vr, blocks, poles, tol, *, kd="search", weight=1.0, singularity_weight=1.0):
+def pd_gains(
+    A, E, B, Vr, blocks, poles, tol, *, kd="search", weight=1.0, singularity_weight=1.0, time=1.0
+):
     """Derivative feedback design from a chosen real eigenvector matrix ``Vr`` (n x n).
 
     Returns ``(Kp, Kd)`` or None when ``E V`` cannot be completed (``rank [E, B] < n``).
+    ``time`` is the factor of a time scaling already applied to ``A`` and the poles (the
+    data in the units of :class:`descriptor.design._problem.Scaling`): the gain term of the
+    objective, ``||Kp|| + ||Kd||``, is measured in the user's units (``Kp / time``), the
+    only term of the objective that depends on the time unit.
     """
     L = real_lambda(blocks)
     U1, s1, Vb1, U2, _ = svd_split(B, tol)
@@ -294,7 +300,7 @@ def pd_gains(A, E, B, Vr, blocks, poles, tol, *, kd="search", weight=1.0, singul
 
     def objective(sigma, t):
         Kp, Kd, Y = gains(sigma, t)
-        gain = _safe_log(_norm2(Kp) + _norm2(Kd))
+        gain = _safe_log(_norm2(Kp) / time + _norm2(Kd))
         if kd == "min_norm":
             return gain
         try:

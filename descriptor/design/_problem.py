@@ -147,12 +147,15 @@ def _power_of_two(ratio):
 class Scaling:
     """The units in which a design is computed: ``A_s = time * A``, ``B_s = input * B``.
 
-    ``input`` is a power of two (an exact scaling) with ``||B_s||_1`` in ``(s/2, s]``,
-    ``s = max(||A||_1, ||E||_1)``, so that the rank decisions of the design do not depend on
-    the unit of the inputs (and a large ``B`` does not raise the threshold of the decisions
-    on ``sE - A``); ``time`` is 1 (see :meth:`of`), the class maps a time scaling too.
-    Poles scale with ``time``; the gains of the scaled problem map back by :meth:`gains`.
-    With a user ``atol`` (an absolute threshold in the units of the data) both factors are 1.
+    Both factors are powers of two (exact scalings): ``||A_s||_1`` in ``(s/2, s]`` with
+    ``s = ||E||_1``, and ``||B_s||_1`` in ``(s/2, s]`` with ``s = max(||A_s||_1, ||E||_1)``.
+    So the rank decisions of the design do not depend on the units of time and of the
+    inputs: a large ``B`` does not raise the threshold of the decisions on ``sE - A``, and a
+    fast time scale (large ``A``) does not raise the threshold of the decisions on ``E``-data
+    (``E V`` in the derivative completion).  Poles scale with ``time``; the gains of the
+    scaled problem map back by :meth:`gains`; the one criterion defined in the user's units,
+    the gain term ``||Kp|| + ||Kd||`` of the PD search, is evaluated in them.  With a user
+    ``atol`` (an absolute threshold in the units of the data) both factors are 1.
     """
 
     time: float = 1.0
@@ -165,10 +168,7 @@ class Scaling:
         nA = float(np.linalg.norm(A, 1)) if A.size else 0.0
         nE = float(np.linalg.norm(E, 1)) if E.size else 0.0
         nB = float(np.linalg.norm(B, 1)) if B.size else 0.0
-        # the time unit is kept: the robust-eigenvector and derivative-gain searches weigh
-        # ||Kp|| against ||Kd||, whose ratio changes with the time unit (their poles and
-        # the pole-set decisions, relative with the floor pole_floor, follow it exactly)
-        t = 1.0
+        t = _power_of_two(nE / nA) if nA > 0 and nE > 0 else 1.0
         s = max(nE, t * nA)
         b = _power_of_two(s / nB) if nB > 0 and s > 0 else 1.0
         return cls(time=t, input=b)

@@ -274,6 +274,7 @@ def place_pd(
             maxiter,
             weight,
             singularity_weight,
+            sc.time,
         )
     else:
         out = derivative_gain_index_one(ctrl.A, ctrl.E, ctrl.B, tol)

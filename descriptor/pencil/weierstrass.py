@@ -210,8 +210,9 @@ def nilpotent_jordan_form(N0, sizes):
     ArgumentError
         ``sizes`` are not integers, or they do not add up to the order of ``N0``, or they
         are not the Jordan block sizes of ``N0``: the computed basis is verified,
-        ``||N0 T - T N||_F <= sqrt(eps) ||N0||_F ||T||_F`` and ``T`` numerically
-        nonsingular (``cond(T) < 1 / sqrt(eps)``), otherwise the sizes are rejected.
+        ``||N0 T - T N||_F <= sqrt(eps) ||N0||_F ||T||_F`` and ``T`` with unit columns
+        numerically nonsingular (condition below ``1 / sqrt(eps)``), otherwise the sizes
+        are rejected.
 
     Notes
     -----
@@ -295,12 +296,13 @@ def _verify_jordan_basis(N0, T, N, blocks):
     bound = np.sqrt(EPS)
     res = float(np.linalg.norm(N0 @ T - T @ N))
     scale = float(np.linalg.norm(N0)) * float(np.linalg.norm(T))
-    sv = sla.svdvals(T)
+    cols = np.linalg.norm(T, axis=0)
+    sv = sla.svdvals(T / np.where(cols > 0, cols, 1.0)) if T.size else np.ones(1)
     if not (res <= bound * scale) or not (sv[-1] > bound * sv[0]):
         raise ArgumentError(
             f"the block sizes {blocks} are not the Jordan structure of N0: the basis built "
             f"for them has the residual ||N0 T - T N|| = {res:.3g} (relative "
-            f"{res / scale if scale else np.inf:.3g}) and cond(T) = "
+            f"{res / scale if scale else np.inf:.3g}) and cond(T) = "  # columns scaled
             f"{sv[0] / sv[-1] if sv[-1] > 0 else np.inf:.3g}"
         )
 
