@@ -184,16 +184,19 @@ class Scaling:
         return Kp * (self.input / self.time), Kd * self.input
 
 
-def feasibility(A, E, B, atol, rtol):
+def feasibility(A, E, B, atol, rtol, what=None):
     """``(tol, separation, infinite structure, scaling)`` of ``(A, E, B)``: the computations of
     :func:`descriptor.controllability_report` (one threshold for the whole problem), on the
     data in the units of :class:`Scaling` (the separation's ``uncontrollable`` in these
-    units too; divide by ``scaling.time``)."""
+    units too; divide by ``scaling.time``).  The regularity of ``sE - A`` is decided at the
+    pencil's own threshold ``rank_tolerance(A, E, atol=atol, rtol=rtol)`` (the user's
+    ``atol`` included); with ``what`` (the caller's name) a singular pencil raises
+    :class:`~descriptor.exceptions.SingularPencilError`."""
     sc = Scaling.of(A, E, B, atol)
     As, Es, Bs = sc.data(A, E, B)
     tol = rank_tolerance(As, Es, Bs, atol=atol, rtol=rtol)
     sep = separate_uncontrollable(
-        As, Es, Bs, tol, pencil_tol=rank_tolerance(As, Es, atol=atol, rtol=rtol)
+        As, Es, Bs, tol, what, pencil_tol=rank_tolerance(As, Es, atol=atol, rtol=rtol)
     )
     return tol, sep, infinite_structure(As, Es, Bs, tol), sc
 
@@ -249,6 +252,20 @@ def finish(problem, Kp, Kd, method):
     target = problem.target
     rep = analyse(A_K, E_K, target, atol=atol, rtol=rtol)
     if rep.n_finite != problem.n_finite or rep.index > problem.max_index:
+        if method == "given":
+            # the user's gains: say what they do, not that the problem is ill-conditioned
+            raise InfeasiblePlacementError(
+                f"the given gains assign {rep.n_finite} finite closed-loop poles (index "
+                f"{rep.index}), but {requested.size} poles were given"
+                + (
+                    f" (with {problem.n_finite} < n finite poles the closed loop must have "
+                    f"index <= {problem.max_index})"
+                    if rep.n_finite == problem.n_finite
+                    else ""
+                )
+                + f"; the finite closed-loop poles are {fmt_poles(rep.poles)}",
+                reason="verification_failed",
+            )
         raise InfeasiblePlacementError(
             "internal verification failed: the closed loop has "
             f"{rep.n_finite} finite poles and index {rep.index} by the rank decisions of the "

@@ -236,7 +236,7 @@ def place_pd(
         return finish(problem, Kp, Kd_user, used)
     if kd not in ("search", "min_norm"):
         raise ArgumentError(f"kd must be 'search', 'min_norm' or an m x n array, got {kd!r}")
-    tol, ctrl, inf, sc = feasibility(A, E, B, atol, rtol)
+    tol, ctrl, inf, sc = feasibility(A, E, B, atol, rtol, "place_pd")
     unc = ctrl.uncontrollable / sc.time
     q = inf.rank_EB
     if q < n and p.size == n:

@@ -176,7 +176,7 @@ def place(
     floor = pole_floor(A, E)
     p = validate_poles(poles, floor)
     n, m = B.shape
-    tol, ctrl, inf, sc = feasibility(A, E, B, atol, rtol)
+    tol, ctrl, inf, sc = feasibility(A, E, B, atol, rtol, "place")
     unc = ctrl.uncontrollable / sc.time
     if not inf.impulse_controllable:
         raise InfeasiblePlacementError(

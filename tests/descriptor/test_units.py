@@ -235,3 +235,80 @@ def test_placements_do_not_depend_on_units(seed, nc, m, ka, kb, pd):
         errs.append(_rel_pole_error(w, p_))
     assert errs[0] < 1e-6
     assert errs[1] < max(1e-6, 1e3 * errs[0])
+
+
+def _chain_system(seed=3, n=10, k=5):
+    """``n - k`` finite states and a Jordan chain of size ``k`` at infinity, one input reaching
+    everything, hidden by random orthogonal transformations (C-controllable generically)."""
+    rng = np.random.default_rng(seed)
+    nf = n - k
+    E0, A0 = np.zeros((n, n)), np.zeros((n, n))
+    E0[:nf, :nf], A0[:nf, :nf] = np.eye(nf), rng.standard_normal((nf, nf))
+    E0[nf:, nf:], A0[nf:, nf:] = np.eye(k, k=1), np.eye(k)
+    B0 = rng.standard_normal((n, 1))
+    P = sla.qr(rng.standard_normal((n, n)))[0]
+    Q = sla.qr(rng.standard_normal((n, n)))[0]
+    return P @ A0 @ Q, P @ E0 @ Q, P @ B0
+
+
+@pytest.mark.parametrize(
+    "a, b, bound",
+    [(1.0, 1.0, 1e-8), (1e6, 1.0, 1e-8), (1.0, 1e6, 1e-8), (1.0, 1e-6, 1e-8), (1e-6, 1.0, 1e-5)],
+)
+def test_pd_placement_with_a_chain_at_infinity_does_not_depend_on_units(a, b, bound):
+    """Single input, a 5-chain at infinity, n = 10: all n poles placed by PD feedback with
+    the same relative accuracy in every unit of time and input (before: 3e-7 at a = 1e6,
+    the threshold of the rank decisions on ``E V`` grew with ``||A||``)."""
+    A, E, B = _chain_system()
+    poles = -np.arange(1, 11) / 2.0
+    G = ds.dss(a * A, b * B, np.ones((1, 10)), 0, E)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IllConditionedWarning)
+        d = ds.place_pd(G, a * poles)
+    w = _closed_loop_poles(a * A, E, b * B, d.Kp, d.Kd)
+    assert w.size == 10
+    # the accuracy at unit scale is about 3e-10 for this seed; at a = 1e-6 the gain term of
+    # the search (in the user's units, where Kp is tiny) selects another Kd, with
+    # cond(E + B Kd) ~ 3e6 and an error of about 7e-7: a different design, not a failure
+    assert _rel_pole_error(w, a * poles) < bound
+
+
+def test_given_gains_that_assign_too_few_poles_are_named():
+    """Kp = Kd = 0 on a system with rank E = 1 leaves one finite pole: the error says so
+    (before: 'the problem is too ill-conditioned at this tolerance')."""
+    G = ds.dss(A1, B1, [[1.0, 1.0]], 0, E1)
+    with pytest.raises(InfeasiblePlacementError, match="given gains assign 1 finite") as exc:
+        ds.pd_design_from_gains(G, np.zeros((1, 2)), np.zeros((1, 2)), [-1.0, -2.0])
+    assert "ill-conditioned" not in str(exc.value)
+
+
+def test_nilpotent_jordan_form_checks_the_sizes():
+    from descriptor.exceptions import ArgumentError
+    from descriptor.pencil.weierstrass import nilpotent_jordan_form
+
+    N0 = np.eye(3, k=1)
+    N0[1, 2] = 0.0  # blocks (2, 1)
+    T, N, blocks = nilpotent_jordan_form(N0, [1, 2])
+    assert blocks == (2, 1) and np.allclose(N0 @ T, T @ N)
+    for wrong in ([3], [1, 1, 1]):
+        with pytest.raises(ArgumentError, match="not the Jordan structure"):
+            nilpotent_jordan_form(N0, wrong)
+    # a badly scaled but genuine chain is accepted
+    T, N, _ = nilpotent_jordan_form(1e-9 * N0, [2, 1])
+    assert np.linalg.norm(1e-9 * N0 @ T - T @ N) <= 1e-20
+
+
+def test_place_decides_regularity_with_its_own_atol():
+    """``det(sE - A) = -1e-15 (s + 1)``: regular at ``atol = 1e-20``, singular at the default
+    threshold; place and place_pd follow their ``atol`` (before: a misleading infeasibility
+    message at the default)."""
+    from descriptor.exceptions import SingularPencilError
+
+    A, E, B = np.diag([-1.0, 1e-15]), E1, np.ones((2, 1))
+    G = ds.dss(A, B, [[1.0, 1.0]], 0, E, atol=1e-20)
+    d = ds.place(G, [-2.0], atol=1e-20)
+    assert _rel_pole_error(_closed_loop_poles(A, E, B, d.K, np.zeros((1, 2))), [-2.0]) < 1e-12
+    with pytest.raises(SingularPencilError, match="place needs a regular system"):
+        ds.place(G, [-2.0])
+    with pytest.raises(SingularPencilError, match="place_pd needs a regular system"):
+        ds.place_pd(G, [-2.0, -3.0])
