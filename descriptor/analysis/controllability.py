@@ -217,10 +217,14 @@ def is_stabilizable(sys, *, atol=None, rtol=None, offset=None):
     atol, rtol : float, optional
         Tolerances of the rank decisions on ``A, E, B``.
     offset : float, optional
-        Stability-boundary offset ``beta`` (default ``sqrt(eps)``, as DescriptorSystems.jl):
-        a mode is stable when ``Re lambda < -beta`` (continuous time) or
-        ``|lambda| < 1 - beta`` (discrete time).  Modes on the boundary (``Re lambda = 0``,
-        ``|lambda| = 1``) are unstable, and so are those within ``beta`` of it, whose
+        Stability-boundary offset ``beta``, absolute when given: a mode is stable when
+        ``Re lambda < -beta`` (continuous time) or ``|lambda| < 1 - beta`` (discrete
+        time), as DescriptorSystems.jl.  The default is relative in continuous time, so
+        that the verdict does not depend on the time unit: stable when
+        ``Re lambda < -(sqrt(eps) |lambda| + f)``, ``f = 100 n eps ||A|| / ||E||`` the
+        eigenvalue resolution of the problem (both terms scale with ``A -> a A``); in
+        discrete time ``beta = sqrt(eps)``.  Modes on the boundary (``Re lambda = 0``,
+        ``|lambda| = 1``) are unstable, and so are those within the offset of it, whose
         computed location cannot decide the side.
 
     Returns
@@ -412,7 +416,8 @@ def is_detectable(sys, *, atol=None, rtol=None, offset=None):
     atol, rtol : float, optional
         Tolerances of the rank decisions on ``A, E, C``.
     offset : float, optional
-        Stability-boundary offset (see :func:`is_stabilizable`; default ``sqrt(eps)``).
+        Stability-boundary offset (see :func:`is_stabilizable`: absolute when given, the
+        relative default otherwise).
 
     Returns
     -------
