@@ -96,9 +96,10 @@ def place(
     -----
     IllConditionedWarning
         If the mean of the achieved poles matched to a requested value differs from it by
-        more than ``sqrt(eps) * max(1, max |p|)`` (an ill-conditioned placement; the mean
+        more than ``sqrt(eps) * max |p| + f`` (an ill-conditioned placement; the mean
         is used because the computed eigenvalues of a requested multiple pole spread like
-        ``eps^(1/k)`` even for exact gains).
+        ``eps^(1/k)`` even for exact gains); ``f = 100 n eps ||A||_1 / ||E||_1`` is the
+        eigenvalue resolution of the problem (it scales with the time unit).
 
     Notes
     -----
@@ -135,9 +136,12 @@ def place(
     finite/infinite split of the pencil layer (rank decisions, never thresholds on QZ):
     it must be regular with ``rank E`` finite poles and index <= 1.
 
-    *Conjugate pairs.*  A pole with ``|Im p| <= sqrt(eps) max(1, |p|)`` is taken as real;
-    two poles within ``sqrt(eps) max(1, |p|)`` of being conjugate are made exactly
-    conjugate; anything else is not self-conjugate.
+    *Conjugate pairs.*  A pole with ``|Im p| <= sqrt(eps) |p| + f`` is taken as real; two
+    poles within ``sqrt(eps) max(|p|, |q|) + f`` of being conjugate are made exactly
+    conjugate; anything else is not self-conjugate.  The same relative rule decides equal
+    poles (multiplicities) and, with ``1e-6`` for ``sqrt(eps)``, which requested poles keep
+    an uncontrollable eigenvalue; ``f = 100 n eps ||A||_1 / ||E||_1`` is the eigenvalue
+    resolution of the problem, so no decision depends on the time unit.
 
     References
     ----------

@@ -28,7 +28,7 @@ import scipy.linalg as sla
 
 from .._results import frozen
 from ..exceptions import SingularPencilError
-from ..tolerance import svd
+from ..tolerance import EPS, svd
 from .regularity import needs_regular_error
 from .split import finite_infinite_split
 from .structure import kronecker_like_form, pencil_structure, sort_eigenvalues
@@ -184,11 +184,14 @@ def _eigenvalue_check(A, E, B, ni, tol, scale):
     if not flagged:
         return None
     flagged = np.array(flagged)
+    # equal to a flagged eigenvalue: relative, never finer than the resolution of the
+    # finite part (no absolute max(1, |lambda|): the decision follows the time unit)
+    res = EPS * _scale(Af) / max(_scale(Ef), np.finfo(float).tiny)
 
     def keep(alpha, beta):
         lam = np.asarray(alpha) / np.asarray(beta)
         d = np.min(np.abs(lam[:, None] - flagged[None, :]), axis=1)
-        return d > 1e-8 * np.maximum(1.0, np.abs(lam))
+        return d > 1e-8 * np.maximum(np.abs(lam), res)
 
     AA, EE, _, _, Qs, Zs = sla.ordqz(Af, Ef, sort=keep, output="real")
     k = int(np.count_nonzero(~keep(*_schur_alpha_beta(AA, EE))))
