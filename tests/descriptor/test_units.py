@@ -186,7 +186,7 @@ def _verdicts(sys):
 
 
 @FEW
-@given(structures(), st.integers(-9, 9), st.integers(-6, 6), st.integers(-6, 6))
+@given(structures(), st.integers(-9, 9), st.integers(-9, 9), st.integers(-9, 9))
 def test_verdicts_do_not_depend_on_units(spec, ka, kb, kc):
     sys0, c = _build(spec)
     if sys0 is None:
@@ -213,7 +213,7 @@ def test_verdicts_do_not_depend_on_units(spec, ka, kb, kc):
     st.integers(2, 4),
     st.integers(1, 2),
     st.integers(-9, 9),
-    st.integers(-6, 6),
+    st.integers(-9, 9),
     st.booleans(),
 )
 def test_placements_do_not_depend_on_units(seed, nc, m, ka, kb, pd):
@@ -234,7 +234,7 @@ def test_placements_do_not_depend_on_units(seed, nc, m, ka, kb, pd):
         assert w.size == p_.size
         errs.append(_rel_pole_error(w, p_))
     assert errs[0] < 1e-6
-    assert errs[1] < max(1e-6, 1e3 * errs[0])
+    assert errs[1] < max(1e-9, 100 * errs[0])
 
 
 def _chain_system(seed=3, n=10, k=5):
