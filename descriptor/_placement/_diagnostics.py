@@ -18,7 +18,7 @@ approximate eigenvalue alone ``sigma_min(A_K - lambda E_K) / (||A_K|| + |lambda|
 (Higham and Higham 1998; Frayssé and Toumazou 1998).
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.linalg as sla
@@ -47,11 +47,15 @@ def _norm2(M):
     return float(sla.svdvals(M)[0]) if M.size else 0.0
 
 
-def analyse(A_K, E_K, requested, *, atol=None, rtol=None):
+def analyse(A_K, E_K, requested, *, atol=None, rtol=None, time=1.0):
     """Verify a closed loop and compute its diagnostics.
 
     ``requested`` (the poles the design promises, uncontrollable ones included) fixes the
-    order of the returned achieved poles (optimal assignment).
+    order of the returned achieved poles (optimal assignment).  ``time`` (a power of two,
+    see :class:`descriptor.design._problem.Scaling`) scales ``A_K`` and ``requested``
+    before the rank decisions, so that they do not depend on the time unit; the poles and
+    ``norm_A`` are returned in the original units (the condition numbers, residual and
+    backward error are relative, hence the same in both).
 
     Raises
     ------
@@ -59,6 +63,15 @@ def analyse(A_K, E_K, requested, *, atol=None, rtol=None):
         ``reason="verification_failed"`` if the closed-loop pencil is singular by the
         pencil layer's rank decisions.
     """
+    if time != 1.0:
+        rep = analyse(
+            time * np.asarray(A_K),
+            E_K,
+            time * np.asarray(requested, dtype=complex),
+            atol=atol,
+            rtol=rtol,
+        )
+        return replace(rep, poles=rep.poles / time, norm_A=rep.norm_A / time)
     n = A_K.shape[0]
     nA, nE = _norm2(A_K), _norm2(E_K)
     if n == 0:

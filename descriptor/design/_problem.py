@@ -72,6 +72,9 @@ class DesignProblem:
         The rank threshold of the design problem.
     atol, rtol : float or None
         The user's tolerances, applied again to the closed loop's own data.
+    time : float
+        The time scaling of the design's units (:class:`Scaling`), also used for the rank
+        decisions of the verification of the closed loop.
     """
 
     sys: object = field(repr=False)
@@ -85,6 +88,7 @@ class DesignProblem:
     tol: float
     atol: object = None
     rtol: object = None
+    time: float = 1.0
 
     def __post_init__(self):
         if self.feedback not in _FEEDBACKS:
@@ -250,7 +254,7 @@ def finish(problem, Kp, Kd, method):
     A_K = A - B @ Kp
     E_K = E + B @ Kd
     target = problem.target
-    rep = analyse(A_K, E_K, target, atol=atol, rtol=rtol)
+    rep = analyse(A_K, E_K, target, atol=atol, rtol=rtol, time=problem.time)
     if rep.n_finite != problem.n_finite or rep.index > problem.max_index:
         if method == "given":
             # the user's gains: say what they do, not that the problem is ill-conditioned
@@ -287,7 +291,7 @@ def finish(problem, Kp, Kd, method):
         )
     n = A.shape[0]
     sv = sla.svdvals(E_K) if n else np.zeros(0)
-    tolE = rank_tolerance(A_K, E_K, atol=atol, rtol=rtol)
+    tolE = rank_tolerance(problem.time * A_K, E_K, atol=atol, rtol=rtol)
     rank_cl = int(np.count_nonzero(sv > tolE))
     cond_cl = float(sv[0] / sv[-1]) if n and rank_cl == n else (np.inf if n else 1.0)
     common = dict(

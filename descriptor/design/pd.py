@@ -232,6 +232,7 @@ def place_pd(
             tol=tol,
             atol=atol,
             rtol=rtol,
+            time=sc.time,
         )
         return finish(problem, Kp, Kd_user, used)
     if kd not in ("search", "min_norm"):
@@ -310,6 +311,7 @@ def place_pd(
         tol=tol,
         atol=atol,
         rtol=rtol,
+        time=sc.time,
     )
     return finish(problem, Kp, Kd, used)
 
@@ -378,7 +380,8 @@ def pd_design_from_gains(sys, Kp, Kd, poles, *, atol=None, rtol=None):
     Kp = as_matrix(Kp, "Kp", shape=(m, n))
     Kd = as_matrix(Kd, "Kd", shape=(m, n))
     # the design problem's threshold, in the units of Scaling (independent of B's unit)
-    tol = rank_tolerance(*Scaling.of(A, E, B, atol).data(A, E, B), atol=atol, rtol=rtol)
+    sc = Scaling.of(A, E, B, atol)
+    tol = rank_tolerance(*sc.data(A, E, B), atol=atol, rtol=rtol)
     rank_E = numerical_rank(E, tol)
     problem = DesignProblem(
         sys=sys,
@@ -392,5 +395,6 @@ def pd_design_from_gains(sys, Kp, Kd, poles, *, atol=None, rtol=None):
         tol=tol,
         atol=atol,
         rtol=rtol,
+        time=sc.time,
     )
     return finish(problem, Kp, Kd, "given")

@@ -208,5 +208,6 @@ def place(
         tol=tol,
         atol=atol,
         rtol=rtol,
+        time=sc.time,
     )
     return finish(problem, K, np.zeros((m, n)), used)

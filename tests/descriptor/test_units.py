@@ -217,24 +217,37 @@ def test_verdicts_do_not_depend_on_units(spec, ka, kb, kc):
     st.booleans(),
 )
 def test_placements_do_not_depend_on_units(seed, nc, m, ka, kb, pd):
+    """Achieved poles scale with the time unit and not with the input unit.
+
+    With ``weight=0`` every term of the design's criterion is unit-free (eigenvalue
+    condition numbers, distance to singularity), so the design itself is the same up to
+    rounding and the relative pole errors agree; with the default ``weight`` the gain term
+    ``||Kp|| + ||Kd||`` is measured in the user's units (another trade-off at another time
+    unit), and only the accuracy is asserted.
+    """
     r = nc if not pd else nc - 1
     case = make_case(seed, nc, m, r, min(m, nc))
     poles = random_poles(seed, case.rank_EB if pd else case.rank_E)
     a, b = 10.0**ka, 10.0**kb
     A, E, B = case.A, case.E, case.B
-    errs = []
-    for A_, B_, p_ in ((A, B, poles), (a * A, b * B, a * poles)):
-        G = ds.dss(A_, B_, np.ones((1, A.shape[0])), 0, E)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", IllConditionedWarning)
-            d = ds.place_pd(G, p_) if pd else ds.place(G, p_)
-        Kp = d.Kp if pd else d.K
-        Kd = d.Kd if pd else np.zeros_like(Kp)
-        w = _closed_loop_poles(A_, E, B_, Kp, Kd)
-        assert w.size == p_.size
-        errs.append(_rel_pole_error(w, p_))
-    assert errs[0] < 1e-6
-    assert errs[1] < max(1e-9, 100 * errs[0])
+    for weight in (0.0, 1.0):
+        errs = []
+        for A_, B_, p_ in ((A, B, poles), (a * A, b * B, a * poles)):
+            G = ds.dss(A_, B_, np.ones((1, A.shape[0])), 0, E)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", IllConditionedWarning)
+                if pd:
+                    d = ds.place_pd(G, p_, weight=weight)
+                else:
+                    d = ds.place(G, p_, weight=weight)
+            Kp = d.Kp if pd else d.K
+            Kd = d.Kd if pd else np.zeros_like(Kp)
+            w = _closed_loop_poles(A_, E, B_, Kp, Kd)
+            assert w.size == p_.size
+            errs.append(_rel_pole_error(w, p_))
+        assert max(errs) < 1e-6
+        if weight == 0.0:
+            assert errs[1] < max(1e-9, 100 * errs[0])
 
 
 def _chain_system(seed=3, n=10, k=5):
