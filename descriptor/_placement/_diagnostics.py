@@ -54,8 +54,9 @@ def analyse(A_K, E_K, requested, *, atol=None, rtol=None, time=1.0):
     order of the returned achieved poles (optimal assignment).  ``time`` (a power of two,
     see :class:`descriptor.design._problem.Scaling`) scales ``A_K`` and ``requested``
     before the rank decisions, so that they do not depend on the time unit; the poles and
-    ``norm_A`` are returned in the original units (the condition numbers, residual and
-    backward error are relative, hence the same in both).
+    ``norm_A`` are returned in the original units, and so are the condition numbers
+    (``|d lambda|`` per relative perturbation: they scale like the poles); the residual
+    and the backward error are relative, the same in both.
 
     Raises
     ------
@@ -71,7 +72,9 @@ def analyse(A_K, E_K, requested, *, atol=None, rtol=None, time=1.0):
             atol=atol,
             rtol=rtol,
         )
-        return replace(rep, poles=rep.poles / time, norm_A=rep.norm_A / time)
+        return replace(
+            rep, poles=rep.poles / time, condition=rep.condition / time, norm_A=rep.norm_A / time
+        )
     n = A_K.shape[0]
     nA, nE = _norm2(A_K), _norm2(E_K)
     if n == 0:
