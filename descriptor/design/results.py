@@ -89,7 +89,9 @@ class PlacementDesign(_Design):
     rank_E_cl, cond_E_cl : int, float
         Rank and 2-norm condition number of the closed-loop ``E`` (``inf`` when singular).
     tol : float
-        Rank threshold of the design problem.
+        Rank threshold of the design problem, on its data in the design's units (``A`` and
+        ``B`` scaled by powers of two to the norm of ``E``, so that the decisions do not
+        depend on the units of time and inputs; unscaled with a user ``atol``).
     """
 
     K: np.ndarray = None
@@ -142,7 +144,9 @@ class PDDesign(_Design):
         Backward errors of the achieved eigenpairs and of the requested poles, and
         ``max |poles - requested|``, as in :class:`PlacementDesign`.
     tol : float
-        Rank threshold of the design problem.
+        Rank threshold of the design problem, on its data in the design's units (``A`` and
+        ``B`` scaled by powers of two to the norm of ``E``, so that the decisions do not
+        depend on the units of time and inputs; unscaled with a user ``atol``).
     """
 
     Kp: np.ndarray = None
