@@ -4,7 +4,7 @@ import numpy as np
 
 from .._coerce import as_descriptor
 from .._placement._cores import p_core
-from .._placement._poles import fmt_poles, validate_poles
+from .._placement._poles import fmt_poles, pole_floor, validate_poles
 from ..exceptions import InfeasiblePlacementError
 from ._problem import DesignProblem, check_options, feasibility, finish, mode_name, poles_to_place
 
@@ -96,9 +96,10 @@ def place(
     -----
     IllConditionedWarning
         If the mean of the achieved poles matched to a requested value differs from it by
-        more than ``sqrt(eps) * max(1, max |p|)`` (an ill-conditioned placement; the mean
+        more than ``sqrt(eps) * max |p| + f`` (an ill-conditioned placement; the mean
         is used because the computed eigenvalues of a requested multiple pole spread like
-        ``eps^(1/k)`` even for exact gains).
+        ``eps^(1/k)`` even for exact gains); ``f = 100 n eps ||A||_1 / ||E||_1`` is the
+        eigenvalue resolution of the problem (it scales with the time unit).
 
     Notes
     -----
@@ -135,9 +136,12 @@ def place(
     finite/infinite split of the pencil layer (rank decisions, never thresholds on QZ):
     it must be regular with ``rank E`` finite poles and index <= 1.
 
-    *Conjugate pairs.*  A pole with ``|Im p| <= sqrt(eps) max(1, |p|)`` is taken as real;
-    two poles within ``sqrt(eps) max(1, |p|)`` of being conjugate are made exactly
-    conjugate; anything else is not self-conjugate.
+    *Conjugate pairs.*  A pole with ``|Im p| <= sqrt(eps) |p| + f`` is taken as real; two
+    poles within ``sqrt(eps) max(|p|, |q|) + f`` of being conjugate are made exactly
+    conjugate; anything else is not self-conjugate.  The same relative rule decides equal
+    poles (multiplicities) and, with ``1e-6`` for ``sqrt(eps)``, which requested poles keep
+    an uncontrollable eigenvalue; ``f = 100 n eps ||A||_1 / ||E||_1`` is the eigenvalue
+    resolution of the problem, so no decision depends on the time unit.
 
     References
     ----------
@@ -172,11 +176,12 @@ def place(
     """
     sys = as_descriptor(sys, "place")
     weight = check_options(method, eigenvectors, maxiter, weight)
-    p = validate_poles(poles)
     A, B, _, _, E = (np.asarray(M) for M in sys._data())
+    floor = pole_floor(A, E)
+    p = validate_poles(poles, floor)
     n, m = B.shape
-    tol, ctrl, inf = feasibility(A, E, B, atol, rtol)
-    unc = ctrl.uncontrollable
+    tol, ctrl, inf, sc = feasibility(A, E, B, atol, rtol, "place")
+    unc = ctrl.uncontrollable / sc.time
     if not inf.impulse_controllable:
         raise InfeasiblePlacementError(
             "the system is not impulse controllable (rank [E, A S, B] < n, S a basis of "
@@ -186,9 +191,11 @@ def place(
             reason="not_impulse_controllable",
             uncontrollable=unc,
         )
-    to_place, auto_kept = poles_to_place(p, inf.rank_E, unc, "proportional feedback")
-    K1, used = p_core(ctrl.A, ctrl.E, ctrl.B, to_place, tol, method, eigenvectors, maxiter, weight)
-    K = K1 @ ctrl.Z1.T
+    to_place, auto_kept = poles_to_place(p, inf.rank_E, unc, "proportional feedback", floor)
+    K1, used = p_core(
+        ctrl.A, ctrl.E, ctrl.B, sc.time * to_place, tol, method, eigenvectors, maxiter, weight
+    )
+    K = sc.gains(K1 @ ctrl.Z1.T, 0.0)[0]
     problem = DesignProblem(
         sys=sys,
         feedback="proportional",
@@ -201,5 +208,6 @@ def place(
         tol=tol,
         atol=atol,
         rtol=rtol,
+        time=sc.time,
     )
     return finish(problem, K, np.zeros((m, n)), used)
