@@ -28,6 +28,8 @@ __all__ = [
     "info_repr",
     "latex_settings",
     "default_time_vector",
+    "control_caller",
+    "unsupported_entry_point_message",
 ]
 
 
@@ -121,3 +123,58 @@ def default_time_vector(sys, N=None, tfinal=None, is_step=True):
     from control.timeresp import _default_time_vector
 
     return _default_time_vector(sys, N=N, tfinal=tfinal, is_step=is_step)
+
+
+#: python-control functions that cannot take a descriptor system, and the function of
+#: :mod:`descriptor` to call instead.
+_REPLACEMENTS = {
+    "step_response": "descriptor.step_response(sys, T)",
+    "impulse_response": "descriptor.impulse_response(sys, T)",
+    "initial_response": "descriptor.initial_response(sys, T, X0)",
+    "forced_response": "descriptor.forced_response(sys, T, U)",
+    "step_info": "control.step_info(descriptor.step_response(sys, T).outputs, T)",
+    "bode_plot": "descriptor.bode_plot(sys) or control.bode_plot(control.frequency_response(sys))",
+    "nyquist_plot": "descriptor.nyquist_plot(sys) or control.nyquist_response(sys).plot()",
+}
+
+
+def control_caller(default, depth=12):
+    """Name of the public python-control function that called into the system.
+
+    Walks up to ``depth`` frames of the call stack and returns the first function name of
+    a ``control`` module that appears in the table of replacements, or ``default`` when
+    there is none (python-control reads attributes such as ``_isstatic`` or
+    ``plot_phase`` from its public functions, which have no hook of their own).
+    """
+    import sys
+
+    frame = sys._getframe(1)
+    for _ in range(depth):
+        if frame is None:
+            break
+        module = frame.f_globals.get("__name__", "")
+        name = frame.f_code.co_name
+        if module.startswith("control.") and name in _REPLACEMENTS:
+            return name
+        frame = frame.f_back
+    return default
+
+
+def unsupported_entry_point_message(default):
+    """Message for a python-control entry point that cannot take a descriptor system.
+
+    ``default`` is the python-control function assumed when none is found on the call
+    stack; with ``default=None`` and no such caller the message is about the conversion of
+    the system to an array.
+    """
+    name = control_caller(default)
+    if name is None:
+        return (
+            "a descriptor system is not an array: evaluate it with sys(s) or "
+            "sys.frequency_response(omega), or take its matrices sys.A, sys.B, sys.C, "
+            "sys.D, sys.E"
+        )
+    return (
+        f"control.{name} cannot take a descriptor system (it handles StateSpace and "
+        f"TransferFunction objects only and would ignore E); use {_REPLACEMENTS[name]} instead"
+    )

@@ -67,6 +67,19 @@ def default_rtol(n):
     return RTOL_FACTOR * max(int(n), 1) * EPS
 
 
+def _tolerance_value(value, name):
+    """``value`` as a float, or ArgumentError unless it is a finite real number >= 0."""
+    if isinstance(value, (bool, np.bool_, str, bytes)) or np.ndim(value) != 0:
+        raise ArgumentError(f"{name} must be a finite number >= 0, got {value!r}")
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise ArgumentError(f"{name} must be a finite number >= 0, got {value!r}") from None
+    if not np.isfinite(x) or x < 0:
+        raise ArgumentError(f"{name} must be a finite number >= 0, got {value!r}")
+    return x
+
+
 def rank_tolerance(*matrices, atol=None, rtol=None):
     """Absolute threshold for rank decisions on a problem with the given data.
 
@@ -88,18 +101,15 @@ def rank_tolerance(*matrices, atol=None, rtol=None):
     Raises
     ------
     ArgumentError
-        If ``atol`` or ``rtol`` is negative or not finite.
+        If ``atol`` or ``rtol`` is not a real number (a string, an array, a boolean, a
+        complex number), is negative or is not finite.
     """
-    atol = 0.0 if atol is None else float(atol)
-    if not np.isfinite(atol) or atol < 0:
-        raise ArgumentError(f"atol must be a finite number >= 0, got {atol!r}")
+    atol = 0.0 if atol is None else _tolerance_value(atol, "atol")
     mats = [np.asarray(M) for M in matrices if M is not None]
     n = max((max(M.shape) for M in mats if M.ndim == 2 and M.size), default=1)
     if rtol is None:
         rtol = 0.0 if atol > 0 else default_rtol(n)
-    rtol = float(rtol)
-    if not np.isfinite(rtol) or rtol < 0:
-        raise ArgumentError(f"rtol must be a finite number >= 0, got {rtol!r}")
+    rtol = _tolerance_value(rtol, "rtol")
     scale = max((np.linalg.norm(M, 1) for M in mats if M.ndim == 2 and M.size), default=0.0)
     return max(atol, rtol * scale)
 

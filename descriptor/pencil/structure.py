@@ -44,7 +44,36 @@ __all__ = [
     "is_regular",
     "normal_rank",
     "sort_eigenvalues",
+    "pencil_matrices",
 ]
+
+
+def pencil_matrices(A, E, what):
+    """The validated matrices ``(A, E)`` of a pencil given as two matrices or as a system.
+
+    With ``E=None``, ``A`` may be any object with matrix attributes ``A`` and ``E`` (a
+    :class:`~descriptor.DescriptorStateSpace`; the pencil layer does not import the system
+    layer, so this is duck typing) or with ``A`` only (a ``control.StateSpace``: ``E = I``).
+    ``what`` names the caller in the :class:`~descriptor.exceptions.ArgumentError` raised
+    for anything else (a single matrix, a transfer function, a system and a second matrix).
+    """
+    is_system = not isinstance(A, (np.ndarray, list, tuple)) and hasattr(A, "A")
+    if E is None:
+        if not is_system:
+            raise ArgumentError(
+                f"{what}: give the pencil sE - A as two matrices {what}(A, E) or a descriptor "
+                f"system {what}(sys) (an object with matrices A and E), got "
+                f"{type(A).__name__} alone"
+            )
+        sysA = np.asarray(A.A, dtype=float)
+        sysE = getattr(A, "E", None)
+        return as_pencil(sysA, np.eye(*sysA.shape) if sysE is None else sysE)
+    if is_system:
+        raise ArgumentError(
+            f"{what}: give either a system {what}(sys) or the two matrices {what}(A, E), "
+            f"not a system and a matrix"
+        )
+    return as_pencil(A, E)
 
 
 # --------------------------------------------------------------------------------------------
@@ -402,13 +431,15 @@ def _prepare(A, E, atol, rtol, balance):
 # --------------------------------------------------------------------------------------------
 
 
-def pencil_structure(A, E, *, atol=None, rtol=None, balance=False, method="staircase"):
+def pencil_structure(A, E=None, *, atol=None, rtol=None, balance=False, method="staircase"):
     """Kronecker structure of the pencil ``sE - A`` of any shape.
 
     Parameters
     ----------
     A, E : (m, n) array_like
-        Real matrices of the pencil ``sE - A``; any shape, empty ones included.
+        Real matrices of the pencil ``sE - A``; any shape, empty ones included.  A
+        descriptor system may be given alone as ``A`` (its pencil ``sE - A``; a
+        ``control.StateSpace`` gives ``sI - A``).
     atol, rtol : float, optional
         Absolute and relative tolerance of the rank decisions; one threshold
         ``tol = max(atol, rtol * max(||A||_1, ||E||_1))`` is used for every decision (see
@@ -517,6 +548,7 @@ def pencil_structure(A, E, *, atol=None, rtol=None, balance=False, method="stair
     >>> st.finite_eigenvalues.real.round(12).tolist(), st.right_indices, st.normal_rank
     ([-2.0], (1,), 2)
     """
+    A, E = pencil_matrices(A, E, "pencil_structure")
     A, E, tol = _prepare(A, E, atol, rtol, balance)
     m, n = A.shape
     if method not in ("staircase", "ag08bd"):
@@ -681,13 +713,14 @@ def normal_rank(A, E, *, atol=None, rtol=None):
     return int(A.shape[1] - len(right_indices_from(_right_blocks_only(A, E, tol))))
 
 
-def is_regular(A, E, *, atol=None, rtol=None):
+def is_regular(A, E=None, *, atol=None, rtol=None):
     """True when ``sE - A`` is square and ``det(sE - A)`` is not identically zero.
 
     Parameters
     ----------
     A, E : (m, n) array_like
-        The pencil; a non-square pencil is never regular.
+        The pencil; a non-square pencil is never regular.  A descriptor system may be
+        given alone as ``A`` (its pencil ``sE - A``).
     atol, rtol : float, optional
         Tolerances of the rank decisions (see :func:`pencil_structure`).
 
@@ -724,7 +757,7 @@ def is_regular(A, E, *, atol=None, rtol=None):
     >>> is_regular([[1.0, 0], [0, 0]], [[1.0, 0], [0, 0]])   # det(sE - A) = 0
     False
     """
-    A, E = as_pencil(A, E)
+    A, E = pencil_matrices(A, E, "is_regular")
     if A.shape[0] != A.shape[1]:
         return False
     tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
