@@ -136,6 +136,23 @@ def derivative_data(dU, m, nT, transpose):
     return arr
 
 
+def estimated_derivatives(T, U, r):
+    """Derivatives ``u', ..., u^(r)`` of the sampled input ``U`` (m, nT) at the times ``T``.
+
+    Each order is the second-order finite difference of the previous one
+    (``numpy.gradient`` with one-sided second-order differences at the ends, any spacing of
+    ``T``; first-order differences when there are only two samples), so the first derivative
+    of a sampled smooth input is accurate to ``O(h^2)``.  Returns an (r, m, nT) array.
+    """
+    edge = 2 if T.size >= 3 else 1
+    out = np.empty((r,) + U.shape)
+    d = U
+    for k in range(r):
+        d = np.gradient(d, T, axis=-1, edge_order=edge)
+        out[k] = d
+    return out
+
+
 def check_options(interpolation, input_derivatives, future_input):
     if interpolation not in _INTERPOLATIONS:
         raise ArgumentError(
@@ -146,6 +163,11 @@ def check_options(interpolation, input_derivatives, future_input):
             "input_derivatives goes with interpolation='hermite' (and it needs them): got "
             f"interpolation={interpolation!r} and input_derivatives "
             f"{'given' if input_derivatives is not None else 'not given'}"
+        )
+    if isinstance(input_derivatives, str) and input_derivatives != "estimate":
+        raise ArgumentError(
+            "input_derivatives must be an array of derivatives or 'estimate', got "
+            f"{input_derivatives!r}"
         )
     if future_input not in _FUTURE:
         raise ArgumentError(f"future_input must be one of {_FUTURE}, got {future_input!r}")

@@ -11,6 +11,7 @@ from ._arguments import (
     check_options,
     derivative_data,
     discrete_grid,
+    estimated_derivatives,
     initial_state,
     selection,
     signal,
@@ -84,10 +85,18 @@ def forced_response(
     interpolation : {"foh", "zoh", "hermite"}, optional
         Continuous-time input model between the samples (see :mod:`descriptor.timeresp`);
         default "foh" (python-control's linear interpolation).
-    input_derivatives : array_like, optional
+    input_derivatives : array_like or "estimate", optional
         With ``interpolation="hermite"``: ``(r, m, len(T))`` (or ``(r, len(T))`` for one
         input, or a list of ``r`` arrays shaped like ``U``), the derivatives
-        ``u', ..., u^(r)`` at the samples.
+        ``u', ..., u^(r)`` at the samples; or ``"estimate"``: the derivatives of orders
+        ``1 .. max(index - 1, 1)`` (all that the fast part needs) estimated from the samples
+        by repeated second-order finite differences (``numpy.gradient``, one-sided at the
+        ends; ``O(h^2)`` everywhere for ``u'``, at the interior samples for higher orders).
+        This is the model to use for a *sampled smooth input* of an improper system: with
+        the default ``"foh"`` the output at a sample is the slope of one segment (for
+        ``G = s``: the forward difference, first order in the step; for index ``>= 3``
+        Dirac impulses at every sample where the slope changes), with ``"estimate"`` it is
+        the central difference, second order, and no interior impulse arises.
     strict : bool, optional
         Raise instead of carrying jumps and impulses (see Raises).  Default False.
     future_input : {"hold", "zero"}, optional
@@ -188,7 +197,10 @@ def forced_response(
     Uarr = signal(U, m, nT, transpose)
     X0v = initial_state(X0, n)
     if interpolation == "hermite":
-        dU = derivative_data(input_derivatives, m, nT, transpose)
+        if isinstance(input_derivatives, str):  # "estimate" (checked by check_options)
+            dU = estimated_derivatives(T, Uarr, max(dec.input_order - 1, 1))
+        else:
+            dU = derivative_data(input_derivatives, m, nT, transpose)
         derivs = np.concatenate([Uarr[None], dU])[:, :, None, :]
     else:
         derivs = Uarr[None, :, None, :]
