@@ -2,10 +2,12 @@
 
 Subcommands
 -----------
-``descriptor analyze MODEL [--json] [--atol X] [--rtol Y]``
+``descriptor analyze MODEL [--json] [--atol X] [--rtol Y] [--allow-singular]``
     Structure, controllability, observability and zeros of a model file (``.npz``,
     ``.mat`` or ``.json``, see :mod:`descriptor.io`).  ``--example NAME`` analyzes a
-    built-in model instead, ``--list-examples`` lists them.
+    built-in model instead, ``--list-examples`` lists them.  A model whose pencil
+    ``sE - A`` is singular is refused (exit code 2) with one line that states its Kronecker
+    structure; ``--allow-singular`` prints that structure as the report (exit code 0).
 
 Exit codes: 0 success, 1 a numerical failure, 2 bad input (malformed or unreadable model
 file, bad option), 141 (``128 + SIGPIPE``, as a process killed by ``SIGPIPE``) when the
@@ -116,6 +118,15 @@ def register_analyze(subparsers):
         metavar="Y",
         help="relative rank tolerance (default 100 n eps; 0 when --atol is given)",
     )
+    p.add_argument(
+        "--allow-singular",
+        action="store_true",
+        help=(
+            "for a model whose pencil sE - A is singular (not regular), print its Kronecker "
+            "structure (normal rank, right and left Kronecker indices, finite eigenvalues, "
+            "infinite elementary divisors) instead of refusing it"
+        ),
+    )
     p.set_defaults(func=run_analyze)
     return p
 
@@ -138,7 +149,12 @@ def run_analyze(args):
         sys_ = load_example(args.example)
         source = f"example:{args.example}"
     else:
-        sys_ = load_model(args.model)
+        try:
+            sys_ = load_model(args.model)
+        except ModelFileError as exc:
+            if not isinstance(exc.__cause__, SingularPencilError):
+                raise
+            return _analyze_singular(args, exc)
         source = args.model
     report = structure_report(sys_, atol=args.atol, rtol=args.rtol)
     if args.json:
@@ -147,6 +163,80 @@ def run_analyze(args):
     else:
         print(f"Model: {source} ({sys_.name})")
         print(report)
+    return EXIT_OK
+
+
+def _singular_structure(args):
+    """Kronecker structure of the pencil of the model file ``args.model`` (not regular)."""
+    from .io import load_model_matrices
+    from .pencil import pencil_structure
+
+    m = load_model_matrices(args.model)
+    try:
+        st = pencil_structure(m["A"], m["E"], atol=args.atol, rtol=args.rtol)
+    except DescriptorError as exc:
+        raise ModelFileError(f"{args.model}: {_one_line(exc)}") from exc
+    return m, st
+
+
+def _structure_summary(st):
+    from ._results import format_values
+
+    return (
+        f"normal rank {st.normal_rank} of {st.shape[0]}, right Kronecker indices "
+        f"{list(st.right_indices)}, left Kronecker indices {list(st.left_indices)}, "
+        f"finite eigenvalues {format_values(st.finite_eigenvalues)}, infinite elementary "
+        f"divisors {list(st.infinite_divisors)}"
+    )
+
+
+def _analyze_singular(args, exc):
+    """A model whose pencil ``sE - A`` is singular: its Kronecker structure.
+
+    Without ``--allow-singular`` the model is refused (exit code 2) with one line that
+    gives the structure in short; with it, the structure is the report (exit code 0).
+    """
+    from ._results import complex_list, format_values
+
+    m, st = _singular_structure(args)
+    if not args.allow_singular:
+        raise ModelFileError(
+            f"{_one_line(exc)}; Kronecker structure of sE - A: {_structure_summary(st)} "
+            "(descriptor analyze --allow-singular prints it as the report)"
+        ) from exc
+    name = m["name"] or None
+    if args.json:
+        doc = {
+            "model": {"source": args.model, "name": name},
+            "regular": bool(st.regular),
+            "structure": {
+                "shape": list(st.shape),
+                "normal_rank": int(st.normal_rank),
+                "regular": bool(st.regular),
+                "finite_eigenvalues": complex_list(st.finite_eigenvalues),
+                "infinite_divisors": [int(h) for h in st.infinite_divisors],
+                "right_indices": [int(k) for k in st.right_indices],
+                "left_indices": [int(k) for k in st.left_indices],
+                "tol": float(st.tol),
+            },
+        }
+        print(json.dumps(doc, indent=2, allow_nan=False))
+        return EXIT_OK
+    n = st.shape[0]
+    print(f"Model: {args.model}" + (f" ({name})" if name else ""))
+    print(
+        f"Singular model: det(sE - A) vanishes identically (normal rank {st.normal_rank} "
+        f"< {n}), so there is no transfer matrix and no controllability, observability or "
+        "zero report."
+    )
+    print("Kronecker structure of sE - A:")
+    print(f"  shape                          {n} x {st.shape[1]}")
+    print(f"  normal rank                    {st.normal_rank}")
+    print(f"  right Kronecker indices        {list(st.right_indices)}  (blocks L_k)")
+    print(f"  left Kronecker indices         {list(st.left_indices)}  (blocks L_k^T)")
+    print(f"  finite eigenvalues             {format_values(st.finite_eigenvalues)}")
+    print(f"  infinite elementary divisors   {list(st.infinite_divisors)}")
+    print(f"  rank threshold                 {st.tol:.3g}")
     return EXIT_OK
 
 

@@ -45,7 +45,14 @@ import numpy as np
 
 from .exceptions import DescriptorError, ModelFileError
 
-__all__ = ["load_model", "save_model", "list_examples", "load_example", "MODEL_KEYS"]
+__all__ = [
+    "load_model",
+    "load_model_matrices",
+    "save_model",
+    "list_examples",
+    "load_example",
+    "MODEL_KEYS",
+]
 
 #: The names a model file may contain.
 MODEL_KEYS = ("A", "B", "C", "D", "E", "dt", "name")
@@ -187,9 +194,7 @@ def _matrix_value(value, key, path):
     return arr
 
 
-def _model_from_mapping(data, path):
-    from .system import dss
-
+def _matrices_from_mapping(data, path):
     unknown = sorted(str(k) for k in data if k not in MODEL_KEYS)
     if unknown:
         raise ModelFileError(
@@ -213,10 +218,70 @@ def _model_from_mapping(data, path):
     D = mats.get("D", 0)
     dt = _dt_value(data["dt"], path) if "dt" in data else 0
     name = _name_value(data["name"], path) if "name" in data else None
+    return {"A": A, "B": mats["B"], "C": mats["C"], "D": D, "E": E, "dt": dt, "name": name}
+
+
+def _model_from_mapping(data, path):
+    from .system import dss
+
+    m = _matrices_from_mapping(data, path)
     try:
-        return dss(A, mats["B"], mats["C"], D, E, dt=dt, name=name or None)
+        return dss(m["A"], m["B"], m["C"], m["D"], m["E"], dt=m["dt"], name=m["name"] or None)
     except DescriptorError as exc:
         raise ModelFileError(f"{path}: {_one_line(exc)}") from exc
+
+
+def _read_file(path):
+    shown = os.fspath(path)
+    fmt = _format_of(path)
+    if not os.path.isfile(path):
+        what = "is a directory" if os.path.isdir(path) else "does not exist"
+        raise ModelFileError(f"{shown}: the file {what}")
+    reader = {".npz": _read_npz, ".mat": _read_mat, ".json": _read_json}[fmt]
+    return reader(shown), shown
+
+
+def load_model_matrices(path):
+    """Read the matrices of a model file without building a system.
+
+    The file is read and checked as by :func:`load_model` (format, names, numeric data),
+    but the pencil ``sE - A`` is not required to be regular and the shapes of ``B``, ``C``
+    and ``D`` are not checked against ``A``: this is how ``descriptor analyze`` shows the
+    Kronecker structure of a singular model.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The model file (``.npz``, ``.mat`` or ``.json``).
+
+    Returns
+    -------
+    dict
+        ``A``, ``B``, ``C``, ``E`` (float arrays; ``E = I`` when absent), ``D`` (an array,
+        or 0 when absent), ``dt`` and ``name`` (None when absent).
+
+    Raises
+    ------
+    ModelFileError
+        The file cannot be read or is not a model (see :func:`load_model`).
+
+    References
+    ----------
+    The file formats of :func:`load_model`.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from descriptor.io import load_model_matrices
+    >>> path = os.path.join(tempfile.mkdtemp(), "singular.json")
+    >>> with open(path, "w") as f:
+    ...     _ = f.write('{"A": [[0]], "B": [[1]], "C": [[1]], "E": [[0]]}')
+    >>> m = load_model_matrices(path)
+    >>> m["A"].tolist(), m["E"].tolist(), m["dt"]
+    ([[0.0]], [[0.0]], 0)
+    """
+    data, shown = _read_file(path)
+    return _matrices_from_mapping(data, shown)
 
 
 def load_model(path):
@@ -263,13 +328,8 @@ def load_model(path):
     >>> back.dt, back.A.tolist()
     (0.1, [[-1.0]])
     """
-    shown = os.fspath(path)
-    fmt = _format_of(path)
-    if not os.path.isfile(path):
-        what = "is a directory" if os.path.isdir(path) else "does not exist"
-        raise ModelFileError(f"{shown}: the file {what}")
-    reader = {".npz": _read_npz, ".mat": _read_mat, ".json": _read_json}[fmt]
-    return _model_from_mapping(reader(shown), shown)
+    data, shown = _read_file(path)
+    return _model_from_mapping(data, shown)
 
 
 # --------------------------------------------------------------------------------------------
