@@ -1,0 +1,292 @@
+"""Edges of the toolbox (issue 17, "Edges"): python-control's own entry points given a
+descriptor system, pencil functions given a system, typed errors for bad arguments, and the
+order of accuracy of the response of an improper system to a sampled smooth input.
+
+Reference values:
+
+* ``G1 = dss(-I, [1; 1], [1, 1], 0, diag(1, 0))`` is ``(s + 2) / (s + 1)`` (by hand:
+  ``x1 = 1/(s+1) u``, ``x2 = u``), so its unit step response is ``y = 2 - exp(-t)``;
+* ``Gs = dss(I, [0; -1], [1, 0], 0, [[0, 1], [0, 0]])`` is ``G(s) = s`` (``x2 = u``,
+  ``x1 = x2'``), so ``y = u'``; the index-3 chain ``N x' = x + [0; 0; -1] u`` with
+  ``y = x1`` gives ``y = u''``;
+* the pencil ``L1 (+) L1^T (+) (s - 2) (+) N2`` of known Kronecker structure (right index 1,
+  left index 1, finite eigenvalue 2, one infinite elementary divisor of degree 2), hidden by
+  random orthogonal transformations.
+"""
+
+import warnings
+
+import control as ct
+import matplotlib
+import numpy as np
+import pytest
+import scipy.linalg as sla
+
+import descriptor as ds
+from descriptor.exceptions import ArgumentError, UnsupportedOperationError
+
+matplotlib.use("Agg")
+
+
+def index1():
+    return ds.dss(-np.eye(2), [[1.0], [1.0]], [[1.0, 1.0]], 0, np.diag([1.0, 0.0]))
+
+
+def differentiator():
+    return ds.dss(np.eye(2), [[0.0], [-1.0]], [[1.0, 0.0]], 0, [[0.0, 1.0], [0.0, 0.0]])
+
+
+def second_derivative():
+    return ds.dss(np.eye(3), [[0.0], [0.0], [-1.0]], [[1.0, 0.0, 0.0]], 0, np.diag([1.0, 1.0], 1))
+
+
+SYSTEMS = {"index 1": index1, "G = s": differentiator}
+
+
+# --------------------------------------------------------------------------------------------
+# python-control's entry points
+# --------------------------------------------------------------------------------------------
+
+ENTRY_POINTS = {
+    # python-control call -> the toolbox function its error must name
+    "step_response": (lambda G: ct.step_response(G), "descriptor.step_response"),
+    "impulse_response": (lambda G: ct.impulse_response(G), "descriptor.impulse_response"),
+    "initial_response": (lambda G: ct.initial_response(G), "descriptor.initial_response"),
+    "step_info": (lambda G: ct.step_info(G), "descriptor.step_response"),
+    "bode_plot": (lambda G: ct.bode_plot(G), "descriptor.bode_plot"),
+    "bode_plot list": (lambda G: ct.bode_plot([G, G]), "descriptor.bode_plot"),
+    "nyquist_plot": (lambda G: ct.nyquist_plot(G), "descriptor.nyquist_plot"),
+}
+
+
+@pytest.mark.parametrize("system", sorted(SYSTEMS))
+@pytest.mark.parametrize("entry", sorted(ENTRY_POINTS))
+def test_python_control_entry_points_raise_a_typed_error_naming_the_toolbox_function(entry, system):
+    call, replacement = ENTRY_POINTS[entry]
+    G = SYSTEMS[system]()
+    with pytest.raises(UnsupportedOperationError) as info:
+        call(G)
+    message = str(info.value)
+    assert replacement in message, message
+    assert f"control.{entry.split()[0]}" in message, message
+    assert "'_isstatic'" not in message and "'plot_phase'" not in message
+
+
+def test_the_error_is_also_an_attribute_error_so_hasattr_is_false():
+    G = index1()
+    assert not hasattr(G, "_isstatic") and not hasattr(G, "plot_phase")
+    with pytest.raises(UnsupportedOperationError, match="not an array"):
+        np.array(G)
+
+
+@pytest.mark.parametrize("system", sorted(SYSTEMS))
+def test_the_named_toolbox_functions_work_and_return_python_control_data(system):
+    G = SYSTEMS[system]()
+    T = np.linspace(0.0, 3.0, 61)
+    r = ds.step_response(G, T)
+    assert isinstance(r, ct.TimeResponseData)
+    t, y = r
+    if system == "index 1":  # (s + 2) / (s + 1): y = 2 - exp(-t)
+        assert np.max(np.abs(y - (2.0 - np.exp(-t)))) < 1e-12
+        info = ct.step_info(r.outputs, T)
+        assert abs(info["SteadyStateValue"] - (2.0 - np.exp(-3.0))) < 1e-12
+    else:  # G = s: the step gives a Dirac impulse at t = 0 and a zero smooth part
+        assert np.max(np.abs(y)) == 0.0
+        assert [imp.time for imp in r.impulses] == [0.0]
+    for call in (
+        lambda: ds.impulse_response(G, T),
+        lambda: ds.initial_response(G, T, np.zeros(G.nstates)),
+        lambda: ds.forced_response(G, T, np.sin(T)),
+    ):
+        assert isinstance(call(), ct.TimeResponseData)
+
+
+@pytest.mark.parametrize("system", sorted(SYSTEMS))
+def test_frequency_domain_entry_points_through_the_frequency_response_protocol(system):
+    G = SYSTEMS[system]()
+    omega = np.logspace(-1, 1, 7)
+    frd = ct.frequency_response(G, omega)
+    want = np.array([complex(G(1j * w)) for w in omega])
+    exact = (1j * omega + 2) / (1j * omega + 1) if system == "index 1" else 1j * omega
+    assert np.max(np.abs(want - exact)) < 1e-12 * np.max(np.abs(exact))
+    assert np.max(np.abs(frd.complex.ravel() - exact)) < 1e-12 * np.max(np.abs(exact))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ct.bode_plot(frd)  # the route the error message names
+        ct.nyquist_response(G).plot()
+        ds.bode_plot(G)
+        ds.nyquist_plot(G)
+    matplotlib.pyplot.close("all")
+    # python-control's functions that take a descriptor system directly
+    assert abs(complex(ct.evalfr(G, 2j)) - complex(G(2j))) == 0.0
+    fb = ct.feedback(G, ct.tf([1.0], [1.0, 3.0]))  # the descriptor system first: exact
+    assert isinstance(fb, ds.DescriptorStateSpace)
+
+
+def test_stability_margins_of_the_exact_transfer_function():
+    """ct.stability_margins takes no descriptor system (it converts with its own
+    _convert_to_transfer_function inside a try/except): the exact conversion G.to_tf() is the
+    route.  Reference: L(s) = 4 / (s^2 + 3 s + 2), |L(jw)| = 1 at w^2 = (-5 + sqrt(73)) / 2."""
+    L = ds.dss([[0.0, 1.0], [-2.0, -3.0]], [[0.0], [1.0]], [[4.0, 0.0]], 0, np.eye(2))
+    with pytest.raises(ValueError):
+        ct.stability_margins(L)
+    gm, pm, sm, wpc, wgc, wms = ct.stability_margins(L.to_tf())
+    assert abs(wgc - np.sqrt((-5 + np.sqrt(73.0)) / 2)) < 1e-10
+    assert gm == np.inf
+
+
+# --------------------------------------------------------------------------------------------
+# pencil functions given a system; typed errors at the API edge
+# --------------------------------------------------------------------------------------------
+
+
+def known_pencil(seed=0):
+    """L1 (+) L1^T (+) (s - 2) (+) N2, 6 x 6, hidden by orthogonal Q, Z."""
+    E = sla.block_diag([[1.0, 0.0]], [[1.0], [0.0]], [[1.0]], [[0.0, 1.0], [0.0, 0.0]])
+    A = sla.block_diag([[0.0, 1.0]], [[0.0], [1.0]], [[2.0]], np.eye(2))
+    rng = np.random.default_rng(seed)
+    Q = np.linalg.qr(rng.standard_normal((6, 6)))[0]
+    Z = np.linalg.qr(rng.standard_normal((6, 6)))[0]
+    return Q @ A @ Z, Q @ E @ Z
+
+
+def same_structure(a, b):
+    keys = ("shape", "normal_rank", "infinite_divisors", "right_indices", "left_indices", "tol")
+    return all(getattr(a, k) == getattr(b, k) for k in keys) and np.array_equal(
+        a.finite_eigenvalues, b.finite_eigenvalues
+    )
+
+
+@pytest.mark.parametrize("system", sorted(SYSTEMS))
+def test_pencil_functions_accept_a_system(system):
+    G = SYSTEMS[system]()
+    assert ds.is_regular(G) is True and ds.is_regular(G) == ds.is_regular(G.A, G.E)
+    a, b, c = ds.pencil_structure(G), ds.pencil_structure(G.A, G.E), ds.structure(G)
+    for st in (b, c):
+        assert same_structure(a, st)
+    w = ds.weierstrass(G)
+    n, nf = G.nstates, w.n_finite
+    PEQ, PAQ = w.P @ G.E @ w.Q, w.P @ G.A @ w.Q
+    assert np.allclose(PEQ[:nf, :nf], np.eye(nf), atol=1e-12)
+    assert np.allclose(PAQ[nf:, nf:], np.eye(n - nf), atol=1e-12)
+    assert np.allclose(PEQ[nf:, nf:], w.N, atol=1e-12)
+
+
+def test_pencil_functions_accept_a_statespace_as_the_pencil_sI_minus_A():
+    P = ct.ss([[-1.0, 2.0], [0.0, -3.0]], [[1.0], [1.0]], [[1.0, 0.0]], 0)
+    st = ds.pencil_structure(P)
+    assert st.regular and st.index == 0
+    assert np.allclose(np.sort(st.finite_eigenvalues.real), [-3.0, -1.0])
+
+
+def test_a_singular_pencil_of_known_structure():
+    A, E = known_pencil()
+    assert not ds.is_regular(A, E)
+    st = ds.pencil_structure(A, E)
+    assert st.right_indices == (1,) and st.left_indices == (1,)
+    assert st.infinite_divisors == (2,) and st.normal_rank == 5
+    assert np.allclose(st.finite_eigenvalues, [2.0], atol=1e-10)
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda G: ds.is_regular(G.A),
+        lambda G: ds.is_regular(G, G.E),
+        lambda G: ds.pencil_structure(ct.tf([1.0], [1.0, 1.0])),
+        lambda G: ds.weierstrass(G.A),
+        lambda G: ds.index(G.A, G.E),
+        lambda G: ds.structure(G.A, G.E),
+        lambda G: ds.index(G, rtol="x"),
+        lambda G: ds.index(G, atol=[1.0, 2.0]),
+        lambda G: ds.index(G, rtol=1j),
+        lambda G: ds.index(G, rtol=True),
+        lambda G: ds.index(G, atol=np.nan),
+        lambda G: ds.structure(G, rtol=-1e-3),
+        lambda G: ds.is_regular(G, atol="big"),
+        lambda G: ds.tolerance.rank_tolerance(G.A, rtol=object()),
+    ],
+)
+def test_bad_arguments_give_argument_errors(call):
+    with pytest.raises(ArgumentError) as info:
+        call(index1())
+    assert type(info.value) is ArgumentError
+    assert str(info.value)
+
+
+def test_the_error_for_two_matrices_names_the_pencil_function():
+    G = index1()
+    with pytest.raises(ArgumentError, match=r"pencil_structure\(A, E\)\.index"):
+        ds.index(G.A, G.E)
+
+
+# --------------------------------------------------------------------------------------------
+# sampled smooth inputs of improper systems
+# --------------------------------------------------------------------------------------------
+
+
+def _errors(G, steps, exact, deriv_order, **options):
+    out = []
+    for h in steps:
+        T = np.arange(0.0, 2.0 + h / 2, h)
+        r = ds.forced_response(G, T, np.sin(T), **options)
+        e = np.abs(r.outputs - exact(T))
+        out.append((e.max(), e[2:-2].max(), r))
+    return out
+
+
+def test_estimated_derivatives_differentiate_sampled_smooth_inputs_to_second_order():
+    """G = s, u = sin t: y = cos t.  The default foh gives the slope of one segment (first
+    order, the 2.5e-3 of the issue at h = 5 ms); hermite with estimated derivatives gives the
+    second-order difference: the error ratio on halving the step is about 4."""
+    G = differentiator()
+    steps = [0.01, 0.005, 0.0025]
+    foh = _errors(G, steps, np.cos, 1)
+    est = _errors(G, steps, np.cos, 1, interpolation="hermite", input_derivatives="estimate")
+    assert 2.4e-3 < foh[1][0] < 2.6e-3  # the issue's figure
+    for k in range(2):
+        assert 1.8 < foh[k][0] / foh[k + 1][0] < 2.2
+        assert 3.7 < est[k][0] / est[k + 1][0] < 4.3
+    assert est[1][0] < 1e-5
+    for _, _, r in est:  # u(0) = 0 = x(0-): only the jump of u' at t = 0
+        assert [imp.time for imp in r.impulses] == [0.0]
+
+
+def test_estimated_derivatives_for_index_3_have_no_interior_impulses():
+    """y = u'' for u = sin t: second order at the interior samples, impulses only at t = 0
+    (the input is switched on there with u'(0) = 1), while foh has one at every sample."""
+    G = second_derivative()
+    steps = [0.01, 0.005]
+    est = _errors(
+        G, steps, lambda t: -np.sin(t), 2, interpolation="hermite", input_derivatives="estimate"
+    )
+    assert 3.7 < est[0][1] / est[1][1] < 4.3
+    assert est[1][1] < 1e-5
+    assert all([imp.time for imp in r.impulses] == [0.0] for _, _, r in est)
+    T = np.arange(0.0, 2.0 + 0.005, 0.01)
+    assert len(ds.forced_response(G, T, np.sin(T)).impulses) > 100
+
+
+@pytest.mark.parametrize("a", [1e-6, 1.0, 1e6])
+def test_estimated_derivatives_are_invariant_under_time_scaling(a):
+    """Time t -> a t: u(t) = sin(t / a), y = u' = cos(t / a) / a (relative error unchanged)."""
+    G = differentiator()
+    T = a * np.arange(0.0, 2.0 + 0.0025, 0.005)
+    r = ds.forced_response(
+        G, T, np.sin(T / a), interpolation="hermite", input_derivatives="estimate"
+    )
+    err = np.max(np.abs(a * r.outputs - np.cos(T / a)))
+    assert err < 1e-5
+
+
+def test_estimated_derivatives_for_a_proper_system_and_bad_option():
+    """A proper system gets the C^1 cubic Hermite interpolant: its slow part is exact for
+    polynomial inputs of degree 3 (x' = -x + u with u = t^2: x = t^2 - 2 t + 2 - 2 e^-t)."""
+    G = ds.dss([[-1.0]], [[1.0]], [[1.0]], 0, [[1.0]])
+    T = np.linspace(0.0, 2.0, 41)
+    r = ds.forced_response(G, T, T**2, interpolation="hermite", input_derivatives="estimate")
+    assert np.max(np.abs(r.outputs - (T**2 - 2 * T + 2 - 2 * np.exp(-T)))) < 1e-12
+    with pytest.raises(ArgumentError, match="estimate"):
+        ds.forced_response(G, T, T, interpolation="hermite", input_derivatives="guess")
+    with pytest.raises(ArgumentError, match="hermite"):
+        ds.forced_response(G, T, T, input_derivatives="estimate")
