@@ -328,3 +328,73 @@ def test_closed_pipe_ends_quietly(tmp_path):
         os.close(write_end)
     assert proc.returncode == 141, proc.stderr
     assert proc.stderr == ""
+
+
+# --------------------------------------------------------------------------------------------
+# singular models (issue 17): the Kronecker structure instead of a bare refusal
+# --------------------------------------------------------------------------------------------
+
+
+def _singular_model(tmp_path, seed=1):
+    """sE - A = L1 (+) L1^T (+) (s - 2) (+) N2 hidden by orthogonal Q, Z: a constructed pencil
+    of known structure (right index 1, left index 1, finite eigenvalue 2, one infinite
+    elementary divisor of degree 2, normal rank 5 of 6)."""
+    import scipy.linalg as sla
+
+    E = sla.block_diag([[1.0, 0.0]], [[1.0], [0.0]], [[1.0]], [[0.0, 1.0], [0.0, 0.0]])
+    A = sla.block_diag([[0.0, 1.0]], [[0.0], [1.0]], [[2.0]], np.eye(2))
+    rng = np.random.default_rng(seed)
+    Q = np.linalg.qr(rng.standard_normal((6, 6)))[0]
+    Z = np.linalg.qr(rng.standard_normal((6, 6)))[0]
+    A, E = Q @ A @ Z, Q @ E @ Z
+    path = tmp_path / "singular.json"
+    doc = {"A": A.tolist(), "B": np.ones((6, 1)).tolist(), "C": np.ones((1, 6)).tolist()}
+    path.write_text(json.dumps({**doc, "E": E.tolist(), "name": "kron"}))
+    return str(path), A, E
+
+
+def test_a_singular_model_is_refused_with_its_kronecker_structure_on_one_line(tmp_path, capsys):
+    path, _, _ = _singular_model(tmp_path)
+    code, out, err = run(capsys, "analyze", path)
+    assert code == 2 and out == ""
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("descriptor analyze: error: ")
+    for needle in (
+        "singular",
+        "normal rank 5 of 6",
+        "right Kronecker indices [1]",
+        "left Kronecker indices [1]",
+        "infinite elementary divisors [2]",
+        "--allow-singular",
+    ):
+        assert needle in lines[0], needle
+
+
+def test_allow_singular_prints_the_kronecker_structure(tmp_path, capsys):
+    path, A, E = _singular_model(tmp_path)
+    code, out, err = run(capsys, "analyze", path, "--allow-singular")
+    assert code == 0 and err == ""
+    assert "Singular model" in out and "(kron)" in out
+    for needle in ("normal rank                    5", "[1]  (blocks L_k)", "[2]"):
+        assert needle in out, needle
+    code, out, err = run(capsys, "analyze", path, "--allow-singular", "--json")
+    assert code == 0 and err == ""
+    doc = json.loads(out)
+    st = ds.pencil_structure(A, E)
+    assert doc["model"] == {"source": path, "name": "kron"}
+    assert doc["regular"] is False
+    assert doc["structure"]["right_indices"] == [1] == list(st.right_indices)
+    assert doc["structure"]["left_indices"] == [1] == list(st.left_indices)
+    assert doc["structure"]["infinite_divisors"] == [2]
+    assert doc["structure"]["normal_rank"] == 5
+    (z,) = doc["structure"]["finite_eigenvalues"]
+    assert abs(z["re"] - 2.0) < 1e-10 and abs(z["im"]) < 1e-10
+
+
+def test_allow_singular_leaves_regular_models_alone(capsys):
+    code, out, _ = run(capsys, "analyze", "--example", "rlc", "--json", "--allow-singular")
+    assert code == 0
+    doc = json.loads(out)
+    assert doc == json.loads(
+        json.dumps({"model": doc["model"], **ds.structure_report(load_example("rlc")).to_dict()})
+    )
