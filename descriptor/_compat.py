@@ -30,6 +30,7 @@ __all__ = [
     "default_time_vector",
     "control_caller",
     "unsupported_entry_point_message",
+    "EntryPointGuards",
 ]
 
 
@@ -132,7 +133,7 @@ _REPLACEMENTS = {
     "impulse_response": "descriptor.impulse_response(sys, T)",
     "initial_response": "descriptor.initial_response(sys, T, X0)",
     "forced_response": "descriptor.forced_response(sys, T, U)",
-    "step_info": "control.step_info(descriptor.step_response(sys, T).outputs, T)",
+    "step_info": "descriptor.step_info(sys)",
     "bode_plot": "descriptor.bode_plot(sys) or control.bode_plot(control.frequency_response(sys))",
     "nyquist_plot": "descriptor.nyquist_plot(sys) or control.nyquist_response(sys).plot()",
 }
@@ -178,3 +179,53 @@ def unsupported_entry_point_message(default):
         f"control.{name} cannot take a descriptor system (it handles StateSpace and "
         f"TransferFunction objects only and would ignore E); use {_REPLACEMENTS[name]} instead"
     )
+
+
+class _EntryPointGuard:
+    """An attribute that python-control reads where it cannot take a descriptor system.
+
+    Reading it raises :class:`~descriptor.exceptions.UnsupportedOperationError` (an
+    ``AttributeError`` too, so ``hasattr`` is False as for a missing attribute) with a
+    message naming the python-control function that asked and the function of
+    :mod:`descriptor` to call instead; ``default`` is the function assumed when the caller
+    cannot be identified from the call stack.
+    """
+
+    def __init__(self, default):
+        self.default = default
+
+    def __get__(self, obj, objtype=None):
+        if obj is None:
+            return self
+        from .exceptions import UnsupportedOperationError
+
+        raise UnsupportedOperationError(unsupported_entry_point_message(self.default))
+
+
+class EntryPointGuards:
+    """Mixin of :class:`~descriptor.DescriptorStateSpace`: typed errors where python-control
+    0.10 reads an attribute that only its own classes have.
+
+    * ``_isstatic``: read by the automatic time vector of ``control.step_response``,
+      ``impulse_response`` and ``initial_response`` (``timeresp._ideal_tfinal_and_dt``);
+    * ``plot_phase``: ``control.bode_plot`` takes a list without a ``StateSpace`` or
+      ``TransferFunction`` for response data and reads it first;
+    * ``response``, ``count``, ``contour``: the same in ``control.nyquist_plot``;
+    * ``__array__``: ``control.step_info`` takes anything that is not a ``StateSpace`` or
+      ``TransferFunction`` for an array of samples (``np.array(sys, dtype=float)``; a
+      ``TypeError`` is not caught there).
+
+    Without them the user gets a bare ``AttributeError`` (or a ``ValueError`` about
+    shapes); with them an ``UnsupportedOperationError`` that names the function to use.
+    """
+
+    _isstatic = _EntryPointGuard("step_response")
+    plot_phase = _EntryPointGuard("bode_plot")
+    response = _EntryPointGuard("nyquist_plot")
+    count = _EntryPointGuard("nyquist_plot")
+    contour = _EntryPointGuard("nyquist_plot")
+
+    def __array__(self, dtype=None, copy=None):
+        from .exceptions import UnsupportedOperationError
+
+        raise UnsupportedOperationError(unsupported_entry_point_message(None))

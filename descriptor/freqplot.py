@@ -21,7 +21,7 @@ from .exceptions import (
 )
 from .system import DescriptorStateSpace
 
-__all__ = ["bode_plot", "nyquist_plot"]
+__all__ = ["bode_plot", "nyquist_plot", "stability_margins"]
 
 
 def _items(data, fname):
@@ -220,3 +220,70 @@ def nyquist_plot(data, omega=None, **kwargs):
     response_kw = {k: kwargs.pop(k) for k in _NYQUIST_RESPONSE_KEYWORDS if k in kwargs}
     responses = control.nyquist_response(converted, omega=omega, **response_kw)
     return control.nyquist_plot(list(responses), **kwargs)
+
+
+def stability_margins(sys, returnall=False, epsw=0.0, method="best", *, atol=None, rtol=None):
+    """Gain, phase and stability margins of a SISO loop transfer function.
+
+    python-control's ``stability_margins`` converts its argument with its own transfer-
+    function conversion, which knows no descriptor system (it reports a ``ValueError``).
+    This function converts the loop ``L(s) = C (sE - A)^{-1} B + D`` *exactly* to a
+    ``control.TransferFunction`` (:meth:`~descriptor.DescriptorStateSpace.to_tf`, improper
+    loops included) and passes it to ``control.stability_margins``.
+
+    Parameters
+    ----------
+    sys : DescriptorStateSpace, control.StateSpace or control.TransferFunction
+        The loop transfer function (one input, one output).
+    returnall, epsw, method
+        As ``control.stability_margins``.
+    atol, rtol : float, optional
+        Tolerances of the rank decisions of the conversion (see :mod:`descriptor.tolerance`).
+
+    Returns
+    -------
+    tuple
+        ``(gm, pm, sm, wpc, wgc, wms)`` as ``control.stability_margins`` (lists of all
+        crossings with ``returnall=True``).
+
+    Raises
+    ------
+    ArgumentError
+        ``sys`` is not a system.
+    DimensionError
+        ``sys`` is not SISO.
+    SingularPencilError
+        The pencil ``sE - A`` is singular at the threshold.
+
+    Notes
+    -----
+    The margins are read from the exact transfer function (python-control's polynomial
+    method for ``method="best"`` or ``"poly"``), not from a sampled frequency response, so
+    they carry no sampling error.
+
+    References
+    ----------
+    K. J. Astrom and R. M. Murray, *Feedback Systems*, 2nd ed., Princeton (2021), Sec. 10.3
+    (stability margins).
+
+    Examples
+    --------
+    ``L(s) = 4 / (s^2 + 3 s + 2)``: ``|L(jw)| = 1`` at ``w^2 = (sqrt(73) - 5) / 2``.
+
+    >>> import numpy as np
+    >>> import descriptor as ds
+    >>> L = ds.dss([[0, 1], [-2, -3]], [[0], [1]], [[4, 0]], 0, np.eye(2))
+    >>> gm, pm, sm, wpc, wgc, wms = ds.stability_margins(L)
+    >>> round(float(wgc), 6), round(float(np.sqrt((np.sqrt(73) - 5) / 2)), 6)
+    (1.331166, 1.331166)
+    """
+    from ._coerce import as_descriptor
+
+    G = as_descriptor(sys, "stability_margins")
+    if G.ninputs != 1 or G.noutputs != 1:
+        raise DimensionError(
+            f"stability_margins: the loop must have one input and one output, got "
+            f"{G.noutputs} x {G.ninputs}"
+        )
+    loop = G.to_tf(atol=atol, rtol=rtol)
+    return control.stability_margins(loop, returnall=returnall, epsw=epsw, method=method)

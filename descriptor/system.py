@@ -27,7 +27,16 @@ first when the system is impulse-free).  When a ``StateSpace`` or ``TransferFunc
 first, ``control.feedback`` and ``control.interconnect`` fall back to python-control's
 nonlinear interconnection, which would ignore ``E``: they raise
 :class:`~descriptor.exceptions.UnsupportedOperationError`, whose message names
-:func:`descriptor.feedback` and the other exact interconnections.
+:func:`descriptor.feedback` and the other exact interconnections.  So do
+``control.step_response``, ``impulse_response``, ``initial_response``, ``step_info``,
+``bode_plot`` (a list of descriptor systems only) and ``nyquist_plot``, whose messages name
+:func:`descriptor.step_response` and the others (see ``_compat.EntryPointGuards``); with
+an explicit time vector python-control's time responses stop earlier, at their own
+``TypeError`` (they test ``isinstance(sys, StateSpace)`` without reading the system).
+``control.stability_margins`` reports a ``ValueError`` (use
+:func:`descriptor.stability_margins`) and ``control.feedback(tf, dsys)`` python-control's
+``TypeError`` (use :func:`descriptor.feedback` or ``dsys.feedback``): neither reads
+anything from the system that could carry a better message.
 """
 
 import numbers
@@ -81,26 +90,7 @@ def _readonly(M):
     return M
 
 
-class _PythonControlEntryPoint:
-    """An attribute that python-control reads where it cannot take a descriptor system.
-
-    Reading it raises :class:`~descriptor.exceptions.UnsupportedOperationError` (an
-    ``AttributeError`` too, so ``hasattr`` is False as for a missing attribute) with a
-    message naming the python-control function that asked and the function of
-    :mod:`descriptor` to call instead; ``default`` is the function assumed when the caller
-    cannot be identified from the call stack.
-    """
-
-    def __init__(self, default):
-        self.default = default
-
-    def __get__(self, obj, objtype=None):
-        if obj is None:
-            return self
-        raise UnsupportedOperationError(_compat.unsupported_entry_point_message(self.default))
-
-
-class DescriptorStateSpace(LTI):
+class DescriptorStateSpace(_compat.EntryPointGuards, LTI):
     """Descriptor state-space system ``E x' = A x + B u, y = C x + D u``.
 
     Create systems with :func:`dss`; the constructor takes the five matrices in
@@ -595,24 +585,6 @@ class DescriptorStateSpace(LTI):
             "descriptor.series / descriptor.parallel / descriptor.append, or put the "
             "descriptor system first (G.feedback(P), G * P)"
         )
-
-    # python-control reads these from the objects given to its time responses (``_isstatic``,
-    # in the automatic time vector of control.step_response / impulse_response /
-    # initial_response) and to its plots, which take anything that is not a StateSpace or a
-    # TransferFunction as response data (``plot_phase`` in control.bode_plot; ``response``,
-    # ``count``, ``contour`` in control.nyquist_plot).  Without them the user gets a bare
-    # AttributeError; with them an UnsupportedOperationError that names the function to use.
-    _isstatic = _PythonControlEntryPoint("step_response")
-    plot_phase = _PythonControlEntryPoint("bode_plot")
-    response = _PythonControlEntryPoint("nyquist_plot")
-    count = _PythonControlEntryPoint("nyquist_plot")
-    contour = _PythonControlEntryPoint("nyquist_plot")
-
-    def __array__(self, dtype=None, copy=None):
-        # control.step_info takes anything that is not a StateSpace or TransferFunction as
-        # an array of response samples (np.array(sys, dtype=float)); a TypeError is not
-        # caught there, so the user learns what to call instead of a ValueError about shapes.
-        raise UnsupportedOperationError(_compat.unsupported_entry_point_message(None))
 
     def __str__(self):
         kind = (

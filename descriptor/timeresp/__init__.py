@@ -88,6 +88,8 @@ Modules
     :func:`initial_response`.
 ``consistent``
     :func:`consistent_initial_state`.
+``info``
+    :func:`step_info` (step-response characteristics).
 ``results``
     :class:`DescriptorTimeResponseData`, :class:`Impulse`, :class:`ConsistentInitialState`.
 ``_arguments``, ``_engine`` (private)
@@ -109,6 +111,7 @@ Automat. Control 23 (1978) 395-404 (the augmented matrix exponential).
 """
 
 from .consistent import consistent_initial_state
+from .info import step_info
 from .responses import forced_response, impulse_response, initial_response, step_response
 from .results import ConsistentInitialState, DescriptorTimeResponseData, Impulse
 
@@ -120,5 +123,6 @@ __all__ = [
     "step_response",
     "impulse_response",
     "initial_response",
+    "step_info",
     "consistent_initial_state",
 ]

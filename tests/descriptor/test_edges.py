@@ -52,7 +52,7 @@ ENTRY_POINTS = {
     "step_response": (lambda G: ct.step_response(G), "descriptor.step_response"),
     "impulse_response": (lambda G: ct.impulse_response(G), "descriptor.impulse_response"),
     "initial_response": (lambda G: ct.initial_response(G), "descriptor.initial_response"),
-    "step_info": (lambda G: ct.step_info(G), "descriptor.step_response"),
+    "step_info": (lambda G: ct.step_info(G), "descriptor.step_info"),
     "bode_plot": (lambda G: ct.bode_plot(G), "descriptor.bode_plot"),
     "bode_plot list": (lambda G: ct.bode_plot([G, G]), "descriptor.bode_plot"),
     "nyquist_plot": (lambda G: ct.nyquist_plot(G), "descriptor.nyquist_plot"),
@@ -133,6 +133,34 @@ def test_stability_margins_of_the_exact_transfer_function():
     gm, pm, sm, wpc, wgc, wms = ct.stability_margins(L.to_tf())
     assert abs(wgc - np.sqrt((-5 + np.sqrt(73.0)) / 2)) < 1e-10
     assert gm == np.inf
+    # the toolbox's function does the exact conversion itself
+    assert ds.stability_margins(L)[4] == wgc
+    # an index-1 loop with an algebraic state: L(s) = 4 / (s^2 + 3 s + 2) again (x3 = x1)
+    E = sla.block_diag(np.eye(2), [[0.0]])
+    A = np.array([[0.0, 1.0, 0.0], [-2.0, -3.0, 0.0], [1.0, 0.0, -1.0]])
+    L1 = ds.dss(A, [[0.0], [1.0], [0.0]], [[0.0, 0.0, 4.0]], 0, E)
+    assert abs(ds.stability_margins(L1)[4] - wgc) < 1e-10
+    with pytest.raises(ds.DimensionError):
+        ds.stability_margins(ds.append(L, L))
+
+
+def test_step_info_of_a_descriptor_system():
+    """G1 = (s + 2) / (s + 1): y = 2 - exp(-t), no overshoot, final value 2, 2 % settling at
+    exp(-t) = 0.04 (t = ln 25) and a rise from 10 % to 90 % of the final value, y = 0.2 ...
+    1.8, that starts at t = 0 (y(0+) = 1 > 0.2) and ends at t = ln 5."""
+    T = np.linspace(0.0, 10.0, 20001)
+    info = ds.step_info(index1(), T)
+    assert abs(info["SteadyStateValue"] - 2.0) < 1e-12 and info["Overshoot"] == 0.0
+    assert abs(info["SettlingTime"] - np.log(25.0)) < 1e-3
+    assert abs(info["RiseTime"] - np.log(5.0)) < 1e-3
+    # a python-control transfer function gives python-control's numbers
+    P = ct.tf([1.0], [1.0, 0.4, 1.0])
+    T = np.linspace(0.0, 40.0, 4001)
+    mine, theirs = ds.step_info(P, T), ct.step_info(P, T)
+    for key in theirs:
+        assert abs(mine[key] - theirs[key]) <= 1e-9 * max(1.0, abs(theirs[key])), key
+    with pytest.raises(ds.ImpulsiveSystemError, match="Dirac"):
+        ds.step_info(differentiator())
 
 
 # --------------------------------------------------------------------------------------------
