@@ -257,8 +257,8 @@ def load_model_matrices(path):
     Returns
     -------
     dict
-        ``A``, ``B``, ``C``, ``E`` (float arrays; ``E = I`` when absent), ``D`` (an array,
-        or 0 when absent), ``dt`` and ``name`` (None when absent).
+        ``A``, ``B``, ``C``, ``D``, ``E`` (float arrays; ``D = 0`` and ``E = I`` when
+        absent), ``dt`` and ``name`` (None when absent).
 
     Raises
     ------
@@ -281,7 +281,10 @@ def load_model_matrices(path):
     ([[0.0]], [[0.0]], 0)
     """
     data, shown = _read_file(path)
-    return _matrices_from_mapping(data, shown)
+    m = _matrices_from_mapping(data, shown)
+    for key in ("A", "B", "C", "D", "E"):
+        m[key] = np.asarray(m[key], dtype=float)
+    return m
 
 
 def load_model(path):

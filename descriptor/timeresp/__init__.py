@@ -64,6 +64,17 @@ Its derivative of order ``r + 1`` jumps at the samples, so interior impulses ari
 given derivatives).  This is the right model for a smooth input of a high-index system
 (foh is the case ``r = 0``).
 
+``interpolation="hermite", input_derivatives="estimate"``: the same, with the derivatives
+of orders ``1 .. max(index - 1, 1)`` estimated from the samples by repeated second-order
+finite differences (``numpy.gradient``).  Use it for a *sampled smooth input* of an
+improper system: with foh the output of ``G = s`` at a sample is the slope of the next
+segment, a forward difference (error ``h |u''| / 2``, 2.5e-3 for ``u = sin t`` at
+``h = 5 ms``), and a system of index ``>= 3`` gets Dirac impulses at every sample; with the
+estimated derivatives it is the central difference (error ``h^2 |u'''| / 6`` in the
+interior, 4e-6 in that case) and no interior impulse arises.  foh stays the default
+because it is python-control's model of the samples and an exact statement about the
+piecewise-linear input.
+
 These choices are exact statements about the interpolated input, never approximations of
 the distributional derivatives.  With ``strict=True`` the functions raise instead of
 carrying impulses: :class:`~descriptor.exceptions.InconsistentInitialStateError` for a
