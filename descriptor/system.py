@@ -27,7 +27,16 @@ first when the system is impulse-free).  When a ``StateSpace`` or ``TransferFunc
 first, ``control.feedback`` and ``control.interconnect`` fall back to python-control's
 nonlinear interconnection, which would ignore ``E``: they raise
 :class:`~descriptor.exceptions.UnsupportedOperationError`, whose message names
-:func:`descriptor.feedback` and the other exact interconnections.
+:func:`descriptor.feedback` and the other exact interconnections.  So do
+``control.step_response``, ``impulse_response``, ``initial_response``, ``step_info``,
+``bode_plot`` (a list of descriptor systems only) and ``nyquist_plot``, whose messages name
+:func:`descriptor.step_response` and the others (see ``_compat.EntryPointGuards``); with
+an explicit time vector python-control's time responses stop earlier, at their own
+``TypeError`` (they test ``isinstance(sys, StateSpace)`` without reading the system).
+``control.stability_margins`` reports a ``ValueError`` (use
+:func:`descriptor.stability_margins`) and ``control.feedback(tf, dsys)`` python-control's
+``TypeError`` (use :func:`descriptor.feedback` or ``dsys.feedback``): neither reads
+anything from the system that could carry a better message.
 """
 
 import numbers
@@ -81,7 +90,7 @@ def _readonly(M):
     return M
 
 
-class DescriptorStateSpace(LTI):
+class DescriptorStateSpace(_compat.EntryPointGuards, LTI):
     """Descriptor state-space system ``E x' = A x + B u, y = C x + D u``.
 
     Create systems with :func:`dss`; the constructor takes the five matrices in
