@@ -35,8 +35,6 @@ sign), so the closed loop is ``(E + B Kd) x' = (A - B Kp) x + B v``.  All rank d
 follow the tolerance policy documented in :mod:`descriptor.tolerance`.
 """
 
-import functools as _functools
-
 from . import exceptions, tolerance
 from .analysis import *  # noqa: F403
 from .analysis import __all__ as _analysis_all
@@ -72,51 +70,6 @@ from .system import *  # noqa: F403
 from .system import __all__ as _system_all
 from .timeresp import *  # noqa: F403
 from .timeresp import __all__ as _timeresp_all
-
-# ------------------------------------------------------------------------------------------
-# Thin wrappers at the package level: the pencil layer never imports the system layer, and
-# the analysis functions take a system only; these make the package-level names accept what
-# a user passes (a system or a pair of matrices) and turn a wrong call into an ArgumentError.
-# ------------------------------------------------------------------------------------------
-
-
-def _accept_system(pencil_function):
-    """``pencil_function(A, E, ...)`` that also takes a system alone (its pencil ``sE - A``)."""
-    from .pencil.structure import pencil_matrices
-
-    @_functools.wraps(pencil_function)
-    def wrapper(A, E=None, **keywords):
-        A, E = pencil_matrices(A, E, pencil_function.__name__)
-        return pencil_function(A, E, **keywords)
-
-    wrapper.__doc__ = (pencil_function.__doc__ or "").replace(
-        "A, E : (n, n) array_like\n        A regular pencil.",
-        "A, E : (n, n) array_like\n        A regular pencil, or a descriptor system given "
-        "alone as ``A`` (its pencil\n        ``sE - A``).",
-    )
-    return wrapper
-
-
-def _system_only(system_function):
-    """``system_function(sys, ...)`` with an ArgumentError for a pair of matrices."""
-
-    @_functools.wraps(system_function)
-    def wrapper(sys, *matrices, **keywords):
-        if matrices:
-            name = system_function.__name__
-            raise exceptions.ArgumentError(
-                f"{name} takes one system, {name}(sys), got {1 + len(matrices)} positional "
-                f"arguments; for the pencil of two matrices use "
-                f"descriptor.pencil_structure(A, E)" + (".index" if name == "index" else "")
-            )
-        return system_function(sys, **keywords)
-
-    return wrapper
-
-
-weierstrass = _accept_system(weierstrass)  # noqa: F405
-index = _system_only(index)  # noqa: F405
-structure = _system_only(structure)  # noqa: F405
 
 __version__ = "0.1.0"
 

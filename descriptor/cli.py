@@ -2,12 +2,13 @@
 
 Subcommands
 -----------
-``descriptor analyze MODEL [--json] [--atol X] [--rtol Y] [--allow-singular]``
+``descriptor analyze MODEL [--json] [--atol X] [--rtol Y] [--require-regular]``
     Structure, controllability, observability and zeros of a model file (``.npz``,
     ``.mat`` or ``.json``, see :mod:`descriptor.io`).  ``--example NAME`` analyzes a
-    built-in model instead, ``--list-examples`` lists them.  A model whose pencil
-    ``sE - A`` is singular is refused (exit code 2) with one line that states its Kronecker
-    structure; ``--allow-singular`` prints that structure as the report (exit code 0).
+    built-in model instead, ``--list-examples`` lists them.  For a model whose pencil
+    ``sE - A`` is singular the report is its Kronecker structure (exit code 0);
+    ``--require-regular`` refuses such a model instead (exit code 2, one line that states the
+    structure).
 
 Exit codes: 0 success, 1 a numerical failure, 2 bad input (malformed or unreadable model
 file, bad option), 141 (``128 + SIGPIPE``, as a process killed by ``SIGPIPE``) when the
@@ -119,12 +120,12 @@ def register_analyze(subparsers):
         help="relative rank tolerance (default 100 n eps; 0 when --atol is given)",
     )
     p.add_argument(
-        "--allow-singular",
+        "--require-regular",
         action="store_true",
         help=(
-            "for a model whose pencil sE - A is singular (not regular), print its Kronecker "
-            "structure (normal rank, right and left Kronecker indices, finite eigenvalues, "
-            "infinite elementary divisors) instead of refusing it"
+            "refuse a model whose pencil sE - A is singular (exit code 2) instead of "
+            "reporting its Kronecker structure (normal rank, right and left Kronecker "
+            "indices, finite eigenvalues, infinite elementary divisors)"
         ),
     )
     p.set_defaults(func=run_analyze)
@@ -193,16 +194,16 @@ def _structure_summary(st):
 def _analyze_singular(args, exc):
     """A model whose pencil ``sE - A`` is singular: its Kronecker structure.
 
-    Without ``--allow-singular`` the model is refused (exit code 2) with one line that
-    gives the structure in short; with it, the structure is the report (exit code 0).
+    The structure is the report (exit code 0); with ``--require-regular`` the model is
+    refused (exit code 2) with one line that gives the structure in short.
     """
     from ._results import complex_list, format_values
 
     m, st = _singular_structure(args)
-    if not args.allow_singular:
+    if args.require_regular:
         raise ModelFileError(
             f"{_one_line(exc)}; Kronecker structure of sE - A: {_structure_summary(st)} "
-            "(descriptor analyze --allow-singular prints it as the report)"
+            "(without --require-regular, descriptor analyze prints it as the report)"
         ) from exc
     name = m["name"] or None
     if args.json:

@@ -3,12 +3,14 @@ package): the matrices of a system, its timebase, the stability region and the p
 controllability (or, on the dual, observability) question.
 """
 
+import functools
 import math
 
 import numpy as np
 
 from .._coerce import as_descriptor
 from .._validation import nonnegative_number
+from ..exceptions import ArgumentError
 from ..pencil.regularity import check_regular
 from ..tolerance import EPS, default_rtol, rank_tolerance
 
@@ -21,6 +23,7 @@ __all__ = [
     "unit_exponent",
     "mode_floor",
     "prepare_ctrb",
+    "system_only",
 ]
 
 #: Default stability-boundary offset ``beta``.  Discrete time: a mode is stable when
@@ -119,3 +122,21 @@ def prepare_ctrb(sys, atol, rtol, what, dual=False, check=False):
     if check:
         check_regular(A, E, pencil_tol, what)
     return sys, A, E, B, tol, pencil_tol
+
+
+def system_only(system_function):
+    """Decorate ``system_function(sys, ...)`` so that a pair of matrices given instead of a
+    system raises an :class:`ArgumentError` that names the pencil function to call."""
+
+    @functools.wraps(system_function)
+    def wrapper(sys, *matrices, **keywords):
+        if matrices:
+            name = system_function.__name__
+            raise ArgumentError(
+                f"{name} takes one system, {name}(sys), got {1 + len(matrices)} positional "
+                f"arguments; for the pencil of two matrices use "
+                f"descriptor.pencil_structure(A, E)" + (".index" if name == "index" else "")
+            )
+        return system_function(sys, **keywords)
+
+    return wrapper

@@ -19,7 +19,7 @@ from ..pencil.infinity import (
 )
 from ..pencil.regularity import check_regular
 from ..tolerance import rank_tolerance
-from ._common import matrices
+from ._common import matrices, system_only
 
 __all__ = [
     "structure",
@@ -31,6 +31,7 @@ __all__ = [
 ]
 
 
+@system_only
 def structure(sys, *, atol=None, rtol=None):
     """Kronecker structure of the pencil ``sE - A`` of a descriptor system.
 
@@ -83,6 +84,7 @@ def structure(sys, *, atol=None, rtol=None):
     return pencil_structure(A, E, atol=atol, rtol=rtol)
 
 
+@system_only
 def index(sys, *, atol=None, rtol=None):
     """Index of a regular descriptor system: the largest order of a Jordan block at
     infinity of ``sE - A`` (0 when ``E`` is nonsingular).

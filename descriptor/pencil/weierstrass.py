@@ -12,6 +12,7 @@ from ..exceptions import ArgumentError, DimensionError, IllConditionedWarning
 from ..tolerance import EPS
 from ._staircase import svd_full, svd_values
 from .split import FiniteInfiniteSplit, finite_infinite_split
+from .structure import pencil_matrices
 
 __all__ = ["WeierstrassForm", "WeierstrassCondition", "weierstrass", "nilpotent_jordan_form"]
 
@@ -307,7 +308,7 @@ def _verify_jordan_basis(N0, T, N, blocks):
         )
 
 
-def weierstrass(A, E, *, atol=None, rtol=None, balance=False):
+def weierstrass(A, E=None, *, atol=None, rtol=None, balance=False):
     """Weierstrass canonical form of a regular pencil ``sE - A``.
 
     Computes nonsingular ``P``, ``Q`` with
@@ -323,7 +324,8 @@ def weierstrass(A, E, *, atol=None, rtol=None, balance=False):
     Parameters
     ----------
     A, E : (n, n) array_like
-        A regular pencil.
+        A regular pencil, or a descriptor system given alone as ``A`` (its pencil
+        ``sE - A``).
     atol, rtol : float, optional
         Tolerances of the rank decisions (see :func:`pencil_structure`).
     balance : bool, optional
@@ -390,7 +392,7 @@ def weierstrass(A, E, *, atol=None, rtol=None, balance=False):
     >>> bool(np.allclose(W.P @ A @ W.Q, W.A_canonical))
     True
     """
-    A, E = as_square_pencil(A, E)
+    A, E = as_square_pencil(*pencil_matrices(A, E, "weierstrass"))
     dl = dr = None
     if balance:
         from .balance import balance_pencil

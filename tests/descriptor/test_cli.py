@@ -104,7 +104,6 @@ def _bad_models(tmp):
         "unreadable mat": str(mat),
         "unknown extension": js("f.csv", "1,2"),
         "missing file": str(tmp / "nothing.json"),
-        "singular pencil": js("g.json", '{"A": [[0]], "B": [[1]], "C": [[1]], "E": [[0]]}'),
     }
 
 
@@ -353,9 +352,9 @@ def _singular_model(tmp_path, seed=1):
     return str(path), A, E
 
 
-def test_a_singular_model_is_refused_with_its_kronecker_structure_on_one_line(tmp_path, capsys):
+def test_require_regular_refuses_a_singular_model_with_its_structure_on_one_line(tmp_path, capsys):
     path, _, _ = _singular_model(tmp_path)
-    code, out, err = run(capsys, "analyze", path)
+    code, out, err = run(capsys, "analyze", path, "--require-regular")
     assert code == 2 and out == ""
     lines = err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("descriptor analyze: error: ")
@@ -365,19 +364,19 @@ def test_a_singular_model_is_refused_with_its_kronecker_structure_on_one_line(tm
         "right Kronecker indices [1]",
         "left Kronecker indices [1]",
         "infinite elementary divisors [2]",
-        "--allow-singular",
+        "--require-regular",
     ):
         assert needle in lines[0], needle
 
 
-def test_allow_singular_prints_the_kronecker_structure(tmp_path, capsys):
+def test_a_singular_model_gets_its_kronecker_structure_as_the_report(tmp_path, capsys):
     path, A, E = _singular_model(tmp_path)
-    code, out, err = run(capsys, "analyze", path, "--allow-singular")
+    code, out, err = run(capsys, "analyze", path)
     assert code == 0 and err == ""
     assert "Singular model" in out and "(kron)" in out
     for needle in ("normal rank                    5", "[1]  (blocks L_k)", "[2]"):
         assert needle in out, needle
-    code, out, err = run(capsys, "analyze", path, "--allow-singular", "--json")
+    code, out, err = run(capsys, "analyze", path, "--json")
     assert code == 0 and err == ""
     doc = json.loads(out)
     st = ds.pencil_structure(A, E)
@@ -391,8 +390,8 @@ def test_allow_singular_prints_the_kronecker_structure(tmp_path, capsys):
     assert abs(z["re"] - 2.0) < 1e-10 and abs(z["im"]) < 1e-10
 
 
-def test_allow_singular_leaves_regular_models_alone(capsys):
-    code, out, _ = run(capsys, "analyze", "--example", "rlc", "--json", "--allow-singular")
+def test_require_regular_leaves_regular_models_alone(capsys):
+    code, out, _ = run(capsys, "analyze", "--example", "rlc", "--json", "--require-regular")
     assert code == 0
     doc = json.loads(out)
     assert doc == json.loads(
