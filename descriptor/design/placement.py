@@ -5,7 +5,9 @@ import numpy as np
 from .._coerce import as_descriptor
 from .._placement._cores import p_core
 from .._placement._poles import fmt_poles, pole_floor, validate_poles
-from ..exceptions import InfeasiblePlacementError
+from .._placement._stabilize import stabilizing_gain
+from ..exceptions import ArgumentError, InfeasiblePlacementError
+from ..tolerance import rank_tolerance
 from ._problem import DesignProblem, check_options, feasibility, finish, mode_name, poles_to_place
 
 __all__ = ["place"]
@@ -30,8 +32,9 @@ def _pd_advice(inf, n, unc):
 
 def place(
     sys,
-    poles,
+    poles=None,
     *,
+    sdeg=None,
     method="auto",
     eigenvectors="robust",
     maxiter=30,
@@ -53,7 +56,16 @@ def place(
     poles : array_like of complex
         ``rank E`` requested poles, a self-conjugate set (within a relative ``sqrt(eps)``:
         see Notes).  With uncontrollable finite eigenvalues, either include them (matched
-        within a relative ``1e-6``) or give only the ``rank E - n_u`` others.
+        within a relative ``1e-6``) or give only the ``rank E - n_u`` others.  With
+        ``sdeg``: optional targets of the moved eigenvalues only (default their reflections
+        across the boundary).
+    sdeg : float, optional
+        "Stabilize only" (Varga 1995; DSTOOLS ``gsfstab``): move just the finite
+        eigenvalues with ``Re lambda > sdeg`` (``|lambda| > sdeg`` in discrete time) and the
+        impulsive modes, leave the others where they are, with a gain that is zero on the
+        deflating subspace of the kept eigenvalues and of minimum norm at each elementary
+        step (not over all stabilizing gains).  ``method``, ``eigenvectors``, ``maxiter``
+        and ``weight`` do not apply.
     method : {"auto", "knv", "schur"}, optional
         ``"knv"``: robust eigenvector assignment (Kautsky-Nichols-Van Dooren on the
         pencil); ``"schur"``: Varga's Schur method (any multiplicity); ``"auto"`` (default):
@@ -175,6 +187,10 @@ def place(
     wrong_number_of_poles
     """
     sys = as_descriptor(sys, "place")
+    if sdeg is not None:
+        return _stabilize(sys, poles, sdeg, atol, rtol)
+    if poles is None:
+        raise ArgumentError("place needs the poles to assign (or sdeg= to stabilize only)")
     weight = check_options(method, eigenvectors, maxiter, weight)
     A, B, _, _, E = (np.asarray(M) for M in sys._data())
     floor = pole_floor(A, E)
@@ -211,3 +227,38 @@ def place(
         time=sc.time,
     )
     return finish(problem, K, np.zeros((m, n)), used)
+
+
+def _stabilize(sys, poles, sdeg, atol, rtol):
+    """``place(sys, sdeg=...)``: the stabilize-only gain of
+    :func:`descriptor._placement._stabilize.stabilizing_gain`, verified by :func:`finish`.
+
+    The input matrix is scaled by a power of two to the norm of the pencil before the rank
+    decisions (exact, so the verdicts do not depend on the unit of the input).
+    """
+    A, B, _, _, E = (np.asarray(M) for M in sys._data())
+    n, m = B.shape
+    scale_pencil = max(np.linalg.norm(A, 1), np.linalg.norm(E, 1))
+    scale_B = np.linalg.norm(B, 1)
+    k = int(np.round(np.log2(scale_pencil / scale_B))) if scale_B > 0 and scale_pencil > 0 else 0
+    Bs = np.ldexp(B, k)
+    tol = rank_tolerance(A, E, Bs, atol=atol, rtol=rtol)
+    targets = None if poles is None else validate_poles(poles, pole_floor(A, E))
+    st = stabilizing_gain(A, E, Bs, sdeg, tol, discrete=sys.isdtime(strict=True), poles=targets)
+    K = np.ldexp(st.K, k)
+    r = st.kept.size + st.moved.size
+    problem = DesignProblem(
+        sys=sys,
+        feedback="proportional",
+        requested=np.concatenate([st.kept, st.targets]),
+        uncontrollable=np.zeros(0, dtype=complex),
+        auto_kept=False,
+        n_finite=r,
+        max_index=1 if r < n else 0,
+        modes=mode_name(r, n, r),
+        tol=tol,
+        atol=atol,
+        rtol=rtol,
+        time=1.0,
+    )
+    return finish(problem, K, np.zeros((m, n)), "stabilize")

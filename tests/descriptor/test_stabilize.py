@@ -123,3 +123,60 @@ def test_errors():
         stabilizing_gain(A, E, B, np.nan, 1e-12)
     with pytest.raises(ArgumentError):
         stabilizing_gain(A, E, B, -0.5, 1e-12, discrete=True)
+
+
+# ------------------------------------------------------------------------------------------
+# place(sys, sdeg=...): the kernel through the public function, verified by finish
+# ------------------------------------------------------------------------------------------
+
+
+def _finite_eigs(A, E):
+    w = sla.eigvals(A, E)
+    return np.sort_complex(w[np.isfinite(w)])
+
+
+def _index1_plant(b=1.0):
+    """Finite eigenvalues 1 (unstable), -2, -0.5 and one non-dynamic mode (constructed)."""
+    A, E = np.diag([1.0, -2.0, -0.5, 1.0]), np.diag([1.0, 1.0, 1.0, 0.0])
+    return A, E, b * np.ones((4, 1))
+
+
+@pytest.mark.parametrize("b", [1e-6, 1.0, 1e6])
+def test_place_sdeg_moves_only_the_bad_eigenvalue(b):
+    A, E, B = _index1_plant(b)
+    design = ds.place(ds.dss(A, B, np.ones((1, 4)), 0, E), sdeg=-0.1)
+    # reference: the kept eigenvalues -2, -0.5 stay; 1 is reflected across -0.1 to -1.2
+    assert np.allclose(_finite_eigs(A - B @ design.K, E), [-2.0, -1.2, -0.5], rtol=1e-10)
+    assert design.index <= 1 and design.method == "stabilize"
+
+
+def test_place_sdeg_accepts_targets_for_the_moved_eigenvalues():
+    A, E, B = _index1_plant()
+    design = ds.place(ds.dss(A, B, np.ones((1, 4)), 0, E), [-7.0], sdeg=-0.1)
+    assert np.allclose(_finite_eigs(A - B @ design.K, E), [-7.0, -2.0, -0.5], rtol=1e-10)
+
+
+def test_place_sdeg_makes_an_index_two_system_impulse_free_and_stable():
+    # x1' = x2, 0 = x1 - u: index 2, impulse controllable (rank [E, A S, B] = 2)
+    sys = ds.dss([[0.0, 1.0], [1.0, 0.0]], [[0.0], [-1.0]], np.eye(2), 0, np.diag([1.0, 0.0]))
+    design = ds.place(sys, sdeg=-1.0)
+    assert ds.index(design.closed_loop) <= 1
+    assert np.all(design.poles.real <= -1.0)
+
+
+def test_place_sdeg_discrete_time():
+    A, E, B = np.diag([1.5, 0.2, 1.0]), np.diag([1.0, 1.0, 0.0]), np.ones((3, 1))
+    design = ds.place(ds.dss(A, B, np.ones((1, 3)), 0, E, dt=0.1), sdeg=0.9)
+    w = _finite_eigs(A - B @ design.K, E)
+    assert np.all(np.abs(w) <= 0.9 + 1e-12) and np.any(np.isclose(w, 0.2))
+
+
+def test_place_sdeg_typed_errors():
+    A, E, B = _index1_plant()
+    B[0] = 0.0  # the unstable eigenvalue 1 is uncontrollable
+    sys = ds.dss(A, B, np.ones((1, 4)), 0, E)
+    with pytest.raises(InfeasiblePlacementError) as err:
+        ds.place(sys, sdeg=-0.1)
+    assert err.value.reason == "not_stabilizable"
+    with pytest.raises(ArgumentError, match="sdeg"):
+        ds.place(sys)
