@@ -13,7 +13,7 @@ import numpy as np
 from ._coerce import as_descriptor
 from .exceptions import ArgumentError, IllPosedError, SingularPencilError
 from .pencil import finite_infinite_split
-from .pencil.decomposition import block_diagonalize, ordered_finite_schur
+from .pencil.decouple import decouple_finite_infinite
 from .pencil.realization import transfer_values
 from .system import DescriptorStateSpace
 from .tolerance import EPS, rank_tolerance
@@ -111,11 +111,11 @@ def additive_decomposition(
     Notes
     -----
     The orthogonal finite-infinite split :func:`descriptor.pencil.finite_infinite_split`
-    gives ``Q^T (sE - A) Z = [[sEf - Af, *], [0, sEi - Ai]]``; for ``"stable-unstable"``
-    the finite part is reordered by the QZ algorithm (LAPACK ``tgsen`` through
+    gives ``Q^T (sE - A) Z = [[sEf - Af, *], [0, sEi - Ai]]``; the finite part is reduced
+    by the QZ algorithm, for ``"stable-unstable"`` reordered (LAPACK ``tgsen`` through
     ``scipy.linalg.ordqz``) with the selected eigenvalues first.  The block triangular
     pencil is then block diagonalized by the generalized Sylvester equation of
-    :func:`descriptor.pencil.decomposition.block_diagonalize` (LAPACK ``tgsyl``,
+    :func:`descriptor.pencil.decouple.decouple_finite_infinite` (LAPACK ``tgsyl``,
     Kågström and Westin 1989), whose separation estimate ``Dif`` is reported.  ``G1`` and
     ``G2`` are the two diagonal blocks with ``B`` and ``C`` transformed accordingly; the
     result is verified at three points (``G1 + G2 - G`` against the first-order effect of
@@ -175,26 +175,9 @@ def additive_decomposition(
             normal_rank=exc.normal_rank,
             size=n,
         ) from None
-    At, Et = np.array(sp.A), np.array(sp.E)
-    Bt, Ct = sp.Q.T @ B, C @ sp.Z
-    nf = sp.n_finite
-    if kind == "finite-infinite":
-        k = nf
-    else:
-        AA, EE, Qf, Zf, k = ordered_finite_schur(
-            At[:nf, :nf], Et[:nf, :nf], _select(kind, alpha, discrete)
-        )
-        Qb = np.eye(n)
-        Zb = np.eye(n)
-        Qb[:nf, :nf], Zb[:nf, :nf] = Qf, Zf
-        At, Et, Bt, Ct = Qb.T @ At @ Zb, Qb.T @ Et @ Zb, Qb.T @ Bt, Ct @ Zb
-        At[:nf, :nf], Et[:nf, :nf] = AA, EE  # exact zeros below the diagonal blocks
-        At[nf:, :nf] = 0.0
-        Et[nf:, :nf] = 0.0
-    i1, i2 = slice(0, k), slice(k, n)
-    L, R, dif, res = block_diagonalize(
-        At[i1, i1], Et[i1, i1], At[i2, i2], Et[i2, i2], At[i1, i2], Et[i1, i2]
-    )
+    select = None if kind == "finite-infinite" else _select(kind, alpha, discrete)
+    d = decouple_finite_infinite(A, E, B, C, split=sp, select=select, check=False)
+    k, dif, L, R = d.n1, d.dif, d.L, d.R
     scale = max(np.linalg.norm(A, 1), np.linalg.norm(E, 1))
     separation = dif / scale if scale > 0 else float(dif)
     if 0 < k < n and not dif > tol:
@@ -209,15 +192,13 @@ def additive_decomposition(
             )
             + "), so a perturbation below the threshold changes the decomposition"
         )
-    B1 = Bt[i1] - L @ Bt[i2]
-    C2 = Ct[:, i1] @ R + Ct[:, i2]
     D1, D2 = (np.zeros_like(D), D) if kind == "finite-infinite" else (D, np.zeros_like(D))
-    G1 = _new(sys, At[i1, i1], B1, Ct[:, i1], D1, Et[i1, i1])
-    G2 = _new(sys, At[i2, i2], Bt[i2], C2, D2, Et[i2, i2])
+    G1 = _new(sys, d.A1, d.B1, d.C1, D1, d.E1)
+    G2 = _new(sys, d.A2, d.B2, d.C2, D2, d.E2)
     mismatch = _verify(A, E, B, C, D, G1, G2, tol, L, R)
     tnorm = max(np.linalg.norm(L, 2) if L.size else 0.0, np.linalg.norm(R, 2) if R.size else 0.0)
     rep = AdditiveDecomposition(
-        kind, (k, n - k), float(separation), float(tnorm), res, float(tol), mismatch
+        kind, (k, n - k), float(separation), float(tnorm), d.residual, float(tol), mismatch
     )
     return (G1, G2, rep) if report else (G1, G2)
 

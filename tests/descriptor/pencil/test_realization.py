@@ -1,4 +1,4 @@
-"""Kernels of descriptor.pencil.realization and descriptor.pencil.decomposition.
+"""Kernels of descriptor.pencil.realization and descriptor.pencil.decouple.
 
 References: the SLICOT documentation example of TG01HD (controllability staircase, NCONT = 3,
 NIUCON = 1, staircase row dimensions (2, 1)); constructed pencils of known structure
@@ -9,7 +9,7 @@ generalized Sylvester equation checked by its residual.
 import numpy as np
 import pytest
 
-from descriptor.pencil.decomposition import block_diagonalize, ordered_finite_schur
+from descriptor.pencil.decouple import block_diagonalize, ordered_finite_schur
 from descriptor.pencil.realization import (
     RankDecision,
     controllable_part,
