@@ -46,6 +46,7 @@ import scipy.linalg as sla
 
 from ..exceptions import IllConditionedWarning, IllPosedError
 from ..tolerance import EPS
+from .evaluation import diagonal_blocks
 from .split import finite_infinite_split
 from .weierstrass import real_qz
 
@@ -202,16 +203,12 @@ def block_diagonalize(A11, E11, A22, E22, A12, E12):
 
 def schur_eigenvalues(S, T):
     """Eigenvalues of a pencil in real generalized Schur form, in the order of its blocks."""
-    n = S.shape[0]
-    out = np.empty(n, dtype=complex)
-    i = 0
-    while i < n:
-        if i + 1 < n and S[i + 1, i] != 0:
+    out = np.empty(S.shape[0], dtype=complex)
+    for i, size in diagonal_blocks(S):
+        if size == 2:
             out[i : i + 2] = sla.eigvals(S[i : i + 2, i : i + 2], T[i : i + 2, i : i + 2])
-            i += 2
         else:
             out[i] = S[i, i] / T[i, i] if T[i, i] != 0 else np.inf
-            i += 1
     return out
 
 

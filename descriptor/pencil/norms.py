@@ -31,6 +31,7 @@ import scipy.linalg as sla
 
 from ..exceptions import IllConditionedWarning
 from ..tolerance import svd_values
+from .evaluation import diagonal_blocks, shifted_schur_solve
 
 __all__ = ["LinfNorm", "linf_norm", "frequency_evaluator"]
 
@@ -82,46 +83,13 @@ class LinfNorm:
         return bool(np.isfinite(self.upper))
 
 
-def _schur_blocks(T):
-    n = T.shape[0]
-    blocks, i = [], 0
-    while i < n:
-        size = 2 if i + 1 < n and T[i + 1, i] != 0 else 1
-        blocks.append((i, size))
-        i += size
-    return blocks
-
-
-def _shifted_solve(T, blocks, Bt, shifts):
-    """``X[:, :, k] = (shifts[k] I - T)^{-1} Bt`` for a real quasi-triangular ``T``.
-
-    Block back substitution vectorized over the shifts: ``O(n^2 m N)`` work in ``n``
-    steps, each 2 x 2 diagonal block inverted in closed form.
-    """
-    n, m = Bt.shape
-    N = shifts.size
-    X = np.zeros((n, m, N), dtype=complex)
-    for i, size in reversed(blocks):
-        rhs = np.broadcast_to(Bt[i : i + size, :, None], (size, m, N)).astype(complex)
-        if i + size < n:
-            rhs = rhs + np.einsum("ij,jmk->imk", T[i : i + size, i + size :], X[i + size :])
-        if size == 1:
-            X[i] = rhs[0] / (shifts[None, :] - T[i, i])
-        else:
-            a, b, c, d = T[i, i], T[i, i + 1], T[i + 1, i], T[i + 1, i + 1]
-            s11, s22 = shifts - a, shifts - d  # (sI - Tii) = [[s - a, -b], [-c, s - d]]
-            det = s11 * s22 - b * c
-            X[i] = (s22[None, :] * rhs[0] + b * rhs[1]) / det[None, :]
-            X[i + 1] = (c * rhs[0] + s11[None, :] * rhs[1]) / det[None, :]
-    return X
-
-
 def frequency_evaluator(A, B, C, D):
     """A function ``w -> sigma_max(G(j w))`` for arrays of frequencies (one real Schur form).
 
     ``G(jw) = C (jwI - A)^{-1} B + D`` is evaluated with the real Schur form
-    ``A = U T U^T`` computed once and a block back substitution vectorized over the
-    frequencies (backward stable per frequency).  ``inf`` frequencies give ``||D||_2``.
+    ``A = U T U^T`` computed once and the blocked back substitution of ``sys(s)``
+    (:func:`descriptor.pencil.evaluation.shifted_schur_solve` with ``E = I``), vectorized
+    over the frequencies (backward stable per frequency).  ``inf`` frequencies give ``||D||_2``.
     """
     n = A.shape[0]
     dn = float(svd_values(D)[0]) if D.size else 0.0
@@ -132,7 +100,8 @@ def frequency_evaluator(A, B, C, D):
 
         return const
     T, U = sla.schur(A, output="real", check_finite=False)
-    blocks = _schur_blocks(T)
+    blocks = diagonal_blocks(T)
+    eye = np.eye(n)
     Bt = U.T @ B
     Ct = C @ U
 
@@ -141,7 +110,7 @@ def frequency_evaluator(A, B, C, D):
         out = np.full(w.shape, dn)
         fin = np.isfinite(w)
         if fin.any():
-            X = _shifted_solve(T, blocks, Bt, 1j * w[fin])
+            X, _ = shifted_schur_solve(T, eye, blocks, Bt, 1j * w[fin], 0.0)
             G = np.einsum("pn,nmk->kpm", Ct, X) + D[None, :, :]
             out[fin] = np.linalg.svd(G, compute_uv=False)[:, 0]
         return out
