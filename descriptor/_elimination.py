@@ -65,6 +65,13 @@ class Index1Elimination:
         """``-V2 XB``: the direct contribution of ``u`` to the state."""
         return -self.V2 @ self.XB
 
+    def balanced(self):
+        """``(Aw, Bw, P)``: the eliminated system in the coordinates ``w = S^{1/2} x1``,
+        ``w' = Aw w + Bw u`` with ``Aw = S^{-1/2} Ar S^{-1/2}``, ``Bw = S^{-1/2} Br``, and
+        ``x = P w + F0 u`` with ``P = Q1 S^{-1/2}``."""
+        h = 1.0 / np.sqrt(self.s)
+        return h[:, None] * self.Ar * h[None, :], h[:, None] * self.Br, self.Q1 * h[None, :]
+
 
 def eliminate_index1(A, B, E, tol, svd_E=None):
     """The elimination of :class:`Index1Elimination`, or None when the index is >= 2.
@@ -105,7 +112,8 @@ def index1_state_space(el, A, B, C, D, E):
     """``(A, B, C, D)`` of the state-space system equal to an index <= 1 system.
 
     ``el`` is the orthogonal elimination of :func:`eliminate_index1`
-    (``x = Q1 x1 + F0 u``, ``S x1' = Ar x1 + Br u``), balanced by ``w = S^{1/2} x1``:
+    (``x = Q1 x1 + F0 u``, ``S x1' = Ar x1 + Br u``), balanced by ``w = S^{1/2} x1``
+    (:meth:`Index1Elimination.balanced`):
     ``w' = S^{-1/2} Ar S^{-1/2} w + S^{-1/2} Br u``,
     ``y = C Q1 S^{-1/2} w + (D + C F0) u``.  For nonsingular ``E`` the result is
     ``(E^{-1} A, E^{-1} B, C, D)``.
@@ -114,9 +122,8 @@ def index1_state_space(el, A, B, C, D, E):
     if el.r == n:
         EiAB = np.linalg.solve(E, np.hstack([A, B]))
         return EiAB[:, :n], EiAB[:, n:], C.copy(), D.copy()
-    h = 1.0 / np.sqrt(el.s)
-    Ar, Br, Cr = h[:, None] * el.Ar * h[None, :], h[:, None] * el.Br, (C @ el.Q1) * h[None, :]
-    return Ar, Br, Cr, D + C @ el.F0
+    Aw, Bw, P = el.balanced()
+    return Aw, Bw, C @ P, D + C @ el.F0
 
 
 def balanced_state_space(A, E, B, C, D):

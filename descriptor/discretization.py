@@ -134,14 +134,11 @@ def _sampled_index1(A, B, C, D, E, Ts, method, tol):
             "or use method='tustin', which is valid for any regular system"
         )
     r = el.r
-    h = 1.0 / np.sqrt(el.s)
-    At = h[:, None] * el.Ar * h[None, :]
-    Bt = h[:, None] * el.Br
-    P = el.Q1 * h[None, :]  # x = P w + F0 u
+    At, Bt, P = el.balanced()  # x = P w + F0 u
     F0 = el.F0
     Ct = C @ P
     Dt = D + C @ F0
-    L = (1.0 / h)[:, None] * el.V1.T  # w = L x
+    L = np.sqrt(el.s)[:, None] * el.V1.T  # w = L x
     beta = 1.0
     if method == "zoh":
         M = sla.expm(np.block([[At, Bt], [np.zeros((m, r + m))]]) * Ts)
