@@ -99,17 +99,26 @@ def _split_args(args, count, what, forms):
     return list(args) + [None] * (count - len(args))
 
 
+def _from_system(args, E, what, discrete, forms):
+    """``(sys, [W1, W2, W12])`` for the arguments ``(sys, W1, W2[, W12])`` (``W12`` None
+    when not given), None when ``args[0]`` is not a system."""
+    if not _is_system(args[0]):
+        return None
+    sys = as_descriptor(args[0], what)
+    if E is not None:
+        raise ArgumentError(f"{what}: E is taken from the system; do not pass E=")
+    _check_timebase(sys, what, discrete)
+    return sys, _split_args(args, 4, what, forms)[1:]
+
+
 def _regulator_data(args, N, E, what, discrete):
     """``(A, B, E, Q, R, N)`` from ``(sys, Q, R[, N])`` or ``(A, B, Q, R[, N])``."""
     if not args:
         raise TypeError(f"{what} needs a system or the matrices A and B")
     forms = f"{what}(sys, Q, R[, N]) or {what}(A, B, Q, R[, N], E=...)"
-    if _is_system(args[0]):
-        sys = as_descriptor(args[0], what)
-        if E is not None:
-            raise ArgumentError(f"{what}: E is taken from the system; do not pass E=")
-        _check_timebase(sys, what, discrete)
-        _, Q, R, Np = _split_args(args, 4, what, forms)
+    given = _from_system(args, E, what, discrete, forms)
+    if given is not None:
+        sys, (Q, R, Np) = given
         A, B, E = sys.A, sys.B, sys.E
     else:
         A, B, Q, R, Np = _split_args(args, 5, what, forms)
@@ -130,12 +139,9 @@ def _estimator_data(args, NN, E, what, discrete):
     if not args:
         raise TypeError(f"{what} needs a system or the matrices A, G and C")
     forms = f"{what}(sys, QN, RN[, NN]) or {what}(A, G, C, QN, RN[, NN], E=...)"
-    if _is_system(args[0]):
-        sys = as_descriptor(args[0], what)
-        if E is not None:
-            raise ArgumentError(f"{what}: E is taken from the system; do not pass E=")
-        _check_timebase(sys, what, discrete)
-        _, QN, RN, NNp = _split_args(args, 4, what, forms)
+    given = _from_system(args, E, what, discrete, forms)
+    if given is not None:
+        sys, (QN, RN, NNp) = given
         A, G, C, E = sys.A, sys.B, sys.C, sys.E
     else:
         if len(args) < 5:
