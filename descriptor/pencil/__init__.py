@@ -36,6 +36,9 @@ are not re-exported here (their ``__all__`` lists the shared names; they are int
   the errors for singular pencils;
 * :mod:`descriptor.pencil.evaluation` -- the blocked solve on a generalized Schur form behind
   ``sys(s)``;
+* :mod:`descriptor.pencil.decouple` -- block diagonalization by generalized Sylvester
+  equations (the finite/infinite and stable/unstable decouplings of the additive
+  decompositions, the norms, the Gramians and the balanced reduction);
 * ``_slicot`` (one checked wrapper per SLICOT routine) and ``_scaling`` (the scaling
   diagnosis of a threshold).
 """
