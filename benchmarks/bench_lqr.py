@@ -30,11 +30,11 @@ minutes; the full run, 5 systems per size, about 4 minutes on a shared core).
 """
 
 import argparse
-import time
 
 import control as ct
 import numpy as np
 import scipy.linalg as sla
+from _common import best_of_interleaved
 
 import descriptor as ds
 
@@ -67,20 +67,6 @@ def problem(rng, n):
     Rs = Fu.T @ Q @ Fu + Fu.T @ N + N.T @ Fu + R
     red = (J, Bw[:nf], (Qs + Qs.T) / 2, (Rs + Rs.T) / 2, Ns)
     return (A, B, E, Q, R, N), red, Z, nf
-
-
-def best_of(f, g, repeats=7):
-    """Best times of ``f`` and ``g`` over ``repeats`` interleaved runs (the machine load
-    changes during a run; interleaving exposes both to the same load)."""
-    tf, tg = np.inf, np.inf
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        out_f = f()
-        t1 = time.perf_counter()
-        out_g = g()
-        t2 = time.perf_counter()
-        tf, tg = min(tf, t1 - t0), min(tg, t2 - t1)
-    return (tf, out_f), (tg, out_g)
 
 
 def pole_distance(a, b):
@@ -119,10 +105,9 @@ def main():
         for _ in range(count):
             (A, B, E, Q, R, N), red, Z, nf = problem(rng, n)
             sys = ds.dss(A, B, np.eye(n), 0, E)
-            (t_ds, (K, S, poles)), (t_ct, (Ks, Ss, poles_s)) = best_of(
-                lambda: ds.lqr(sys, Q, R, N),  # noqa: B023
-                lambda: ct.lqr(*red),  # noqa: B023
-                repeats=7 if n <= 50 else 3,
+            (t_ds, (K, S, poles)), (t_ct, (Ks, Ss, poles_s)) = best_of_interleaved(
+                [lambda: ds.lqr(sys, Q, R, N), lambda: ct.lqr(*red)],  # noqa: B023
+                repeat=7 if n <= 50 else 3,
             )
             sol = ds.pencil.riccati.generalized_care(A, E, B, Q, R, N)
             x0 = rng.standard_normal((n, 3))

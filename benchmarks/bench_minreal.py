@@ -26,20 +26,15 @@ Run: ``.venv/bin/python benchmarks/bench_minreal.py [--n 400] [--m 4] [--repeat 
 """
 
 import argparse
-import time
 import warnings
 
 import control as ct
 import numpy as np
 import scipy.linalg as sla
+from _common import best_of, orthogonal
 
 import descriptor as ds
 from descriptor.exceptions import IllConditionedWarning
-
-
-def orthogonal(n, rng):
-    Q, R = np.linalg.qr(rng.standard_normal((n, n)))
-    return Q * np.sign(np.diag(R))
 
 
 def well_conditioned_part(k, m, rng):
@@ -114,15 +109,6 @@ def accuracy(Gr, G, pts):
     return float(np.max(np.linalg.norm(a - b, axis=(0, 1)) / np.linalg.norm(b, axis=(0, 1))))
 
 
-def best(f, repeat):
-    times, out = [], None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = f()
-        times.append(time.perf_counter() - t0)
-    return min(times), out
-
-
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--n", type=int, default=400)
@@ -138,8 +124,8 @@ def main():
 
     G, nmin = descriptor_case(args.n, args.m, rng)
     A, E = np.asarray(G.A), np.asarray(G.E)
-    t_qz, _ = best(lambda: sla.qz(A, E, output="real"), args.repeat)
-    t_mr, Gm = best(lambda: ds.minimal_realization(G), args.repeat)
+    t_qz, _ = best_of(lambda: sla.qz(A, E, output="real"), args.repeat)
+    t_mr, Gm = best_of(lambda: ds.minimal_realization(G), args.repeat)
     print(f"(a) descriptor, n = {args.n}, m = p = {args.m}, minimal order {nmin}")
     print(f"    minimal_realization: order {Gm.nstates}, {t_mr:.3f} s")
     print(f"    one QZ of (A, E):    {t_qz:.3f} s    ratio {t_mr / t_qz:.2f} (goal <= 2)")
@@ -147,9 +133,9 @@ def main():
 
     P, n1 = state_space_case(args.n, args.m, rng)
     Gp = ds.dss(P)
-    t_qz, _ = best(lambda: sla.qz(np.asarray(P.A), np.eye(args.n), output="real"), args.repeat)
-    t_ct, Pr = best(lambda: ct.minimal_realization(P, verbose=False), args.repeat)
-    t_mr, Gr = best(lambda: ds.minimal_realization(Gp), args.repeat)
+    t_qz, _ = best_of(lambda: sla.qz(np.asarray(P.A), np.eye(args.n), output="real"), args.repeat)
+    t_ct, Pr = best_of(lambda: ct.minimal_realization(P, verbose=False), args.repeat)
+    t_mr, Gr = best_of(lambda: ds.minimal_realization(Gp), args.repeat)
     print(f"(b) state space (E = I), n = {args.n}, m = p = {args.m}, minimal order {n1}")
     print(f"    minimal_realization:          order {Gr.nstates}, {t_mr:.3f} s")
     print(f"    control.minimal_realization:  order {Pr.nstates}, {t_ct:.3f} s")
