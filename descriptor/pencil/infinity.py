@@ -39,6 +39,7 @@ from ..tolerance import left_null_space, null_space, numerical_rank, rank_tolera
 from ._scaling import check_scaling
 from ._staircase import count_above, svd_full
 from .controllability import DECISION_MARGIN, Decisions, controllable_part
+from .decouple import sylvester_decouple
 from .regularity import needs_regular_error
 from .split import finite_infinite_split
 from .weierstrass import real_qz
@@ -193,19 +194,10 @@ def _decoupling(split):
     if nf == 0 or ni == 0:
         return np.zeros((nf, ni)), np.inf
     S, T, Qf, Zf = real_qz(split.Af, split.Ef)
-    R, _, scale, dif, info = sla.lapack.dtgsyl(
-        S,
-        np.ascontiguousarray(split.Ai),
-        -(Qf.T @ split.A12),
-        T,
-        np.ascontiguousarray(split.Ei),
-        -(Qf.T @ split.E12),
-        trans="N",
-        ijob=1,
+    R, _, dif = sylvester_decouple(
+        S, T, Qf.T @ split.A12, Qf.T @ split.E12, split.Ai, split.Ei, warn=False
     )
-    if info < 0:  # pragma: no cover - an argument error would be a bug here
-        raise np.linalg.LinAlgError(f"LAPACK dtgsyl: argument {-info} had an illegal value")
-    return Zf @ (R / scale), (float(dif) if info == 0 else 0.0)
+    return Zf @ R, dif
 
 
 @dataclass(frozen=True, eq=False)
