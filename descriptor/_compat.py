@@ -31,6 +31,8 @@ __all__ = [
     "control_caller",
     "unsupported_entry_point_message",
     "EntryPointGuards",
+    "E_BLIND_MODULES",
+    "guard_e_blind_read",
 ]
 
 
@@ -136,7 +138,18 @@ _REPLACEMENTS = {
     "step_info": "descriptor.step_info(sys)",
     "bode_plot": "descriptor.bode_plot(sys) or control.bode_plot(control.frequency_response(sys))",
     "nyquist_plot": "descriptor.nyquist_plot(sys) or control.nyquist_response(sys).plot()",
+    "balanced_reduction": "descriptor.balanced_reduction(sys, orders)",
+    "balred": "descriptor.balanced_reduction(sys, orders)",
+    "modred": "descriptor.balanced_reduction(sys, orders, method='matchdc')",
+    "h2syn": "control.h2syn(descriptor.to_ss(P), ...) for an impulse-free plant",
+    "hinfsyn": "control.hinfsyn(descriptor.to_ss(P), ...) for an impulse-free plant",
+    "mixsyn": "control.mixsyn on StateSpace weights and descriptor.to_ss(G)",
+    "augw": "control.augw on descriptor.to_ss(G) for an impulse-free plant",
 }
+
+#: python-control modules that read ``sys.A ... sys.D`` of any object without a type check
+#: (and so would silently treat ``E`` as the identity).
+E_BLIND_MODULES = frozenset({"control.modelsimp", "control.robust"})
 
 
 def control_caller(default, depth=12):
@@ -229,3 +242,19 @@ class EntryPointGuards:
         from .exceptions import UnsupportedOperationError
 
         raise UnsupportedOperationError(unsupported_entry_point_message(None))
+
+
+def guard_e_blind_read(E):
+    """Raise when the caller of the ``A`` property is a python-control module that reads
+    ``sys.A ... sys.D`` without ``E`` (``balanced_reduction``, ``modred``, ``h2syn``,
+    ``hinfsyn``, ...) and ``E`` is not the identity: their answer would be silently wrong.
+
+    Called by ``DescriptorStateSpace.A``; costs one frame lookup on every other read.
+    """
+    import sys
+
+    caller = sys._getframe(2).f_globals.get("__name__", "")
+    if caller in E_BLIND_MODULES and not np.array_equal(E, np.eye(E.shape[0])):
+        from .exceptions import UnsupportedOperationError
+
+        raise UnsupportedOperationError(unsupported_entry_point_message("balanced_reduction"))

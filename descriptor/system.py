@@ -20,10 +20,12 @@ parent class's dispatch, but about fifteen python-control operations (``*``, ``+
 ``StateSpace`` from ``A, B, C, D`` alone and silently treat ``E`` as the identity.  As an
 ``LTI`` subclass that implements evaluation, poles, zeros, the operators and feedback
 itself, the class works with python-control's frequency-domain functions and makes the
-functions that cannot handle it fail loudly instead.  Known exceptions: python-control's
-``balanced_reduction``, ``h2syn`` and ``hinfsyn`` read ``sys.A ... sys.D`` without a type
-check; do not pass descriptor systems to them (convert with :meth:`~DescriptorStateSpace.to_ss`
-first when the system is impulse-free).  When a ``StateSpace`` or ``TransferFunction`` comes
+functions that cannot handle it fail loudly instead.  python-control's
+``balanced_reduction``, ``modred``, ``h2syn`` and ``hinfsyn`` read ``sys.A ... sys.D``
+without a type check: with ``E`` not the identity, reading ``A`` from them raises
+:class:`~descriptor.exceptions.UnsupportedOperationError` naming the toolbox's function
+(:func:`descriptor.balanced_reduction`, or :meth:`~DescriptorStateSpace.to_ss` first for an
+impulse-free plant).  When a ``StateSpace`` or ``TransferFunction`` comes
 first, ``control.feedback`` and ``control.interconnect`` fall back to python-control's
 nonlinear interconnection, which would ignore ``E``: they raise
 :class:`~descriptor.exceptions.UnsupportedOperationError`, whose message names
@@ -276,7 +278,12 @@ class DescriptorStateSpace(_compat.EntryPointGuards, LTI):
         return sys
 
     # ------------------------------------------------------------------ data
-    A = property(lambda self: self._A, doc="State matrix (read-only).")
+    @property
+    def A(self):
+        """State matrix (read-only)."""
+        _compat.guard_e_blind_read(self._E)
+        return self._A
+
     B = property(lambda self: self._B, doc="Input matrix (read-only).")
     C = property(lambda self: self._C, doc="Output matrix (read-only).")
     D = property(lambda self: self._D, doc="Feedthrough matrix (read-only).")

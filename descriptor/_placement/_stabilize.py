@@ -134,7 +134,10 @@ def stabilizing_gain(A, E, B, sdeg, tol, *, discrete=False, poles=None):
     ArgumentError
         ``sdeg`` not finite (or negative in discrete time), targets on the wrong side.
     """
-    sdeg = float(sdeg)
+    try:
+        sdeg = float(sdeg)
+    except (TypeError, ValueError):
+        raise ArgumentError(f"sdeg must be a real number, got {sdeg!r}") from None
     if not np.isfinite(sdeg) or (discrete and sdeg < 0):
         raise ArgumentError(f"sdeg must be a finite number (>= 0 in discrete time), got {sdeg}")
     n, m = B.shape

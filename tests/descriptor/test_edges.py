@@ -318,3 +318,24 @@ def test_estimated_derivatives_for_a_proper_system_and_bad_option():
         ds.forced_response(G, T, T, interpolation="hermite", input_derivatives="guess")
     with pytest.raises(ArgumentError, match="hermite"):
         ds.forced_response(G, T, T, input_derivatives="estimate")
+
+
+def test_python_control_balanced_reduction_refuses_a_singular_E():
+    # 1/((s+1)(s+2)) as an index-1 system: python-control's balanced_reduction reads A..D
+    # and would ignore E (its dcgain came out 1.34 instead of 0.5)
+    A = [[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [-2.0, -3.0, -1.0]]
+    G = ds.dss(A, [[0.0], [0.0], [1.0]], [[1.0, 0.0, 0.0]], 0, np.diag([1.0, 1.0, 0.0]))
+    with pytest.raises(UnsupportedOperationError, match="descriptor.balanced_reduction"):
+        ct.balanced_reduction(G, 1)
+    # with E = I python-control's answer is right and is allowed (equal to the StateSpace's)
+    Gi = ds.dss(np.diag([-1.0, -2.0]), [[1.0], [1.0]], [[1.0, 1.0]], 0, np.eye(2))
+    Si = ct.ss(np.diag([-1.0, -2.0]), [[1.0], [1.0]], [[1.0, 1.0]], 0)
+    assert np.isclose(
+        ct.dcgain(ct.balanced_reduction(Gi, 1)), ct.dcgain(ct.balanced_reduction(Si, 1))
+    )
+
+
+def test_place_sdeg_of_the_wrong_type_is_an_argument_error():
+    G = ds.dss(np.diag([1.0, -1.0]), np.ones((2, 1)), np.ones((1, 2)), 0, np.eye(2))
+    with pytest.raises(ArgumentError, match="sdeg"):
+        ds.place(G, sdeg="x")
