@@ -28,11 +28,10 @@ from .exceptions import (
     DimensionError,
     IllPosedError,
     ImpulsiveSystemError,
-    SingularPencilError,
     TimebaseError,
 )
 from .pencil.realization import transfer_values
-from .pencil.regularity import is_regular_pencil
+from .pencil.regularity import check_regular
 from .system import DescriptorStateSpace
 from .tolerance import EPS, rank_tolerance, svd
 
@@ -382,16 +381,8 @@ def sample_system(
     n = A.shape[0]
     tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
     given = atol is not None or rtol is not None  # else regular by construction
-    if n and given and not is_regular_pencil(A, E, atol=tol, rtol=0.0):
-        from .pencil import normal_rank
-
-        nrank = int(normal_rank(A, E, atol=tol, rtol=0.0))
-        raise SingularPencilError(
-            f"sample_system: the pencil sE - A is singular at the rank threshold {tol:.3g} "
-            f"(normal rank {nrank} < {n}): no transfer matrix to discretize",
-            normal_rank=nrank,
-            size=n,
-        )
+    if given:
+        check_regular(A, E, tol, "sample_system")
     keep_states = True
     if n == 0:
         data = (A, B, C, D.copy(), E)

@@ -23,13 +23,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._coerce import as_descriptor
-from .exceptions import ArgumentError, IllConditionedWarning, IllPosedError, SingularPencilError
+from .exceptions import ArgumentError, IllConditionedWarning, IllPosedError
 from .pencil.realization import (
     irreducible_reduction,
     remove_nondynamic_modes,
     transfer_values,
 )
-from .pencil.regularity import is_regular_pencil
+from .pencil.regularity import check_regular
 from .system import DescriptorStateSpace
 from .tolerance import EPS, rank_tolerance
 
@@ -185,17 +185,8 @@ def _reduce(sys, tol, atol, rtol, *, minimal, what):
     # a DescriptorStateSpace is regular at the default tolerance (checked when it was
     # built); other tolerances get their own check
     given = atol is not None or rtol is not None
-    if n and given and not is_regular_pencil(A, E, atol=threshold, rtol=0.0):
-        from .pencil import normal_rank
-
-        nrank = int(normal_rank(A, E, atol=threshold, rtol=0.0))
-        raise SingularPencilError(
-            f"{what}: the pencil sE - A is singular at the rank threshold {threshold:.3g} "
-            f"(normal rank {nrank} < {n}): no transfer matrix to realize; use a smaller "
-            "atol/rtol",
-            normal_rank=nrank,
-            size=n,
-        )
+    if given:  # the pencil's regularity, with the pencil's own threshold
+        check_regular(A, E, rank_tolerance(A, E, atol=atol, rtol=rtol), what)
     checker = _Checker(A, E, B, C, D, threshold)
     decisions = []
 

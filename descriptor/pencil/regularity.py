@@ -33,9 +33,10 @@ __all__ = [
 
 
 def check_regular(A, E, tol, what):
-    """Raise SingularPencilError unless ``sE - A`` is regular at the threshold ``tol``."""
+    """Raise SingularPencilError unless ``sE - A`` is regular at the threshold ``tol``
+    (the certificate of :func:`is_regular_pencil` first, the staircase when it is silent)."""
     n = A.shape[0]
-    if n == 0 or is_regular(A, E, atol=tol, rtol=0.0):
+    if n == 0 or is_regular_pencil(A, E, atol=tol, rtol=0.0):
         return
     nrank = int(normal_rank(A, E, atol=tol, rtol=0.0))
     raise SingularPencilError(
