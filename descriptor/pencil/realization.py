@@ -25,7 +25,6 @@ dropped singular values.
 """
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
@@ -33,6 +32,7 @@ from scipy.linalg.blas import drot
 from scipy.linalg.lapack import dgeqrf, dormqr
 
 from ..tolerance import svd, svd_values
+from .decisions import DROP_MARGIN, FLIP_FACTOR, RankDecision
 
 __all__ = [
     "RankDecision",
@@ -44,88 +44,6 @@ __all__ = [
     "remove_nondynamic_modes",
     "transfer_values",
 ]
-
-#: A kept singular value at most ``FLIP_FACTOR`` times the threshold makes a decision
-#: fragile: a threshold (or a perturbation of the data) that much larger removes it.
-FLIP_FACTOR = 1e3
-
-#: A dropped singular value above ``threshold / DROP_MARGIN`` makes a decision fragile.
-#: Dropped values below that are the rounding noise that the default relative tolerance
-#: (``100 n eps``, see :mod:`descriptor.tolerance`) is calibrated to sit above, so a
-#: factor ``FLIP_FACTOR`` on this side would flag every non-minimal realization.
-DROP_MARGIN = 10.0
-
-
-@dataclass(frozen=True)
-class RankDecision:
-    """One rank decision of a reduction: singular values against a threshold.
-
-    Attributes
-    ----------
-    stage : str
-        The reduction the decision belongs to (``"finite controllability"``, ...).
-    step : int
-        Step of the staircase within the stage (0 = the first compression).
-    threshold : float
-        The absolute threshold: singular values larger than it count.
-    rank : int
-        Number of singular values kept.
-    size : int
-        Number of singular values decided on.
-    smallest_kept : float
-        Smallest singular value kept (``inf`` when none was kept).
-    largest_dropped : float
-        Largest singular value dropped (0 when none was dropped).
-    states : int
-        Number of states whose fate hinges on this decision: those the stage keeps from
-        this step on (for a fragile kept value), or those it removes here (for a fragile
-        dropped value).
-    """
-
-    stage: str
-    step: int
-    threshold: float
-    rank: int
-    size: int
-    smallest_kept: float
-    largest_dropped: float
-    states: int = 0
-
-    @property
-    def gap(self):
-        """``smallest_kept / largest_dropped`` (``inf`` when one side is empty)."""
-        if self.largest_dropped == 0.0 or not np.isfinite(self.smallest_kept):
-            return float("inf")
-        return float(self.smallest_kept / self.largest_dropped)
-
-    @property
-    def fragile_kept(self):
-        """A kept singular value within ``FLIP_FACTOR`` of the threshold."""
-        return bool(self.smallest_kept <= FLIP_FACTOR * self.threshold)
-
-    @property
-    def fragile_dropped(self):
-        """A dropped singular value within ``DROP_MARGIN`` of the threshold."""
-        return bool(self.largest_dropped > self.threshold / DROP_MARGIN)
-
-    @property
-    def fragile(self):
-        """The decision could flip for a threshold within the margins above."""
-        return self.fragile_kept or self.fragile_dropped
-
-    def describe(self):
-        """One line of text for reports and warnings."""
-        side = []
-        if self.fragile_kept:
-            side.append(f"kept sigma {self.smallest_kept:.3g}")
-        if self.fragile_dropped:
-            side.append(f"dropped sigma {self.largest_dropped:.3g}")
-        what = " and ".join(side) if side else f"gap {self.gap:.3g}"
-        return (
-            f"{self.stage}, step {self.step}: rank {self.rank} of {self.size}, {what} "
-            f"against the threshold {self.threshold:.3g} ({self.states} states concerned)"
-        )
-
 
 def _decide(s, tol, stage, step, states_removed):
     """Rank of the singular values ``s`` at ``tol`` and its :class:`RankDecision`."""

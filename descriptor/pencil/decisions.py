@@ -1,0 +1,200 @@
+"""The record of a rank decision, shared by every reduction of the pencil layer.
+
+A rank decision compares the singular values ``s_1 >= s_2 >= ...`` of a block with an
+absolute threshold ``t`` (:mod:`descriptor.tolerance`): the ``r`` values above ``t`` are
+kept, the others dropped.  Its :class:`RankDecision` keeps the step, the threshold, the
+smallest value kept ``s_r`` and the largest dropped ``s_{r+1}``: every threshold in the
+open interval ``(s_{r+1}, s_r)`` gives the same rank, and, since the transformations of a
+staircase depend on the threshold only through its rank decisions, a whole reduction gives
+bit for bit the same result for every threshold in the intersection of these intervals,
+its *plateau* (:func:`plateau`).
+
+A decision is *fragile* when a threshold ``FLIP_FACTOR`` times larger, or ``DROP_MARGIN``
+times smaller, would flip it (:attr:`RankDecision.fragile`); :func:`warn_fragile` names
+such decisions in an :class:`~descriptor.exceptions.IllConditionedWarning`.
+
+References
+----------
+G. H. Golub and C. F. Van Loan, *Matrix Computations*, 4th ed., Sec. 5.4 (numerical rank
+and the gap of the singular values).
+"""
+
+import math
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..exceptions import IllConditionedWarning
+
+__all__ = [
+    "RankDecision",
+    "FLIP_FACTOR",
+    "DROP_MARGIN",
+    "decide",
+    "plateau",
+    "narrowest",
+    "fragile_decisions",
+    "warn_fragile",
+    "gap_text",
+]
+
+#: A kept singular value at most ``FLIP_FACTOR`` times the threshold makes a decision
+#: fragile: a threshold (or a perturbation of the data) that much larger removes it.
+FLIP_FACTOR = 1e3
+
+#: A dropped singular value above ``threshold / DROP_MARGIN`` makes a decision fragile.
+#: Dropped values below that are the rounding noise that the default relative tolerance
+#: (``100 n eps``, see :mod:`descriptor.tolerance`) is calibrated to sit above, so a
+#: factor ``FLIP_FACTOR`` on this side would flag every reduction of a singular pencil.
+DROP_MARGIN = 10.0
+
+
+@dataclass(frozen=True)
+class RankDecision:
+    """One rank decision of a reduction: singular values against a threshold.
+
+    Attributes
+    ----------
+    stage : str
+        The reduction or step the decision belongs to (``"rank E"``, ``"finite
+        controllability"``, ``"right staircase, columns"``, ...).
+    step : int
+        Step of the staircase within the stage (0 = the first compression).
+    threshold : float
+        The absolute threshold: singular values larger than it count.
+    rank : int
+        Number of singular values kept.
+    size : int
+        Number of singular values decided on.
+    smallest_kept : float
+        Smallest singular value kept (``inf`` when none was kept).
+    largest_dropped : float
+        Largest singular value dropped (0 when none was dropped).
+    states : int
+        Number of states (rows or columns of the reduction) whose fate hinges on this
+        decision: those that a fragile decision would move from one part to another.
+    """
+
+    stage: str
+    step: int
+    threshold: float
+    rank: int
+    size: int
+    smallest_kept: float
+    largest_dropped: float
+    states: int = 0
+
+    @property
+    def gap(self):
+        """``smallest_kept / largest_dropped`` (``inf`` when one side is empty)."""
+        if self.largest_dropped == 0.0 or not np.isfinite(self.smallest_kept):
+            return float("inf")
+        return float(self.smallest_kept / self.largest_dropped)
+
+    @property
+    def fragile_kept(self):
+        """A kept singular value within ``FLIP_FACTOR`` of the threshold."""
+        return bool(self.smallest_kept <= FLIP_FACTOR * self.threshold)
+
+    @property
+    def fragile_dropped(self):
+        """A dropped singular value within ``DROP_MARGIN`` of the threshold."""
+        return bool(self.largest_dropped > self.threshold / DROP_MARGIN)
+
+    @property
+    def fragile(self):
+        """The decision could flip for a threshold within the margins above."""
+        return self.fragile_kept or self.fragile_dropped
+
+    def describe(self):
+        """One line of text for reports and warnings."""
+        side = []
+        if self.fragile_kept:
+            side.append(f"kept sigma {self.smallest_kept:.3g}")
+        if self.fragile_dropped:
+            side.append(f"dropped sigma {self.largest_dropped:.3g}")
+        what = " and ".join(side) if side else f"gap {self.gap:.3g}"
+        return (
+            f"{self.stage}, step {self.step}: rank {self.rank} of {self.size}, {what} "
+            f"against the threshold {self.threshold:.3g} ({self.states} states concerned)"
+        )
+
+
+def decide(s, tol, stage, step, states=None):
+    """Rank of the singular values ``s`` (decreasing) at ``tol`` and its :class:`RankDecision`.
+
+    ``states`` defaults to the number of singular values in the fragile window
+    ``(tol / DROP_MARGIN, FLIP_FACTOR tol]`` (the dimensions a nearby threshold would
+    move).
+    """
+    s = np.asarray(s, dtype=float)
+    r = int(np.count_nonzero(s > tol))
+    kept = float(s[r - 1]) if r else math.inf
+    dropped = float(s[r]) if r < s.size else 0.0
+    if states is None:
+        states = int(np.count_nonzero((s > tol / DROP_MARGIN) & (s <= FLIP_FACTOR * tol)))
+    return r, RankDecision(stage, int(step), float(tol), r, int(s.size), kept, dropped, states)
+
+
+def plateau(decisions):
+    """``(lo, hi)``: the thresholds in ``(lo, hi)`` make every decision the same way.
+
+    ``lo`` is the largest dropped and ``hi`` the smallest kept singular value over all
+    decisions (``(0, inf)`` for none).
+    """
+    lo = max((d.largest_dropped for d in decisions), default=0.0)
+    hi = min((d.smallest_kept for d in decisions), default=math.inf)
+    return float(lo), float(hi)
+
+
+def _margin(d):
+    """Distance in decades of the threshold to the nearer side of its decision."""
+    up = math.log10(d.smallest_kept / d.threshold) if math.isfinite(d.smallest_kept) else math.inf
+    down = math.log10(d.threshold / d.largest_dropped) if d.largest_dropped > 0 else math.inf
+    return min(up, down)
+
+
+def narrowest(decisions):
+    """The decision whose threshold is closest (in ratio) to a singular value, or None."""
+    decisions = [d for d in decisions if d.size]
+    if not decisions:
+        return None
+    return min(decisions, key=_margin)
+
+
+def fragile_decisions(decisions):
+    """The fragile decisions (see :attr:`RankDecision.fragile`)."""
+    return tuple(d for d in decisions if d.fragile)
+
+
+def gap_text(decisions):
+    """One line on the narrowest decision (empty when there is no decision)."""
+    d = narrowest(decisions)
+    if d is None:
+        return ""
+    kept = "none" if not math.isfinite(d.smallest_kept) else f"{d.smallest_kept:.3g}"
+    return (
+        f"narrowest rank decision: {d.stage}, step {d.step}: smallest kept sigma {kept}, "
+        f"largest dropped {d.largest_dropped:.3g}, threshold {d.threshold:.3g}"
+        + (" (fragile)" if d.fragile else "")
+    )
+
+
+def warn_fragile(decisions, what, stacklevel=3):
+    """Warn (:class:`~descriptor.exceptions.IllConditionedWarning`) about the fragile
+    decisions, naming their steps and the states concerned; True when a warning was
+    issued."""
+    bad = fragile_decisions(decisions)
+    if not bad:
+        return False
+    shown = "; ".join(d.describe() for d in bad[:3])
+    more = f" (and {len(bad) - 3} more)" if len(bad) > 3 else ""
+    warnings.warn(
+        f"{what}: {len(bad)} rank decision(s) would flip for a threshold within a factor "
+        f"{FLIP_FACTOR:g} above or {DROP_MARGIN:g} below the one used: {shown}{more}; the "
+        "result depends on the tolerance (see the decisions of the result)",
+        IllConditionedWarning,
+        stacklevel=stacklevel,
+    )
+    return True
