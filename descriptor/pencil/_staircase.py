@@ -36,7 +36,7 @@ returned pencil has exact zero blocks and is orthogonally equivalent to a pertur
 data of norm at most about ``tol``.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.linalg as sla
@@ -44,6 +44,7 @@ from scipy.linalg.blas import drot
 from scipy.linalg.lapack import dgeqrf, dlartg, dormqr, dormrz, dtzrzf
 
 from ..tolerance import svd, svd_values  # noqa: F401 - re-exported to the pencil modules
+from .decisions import decide
 
 __all__: list[str] = []
 
@@ -87,9 +88,10 @@ class Reduction:
     finite_A: np.ndarray
     finite_E: np.ndarray
     left_done: bool = True
+    decisions: list = None
 
 
-def standard_form(A, E, tol, accumulate):
+def standard_form(A, E, tol, accumulate, log=None):
     """Orthogonal reduction of ``E`` to ``[[0, Et], [0, 0]]`` with ``Et`` diagonal.
 
     Returns ``(A1, E1, Q, Z, r)`` with ``A1 = Q' A Z``, ``E1 = Q' E Z`` and ``r`` the
@@ -102,7 +104,7 @@ def standard_form(A, E, tol, accumulate):
         Z = np.eye(n) if accumulate else None
         return A.copy(), np.zeros((m, n)), Q, Z, 0
     U, s, Vt = svd_full(E)
-    r = count_above(s, tol)
+    r = _rank(s, tol, log, "rank E", 0)
     V = np.empty((n, n))
     V[:, : n - r] = Vt[r:].T
     V[:, n - r :] = Vt[:r].T
@@ -169,7 +171,16 @@ def _givens_sweep(A, E, Q, col, top, bottom, j0, cE):
         A[i, col] = 0.0
 
 
-def _compress_rows_of(A, rows, cols, j0, tol, Q):
+def _rank(s, tol, log, stage, step):
+    """``count_above(s, tol)``, recorded as a :class:`RankDecision` in ``log`` (a list)."""
+    if log is None:
+        return count_above(s, tol)
+    r, dec = decide(s, tol, stage, step)
+    log.append(dec)
+    return r
+
+
+def _compress_rows_of(A, rows, cols, j0, tol, Q, log=None, stage="", step=0):
     """Row compression of the block ``A[rows, cols]`` for rows whose ``E`` part vanishes.
 
     Returns ``(rank, s, Vt)``: the block is transformed (on the columns ``j0:``) to
@@ -188,7 +199,7 @@ def _compress_rows_of(A, rows, cols, j0, tol, Q):
         rows = slice(r0, r0 + k)
         D = A[rows, cols]
     U, s, Vt = svd_full(D)
-    rank = count_above(s, tol)
+    rank = _rank(s, tol, log, stage, step)
     A[rows, j0:] = U.T @ A[rows, j0:]
     if Q is not None:
         Q[:, rows] = Q[:, rows] @ U
@@ -199,7 +210,9 @@ class StaircaseMismatch(Exception):
     """Prescribed staircase ranks that the pencil cannot have (internal)."""
 
 
-def right_staircase(A, E, i0, j0, mB, nE, tol, Q=None, Z=None, full=True, ranks=None):
+def right_staircase(
+    A, E, i0, j0, mB, nE, tol, Q=None, Z=None, full=True, ranks=None, log=None, side="right"
+):
     """Right staircase reduction of the trailing pencil ``A[i0:, j0:] - s E[i0:, j0:]``.
 
     On entry the trailing pencil must be in standard form: ``E[i0:, j0:j0+mB] == 0``,
@@ -228,6 +241,7 @@ def right_staircase(A, E, i0, j0, mB, nE, tol, Q=None, Z=None, full=True, ranks=
     if ranks is not None and m - i0 - nE > 0:
         raise StaircaseMismatch("prescribed ranks need a pencil without E-null rows")
     while mB > 0:
+        step = len(blocks) + 1
         r0 = 0 if full else i0
         p = m - i0 - nE
         cB = slice(j0, j0 + mB)
@@ -236,7 +250,9 @@ def right_staircase(A, E, i0, j0, mB, nE, tol, Q=None, Z=None, full=True, ranks=
         tau = 0
         if p > 0:
             rD = slice(i0 + nE, m)
-            tau, s, Vt = _compress_rows_of(A, rD, cB, j0, tol, Q)
+            tau, s, Vt = _compress_rows_of(
+                A, rD, cB, j0, tol, Q, log, f"{side} staircase, rows where E vanishes", step
+            )
             if tau > 0:
                 V = Vt.T
                 A[r0:, cB] = A[r0:, cB] @ V
@@ -278,7 +294,8 @@ def right_staircase(A, E, i0, j0, mB, nE, tol, Q=None, Z=None, full=True, ranks=
             else:
                 U2, s2, V2t = svd_full(Bb)
             if ranks is None:
-                rho = count_above(s2, tol)
+                stage = f"{side} staircase, columns where E vanishes"
+                rho = _rank(s2, tol, log, stage, step)
             else:
                 rho = ranks[len(blocks)] if len(blocks) < len(ranks) else 0
                 if rho > min(nE, kb):
@@ -385,6 +402,9 @@ def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first"
     """
     if order == "finite_first":
         red = reduce_pencil(pertranspose(A), pertranspose(E), tol, accumulate=accumulate, left=left)
+        # the staircases of the pertransposed pencil: its right staircase is the left one
+        # of sE - A and conversely
+        decisions = [_swap_side(d) for d in red.decisions]
         # the pertranspose of [[Ri, *, *], [0, F, *], [0, 0, L]] is [[L', *, *], [0, F', *],
         # [0, 0, Ri']]: left part first, then finite, then right/infinite part.
         Q = red.Z[::-1, ::-1].copy() if red.Z is not None else None
@@ -401,11 +421,15 @@ def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first"
             finite_A=pertranspose(red.finite_A),
             finite_E=pertranspose(red.finite_E),
             left_done=red.left_done,
+            decisions=decisions,
         )
 
     m, n = A.shape
-    A1, E1, Q, Z, r = standard_form(A, E, tol, accumulate)
-    rblocks, i0, j0, nE = right_staircase(A1, E1, 0, 0, n - r, r, tol, Q, Z, full=accumulate)
+    log = []
+    A1, E1, Q, Z, r = standard_form(A, E, tol, accumulate, log)
+    rblocks, i0, j0, nE = right_staircase(
+        A1, E1, 0, 0, n - r, r, tol, Q, Z, full=accumulate, log=log
+    )
     p = m - i0 - nE
     if p == 0 or not left:
         fin = (slice(i0, i0 + nE), slice(j0, n))
@@ -421,6 +445,7 @@ def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first"
             A1[fin],
             E1[fin],
             left_done=(p == 0),
+            decisions=log,
         )
     # Left staircase: the right staircase of the pertransposed remainder, which is in
     # standard form with mB = p columns where E vanishes and no E-null rows.  Its rank
@@ -428,16 +453,29 @@ def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first"
     # left blocks is then decided before any other reduction has added its rounding errors,
     # as the right chains are); they are used as given when that staircase agrees with
     # this one on the infinite structure, and decided here otherwise.
-    ranks = _left_ranks(A, E, tol, rblocks, p)
+    ranks, left_log = _left_ranks(A, E, tol, rblocks, p)
     PA0 = pertranspose(A1[i0:, j0:])
     PE0 = pertranspose(E1[i0:, j0:])
     while True:
         PA, PE = (PA0.copy(), PE0.copy()) if ranks is not None else (PA0, PE0)
         Q2 = np.eye(nE, order="F") if accumulate else None
         Z2 = np.eye(nE + p) if accumulate else None
+        own = []
         try:
             lblocks, i2, j2, nF = right_staircase(
-                PA, PE, 0, 0, p, nE, tol, Q2, Z2, full=accumulate, ranks=ranks
+                PA,
+                PE,
+                0,
+                0,
+                p,
+                nE,
+                tol,
+                Q2,
+                Z2,
+                full=accumulate,
+                ranks=ranks,
+                log=own,
+                side="left",
             )
             break
         except StaircaseMismatch:
@@ -458,23 +496,36 @@ def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first"
         finite_E = E1[i0 : i0 + nF, j0 : j0 + nF]
     rows = (i0, nF, m - i0 - nF)
     cols = (j0, nF, n - j0 - nF)
-    return Reduction(A1, E1, Q, Z, rblocks, lblocks, rows, cols, finite_A, finite_E)
+    log.extend(left_log if ranks is not None else own)
+    return Reduction(A1, E1, Q, Z, rblocks, lblocks, rows, cols, finite_A, finite_E, decisions=log)
+
+
+def _swap_side(d):
+    """A decision of a pertransposed pencil, named for the pencil itself."""
+    if d.stage.startswith("right "):
+        return replace(d, stage="left " + d.stage[6:])
+    if d.stage.startswith("left "):
+        return replace(d, stage="right " + d.stage[5:])
+    return d
 
 
 def _left_ranks(A, E, tol, rblocks, p):
     """Ranks of the left staircase steps from the right staircase of ``J (A, E)' J``.
 
-    Returns ``None`` when that staircase disagrees with ``rblocks`` on the infinite
-    divisors or on the number of left blocks (then the left staircase decides itself).
+    Returns ``(ranks, decisions)``: ``ranks`` is ``None`` when that staircase disagrees
+    with ``rblocks`` on the infinite divisors or on the number of left blocks (then the
+    left staircase decides itself); ``decisions`` are the rank decisions of the
+    pertransposed staircase on the left structure (named for ``sE - A``).
     """
     red = reduce_pencil(pertranspose(A), pertranspose(E), tol, accumulate=False, left=False)
+    decisions = [_swap_side(d) for d in red.decisions if d.stage != "rank E"]
     if infinite_divisors_from(red.right_blocks) != infinite_divisors_from(rblocks):
-        return None
+        return None, decisions
     left = right_indices_from(red.right_blocks)
     if len(left) != p:
-        return None
+        return None, decisions
     kmax = max(left, default=0)
-    return [sum(1 for k in left if k >= i) for i in range(1, kmax + 1)]
+    return [sum(1 for k in left if k >= i) for i in range(1, kmax + 1)], decisions
 
 
 def right_indices_from(blocks):

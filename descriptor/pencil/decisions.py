@@ -20,8 +20,10 @@ and the gap of the singular values).
 """
 
 import math
+import os
+import sys
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -37,6 +39,12 @@ __all__ = [
     "fragile_decisions",
     "warn_fragile",
     "gap_text",
+    "user_stacklevel",
+    "RAISE_MAX",
+    "MAX_RUNS",
+    "Choice",
+    "widest_plateau",
+    "relabel",
 ]
 
 #: A kept singular value at most ``FLIP_FACTOR`` times the threshold makes a decision
@@ -181,13 +189,31 @@ def gap_text(decisions):
     )
 
 
-def warn_fragile(decisions, what, stacklevel=3):
+_PACKAGE_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def user_stacklevel():
+    """Stack level (for :func:`warnings.warn` called by the caller) of the first frame
+    outside the :mod:`descriptor` package."""
+    frame = sys._getframe(2)
+    level = 2
+    while frame is not None and os.path.abspath(frame.f_code.co_filename).startswith(
+        _PACKAGE_DIR + os.sep
+    ):
+        frame = frame.f_back
+        level += 1
+    return level
+
+
+def warn_fragile(decisions, what, stacklevel=None):
     """Warn (:class:`~descriptor.exceptions.IllConditionedWarning`) about the fragile
     decisions, naming their steps and the states concerned; True when a warning was
     issued."""
     bad = fragile_decisions(decisions)
     if not bad:
         return False
+    if stacklevel is None:
+        stacklevel = user_stacklevel()
     shown = "; ".join(d.describe() for d in bad[:3])
     more = f" (and {len(bad) - 3} more)" if len(bad) > 3 else ""
     warnings.warn(
@@ -198,3 +224,102 @@ def warn_fragile(decisions, what, stacklevel=3):
         stacklevel=stacklevel,
     )
     return True
+
+
+# --------------------------------------------------------------------------------------------
+# the default threshold: the widest plateau next to it
+# --------------------------------------------------------------------------------------------
+
+#: The default threshold may be raised at most this factor (to a plateau of the data).
+RAISE_MAX = 1e6
+
+#: At most this many reductions are tried by :func:`widest_plateau`.
+MAX_RUNS = 6
+
+
+@dataclass(frozen=True)
+class Choice:
+    """The outcome of :func:`widest_plateau`.
+
+    ``result`` is the chosen run's result, ``decisions`` its decisions (labelled with the
+    threshold ``tol``), ``default_tol`` the default threshold, ``plateau`` the interval of
+    thresholds that give the same computation, ``runs`` the number of reductions done.
+    """
+
+    result: object
+    decisions: tuple
+    tol: float
+    default_tol: float
+    plateau: tuple
+    runs: int
+
+    @property
+    def raised(self):
+        """True when a threshold other than the default was taken."""
+        return self.tol != self.default_tol
+
+
+def _width(lo, hi, floor, cap):
+    """Decades of the plateau ``(lo, hi)`` inside ``[floor, cap]``."""
+    lo, hi = max(lo, floor), min(hi, cap)
+    return math.log10(hi / lo) if hi > lo > 0 else -math.inf
+
+
+def relabel(decisions, tol):
+    """The decisions with the threshold ``tol`` (same ranks: ``tol`` in their plateau)."""
+    out = []
+    for d in decisions:
+        d = replace(d, threshold=float(tol))
+        out.append(d if d.fragile else replace(d, states=0))
+    return tuple(out)
+
+
+def widest_plateau(run, tol, floor):
+    """The default rank decisions: the widest plateau at or above the default threshold.
+
+    Parameters
+    ----------
+    run : callable
+        ``run(t) -> (result, decisions)``: the reduction at the threshold ``t``.
+    tol : float
+        The default threshold (``rank_tolerance`` with the default ``rtol``).
+    floor : float
+        The rounding level of the data (``eps`` times their norm): thresholds below it
+        are not counted in the width of a plateau.
+
+    Returns
+    -------
+    Choice
+
+    Notes
+    -----
+    The reduction at ``tol`` gives its plateau ``(lo, hi)`` (:func:`plateau`).  When
+    ``hi > FLIP_FACTOR tol`` (no kept singular value near the threshold) it is taken;
+    if moreover ``lo <= tol / DROP_MARGIN`` the threshold stays ``tol``, otherwise the
+    threshold is moved to the geometric centre of the plateau (the same computation, with
+    margins on both sides).  Otherwise the reductions at thresholds just above each
+    plateau are tried, up to ``RAISE_MAX tol`` (at most ``MAX_RUNS`` reductions), and the
+    one whose plateau is widest in decades within ``[floor, RAISE_MAX tol]`` is taken
+    (ties: the lowest threshold), at the centre of its plateau.
+    """
+    cap = RAISE_MAX * tol
+    first, dec = run(tol)
+    runs = [(first, tuple(dec), plateau(dec))]
+    lo, hi = runs[0][2]
+    if hi <= FLIP_FACTOR * tol:
+        while len(runs) < MAX_RUNS and math.isfinite(hi) and hi < cap:
+            t = max(2.0 * hi, tol)
+            res, dec = run(t)
+            runs.append((res, tuple(dec), plateau(dec)))
+            lo, hi = runs[-1][2]
+    widths = [_width(lo, hi, floor, cap) for _, _, (lo, hi) in runs]
+    k = max(range(len(runs)), key=lambda i: (widths[i], -i))
+    result, dec, (lo, hi) = runs[k]
+    if k == 0 and hi > FLIP_FACTOR * tol and lo <= tol / DROP_MARGIN:
+        chosen = tol
+    else:
+        a, b = max(lo, floor), min(hi, cap)
+        chosen = math.sqrt(a * b) if b > a > 0 else tol
+        if not lo < chosen < hi:  # pragma: no cover - an empty plateau
+            chosen = tol
+    return Choice(result, relabel(dec, chosen), float(chosen), float(tol), (lo, hi), len(runs))

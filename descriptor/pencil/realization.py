@@ -45,6 +45,7 @@ __all__ = [
     "transfer_values",
 ]
 
+
 def _decide(s, tol, stage, step, states_removed):
     """Rank of the singular values ``s`` at ``tol`` and its :class:`RankDecision`."""
     s = np.asarray(s, dtype=float)

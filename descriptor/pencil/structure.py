@@ -25,7 +25,7 @@ from numpy.linalg import LinAlgError
 
 from .._validation import as_pencil
 from ..exceptions import ArgumentError, NonFiniteError
-from ..tolerance import rank_tolerance
+from ..tolerance import EPS, rank_tolerance
 from ._scaling import check_scaling
 from ._slicot import ag08bd
 from ._staircase import (
@@ -35,6 +35,7 @@ from ._staircase import (
     right_indices_from,
     svd_values,
 )
+from .decisions import decide, gap_text, narrowest, plateau, warn_fragile, widest_plateau
 
 __all__ = [
     "PencilStructure",
@@ -128,6 +129,13 @@ class PencilStructure:
         ``(m, n)``.
     tol : float
         The absolute rank threshold that was used.
+    decisions : tuple of RankDecision
+        Every rank decision of the reduction (:class:`descriptor.pencil.decisions.RankDecision`:
+        the step, the threshold, the smallest singular value kept and the largest
+        dropped), in the order they were made.
+    default_tol : float or None
+        The default threshold when the default tolerance took a safer one (the centre of
+        the widest plateau next to it, see :mod:`descriptor.tolerance`); None otherwise.
     """
 
     finite_eigenvalues: np.ndarray
@@ -137,6 +145,34 @@ class PencilStructure:
     normal_rank: int
     shape: tuple
     tol: float = 0.0
+    decisions: tuple = ()
+    default_tol: object = None
+
+    @property
+    def plateau(self):
+        """``(lo, hi)``: every threshold in this interval gives the same structure (the
+        largest dropped and the smallest kept singular value of all the decisions)."""
+        return plateau(self.decisions)
+
+    @property
+    def narrowest_decision(self):
+        """The decision whose threshold is closest to a singular value (or None)."""
+        return narrowest(self.decisions)
+
+    def tolerance_text(self):
+        """Readable lines on the threshold and the narrowest decision."""
+        lines = []
+        if self.default_tol is not None:
+            lo, hi = self.plateau
+            lines.append(
+                f"threshold {self.tol:.3g} instead of the default {self.default_tol:.3g}: "
+                f"the structure is the same for every threshold in ({lo:.3g}, {hi:.3g}), the "
+                "widest plateau next to the default"
+            )
+        text = gap_text(self.decisions)
+        if text:
+            lines.append(text)
+        return lines
 
     @property
     def regular(self):
@@ -238,6 +274,8 @@ class KroneckerLikeForm:
         The pairs ``(nu_i, mu_i)`` of the staircase of the pertransposed left part.
     tol : float
         The absolute rank threshold used for every decision.
+    decisions : tuple of RankDecision
+        The rank decisions of the reduction (see :attr:`PencilStructure.decisions`).
     """
 
     A: np.ndarray
@@ -249,6 +287,7 @@ class KroneckerLikeForm:
     right_staircase: tuple
     left_staircase: tuple
     tol: float
+    decisions: tuple = ()
 
     @property
     def finite_part(self):
@@ -267,6 +306,7 @@ class KroneckerLikeForm:
             right_indices_from(self.left_staircase),
             self.A.shape,
             self.tol,
+            self.decisions,
         )
 
     def __repr__(self):
@@ -402,7 +442,7 @@ def _finite_eigenvalues(fA, fE):
     return _sort_finite(w)
 
 
-def _make_structure(eigs, inf_div, right, left, shape, tol):
+def _make_structure(eigs, inf_div, right, left, shape, tol, decisions=(), default_tol=None):
     m, n = shape
     nrank = n - len(right)
     return PencilStructure(
@@ -413,6 +453,8 @@ def _make_structure(eigs, inf_div, right, left, shape, tol):
         normal_rank=int(nrank),
         shape=(int(m), int(n)),
         tol=float(tol),
+        decisions=tuple(decisions),
+        default_tol=None if default_tol is None else float(default_tol),
     )
 
 
@@ -557,11 +599,14 @@ def pencil_structure(A, E=None, *, atol=None, rtol=None, balance=False, method="
     check_scaling(A, E, tol, atol=atol, rtol=rtol, svd_E=s, what="pencil_structure")
     if method == "ag08bd":
         return _structure_ag08bd(A, E, tol)
-    if s is not None:
-        if count_above(s, tol) == n:
-            # generic case: E nonsingular, the whole pencil is the regular finite part
-            return _make_structure(_finite_eigenvalues(A, E), (), (), (), (m, n), tol)
-    red = reduce_pencil(A, E, tol, accumulate=False)
+    red, decisions, tol, default_tol = decide_threshold(
+        _staircase_run(A, E, s), A, E, tol, atol, rtol, "pencil_structure"
+    )
+    if red is None:
+        # generic case: E nonsingular, the whole pencil is the regular finite part
+        return _make_structure(
+            _finite_eigenvalues(A, E), (), (), (), (m, n), tol, decisions, default_tol
+        )
     return _make_structure(
         _finite_eigenvalues(red.finite_A, red.finite_E),
         infinite_divisors_from(red.right_blocks),
@@ -569,7 +614,47 @@ def pencil_structure(A, E=None, *, atol=None, rtol=None, balance=False, method="
         right_indices_from(red.left_blocks),
         (m, n),
         tol,
+        decisions,
+        default_tol,
     )
+
+
+def _staircase_run(A, E, svals=None, *, left=True, accumulate=False):
+    """``run(t) -> (reduction, decisions)`` of the staircase at the threshold ``t``.
+
+    With the singular values ``svals`` of a square ``E``, a nonsingular ``E`` gives
+    ``(None, [the decision on rank E])`` (the whole pencil is finite).
+    """
+    n = A.shape[1]
+
+    def run(t):
+        if svals is not None:
+            r, dec = decide(svals, t, "rank E", 0)
+            if r == n:
+                return None, [dec]
+        red = reduce_pencil(A, E, t, accumulate=accumulate, left=left)
+        return red, red.decisions
+
+    return run
+
+
+def decide_threshold(run, A, E, tol, atol, rtol, what):
+    """``(result, decisions, tol, default_tol)`` of ``run`` at the user's threshold or, with
+    the default tolerance, at the widest plateau next to it
+    (:func:`descriptor.pencil.decisions.widest_plateau`); fragile decisions are warned
+    about (:func:`descriptor.pencil.decisions.warn_fragile`) naming ``what``.
+    """
+    if atol is None and rtol is None:
+        scale = max((np.linalg.norm(M, 1) for M in (A, E) if M.size), default=0.0)
+        choice = widest_plateau(run, tol, EPS * scale)
+        result, decisions = choice.result, choice.decisions
+        default_tol = choice.default_tol if choice.raised else None
+        tol = choice.tol
+    else:
+        result, decisions = run(tol)
+        decisions, default_tol = tuple(decisions), None
+    warn_fragile(decisions, what)
+    return result, decisions, tol, default_tol
 
 
 def _structure_ag08bd(A, E, tol):
