@@ -14,7 +14,8 @@ import numpy as np
 from .._coerce import as_descriptor
 from .._results import complex_list, format_values, frozen, yes_no
 from ..pencil import PencilStructure, pencil_structure
-from ..pencil.controllability import uncontrollable_modes
+from ..pencil.controllability import separate_uncontrollable
+from ..pencil.decisions import gap_text, narrowest
 from ..pencil.infinity import (
     InfinitePoleStructure,
     impulse_controllable,
@@ -110,10 +111,16 @@ class _ModesReport:
             f"{self._STAB}: {yes_no(self._get(self._STAB))}",
         ]
 
+    @property
+    def narrowest_decision(self):
+        """The rank decision whose threshold is closest to a singular value (or None)."""
+        return narrowest(self.decisions)
+
     def __str__(self):
+        gap = gap_text(self.decisions)
         return "\n".join(
             [f"{self._TITLE} (rank tolerance {self.tol:.3g})"]
-            + ["  " + line for line in self._lines()]
+            + ["  " + line for line in self._lines() + ([gap] if gap else [])]
         )
 
     def __repr__(self):
@@ -157,6 +164,10 @@ class ControllabilityReport(_ModesReport):
         None for a user's (absolute) offset; otherwise the default is relative: a mode is
         stable when ``Re lambda < -(offset |lambda| + offset_floor)`` (continuous time),
         ``offset_floor`` the eigenvalue resolution ``100 n eps ||A|| / ||E||``.
+    decisions : tuple of RankDecision
+        The rank decisions of the verdicts (the split of ``sE - A``, the staircase of
+        ``[sE - A, B]``, the ranks at infinity; see :mod:`descriptor.pencil.decisions`);
+        ``str(report)`` names the narrowest.
     """
 
     _ABLE, _UNABLE, _RANK, _PAIR = "controllable", "uncontrollable", "rank_EB", "[E, B]"
@@ -173,6 +184,7 @@ class ControllabilityReport(_ModesReport):
     offset: float
     tol: float
     offset_floor: object = None
+    decisions: tuple = ()
 
     @property
     def controllable_at_infinity(self):
@@ -216,6 +228,9 @@ class ObservabilityReport(_ModesReport):
         the norm of the pencil).
     offset_floor : float or None
         See :class:`ControllabilityReport`.
+    decisions : tuple of RankDecision
+        The rank decisions of the verdicts (on the dual data), see
+        :class:`ControllabilityReport`.
     """
 
     _ABLE, _UNABLE, _RANK, _PAIR = "observable", "unobservable", "rank_EC", "[E; C]"
@@ -232,6 +247,7 @@ class ObservabilityReport(_ModesReport):
     offset: float
     tol: float
     offset_floor: object = None
+    decisions: tuple = ()
 
     @property
     def observable_at_infinity(self):
@@ -250,7 +266,8 @@ class ObservabilityReport(_ModesReport):
 
 
 def _ctrb_fields(A, E, B, tol, ptol, discrete, offset, what):
-    modes = uncontrollable_modes(A, E, B, tol, what, ptol)
+    sep = separate_uncontrollable(A, E, B, tol, what, ptol)
+    modes = sep.uncontrollable
     inf = infinite_structure(A, E, B, tol)
     floor = None if offset is not None else mode_floor(A, E)
     unstable = bool(np.any(unstable_mask(modes, discrete, offset, floor or 0.0)))
@@ -266,6 +283,7 @@ def _ctrb_fields(A, E, B, tol, ptol, discrete, offset, what):
         "offset": float(DEFAULT_OFFSET if offset is None else offset),
         "tol": float(tol),
         "offset_floor": floor,
+        "decisions": sep.decisions + inf.decisions,
     }
 
 
@@ -334,6 +352,7 @@ def controllability_report(sys, *, atol=None, rtol=None, offset=None):
         offset=f["offset"],
         tol=f["tol"],
         offset_floor=f["offset_floor"],
+        decisions=f["decisions"],
     )
 
 
@@ -391,6 +410,7 @@ def observability_report(sys, *, atol=None, rtol=None, offset=None):
         offset=f["offset"],
         tol=f["tol"],
         offset_floor=f["offset_floor"],
+        decisions=f["decisions"],
     )
 
 
@@ -504,6 +524,7 @@ class StructureReport:
             f"  finite poles ({st.n_finite}): {format_values(st.finite_eigenvalues)}",
             f"  Jordan blocks at infinity: {list(st.infinite_divisors)} "
             f"({st.n_nondynamic} non-dynamic, {plural(st.n_impulsive, 'impulsive mode')})",
+            *[f"  {line}" for line in st.tolerance_text()],
             f"  impulse-free: {yes_no(self.impulse_free)}",
             f"  transfer matrix proper: {yes_no(self.proper)}"
             + (
@@ -577,7 +598,7 @@ def structure_report(sys, *, atol=None, rtol=None, offset=None):
     A, B, C, D, E = matrices(sys)
     tol_s = rank_tolerance(A, E, atol=atol, rtol=rtol)
     check_regular(A, E, tol_s, "structure_report")
-    st = pencil_structure(A, E, atol=tol_s, rtol=0.0)
+    st = pencil_structure(A, E, atol=atol, rtol=rtol)
     impulse_free = impulse_controllable(A, E, np.zeros((A.shape[0], 0)), tol_s)
     kb, kc = unit_exponent(B, A, E, atol), unit_exponent(C, A, E, atol)
     Bz, Cz, Dz = np.ldexp(B, kb), np.ldexp(C, kc), np.ldexp(D, kb + kc)

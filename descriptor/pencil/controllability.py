@@ -21,7 +21,7 @@ A. Varga, "Computation of irreducible generalized state-space realizations", Kyb
 26 (1990) 89-106.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.linalg as sla
@@ -29,9 +29,10 @@ import scipy.linalg as sla
 from .._results import frozen
 from ..exceptions import SingularPencilError
 from ..tolerance import EPS, svd
+from .decisions import warn_fragile
 from .regularity import needs_regular_error
 from .split import finite_infinite_split
-from .structure import kronecker_like_form, pencil_structure, sort_eigenvalues
+from .structure import kronecker_like_form, sort_eigenvalues, structure_at
 
 __all__ = [
     "Separation",
@@ -51,7 +52,9 @@ class Separation:
     ``Q' A Z = [[A1, *], [0, Au]]``, ``Q' E Z = [[E1, *], [0, Eu]]``, ``Q' B = [B1; 0]`` with
     ``Z = [Z1, Zu]`` orthogonal and ``Eu`` nonsingular; the eigenvalues of ``(Au, Eu)`` are
     the uncontrollable finite modes, ``uncontrollable`` (sorted).  A state feedback ``K1`` of
-    the part ``(A1, E1, B1)`` is ``K1 @ Z1.T`` for the whole system.
+    the part ``(A1, E1, B1)`` is ``K1 @ Z1.T`` for the whole system.  ``decisions`` are
+    the rank decisions of the finite/infinite split of ``sE - A`` and of the staircase of
+    ``[sE_f - A_f, B_f]`` (:class:`~descriptor.pencil.decisions.RankDecision`).
     """
 
     A: np.ndarray
@@ -59,6 +62,7 @@ class Separation:
     B: np.ndarray
     Z1: np.ndarray
     uncontrollable: np.ndarray
+    decisions: tuple = ()
 
 
 def separate_uncontrollable(A, E, B, tol, what=None, pencil_tol=None):
@@ -111,6 +115,10 @@ def separate_uncontrollable(A, E, B, tol, what=None, pencil_tol=None):
     This check misses ill-conditioned (e.g. defective) uncontrollable eigenvalues, which
     the staircase finds: each test only errs towards "controllable", so their union is
     used.
+
+    *Decisions.*  The rank decisions of the split and of the staircase are returned in
+    ``decisions``; with ``what`` given, fragile ones (within ``FLIP_FACTOR`` of the
+    threshold, :mod:`descriptor.pencil.decisions`) are warned about naming ``what``.
     """
     n, m = B.shape
     if n == 0:
@@ -119,19 +127,21 @@ def separate_uncontrollable(A, E, B, tol, what=None, pencil_tol=None):
     try:
         sp = finite_infinite_split(A, E, order="infinite_first", atol=ptol, rtol=0.0)
         Q, Z, ni = sp.Q, sp.Z, sp.n_infinite
+        decisions = [_named(d, "split of sE - A") for d in sp.decisions]
     except SingularPencilError as exc:
         if what is not None:
             raise needs_regular_error(exc, ptol, what) from None
         sp, Q, Z, ni = None, np.eye(n), np.eye(n), 0
+        decisions = []
     At, Et, Bt = Q.T @ A @ Z, Q.T @ E @ Z, Q.T @ B
     f = slice(ni, n)
     nf = n - ni
     pencil = (np.hstack([At[f, f], Bt[f]]), np.hstack([Et[f, f], np.zeros((nf, m))]))
     # the structure first (no transformations accumulated: the generic case has no
     # uncontrollable mode), then the same reduction with its transformations if needed
-    unc = np.asarray(
-        pencil_structure(*pencil, atol=tol, rtol=0.0).finite_eigenvalues, dtype=complex
-    )
+    st = structure_at(*pencil, tol)
+    decisions += [_named(d, "[sE - A, B]") for d in st.decisions]
+    unc = np.asarray(st.finite_eigenvalues, dtype=complex)
     nu = unc.size
     if nu:
         klf = kronecker_like_form(*pencil, atol=tol, rtol=0.0)
@@ -149,7 +159,14 @@ def separate_uncontrollable(A, E, B, tol, what=None, pencil_tol=None):
         At, Et, Bt, Z2, extra = more
         Z = Z @ Z2
         unc = np.concatenate([unc, extra])
-    return Separation(At, Et, Bt, Z, frozen(sort_eigenvalues(unc)))
+    if what is not None:
+        warn_fragile(decisions, what)
+    return Separation(At, Et, Bt, Z, frozen(sort_eigenvalues(unc)), tuple(decisions))
+
+
+def _named(d, what):
+    """The decision ``d`` with its stage prefixed by ``what``."""
+    return replace(d, stage=f"{what}: {d.stage}")
 
 
 def _scale(*matrices):

@@ -35,10 +35,18 @@ import scipy.linalg as sla
 
 from .._elimination import eliminate_index1
 from ..exceptions import IllPosedError, SingularPencilError
-from ..tolerance import left_null_space, null_space, numerical_rank, rank_tolerance, svd
+from ..tolerance import (
+    left_null_space,
+    null_space,
+    numerical_rank,
+    rank_tolerance,
+    svd,
+    svd_values,
+)
 from ._scaling import check_scaling
 from ._staircase import count_above, svd_full
 from .controllability import DECISION_MARGIN, Decisions, controllable_part
+from .decisions import decide
 from .decouple import sylvester_decouple
 from .regularity import needs_regular_error
 from .split import finite_infinite_split
@@ -59,28 +67,41 @@ __all__ = [
 ]
 
 
-def _e_null_bases(E, tol):
+def _e_null_bases(E, tol, log=None):
     """``(r, U2, V2)``: the rank of ``E`` and orthonormal bases of its left and right null
-    spaces (the trailing singular vectors)."""
+    spaces (the trailing singular vectors); the decision is appended to ``log``."""
     U, s, Vt = svd_full(E)
-    r = count_above(s, tol)
+    r = _rank(s, tol, log, "rank E")
     return r, U[:, r:], Vt[r:].T
 
 
-def impulse_controllable(A, E, B, tol):
+def _rank(s, tol, log, stage):
+    """Number of the singular values ``s`` above ``tol``, recorded in ``log`` (a list)."""
+    if log is None:
+        return count_above(s, tol)
+    r, dec = decide(s, tol, stage, 0)
+    log.append(dec)
+    return r
+
+
+def _matrix_rank(M, tol, log, stage):
+    return _rank(svd_values(M), tol, log, stage) if M.size else 0
+
+
+def impulse_controllable(A, E, B, tol, log=None):
     """``rank [U2' A V2, U2' B] == n - rank E`` (U2, V2 null bases of E' and E)."""
     n = A.shape[0]
     if n == 0:
         return True
-    r, U2, V2 = _e_null_bases(E, tol)
+    r, U2, V2 = _e_null_bases(E, tol, log)
     if r == n:
         return True
     M = np.hstack([U2.T @ A @ V2, U2.T @ B])
-    return numerical_rank(M, tol) == n - r
+    return _matrix_rank(M, tol, log, "impulse controllability [U2' A V2, U2' B]") == n - r
 
 
-def rank_EB(E, B, tol):
-    return int(numerical_rank(np.hstack([E, B]), tol)) if E.shape[0] else 0
+def rank_EB(E, B, tol, log=None):
+    return _matrix_rank(np.hstack([E, B]), tol, log, "rank [E, B]") if E.shape[0] else 0
 
 
 @dataclass(frozen=True)
@@ -91,29 +112,35 @@ class InfiniteStructure:
     ``impulse_controllable``: ``rank [U2' A V2, U2' B] = n - rank E``.  ``pd_index_one``:
     ``rank [E, B, A S_EB] = n`` with ``S_EB`` a basis of ``{x : E x in Im B}``, the condition
     for a PD feedback with an impulse-free closed loop and ``rank [E, B]`` finite poles
-    (:func:`descriptor.place_pd`).
+    (:func:`descriptor.place_pd`).  ``decisions``: the rank decisions
+    (:class:`~descriptor.pencil.decisions.RankDecision`).
     """
 
     rank_E: int
     rank_EB: int
     impulse_controllable: bool
     pd_index_one: bool
+    decisions: tuple = ()
 
 
 def infinite_structure(A, E, B, tol):
     """The :class:`InfiniteStructure` of ``(A, E, B)`` (used by the reports and design)."""
     n = A.shape[0]
-    r_EB = rank_EB(E, B, tol)
+    log = []
+    r_EB = rank_EB(E, B, tol, log)
     if r_EB == n:
         pd1 = True  # S_EB adds nothing: [E, B] alone has rank n
     else:
         S_EB = null_space(left_null_space(B, tol).T @ E, tol)
-        pd1 = numerical_rank(np.hstack([E, B, A @ S_EB]), tol) == n
+        M = np.hstack([E, B, A @ S_EB])
+        pd1 = _matrix_rank(M, tol, log, "impulse-free PD [E, B, A S_EB]") == n
+    impulse = impulse_controllable(A, E, B, tol, log)  # records rank E first
     return InfiniteStructure(
         rank_E=_rank_E(E, tol),
         rank_EB=r_EB,
-        impulse_controllable=bool(impulse_controllable(A, E, B, tol)),
+        impulse_controllable=bool(impulse),
         pd_index_one=bool(pd1),
+        decisions=tuple(log),
     )
 
 

@@ -46,6 +46,8 @@ class FiniteInfiniteSplit:
         ``"finite_first"`` or ``"infinite_first"``.
     tol : float
         The rank threshold used.
+    decisions : tuple of RankDecision
+        The rank decisions of the staircase (see :mod:`descriptor.pencil.decisions`).
 
     Notes
     -----
@@ -64,6 +66,7 @@ class FiniteInfiniteSplit:
     infinite_staircase: tuple
     order: str
     tol: float
+    decisions: tuple = ()
 
     @property
     def n(self):
@@ -246,4 +249,5 @@ def finite_infinite_split(A, E, *, atol=None, rtol=None, order="finite_first"):
         infinite_staircase=sizes,
         order=order,
         tol=float(tol),
+        decisions=tuple(red.decisions or ()),
     )

@@ -46,6 +46,7 @@ __all__ = [
     "normal_rank",
     "sort_eigenvalues",
     "pencil_matrices",
+    "structure_at",
 ]
 
 
@@ -657,6 +658,26 @@ def decide_threshold(run, A, E, tol, atol, rtol, what):
     return result, decisions, tol, default_tol
 
 
+def structure_at(A, E, tol):
+    """The :class:`PencilStructure` of validated ``(A, E)`` at the absolute threshold
+    ``tol``, with its decisions and without warnings (kernel of the analysis functions,
+    which report the decisions themselves)."""
+    m, n = A.shape
+    s = svd_values(E) if m == n and n > 0 else None
+    red, decisions = _staircase_run(A, E, s)(tol)
+    if red is None:
+        return _make_structure(_finite_eigenvalues(A, E), (), (), (), (m, n), tol, decisions)
+    return _make_structure(
+        _finite_eigenvalues(red.finite_A, red.finite_E),
+        infinite_divisors_from(red.right_blocks),
+        right_indices_from(red.right_blocks),
+        right_indices_from(red.left_blocks),
+        (m, n),
+        tol,
+        decisions,
+    )
+
+
 def _structure_ag08bd(A, E, tol):
     scale = max(np.linalg.norm(A, "fro"), np.linalg.norm(E, "fro"))
     rel = 0.0 if scale == 0 else tol / scale
@@ -743,6 +764,7 @@ def kronecker_like_form(A, E, *, atol=None, rtol=None):
         right_staircase=tuple((int(a), int(b)) for a, b in red.right_blocks),
         left_staircase=tuple((int(a), int(b)) for a, b in red.left_blocks),
         tol=float(tol),
+        decisions=tuple(red.decisions),
     )
 
 
