@@ -310,6 +310,7 @@ def finish(problem, Kp, Kd, method):
         rank_E_cl=rank_cl,
         cond_E_cl=cond_cl,
         tol=float(problem.tol),
+        decisions=_decisions(A, E, B, atol, rtol),
     )
     if problem.feedback == "proportional":
         return PlacementDesign(K=_read_only(Kp), **common)
@@ -321,6 +322,15 @@ def finish(problem, Kp, Kd, method):
     return PDDesign(
         Kp=_read_only(Kp), Kd=_read_only(Kd), singularity_distance=float(dist), **common
     )
+
+
+def _decisions(A, E, B, atol, rtol):
+    """The rank decisions of the feasibility checks of ``(A, E, B)`` (:func:`feasibility`)."""
+    try:
+        _, sep, inf, _ = feasibility(A, E, B, atol, rtol)
+    except Exception:  # pragma: no cover - the design itself succeeded on these data
+        return ()
+    return tuple(sep.decisions) + tuple(inf.decisions)
 
 
 def _pole_size(target):

@@ -33,6 +33,7 @@ class _Design:
     rank_E_cl: int
     cond_E_cl: float
     tol: float
+    decisions: tuple = ()
 
     @property
     def max_condition(self):
@@ -92,6 +93,10 @@ class PlacementDesign(_Design):
         Rank threshold of the design problem, on its data in the design's units (``A`` and
         ``B`` scaled by powers of two to the norm of ``E``, so that the decisions do not
         depend on the units of time and inputs; unscaled with a user ``atol``).
+    decisions : tuple of RankDecision
+        The rank decisions of the structure and controllability checks of the design (the
+        split of ``sE - A``, the staircase of ``[sE - A, B]``, the ranks at infinity; see
+        :mod:`descriptor.pencil.decisions`), in the design's units.
     """
 
     K: np.ndarray = None
@@ -147,6 +152,10 @@ class PDDesign(_Design):
         Rank threshold of the design problem, on its data in the design's units (``A`` and
         ``B`` scaled by powers of two to the norm of ``E``, so that the decisions do not
         depend on the units of time and inputs; unscaled with a user ``atol``).
+    decisions : tuple of RankDecision
+        The rank decisions of the structure and controllability checks of the design (the
+        split of ``sE - A``, the staircase of ``[sE - A, B]``, the ranks at infinity; see
+        :mod:`descriptor.pencil.decisions`), in the design's units.
     """
 
     Kp: np.ndarray = None
