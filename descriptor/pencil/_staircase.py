@@ -427,9 +427,12 @@ def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first"
     m, n = A.shape
     log = []
     A1, E1, Q, Z, r = standard_form(A, E, tol, accumulate, log)
-    rblocks, i0, j0, nE = right_staircase(
-        A1, E1, 0, 0, n - r, r, tol, Q, Z, full=accumulate, log=log
-    )
+    if not accumulate and m == r and n - r == 1 and r >= HESSENBERG_FROM:
+        rblocks, i0, j0, nE, A1, E1 = _single_column_chain(A1, E1, tol, log)
+    else:
+        rblocks, i0, j0, nE = right_staircase(
+            A1, E1, 0, 0, n - r, r, tol, Q, Z, full=accumulate, log=log
+        )
     p = m - i0 - nE
     if p == 0 or not left:
         fin = (slice(i0, i0 + nE), slice(j0, n))
@@ -498,6 +501,118 @@ def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first"
     cols = (j0, nF, n - j0 - nF)
     log.extend(left_log if ranks is not None else own)
     return Reduction(A1, E1, Q, Z, rblocks, lblocks, rows, cols, finite_A, finite_E, decisions=log)
+
+
+#: A chain of one-column steps of at least this order is reduced by one Hessenberg-triangular
+#: reduction (LAPACK ``dgghrd``) instead of rotations driven from Python.
+HESSENBERG_FROM = 24
+
+
+def _lapack(name, *argtypes):
+    """The LAPACK routine ``name`` of scipy's LAPACK (from ``scipy.linalg.cython_lapack``)
+    as a ctypes function with the given argument types."""
+    import ctypes
+
+    from scipy.linalg import cython_lapack
+
+    capsule = cython_lapack.__pyx_capi__[name]
+    get_name = ctypes.pythonapi.PyCapsule_GetName
+    get_name.restype, get_name.argtypes = ctypes.c_char_p, [ctypes.py_object]
+    get_pointer = ctypes.pythonapi.PyCapsule_GetPointer
+    get_pointer.restype = ctypes.c_void_p
+    get_pointer.argtypes = [ctypes.py_object, ctypes.c_char_p]
+    return ctypes.CFUNCTYPE(None, *argtypes)(get_pointer(capsule, get_name(capsule)))
+
+
+_DGGHRD = []
+
+
+def _dgghrd(H, T):
+    """Hessenberg-triangular reduction of ``(H, T)`` in place (``T`` upper triangular;
+    Fortran-ordered float arrays), no transformations accumulated (LAPACK ``dgghrd``).
+
+    Its left rotations act on rows ``2..n`` only, so the first row is kept.
+    """
+    import ctypes
+
+    if not _DGGHRD:
+        c, i, d = ctypes.c_char_p, ctypes.POINTER(ctypes.c_int), ctypes.POINTER(ctypes.c_double)
+        _DGGHRD.append(_lapack("dgghrd", c, c, i, i, i, d, i, d, i, d, i, d, i, i))
+    n = H.shape[0]
+    ci = ctypes.c_int
+    dummy = np.zeros(1)
+    info = ci(0)
+    ptr = ctypes.POINTER(ctypes.c_double)
+    _DGGHRD[0](
+        b"N",
+        b"N",
+        ctypes.byref(ci(n)),
+        ctypes.byref(ci(1)),
+        ctypes.byref(ci(n)),
+        H.ctypes.data_as(ptr),
+        ctypes.byref(ci(max(n, 1))),
+        T.ctypes.data_as(ptr),
+        ctypes.byref(ci(max(n, 1))),
+        dummy.ctypes.data_as(ptr),
+        ctypes.byref(ci(1)),
+        dummy.ctypes.data_as(ptr),
+        ctypes.byref(ci(1)),
+        ctypes.byref(info),
+    )
+    if info.value != 0:  # pragma: no cover - dgghrd only fails on bad arguments
+        raise np.linalg.LinAlgError(f"LAPACK dgghrd failed (info={info.value})")
+
+
+def _single_column_chain(A1, E1, tol, log):
+    """The right staircase of a pencil in standard form with one ``E``-null column and no
+    ``E``-null rows (a single-input controllability pencil ``[b, At - s Et]``).
+
+    One Householder reflection makes ``b = beta e_1``, one RQ factorization restores a
+    triangular ``Et`` and one Hessenberg-triangular reduction (``dgghrd``, whose left
+    rotations do not touch the first row) gives ``[beta e_1, H - s T]``: the staircase
+    steps are ``|beta|`` and the subdiagonal ``|h_{k+1,k}|`` in turn, up to the first below
+    the threshold (the same decisions as the one-column steps of :func:`right_staircase`,
+    in ``O(n^3)`` LAPACK flops).  Returns ``(blocks, i0, j0, nE, A, E)`` as
+    :func:`right_staircase` with the reduced working arrays.
+    """
+    r = A1.shape[0]
+    b = A1[:, 0]
+    stage = "right staircase, columns where E vanishes"
+    beta = float(np.linalg.norm(b))
+    if _rank(np.array([beta]), tol, log, stage, 1) == 0:
+        A1[:, 0] = 0.0
+        return [(0, 1)], 0, 1, r, A1, E1
+    # Householder reflection P = I - 2 v v' / (v' v) with P b = -sign(b_0) beta e_1
+    v = b.copy()
+    v[0] += np.copysign(beta, b[0])
+    vv = float(v @ v)
+    At = np.asfortranarray(A1[:, 1:])
+    Et = np.diag(np.diag(E1[:, 1:])).astype(float)
+    if vv > 0:
+        At -= np.outer(v, (2.0 / vv) * (v @ At))
+        Et -= np.outer(v, (2.0 / vv) * (v @ Et))
+    Rt, Qr = sla.rq(Et, check_finite=False)
+    H = np.asfortranarray(At @ Qr.T)
+    T = np.asfortranarray(np.triu(Rt))
+    _dgghrd(H, T)
+    sub = np.abs(np.diagonal(H, -1))
+    blocks = [(1, 1)]
+    k = 1
+    while k < r:
+        if _rank(sub[k - 1 : k], tol, log, stage, k + 1) == 0:
+            break
+        blocks.append((1, 1))
+        k += 1
+    blocks.append((0, 1))
+    # working arrays in the layout of right_staircase: columns [b, H], rows of H
+    A2 = np.zeros((r, r + 1))
+    E2 = np.zeros((r, r + 1))
+    A2[0, 0] = -np.copysign(beta, b[0])
+    A2[:, 1:] = H
+    E2[:, 1:] = T
+    if k < r:
+        A2[k, k] = 0.0  # the dropped subdiagonal entry h_{k+1,k}
+    return blocks, k, k + 1, r - k, A2, E2
 
 
 def _swap_side(d):
