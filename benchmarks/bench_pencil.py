@@ -18,7 +18,12 @@ method="ag08bd")`` (AG08BD plus the QZ of its finite part), and prints the ratio
 Timings are the best of ``--repeat`` interleaved rounds in the same run (the machine may be
 shared: compare ratios, not seconds).
 
-Run: ``.venv/bin/python benchmarks/bench_pencil.py [--sizes 50 100] [--repeat 3]``.
+The rank decisions are recorded in every run (``PencilStructure.decisions``).  After the
+table, the scaling exponent of each case: the slope of ``log(time)`` against ``log(n)``
+(least squares over the sizes run, e.g. ``--sizes 100 200 400 800 1600``).
+
+Run: ``.venv/bin/python benchmarks/bench_pencil.py [--sizes 50 100] [--repeat 3]``, or
+``--quick`` for small sizes (a smoke run).
 """
 
 import argparse
@@ -124,6 +129,7 @@ def run(sizes, repeat):
         ("structured", structured_pencil),
         ("single-input", single_input_pencil),
     )
+    times = {}
     for kind, make in cases:
         for n in sizes:
             A, E, expected = make(n, rng)
@@ -148,14 +154,23 @@ def run(sizes, repeat):
                 f"{t_st / t_qz:>11.2f}{t_st / t_ag:>15.2f}{t_st / t_age:>21.2f}  {check}",
                 flush=True,
             )
+            times.setdefault(kind, []).append((n, t_st, t_age))
+    if len(sizes) > 1:
+        print("scaling exponent (slope of log time vs log n), structure / ag08bd+eig:")
+        for kind, rows in times.items():
+            n, t, ta = (np.array(x, dtype=float) for x in zip(*rows, strict=True))
+            slope = np.polyfit(np.log(n), np.log(t), 1)[0]
+            slope_ag = np.polyfit(np.log(n), np.log(ta), 1)[0]
+            print(f"  {kind:<13} {slope:5.2f} / {slope_ag:5.2f}")
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", type=int, nargs="+", default=[50, 100, 200, 400, 800])
     parser.add_argument("--repeat", type=int, default=3, help="rounds (best time is kept)")
+    parser.add_argument("--quick", action="store_true", help="small sizes (25, 50, 100)")
     args = parser.parse_args(argv)
-    run(args.sizes, args.repeat)
+    run([25, 50, 100] if args.quick else args.sizes, 1 if args.quick else args.repeat)
 
 
 if __name__ == "__main__":
