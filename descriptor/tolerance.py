@@ -24,6 +24,22 @@ A tolerance relative to a small sub-block of the data would turn rounding noise 
 so sub-problems (steps of a staircase reduction, blocks of a transformed pencil) reuse the
 threshold of the whole problem.
 
+Recorded decisions and the default threshold
+--------------------------------------------
+Each rank decision is recorded (:class:`descriptor.pencil.decisions.RankDecision`: step,
+threshold, smallest singular value kept, largest dropped).  A staircase depends on its
+threshold only through these decisions, so it gives one result on a whole interval of
+thresholds, its *plateau* (the largest dropped to the smallest kept value).  With the
+default tolerance (neither ``atol`` nor ``rtol`` given) :func:`descriptor.pencil_structure`
+does not stop at a threshold that sits at the edge of a plateau: when a kept singular
+value is within ``FLIP_FACTOR = 1e3`` of the default threshold, it tries the thresholds just
+above each plateau, up to ``RAISE_MAX = 1e6`` times the default, and returns the structure
+of the widest plateau (in decades, above the rounding level ``eps max ||M_k||_1``) at the
+centre of that plateau, recording the default in ``PencilStructure.default_tol``.  An
+explicit ``atol`` or ``rtol`` is used exactly as given.  A decision that would flip for a
+threshold ``FLIP_FACTOR`` times larger or ``DROP_MARGIN = 10`` times smaller is reported by
+an :class:`~descriptor.exceptions.IllConditionedWarning` naming the step.
+
 References
 ----------
 A. Varga, MatrixPencils.jl documentation, "Tolerances".
