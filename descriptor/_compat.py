@@ -32,6 +32,8 @@ __all__ = [
     "unsupported_entry_point_message",
     "EntryPointGuards",
     "E_BLIND_MODULES",
+    "TYPE_TEST_REFUSALS",
+    "guard_type_test",
     "guard_e_blind_read",
 ]
 
@@ -145,33 +147,65 @@ _REPLACEMENTS = {
     "hinfsyn": "control.hinfsyn(descriptor.to_ss(P), ...) for an impulse-free plant",
     "mixsyn": "control.mixsyn on StateSpace weights and descriptor.to_ss(G)",
     "augw": "control.augw on descriptor.to_ss(G) for an impulse-free plant",
+    "feedback": (
+        "descriptor.feedback(sys1, sys2) (exact for any mix of descriptor, StateSpace and "
+        "TransferFunction systems), or put the descriptor system first: G.feedback(P)"
+    ),
+    "stability_margins": "descriptor.stability_margins(sys)",
+    "tf": "descriptor.to_tf(sys) (exact, improper transfer functions included)",
+    "ss": "descriptor.to_ss(sys) (exact for an impulse-free system) or descriptor.dss(sys)",
+    "ss2tf": "descriptor.to_tf(sys)",
+    "tf2ss": "descriptor.to_ss(sys)",
+    "lft": "descriptor.feedback / descriptor.series / descriptor.append",
+    "lqr": "descriptor.lqr(sys, Q, R)",
+    "dlqr": "descriptor.dlqr(sys, Q, R)",
+    "lqe": "descriptor.lqe(sys, QN, RN)",
+    "dlqe": "descriptor.dlqe(sys, QN, RN)",
+    "gram": "descriptor.gram(sys, type)",
+    "root_locus": "control.root_locus(descriptor.to_tf(sys)) (the exact transfer function)",
+    "root_locus_map": "control.root_locus_map(descriptor.to_tf(sys)) (the exact transfer function)",
+    "root_locus_plot": "control.root_locus_plot(descriptor.to_tf(sys))",
 }
 
 #: python-control modules that read ``sys.A ... sys.D`` of any object without a type check
 #: (and so would silently treat ``E`` as the identity).
 E_BLIND_MODULES = frozenset({"control.modelsimp", "control.robust"})
 
+#: python-control functions that test ``isinstance(sys, StateSpace)`` (or
+#: ``TransferFunction``) and, for any other LTI object, fail with a generic ``TypeError``,
+#: ``ValueError`` or ``ControlArgument``: module -> {function: the public function assumed
+#: when no caller of the table is on the stack}.
+TYPE_TEST_REFUSALS = {
+    "control.timeresp": {"forced_response": "forced_response"},
+    "control.xferfcn": {"_convert_to_transfer_function": "tf", "tf": "tf"},
+    "control.statesp": {"_convert_to_statespace": "ss", "ss": "ss"},
+    "control.statefbk": {"lqr": "lqr", "dlqr": "dlqr", "gram": "gram"},
+    "control.stochsys": {"lqe": "lqe", "dlqe": "dlqe"},
+}
 
-def control_caller(default, depth=12):
-    """Name of the public python-control function that called into the system.
 
-    Walks up to ``depth`` frames of the call stack and returns the first function name of
-    a ``control`` module that appears in the table of replacements, or ``default`` when
-    there is none (python-control reads attributes such as ``_isstatic`` or
-    ``plot_phase`` from its public functions, which have no hook of their own).
+def control_caller(default, depth=16):
+    """Name of the public python-control function that the user called.
+
+    Walks up to ``depth`` frames of the call stack and returns the outermost function
+    name of a ``control`` module that appears in the table of replacements (python-control's
+    public functions call each other: ``step_info`` calls ``step_response``, which calls
+    ``forced_response``; the user called the outermost one), or ``default`` when there is
+    none.
     """
     import sys
 
     frame = sys._getframe(1)
+    found = default
     for _ in range(depth):
         if frame is None:
             break
         module = frame.f_globals.get("__name__", "")
         name = frame.f_code.co_name
         if module.startswith("control.") and name in _REPLACEMENTS:
-            return name
+            found = name
         frame = frame.f_back
-    return default
+    return found
 
 
 def unsupported_entry_point_message(default):
@@ -197,11 +231,11 @@ def unsupported_entry_point_message(default):
 class _EntryPointGuard:
     """An attribute that python-control reads where it cannot take a descriptor system.
 
-    Reading it raises :class:`~descriptor.exceptions.UnsupportedOperationError` (an
-    ``AttributeError`` too, so ``hasattr`` is False as for a missing attribute) with a
-    message naming the python-control function that asked and the function of
-    :mod:`descriptor` to call instead; ``default`` is the function assumed when the caller
-    cannot be identified from the call stack.
+    Reading it raises :class:`~descriptor.exceptions.UnsupportedAttributeError` (an
+    ``UnsupportedOperationError`` and an ``AttributeError``, so ``hasattr`` is False as
+    for a missing attribute) with a message naming the python-control function that asked
+    and the function of :mod:`descriptor` to call instead; ``default`` is the function
+    assumed when the caller cannot be identified from the call stack.
     """
 
     def __init__(self, default):
@@ -210,17 +244,48 @@ class _EntryPointGuard:
     def __get__(self, obj, objtype=None):
         if obj is None:
             return self
+        from .exceptions import UnsupportedAttributeError
+
+        raise UnsupportedAttributeError(unsupported_entry_point_message(self.default))
+
+
+def guard_type_test(obj):
+    """The class of ``obj`` for ``obj.__class__``, or a typed error where python-control
+    tests the type of a descriptor system only to refuse it.
+
+    ``isinstance(obj, cls)`` reads ``obj.__class__`` when ``type(obj)`` is not a subclass
+    of ``cls``; an exception other than ``AttributeError`` raised there propagates out of
+    ``isinstance``.  When the function calling ``isinstance`` is one of
+    :data:`TYPE_TEST_REFUSALS` (``control.forced_response``, the conversions
+    ``_convert_to_statespace`` / ``_convert_to_transfer_function``, ``lqr``, ...), which
+    would go on to raise a generic ``TypeError`` (or compute with ``A`` alone), this raises
+    :class:`~descriptor.exceptions.UnsupportedOperationError` naming the public function
+    the user called and the function of :mod:`descriptor` to call instead.  Everywhere
+    else it returns ``type(obj)``: the answer of every type test is unchanged.
+    """
+    import sys
+
+    frame = sys._getframe(2)  # guard_type_test <- __class__ getter <- caller of isinstance
+    table = TYPE_TEST_REFUSALS.get(frame.f_globals.get("__name__", ""))
+    if table is not None and frame.f_code.co_name in table:
         from .exceptions import UnsupportedOperationError
 
-        raise UnsupportedOperationError(unsupported_entry_point_message(self.default))
+        raise UnsupportedOperationError(
+            unsupported_entry_point_message(table[frame.f_code.co_name])
+        )
+    return type(obj)
 
 
 class EntryPointGuards:
     """Mixin of :class:`~descriptor.DescriptorStateSpace`: typed errors where python-control
-    0.10 reads an attribute that only its own classes have.
+    0.10 cannot take a descriptor system and has no hook of its own.
 
-    * ``_isstatic``: read by the automatic time vector of ``control.step_response``,
-      ``impulse_response`` and ``initial_response`` (``timeresp._ideal_tfinal_and_dt``);
+    * ``__class__`` (read by ``isinstance``, see :func:`guard_type_test`): the type tests
+      of ``control.forced_response`` (so also ``step_response``, ``impulse_response``,
+      ``initial_response`` with a time vector), of the conversions to ``StateSpace`` and
+      ``TransferFunction`` (``control.ss``, ``control.tf``, ``control.feedback(tf, sys)``,
+      ``control.stability_margins``, ``root_locus_map``) and of ``lqr``, ``lqe``,
+      ``gram``;
     * ``plot_phase``: ``control.bode_plot`` takes a list without a ``StateSpace`` or
       ``TransferFunction`` for response data and reads it first;
     * ``response``, ``count``, ``contour``: the same in ``control.nyquist_plot``;
@@ -228,15 +293,20 @@ class EntryPointGuards:
       ``TransferFunction`` for an array of samples (``np.array(sys, dtype=float)``; a
       ``TypeError`` is not caught there).
 
-    Without them the user gets a bare ``AttributeError`` (or a ``ValueError`` about
-    shapes); with them an ``UnsupportedOperationError`` that names the function to use.
+    Without them the user gets a bare ``AttributeError``, ``TypeError`` or ``ValueError``;
+    with them an ``UnsupportedOperationError`` that names the function to use.
+    (``control.stability_margins`` catches every exception and prints its message before
+    raising its own ``ValueError``: there the message is printed.)
     """
 
-    _isstatic = _EntryPointGuard("step_response")
     plot_phase = _EntryPointGuard("bode_plot")
     response = _EntryPointGuard("nyquist_plot")
     count = _EntryPointGuard("nyquist_plot")
     contour = _EntryPointGuard("nyquist_plot")
+
+    @property
+    def __class__(self):
+        return guard_type_test(self)
 
     def __array__(self, dtype=None, copy=None):
         from .exceptions import UnsupportedOperationError
@@ -255,6 +325,6 @@ def guard_e_blind_read(E):
 
     caller = sys._getframe(2).f_globals.get("__name__", "")
     if caller in E_BLIND_MODULES and not np.array_equal(E, np.eye(E.shape[0])):
-        from .exceptions import UnsupportedOperationError
+        from .exceptions import UnsupportedAttributeError
 
-        raise UnsupportedOperationError(unsupported_entry_point_message("balanced_reduction"))
+        raise UnsupportedAttributeError(unsupported_entry_point_message("balanced_reduction"))

@@ -27,8 +27,8 @@ error                                     raised when
 :class:`IllPosedError`                    a structural decision is ill-posed at the rank
                                           tolerance (perturbations below the threshold
                                           change the answer)
-:class:`UnsupportedOperationError`        a python-control code path that would treat a
-                                          descriptor system as a nonlinear I/O system
+:class:`UnsupportedOperationError`        a python-control function that cannot take a
+                                          descriptor system (it would ignore ``E``)
 ========================================  ===============================================
 """
 
@@ -52,6 +52,7 @@ __all__ = [
     "IllPosedError",
     "RiccatiError",
     "UnsupportedOperationError",
+    "UnsupportedAttributeError",
     "DescriptorWarning",
     "IllConditionedWarning",
     "InfiniteNormWarning",
@@ -182,15 +183,24 @@ class IllPosedError(DescriptorError, LinAlgError):
     """
 
 
-class UnsupportedOperationError(DescriptorError, TypeError, AttributeError):
+class UnsupportedOperationError(DescriptorError, TypeError):
     """A python-control operation that cannot take a descriptor system.
 
-    Raised when python-control, called with a ``StateSpace`` or ``TransferFunction``
-    first, falls back to its nonlinear interconnection machinery (``control.feedback``,
-    ``control.interconnect``), which would evaluate the system as ``x' = f(x, u)`` and
-    ignore ``E``.  It is an ``AttributeError`` too, so ``hasattr`` checks behave as for a
-    missing attribute; the message names the descriptor function to use instead.
+    Raised when a python-control function is given a descriptor system where it handles
+    ``StateSpace`` and ``TransferFunction`` objects only and would ignore ``E`` (its time
+    responses, conversions, ``lqr``, the nonlinear interconnection of ``control.feedback``
+    and ``control.interconnect`` with a ``StateSpace`` or ``TransferFunction`` first, ...).
+    The message names the python-control function and the function of :mod:`descriptor` to
+    call instead.  Raised on reading an attribute, it is an
+    :class:`UnsupportedAttributeError`.
     """
+
+
+class UnsupportedAttributeError(UnsupportedOperationError, AttributeError):
+    """An :class:`UnsupportedOperationError` raised on reading an attribute that only
+    python-control's own classes have (``_isstatic``-like hooks, ``plot_phase``,
+    ``params``): an ``AttributeError`` too, so ``hasattr`` is False as for a missing
+    attribute."""
 
 
 class DescriptorWarning(UserWarning):

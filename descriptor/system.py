@@ -30,15 +30,21 @@ first, ``control.feedback`` and ``control.interconnect`` fall back to python-con
 nonlinear interconnection, which would ignore ``E``: they raise
 :class:`~descriptor.exceptions.UnsupportedOperationError`, whose message names
 :func:`descriptor.feedback` and the other exact interconnections.  So do
-``control.step_response``, ``impulse_response``, ``initial_response``, ``step_info``,
-``bode_plot`` (a list of descriptor systems only) and ``nyquist_plot``, whose messages name
-:func:`descriptor.step_response` and the others (see ``_compat.EntryPointGuards``); with
-an explicit time vector python-control's time responses stop earlier, at their own
-``TypeError`` (they test ``isinstance(sys, StateSpace)`` without reading the system).
-``control.stability_margins`` reports a ``ValueError`` (use
-:func:`descriptor.stability_margins`) and ``control.feedback(tf, dsys)`` python-control's
-``TypeError`` (use :func:`descriptor.feedback` or ``dsys.feedback``): neither reads
-anything from the system that could carry a better message.
+``control.step_response``, ``impulse_response``, ``initial_response``, ``forced_response``
+(with or without a time vector), ``step_info``, ``control.ss``, ``control.tf``, ``lqr``,
+``lqe``, ``root_locus_map``, ``bode_plot`` (a list of descriptor systems only) and
+``nyquist_plot``, whose messages name :func:`descriptor.step_response` and the others: they
+test ``isinstance(sys, StateSpace)`` and refuse anything else, and the type test reads
+``sys.__class__``, which raises the typed error in exactly those functions (see
+``_compat.guard_type_test`` and ``_compat.EntryPointGuards``).  ``control.stability_margins``
+catches every exception: it prints that message (use :func:`descriptor.stability_margins`)
+before its own ``ValueError``.  python-control functions that dispatch through the
+system's methods give the exact answer: ``control.sample_system`` (``sample``),
+``control.minimal_realization`` (``minreal``), ``control.feedback(dsys, other)``
+(``feedback``), ``frequency_response``, ``evalfr``, ``bode_plot`` of the response data,
+``nyquist_response``, ``poles``, ``zeros``, ``dcgain``, ``damp``, ``series``, ``parallel``
+and the operators with a ``StateSpace``, ``TransferFunction`` or array first (python-control
+returns ``NotImplemented``, the reflected method runs).
 """
 
 import numbers
@@ -55,7 +61,7 @@ from .exceptions import (
     ArgumentError,
     DimensionError,
     NonFiniteError,
-    UnsupportedOperationError,
+    UnsupportedAttributeError,
 )
 from .pencil._slicot import ag08bd
 from .pencil.evaluation import diagonal_blocks, shifted_schur_solve
@@ -394,6 +400,12 @@ class DescriptorStateSpace(_compat.EntryPointGuards, LTI):
             value = value.real
         return value[()] if value.ndim == 0 else value
 
+    def _isstatic(self):
+        """True when the system has no dynamics: no states, or ``E = 0`` (then ``A`` is
+        nonsingular and ``G(s) = D - C A^{-1} B`` is constant).  python-control's protocol
+        (read by its automatic time vector)."""
+        return self.nstates == 0 or not np.any(self._E)
+
     # ------------------------------------------------------------------ structure
     def structure(self, *, atol=None, rtol=None):
         """Kronecker structure of ``sE - A``; see :func:`descriptor.analysis.structure`.
@@ -587,7 +599,7 @@ class DescriptorStateSpace(_compat.EntryPointGuards, LTI):
         ``control.interconnect``), which would ignore ``E``; the error says what to use
         instead.
         """
-        raise UnsupportedOperationError(
+        raise UnsupportedAttributeError(
             "python-control treats this descriptor system as a nonlinear I/O system here "
             "(control.feedback / control.interconnect with a StateSpace or TransferFunction "
             "first), which would ignore E; use descriptor.feedback(sys1, sys2), "

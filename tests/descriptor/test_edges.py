@@ -74,7 +74,10 @@ def test_python_control_entry_points_raise_a_typed_error_naming_the_toolbox_func
 
 def test_the_error_is_also_an_attribute_error_so_hasattr_is_false():
     G = index1()
-    assert not hasattr(G, "_isstatic") and not hasattr(G, "plot_phase")
+    assert not hasattr(G, "plot_phase") and not hasattr(G, "params")
+    # python-control's protocol _isstatic is provided (a system is static iff E = 0 or n = 0)
+    assert G._isstatic() is False
+    assert ds.dss(np.eye(2), np.ones((2, 1)), np.ones((1, 2)), 0, np.zeros((2, 2)))._isstatic()
     with pytest.raises(UnsupportedOperationError, match="not an array"):
         np.array(G)
 
