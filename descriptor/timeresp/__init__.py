@@ -37,8 +37,13 @@ What is computed
 * The **smooth part** (``.outputs``, ``.states``): the slow subsystem is integrated *exactly*
   for the interpolated input by the matrix exponential of an augmented matrix (one per
   distinct time step, as python-control does for uniform grids), the fast part is evaluated
-  from the derivatives of the interpolated input.  Values at the sample times are right
-  limits (at ``T[-1]``: the left limit).
+  from the derivatives of the interpolated input.  Values at ``T[0]`` are right limits, at
+  ``T[-1]`` left limits; at the interior samples, where a derivative of the interpolant of
+  order above its smoothness jumps (``u'`` for foh), the terms with that derivative take
+  the **symmetric value**, the mean of the left and right limits (both are in the
+  :class:`Impulse` record when the jump carries Dirac impulses).  For foh and equal steps
+  that is the central difference ``(U[k+1] - U[k-1]) / (2 h)``: a sampled smooth input is
+  differentiated to second order (zoh keeps the right limits, its natural value).
 * The **impulses** (``.impulses``): a tuple of :class:`Impulse` records with the time, the
   coefficients of ``delta, delta', ...`` for the states and the outputs, and the states just
   before and after the jump.
@@ -66,13 +71,15 @@ given derivatives).  This is the right model for a smooth input of a high-index 
 
 ``interpolation="hermite", input_derivatives="estimate"``: the same, with the derivatives
 of orders ``1 .. max(index - 1, 1)`` estimated from the samples by repeated second-order
-finite differences (``numpy.gradient``).  Use it for a *sampled smooth input* of an
-improper system: with foh the output of ``G = s`` at a sample is the slope of the next
-segment, a forward difference (error ``h |u''| / 2``, 2.5e-3 for ``u = sin t`` at
-``h = 5 ms``), and a system of index ``>= 3`` gets Dirac impulses at every sample; with the
-estimated derivatives it is the central difference (error ``h^2 |u'''| / 6`` in the
-interior, 4e-6 in that case) and no interior impulse arises.  foh stays the default
-because it is python-control's model of the samples and an exact statement about the
+finite differences (``numpy.gradient``).  For a *sampled smooth input* of an improper
+system, foh (the default) and ``"estimate"`` both give the first derivative to second
+order at the interior samples: for ``G = s`` and ``u = sin t`` at ``h = 5 ms`` the error is
+``h^2 |u'''| / 6 = 4e-6`` (with right limits it was the forward difference, error
+``h |u''| / 2 = 2.5e-3``).  foh is one-sided at ``T[-1]`` (first order there) and, for index
+``>= 3``, has Dirac impulses at every sample where the slope changes and no smooth part of
+``u''``; ``"estimate"`` is second order at the ends too and has no interior impulse: use it
+for a sampled smooth input of a system of index ``>= 3``.  foh stays the default because it
+is python-control's model of the samples and an exact statement about the
 piecewise-linear input.
 
 These choices are exact statements about the interpolated input, never approximations of

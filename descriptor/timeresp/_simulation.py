@@ -264,7 +264,9 @@ def simulate_continuous(
 
     Returns
     -------
-    X : (n, ntr, nT) smooth state (right limits; the left limit at ``T[-1]``)
+    X : (n, ntr, nT) smooth state (right limits at ``T[0]``, the left limit at ``T[-1]``;
+        at the interior samples the symmetric value of the terms with input derivatives that
+        jump there, see :func:`_symmetric_correction`)
     Y : (p, ntr, nT) smooth output
     records : list of JumpRecord, sorted by trace and time
     """
@@ -338,7 +340,31 @@ def simulate_continuous(
             records.append(JumpRecord(t0, tr, Xc, Yc, x0.copy(), x_after.copy()))
     records.extend(_interior_impulses(dec, T, a, h, r, npoly, derivs, X, interpolation, strict))
     records.sort(key=lambda rec: (rec.trace, rec.time))
+    if interpolation != "zoh" and nT > 2 and jmax > r:
+        X = X + _symmetric_correction(dec, a, h, r, npoly, jmax, dright)
+        Y = _apply(dec.C, X) + _apply(dec.D, dright[0])
     return X, Y, records
+
+
+def _symmetric_correction(dec, a, h, r, npoly, jmax, dright):
+    """Change of the fast part at the interior samples from right limits to symmetric values.
+
+    The interpolant is ``C^r``: its derivatives of orders ``j = r+1 .. jmax`` jump at
+    ``T[1:-1]``.  There the fast part ``sum_j F_j u^(j)`` takes the mean of the left and the
+    right derivative, ``(u^(j)(t_k-) + u^(j)(t_k+)) / 2``: for foh and equal steps the
+    central difference ``(U[k+1] - U[k-1]) / (2 h)``, second order in ``h`` for a sampled
+    smooth input (the right limit alone is the forward difference, first order).  Returns
+    the ``(n, ntr, nT)`` correction (zero at ``T[0]`` and ``T[-1]``).
+    """
+    corr = np.zeros((dec.n,) + dright.shape[2:])
+    for j in range(r + 1, jmax + 1):
+        if not np.any(dec.F[j]):
+            continue
+        left = sum(a[q][:, :, :-1] / math.factorial(q - j) for q in range(j, npoly))
+        left = left / h[:-1] ** j  # (m, ntr, nT-2): derivative at t_k- of segment k-1
+        right = dright[j][:, :, 1:-1]
+        corr[:, :, 1:-1] += _apply(dec.F[j], 0.5 * (left - right))
+    return corr
 
 
 def _interior_impulses(dec, T, a, h, r, npoly, derivs, X, interpolation, strict):

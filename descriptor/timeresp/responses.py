@@ -92,11 +92,12 @@ def forced_response(
         ``1 .. max(index - 1, 1)`` (all that the fast part needs) estimated from the samples
         by repeated second-order finite differences (``numpy.gradient``, one-sided at the
         ends; ``O(h^2)`` everywhere for ``u'``, at the interior samples for higher orders).
-        This is the model to use for a *sampled smooth input* of an improper system: with
-        the default ``"foh"`` the output at a sample is the slope of one segment (for
-        ``G = s``: the forward difference, first order in the step; for index ``>= 3``
-        Dirac impulses at every sample where the slope changes), with ``"estimate"`` it is
-        the central difference, second order, and no interior impulse arises.
+        This is the model to use for a *sampled smooth input* of a system of index
+        ``>= 3``: with the default ``"foh"`` its fast part has Dirac impulses at every sample
+        where the slope changes, with ``"estimate"`` no interior impulse arises.  For the
+        first derivative (``G = s``) both are second order at the interior samples, where
+        foh takes the symmetric value of ``u'`` (the central difference); foh is one-sided,
+        first order, at ``T[-1]``.
     strict : bool, optional
         Raise instead of carrying jumps and impulses (see Raises).  Default False.
     future_input : {"hold", "zero"}, optional
@@ -158,8 +159,8 @@ def forced_response(
     >>> r = ds.forced_response(G, T, [0, 1, 2, 2, 2])
     >>> [(imp.time, imp.output_coefficients[:, 0].tolist()) for imp in r.impulses]
     [(0.0, [1.0]), (2.0, [-1.0])]
-    >>> r.states[1].tolist()      # x2 = u' (right limits)
-    [1.0, 1.0, 0.0, 0.0, 0.0]
+    >>> r.states[1].tolist()      # x2 = u' (the mean of both slopes at t = 2)
+    [1.0, 1.0, 0.5, 0.0, 0.0]
     """
     cur = aliases(
         kwargs,

@@ -154,7 +154,8 @@ class DescriptorTimeResponseData(TimeResponseData):
         record at ``T[0]`` when the initial state is inconsistent (or for an impulse
         input), one at every later sample where input derivatives jump in a way that
         creates Dirac impulses.  Jumps of the smooth part alone at later samples (index 2
-        with foh inputs) are not recorded: ``.states`` holds the right limits.  Coefficient
+        with foh inputs) are not recorded: ``.states`` holds the symmetric values (the
+        mean of the left and right limits) there.  Coefficient
         arrays are not affected by ``squeeze`` or ``transpose``.
 
     Raises

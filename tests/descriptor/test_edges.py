@@ -266,21 +266,39 @@ def _errors(G, steps, exact, deriv_order, **options):
     return out
 
 
-def test_estimated_derivatives_differentiate_sampled_smooth_inputs_to_second_order():
-    """G = s, u = sin t: y = cos t.  The default foh gives the slope of one segment (first
-    order, the 2.5e-3 of the issue at h = 5 ms); hermite with estimated derivatives gives the
-    second-order difference: the error ratio on halving the step is about 4."""
+def test_foh_differentiates_sampled_smooth_inputs_to_second_order_at_interior_samples():
+    """G = s, u = sin t: y = cos t (exact derivative).  With foh the output between the
+    samples is the slope of the segment; at an interior sample, where the slope jumps, it
+    is the symmetric value (mean of the two slopes), the central difference: error
+    h^2 max|u^(3)| / 6, ratio 4 when the step halves (the issue's 2.5e-3 at h = 5 ms was the
+    forward difference, first order).  The end samples are one-sided (T[-1]: the slope of
+    the last segment, first order); hermite with estimated derivatives is second order
+    there too."""
     G = differentiator()
-    steps = [0.01, 0.005, 0.0025]
+    steps = [0.01, 0.005, 0.0025, 0.00125]
     foh = _errors(G, steps, np.cos, 1)
     est = _errors(G, steps, np.cos, 1, interpolation="hermite", input_derivatives="estimate")
-    assert 2.4e-3 < foh[1][0] < 2.6e-3  # the issue's figure
-    for k in range(2):
-        assert 1.8 < foh[k][0] / foh[k + 1][0] < 2.2
-        assert 3.7 < est[k][0] / est[k + 1][0] < 4.3
+    for k in range(len(steps) - 1):
+        assert 3.9 < foh[k][1] / foh[k + 1][1] < 4.1  # interior samples
+        assert 3.7 < est[k][0] / est[k + 1][0] < 4.3  # all samples
+    h = steps[1]
+    assert abs(foh[1][1] - h**2 / 6) < 0.01 * h**2  # max |u^(3)| = |cos 0| = 1
+    # the last sample: backward difference, error h/2 |u''(2)| = h sin(2) / 2
+    r = foh[1][2]
+    assert abs(abs(r.outputs[-1] - np.cos(2.0)) - h * np.sin(2.0) / 2) < 0.01 * h
     assert est[1][0] < 1e-5
-    for _, _, r in est:  # u(0) = 0 = x(0-): only the jump of u' at t = 0
+    for _, _, r in foh + est:  # u(0) = 0 = x(0-): only the jump of u' at t = 0
         assert [imp.time for imp in r.impulses] == [0.0]
+
+
+@pytest.mark.parametrize("a", [1e-6, 1.0, 1e6])
+def test_foh_symmetric_values_are_invariant_under_time_scaling(a):
+    """t -> a t: u = sin(t / a), y = cos(t / a) / a: the relative error is unchanged."""
+    G = differentiator()
+    T = a * np.arange(0.0, 2.0 + 0.0025, 0.005)
+    r = ds.forced_response(G, T, np.sin(T / a))
+    err = np.max(np.abs(a * r.outputs - np.cos(T / a))[1:-1])
+    assert abs(err - 0.005**2 / 6) < 1e-8
 
 
 def test_estimated_derivatives_for_index_3_have_no_interior_impulses():

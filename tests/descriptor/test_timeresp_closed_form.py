@@ -176,13 +176,15 @@ def test_index2_cubic_input_hermite_is_exact():
 
 
 def test_index2_foh_gives_piecewise_constant_u_prime_and_no_impulse():
-    """foh input: x2 = u' is the slope of each interval (right limits), x3 = u; no Dirac."""
+    """foh input: x2 = u' is the slope of each interval, x3 = u; no Dirac.  At the samples
+    x2 is the right limit at T[0], the symmetric value (mean of the two slopes) at the
+    interior samples, where u' jumps, and the left limit at T[-1] (extended linearly)."""
     T = np.array([0.0, 0.5, 1.0, 2.0, 2.5])
     U = np.array([0.0, 1.0, 0.0, 2.0, 1.0])
     r = ds.forced_response(index2(), T, U, strict=False)
     slopes = np.diff(U) / np.diff(T)
     x = W3 @ r.states
-    assert_close(x[1], np.r_[slopes, slopes[-1]])  # extended linearly beyond T[-1]
+    assert_close(x[1], np.r_[slopes[0], (slopes[:-1] + slopes[1:]) / 2, slopes[-1]])
     assert_close(x[2], U)
     # x(0-) = 0 is inconsistent with u'(0+) = 2: a jump of x2 only, index 2: no kink impulses
     assert [imp.time for imp in r.impulses] == [0.0]
