@@ -534,7 +534,13 @@ class DescriptorStateSpace(_compat.EntryPointGuards, LTI):
         ----------
         atol, rtol : float, optional
             Rank tolerance (see :mod:`descriptor.tolerance`); converted to AG08BD's
-            relative tolerance ``tol / max_k ||M_k||_1`` over the data ``A, E, B, C, D``.
+            relative tolerance ``tol / max_k ||M_k||_1`` over the data ``A, E, B 2^kb,
+            C 2^kc, D 2^(kb + kc)``, where the powers of two bring ``||B||_1`` and
+            ``||C||_1`` to ``(s/2, s]``, ``s = max(||A||_1, ||E||_1)`` (without a user
+            ``atol``, which is absolute in the units of the data).  This is a diagonal
+            equivalence of the system pencil, exact in floating point, that leaves the
+            zeros unchanged and makes the rank decisions independent of the units of the
+            inputs and outputs.
 
         Returns
         -------
@@ -575,6 +581,11 @@ class DescriptorStateSpace(_compat.EntryPointGuards, LTI):
         if n == 0:
             return np.zeros(0, dtype=complex)
         A, B, C, D, E = self._data()
+        # the zeros of B 2^kb, C 2^kc, D 2^(kb + kc): an exact diagonal equivalence of the
+        # system pencil (same zeros) that brings ||B||_1, ||C||_1 to the scale of (A, E), so
+        # that the rank decisions do not depend on the units of the inputs and outputs
+        kb, kc = _unit_exponent(B, A, E, atol), _unit_exponent(C, A, E, atol)
+        B, C, D = np.ldexp(B, kb), np.ldexp(C, kc), np.ldexp(D, kb + kc)
         scale = max(np.linalg.norm(M, 1) for M in (A, E, B, C, D) if M.size)
         tol_abs = rank_tolerance(A, E, B, C, D, atol=atol, rtol=rtol)
         tol = min(tol_abs / scale, 0.5) if scale > 0 else 0.0
@@ -824,6 +835,18 @@ class DescriptorStateSpace(_compat.EntryPointGuards, LTI):
             copy_names=copy_names,
             **kwargs,
         )
+
+
+def _unit_exponent(M, A, E, atol):
+    """``k`` with ``||M 2^k||_1`` in ``(s/2, s]``, ``s = max(||A||_1, ||E||_1)``; 0 for zero
+    data or a user ``atol``."""
+    if atol is not None and float(atol) > 0:
+        return 0
+    norm = float(np.linalg.norm(M, 1)) if M.size else 0.0
+    scale = max(float(np.linalg.norm(A, 1)), float(np.linalg.norm(E, 1)))
+    if norm == 0.0 or scale == 0.0 or not np.isfinite(norm):
+        return 0
+    return int(np.floor(np.log2(scale / norm)))
 
 
 def dss(

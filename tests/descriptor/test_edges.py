@@ -360,3 +360,51 @@ def test_place_sdeg_of_the_wrong_type_is_an_argument_error():
     G = ds.dss(np.diag([1.0, -1.0]), np.ones((2, 1)), np.ones((1, 2)), 0, np.eye(2))
     with pytest.raises(ArgumentError, match="sdeg"):
         ds.place(G, sdeg="x")
+
+
+# --------------------------------------------------------------------------------------------
+# zeros under input and output scaling
+# --------------------------------------------------------------------------------------------
+
+
+def zero_system(seed=0):
+    """G(s) = (s + 3) / ((s + 1)(s + 4)) with an algebraic state, hidden by orthogonal Q, Z.
+
+    By hand: x2 = u / (s + 4), x1 = x2 / (s + 1), 0 = x1 - x3, y = x2 + 2 x3; one finite
+    zero -3 and one infinite zero of order 1 (relative degree 1)."""
+    A = np.array([[-1.0, 1.0, 0.0], [0.0, -4.0, 0.0], [1.0, 0.0, -1.0]])
+    E = np.diag([1.0, 1.0, 0.0])
+    B = np.array([[0.0], [1.0], [0.0]])
+    C = np.array([[0.0, 1.0, 2.0]])
+    rng = np.random.default_rng(seed)
+    Q = np.linalg.qr(rng.standard_normal((3, 3)))[0]
+    Z = np.linalg.qr(rng.standard_normal((3, 3)))[0]
+    return Q @ A @ Z, Q @ B, C @ Z, np.zeros((1, 1)), Q @ E @ Z
+
+
+def improper_zero_system():
+    """G(s) = s + 2 (G = s of ``differentiator`` plus D = 2): finite zero -2."""
+    G = differentiator()
+    return G.A, G.B, G.C, np.array([[2.0]]), G.E
+
+
+@pytest.mark.parametrize("a", [1e-6, 1.0, 1e6])
+@pytest.mark.parametrize("b", [1e-6, 1e-3, 1.0, 1e3, 1e6, 1e9])
+@pytest.mark.parametrize("c", [1e-6, 1.0, 1e6])
+@pytest.mark.parametrize("case", ["strictly proper", "improper"])
+def test_zeros_are_invariant_under_input_output_and_time_scaling(case, c, b, a):
+    """u -> u / b, y -> c y (B -> bB, C -> cC, D -> bcD) leaves the zeros unchanged; time
+    t -> t / a (A -> aA, B -> aB: G(s) -> G(s / a)) scales them by a.  Before the fix,
+    G.zeros() returned -1 instead of -3 for a = 1e-6, b = 1e9 (AG08BD's threshold grew
+    with ||B||)."""
+    A, B, C, D, E = zero_system() if case == "strictly proper" else improper_zero_system()
+    exact = -3.0 if case == "strictly proper" else -2.0
+    G = ds.dss(a * A, a * b * B, c * C, b * c * D, E)
+    z = G.zeros()
+    assert z.size == 1 and abs(z[0] / a - exact) < 1e-8 * abs(exact)
+    zs = ds.system_zeros(G)
+    assert zs.invariant_zeros.size == 1 and abs(zs.invariant_zeros[0] / a - exact) < 1e-8 * 3
+    ref = ds.system_zeros(ds.dss(A, B, C, D, E))
+    assert zs.infinite_zero_orders == ref.infinite_zero_orders
+    if case == "strictly proper":
+        assert zs.infinite_zero_orders == (1,)
