@@ -113,6 +113,38 @@ def reference_scale(E, A, tol):
     return (a, a) if a > 0 else (1.0, 1.0)
 
 
+def _canonical_basis(X):
+    """An orthonormal basis of ``span(X)`` (``X`` with orthonormal columns) that depends on
+    the subspace only: the pivoted QR factorization of its orthogonal projector ``X X'``
+    (unique), with the signs making the diagonal of ``R`` positive."""
+    k = X.shape[1]
+    if k == 0:
+        return X
+    Q, R, _ = sla.qr(X @ X.T, pivoting=True)
+    signs = np.where(np.diag(R)[:k] < 0, -1.0, 1.0)
+    return Q[:, :k] * signs
+
+
+def _polar_factor(C, tol):
+    """The orthonormal ``p x d`` matrix nearest to ``C`` (``p >= d``) and the singular values.
+
+    ``U_r V_r'`` on the singular values above ``tol``; on the null space of ``C``, where
+    any completion is equally near, the canonical bases of its right null space and of its
+    left null space (:func:`_canonical_basis`), so that the choice does not depend on
+    rounding errors (an SVD returns arbitrary signs and rotations of singular vectors of a
+    zero singular value, and with them the completion would change with the units of
+    the data)."""
+    p, d = C.shape
+    U, sv, Vh = sla.svd(C, full_matrices=True)
+    r = int(np.count_nonzero(sv > tol))
+    Om = U[:, :r] @ Vh[:r]
+    if r < d:
+        left = _canonical_basis(U[:, r:])[:, : d - r]
+        right = _canonical_basis(Vh[r:].T)
+        Om = Om + left @ right.T
+    return Om, sv
+
+
 def orth_completion(F0, Gfix, tol, ref):
     """Data of the completion ``F(sigma, t) = sigma Omega N' + t F0 (I - N N')``.
 
@@ -136,8 +168,7 @@ def orth_completion(F0, Gfix, tol, ref):
         Om = np.zeros((p, 0))
         sv = np.zeros(0)
     else:
-        U, sv, Vh = sla.svd(C, full_matrices=False)
-        Om = U @ Vh
+        Om, sv = _polar_factor(C, tol)
     sigma_star = float(sv.sum() / d) if d and sv.sum() / d > tol else 0.0
     if gs.size:
         lo, hi = float(gs.min()), float(gs.max())
@@ -270,17 +301,32 @@ def singularity_ratio(abs_inv, WE):
     return float(np.max(np.abs(np.linalg.eigvals(abs_inv @ WE))))
 
 
-def pd_gains(
-    A, E, B, Vr, blocks, poles, tol, *, kd="search", weight=1.0, singularity_weight=1.0, time=1.0
-):
+def gain_time_scale(A, E, poles):
+    """The problem's own time scale ``tau`` that weights ``Kp`` against ``Kd``.
+
+    ``Kd`` has the units of ``Kp`` times seconds (``u = -Kp x - Kd x'``), so the gain term
+    of the PD search is ``||Kp|| tau + ||Kd||`` with ``tau = ||E||_2 / ||A||_2`` (the time
+    scale of the open loop; ``1 / max |p|`` of the requested poles when ``A = 0``, 1 when
+    both vanish).  Under a change of time unit, ``A -> a A``, ``poles -> a poles``, the
+    gains become ``a Kp`` and ``Kd`` and ``tau -> tau / a``: the term, hence the chosen
+    design, is unchanged (the robustness terms are invariant too).
+    """
+    nA, nE = _norm2(A), _norm2(E)
+    if nA > 0.0 and nE > 0.0:
+        return nE / nA
+    size = float(np.max(np.abs(poles))) if np.size(poles) else 0.0
+    return 1.0 / size if size > 0.0 else 1.0
+
+
+def pd_gains(A, E, B, Vr, blocks, poles, tol, *, kd="search", weight=1.0, singularity_weight=1.0):
     """Derivative feedback design from a chosen real eigenvector matrix ``Vr`` (n x n).
 
     Returns ``(Kp, Kd)`` or None when ``E V`` cannot be completed (``rank [E, B] < n``).
-    ``time`` is the factor of a time scaling already applied to ``A`` and the poles (the
-    data in the units of :class:`descriptor.design._problem.Scaling`): the gain term of the
-    objective, ``||Kp|| + ||Kd||``, is measured in the user's units (``Kp / time``), the
-    only term of the objective that depends on the time unit.
+    The gain term of the objective is ``||Kp|| tau + ||Kd||`` with the problem's own time
+    scale ``tau`` (:func:`gain_time_scale`): every term of the objective is invariant
+    under a change of the time unit (and of the input unit, which scales both gains).
     """
+    tau = gain_time_scale(A, E, poles)
     L = real_lambda(blocks)
     U1, s1, Vb1, U2, _ = svd_split(B, tol)
     EV = E @ Vr
@@ -300,7 +346,7 @@ def pd_gains(
 
     def objective(sigma, t):
         Kp, Kd, Y = gains(sigma, t)
-        gain = _safe_log(_norm2(Kp) / time + _norm2(Kd))
+        gain = _safe_log(tau * _norm2(Kp) + _norm2(Kd))
         if kd == "min_norm":
             return gain
         try:

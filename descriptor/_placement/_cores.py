@@ -102,11 +102,9 @@ def p_core(A, E, B, poles, tol, method, eigenvectors, maxiter, weight):
     return K0 + Kf @ sp.Z[:, ninf:].T, "schur"
 
 
-def pd_core(
-    A, E, B, poles, tol, method, kd, eigenvectors, maxiter, weight, singularity_weight, time=1.0
-):
-    """Derivative feedback for a C-controllable ``(A, E, B)``: ``(Kp, Kd, method)``; ``time``
-    the factor of a time scaling applied to ``A`` and ``poles`` (see ``pd_gains``)."""
+def pd_core(A, E, B, poles, tol, method, kd, eigenvectors, maxiter, weight, singularity_weight):
+    """Derivative feedback for a C-controllable ``(A, E, B)``: ``(Kp, Kd, method)`` (the
+    design does not depend on the units of time and of the inputs, see ``pd_gains``)."""
     n, m = B.shape
     if n == 0:
         return np.zeros((m, 0)), np.zeros((m, 0)), "knv" if method != "schur" else "schur"
@@ -137,7 +135,6 @@ def pd_core(
                 kd=kd,
                 weight=weight,
                 singularity_weight=singularity_weight,
-                time=time,
             )
             if out is not None:
                 return out[0], out[1], "knv"

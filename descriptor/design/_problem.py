@@ -157,8 +157,9 @@ class Scaling:
     inputs: a large ``B`` does not raise the threshold of the decisions on ``sE - A``, and a
     fast time scale (large ``A``) does not raise the threshold of the decisions on ``E``-data
     (``E V`` in the derivative completion).  Poles scale with ``time``; the gains of the
-    scaled problem map back by :meth:`gains`; the one criterion defined in the user's units,
-    the gain term ``||Kp|| + ||Kd||`` of the PD search, is evaluated in them.  With a user
+    scaled problem map back by :meth:`gains`; the one criterion that depended on the units,
+    the gain term ``||Kp|| tau + ||Kd||`` of the PD search, is made invariant by its own
+    time scale ``tau = ||E|| / ||A||``.  With a user
     ``atol`` (an absolute threshold in the units of the data) both factors are 1.
     """
 

@@ -59,7 +59,8 @@ def place_pd(
         Choice of the derivative gain.  ``"search"`` (default): the free scale of
         ``(E + B Kd) V`` is searched for robustness to relative perturbations of the data
         and for small gains, on ``log max kappa_i + singularity_weight log rho +
-        weight log(||Kp|| + ||Kd||)`` (see Notes); ``"min_norm"``: on the gain norm alone
+        weight log(||Kp|| tau + ||Kd||)`` with ``tau = ||E||_2 / ||A||_2`` the problem's
+        own time scale (see Notes); ``"min_norm"``: on the gain term alone
         (this tends to cancel ``E`` and is fragile; see Notes).  An ``m x n`` array: that
         ``Kd`` is used, and ``Kp`` assigns the ``rank(E + B Kd)`` finite poles of
         ``(E + B Kd, A, B)`` by :func:`place`'s algorithm.  The Schur method uses the
@@ -122,9 +123,14 @@ def place_pd(
 
     .. math::
 
-        \\log \\max_i \\kappa_i + w_s \\log \\rho + w \\log(\\|K_p\\| + \\|K_d\\|)
+        \\log \\max_i \\kappa_i + w_s \\log \\rho + w \\log(\\tau \\|K_p\\| + \\|K_d\\|)
 
-    (``w_s = singularity_weight``, ``w = weight``).  The robustness terms measure the
+    (``w_s = singularity_weight``, ``w = weight``, ``tau = ||E||_2 / ||A||_2`` on the
+    controllable part, or ``1 / max |p|`` when ``A = 0``).  ``Kd`` has the units of ``Kp``
+    times seconds: weighting ``Kp`` by the problem's own time scale makes every term
+    invariant under a change of the time unit (``A -> a A``, ``poles -> a poles`` give
+    ``a Kp`` and the same ``Kd``) and of the input unit, so the chosen design does not
+    depend on the units.  The robustness terms measure the
     sensitivity of the closed loop to *componentwise relative perturbations of the plant
     data* (``|dA| <= eta |A|``, ``|dE| <= eta |E|``, ``|dB| <= eta |B|``, gains fixed;
     parameter errors of a physical model), which perturb ``A_K`` and ``E_K`` by at most
@@ -275,7 +281,6 @@ def place_pd(
             maxiter,
             weight,
             singularity_weight,
-            sc.time,
         )
     else:
         out = derivative_gain_index_one(ctrl.A, ctrl.E, ctrl.B, tol)

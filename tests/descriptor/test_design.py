@@ -431,8 +431,11 @@ def test_min_norm_derivative_gain_is_not_larger():
     poles = [-1.0, -2.0, -3.0, -1 + 1j, -1 - 1j, -4.0]
     d_search = ds.place_pd(sys, poles)
     d_min = ds.place_pd(sys, poles, kd="min_norm")
-    g = d_min.Kp_norm + d_min.Kd_norm
-    assert g <= 1.05 * (d_search.Kp_norm + d_search.Kd_norm)
+    # the gain measure of the search: ||Kp|| tau + ||Kd||, tau = ||E||_2 / ||A||_2 the
+    # time scale of the problem (Kd has the units of Kp times seconds)
+    tau = np.linalg.norm(sys.E, 2) / np.linalg.norm(sys.A, 2)
+    g = tau * d_min.Kp_norm + d_min.Kd_norm
+    assert g <= 1.05 * (tau * d_search.Kp_norm + d_search.Kd_norm)
     assert d_min.modes == "all_n"
 
 

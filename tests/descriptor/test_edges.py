@@ -408,3 +408,45 @@ def test_zeros_are_invariant_under_input_output_and_time_scaling(case, c, b, a):
     assert zs.infinite_zero_orders == ref.infinite_zero_orders
     if case == "strictly proper":
         assert zs.infinite_zero_orders == (1,)
+
+
+# --------------------------------------------------------------------------------------------
+# place_pd: the chosen design does not depend on the time unit
+# --------------------------------------------------------------------------------------------
+
+
+def pd_cases():
+    """(A, E, B, poles): the issue's 2 x 2 system (rank [E, B] = n) and a random 4 x 4
+    system with rank E = 3 and two inputs (its free completion has a rank-deficient
+    open-loop part, whose polar factor used to follow rounding errors)."""
+    rng = np.random.default_rng(1)
+    rng.standard_normal((2, 2))
+    A4 = rng.standard_normal((4, 4))
+    E4 = np.diag([1.0, 1.0, 1.0, 0.0]) @ rng.standard_normal((4, 4))
+    B4 = rng.standard_normal((4, 2))
+    return {
+        "2x2": (np.diag([-1.0, 1.0]), np.diag([1.0, 0.0]), np.ones((2, 1)), [-1.0, -2.0]),
+        "4x4": (A4, E4, B4, [-1.0, -2.0, -3.0, -4.0]),
+    }
+
+
+@pytest.mark.parametrize("a", [1e-6, 3.7e-3, 0.3, 1.9, 5.1e2, 1e6])
+@pytest.mark.parametrize("case", ["2x2", "4x4"])
+def test_place_pd_design_is_invariant_under_time_scaling(case, a):
+    """A -> aA, poles -> a poles: u = -Kp x - Kd x' with Kd in the units of Kp times
+    seconds, so the same design is Kp -> a Kp, Kd -> Kd (the closed loop (E + B Kd,
+    a (A - B Kp)) is the original one in the new time unit).  The gain term of the search
+    is ||Kp|| tau + ||Kd|| with tau = ||E|| / ||A||; before, ||Kp|| + ||Kd|| in the user's
+    units chose a different design for a != 1 (Kp differing by a factor 2.6 at a = 0.3)."""
+    A, E, B, p = pd_cases()[case]
+    C = np.eye(A.shape[0])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ref = ds.place_pd(ds.dss(A, B, C, 0, E), p)
+        d = ds.place_pd(ds.dss(a * A, B, C, 0, E), a * np.asarray(p))
+    assert np.linalg.norm(d.Kp / a - ref.Kp) < 1e-9 * np.linalg.norm(ref.Kp)
+    assert np.linalg.norm(d.Kd - ref.Kd) < 1e-9 * np.linalg.norm(ref.Kd)
+    assert np.allclose(np.sort_complex(d.poles / a), np.sort_complex(ref.poles), rtol=1e-9)
+    # the closed loop's poles are the requested ones (residual of the generalized eigenproblem)
+    lam = sla.eigvals(a * (A - B @ ref.Kp), E + B @ ref.Kd)
+    assert np.allclose(np.sort(lam.real) / a, np.sort(p), rtol=1e-8)
