@@ -5,9 +5,10 @@
 import numpy as np
 
 from .._coerce import as_descriptor
-from .._placement._completion import derivative_gain_index_one
+from .._placement._completion import derivative_gain_index_one, derivative_gain_structural
 from .._placement._cores import p_core, pd_core
 from .._placement._poles import pole_floor, validate_poles
+from .._placement._stabilize import stabilizing_gain
 from .._validation import as_matrix, nonnegative_number
 from ..exceptions import ArgumentError, InfeasiblePlacementError
 from ..tolerance import numerical_rank, rank_tolerance
@@ -26,8 +27,9 @@ __all__ = ["place_pd", "pd_design_from_gains"]
 
 def place_pd(
     sys,
-    poles,
+    poles=None,
     *,
+    sdeg=None,
     method="auto",
     kd="search",
     eigenvectors="robust",
@@ -51,7 +53,18 @@ def place_pd(
         The system (continuous or discrete time).
     poles : array_like of complex
         ``n`` (or ``q = rank [E, B]`` when ``q < n``) requested poles, a self-conjugate
-        set; uncontrollable finite eigenvalues as in :func:`place`.
+        set; uncontrollable finite eigenvalues as in :func:`place`.  With ``sdeg``:
+        optional targets of the moved eigenvalues only.
+    sdeg : float, optional
+        "Stabilize only", as ``place(sys, sdeg=...)``: when the system is impulse
+        controllable, ``Kd = 0`` and ``Kp`` is the stabilize-only gain of :func:`place`
+        (the open loop's eigenvalues with ``Re lambda <= sdeg``, ``|lambda| <= sdeg`` in
+        discrete time, stay where they are); otherwise ``Kd`` is the derivative gain of
+        the design (``E + B Kd`` nonsingular when ``rank [E, B] = n``, rank ``q`` with an
+        impulse-free ``(E + B Kd, A, B)`` when ``q < n``) and ``Kp`` moves the eigenvalues
+        of ``(E + B Kd, A)`` beyond ``sdeg`` (those that ``Kd`` brought from infinity
+        included).  ``method``, ``kd``, ``eigenvectors``, ``maxiter``, ``weight`` and
+        ``singularity_weight`` do not apply.
     method : {"auto", "knv", "schur"}, optional
         As in :func:`place` (``"auto"`` falls back to the Schur method for poles repeated
         more often than ``rank B``).
@@ -202,6 +215,10 @@ def place_pd(
     ([-2.0, -1.0], 'all_n', 2)
     """
     sys = as_descriptor(sys, "place_pd")
+    if sdeg is not None:
+        return _stabilize_pd(sys, poles, sdeg, atol, rtol)
+    if poles is None:
+        raise ArgumentError("place_pd needs the poles to assign (or sdeg= to stabilize only)")
     weight = check_options(method, eigenvectors, maxiter, weight)
     singularity_weight = nonnegative_number(singularity_weight, "singularity_weight")
     A, B, _, _, E = (np.asarray(M) for M in sys._data())
@@ -319,6 +336,60 @@ def place_pd(
         time=sc.time,
     )
     return finish(problem, Kp, Kd, used)
+
+
+def _stabilize_pd(sys, poles, sdeg, atol, rtol):
+    """``place_pd(sys, sdeg=...)``: a derivative gain only where proportional feedback
+    cannot make the closed loop impulse-free, then the stabilize-only gain of
+    :func:`descriptor._placement._stabilize.stabilizing_gain` on ``(E + B Kd, A, B)``,
+    verified by :func:`finish`.  The rank decisions are made on the data in the units of
+    :class:`Scaling` (powers of two: exact), so they do not depend on the units."""
+    if isinstance(sdeg, (bool, np.bool_)) or not isinstance(sdeg, (int, float, np.number)):
+        raise ArgumentError(f"sdeg must be a real number, got {sdeg!r}")
+    A, B, _, _, E = (np.asarray(M) for M in sys._data())
+    n, m = B.shape
+    tol, ctrl, inf, sc = feasibility(A, E, B, atol, rtol, "place_pd")
+    if inf.impulse_controllable:
+        Kd1 = np.zeros((m, ctrl.A.shape[0]))
+    elif inf.rank_EB == n:
+        Kd1 = derivative_gain_structural(ctrl.A, ctrl.E, ctrl.B, tol)
+    elif inf.pd_index_one:
+        out = derivative_gain_index_one(ctrl.A, ctrl.E, ctrl.B, tol)
+        Kd1 = None if out is None else out[0]
+    else:
+        raise InfeasiblePlacementError(
+            f"rank [E, B] = {inf.rank_EB} < n and rank [E, B, A S_EB] < n: no PD feedback "
+            "makes the closed loop impulse-free",
+            reason="not_impulse_controllable",
+            uncontrollable=ctrl.uncontrollable / sc.time,
+        )
+    if Kd1 is None:
+        raise InfeasiblePlacementError(
+            "internal rank decisions are inconsistent on the controllable part",
+            reason="verification_failed",
+        )
+    Kd = sc.gains(0.0, Kd1 @ ctrl.Z1.T)[1]
+    As, E_K, Bs = sc.data(A, E + B @ Kd, B)
+    targets = None if poles is None else sc.time * validate_poles(poles, pole_floor(A, E))
+    s_deg = float(sdeg) * (sc.time if sys.isctime(strict=True) else 1.0)
+    st = stabilizing_gain(As, E_K, Bs, s_deg, tol, discrete=sys.isdtime(strict=True), poles=targets)
+    Kp = sc.gains(st.K, 0.0)[0]
+    r = st.kept.size + st.moved.size
+    problem = DesignProblem(
+        sys=sys,
+        feedback="pd",
+        requested=np.concatenate([st.kept, st.targets]) / sc.time,
+        uncontrollable=np.zeros(0, dtype=complex),
+        auto_kept=False,
+        n_finite=r,
+        max_index=1 if r < n else 0,
+        modes=mode_name(r, n, numerical_rank(E, tol)),
+        tol=tol,
+        atol=atol,
+        rtol=rtol,
+        time=sc.time,
+    )
+    return finish(problem, Kp, Kd, "stabilize")
 
 
 def pd_design_from_gains(sys, Kp, Kd, poles, *, atol=None, rtol=None):

@@ -450,3 +450,34 @@ def test_place_pd_design_is_invariant_under_time_scaling(case, a):
     # the closed loop's poles are the requested ones (residual of the generalized eigenproblem)
     lam = sla.eigvals(a * (A - B @ ref.Kp), E + B @ ref.Kd)
     assert np.allclose(np.sort(lam.real) / a, np.sort(p), rtol=1e-8)
+
+
+@pytest.mark.parametrize("a", [1e-6, 1.0, 1e6])
+def test_place_pd_sdeg_stabilizes_only(a):
+    """place_pd(sys, sdeg=...): an impulse-controllable system gets Kd = 0 and place's
+    stabilize-only gain (eigenvalue 2 reflected to -3, -1 kept; by hand); the system
+    E = [[0, 1], [0, 0]], A = I, B = [1; 0] is not impulse controllable by proportional
+    feedback (place refuses it) but by PD (rank [E, B] = 1, rank [E, B, A S_EB] = 2): an
+    impulse-free closed loop with one finite pole left of sdeg.  Time scaling a: the same
+    design in the new unit."""
+    G = ds.dss(
+        a * np.diag([2.0, -1.0, 1.0]), [[1.0], [0.0], [1.0]], np.eye(3), 0, np.diag([1.0, 1, 0])
+    )
+    d = ds.place_pd(G, sdeg=-0.5 * a)
+    assert np.allclose(np.sort(d.poles.real) / a, [-3.0, -1.0], rtol=1e-10)
+    assert np.all(d.Kd == 0.0) and d.index <= 1
+    dp = ds.place(G, sdeg=-0.5 * a)
+    assert np.allclose(d.Kp, dp.K, rtol=1e-12, atol=1e-15 * np.abs(dp.K).max())
+    G2 = ds.dss(a * np.eye(2), [[1.0], [0.0]], np.eye(2), 0, [[0.0, 1.0], [0.0, 0.0]])
+    with pytest.raises(ds.InfeasiblePlacementError):
+        ds.place(G2, sdeg=-0.5 * a)
+    d2 = ds.place_pd(G2, sdeg=-0.5 * a)
+    assert d2.index <= 1 and d2.poles.size == 1 and d2.poles[0].real / a < -0.5
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        lam = sla.eigvals(a * np.eye(2) - G2.B @ d2.Kp, G2.E + G2.B @ d2.Kd)
+    assert np.allclose(lam[np.isfinite(lam)] / a, d2.poles / a, rtol=1e-10)
+    with pytest.raises(ArgumentError, match="sdeg"):
+        ds.place_pd(G, sdeg="x")
+    with pytest.raises(ArgumentError, match="poles"):
+        ds.place_pd(G)
