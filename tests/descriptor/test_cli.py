@@ -397,3 +397,15 @@ def test_require_regular_leaves_regular_models_alone(capsys):
     assert doc == json.loads(
         json.dumps({"model": doc["model"], **ds.structure_report(load_example("rlc")).to_dict()})
     )
+
+
+def test_analyze_prints_small_poles_with_significant_digits(tmp_path, capsys):
+    """Poles -1e-9 +- 2e-9j (the eigenvalues of [[-1, 2], [-2, -1]] 1e-9, by hand) are
+    printed with significant digits, not as [0, 0] (issue 17)."""
+    path = tmp_path / "slow.json"
+    A = (1e-9 * np.array([[-1.0, 2.0], [-2.0, -1.0]])).tolist()
+    doc = {"A": A, "B": [[1.0], [1.0]], "C": [[1.0, 1.0]], "E": np.eye(2).tolist()}
+    path.write_text(json.dumps(doc))
+    code, out, _ = run(capsys, "analyze", str(path))
+    assert code == 0
+    assert "-1e-09+2e-09j" in out and "-1e-09-2e-09j" in out, out

@@ -481,3 +481,20 @@ def test_place_pd_sdeg_stabilizes_only(a):
         ds.place_pd(G, sdeg="x")
     with pytest.raises(ArgumentError, match="poles"):
         ds.place_pd(G)
+
+
+def test_structure_report_prints_small_poles_and_gains_that_assign_too_few_poles():
+    """The report of a system with poles -1e-9 +- 2e-9j (by hand) shows them with their
+    significant digits; pd_design_from_gains with Kd = 0 on E = diag(1, 0) assigns one
+    finite pole, and says so (not "ill-conditioned")."""
+    G = ds.dss(1e-9 * np.array([[-1.0, 2.0], [-2.0, -1.0]]), np.ones((2, 1)), np.ones((1, 2)), 0,
+               np.eye(2))  # fmt: skip
+    text = str(ds.structure_report(G))
+    assert "[-1e-09+2e-09j, -1e-09-2e-09j]" in text, text
+    A, E, B = np.diag([-1.0, 1.0]), np.diag([1.0, 0.0]), np.ones((2, 1))
+    G = ds.dss(A, B, [[1.0, 1.0]], 0, E)
+    with pytest.raises(ds.InfeasiblePlacementError) as info:
+        ds.pd_design_from_gains(G, np.zeros((1, 2)), np.zeros((1, 2)), [-1.0, -2.0])
+    message = str(info.value)
+    assert "assign 1 finite closed-loop poles" in message and "2 poles were given" in message
+    assert "ill-conditioned" not in message
