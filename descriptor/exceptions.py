@@ -29,6 +29,8 @@ error                                     raised when
                                           change the answer)
 :class:`UnsupportedOperationError`        a python-control function that cannot take a
                                           descriptor system (it would ignore ``E``)
+:class:`UnsupportedAttributeError`        the same, raised on reading an attribute (also
+                                          an ``AttributeError``: ``hasattr`` is False)
 ========================================  ===============================================
 """
 
