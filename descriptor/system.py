@@ -30,15 +30,21 @@ first, ``control.feedback`` and ``control.interconnect`` fall back to python-con
 nonlinear interconnection, which would ignore ``E``: they raise
 :class:`~descriptor.exceptions.UnsupportedOperationError`, whose message names
 :func:`descriptor.feedback` and the other exact interconnections.  So do
-``control.step_response``, ``impulse_response``, ``initial_response``, ``step_info``,
-``bode_plot`` (a list of descriptor systems only) and ``nyquist_plot``, whose messages name
-:func:`descriptor.step_response` and the others (see ``_compat.EntryPointGuards``); with
-an explicit time vector python-control's time responses stop earlier, at their own
-``TypeError`` (they test ``isinstance(sys, StateSpace)`` without reading the system).
-``control.stability_margins`` reports a ``ValueError`` (use
-:func:`descriptor.stability_margins`) and ``control.feedback(tf, dsys)`` python-control's
-``TypeError`` (use :func:`descriptor.feedback` or ``dsys.feedback``): neither reads
-anything from the system that could carry a better message.
+``control.step_response``, ``impulse_response``, ``initial_response``, ``forced_response``
+(with or without a time vector), ``step_info``, ``control.ss``, ``control.tf``, ``lqr``,
+``lqe``, ``root_locus_map``, ``bode_plot`` (a list of descriptor systems only) and
+``nyquist_plot``, whose messages name :func:`descriptor.step_response` and the others: they
+test ``isinstance(sys, StateSpace)`` and refuse anything else, and the type test reads
+``sys.__class__``, which raises the typed error in exactly those functions (see
+``_compat.guard_type_test`` and ``_compat.EntryPointGuards``).  ``control.stability_margins``
+catches every exception: it prints that message (use :func:`descriptor.stability_margins`)
+before its own ``ValueError``.  python-control functions that dispatch through the
+system's methods give the exact answer: ``control.sample_system`` (``sample``),
+``control.minimal_realization`` (``minreal``), ``control.feedback(dsys, other)``
+(``feedback``), ``frequency_response``, ``evalfr``, ``bode_plot`` of the response data,
+``nyquist_response``, ``poles``, ``zeros``, ``dcgain``, ``damp``, ``series``, ``parallel``
+and the operators with a ``StateSpace``, ``TransferFunction`` or array first (python-control
+returns ``NotImplemented``, the reflected method runs).
 """
 
 import numbers
@@ -55,7 +61,7 @@ from .exceptions import (
     ArgumentError,
     DimensionError,
     NonFiniteError,
-    UnsupportedOperationError,
+    UnsupportedAttributeError,
 )
 from .pencil._slicot import ag08bd
 from .pencil.evaluation import diagonal_blocks, shifted_schur_solve
@@ -394,6 +400,12 @@ class DescriptorStateSpace(_compat.EntryPointGuards, LTI):
             value = value.real
         return value[()] if value.ndim == 0 else value
 
+    def _isstatic(self):
+        """True when the system has no dynamics: no states, or ``E = 0`` (then ``A`` is
+        nonsingular and ``G(s) = D - C A^{-1} B`` is constant).  python-control's protocol
+        (read by its automatic time vector)."""
+        return self.nstates == 0 or not np.any(self._E)
+
     # ------------------------------------------------------------------ structure
     def structure(self, *, atol=None, rtol=None):
         """Kronecker structure of ``sE - A``; see :func:`descriptor.analysis.structure`.
@@ -522,7 +534,13 @@ class DescriptorStateSpace(_compat.EntryPointGuards, LTI):
         ----------
         atol, rtol : float, optional
             Rank tolerance (see :mod:`descriptor.tolerance`); converted to AG08BD's
-            relative tolerance ``tol / max_k ||M_k||_1`` over the data ``A, E, B, C, D``.
+            relative tolerance ``tol / max_k ||M_k||_1`` over the data ``A, E, B 2^kb,
+            C 2^kc, D 2^(kb + kc)``, where the powers of two bring ``||B||_1`` and
+            ``||C||_1`` to ``(s/2, s]``, ``s = max(||A||_1, ||E||_1)`` (without a user
+            ``atol``, which is absolute in the units of the data).  This is a diagonal
+            equivalence of the system pencil, exact in floating point, that leaves the
+            zeros unchanged and makes the rank decisions independent of the units of the
+            inputs and outputs.
 
         Returns
         -------
@@ -563,6 +581,11 @@ class DescriptorStateSpace(_compat.EntryPointGuards, LTI):
         if n == 0:
             return np.zeros(0, dtype=complex)
         A, B, C, D, E = self._data()
+        # the zeros of B 2^kb, C 2^kc, D 2^(kb + kc): an exact diagonal equivalence of the
+        # system pencil (same zeros) that brings ||B||_1, ||C||_1 to the scale of (A, E), so
+        # that the rank decisions do not depend on the units of the inputs and outputs
+        kb, kc = _unit_exponent(B, A, E, atol), _unit_exponent(C, A, E, atol)
+        B, C, D = np.ldexp(B, kb), np.ldexp(C, kc), np.ldexp(D, kb + kc)
         scale = max(np.linalg.norm(M, 1) for M in (A, E, B, C, D) if M.size)
         tol_abs = rank_tolerance(A, E, B, C, D, atol=atol, rtol=rtol)
         tol = min(tol_abs / scale, 0.5) if scale > 0 else 0.0
@@ -587,7 +610,7 @@ class DescriptorStateSpace(_compat.EntryPointGuards, LTI):
         ``control.interconnect``), which would ignore ``E``; the error says what to use
         instead.
         """
-        raise UnsupportedOperationError(
+        raise UnsupportedAttributeError(
             "python-control treats this descriptor system as a nonlinear I/O system here "
             "(control.feedback / control.interconnect with a StateSpace or TransferFunction "
             "first), which would ignore E; use descriptor.feedback(sys1, sys2), "
@@ -812,6 +835,18 @@ class DescriptorStateSpace(_compat.EntryPointGuards, LTI):
             copy_names=copy_names,
             **kwargs,
         )
+
+
+def _unit_exponent(M, A, E, atol):
+    """``k`` with ``||M 2^k||_1`` in ``(s/2, s]``, ``s = max(||A||_1, ||E||_1)``; 0 for zero
+    data or a user ``atol``."""
+    if atol is not None and float(atol) > 0:
+        return 0
+    norm = float(np.linalg.norm(M, 1)) if M.size else 0.0
+    scale = max(float(np.linalg.norm(A, 1)), float(np.linalg.norm(E, 1)))
+    if norm == 0.0 or scale == 0.0 or not np.isfinite(norm):
+        return 0
+    return int(np.floor(np.log2(scale / norm)))
 
 
 def dss(

@@ -74,7 +74,10 @@ def test_python_control_entry_points_raise_a_typed_error_naming_the_toolbox_func
 
 def test_the_error_is_also_an_attribute_error_so_hasattr_is_false():
     G = index1()
-    assert not hasattr(G, "_isstatic") and not hasattr(G, "plot_phase")
+    assert not hasattr(G, "plot_phase") and not hasattr(G, "params")
+    # python-control's protocol _isstatic is provided (a system is static iff E = 0 or n = 0)
+    assert G._isstatic() is False
+    assert ds.dss(np.eye(2), np.ones((2, 1)), np.ones((1, 2)), 0, np.zeros((2, 2)))._isstatic()
     with pytest.raises(UnsupportedOperationError, match="not an array"):
         np.array(G)
 
@@ -263,21 +266,39 @@ def _errors(G, steps, exact, deriv_order, **options):
     return out
 
 
-def test_estimated_derivatives_differentiate_sampled_smooth_inputs_to_second_order():
-    """G = s, u = sin t: y = cos t.  The default foh gives the slope of one segment (first
-    order, the 2.5e-3 of the issue at h = 5 ms); hermite with estimated derivatives gives the
-    second-order difference: the error ratio on halving the step is about 4."""
+def test_foh_differentiates_sampled_smooth_inputs_to_second_order_at_interior_samples():
+    """G = s, u = sin t: y = cos t (exact derivative).  With foh the output between the
+    samples is the slope of the segment; at an interior sample, where the slope jumps, it
+    is the symmetric value (mean of the two slopes), the central difference: error
+    h^2 max|u^(3)| / 6, ratio 4 when the step halves (the issue's 2.5e-3 at h = 5 ms was the
+    forward difference, first order).  The end samples are one-sided (T[-1]: the slope of
+    the last segment, first order); hermite with estimated derivatives is second order
+    there too."""
     G = differentiator()
-    steps = [0.01, 0.005, 0.0025]
+    steps = [0.01, 0.005, 0.0025, 0.00125]
     foh = _errors(G, steps, np.cos, 1)
     est = _errors(G, steps, np.cos, 1, interpolation="hermite", input_derivatives="estimate")
-    assert 2.4e-3 < foh[1][0] < 2.6e-3  # the issue's figure
-    for k in range(2):
-        assert 1.8 < foh[k][0] / foh[k + 1][0] < 2.2
-        assert 3.7 < est[k][0] / est[k + 1][0] < 4.3
+    for k in range(len(steps) - 1):
+        assert 3.9 < foh[k][1] / foh[k + 1][1] < 4.1  # interior samples
+        assert 3.7 < est[k][0] / est[k + 1][0] < 4.3  # all samples
+    h = steps[1]
+    assert abs(foh[1][1] - h**2 / 6) < 0.01 * h**2  # max |u^(3)| = |cos 0| = 1
+    # the last sample: backward difference, error h/2 |u''(2)| = h sin(2) / 2
+    r = foh[1][2]
+    assert abs(abs(r.outputs[-1] - np.cos(2.0)) - h * np.sin(2.0) / 2) < 0.01 * h
     assert est[1][0] < 1e-5
-    for _, _, r in est:  # u(0) = 0 = x(0-): only the jump of u' at t = 0
+    for _, _, r in foh + est:  # u(0) = 0 = x(0-): only the jump of u' at t = 0
         assert [imp.time for imp in r.impulses] == [0.0]
+
+
+@pytest.mark.parametrize("a", [1e-6, 1.0, 1e6])
+def test_foh_symmetric_values_are_invariant_under_time_scaling(a):
+    """t -> a t: u = sin(t / a), y = cos(t / a) / a: the relative error is unchanged."""
+    G = differentiator()
+    T = a * np.arange(0.0, 2.0 + 0.0025, 0.005)
+    r = ds.forced_response(G, T, np.sin(T / a))
+    err = np.max(np.abs(a * r.outputs - np.cos(T / a))[1:-1])
+    assert abs(err - 0.005**2 / 6) < 1e-8
 
 
 def test_estimated_derivatives_for_index_3_have_no_interior_impulses():
@@ -339,3 +360,141 @@ def test_place_sdeg_of_the_wrong_type_is_an_argument_error():
     G = ds.dss(np.diag([1.0, -1.0]), np.ones((2, 1)), np.ones((1, 2)), 0, np.eye(2))
     with pytest.raises(ArgumentError, match="sdeg"):
         ds.place(G, sdeg="x")
+
+
+# --------------------------------------------------------------------------------------------
+# zeros under input and output scaling
+# --------------------------------------------------------------------------------------------
+
+
+def zero_system(seed=0):
+    """G(s) = (s + 3) / ((s + 1)(s + 4)) with an algebraic state, hidden by orthogonal Q, Z.
+
+    By hand: x2 = u / (s + 4), x1 = x2 / (s + 1), 0 = x1 - x3, y = x2 + 2 x3; one finite
+    zero -3 and one infinite zero of order 1 (relative degree 1)."""
+    A = np.array([[-1.0, 1.0, 0.0], [0.0, -4.0, 0.0], [1.0, 0.0, -1.0]])
+    E = np.diag([1.0, 1.0, 0.0])
+    B = np.array([[0.0], [1.0], [0.0]])
+    C = np.array([[0.0, 1.0, 2.0]])
+    rng = np.random.default_rng(seed)
+    Q = np.linalg.qr(rng.standard_normal((3, 3)))[0]
+    Z = np.linalg.qr(rng.standard_normal((3, 3)))[0]
+    return Q @ A @ Z, Q @ B, C @ Z, np.zeros((1, 1)), Q @ E @ Z
+
+
+def improper_zero_system():
+    """G(s) = s + 2 (G = s of ``differentiator`` plus D = 2): finite zero -2."""
+    G = differentiator()
+    return G.A, G.B, G.C, np.array([[2.0]]), G.E
+
+
+@pytest.mark.parametrize("a", [1e-6, 1.0, 1e6])
+@pytest.mark.parametrize("b", [1e-6, 1e-3, 1.0, 1e3, 1e6, 1e9])
+@pytest.mark.parametrize("c", [1e-6, 1.0, 1e6])
+@pytest.mark.parametrize("case", ["strictly proper", "improper"])
+def test_zeros_are_invariant_under_input_output_and_time_scaling(case, c, b, a):
+    """u -> u / b, y -> c y (B -> bB, C -> cC, D -> bcD) leaves the zeros unchanged; time
+    t -> t / a (A -> aA, B -> aB: G(s) -> G(s / a)) scales them by a.  Before the fix,
+    G.zeros() returned -1 instead of -3 for a = 1e-6, b = 1e9 (AG08BD's threshold grew
+    with ||B||)."""
+    A, B, C, D, E = zero_system() if case == "strictly proper" else improper_zero_system()
+    exact = -3.0 if case == "strictly proper" else -2.0
+    G = ds.dss(a * A, a * b * B, c * C, b * c * D, E)
+    z = G.zeros()
+    assert z.size == 1 and abs(z[0] / a - exact) < 1e-8 * abs(exact)
+    zs = ds.system_zeros(G)
+    assert zs.invariant_zeros.size == 1 and abs(zs.invariant_zeros[0] / a - exact) < 1e-8 * 3
+    ref = ds.system_zeros(ds.dss(A, B, C, D, E))
+    assert zs.infinite_zero_orders == ref.infinite_zero_orders
+    if case == "strictly proper":
+        assert zs.infinite_zero_orders == (1,)
+
+
+# --------------------------------------------------------------------------------------------
+# place_pd: the chosen design does not depend on the time unit
+# --------------------------------------------------------------------------------------------
+
+
+def pd_cases():
+    """(A, E, B, poles): the issue's 2 x 2 system (rank [E, B] = n) and a random 4 x 4
+    system with rank E = 3 and two inputs (its free completion has a rank-deficient
+    open-loop part, whose polar factor used to follow rounding errors)."""
+    rng = np.random.default_rng(1)
+    rng.standard_normal((2, 2))
+    A4 = rng.standard_normal((4, 4))
+    E4 = np.diag([1.0, 1.0, 1.0, 0.0]) @ rng.standard_normal((4, 4))
+    B4 = rng.standard_normal((4, 2))
+    return {
+        "2x2": (np.diag([-1.0, 1.0]), np.diag([1.0, 0.0]), np.ones((2, 1)), [-1.0, -2.0]),
+        "4x4": (A4, E4, B4, [-1.0, -2.0, -3.0, -4.0]),
+    }
+
+
+@pytest.mark.parametrize("a", [1e-6, 3.7e-3, 0.3, 1.9, 5.1e2, 1e6])
+@pytest.mark.parametrize("case", ["2x2", "4x4"])
+def test_place_pd_design_is_invariant_under_time_scaling(case, a):
+    """A -> aA, poles -> a poles: u = -Kp x - Kd x' with Kd in the units of Kp times
+    seconds, so the same design is Kp -> a Kp, Kd -> Kd (the closed loop (E + B Kd,
+    a (A - B Kp)) is the original one in the new time unit).  The gain term of the search
+    is ||Kp|| tau + ||Kd|| with tau = ||E|| / ||A||; before, ||Kp|| + ||Kd|| in the user's
+    units chose a different design for a != 1 (Kp differing by a factor 2.6 at a = 0.3)."""
+    A, E, B, p = pd_cases()[case]
+    C = np.eye(A.shape[0])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ref = ds.place_pd(ds.dss(A, B, C, 0, E), p)
+        d = ds.place_pd(ds.dss(a * A, B, C, 0, E), a * np.asarray(p))
+    assert np.linalg.norm(d.Kp / a - ref.Kp) < 1e-9 * np.linalg.norm(ref.Kp)
+    assert np.linalg.norm(d.Kd - ref.Kd) < 1e-9 * np.linalg.norm(ref.Kd)
+    assert np.allclose(np.sort_complex(d.poles / a), np.sort_complex(ref.poles), rtol=1e-9)
+    # the closed loop's poles are the requested ones (residual of the generalized eigenproblem)
+    lam = sla.eigvals(a * (A - B @ ref.Kp), E + B @ ref.Kd)
+    assert np.allclose(np.sort(lam.real) / a, np.sort(p), rtol=1e-8)
+
+
+@pytest.mark.parametrize("a", [1e-6, 1.0, 1e6])
+def test_place_pd_sdeg_stabilizes_only(a):
+    """place_pd(sys, sdeg=...): an impulse-controllable system gets Kd = 0 and place's
+    stabilize-only gain (eigenvalue 2 reflected to -3, -1 kept; by hand); the system
+    E = [[0, 1], [0, 0]], A = I, B = [1; 0] is not impulse controllable by proportional
+    feedback (place refuses it) but by PD (rank [E, B] = 1, rank [E, B, A S_EB] = 2): an
+    impulse-free closed loop with one finite pole left of sdeg.  Time scaling a: the same
+    design in the new unit."""
+    G = ds.dss(
+        a * np.diag([2.0, -1.0, 1.0]), [[1.0], [0.0], [1.0]], np.eye(3), 0, np.diag([1.0, 1, 0])
+    )
+    d = ds.place_pd(G, sdeg=-0.5 * a)
+    assert np.allclose(np.sort(d.poles.real) / a, [-3.0, -1.0], rtol=1e-10)
+    assert np.all(d.Kd == 0.0) and d.index <= 1
+    dp = ds.place(G, sdeg=-0.5 * a)
+    assert np.allclose(d.Kp, dp.K, rtol=1e-12, atol=1e-15 * np.abs(dp.K).max())
+    G2 = ds.dss(a * np.eye(2), [[1.0], [0.0]], np.eye(2), 0, [[0.0, 1.0], [0.0, 0.0]])
+    with pytest.raises(ds.InfeasiblePlacementError):
+        ds.place(G2, sdeg=-0.5 * a)
+    d2 = ds.place_pd(G2, sdeg=-0.5 * a)
+    assert d2.index <= 1 and d2.poles.size == 1 and d2.poles[0].real / a < -0.5
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        lam = sla.eigvals(a * np.eye(2) - G2.B @ d2.Kp, G2.E + G2.B @ d2.Kd)
+    assert np.allclose(lam[np.isfinite(lam)] / a, d2.poles / a, rtol=1e-10)
+    with pytest.raises(ArgumentError, match="sdeg"):
+        ds.place_pd(G, sdeg="x")
+    with pytest.raises(ArgumentError, match="poles"):
+        ds.place_pd(G)
+
+
+def test_structure_report_prints_small_poles_and_gains_that_assign_too_few_poles():
+    """The report of a system with poles -1e-9 +- 2e-9j (by hand) shows them with their
+    significant digits; pd_design_from_gains with Kd = 0 on E = diag(1, 0) assigns one
+    finite pole, and says so (not "ill-conditioned")."""
+    G = ds.dss(1e-9 * np.array([[-1.0, 2.0], [-2.0, -1.0]]), np.ones((2, 1)), np.ones((1, 2)), 0,
+               np.eye(2))  # fmt: skip
+    text = str(ds.structure_report(G))
+    assert "[-1e-09+2e-09j, -1e-09-2e-09j]" in text, text
+    A, E, B = np.diag([-1.0, 1.0]), np.diag([1.0, 0.0]), np.ones((2, 1))
+    G = ds.dss(A, B, [[1.0, 1.0]], 0, E)
+    with pytest.raises(ds.InfeasiblePlacementError) as info:
+        ds.pd_design_from_gains(G, np.zeros((1, 2)), np.zeros((1, 2)), [-1.0, -2.0])
+    message = str(info.value)
+    assert "assign 1 finite closed-loop poles" in message and "2 poles were given" in message
+    assert "ill-conditioned" not in message
