@@ -83,3 +83,9 @@ def __getattr__(name):
     if name == "study":
         return importlib.import_module(".study", __name__)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+from .task_space import *  # noqa: E402, F403
+from .task_space import __all__ as _task_space_all  # noqa: E402
+
+__all__ += [*_task_space_all]
