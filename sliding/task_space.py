@@ -646,7 +646,7 @@ class _TipSolver:
 
     def position(self, p, q, maxiter=50):
         """Solve ``H(q) = p`` for ``q[free]`` from ``q`` (changed in place and returned)."""
-        tol = 4.0 * _EPS * max(self.ell, float(np.max(np.abs(p))))
+        tol = 8.0 * _EPS * max(self.ell, float(np.max(np.abs(p))))
         res = np.inf
         for _ in range(maxiter):
             h, JH, _ = self.kin(q.tolist(), self._zeros, self.c)
@@ -664,10 +664,6 @@ class _TipSolver:
             residual=res,
         )
 
-    def jacobian(self, q):
-        """``J_H(q)``."""
-        return self.kin(q.tolist(), self._zeros, self.c)[1]
-
     def rates(self, q, v, a):
         """Joint velocity and acceleration of a tip velocity ``v`` and acceleration ``a``."""
         n = self.robot.n
@@ -678,7 +674,7 @@ class _TipSolver:
         _, _, JHd = self.kin(q.tolist(), dq.tolist(), self.c)
         ddq = np.zeros(n)
         ddq[self.free] = np.linalg.solve(JHf, a - JHd @ dq)
-        return dq, ddq
+        return dq, ddq, JH
 
 
 # --------------------------------------------------------------------------- reference
@@ -874,6 +870,7 @@ class PathReference:
         self.held = self._solver.held
         self._i1 = np.array(self.robot.independent, dtype=int)
         self._last = q_start
+        self._last_s, self._last_p = s0, p0
         self._cache_t = None
         self._cache = None
 
@@ -885,6 +882,25 @@ class PathReference:
                 f"{dist:.3g} at q = {q.tolist()})",
                 residual=dist,
             )
+
+    def _continue(self, s, p, ps):
+        """The inverse kinematics at ``p = p(s)``, marching from the previous solution.
+
+        A jump of more than ``l / 20`` along the path (``l = ||J_H||_2``) is split into
+        steps of at most that length, so that Newton's method stays on the branch of the
+        previous instant (no jump to another elbow posture or a turn by ``2 pi``).
+        """
+        q = self._last.copy()
+        s_last = self._last_s
+        span = max(
+            float(np.linalg.norm(p - self._last_p)),
+            abs(s - s_last) * float(np.linalg.norm(ps)),
+        )
+        steps = min(int(math.ceil(span / (0.05 * self._solver.ell))), 10_000)
+        for k in range(1, steps):
+            s_k = s_last + (s - s_last) * k / steps
+            q = self._solver.position(np.asarray(self.path(s_k)[0], dtype=float), q)
+        return self._solver.position(p, q)
 
     def _target_at(self, t):
         if self._target_c is not None:
@@ -907,18 +923,28 @@ class PathReference:
         p, ps, pss = (np.asarray(v, dtype=float) for v in self.path(s))
         v = ps * ds
         a = pss * (ds * ds) + ps * dds
-        q_ik = self._solver.position(p, self._last.copy())
-        self._check_surface(robot, q_ik, t)
-        dq_ik, ddq_ik = self._solver.rates(q_ik, v, a)
+        q_ik = self._continue(s, p, ps)
+        dq_ik, ddq_ik, JH = self._solver.rates(q_ik, v, a)
         i1 = self._i1
         q1, dq1, ddq1 = q_ik[i1], dq_ik[i1], ddq_ik[i1]
         q = robot.complete(q1, q_ik)
-        self._last = q
+        # a path off the constraint: completing q1 on psi = 0 moves the tip off p
+        dist = float(np.linalg.norm(JH @ (q - q_ik)))
+        if dist > _ON_SURFACE_RTOL * self._solver.ell:
+            raise OffManifoldError(
+                f"the path point at t = {t:g} is off the constraint surface (distance about "
+                f"{dist:.3g} at q = {q_ik.tolist()})",
+                residual=dist,
+            )
+        self._last, self._last_s, self._last_p = q, s, p
         L = robot.L(q)
-        dq = L @ dq1
-        ddq = L @ ddq1 + robot.L_dot(q, dq) @ dq1
+        dq = L.dot(dq1)
+        ddq = L.dot(ddq1) + robot.L_dot(q, dq).dot(dq1)
         J = robot.jacobian(q)
-        gnorm = np.linalg.norm(_normals(robot, q, self._solver.jacobian(q)), axis=1)
+        # J = N J_H column by column: N = J[:, free] J_H[:, free]^-1 (J_H[:, free] square)
+        free = self._solver.free
+        N = np.linalg.solve(JH[:, free].T, J[:, free].T).T
+        gnorm = np.sqrt(np.einsum("ij,ij->i", N, N))
         if self._use_force:
             force = self._target_at(t)
             lam = force / gnorm
