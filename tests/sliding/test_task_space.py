@@ -36,7 +36,12 @@ from sliding.exceptions import (
     OffManifoldError,
     SingularPartitionError,
 )
-from sliding.models import PAPER_PHYSICAL, three_link_on_line, three_link_tip_fixed
+from sliding.models import (
+    PAPER_PHYSICAL,
+    three_link_on_line,
+    three_link_tip_fixed,
+    two_link_on_circle,
+)
 
 EPS = np.finfo(float).eps
 L1, L2, G = PAPER_PHYSICAL["l1"], PAPER_PHYSICAL["l2"], PAPER_PHYSICAL["g"]
@@ -321,7 +326,8 @@ def test_the_normal_force_does_not_depend_on_the_scaling_of_psi(paper_robot, c):
     F_ref = contact_force(paper_robot, q, lam_ref)
     assert np.allclose(contact_force(scaled, q, lam), F_ref, rtol=1e-12, atol=0)
     f_ref = normal_force(paper_robot, q, lam_ref)[0]
-    assert normal_force(scaled, q, lam)[0] == pytest.approx(math.copysign(f_ref, c), rel=1e-12)
+    sign = math.copysign(1.0, c)  # c < 0 reverses the normal n
+    assert normal_force(scaled, q, lam)[0] == pytest.approx(sign * f_ref, rel=1e-12)
     lam_d = lambda_from_normal_force(scaled, q, math.copysign(10.0, c))
     assert lam_d[0] == pytest.approx(lambda_from_normal_force(paper_robot, q, 10.0)[0] / c)
 
@@ -387,3 +393,23 @@ def test_kinematic_singularity_is_refused():
     with pytest.raises(DimensionError):
         PathReference(three_link_on_line(), LinePath([0.0, 0.0], [0.0, 1.0]), 0.0, lam=1.0,
                       held=[0, 1])  # fmt: skip
+
+
+@pytest.mark.parametrize("angle_deg", [0.0, 30.0, 145.0])
+def test_arc_length_path_finds_lines_at_any_angle(angle_deg):
+    a = math.radians(angle_deg)
+    path = arc_length_path(three_link_on_line(line_angle=a))
+    assert isinstance(path, LinePath)
+    # parallel to the model's line direction (cos a, sin a)
+    assert abs(path.direction[0] * math.sin(a) - path.direction[1] * math.cos(a)) <= 1e-14
+
+
+@pytest.mark.parametrize("q2_deg", [30.0, -60.0])
+def test_arc_length_path_finds_circles_of_other_arms(q2_deg):
+    l1, l2 = 0.7, 0.3
+    robot = two_link_on_circle(l1=l1, l2=l2, q2_star=math.radians(q2_deg))
+    path = arc_length_path(robot)
+    r = math.sqrt(l1**2 + l2**2 + 2 * l1 * l2 * math.cos(math.radians(q2_deg)))  # (29)
+    assert isinstance(path, CirclePath)
+    assert abs(path.radius - r) <= 16 * EPS * r
+    assert np.max(np.abs(path.center)) <= 16 * EPS * r
