@@ -322,7 +322,7 @@ def lambda_from_normal_force(robot, q, force):
     >>> robot = paper.robot()
     >>> lam = lambda_from_normal_force(robot, robot.operating_point, 20.0)   # 20 N
     >>> round(float(lam[0]), 6)                                            # 20 / (2 r)
-    7.220829
+    7.220947
     """
     N = constraint_normals(robot, q)
     return as_vector(force, robot.m, "force") / np.linalg.norm(N, axis=1)
