@@ -46,13 +46,19 @@ from .derivation import *  # noqa: F403
 from .derivation import __all__ as _derivation_all
 from .force_loop import *  # noqa: F403
 from .force_loop import __all__ as _force_loop_all
+from .hybrid import *  # noqa: F403
+from .hybrid import __all__ as _hybrid_all
 from .linearization import Equilibrium, FeedbackAnalysis, equilibrium, feedback_analysis, linearize
 from .model import *  # noqa: F403
 from .model import __all__ as _model_all
 from .pd import *  # noqa: F403
 from .pd import __all__ as _pd_all
+from .pd_integral import *  # noqa: F403
+from .pd_integral import __all__ as _pd_integral_all
 from .plant import *  # noqa: F403
 from .plant import __all__ as _plant_all
+from .protocol import *  # noqa: F403
+from .protocol import __all__ as _protocol_all
 from .reference import *  # noqa: F403
 from .reference import __all__ as _reference_all
 from .results import *  # noqa: F403
@@ -75,6 +81,9 @@ __all__ = [
     "FeedbackAnalysis",
     *_pd_all,
     *_force_loop_all,
+    *_protocol_all,
+    *_pd_integral_all,
+    *_hybrid_all,
 ]
 
 
