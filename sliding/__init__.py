@@ -51,6 +51,8 @@ from .hybrid import __all__ as _hybrid_all
 from .linearization import Equilibrium, FeedbackAnalysis, equilibrium, feedback_analysis, linearize
 from .model import *  # noqa: F403
 from .model import __all__ as _model_all
+from .optimal import *  # noqa: F403
+from .optimal import __all__ as _optimal_all
 from .pd import *  # noqa: F403
 from .pd import __all__ as _pd_all
 from .pd_integral import *  # noqa: F403
@@ -84,6 +86,7 @@ __all__ = [
     *_protocol_all,
     *_pd_integral_all,
     *_hybrid_all,
+    *_optimal_all,
 ]
 
 
