@@ -40,6 +40,8 @@ only through its public API.
 import importlib
 
 from . import exceptions, models, paper
+from .bandwidth import *  # noqa: F403
+from .bandwidth import __all__ as _bandwidth_all
 from .controller import *  # noqa: F403
 from .controller import __all__ as _controller_all
 from .derivation import *  # noqa: F403
@@ -87,6 +89,7 @@ __all__ = [
     *_pd_integral_all,
     *_hybrid_all,
     *_optimal_all,
+    *_bandwidth_all,
 ]
 
 
