@@ -31,7 +31,7 @@ Inside the layer ``|sigma_i| <= epsilon_i`` the switching term is linear,
 ``phi_i = -bar alpha_i sigma_i / epsilon_i``, so the law is smooth and
 :func:`linearized_closed_loop` applies.  On the paper's arm at the final set point
 (``q1_d = 15 deg``, ``lambda_d = 10``, the paper's gains, ``hat alpha = 0``) the poles are
--0.084, -39.4 and -1644 1/s: the slow force/position mode of erratum 9, the motion on the
+-0.0832, -39.4 and -1644 1/s: the slow force/position mode of erratum 9, the motion on the
 surface, and the sliding variable's own mode, of the order of
 ``bar alpha_i |L^T Y1|^2 / (epsilon_i L^T D L)``.  At 1 kHz, ``Ts |p| = 1.64`` for the
 fast mode: the sampled boundary layer is not a small-step emulation of the continuous one.
@@ -85,7 +85,7 @@ class LinearizedLoop:
     residual: float
 
 
-def linearized_closed_loop(robot, controller, *, t, alpha=None, q=None, z=None, step=1e-5):
+def linearized_closed_loop(robot, controller, *, t, alpha=None, q=None, z=None, step=1e-6):
     """Equilibrium and poles of ``controller`` on the nonlinear plant, on the manifold.
 
     Parameters
@@ -102,8 +102,11 @@ def linearized_closed_loop(robot, controller, *, t, alpha=None, q=None, z=None, 
     z : sequence of float, optional
         Starting guess of the controller state (default ``initial_state``).
     step : float, optional
-        Relative step of the central differences (default 1e-5; the Richardson pair
-        uses ``step`` and ``step / 2``).
+        Relative step of the central differences (default 1e-6; the Richardson pair
+        uses ``step`` and ``step / 2``).  It must keep the perturbed states inside the
+        region where the law is smooth: for the sliding-mode law inside the boundary layer
+        of the paper's arm, steps of 1e-4 and more cross the layer's edge and give wrong
+        poles, 3e-7 to 3e-6 agree to 1e-5.
 
     Returns
     -------
@@ -134,8 +137,8 @@ def linearized_closed_loop(robot, controller, *, t, alpha=None, q=None, z=None, 
     >>> robot = paper.robot()
     >>> lin = linearized_closed_loop(robot, paper.controller(robot), t=4.0,
     ...                              alpha=paper.ALPHA_TRUE)
-    >>> [round(float(p.real), 1) for p in lin.poles]
-    [-0.1, -39.4, -1644.1]
+    >>> [round(float(p.real), 4) for p in lin.poles]
+    [-0.0832, -39.3753, -1644.1018]
     """
     from scipy.optimize import least_squares
 
