@@ -40,19 +40,29 @@ only through its public API.
 import importlib
 
 from . import exceptions, models, paper
+from .bandwidth import *  # noqa: F403
+from .bandwidth import __all__ as _bandwidth_all
 from .controller import *  # noqa: F403
 from .controller import __all__ as _controller_all
 from .derivation import *  # noqa: F403
 from .derivation import __all__ as _derivation_all
 from .force_loop import *  # noqa: F403
 from .force_loop import __all__ as _force_loop_all
+from .hybrid import *  # noqa: F403
+from .hybrid import __all__ as _hybrid_all
 from .linearization import Equilibrium, FeedbackAnalysis, equilibrium, feedback_analysis, linearize
 from .model import *  # noqa: F403
 from .model import __all__ as _model_all
+from .optimal import *  # noqa: F403
+from .optimal import __all__ as _optimal_all
 from .pd import *  # noqa: F403
 from .pd import __all__ as _pd_all
+from .pd_integral import *  # noqa: F403
+from .pd_integral import __all__ as _pd_integral_all
 from .plant import *  # noqa: F403
 from .plant import __all__ as _plant_all
+from .protocol import *  # noqa: F403
+from .protocol import __all__ as _protocol_all
 from .reference import *  # noqa: F403
 from .reference import __all__ as _reference_all
 from .results import *  # noqa: F403
@@ -75,6 +85,11 @@ __all__ = [
     "FeedbackAnalysis",
     *_pd_all,
     *_force_loop_all,
+    *_protocol_all,
+    *_pd_integral_all,
+    *_hybrid_all,
+    *_optimal_all,
+    *_bandwidth_all,
 ]
 
 
