@@ -17,6 +17,7 @@ singular values with one threshold for the whole problem
 so infinite eigenvalues are never counted by thresholding ``beta``.
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -47,6 +48,7 @@ __all__ = [
     "sort_eigenvalues",
     "pencil_matrices",
     "structure_at",
+    "time_normalization",
 ]
 
 
@@ -459,6 +461,21 @@ def _make_structure(eigs, inf_div, right, left, shape, tol, decisions=(), defaul
     )
 
 
+def time_normalization(A, E):
+    """``c = ||E||_1 / ||A||_1`` (1 when either is zero, or an exact power of two): the
+    factor of the time unit in which ``(c A, E)`` have equal norms.
+
+    ``s E - A`` and ``s' E - c A`` with ``s = c s'`` have the same Kronecker structure and
+    eigenvalues in the ratio ``c``; a relative threshold on ``(c A, E)`` is relative to each
+    matrix alone, so that the decisions do not depend on the unit of time.  The factor is
+    rounded to a power of two, so the scaling itself is exact.
+    """
+    a, e = np.linalg.norm(A, 1), np.linalg.norm(E, 1)
+    if not (a > 0 and e > 0):
+        return 1.0
+    return float(2.0 ** round(math.log2(e / a)))
+
+
 def _prepare(A, E, atol, rtol, balance):
     A, E = as_pencil(A, E)
     if balance:
@@ -596,6 +613,15 @@ def pencil_structure(A, E=None, *, atol=None, rtol=None, balance=False, method="
     m, n = A.shape
     if method not in ("staircase", "ag08bd"):
         raise ArgumentError(f"method must be 'staircase' or 'ag08bd', got {method!r}")
+    c = 1.0
+    if atol is None and rtol is None and method == "staircase":
+        # the default threshold decides on the time-normalized pencil (c A, E), c = |E|/|A|:
+        # rank decisions on E are then relative to E, those on A relative to A, and the
+        # structure is the same in any time unit (A -> a A scales c by 1/a)
+        c = time_normalization(A, E)
+        if c != 1.0:
+            A = c * A
+            tol = rank_tolerance(A, E, rtol=rtol)
     s = svd_values(E) if m == n and n > 0 else None
     check_scaling(A, E, tol, atol=atol, rtol=rtol, svd_E=s, what="pencil_structure")
     if method == "ag08bd":
@@ -606,10 +632,10 @@ def pencil_structure(A, E=None, *, atol=None, rtol=None, balance=False, method="
     if red is None:
         # generic case: E nonsingular, the whole pencil is the regular finite part
         return _make_structure(
-            _finite_eigenvalues(A, E), (), (), (), (m, n), tol, decisions, default_tol
+            _finite_eigenvalues(A, E) / c, (), (), (), (m, n), tol, decisions, default_tol
         )
     return _make_structure(
-        _finite_eigenvalues(red.finite_A, red.finite_E),
+        _finite_eigenvalues(red.finite_A, red.finite_E) / c,
         infinite_divisors_from(red.right_blocks),
         right_indices_from(red.right_blocks),
         right_indices_from(red.left_blocks),

@@ -61,19 +61,38 @@ def test_exact_reference_is_the_rlc_polynomial():
     assert abs(G(s0) - 1.0 / (L * C * s0**2 + R * C * s0 + 1)) < 1e-14
 
 
+def test_structure_of_the_unbalanced_rlc_is_right_without_warning():
+    """The default threshold of the structure decides on the time-normalized pencil
+    (``c A, E`` with ``c = |E| / |A|``), so the RLC's tiny ``E`` (a time unit of 1e-10 s)
+    is judged against its own norm: index 1, the two exact poles, no warning."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IllConditionedWarning)
+        G = _rlc()
+    coeffs, _ = _exact_rlc()
+    roots = np.sort_complex(np.roots(coeffs))
+    assert _quiet(ds.index, G) == 1
+    st = _quiet(ds.pencil_structure, G.A, G.E)
+    assert st.index == 1 and st.n_finite == 2 and st.regular
+    assert _quiet(ds.structure, G).index == 1
+    poles = np.sort_complex(_quiet(G.poles))
+    assert np.all(np.abs(poles - roots) <= 1e-12 * np.abs(roots))
+    # and the same in any time unit: A -> a A scales the poles by a
+    for a in (1e-9, 1e9):
+        st = _quiet(ds.pencil_structure, a * G.A, G.E)
+        assert st.index == 1 and st.n_finite == 2
+        eig = np.sort_complex(st.finite_eigenvalues)
+        assert np.all(np.abs(eig - a * roots) <= 1e-12 * np.abs(a * roots))
+
+
 @pytest.mark.parametrize(
     "call",
     [
-        ds.structure,
-        ds.index,
-        lambda G: G.poles(),
         ds.is_impulse_free,
         ds.is_proper,
         ds.to_ss,
         ds.to_tf,
         ds.infinite_pole_structure,
         lambda G: ds.step_response(G, np.linspace(0.0, 1e-9, 5)),
-        lambda G: ds.pencil_structure(G.A, G.E),
         lambda G: ds.kronecker_like_form(G.A, G.E),
         lambda G: ds.finite_infinite_split(G.A, G.E),
         lambda G: ds.weierstrass(G.A, G.E),
@@ -201,7 +220,10 @@ def test_tiny_a_on_the_null_space_of_e_warns():
     with index 1 and the finite eigenvalue 1e-14 (constructed pencil of known structure)."""
     A, E = 1e-14 * np.eye(2), np.diag([1.0, 0.0])
     with pytest.warns(IllConditionedWarning, match=r"singular value.*of A on the null spaces"):
-        ds.pencil_structure(A, E)
+        ds.kronecker_like_form(A, E)
+    # the structure decides on the time-normalized pencil (1e14 A, E): right, no warning
+    st = _quiet(ds.pencil_structure, A, E)
+    assert st.regular and st.index == 1
     st = _quiet(ds.pencil_structure, A, E, balance=True)
     assert st.regular and st.index == 1
     assert abs(st.finite_eigenvalues[0] - 1e-14) <= 1e-12 * 1e-14
