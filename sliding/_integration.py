@@ -202,3 +202,113 @@ _LIMITED = {
     "u": ("", FORCE_LIMIT_FACTOR),
     "lambda": ("", FORCE_LIMIT_FACTOR),
 }
+
+
+#: Mode switches of the compliant contact located within one sample interval before the
+#: integrator stops locating them (a grazing contact could switch without end).
+_MAX_SWITCHES = 64
+
+
+class _SwitchedIntegrator:
+    """Integrate ``y' = fun(t, y, u, mode)`` over one interval with contact-mode events.
+
+    ``mode`` is a boolean array (one entry per contact: pushing or not), held fixed within
+    a step so that ``fun`` is smooth there; ``guard(y)`` is the continuous switching
+    function whose sign is the mode (``> 0``: pushing).  After every step of a
+    ``solve_ivp`` solver class the guard is checked at the new point; when an entry has
+    changed sign the first crossing is located on the step's dense output with Brent's
+    method (``scipy.optimize.brentq``), the state there is taken from the dense output,
+    the mode of the crossing entries flips, and a new solver starts from that point.  The
+    failure guard of ``fun`` is that of :class:`_IntervalIntegrator`.
+    """
+
+    def __init__(self, fun, guard, method, rtol, atol):
+        if method not in _IVP_SOLVERS:
+            raise ValueError(method)
+        self.fun, self.guard = fun, guard
+        self._cls = _IVP_SOLVERS[method]
+        self.method = method
+        self.rtol, self.atol = rtol, atol
+        self.failure = None
+        self.mode = None
+        self.n_switches = 0
+
+    def _raise_failure(self):
+        if self.failure is not None:
+            t, exc = self.failure
+            self.failure = None
+            _reraise(exc, t, "the plant's equations")
+
+    def _crossing(self, dense, ta, tb, sign):
+        """Earliest ``t`` in ``[ta, tb]`` where an entry of ``sign * guard`` reaches 0."""
+        from scipy.optimize import brentq
+
+        best, rows = tb, []
+        g_a = sign * self.guard(dense(ta))
+        g_b = sign * self.guard(dense(tb))
+        for i in np.flatnonzero(g_b < 0.0).tolist():
+            if g_a[i] <= 0.0:
+                ti = ta
+            else:
+                ti = brentq(
+                    lambda s, i=i: sign[i] * self.guard(dense(s))[i],
+                    ta,
+                    tb,
+                    xtol=1e-15 * max(1.0, abs(tb)),
+                    rtol=4.5e-16,
+                )
+            if ti < best - 1e-15 * max(1.0, abs(tb)):
+                best, rows = ti, [i]
+            elif abs(ti - best) <= 1e-15 * max(1.0, abs(tb)):
+                rows.append(i)
+        return best, rows
+
+    def __call__(self, t0, t1, y0, u):
+        if self.mode is None:
+            self.mode = self.guard(y0) > 0.0
+        t, y = t0, y0
+        switches = 0
+        tiny = 1e-12 * max(1.0, abs(t1))
+        while t1 - t > tiny:
+            mode = self.mode.copy()
+            solver = self._cls(
+                lambda tt, yy, mode=mode: self.fun(tt, yy, u, mode),
+                t,
+                y,
+                t1,
+                rtol=self.rtol,
+                atol=self.atol,
+                first_step=t1 - t,
+            )
+            restarted = False
+            while solver.status == "running" and self.failure is None:
+                ta = solver.t
+                solver.step()
+                if solver.status == "failed":
+                    break
+                sign = np.where(mode, 1.0, -1.0)
+                if not np.any(sign * self.guard(solver.y) < 0.0):
+                    continue
+                if switches >= _MAX_SWITCHES:  # grazing: take the mode of the state
+                    self.mode = self.guard(solver.y) > 0.0
+                    t, y = solver.t, solver.y
+                else:
+                    ts, rows = self._crossing(solver.dense_output(), ta, solver.t, sign)
+                    y = solver.dense_output()(ts) if ts < solver.t else solver.y
+                    t = ts
+                    self.mode[rows] = ~self.mode[rows]
+                    switches += 1
+                    self.n_switches += 1
+                restarted = True
+                break
+            self._raise_failure()
+            if solver.status == "failed":
+                raise SimulationError(
+                    f"the integrator {self.method} failed at t = {solver.t:.6g} s "
+                    f"({getattr(solver, 'message', 'step failure')})",
+                    t=float(solver.t),
+                    reason="integrator",
+                )
+            if not restarted:
+                return solver.y
+        return y

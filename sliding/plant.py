@@ -124,6 +124,7 @@ from ._integration import (
     _reraise,
 )
 from ._numerics import as_positive, as_vector, solve_lists, solve_small
+from ._realistic import hardware_options, run_realistic
 from .exceptions import (
     AlgebraicLoopError,
     AlgebraicLoopWarning,
@@ -319,6 +320,10 @@ def simulate(
     projection=True,
     output_step=1e-3,
     divergence_limit=1e6,
+    actuator=None,
+    sensors=None,
+    friction=None,
+    contact=None,
 ):
     """Simulate the constrained robot in closed loop with ``controller``.
 
@@ -360,6 +365,20 @@ def simulate(
         motion (default ``1e6``); beyond it the run stops with a
         :class:`~sliding.exceptions.DivergenceError`.  ``None``: no limit (non-finite
         signals are still detected).
+    actuator : sliding.hardware.Actuator, optional
+        Torque saturation and rate limit of the drives (default: ideal).
+    sensors : sliding.hardware.Sensors, optional
+        Encoder quantization, velocity by differences, force-sensor noise, bias and lag,
+        computation delay (default: ideal).
+    friction : sliding.hardware.Friction, optional
+        Coulomb (``tanh``-regularized) and viscous joint friction in the plant.
+    contact : sliding.contact.Compliant, optional
+        A compliant one-sided contact in place of the rigid constraint (``q0`` may then be
+        off the surface; the default integrator becomes ``"LSODA"``).  The four hardware
+        options need a sampled controller; with all of them ``None`` (the default) the
+        simulation is the ideal one, unchanged.  ``result.u`` is the applied torque,
+        ``result.u_commanded`` the controller's output, ``result.q_measured`` and
+        ``result.dq_measured`` what it read (:mod:`sliding.hardware`).
 
     Returns
     -------
@@ -439,7 +458,9 @@ def simulate(
         raise ArgumentError("give q0 (the robot has no operating point)")
     q0 = as_vector(q0, n, "q0")
     dq0 = np.zeros(n) if dq0 is None else as_vector(dq0, n, "dq0")
-    robot.check_on_manifold(q0, dq0)
+    hw = hardware_options(actuator, sensors, friction, contact, sample_time, sensor_tau)
+    if contact is None:
+        robot.check_on_manifold(q0, dq0)
     if sample_time is not None:
         sample_time = as_positive(sample_time, "sample_time")
         if not sample_time < t_final:
@@ -460,7 +481,11 @@ def simulate(
     lam0 = np.zeros(m) if lam0_measured is None else as_vector(lam0_measured, m, "lam0_measured")
     if method is None:
         method = "dopri5" if sample_time is not None else "LSODA"
+        if contact is not None:
+            method = "LSODA"
     allowed = (*_IVP_SOLVERS, *_ODE_SOLVERS) if sample_time is not None else tuple(_IVP_SOLVERS)
+    if contact is not None:
+        allowed = tuple(_IVP_SOLVERS)  # the contact events need a dense output
     if method not in allowed:
         raise ArgumentError(f"method must be one of {allowed}, got {method!r}")
     plant = _Plant(robot, alpha, baumgarte)
@@ -471,7 +496,12 @@ def simulate(
     if u_test.shape != (n,):
         raise DimensionError(f"the controller output must have shape ({n},), got {u_test.shape}")
     opts = dict(method=method, rtol=rtol, atol=atol)
-    if sample_time is not None:
+    if hw is not None:
+        rec, info = run_realistic(
+            robot, plant, controller, nz, ft, q0, dq0, z0, lam0, lam0_measured is not None,
+            t_final, sample_time, sensor_tau, projection, opts, divergence_limit, hw,
+        )  # fmt: skip
+    elif sample_time is not None:
         rec, info = _run_sampled(
             robot, plant, controller, nz, ft, q0, dq0, z0, lam0, t_final, sample_time,
             sensor_tau, projection, opts, divergence_limit,
@@ -488,7 +518,7 @@ def simulate(
         rtol=rtol,
         atol=atol,
         baumgarte=plant.w,
-        projection=bool(projection and sample_time is not None),
+        projection=bool(projection and sample_time is not None and contact is None),
         n_rhs=plant.n_rhs,
     )
     result = _finish(robot, controller, rec, info)
@@ -527,6 +557,9 @@ def _finish(robot, controller, rec, info):
         Jdq=Jdq,
         metrics=metrics,
         info=info,
+        u_commanded=np.asarray(rec["u_cmd"]) if "u_cmd" in rec else u,
+        q_measured=np.asarray(rec["q_meas"]) if "q_meas" in rec else q,
+        dq_measured=np.asarray(rec["dq_meas"]) if "dq_meas" in rec else dq,
     )
 
 

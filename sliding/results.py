@@ -94,7 +94,16 @@ class SimulationResult:
         Realization and solver details: ``mode``, ``sample_time``, ``sensor_tau``,
         ``method``, ``rtol``, ``atol``, ``baumgarte``, ``projection``, ``wall_time``,
         ``n_rhs`` (plant right-hand-side evaluations), ``n_controller`` (controller
-        evaluations), ``max_loop_gain``.
+        evaluations), ``max_loop_gain``; with hardware options (:mod:`sliding.hardware`)
+        also ``actuator``, ``sensors``, ``friction``, ``contact`` (``"rigid"`` or
+        ``"compliant"``), ``contact_model``, ``contact_switches``, ``delay_samples``,
+        ``delay_fraction``.
+    u_commanded : ndarray, (N, n)
+        The controller's output; equal to ``u`` (the applied torque) unless an
+        :class:`~sliding.hardware.Actuator` or a delay is simulated.
+    q_measured, dq_measured : ndarray, (N, n)
+        The joint angles and velocities the controller read (``q``, ``dq`` without
+        :class:`~sliding.hardware.Sensors`).
     """
 
     t: np.ndarray
@@ -113,6 +122,9 @@ class SimulationResult:
     Jdq: np.ndarray
     metrics: SimulationMetrics
     info: dict = field(default_factory=dict)
+    u_commanded: object = None
+    q_measured: object = None
+    dq_measured: object = None
 
     def __repr__(self):
         m = self.metrics
