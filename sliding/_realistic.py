@@ -120,13 +120,13 @@ def run_realistic(
     step = sens.encoder_step(n) if sens is not None else None
     vel_exact = sens is None or sens.velocity_mode == "exact"
     if sens is not None:
-        noise = np.broadcast_to(np.asarray(sens.force_noise, dtype=float), (m,))
-        bias = np.broadcast_to(np.asarray(sens.force_bias, dtype=float), (m,))
         for name, v in (("force_noise", sens.force_noise), ("force_bias", sens.force_bias)):
             if np.ndim(v) and np.size(v) != m:
                 raise DimensionError(
                     f"{name} has {np.size(v)} entries; the robot has {m} constraints"
                 )
+        noise = np.broadcast_to(np.asarray(sens.force_noise, dtype=float), (m,))
+        bias = np.broadcast_to(np.asarray(sens.force_bias, dtype=float), (m,))
         lag = sens.force_lag if tau is None else tau
         d_samples, r_delay = sens.delay_split(Ts)
         rng = sens.generator() if np.any(noise) else None
