@@ -255,7 +255,7 @@ class _SwitchedIntegrator:
                     ta,
                     tb,
                     xtol=1e-15 * max(1.0, abs(tb)),
-                    rtol=4.5e-16,
+                    rtol=1e-15,
                 )
             if ti < best - 1e-15 * max(1.0, abs(tb)):
                 best, rows = ti, [i]
