@@ -22,7 +22,10 @@ Where things are:
   :class:`ForceLoopSlidingController`, :class:`PDController`, :class:`OpenLoop` (the
   interface: :class:`Controller`);
 * the simulation: :func:`simulate` (sampled or continuous controller, the algebraic force
-  loop, the solvers: module notes of :mod:`sliding.plant`), :class:`ClosedLoop`;
+  loop, the solvers: module notes of :mod:`sliding.plant`), :class:`ClosedLoop`; real
+  hardware (:class:`Actuator`, :class:`Sensors`, :class:`Friction`, the preset
+  :data:`REALISTIC`: :mod:`sliding.hardware`) and a compliant contact (:class:`Compliant`:
+  :mod:`sliding.contact`);
 * the descriptor side: :func:`equilibrium`, :func:`linearize`, :func:`feedback_analysis`,
   :func:`design_pd`;
 * the paper's example: :mod:`sliding.paper`; the comparison study: :mod:`sliding.study`
@@ -39,13 +42,17 @@ only through its public API.
 
 import importlib
 
-from . import exceptions, models, paper
+from . import contact, exceptions, hardware, models, paper
+from .contact import *  # noqa: F403
+from .contact import __all__ as _contact_all
 from .controller import *  # noqa: F403
 from .controller import __all__ as _controller_all
 from .derivation import *  # noqa: F403
 from .derivation import __all__ as _derivation_all
 from .force_loop import *  # noqa: F403
 from .force_loop import __all__ as _force_loop_all
+from .hardware import *  # noqa: F403
+from .hardware import __all__ as _hardware_all
 from .linearization import Equilibrium, FeedbackAnalysis, equilibrium, feedback_analysis, linearize
 from .model import *  # noqa: F403
 from .model import __all__ as _model_all
@@ -75,6 +82,10 @@ __all__ = [
     "FeedbackAnalysis",
     *_pd_all,
     *_force_loop_all,
+    "hardware",
+    "contact",
+    *_hardware_all,
+    *_contact_all,
 ]
 
 
