@@ -212,7 +212,7 @@ _MAX_SWITCHES = 64
 class _SwitchedIntegrator:
     """Integrate ``y' = fun(t, y, u, mode)`` over one interval with contact-mode events.
 
-    ``mode`` is a boolean array (one entry per contact: pushing or not), held fixed within
+    ``mode`` is an array of 1.0 and 0.0 (one entry per contact: pushing or not), held fixed within
     a step so that ``fun`` is smooth there; ``guard(y)`` is the continuous switching
     function whose sign is the mode (``> 0``: pushing).  After every step of a
     ``solve_ivp`` solver class the guard is checked at the new point; when an entry has
@@ -270,7 +270,7 @@ class _SwitchedIntegrator:
         switches = 0
         tiny = 1e-12 * max(1.0, abs(t1))
         while t1 - t > tiny:
-            mode = self.mode.copy()
+            mode = self.mode.astype(float)  # 1.0 pushing, 0.0 not
             solver = self._cls(
                 lambda tt, yy, mode=mode: self.fun(tt, yy, u, mode),
                 t,
@@ -286,7 +286,7 @@ class _SwitchedIntegrator:
                 solver.step()
                 if solver.status == "failed":
                     break
-                sign = np.where(mode, 1.0, -1.0)
+                sign = 2.0 * mode - 1.0
                 if not np.any(sign * self.guard(solver.y) < 0.0):
                     continue
                 if switches >= _MAX_SWITCHES:  # grazing: take the mode of the state

@@ -179,11 +179,16 @@ def run_realistic(
 
     else:
         k_c, d_c = contact.coefficients(m)
+        kin = robot._f["plant"]
+        cl = robot._cl
+        ul_zero = np.zeros(n)
 
         def accel(q, dq, ul, mode):
-            D, h, J, c, psi = robot._k_plant(q, dq, pl)
-            lam = np.where(mode, -k_c * psi - d_c * (J @ dq), 0.0)
-            f = np.asarray(u_eff(ul, dq.tolist())) - h + J.T @ lam
+            # the model's kernel with Python lists (its cheapest call, see sliding.model)
+            D, h, J, c, psi = kin(q.tolist(), dq.tolist(), pl, cl)
+            psi = psi[0]
+            lam = mode * (-k_c * psi - d_c * J.dot(dq))
+            f = (ul_zero + u_eff(ul, dq.tolist())) - h[0] + J.T.dot(lam)
             plant.n_rhs += 1
             return solve_small(D, f), lam
 
@@ -203,14 +208,14 @@ def run_realistic(
 
         def guard(y):
             psi, J = robot._k_psiJ(y[:n])
-            return contact.guard(psi, J @ y[n:n2])
+            return np.minimum(-psi, -k_c * psi - d_c * J.dot(y[n:n2]))
 
         integrate = _SwitchedIntegrator(rhs, guard, opts["method"], opts["rtol"], opts["atol"])
 
         def signals(q, dq, ul):
             psi, J = robot._k_psiJ(q)
             lam = contact.force(psi, J @ dq)
-            return accel(q, dq, ul, lam > 0.0)[0], lam
+            return accel(q, dq, ul, (lam > 0.0).astype(float))[0], lam
 
     # --- the loop
     q, dq, z = q0.copy(), dq0.copy(), z0.copy()
