@@ -365,20 +365,17 @@ def simulate(
         motion (default ``1e6``); beyond it the run stops with a
         :class:`~sliding.exceptions.DivergenceError`.  ``None``: no limit (non-finite
         signals are still detected).
-    actuator : sliding.hardware.Actuator, optional
-        Torque saturation and rate limit of the drives (default: ideal).
-    sensors : sliding.hardware.Sensors, optional
-        Encoder quantization, velocity by differences, force-sensor noise, bias and lag,
-        computation delay (default: ideal).
-    friction : sliding.hardware.Friction, optional
-        Coulomb (``tanh``-regularized) and viscous joint friction in the plant.
+    actuator, sensors, friction : optional
+        :class:`~sliding.hardware.Actuator` (saturation, rate limit),
+        :class:`~sliding.hardware.Sensors` (encoders, differenced velocity, force noise,
+        bias and lag, computation delay), :class:`~sliding.hardware.Friction` (joint
+        friction in the plant).
     contact : sliding.contact.Compliant, optional
-        A compliant one-sided contact in place of the rigid constraint (``q0`` may then be
-        off the surface; the default integrator becomes ``"LSODA"``).  The four hardware
-        options need a sampled controller; with all of them ``None`` (the default) the
-        simulation is the ideal one, unchanged.  ``result.u`` is the applied torque,
-        ``result.u_commanded`` the controller's output, ``result.q_measured`` and
-        ``result.dq_measured`` what it read (:mod:`sliding.hardware`).
+        A compliant one-sided contact instead of the rigid constraint (``q0`` may be off
+        the surface; default integrator ``"LSODA"``).  These four need a sampled
+        controller; all ``None`` (the default): the ideal simulation, unchanged.
+        ``result.u`` is the applied torque, ``result.u_commanded`` the controller's
+        output, ``result.q_measured``, ``result.dq_measured`` what it read.
 
     Returns
     -------
