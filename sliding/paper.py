@@ -44,6 +44,7 @@ __all__ = [
     "controller",
     "run",
     "SlowMode",
+    "closed_loop_jacobian",
     "slow_mode",
     "figures",
     "comparison",
@@ -359,6 +360,175 @@ class SlowMode:
         )
 
 
+def closed_loop_jacobian(robot_, controller_, t, y, *, alpha=None, baumgarte=20.0):
+    """Exact Jacobian ``dF/dy`` of the continuous closed loop (exact force loop) at ``(t, y)``.
+
+    Parameters
+    ----------
+    robot_ : ConstrainedRobot
+        The plant (and the controller's model).
+    controller_ : SlidingModeController
+        The sliding-mode law (``switching="sat"``), either reading of (16); its reference
+        is evaluated at ``t`` (held there: the Jacobian is that of ``y -> F(t, y)``).
+    t : float
+        Time (s).
+    y : sequence of float
+        Closed-loop state ``(q, q', z)`` as in :class:`~sliding.plant.ClosedLoop`.
+    alpha : sequence of float, optional
+        True plant parameters (default ``robot_.nominal``).
+    baumgarte : float, optional
+        Baumgarte frequency of the plant's constraint stabilisation (the default of
+        :class:`~sliding.plant.ClosedLoop`).
+
+    Returns
+    -------
+    ndarray, (2 n + nz, 2 n + nz)
+        ``dF/dy`` with ``F = (q', q'', z')``.
+
+    Raises
+    ------
+    ArgumentError
+        A controller that is not a :class:`~sliding.controller.SlidingModeController` with
+        the ``"sat"`` switching, or a state outside the boundary layer (``|sigma_i| >=
+        epsilon_i``: the law is not differentiable there).
+    DimensionError
+        ``y`` of the wrong size.
+
+    Notes
+    -----
+    Symbolic, not by differences: the plant residuals ``R1 = D q'' + h - u - J^T lambda``
+    and ``R2 = J q'' + J' q' + 2 w J q' + w^2 psi`` and the law (20) with ``sat``
+    linear inside the layer are written in sympy from the robot's symbolic model
+    (:attr:`~sliding.model.ConstrainedRobot.symbolic` and ``reduced_symbolic``); ``u``
+    depends on the current ``lambda`` through ``qr1''`` (erratum 15).  The solution
+    ``w = (q'', lambda)`` of ``R(y, w) = 0`` has ``dw/dy = -R_w^{-1} R_y`` (implicit
+    function theorem), every partial derivative exact and evaluated at the point; the
+    only rounding is that of the evaluation and of one ``(n + m)``-square solve.  A
+    finite-difference Jacobian of the same loop is limited by the Newton tolerance of
+    the loop solve divided by the step and by the stiffness ratio (about ``10^4`` here),
+    which is what made the slow eigenvalue of earlier versions wrong in the second digit.
+
+    References
+    ----------
+    H. K. Khalil, *Nonlinear Systems*, 3rd ed., Prentice Hall, 2002, Sec. 4.3
+    (linearization); the implicit function theorem for ``dw/dy``.
+
+    Examples
+    --------
+    At the equilibrium of the final set point (:func:`slow_mode`):
+
+    >>> import numpy as np
+    >>> from sliding import paper
+    >>> rb = paper.robot()
+    >>> sm = paper.slow_mode()
+    >>> y = np.concatenate((sm.q, np.zeros(2), sm.z))
+    >>> A = paper.closed_loop_jacobian(rb, paper.controller(rb), 4.0, y)
+    >>> A.shape, sorted(np.round(np.linalg.eigvals(A).real, 1).tolist())
+    ((5, 5), [-1644.1, -39.4, -20.0, -20.0, -0.1])
+    """
+    import sympy as sp
+
+    from .force_loop import ForceLoopSlidingController
+
+    k_f = None
+    if isinstance(controller_, ForceLoopSlidingController):
+        k_f = np.asarray(controller_.k_f, dtype=float)
+        controller_ = controller_.smc
+    if not isinstance(controller_, SlidingModeController) or controller_.switching != "sat":
+        raise ArgumentError(
+            "closed_loop_jacobian differentiates the sliding-mode law with switching='sat' "
+            f"(optionally in a ForceLoopSlidingController), got {controller_!r}"
+        )
+    rb = robot_
+    n, m, r = rb.n, rb.m, rb.r
+    nz_smc = controller_.n_states
+    nz = nz_smc + (m if k_f is not None else 0)
+    y = np.asarray(y, dtype=float)
+    if y.shape != (2 * n + nz,):
+        raise DimensionError(f"y must have {2 * n + nz} entries (q, q', z), got {y.shape}")
+    a_true = np.asarray(rb.nominal if alpha is None else alpha, dtype=float)
+    if a_true.shape != (r,):
+        raise DimensionError(f"alpha must have {r} entries, got shape {a_true.shape}")
+    sym, red = rb.symbolic, rb.reduced_symbolic
+    q, dq = sp.Matrix(sym.q), sp.Matrix(sym.dq)
+    z_all = sp.Matrix(sp.symbols(f"zeta0:{nz}"))
+    z = z_all[:nz_smc, :]
+    ddq = sp.Matrix(sp.symbols(f"qddot0:{n}"))
+    lam = sp.Matrix(sp.symbols(f"lambda0:{m}"))
+    consts = {s_: float(v) for s_, v in rb.constants.items()}
+    plant_subs = dict(consts)
+    plant_subs.update(zip(sym.parameters, map(float, a_true), strict=True))
+    ref = controller_.reference(float(t))
+    i1 = list(rb.independent)
+    L1 = sp.Matrix(controller_.Lambda1)
+    L2 = sp.Matrix(controller_.Lambda2)
+    J = sym.J
+    e_m = sp.Matrix([q[i] - float(ref.q1[k]) for k, i in enumerate(i1)])
+    de_m = sp.Matrix([dq[i] - float(ref.dq1[k]) for k, i in enumerate(i1)])
+    lam_d = sp.Matrix(np.asarray(ref.lam, dtype=float).tolist())
+    if controller_.force_error == "joint":
+        de_f = J.T * lam - sp.Matrix(np.asarray(ref.f, dtype=float).tolist())
+    else:
+        de_f = lam - lam_d
+    dqr = sp.Matrix(np.asarray(ref.dq1, dtype=float).tolist()) - L1 * e_m - L2 * z
+    ddqr = sp.Matrix(np.asarray(ref.ddq1, dtype=float).tolist()) - L1 * de_m - L2 * de_f
+    s1 = sp.Matrix([dq[i] for i in i1]) - dqr
+    sub_r = dict(zip(red.dqr, dqr, strict=True))
+    sub_r.update(zip(red.ddqr, ddqr, strict=True))
+    Y1 = red.Y1.subs(sub_r)
+    Ls = red.L * s1
+    sigma = Y1.T * Ls
+    bar = controller_.alpha_bound
+    inv_eps = 1.0 / controller_.epsilon
+    phi = sp.Matrix([-float(bar[i]) * float(inv_eps[i]) * sigma[i] for i in range(r)])
+    u = Y1 * (sp.Matrix(controller_.alpha_nominal.tolist()) + phi) - Ls - J.T * lam_d
+    dz_all = de_f
+    if k_f is not None:  # the J^T force loop: u += J^T k_f xi, xi' = lambda - lambda_d
+        xi = z_all[nz_smc:, :]
+        u = u + J.T * sp.Matrix([float(k_f[i]) * xi[i] for i in range(m)])
+        dz_all = sp.Matrix.vstack(de_f, lam - lam_d)
+    w_ = float(baumgarte)
+    R1 = sym.D * ddq + sym.h - u - J.T * lam
+    R2 = J * ddq + sym.Jdot * dq + 2 * w_ * J * dq + w_**2 * sym.psi
+    R = sp.Matrix.vstack(R1, R2).subs(plant_subs)
+    ys = list(q) + list(dq) + list(z_all)
+    ws = list(ddq) + list(lam)
+    point = dict(zip(ys, y.tolist(), strict=True))
+    # w = (q'', lambda) at the point: Newton on R(y, w) = 0 (u is not affine in lambda:
+    # Y1 depends on qr1'' and so does sigma)
+    Rp = R.subs(point)
+    Rw_p = Rp.jacobian(ws)
+    f_R = sp.lambdify(ws, Rp, "numpy")
+    f_Rw = sp.lambdify(ws, Rw_p, "numpy")
+    w_val = np.zeros(n + m)
+    for _ in range(50):
+        res = np.asarray(f_R(*w_val), dtype=float).ravel()
+        step = np.linalg.solve(np.asarray(f_Rw(*w_val), dtype=float), -res)
+        w_val = w_val + step
+        if np.max(np.abs(step)) <= 1e-15 * max(1.0, float(np.max(np.abs(w_val)))):
+            break
+    Rw_v = np.asarray(f_Rw(*w_val), dtype=float)
+    full = dict(point)
+    full.update(zip(ws, w_val.tolist(), strict=True))
+    sig_val = np.array(sigma.subs(consts).subs(full), dtype=float).ravel()
+    if np.any(np.abs(sig_val) >= controller_.epsilon):
+        raise ArgumentError(
+            f"the state is outside the boundary layer (sigma = {sig_val.tolist()}): the law "
+            "is not differentiable there"
+        )
+    Ry_v = np.array(R.jacobian(ys).subs(full), dtype=float)
+    dw = -np.linalg.solve(Rw_v, Ry_v)
+    dz_expr = dz_all.subs(consts)
+    dz_y = np.array(dz_expr.jacobian(ys).subs(full), dtype=float).reshape(nz, -1)
+    dz_w = np.array(dz_expr.jacobian(ws).subs(full), dtype=float).reshape(nz, -1)
+    dim = 2 * n + nz
+    A = np.zeros((dim, dim))
+    A[:n, n : 2 * n] = np.eye(n)
+    A[n : 2 * n] = dw[:n]
+    A[2 * n :] = dz_y + dz_w @ dw
+    return A
+
+
 def slow_mode(force_error="multiplier", *, alpha=None, t=4.0, robot_kwargs=None, **ctrl_kwargs):
     """Equilibrium and eigenvalues of the closed loop at the final set point (erratum 9).
 
@@ -394,7 +564,10 @@ def slow_mode(force_error="multiplier", *, alpha=None, t=4.0, robot_kwargs=None,
     has ``e_f' = 0``, ``e_m = -Lambda1^-1 Lambda2 e_f != 0``), and whether it gets there
     depends on the sign of the slow eigenvalue.  The closed loop (exact force loop,
     :class:`~sliding.plant.ClosedLoop`) is solved for its equilibrium by least squares and
-    linearized by central differences.  By Lyapunov's indirect method the equilibrium
+    linearized exactly (:func:`closed_loop_jacobian`: symbolic partial derivatives and the
+    implicit function theorem for the force loop; a central-difference Jacobian is wrong
+    in the second digit of this eigenvalue, -0.0787 instead of -0.0832 1/s, because the
+    loop's other modes are 10^4 times faster).  By Lyapunov's indirect method the equilibrium
     is locally asymptotically stable when every eigenvalue has a negative real part and
     unstable when one has a positive real part.
 
@@ -430,14 +603,7 @@ def slow_mode(force_error="multiplier", *, alpha=None, t=4.0, robot_kwargs=None,
     scale = np.concatenate((np.ones(2 * n), np.full(nz, 1.0)))
     sol = least_squares(lambda y: loop(t, y) * scale, y0, xtol=1e-14, ftol=1e-14, gtol=1e-14)
     y = sol.x
-    dim = y.size
-    A = np.empty((dim, dim))
-    for j in range(dim):
-        h = 1e-6 * (1.0 + abs(y[j]))
-        yp, ym = y.copy(), y.copy()
-        yp[j] += h
-        ym[j] -= h
-        A[:, j] = (loop(t, yp) - loop(t, ym)) / (2 * h)
+    A = closed_loop_jacobian(rb, ctrl, t, y, alpha=alpha)
     ev = np.linalg.eigvals(A)
     ev = ev[np.argsort(-ev.real)]
     mags = np.abs(ev)

@@ -115,7 +115,12 @@ class StudyConfig:
     random_draws : int
         Draws per level of that scan.
     disturbance, disturbance_t : tuple of float
-        Step input disturbance (N m) and (step time, final time) of its experiment (s).
+        Step input disturbance (N m) and (step time, shortest final time) of its
+        experiment (s).
+    disturbance_time_constants : float
+        A design with a known slow mode (the SMC's erratum-9 mode, 12 s) runs until this
+        many of its time constants have passed after the step, so that its final values
+        are settled ones.
     filter_scan : tuple of float
         Filter time constants of the filter scan (s).
     realization_window : float
@@ -143,6 +148,7 @@ class StudyConfig:
     random_draws: int = 200
     disturbance: tuple = (1.0, 1.0)
     disturbance_t: tuple = (0.25, 0.75)
+    disturbance_time_constants: float = 5.0
     filter_scan: tuple = (0.01, 0.015, 0.025, 0.04, 0.08)
     realization_window: float = 0.5
     analysis_trials: int = 20

@@ -121,10 +121,17 @@ def _disturbance_metrics(res, t_step):
     }
 
 
-def _disturbance_experiment(robot, config, q_set, designs, progress, study):
+def _disturbance_experiment(robot, config, q_set, designs, progress, study, slow_tau=None):
     """A step input disturbance at rest on the final set point, and the PD filter scan
-    (``study``: the :class:`~sliding.study.StudyConfig`)."""
-    t_step, t_final = study.disturbance_t
+    (``study``: the :class:`~sliding.study.StudyConfig`).
+
+    ``slow_tau`` maps a design to the time constant of its slowest closed-loop mode (s);
+    that design runs until ``study.disturbance_time_constants`` of them have passed after
+    the step (at least until ``study.disturbance_t[1]``), so that its "final" values are
+    values after the slow mode has settled (the SMC's 12 s mode of erratum 9), not
+    0.5 s into it."""
+    t_step, t_final_base = study.disturbance_t
+    slow_tau = dict(slow_tau or {})
     d_vec = np.asarray(study.disturbance, dtype=float)
 
     def d(t):
@@ -133,15 +140,28 @@ def _disturbance_experiment(robot, config, q_set, designs, progress, study):
     q1s = float(q_set[robot._i1][0])
     ref = Reference(robot, lambda t: ([q1s], [0.0], [0.0]), lam=paper.LAMBDA_D, guess=q_set)
     runs, out = {}, {"disturbance_Nm": d_vec.tolist(), "t_step_s": t_step,
-                     "t_final_s": t_final, "designs": {}, "filter_scan": []}  # fmt: skip
+                     "t_final_s": t_final_base, "designs": {}, "filter_scan": []}  # fmt: skip
+    n_tc = study.disturbance_time_constants
     for name in designs:
+        tau_slow = slow_tau.get(name)
+        t_final = t_final_base
+        if tau_slow is not None and math.isfinite(tau_slow):
+            t_final = max(t_final_base, t_step + n_tc * tau_slow)
+            t_final = math.ceil(t_final / study.sample_time - 1e-9) * study.sample_time
         res = _disturbance_run(name, robot, config, q_set, ref, d, t_final=t_final)
         runs[name] = res
-        out["designs"][name] = _disturbance_metrics(res, t_step)
+        entry = _disturbance_metrics(res, t_step)
+        entry["t_final_s"] = float(res.t[-1])
+        entry["slowest_time_constant_s"] = tau_slow
+        entry["time_constants_after_step"] = (
+            (float(res.t[-1]) - t_step) / tau_slow if tau_slow else None
+        )
+        out["designs"][name] = entry
     progress.stage("filter scan of the 1 kHz PD realization")
     scan_runs = {}
     for tau in study.filter_scan:
         entry = {"tau_s": tau, "sampled_loop_gain": None, "predicted_force_pole": None}
+        t_final = t_final_base
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")

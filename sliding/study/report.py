@@ -583,15 +583,21 @@ def _section_implementation(m, figs, config):
     a("")
     a(
         f"Step input disturbance {dist['disturbance_Nm']} N m at t = {dist['t_step_s']} s, at "
-        "rest on the final set point:\n"
+        'rest on the final set point.  "Final" values are taken at the end of each run, '
+        f"at least {_g(dist['t_final_s'])} s; a design with a known slow closed-loop mode "
+        f"runs until {_g(config.disturbance_time_constants)} time constants of it have "
+        "passed after the step (the SMC: its erratum-9 mode, section 2), so that the final "
+        "values are settled ones and not a snapshot inside that mode:\n"
     )
-    a("| design | peak force error | final force error | 5 % settling time of the force "
-      "error (s) | peak motion error (rad) |")  # fmt: skip
-    a("|---|---|---|---|---|")
+    a("| design | peak force error λ − λ_d (N/m) | final force error (N/m) | 5 % settling "
+      "time of the force error (s) | peak motion error (rad) | run length (s) | "
+      "time constants of the slowest mode after the step |")  # fmt: skip
+    a("|---|---|---|---|---|---|---|")
     for name, d in dist["designs"].items():
         a(f"| {labels[name]} | {_g(d['peak_force_error_after_step'])} | "
           f"{_g(d['final_force_error'])} | {_g(d['force_settling_time_s'])} | "
-          f"{_g(d['peak_motion_error_after_step_rad'])} |")  # fmt: skip
+          f"{_g(d['peak_motion_error_after_step_rad'])} | {_g(d.get('t_final_s'))} | "
+          f"{_g(d.get('time_constants_after_step'))} |")  # fmt: skip
     a("")
     a("Filter scan of the 1 kHz PD (same experiment):\n")
     a("| τ (ms) | sampled loop gain | stable in simulation | 3 / \\|slowest pole\\| of the "

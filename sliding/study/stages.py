@@ -343,8 +343,15 @@ def trajectory_stage(config, s, design, progress):
 
 def disturbance_stage(config, s, design, runs, progress):
     """The step input disturbance and the filter scan of the 1 kHz PD."""
+    slow_tau = {"smc": 1.0 / abs(runs.slow_modes["multiplier"].slow_eigenvalue)}
     dist_runs, scan_runs, dist = _disturbance_experiment(
-        s.robot, runs.sweep_config, s.q_design, config.disturbance_designs, progress, config
+        s.robot,
+        runs.sweep_config,
+        s.q_design,
+        config.disturbance_designs,
+        progress,
+        config,
+        slow_tau=slow_tau,
     )
     for entry in dist["filter_scan"]:
         tau = entry["tau_s"]

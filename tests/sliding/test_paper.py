@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
+from sliding import exceptions as sliding_errors
 from sliding import paper
 
 
@@ -88,3 +89,84 @@ def test_robustness_table_full():
     table = paper.robustness()
     assert all(r.max_tracking_error_joint1 < 0.1 for r in table.rows)
     assert all(r.final_force_error < 0.5 for r in table.rows)
+
+
+def _central_jacobian(loop, t, y, h):
+    A = np.empty((y.size, y.size))
+    for j in range(y.size):
+        yp, ym = y.copy(), y.copy()
+        yp[j] += h
+        ym[j] -= h
+        A[:, j] = (loop(t, yp) - loop(t, ym)) / (2 * h)
+    return A
+
+
+def _slow(A):
+    ev = np.linalg.eigvals(A)
+    return float(ev[np.argmin(np.abs(ev))].real)
+
+
+def test_slow_mode_against_richardson_differences_of_the_numeric_loop():
+    """The exact (symbolic, implicit-function) Jacobian of paper.slow_mode against an
+    independent linearization: Richardson-extrapolated central differences,
+    (4 A(h/2) - A(h)) / 3, of the *numeric* closed loop (sliding.plant.ClosedLoop, its
+    own Newton solve of the force loop).  The extrapolated slow eigenvalue converges as h
+    shrinks (h = 4e-6 ... 5e-7) to the exact one; plain central differences at h = 1e-6
+    are still off in the second digit (the finite-difference artefact -0.0787 of earlier
+    versions).  Reference value -0.0831 1/s (time constant 12.0 s) from the issue's
+    independent converged linearization; agreement to three significant digits."""
+    from sliding.plant import ClosedLoop
+
+    sm = paper.slow_mode("multiplier")
+    assert sm.slow_eigenvalue == pytest.approx(-0.0831, abs=1e-4)  # 3 significant digits
+    assert 1.0 / abs(sm.slow_eigenvalue) == pytest.approx(12.0, abs=0.05)
+    rb = paper.robot()
+    ctrl = paper.controller(rb)
+    loop = ClosedLoop(rb, ctrl, alpha=paper.ALPHA_TRUE)
+    y = np.concatenate((sm.q, np.zeros(2), sm.z))
+    A_exact = paper.closed_loop_jacobian(rb, ctrl, 4.0, y)
+    assert _slow(A_exact) == pytest.approx(sm.slow_eigenvalue, rel=1e-12)
+    errors = []
+    for h in (4e-6, 2e-6, 1e-6):
+        R = (4 * _central_jacobian(loop, 4.0, y, h / 2) - _central_jacobian(loop, 4.0, y, h)) / 3
+        errors.append(abs(_slow(R) - sm.slow_eigenvalue))
+        assert np.max(np.abs(R - A_exact)) < 1e-6 * np.max(np.abs(A_exact))
+    assert errors[0] > errors[1] > errors[2]  # converging
+    assert errors[-1] < 1e-6 * abs(sm.slow_eigenvalue)  # six digits
+    plain = _slow(_central_jacobian(loop, 4.0, y, 1e-6))
+    assert abs(plain - sm.slow_eigenvalue) > 1e-3  # why differences were wrong
+
+
+def test_closed_loop_jacobian_poles_of_the_boundary_layer():
+    """Inside the boundary layer the paper's loop has the poles -39.4 and -1644 1/s beside
+    the slow mode and the two Baumgarte modes at -20 (the plant's constraint
+    stabilisation); the force-loop variant has -k_f = -50 and about -Lambda1 = -30 (the
+    surface), both properties of the laws (Lambda1 = 30, k_f = 50)."""
+    from sliding import ForceLoopSlidingController
+
+    sm = paper.slow_mode("multiplier")
+    ev = np.sort(sm.eigenvalues.real)
+    assert ev[0] == pytest.approx(-1644.1, rel=1e-3) and ev[1] == pytest.approx(-39.38, rel=1e-3)
+    assert ev[2:4] == pytest.approx([-20.0, -20.0], abs=1e-4)
+    rb = paper.robot()
+    fl = ForceLoopSlidingController(paper.controller(rb, Lambda2=0.0), k_f=50.0)
+    y_smc = np.concatenate((sm.q, np.zeros(2), sm.z))
+    with pytest.raises(sliding_errors.ArgumentError):
+        paper.closed_loop_jacobian(rb, paper.controller(rb, switching="sgn"), 4.0, y_smc)
+    with pytest.raises(sliding_errors.ArgumentError, match="boundary layer"):
+        paper.closed_loop_jacobian(rb, paper.controller(rb), 4.0, y_smc + [0, 0, 1.0, 0, 0])
+    from scipy.optimize import least_squares
+
+    from sliding.plant import ClosedLoop
+
+    loop = ClosedLoop(rb, fl, alpha=paper.ALPHA_TRUE)
+    y0 = loop.initial_state(rb.complete([np.radians(15.0)]), np.zeros(2))
+    y = least_squares(lambda v: loop(4.0, v), y0, xtol=1e-14, ftol=1e-14, gtol=1e-14).x
+    A = paper.closed_loop_jacobian(rb, fl, 4.0, y)
+    w = np.linalg.eigvals(A).real
+    assert np.min(np.abs(w + 50.0)) < 1e-6
+
+
+def test_slow_mode_joint_reading_is_unstable():
+    sj = paper.slow_mode("joint")
+    assert sj.slow_eigenvalue > 0 and not sj.stable
