@@ -33,13 +33,24 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..exceptions import ArgumentError, SlidingError
+from .physical import (
+    DEFAULT_RANGES,
+    IMPLEMENTATION_COLUMNS,
+    PHYSICAL_COLUMNS,
+    PhysicalRanges,
+    bound_ratio,
+    draw_physical,
+    nominal_parameters,
+)
 
 __all__ = [
     "DESIGNS",
     "SWEEP_METRICS",
     "SweepConfig",
     "SweepResult",
+    "SAMPLERS",
     "sample_parameters",
+    "sample_plant",
     "make_controller",
     "simulate_design",
     "run_chunk",
@@ -61,6 +72,12 @@ SWEEP_METRICS = (
     "failed",
 )
 _PARAM_COLUMNS = ("index", "within_bounds", "bound_ratio", "alpha", "beta", "eta")
+_PLANT_COLUMNS = (*PHYSICAL_COLUMNS, *IMPLEMENTATION_COLUMNS)
+#: How the true plants are drawn: ``"physical"`` (masses, lengths, centres of mass,
+#: payload; :mod:`sliding.study.physical`) or ``"scale"`` (``alpha_i = s_i alpha_nom,i``,
+#: the earlier sampler, which also produces ``alpha beta < eta^2``: no rigid arm).
+SAMPLERS = ("physical", "scale")
+_MAX_REDRAWS = 100_000
 
 
 @dataclass(frozen=True)
@@ -103,6 +120,8 @@ class SweepConfig:
     t_final: float = 5.0
     pd_toolbox_Kp: tuple = None
     pd_toolbox_Kd: tuple = None
+    sampler: str = "physical"
+    ranges: object = None
 
     def __post_init__(self):
         designs = tuple(self.designs)
@@ -113,6 +132,12 @@ class SweepConfig:
                 f"{DESIGNS}"
             )
         object.__setattr__(self, "designs", designs)
+        if self.sampler not in SAMPLERS:
+            raise ArgumentError(f"sampler must be one of {SAMPLERS}, got {self.sampler!r}")
+        if self.ranges is None:
+            object.__setattr__(self, "ranges", DEFAULT_RANGES)
+        elif not isinstance(self.ranges, PhysicalRanges):
+            raise ArgumentError(f"ranges must be a PhysicalRanges, got {self.ranges!r}")
         if any(d.startswith("pd_toolbox") for d in designs) and (
             self.pd_toolbox_Kp is None or self.pd_toolbox_Kd is None
         ):
@@ -131,7 +156,7 @@ class SweepConfig:
 
     def columns(self):
         """Names of the columns of the result table."""
-        cols = list(_PARAM_COLUMNS)
+        cols = list(_PARAM_COLUMNS) + list(_PLANT_COLUMNS)
         for d in self.designs:
             cols += [f"{d}.{m}" for m in SWEEP_METRICS]
         return tuple(cols)
@@ -177,13 +202,57 @@ class SweepResult:
 # --------------------------------------------------------------------------- sampling
 
 
-def sample_parameters(config, index):
-    """``(alpha_true, within_bounds, bound_ratio)`` of sample ``index`` (deterministic)."""
+def sample_plant(config, index):
+    """The true plant of sample ``index`` (deterministic in ``(config.seed, index)``).
+
+    Returns
+    -------
+    values : dict of str to float
+        The physical and implementation columns (:mod:`sliding.study.physical`); with the
+        ``"scale"`` sampler the paper's physical set and implementation values.
+    alpha : numpy.ndarray
+        ``(alpha, beta, eta)``.
+    within : bool
+        ``alpha_i < bar alpha_i`` for every ``i`` (even samples are drawn within the
+        bounds, odd samples beyond them, by redrawing).
+    ratio : float
+        ``max_i alpha_i / bar alpha_i``.
+    """
     rng = np.random.default_rng(np.random.SeedSequence(config.seed, spawn_key=(int(index),)))
+    bound = np.asarray(config.alpha_bound, dtype=float)
+    within = index % 2 == 0
+    if config.sampler == "scale":
+        alpha, within, ratio = _scaled_parameters(config, rng, within)
+        values = _paper_values(config)
+        return values, alpha, within, ratio
+    for _ in range(_MAX_REDRAWS):
+        smp = draw_physical(rng, config.ranges)
+        alpha = np.asarray(smp.alpha, dtype=float)
+        ok = bool(np.all(alpha < bound))
+        if ok == within:
+            return dict(smp.values), alpha, bool(within), bound_ratio(alpha, bound)
+    raise ArgumentError(
+        f"the physical ranges give no plant {'within' if within else 'beyond'} the bounds "
+        f"{tuple(bound)} in {_MAX_REDRAWS} draws"
+    )
+
+
+def _paper_values(config):
+    from ..models import PAPER_PHYSICAL
+
+    P = PAPER_PHYSICAL
+    r = config.ranges
+    v = {"l1": P["l1"], "l2": P["l2"], "m1": P["m1"], "m2": P["m2"], "lc1": P["l1"],
+         "lc2": P["l2"], "k2": 0.0, "payload": 0.0}  # fmt: skip
+    for name in IMPLEMENTATION_COLUMNS:
+        v[name] = float(getattr(r, name)[0])
+    return v
+
+
+def _scaled_parameters(config, rng, within):
     nom = np.asarray(config.alpha_nominal, dtype=float)
     bound = np.asarray(config.alpha_bound, dtype=float)
     limit = bound / nom
-    within = index % 2 == 0
     if within:
         s = rng.uniform(config.scale_low, np.minimum(limit, config.scale_high))
     else:
@@ -195,6 +264,15 @@ def sample_parameters(config, index):
                 break
     alpha = s * nom
     return alpha, bool(within), float(np.max(alpha / bound))
+
+
+def sample_parameters(config, index):
+    """``(alpha_true, within_bounds, bound_ratio)`` of sample ``index`` (deterministic).
+
+    The grouped parameters of :func:`sample_plant` (which also gives the physical values).
+    """
+    _, alpha, within, ratio = sample_plant(config, index)
+    return alpha, within, ratio
 
 
 # --------------------------------------------------------------------------- designs
@@ -249,14 +327,51 @@ def _setup():
     return st
 
 
-def make_controller(name, config, alpha_true, *, robot=None, reference=None):
+def _plant_setup(values):
+    """The robot with the lengths of ``values`` and its memoizing reference (cached)."""
+    from .. import paper
+
+    key = ("robot", float(values["l1"]), float(values["l2"]))
+    st = _WORKER.get(key)
+    if st is None:
+        robot = paper.robot(l1=float(values["l1"]), l2=float(values["l2"]))
+        st = (robot, _MemoReference(paper.reference(robot)))
+        if len(_WORKER) > 64:  # one robot per sample: keep the cache small
+            for k in [k for k in _WORKER if k != "setup"]:
+                del _WORKER[k]
+        _WORKER[key] = st
+    return st
+
+
+def make_controller(
+    name, config, alpha_true, *, robot=None, reference=None, alpha_hat=None, plant=None
+):
     """The controller of design ``name`` and the keywords of its simulation.
+
+    Parameters
+    ----------
+    name : str
+        One of :data:`DESIGNS`.
+    config : SweepConfig
+    alpha_true : sequence of float
+        The plant's parameters (used only by the exact-loop PD, which needs the plant's
+        model to solve its algebraic loop).
+    robot, reference : optional
+        The robot (its kinematics are known to every design) and the reference; default
+        the paper's.
+    alpha_hat : sequence of float, optional
+        The nominal model the model-based designs use (default ``config.alpha_nominal``).
+    plant : dict, optional
+        The implementation columns of the sample (``sample_time``, ``epsilon``,
+        ``sensor_tau``); default the paper's 1 kHz, ``epsilon = 0.05``, no lag.
 
     Returns
     -------
     controller, dict
         The second item holds the :func:`sliding.plant.simulate` keywords of the design's
-        realization (``sample_time``, ``lam0_measured``).
+        realization (``sample_time``, ``lam0_measured``, ``sensor_tau``).  Every sampled
+        design starts with the same force reading, ``lambda_d(0)`` (the force it is asked
+        to hold), so that no design gets a first-sample torque kick the others do not.
     """
     from .. import paper
     from ..controller import SlidingModeController
@@ -265,20 +380,28 @@ def make_controller(name, config, alpha_true, *, robot=None, reference=None):
 
     if robot is None or reference is None:
         robot, reference = _setup()
+    plant = {} if plant is None else plant
+    alpha_hat = config.alpha_nominal if alpha_hat is None else tuple(map(float, alpha_hat))
+    Ts = float(plant.get("sample_time", 1e-3))
+    eps = float(plant.get("epsilon", paper.EPSILON))
+    lag = float(plant.get("sensor_tau", 0.0))
     smc_kw = dict(
         Lambda1=paper.LAMBDA1,
         alpha_bound=config.alpha_bound,
-        epsilon=paper.EPSILON,
+        epsilon=eps,
         switching="sat",
         force_error="multiplier",
     )
     lam_d0 = np.asarray(reference(0.0).lam, dtype=float)
+    sampled = {"sample_time": Ts, "lam0_measured": lam_d0}
+    if lag > 0:
+        sampled["sensor_tau"] = lag
     if name == "smc":
         ctrl = SlidingModeController(robot, reference, Lambda2=paper.LAMBDA2, **smc_kw)
-        return ctrl, {"sample_time": 1e-3}
+        return ctrl, dict(sampled)
     if name == "smc_force_loop":
         smc = SlidingModeController(robot, reference, Lambda2=0.0, **smc_kw)
-        return ForceLoopSlidingController(smc, k_f=config.k_f), {"sample_time": 1e-3}
+        return ForceLoopSlidingController(smc, k_f=config.k_f), dict(sampled)
     if name not in DESIGNS:
         raise ArgumentError(f"unknown design {name!r}; choose from {DESIGNS}")
     toolbox = name.startswith("pd_toolbox")
@@ -292,26 +415,33 @@ def make_controller(name, config, alpha_true, *, robot=None, reference=None):
     )
     if name in ("pd", "pd_toolbox"):
         ctrl = PDController(
-            gains, robot, reference, derivatives="filter", alpha_hat=config.alpha_nominal,
+            gains, robot, reference, derivatives="filter", alpha_hat=alpha_hat,
             filter_tau=config.pd_filter_tau,
         )  # fmt: skip
-        return ctrl, {"sample_time": 1e-3, "lam0_measured": lam_d0}
+        return ctrl, dict(sampled)
     # "pd_exact", "pd_toolbox_exact"
     ctrl = PDController(
-        gains, robot, reference, derivatives="exact", alpha_hat=config.alpha_nominal,
+        gains, robot, reference, derivatives="exact", alpha_hat=alpha_hat,
         plant_alpha=alpha_true,
     )  # fmt: skip
     return ctrl, {"sample_time": None}
 
 
-def simulate_design(name, config, alpha_true, *, robot=None, reference=None, t_final=None):
-    """Simulate design ``name`` on the plant with the true parameters ``alpha_true``."""
+def simulate_design(
+    name, config, alpha_true, *, robot=None, reference=None, t_final=None, alpha_hat=None,
+    plant=None,
+):  # fmt: skip
+    """Simulate design ``name`` on the plant with the true parameters ``alpha_true``
+    (keywords as :func:`make_controller`)."""
     from .. import paper
     from ..plant import simulate
 
     if robot is None or reference is None:
         robot, reference = _setup()
-    ctrl, kw = make_controller(name, config, alpha_true, robot=robot, reference=reference)
+    ctrl, kw = make_controller(
+        name, config, alpha_true, robot=robot, reference=reference, alpha_hat=alpha_hat,
+        plant=plant,
+    )  # fmt: skip
     t_final = config.t_final if t_final is None else t_final
     return simulate(
         robot, ctrl, t_final=t_final, alpha=alpha_true, q0=paper.Q0, dq0=(0.0, 0.0), **kw
@@ -352,15 +482,26 @@ def run_chunk(config, indices):
     cols = config.columns()
     out = np.full((indices.size, len(cols)), np.nan)
     nm = len(SWEEP_METRICS)
+    n0 = len(_PARAM_COLUMNS) + len(_PLANT_COLUMNS)
     for row, i in enumerate(indices):
-        alpha, within, ratio = sample_parameters(config, i)
+        values, alpha, within, ratio = sample_plant(config, i)
         out[row, :6] = (i, float(within), ratio, *alpha)
+        out[row, 6:n0] = [values[c] for c in _PLANT_COLUMNS]
+        if config.sampler == "physical":
+            robot, reference = _plant_setup(values)
+            alpha_hat = nominal_parameters(values["l1"], values["l2"])
+        else:
+            robot, reference = _setup()
+            alpha_hat = None
         for j, name in enumerate(config.designs):
-            start = 6 + j * nm
+            start = n0 + j * nm
             try:
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore")
-                    res = simulate_design(name, config, alpha)
+                    res = simulate_design(
+                        name, config, alpha, robot=robot, reference=reference,
+                        alpha_hat=alpha_hat, plant=values,
+                    )  # fmt: skip
                 vals = scalar_metrics(res)
                 if not all(math.isfinite(v) for v in vals.values()):
                     raise SlidingError("non-finite result")

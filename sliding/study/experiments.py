@@ -209,7 +209,7 @@ def _stable_scale_range(pd, robot, q0, lam0, lo, hi):
     return grid, mre, rng
 
 
-def _boundary_layer_rate(robot, reference, t_final, n=501):
+def _boundary_layer_rate(robot, reference, t_final, n=501, epsilon=None):
     """``max_t [sum_i bar alpha_i (L^T Y1)_i^2 / epsilon + L^T L]`` along the reference.
 
     Inside the boundary layer the law gives ``L^T du/ds1 = -(sum_i bar alpha_i
@@ -224,7 +224,8 @@ def _boundary_layer_rate(robot, reference, t_final, n=501):
         p = reference(float(t))
         L = robot.L(p.q)
         ly = (L.T @ robot.reduced_regressor(p.q, p.dq, p.dq1, p.ddq1)).ravel()
-        best = max(best, float(np.sum(bar * ly**2)) / paper.EPSILON + float((L.T @ L)[0, 0]))
+        eps = paper.EPSILON if epsilon is None else epsilon
+        best = max(best, float(np.sum(bar * ly**2)) / eps + float((L.T @ L)[0, 0]))
     return best
 
 
@@ -244,6 +245,38 @@ def _alpha_critical(robot, S, alpha_nom, Ts=1e-3):
     a0 = float((L.T @ robot.inertia(q, [0.0, *alpha_nom[1:]]) @ L)[0, 0])
     a1 = float((L.T @ robot.inertia(q, [1.0, 0.0, 0.0]) @ L)[0, 0])
     return (Ts * S / 2.0 - a0) / a1
+
+
+def _sample_robots(sweep):
+    """``(robot, reference, alpha, values)`` of each sweep sample (physical columns)."""
+    from ._sweep import _plant_setup
+
+    cols = sweep.config.columns()
+    tab = sweep.table
+    names = ("l1", "l2", "sample_time", "epsilon")
+    for row in tab:
+        values = {c: float(row[cols.index(c)]) for c in names}
+        robot, ref = _plant_setup(values)
+        yield robot, ref, row[3:6], values
+
+
+def _sweep_boundary_layer_gains(sweep, t_final):
+    """``Ts S / A(alpha_true)`` per sweep plant, each with its own robot, epsilon and Ts."""
+    out = []
+    for robot, ref, alpha, v in _sample_robots(sweep):
+        S = _boundary_layer_rate(robot, ref, t_final, n=101, epsilon=v["epsilon"])
+        out.append(_boundary_layer_gains(robot, S, [alpha], Ts=v["sample_time"])[0])
+    return np.array(out)
+
+
+def _sweep_linear_stability(pd, q1, lam0, sweep):
+    """Unstable linear closed loops of ``pd``'s gains on the sweep's plants."""
+    unstable = 0
+    for robot, _, alpha, _ in _sample_robots(sweep):
+        q0 = robot.complete([q1])
+        w = pd.closed_loop_poles(linearize(robot, q0, lam0, form="reduced", alpha=alpha))
+        unstable += int(np.max(np.real(w)) >= 0)
+    return unstable
 
 
 def _chattering_blowups(sweep, name, nominal, gains):

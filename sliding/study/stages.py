@@ -31,10 +31,11 @@ from .experiments import (
     _complex_list,
     _disturbance_experiment,
     _force_channel,
-    _linear_sweep_stability,
     _random_error_stability,
     _realization_check,
     _stable_scale_range,
+    _sweep_boundary_layer_gains,
+    _sweep_linear_stability,
     _try_design,
 )
 
@@ -380,16 +381,15 @@ def sweep_stage(config, s, design, runs, progress, *, executor=None, client=None
         scheduler=scheduler,
         progress=progress.bar,
     )
-    alphas = sweep.table[:, 3:6]
     S_bl = _boundary_layer_rate(s.robot, s.reference, paper.T_FINAL)
     return SweepStage(
         sweep=sweep,
         boundary_layer_rate=S_bl,
-        boundary_layer_gains=_boundary_layer_gains(s.robot, S_bl, alphas),
+        boundary_layer_gains=_sweep_boundary_layer_gains(sweep, paper.T_FINAL),
         boundary_layer_nominal=float(_boundary_layer_gains(s.robot, S_bl, [s.alpha_nominal])[0]),
         alpha_critical=_alpha_critical(s.robot, S_bl, s.alpha_nominal),
         linear_unstable={
-            gain: _linear_sweep_stability(d, s.robot, s.q_design, s.lam0, alphas)
+            gain: _sweep_linear_stability(d, config.design_q1, s.lam0, sweep)
             for gain, d in design.designs.items()
         },
     )

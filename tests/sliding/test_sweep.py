@@ -9,6 +9,8 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from sliding import design_pd, paper
 from sliding.exceptions import ArgumentError, DivergenceError
@@ -20,6 +22,13 @@ from sliding.study._sweep import (
     sample_parameters,
     simulate_design,
     summarize,
+)
+from sliding.study.physical import (
+    IMPLEMENTATION_COLUMNS,
+    PHYSICAL_COLUMNS,
+    PhysicalRanges,
+    draw_physical,
+    grouped_parameters,
 )
 
 
@@ -59,6 +68,77 @@ def test_samples_are_deterministic_and_classified(config):
             assert np.any(alpha >= bound)
     other = sample_parameters(SweepConfig(**{**config.__dict__, "seed": 8}), 0)[0]
     assert not np.array_equal(other, draws[0][0])
+    scaled = SweepConfig(**{**config.__dict__, "sampler": "scale"})
+    for i in range(10):
+        alpha, within, _ = sample_parameters(scaled, i)
+        assert within == (i % 2 == 0) and np.all(alpha > 0)
+    with pytest.raises(ArgumentError, match="sampler"):
+        SweepConfig(**{**config.__dict__, "sampler": "guess"})
+
+
+@settings(max_examples=300, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), index=st.integers(0, 10_000))
+def test_physical_sampler_gives_rigid_arms(seed, index):
+    """alpha beta >= eta^2 for every physical sample (Cauchy-Schwarz, module notes of
+    sliding.study.physical): the inertia matrix of the model is positive definite at every
+    configuration, det D = alpha beta - eta^2 cos^2 q2 + ... >= alpha beta - eta^2."""
+    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(index,)))
+    a, b, e = draw_physical(rng).alpha
+    assert a * b >= e * e * (1 - 1e-14)
+    assert min(a, b, e) > 0
+
+
+def test_sweep_samples_are_rigid_arms_within_or_beyond_the_bounds(config):
+    bound = np.asarray(paper.ALPHA_BOUND)
+    for i in range(200):
+        alpha, within, ratio = sample_parameters(config, i)
+        assert alpha[0] * alpha[1] >= alpha[2] ** 2
+        assert bool(np.all(alpha < bound)) == within == (i % 2 == 0)
+    with pytest.raises(ArgumentError):
+        PhysicalRanges(l1=(1.0, 0.5))
+
+
+def test_grouped_parameters_against_a_rigid_body_lagrangian():
+    """Reference: an independent sympy Lagrangian of the rigid two-link arm (link masses at
+    their centres of mass, rotational inertias I1 = m1 lc1 (l1 - lc1) and I2 = m2 k2^2,
+    a point payload at the tip, gravity along -y), its D(q) = d^2 T / dq'^2 and
+    G(q) = dV/dq, against the paper's model (sliding.models.two_link_on_circle) evaluated
+    with the derived (alpha, beta, eta) at one physical sample, at several configurations."""
+    import sympy as sp
+
+    values = draw_physical(np.random.default_rng(12345)).values
+    v = values
+    q1, q2, w1, w2 = sp.symbols("q1 q2 w1 w2")
+    l1, l2, lc1, lc2 = (sp.Float(v[k]) for k in ("l1", "l2", "lc1", "lc2"))
+    m1, m2, mp, k2, g = sp.Float(v["m1"]), sp.Float(v["m2"]), sp.Float(v["payload"]), \
+        sp.Float(v["k2"]), sp.Float(9.81)  # fmt: skip
+    th1, th2 = q1, q1 + q2
+    c1 = sp.Matrix([lc1 * sp.cos(th1), lc1 * sp.sin(th1)])
+    elbow = sp.Matrix([l1 * sp.cos(th1), l1 * sp.sin(th1)])
+    c2 = elbow + sp.Matrix([lc2 * sp.cos(th2), lc2 * sp.sin(th2)])
+    tip = elbow + sp.Matrix([l2 * sp.cos(th2), l2 * sp.sin(th2)])
+    qs, ws = sp.Matrix([q1, q2]), sp.Matrix([w1, w2])
+
+    def vel(p):
+        return p.jacobian(qs) * ws
+
+    I1 = m1 * lc1 * (l1 - lc1)
+    I2 = m2 * k2**2
+    T = (m1 * vel(c1).dot(vel(c1)) + I1 * w1**2 + m2 * vel(c2).dot(vel(c2))
+         + I2 * (w1 + w2) ** 2 + mp * vel(tip).dot(vel(tip))) / 2  # fmt: skip
+    V = g * (m1 * c1[1] + m2 * c2[1] + mp * tip[1])
+    D = sp.hessian(T, (w1, w2))
+    G = sp.Matrix([V]).jacobian(qs).T
+    alpha = grouped_parameters(v["l1"], v["l2"], v["m1"], v["m2"], v["lc1"], v["lc2"],
+                               v["k2"], v["payload"])  # fmt: skip
+    robot = paper.robot(l1=v["l1"], l2=v["l2"])
+    for q in ((0.3, 1.2), (-1.0, 0.4), (2.0, -2.5)):
+        sub = {q1: q[0], q2: q[1]}
+        D_ref = np.array(D.subs(sub), dtype=float)
+        G_ref = np.array(G.subs(sub), dtype=float).ravel()
+        np.testing.assert_allclose(robot.inertia(q, alpha), D_ref, rtol=1e-12, atol=1e-14)
+        np.testing.assert_allclose(robot.gravity(q, alpha).ravel(), G_ref, rtol=1e-12,
+                                   atol=1e-13)  # fmt: skip
 
 
 def test_results_do_not_depend_on_chunking_or_executor(config):
@@ -88,7 +168,8 @@ def test_summary_and_progress(config):
         within = res.column("within_bounds") == 1
         assert s[d]["worst_tracking_error_rad_within_bounds"] == pytest.approx(np.max(col[within]))
         assert s[d]["failures"] == 0
-    assert len(config.columns()) == 6 + len(config.designs) * len(SWEEP_METRICS)
+    n_plant = 6 + len(PHYSICAL_COLUMNS) + len(IMPLEMENTATION_COLUMNS)
+    assert len(config.columns()) == n_plant + len(config.designs) * len(SWEEP_METRICS)
     empty = run_sweep(config, 0, executor="serial")
     assert empty.table.shape == (0, len(config.columns()))
     assert empty.summary[config.designs[0]]["worst_tracking_error_rad"] is None
@@ -135,7 +216,8 @@ def test_second_pd_gain_pair_is_routed_like_the_first(config):
     Kp2 = tuple(tuple(1.5 * v for v in row) for row in config.pd_Kp)
     other = SweepConfig(**{**same.__dict__, "pd_toolbox_Kp": Kp2})
     _, table2 = run_chunk(other, [1])
-    n_pd = 6 + len(SWEEP_METRICS)  # the parameter columns and those of "pd"
+    n_plant = 6 + len(PHYSICAL_COLUMNS) + len(IMPLEMENTATION_COLUMNS)
+    n_pd = n_plant + len(SWEEP_METRICS)  # the plant columns and those of "pd"
     np.testing.assert_array_equal(table2[0, :n_pd], table[0, :n_pd])
     i = cols.index("pd_toolbox_exact.control_energy")
     assert table2[0, i] != table[0, i]
