@@ -69,7 +69,7 @@ REALIZATIONS = MappingProxyType(
 #: The designs simulated on the paper's trajectory (time series saved).
 RUN_DESIGNS = ("smc", "smc_force_loop", "pd", "pd_exact", "pd_toolbox_exact")
 #: The designs of the Monte Carlo sweep.
-SWEEP_DESIGNS = ("smc", "smc_force_loop", "pd", "pd_toolbox", "pd_toolbox_exact")
+SWEEP_DESIGNS = ("smc", "smc_force_loop", "pd")
 
 #: The realizations of the realization check: key, description, controller, simulate
 #: keywords.

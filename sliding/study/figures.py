@@ -4,6 +4,12 @@ import numpy as np
 
 from .. import paper
 
+#: The unit of the multiplier lambda (psi = x^2 + y^2 - r^2 is in m^2, J^T lambda in N m);
+#: the normal contact force on the circle is 2 r lambda in N.
+LAMBDA_UNIT = "N/m"
+_ZERO_LABEL = "exactly 0 (drawn at the floor)"
+_FAILED_LABEL = "diverged / failed (drawn at the top)"
+
 __all__ = ["write_figures"]
 
 _COLORS = {
@@ -35,8 +41,9 @@ def _save(fig, path, files):
 
 
 def write_figures(
-    out, *, labels, results, dist_runs, scan_runs, sweep, grid, mre, t_step, bl_gains=None
-):
+    out, *, labels, results, dist_runs, scan_runs, sweep, grid, mre, t_step, bl_gains=None,
+    comparison=None,
+):  # fmt: skip
     """Write every figure of the study into ``out``; return their paths."""
     files = []
     for key, fig in paper.figures(results["smc"]).items():
@@ -62,7 +69,7 @@ def write_figures(
     ax.set_ylim(paper.LAMBDA_D - 2.5, paper.LAMBDA_D + 2.5)
     ax.set_title("Contact force (multiplier lambda) on the paper's trajectory")
     ax.set_xlabel("t (s)")
-    ax.set_ylabel("lambda")
+    ax.set_ylabel(f"lambda ({LAMBDA_UNIT})")
     ax.legend(fontsize=8)
     _save(fig, out / "compare_force.png", files)
 
@@ -85,8 +92,14 @@ def write_figures(
     for ax in axes:
         ax.axvline(t_step, color="k", lw=0.6, ls=":")
     axes[0].set_title("Step input disturbance (1, 1) N m at rest on the final set point")
-    axes[0].set_ylabel("lambda - lambda_d")
+    axes[0].set_ylabel(f"lambda - lambda_d ({LAMBDA_UNIT})")
     axes[1].set_ylabel("q1 - q1_d (rad)")
+    long_runs = [n for n, r in dist_runs.items() if r.t[-1] > 2 * t_step + 1.0]
+    if long_runs:
+        for ax in axes:
+            ax.set_xscale("symlog", linthresh=1.0)
+        axes[1].set_xlabel("t (s; linear to 1 s, logarithmic after: the SMC runs 5 slow "
+                           "time constants)")  # fmt: skip
     axes[1].set_xlabel("t (s)")
     axes[0].legend(fontsize=7)
     _save(fig, out / "disturbance.png", files)
@@ -99,7 +112,7 @@ def write_figures(
     ax.axvline(t_step, color="k", lw=0.6, ls=":")
     ax.set_title("PD force response: the cost of measuring lambda' (stable filters only)")
     ax.set_xlabel("t (s)")
-    ax.set_ylabel("lambda - lambda_d")
+    ax.set_ylabel(f"lambda - lambda_d ({LAMBDA_UNIT})")
     ax.legend(fontsize=7)
     _save(fig, out / "pd_filter_scan.png", files)
 
@@ -122,23 +135,37 @@ def write_figures(
         ratio = tab[:, cols.index("bound_ratio")]
         for metric, fname, ylabel in (
             ("max_tracking_error_rad", "robustness_tracking.png", "max |q - q_d| (rad)"),
-            ("final_force_error", "robustness_force.png", "|lambda(T) - lambda_d|"),
-        ):
+            ("final_force_error", "robustness_force.png",
+             f"|lambda(T) - lambda_d| ({LAMBDA_UNIT})"),
+        ):  # fmt: skip
             fig, (ax,) = _figure()
-            for name in sweep.config.designs:
-                y = tab[:, cols.index(f"{name}.{metric}")]
-                ax.scatter(ratio, np.maximum(y, 1e-9), s=10, color=_COLORS[name],
-                           label=labels[name], alpha=0.8)  # fmt: skip
+            ys = [tab[:, cols.index(f"{n}.{metric}")] for n in sweep.config.designs]
+            pos = np.concatenate([y[np.isfinite(y) & (y > 0)] for y in ys] + [[1e-6]])
+            floor, top = 0.3 * float(np.min(pos)), 3.0 * float(np.max(pos))
+            marked = {"zero": False, "failed": False}
+            for name, y in zip(sweep.config.designs, ys, strict=True):
                 failed = tab[:, cols.index(f"{name}.failed")] == 1
+                ok = np.isfinite(y) & (y > 0) & ~failed
+                zero = np.isfinite(y) & (y == 0) & ~failed
+                ax.scatter(ratio[ok], y[ok], s=10, color=_COLORS.get(name, "k"),
+                           label=labels.get(name, name), alpha=0.8)  # fmt: skip
+                if np.any(zero):
+                    ax.scatter(ratio[zero], np.full(zero.sum(), floor), marker="v", s=14,
+                               color=_COLORS.get(name, "k"), alpha=0.8,
+                               label=None if marked["zero"] else _ZERO_LABEL)  # fmt: skip
+                    marked["zero"] = True
                 if np.any(failed):
-                    ax.scatter(ratio[failed], np.full(failed.sum(), 1.0), marker="x",
-                               color=_COLORS[name])  # fmt: skip
+                    ax.scatter(ratio[failed], np.full(failed.sum(), top), marker="x", s=24,
+                               color=_COLORS.get(name, "k"),
+                               label=None if marked["failed"] else _FAILED_LABEL)  # fmt: skip
+                    marked["failed"] = True
             ax.axvline(1.0, color="k", lw=0.8, ls="--")
             ax.set_yscale("log")
+            ax.set_ylim(floor / 1.5, top * 1.5)
             ax.set_xlabel("bound ratio max_i alpha_i / bar alpha_i  (< 1: within the SMC bounds)")
             ax.set_ylabel(ylabel)
-            ax.set_title(f"Monte Carlo sweep ({tab.shape[0]} plants): {metric}")
-            ax.legend(fontsize=8)
+            ax.set_title(f"Monte Carlo sweep ({tab.shape[0]} physical plants): {metric}")
+            ax.legend(fontsize=7)
             _save(fig, out / fname, files)
         if bl_gains is not None:
             fig, (ax,) = _figure()
@@ -148,8 +175,65 @@ def write_figures(
             ax.axvline(2.0, color="k", lw=0.8, ls="--")
             ax.set_yscale("log")
             ax.set_xlabel("sampled boundary-layer gain Ts S / A(alpha_true)  (> 2: unstable)")
-            ax.set_ylabel("total variation of u (N m)")
+            ax.set_ylabel("total variation of u (N m; failed runs not drawn)")
             ax.set_title("Chattering against the 1 kHz boundary-layer gain")
             ax.legend(fontsize=8)
             _save(fig, out / "robustness_chattering.png", files)
+    if comparison is not None:
+        files += _comparison_figures(out, *comparison)
+    return files
+
+
+_MARKERS = {"smc": "o", "smc_force_loop": "s", "pd": "^", "pd_integral": "v", "lqr": "D",
+            "computed_torque_force_pi": "P"}  # fmt: skip
+_CMP_COLORS = {"pd_integral": "tab:cyan", "lqr": "tab:olive",
+               "computed_torque_force_pi": "tab:gray"}  # fmt: skip
+
+
+def _comparison_figures(out, records, results):
+    """Time series of every design per tier, and the Pareto view."""
+    files = []
+    for tier, runs in results.items():
+        fig, axes = _figure(3, 2.6)
+        for name, r in runs.items():
+            c = _COLORS.get(name, _CMP_COLORS.get(name, "k"))
+            lab = records[tier][name]["label"]
+            axes[0].semilogy(r.t, np.maximum(np.max(np.abs(r.q - r.q_d), axis=1), 1e-12),
+                             color=c, lw=0.9, label=lab)  # fmt: skip
+            axes[1].plot(r.t, r.lam[:, 0], color=c, lw=0.9)
+            axes[2].plot(r.t, r.u[:, 0], color=c, lw=0.8)
+        axes[0].set_ylabel("max_i |q_i - q_d,i| (rad)")
+        axes[0].set_ylim(1e-9, 1.0)
+        axes[1].axhline(paper.LAMBDA_D, color="k", ls="--", lw=0.8)
+        axes[1].set_ylabel(f"lambda ({LAMBDA_UNIT})")
+        axes[1].set_ylim(paper.LAMBDA_D - 2.5, paper.LAMBDA_D + 2.5)
+        axes[2].set_ylabel("u1 (N m)")
+        axes[2].set_xlabel("t (s)")
+        axes[0].set_title(f"Protocol comparison, tier {tier}: every design (1 kHz, same "
+                          "sensors and first force reading)")  # fmt: skip
+        axes[0].legend(fontsize=6)
+        _save(fig, out / f"comparison_{tier}.png", files)
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(10.0, 3.4), layout="constrained")
+    axes = [fig.add_subplot(1, 3, i + 1) for i in range(3)]
+    for ax, key, xl in zip(axes, ("max_torque", "chattering", "peak_force"),
+                           ("peak torque (N m)", "chattering TV(u)/T (N m/s)",
+                            f"peak force lambda ({LAMBDA_UNIT})"), strict=True):  # fmt: skip
+        for tier, fill in (("bounds_only", "none"), ("nominal_model", None)):
+            for name, rec in records.get(tier, {}).items():
+                if not rec.get("available") or rec.get("failed"):
+                    continue
+                c = _COLORS.get(name, _CMP_COLORS.get(name, "k"))
+                ax.scatter(rec[key], max(rec["max_tracking_error_rad"], 1e-12),
+                           marker=_MARKERS.get(name, "o"), s=40,
+                           facecolors=fill if fill else c, edgecolors=c,
+                           label=f"{name} ({tier})")  # fmt: skip
+        ax.set_yscale("log")
+        ax.set_xlabel(xl)
+        ax.grid(True, alpha=0.3)
+    axes[0].set_ylabel("max tracking error (rad)")
+    axes[0].set_title("Pareto view (hollow: bounds only; filled: nominal model)", fontsize=8)
+    axes[2].legend(fontsize=5)
+    _save(fig, out / "comparison_pareto.png", files)
     return files

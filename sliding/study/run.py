@@ -213,14 +213,23 @@ def run_study(
         config, s, design, runs, prog, executor=executor, client=client, scheduler=scheduler
     )
 
+    prog.stage("the protocol comparison: every design in both information tiers")
+    cmp = stages.comparison_stage(config, s, prog)
+
     prog.stage("writing metrics, time series, figures and the report")
     m = study_metrics(config, s, lin, design, runs, dist, sweep)
+    m["comparison"] = cmp.records
     results = runs.results
     files = []
     for name in (*config.run_designs, "pd_toolbox"):
         if name in results:
             p = out / f"{name}_timeseries.npz"
             save_timeseries(p, results[name], name, config.labels)
+            files.append(p)
+    for tier, by_design in cmp.results.items():
+        for name, res in by_design.items():
+            p = out / f"comparison_{tier}_{name}_timeseries.npz"
+            save_timeseries(p, res, name, {name: cmp.records[tier][name]["label"]})
             files.append(p)
     p = out / "robustness_samples.npz"
     np.savez_compressed(p, table=sweep.sweep.table, columns=np.array(sweep.sweep.config.columns()))
@@ -236,6 +245,7 @@ def run_study(
         mre=design.max_real_pole,
         t_step=dist.t_step,
         bl_gains=sweep.boundary_layer_gains,
+        comparison=(cmp.records, cmp.results),
     )
     files += figs
     wall = time.perf_counter() - t_start

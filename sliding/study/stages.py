@@ -52,6 +52,8 @@ __all__ = [
     "trajectory_stage",
     "disturbance_stage",
     "sweep_stage",
+    "ComparisonStage",
+    "comparison_stage",
 ]
 
 #: The two derivative gains of the PD design, by their name in the metrics.
@@ -209,6 +211,44 @@ class SweepStage:
     boundary_layer_nominal: float
     alpha_critical: float
     linear_unstable: dict
+
+
+@dataclass(frozen=True, eq=False)
+class ComparisonStage:
+    """The protocol comparison (:mod:`sliding.study.comparison`).
+
+    Attributes
+    ----------
+    records : dict
+        ``records[tier][design]`` (the ``comparison`` section of the metrics) and
+        ``records["protocol"]``.
+    results : dict
+        ``results[tier][design]``: the runs on the paper's trajectory.
+    """
+
+    records: dict
+    results: dict
+
+
+def comparison_stage(config, s, progress):
+    """Every registered design in both information tiers under the protocol."""
+    from .comparison import ComparisonContext, run_comparison
+
+    ctx = ComparisonContext(
+        robot=s.robot,
+        reference=s.reference,
+        alpha_nominal=tuple(map(float, s.alpha_nominal)),
+        alpha_bound=tuple(map(float, paper.ALPHA_BOUND)),
+        q_design=s.q_design,
+        lam0=s.lam0,
+        sample_time=config.sample_time,
+        pd_filter_tau=config.pd_filter_tau,
+        k_f=config.force_loop_gain,
+        motion_poles=tuple(config.motion_poles),
+        force_poles=tuple(config.force_poles),
+    )
+    records, results = run_comparison(ctx, progress=progress.stage)
+    return ComparisonStage(records=records, results=results)
 
 
 def setup(config):

@@ -1,0 +1,502 @@
+"""The comparison protocol of the study, enforced in code: equal information, equal
+implementation, matched bandwidth, one registry of designs.
+
+The protocol (:data:`PROTOCOL`, written into ``metrics.json`` and the report)
+-----------------------------------------------------------------------------
+1. **Information tiers** (:data:`sliding.protocol.INFORMATION_TIERS`).  ``bounds_only``:
+   every design knows only the box ``0 < alpha_i <= bar alpha_i``
+   (:data:`sliding.paper.ALPHA_BOUND`); a model-based design uses its centre
+   ``bar alpha / 2`` (:func:`sliding.protocol.tier_alpha`), the paper's SMC its own
+   ``hat alpha = 0`` with the bounds ``bar alpha`` (the same information).
+   ``nominal_model``: every design gets ``alpha_nom``, the SMC as ``alpha_nominal``.
+2. **Same implementation**: the same plant, 1 kHz zero-order hold, sensors (``q``,
+   ``q'``, the last sampled ``lambda``), first force reading ``lambda_d(0)`` and torque
+   limits (none, for every design, until the plant has saturation) for all designs.
+3. **Matched bandwidth, one tuning rule for the sampling rate**: every design's fastest
+   closed-loop pole of its linearization at the final set point satisfies
+   ``Ts |p| <= r`` with ``r`` the PD's own ``Ts max |p|`` (0.06 at 1 kHz, its poles
+   ``-30, -60, -50``); the SMC's only free implementation parameter, the boundary layer
+   ``epsilon``, is chosen per tier so that its fastest pole inside the layer meets the
+   rule (the paper's ``epsilon = 0.05`` gives ``Ts |p| = 1.64``).  The dominant poles of every
+   design are reported.
+4. **A Pareto view** besides the numbers: accuracy against peak torque, chattering
+   (total variation of ``u`` per second) and peak force.
+
+Adding a design is one entry of :data:`REGISTRY`: a label, a builder ``(context, tier) ->
+(controller, simulate keywords)`` and a function giving its linear closed-loop poles; a
+builder raises :class:`NotAvailable` with the reason when a design cannot run in a tier
+or in this build.
+"""
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import paper
+from ..exceptions import SlidingError
+
+__all__ = [
+    "PROTOCOL",
+    "COMPARISON_DESIGNS",
+    "TIERS",
+    "NotAvailable",
+    "DesignEntry",
+    "REGISTRY",
+    "ComparisonContext",
+    "comparison_metrics",
+    "run_comparison",
+    "manifold_poles",
+    "epsilon_for_rate",
+]
+
+#: The designs of the comparison, in the order of the tables.
+COMPARISON_DESIGNS = (
+    "smc",
+    "smc_force_loop",
+    "pd",
+    "pd_integral",
+    "lqr",
+    "computed_torque_force_pi",
+)
+TIERS = ("bounds_only", "nominal_model")
+
+PROTOCOL = (
+    "Information: two tiers. bounds_only - every design knows only the box "
+    "0 < alpha_i <= bar alpha_i (bar alpha = (1, 0.5, 0.5)); model-based designs "
+    "(PD feedforward and design model, PD with integral force, computed torque) use its "
+    "centre bar alpha / 2, the paper's SMC its own hat alpha = 0 with the bounds bar "
+    "alpha. nominal_model - every design gets the nominal alpha_nom = (0.8, 0.32, 0.4), "
+    "the SMC as alpha_nominal (hat alpha = alpha_nom, bounds unchanged). "
+    "Implementation: the same plant (true alpha = alpha_nom on the paper's trajectory), "
+    "the same 1 kHz zero-order hold, the same sensors (q, q' and the last sampled "
+    "multiplier lambda in N/m), the same first force reading lambda_d(0) = 10 N/m, the same "
+    "torque limits (none for every design: this build has no actuator saturation). "
+    "Bandwidth: every design is tuned for the sampling rate by one rule, Ts |p_fast| <= r "
+    "with p_fast the fastest pole of its closed loop linearized at the final set point "
+    "and r the PD's own Ts max|p| (poles -30, -60, -50: r = 0.06); the SMC's boundary "
+    "layer epsilon is chosen to meet it (the paper's epsilon = 0.05 gives 1.64), every "
+    "design's dominant poles are reported. A Pareto view (max tracking error against peak "
+    "torque, chattering and peak force) accompanies the table. Chattering is the total "
+    "variation of the torques, sum_i sum_k |u_i(t_k+1) - u_i(t_k)|, divided by the run "
+    "length (N m/s). A design that cannot run in a tier says why instead of numbers."
+)
+
+
+class NotAvailable(Exception):
+    """A design that cannot run in a tier (or in this build); the message says why."""
+
+
+@dataclass(frozen=True)
+class DesignEntry:
+    """One design of the comparison.
+
+    Attributes
+    ----------
+    label : str
+    build : callable
+        ``build(context, tier) -> (controller, simulate_kwargs, info)``; raises
+        :class:`NotAvailable`.
+    poles : callable
+        ``poles(context, tier, controller) -> ndarray`` of the linear closed loop at the
+        final set point (without the plant's Baumgarte modes).
+    """
+
+    label: str
+    build: object
+    poles: object
+
+
+@dataclass(frozen=True, eq=False)
+class ComparisonContext:
+    """What every design of the comparison is given (one object: equal for all).
+
+    Attributes
+    ----------
+    robot, reference : the paper's robot and trajectory
+    alpha_nominal, alpha_bound : tuple of float
+    q_design : ndarray
+        The final set point (``q1 = 15 deg`` on the circle).
+    lam0 : float
+        ``lambda_d`` (N/m).
+    sample_time : float
+    pd_filter_tau, k_f : float
+    motion_poles, force_poles : tuple
+    integral_pole : float
+        The integral pole of the PD with integral force action (1/s).
+    rate_rule : float or None
+        ``r`` of the protocol (set by :func:`run_comparison` from the PD).
+    cache : dict
+        Designs computed once (PD gains per tier, the SMC's epsilon per design).
+    """
+
+    robot: object
+    reference: object
+    alpha_nominal: tuple
+    alpha_bound: tuple
+    q_design: np.ndarray
+    lam0: float
+    sample_time: float = 1e-3
+    pd_filter_tau: float = 0.04
+    k_f: float = 50.0
+    motion_poles: tuple = (-30.0, -60.0)
+    force_poles: tuple = (-50.0,)
+    integral_pole: float = -10.0
+    t_final: float = paper.T_FINAL
+    cache: dict = field(default_factory=dict)
+
+    def alpha_hat(self, tier):
+        """The model a model-based design may use in ``tier``."""
+        from ..protocol import tier_alpha
+
+        return tuple(
+            float(v)
+            for v in tier_alpha(
+                tier, alpha_bound=self.alpha_bound, alpha_nominal=self.alpha_nominal
+            )
+        )
+
+    def sampled(self):
+        """The simulate keywords every sampled design gets."""
+        lam_d0 = np.asarray(self.reference(0.0).lam, dtype=float)
+        return {"sample_time": self.sample_time, "lam0_measured": lam_d0}
+
+    @property
+    def rate_rule(self):
+        """``r = Ts max|p|`` of the PD's placed poles (the protocol's rule)."""
+        p = np.abs(np.concatenate((self.motion_poles, self.force_poles)))
+        return float(self.sample_time * np.max(p))
+
+
+# --------------------------------------------------------------------------- SMC poles
+
+
+def manifold_poles(robot, A, n):
+    """Eigenvalues of a closed-loop Jacobian ``A`` without the constraint (Baumgarte) modes.
+
+    A mode whose eigenvector moves the configuration off the manifold (``J v_q != 0``) is
+    a mode of the simulator's constraint stabilisation, not of the controller.
+    """
+    w, V = np.linalg.eig(A)
+    J = robot.jacobian(robot.operating_point)
+    keep = []
+    for k in range(w.size):
+        vq = V[:n, k]
+        scale = np.linalg.norm(J) * max(np.linalg.norm(vq), 1e-300)
+        keep.append(np.linalg.norm(J @ vq) <= 1e-6 * scale or np.linalg.norm(vq) == 0)
+    w = w[np.array(keep, dtype=bool)]
+    return w[np.argsort(np.abs(w))]
+
+
+def _smc_state(ctx, ctrl):
+    """The closed-loop state at the final set point (an equilibrium with the exact model)."""
+    from scipy.optimize import least_squares
+
+    from ..plant import ClosedLoop
+
+    loop = ClosedLoop(ctx.robot, ctrl, alpha=ctx.alpha_nominal)
+    y0 = loop.initial_state(ctx.q_design, np.zeros(ctx.robot.n))
+    sol = least_squares(lambda y: loop(4.0, y), y0, xtol=1e-14, ftol=1e-14, gtol=1e-14)
+    return sol.x
+
+
+def _smc_poles(ctx, ctrl):
+    y = _smc_state(ctx, ctrl)
+    A = paper.closed_loop_jacobian(ctx.robot, ctrl, 4.0, y, alpha=ctx.alpha_nominal)
+    w = manifold_poles(ctx.robot, A, ctx.robot.n)
+    return w[np.abs(w) > 1e-9 * np.max(np.abs(w))]  # the e_f integrator of Lambda2 = 0
+
+
+def epsilon_for_rate(make, ctx, target):
+    """The boundary layer ``epsilon`` whose fastest closed-loop pole has ``Ts |p| = target``.
+
+    ``make(epsilon)`` builds the controller; it is linearized at its equilibrium near the
+    final set point (inside the layer) on the nominal plant; the fastest pole falls
+    monotonically with ``epsilon`` over the range searched; a secant search on
+    ``log |p|`` against ``log epsilon``.  Returns ``(epsilon, Ts |p_fast|)``.
+    """
+
+    def rate(eps):
+        return ctx.sample_time * float(np.max(np.abs(_smc_poles(ctx, make(eps)))))
+
+    e0, e1 = paper.EPSILON, 10 * paper.EPSILON
+    r0, r1 = rate(e0), rate(e1)
+    if r0 <= target:
+        return e0, r0
+    for _ in range(8):
+        if abs(math.log(r1 / target)) < 2e-3:
+            break
+        slope = (math.log(r1) - math.log(r0)) / (math.log(e1) - math.log(e0))
+        e2 = math.exp(math.log(e1) + (math.log(target) - math.log(r1)) / slope)
+        e0, r0 = e1, r1
+        e1, r1 = e2, rate(e2)
+    return e1, r1
+
+
+# --------------------------------------------------------------------------- builders
+
+
+def _smc_kwargs(ctx, tier, eps):
+    kw = dict(
+        Lambda1=paper.LAMBDA1,
+        alpha_bound=ctx.alpha_bound,
+        epsilon=eps,
+        switching="sat",
+        force_error="multiplier",
+    )
+    if tier == "nominal_model":
+        kw["alpha_nominal"] = ctx.alpha_nominal
+    return kw
+
+
+def _smc_make(ctx, tier, lambda2, force_loop):
+    from ..controller import SlidingModeController
+    from ..force_loop import ForceLoopSlidingController
+
+    def make(eps):
+        smc = SlidingModeController(
+            ctx.robot, ctx.reference, Lambda2=lambda2, **_smc_kwargs(ctx, tier, eps)
+        )
+        return ForceLoopSlidingController(smc, k_f=ctx.k_f) if force_loop else smc
+
+    return make
+
+
+def _smc_builder(lambda2, force_loop):
+    def build(ctx, tier):
+        key = ("epsilon", lambda2, force_loop, tier)
+        if key not in ctx.cache:  # the rule, per tier (the linearization depends on it)
+            ctx.cache[key] = epsilon_for_rate(
+                _smc_make(ctx, tier, lambda2, force_loop), ctx, ctx.rate_rule
+            )
+        eps, rate = ctx.cache[key]
+        ctrl = _smc_make(ctx, tier, lambda2, force_loop)(eps)
+        info = {"epsilon": eps, "epsilon_paper": paper.EPSILON,
+                "alpha_hat": list(ctx.alpha_nominal) if tier == "nominal_model"
+                else [0.0] * len(ctx.alpha_bound),
+                "alpha_bound": list(ctx.alpha_bound)}  # fmt: skip
+        return ctrl, ctx.sampled(), info
+
+    return build
+
+
+def _smc_pole_fn(ctx, tier, ctrl):
+    return _smc_poles(ctx, ctrl)
+
+
+def _pd_design(ctx, tier):
+    from ..pd import design_pd
+
+    key = ("pd", tier)
+    if key not in ctx.cache:
+        ctx.cache[key] = design_pd(
+            ctx.robot, q0=ctx.q_design, force=ctx.lam0, motion_poles=ctx.motion_poles,
+            force_poles=ctx.force_poles, derivative="force_rate", alpha=ctx.alpha_hat(tier),
+        )  # fmt: skip
+    return ctx.cache[key]
+
+
+def _pd_build(ctx, tier):
+    from ..pd import PDController
+
+    d = _pd_design(ctx, tier)
+    ctrl = PDController(
+        d, ctx.robot, ctx.reference, derivatives="filter", alpha_hat=ctx.alpha_hat(tier),
+        filter_tau=ctx.pd_filter_tau,
+    )  # fmt: skip
+    return ctrl, ctx.sampled(), {"alpha_hat": list(ctx.alpha_hat(tier)),
+                                 "filter_tau_s": ctx.pd_filter_tau}  # fmt: skip
+
+
+def _pd_poles(ctx, tier, ctrl):
+    from ..linearization import linearize
+    from ..pd import filtered_loop_poles
+
+    sys_true = linearize(ctx.robot, ctx.q_design, ctx.lam0, form="reduced", alpha=ctx.alpha_nominal)
+    return filtered_loop_poles(_pd_design(ctx, tier), ctx.pd_filter_tau, system=sys_true)
+
+
+def _pdi_design(ctx, tier):
+    from .. import design_pd_integral
+
+    key = ("pd_integral", tier)
+    if key not in ctx.cache:
+        ctx.cache[key] = design_pd_integral(
+            ctx.robot, q0=ctx.q_design, force=ctx.lam0, motion_poles=ctx.motion_poles,
+            force_poles=ctx.force_poles, integral_poles=[ctx.integral_pole],
+            alpha=ctx.alpha_hat(tier),
+        )  # fmt: skip
+    return ctx.cache[key]
+
+
+def _pdi_build(ctx, tier):
+    from .. import PDIntegralController
+
+    d = _pdi_design(ctx, tier)
+    lam_d0 = ctx.sampled()["lam0_measured"]
+    ctrl = PDIntegralController(
+        d, ctx.robot, ctx.reference, alpha_hat=ctx.alpha_hat(tier),
+        filter_tau=ctx.pd_filter_tau, lam0_measured=lam_d0,
+    )  # fmt: skip
+    return ctrl, ctx.sampled(), {"alpha_hat": list(ctx.alpha_hat(tier)),
+                                 "integral_pole": ctx.integral_pole,
+                                 "filter_tau_s": ctx.pd_filter_tau}  # fmt: skip
+
+
+def _pdi_poles(ctx, tier, ctrl):
+    from ..linearization import linearize
+
+    sys_true = linearize(ctx.robot, ctx.q_design, ctx.lam0, form="reduced", alpha=ctx.alpha_nominal)
+    return _pdi_design(ctx, tier).closed_loop_poles(ctx.pd_filter_tau, system=sys_true)
+
+
+def _ct_build(ctx, tier):
+    from .. import ComputedTorqueForcePI
+
+    lam_d0 = ctx.sampled()["lam0_measured"]
+    ctrl = ComputedTorqueForcePI(
+        ctx.robot, ctx.reference, motion_poles=ctx.motion_poles,
+        force_pole=ctx.force_poles[0], alpha_hat=ctx.alpha_hat(tier), lam0_measured=lam_d0,
+    )  # fmt: skip
+    return ctrl, ctx.sampled(), {"alpha_hat": list(ctx.alpha_hat(tier)), "kp_f": ctrl.kp_f,
+                                 "ki_f": ctrl.ki_f}  # fmt: skip
+
+
+def _ct_poles(ctx, tier, ctrl):
+    """The designed error dynamics (exact with the exact model; the placed poles)."""
+    return np.concatenate((np.asarray(ctx.motion_poles, complex), [complex(ctx.force_poles[0])]))
+
+
+def _lqr_build(ctx, tier):
+    try:
+        from .. import lqr as _lqr_module  # noqa: F401  (the LQR issue's design)
+    except ImportError:
+        raise NotAvailable(
+            "not available in this build: the LQR/LQG design on the reduced descriptor "
+            "model (branch 'designs') has not been merged"
+        ) from None
+    raise NotAvailable("not available in this build: no LQR controller registered")
+
+
+def _none_poles(ctx, tier, ctrl):
+    return np.zeros(0, complex)
+
+
+REGISTRY = {
+    "smc": DesignEntry("SMC (paper's law, Lambda2 = 1)", _smc_builder(paper.LAMBDA2, False),
+                       _smc_pole_fn),
+    "smc_force_loop": DesignEntry("SMC + J^T force loop (Lambda2 = 0, k_f = 50)",
+                                  _smc_builder(0.0, True), _smc_pole_fn),
+    "pd": DesignEntry("descriptor PD (force-rate Kd, filtered)", _pd_build, _pd_poles),
+    "pd_integral": DesignEntry("descriptor PD + integral force", _pdi_build, _pdi_poles),
+    "lqr": DesignEntry("LQR on the reduced descriptor model", _lqr_build, _none_poles),
+    "computed_torque_force_pi": DesignEntry("computed torque + force PI (McClamroch-Wang)",
+                                            _ct_build, _ct_poles),
+}  # fmt: skip
+
+
+# --------------------------------------------------------------------------- runs
+
+
+def comparison_metrics(result):
+    """The comparison's metrics of one run.
+
+    ``max_tracking_error_rad`` (``max_t max_i |q_i - q_d,i|``), ``final_force_error``
+    (``|lambda(T) - lambda_d|``, N/m), ``max_force_error`` (N/m), ``peak_force``
+    (``max_t |lambda|``, N/m), ``max_torque`` (``max_t max_i |u_i|``, N m),
+    ``chattering`` (``sum_i TV(u_i) / T``, N m/s: total variation per second),
+    ``rms_tracking_error_rad``, ``control_energy`` (``int u^T u dt``, N^2 m^2 s).
+    """
+    t, u = result.t, result.u
+    T = float(t[-1] - t[0]) if t.size > 1 else float("nan")
+    ef = result.lam - result.lam_d
+    m = result.metrics
+    return {
+        "max_tracking_error_rad": float(np.max(np.abs(result.q - result.q_d))),
+        "rms_tracking_error_rad": float(np.sqrt(np.sum(m.rms_tracking_error**2))),
+        "final_force_error": float(np.max(np.abs(ef[-1]))),
+        "max_force_error": float(np.max(np.abs(ef))),
+        "peak_force": float(np.max(np.abs(result.lam))),
+        "max_torque": float(np.max(np.abs(u))),
+        "chattering": float(np.sum(np.abs(np.diff(u, axis=0))) / T),
+        "control_energy": float(m.control_energy),
+        "units": {
+            "tracking": "rad",
+            "force": "N/m (multiplier of psi = x^2 + y^2 - r^2)",
+            "torque": "N m",
+            "chattering": "N m/s",
+        },  # fmt: skip
+    }
+
+
+def _poles_record(w, Ts):
+    w = np.asarray(w, dtype=complex)
+    if w.size == 0:
+        return {"dominant_poles": [], "fastest_pole": None, "Ts_times_fastest": None}
+    w = w[np.argsort(np.abs(w))]
+    return {
+        "dominant_poles": [[float(v.real), float(v.imag)] for v in w[:3]],
+        "all_poles": [[float(v.real), float(v.imag)] for v in w],
+        "fastest_pole": [float(w[-1].real), float(w[-1].imag)],
+        "Ts_times_fastest": float(Ts * abs(w[-1])),
+    }
+
+
+def run_comparison(ctx, designs=COMPARISON_DESIGNS, tiers=TIERS, progress=None):
+    """Run every design of ``designs`` in every tier on the paper's trajectory.
+
+    Returns
+    -------
+    records : dict
+        ``records[tier][design]``: the metrics (:func:`comparison_metrics`), the design's
+        information and its poles, or ``{"available": False, "reason": ...}``; plus
+        ``records["protocol"]``.
+    results : dict
+        ``results[tier][design]``: the :class:`~sliding.results.SimulationResult`.
+    """
+    import warnings
+
+    from ..plant import simulate
+
+    records = {"protocol": PROTOCOL, "rate_rule": ctx.rate_rule}
+    paper_smc = _smc_make(ctx, "bounds_only", paper.LAMBDA2, False)(paper.EPSILON)
+    rec = _poles_record(_smc_poles(ctx, paper_smc), ctx.sample_time)
+    records["smc_paper_epsilon"] = {
+        "epsilon": paper.EPSILON,
+        "poles": rec.get("all_poles", []),
+        "Ts_times_fastest": rec["Ts_times_fastest"],
+    }
+    results = {}
+    for tier in tiers:
+        records[tier], results[tier] = {}, {}
+        for name in designs:
+            entry = REGISTRY[name]
+            rec = {"label": entry.label, "tier": tier}
+            try:
+                ctrl, kw, info = entry.build(ctx, tier)
+            except NotAvailable as exc:
+                records[tier][name] = {**rec, "available": False, "reason": str(exc)}
+                continue
+            rec.update({"available": True, **info})
+            try:
+                rec.update(_poles_record(entry.poles(ctx, tier, ctrl), ctx.sample_time))
+            except (SlidingError, ArithmeticError, np.linalg.LinAlgError) as exc:
+                rec["poles_error"] = f"{type(exc).__name__}: {exc}"
+            if progress is not None:
+                progress(f"comparison: {tier}, {entry.label}")
+            try:
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore")
+                    res = simulate(
+                        ctx.robot, ctrl, t_final=ctx.t_final, alpha=ctx.alpha_nominal,
+                        q0=paper.Q0, dq0=np.zeros(ctx.robot.n), **kw,
+                    )  # fmt: skip
+            except (SlidingError, ArithmeticError, np.linalg.LinAlgError) as exc:
+                rec.update({"failed": True, "failed_at_s": getattr(exc, "t", None),
+                            "error": f"{type(exc).__name__}: {exc}"})  # fmt: skip
+            else:
+                rec["failed"] = False
+                rec.update(comparison_metrics(res))
+                results[tier][name] = res
+            records[tier][name] = rec
+    return records, results
