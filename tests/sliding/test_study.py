@@ -42,7 +42,34 @@ REQUIRED = (
     "robustness.smc.worst_tracking_error_rad",
     "robustness.pd.worst_tracking_error_rad",
     "model",
+    "comparison.protocol",
 )
+#: Reference: issue 16's contract for the protocol comparison.
+COMPARISON_DESIGNS = ("smc", "smc_force_loop", "pd", "pd_integral", "lqr",
+                      "computed_torque_force_pi")  # fmt: skip
+COMPARISON_KEYS = ("max_tracking_error_rad", "final_force_error", "max_torque", "chattering")
+
+
+def test_comparison_section_has_every_design_in_both_tiers(metrics):
+    c = metrics["comparison"]
+    assert "bounds_only" in c["protocol"] and "nominal_model" in c["protocol"]
+    for tier in ("bounds_only", "nominal_model"):
+        for name in COMPARISON_DESIGNS:
+            rec = c[tier][name]
+            if rec["available"] and not rec.get("failed"):
+                for key in COMPARISON_KEYS:
+                    assert math.isfinite(rec[key])
+                # the protocol's rule: fastest pole within Ts |p| <= r (5 % slack)
+                assert rec["Ts_times_fastest"] <= 1.05 * c["rate_rule"]
+            else:
+                assert len(rec.get("reason", rec.get("error", ""))) > 10
+    # the nominal-model SMC (alpha_hat = alpha_nom) regulates the force: the paper's law
+    # with a model; the bounds-only one keeps the slow mode of erratum 9
+    assert c["nominal_model"]["smc"]["final_force_error"] < 1e-6
+    assert c["bounds_only"]["smc"]["final_force_error"] > 1e-3
+    # same first force reading for every design: no first-sample torque kick for the SMC
+    kick = c["nominal_model"]["smc"]["max_torque"] / c["nominal_model"]["pd"]["max_torque"]
+    assert kick < 1.01
 
 
 def _get(d, dotted):
