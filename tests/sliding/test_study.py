@@ -175,22 +175,9 @@ def test_both_pd_gains_are_measured_and_reported(study_dir, metrics):
     one_khz = {row["key"]: row for row in tb["realizations"]}["filter_1kHz"]["stable"]
     assert metrics["pd_toolbox"].get("failed", False) == (not one_khz)
     r = metrics["robustness"]
-    assert {"pd", "pd_toolbox", "pd_toolbox_exact"} <= set(r)
-    # sweep: the 1 kHz toolbox-default PD fails on a plant iff its sampled force-loop gain
-    # (at the design point, with that plant's inertia) is above one (margin: factor 2)
-    from sliding import design_pd, sampled_force_loop_gain
-
-    robot = paper.robot()
-    pd_tb = design_pd(robot, q0=np.radians(metrics["linearization"]["design_point"]["q_deg"]),
-                      force=paper.LAMBDA_D, motion_poles=[-30, -60], force_poles=[-50],
-                      derivative="toolbox")  # fmt: skip
-    sw = np.load(study_dir / "robustness_samples.npz")
-    cols = list(sw["columns"])
-    for row in sw["table"]:
-        alpha = row[cols.index("alpha") : cols.index("eta") + 1]
-        g = sampled_force_loop_gain(pd_tb, 0.04, alpha=alpha, robot=robot)
-        if not 0.5 < g < 2.0:
-            assert (row[cols.index("pd_toolbox.failed")] == 1) == (g > 1.0)
+    assert "pd" in r  # the toolbox-default PD is no longer in the sweep (cost); its 1 kHz
+    # failure is the realization check above, its linear loops on the sweep's plants:
+    assert isinstance(tb["linear_unstable_sweep_samples"], int)
     report = (study_dir / "report.md").read_text()
     assert "toolbox default" in report and "force-rate" in report
     assert "cancels the inertia" not in report and "1 % parameter error" not in report
@@ -273,7 +260,8 @@ def test_the_report_is_built_from_the_metrics_document(study_dir, metrics):
     assert text == (study_dir / "report.md").read_text(encoding="utf-8")
     headings = [line for line in text.splitlines() if line.startswith("## ")]
     assert len(headings) == len(SECTIONS) - 1  # the first section has the title (# ...)
-    assert headings[0].startswith("## Headline") and headings[-1] == "## Files"
+    assert headings[0].startswith("## The comparison protocol") and headings[-1] == "## Files"
+    assert headings[1].startswith("## The comparison under the protocol")  # protocol first
 
 
 def test_study_config_is_frozen_and_checked(tmp_path):
