@@ -121,10 +121,17 @@ def _disturbance_metrics(res, t_step):
     }
 
 
-def _disturbance_experiment(robot, config, q_set, designs, progress, study):
+def _disturbance_experiment(robot, config, q_set, designs, progress, study, slow_tau=None):
     """A step input disturbance at rest on the final set point, and the PD filter scan
-    (``study``: the :class:`~sliding.study.StudyConfig`)."""
-    t_step, t_final = study.disturbance_t
+    (``study``: the :class:`~sliding.study.StudyConfig`).
+
+    ``slow_tau`` maps a design to the time constant of its slowest closed-loop mode (s);
+    that design runs until ``study.disturbance_time_constants`` of them have passed after
+    the step (at least until ``study.disturbance_t[1]``), so that its "final" values are
+    values after the slow mode has settled (the SMC's 12 s mode of erratum 9), not
+    0.5 s into it."""
+    t_step, t_final_base = study.disturbance_t
+    slow_tau = dict(slow_tau or {})
     d_vec = np.asarray(study.disturbance, dtype=float)
 
     def d(t):
@@ -133,15 +140,28 @@ def _disturbance_experiment(robot, config, q_set, designs, progress, study):
     q1s = float(q_set[robot._i1][0])
     ref = Reference(robot, lambda t: ([q1s], [0.0], [0.0]), lam=paper.LAMBDA_D, guess=q_set)
     runs, out = {}, {"disturbance_Nm": d_vec.tolist(), "t_step_s": t_step,
-                     "t_final_s": t_final, "designs": {}, "filter_scan": []}  # fmt: skip
+                     "t_final_s": t_final_base, "designs": {}, "filter_scan": []}  # fmt: skip
+    n_tc = study.disturbance_time_constants
     for name in designs:
+        tau_slow = slow_tau.get(name)
+        t_final = t_final_base
+        if tau_slow is not None and math.isfinite(tau_slow):
+            t_final = max(t_final_base, t_step + n_tc * tau_slow)
+            t_final = math.ceil(t_final / study.sample_time - 1e-9) * study.sample_time
         res = _disturbance_run(name, robot, config, q_set, ref, d, t_final=t_final)
         runs[name] = res
-        out["designs"][name] = _disturbance_metrics(res, t_step)
+        entry = _disturbance_metrics(res, t_step)
+        entry["t_final_s"] = float(res.t[-1])
+        entry["slowest_time_constant_s"] = tau_slow
+        entry["time_constants_after_step"] = (
+            (float(res.t[-1]) - t_step) / tau_slow if tau_slow else None
+        )
+        out["designs"][name] = entry
     progress.stage("filter scan of the 1 kHz PD realization")
     scan_runs = {}
     for tau in study.filter_scan:
         entry = {"tau_s": tau, "sampled_loop_gain": None, "predicted_force_pole": None}
+        t_final = t_final_base
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
@@ -189,7 +209,7 @@ def _stable_scale_range(pd, robot, q0, lam0, lo, hi):
     return grid, mre, rng
 
 
-def _boundary_layer_rate(robot, reference, t_final, n=501):
+def _boundary_layer_rate(robot, reference, t_final, n=501, epsilon=None):
     """``max_t [sum_i bar alpha_i (L^T Y1)_i^2 / epsilon + L^T L]`` along the reference.
 
     Inside the boundary layer the law gives ``L^T du/ds1 = -(sum_i bar alpha_i
@@ -204,7 +224,8 @@ def _boundary_layer_rate(robot, reference, t_final, n=501):
         p = reference(float(t))
         L = robot.L(p.q)
         ly = (L.T @ robot.reduced_regressor(p.q, p.dq, p.dq1, p.ddq1)).ravel()
-        best = max(best, float(np.sum(bar * ly**2)) / paper.EPSILON + float((L.T @ L)[0, 0]))
+        eps = paper.EPSILON if epsilon is None else epsilon
+        best = max(best, float(np.sum(bar * ly**2)) / eps + float((L.T @ L)[0, 0]))
     return best
 
 
@@ -224,6 +245,38 @@ def _alpha_critical(robot, S, alpha_nom, Ts=1e-3):
     a0 = float((L.T @ robot.inertia(q, [0.0, *alpha_nom[1:]]) @ L)[0, 0])
     a1 = float((L.T @ robot.inertia(q, [1.0, 0.0, 0.0]) @ L)[0, 0])
     return (Ts * S / 2.0 - a0) / a1
+
+
+def _sample_robots(sweep):
+    """``(robot, reference, alpha, values)`` of each sweep sample (physical columns)."""
+    from ._sweep import _plant_setup
+
+    cols = sweep.config.columns()
+    tab = sweep.table
+    names = ("l1", "l2", "sample_time", "epsilon")
+    for row in tab:
+        values = {c: float(row[cols.index(c)]) for c in names}
+        robot, ref = _plant_setup(values)
+        yield robot, ref, row[3:6], values
+
+
+def _sweep_boundary_layer_gains(sweep, t_final):
+    """``Ts S / A(alpha_true)`` per sweep plant, each with its own robot, epsilon and Ts."""
+    out = []
+    for robot, ref, alpha, v in _sample_robots(sweep):
+        S = _boundary_layer_rate(robot, ref, t_final, n=101, epsilon=v["epsilon"])
+        out.append(_boundary_layer_gains(robot, S, [alpha], Ts=v["sample_time"])[0])
+    return np.array(out)
+
+
+def _sweep_linear_stability(pd, q1, lam0, sweep):
+    """Unstable linear closed loops of ``pd``'s gains on the sweep's plants."""
+    unstable = 0
+    for robot, _, alpha, _ in _sample_robots(sweep):
+        q0 = robot.complete([q1])
+        w = pd.closed_loop_poles(linearize(robot, q0, lam0, form="reduced", alpha=alpha))
+        unstable += int(np.max(np.real(w)) >= 0)
+    return unstable
 
 
 def _chattering_blowups(sweep, name, nominal, gains):

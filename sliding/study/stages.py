@@ -31,10 +31,11 @@ from .experiments import (
     _complex_list,
     _disturbance_experiment,
     _force_channel,
-    _linear_sweep_stability,
     _random_error_stability,
     _realization_check,
     _stable_scale_range,
+    _sweep_boundary_layer_gains,
+    _sweep_linear_stability,
     _try_design,
 )
 
@@ -51,6 +52,8 @@ __all__ = [
     "trajectory_stage",
     "disturbance_stage",
     "sweep_stage",
+    "ComparisonStage",
+    "comparison_stage",
 ]
 
 #: The two derivative gains of the PD design, by their name in the metrics.
@@ -210,6 +213,44 @@ class SweepStage:
     linear_unstable: dict
 
 
+@dataclass(frozen=True, eq=False)
+class ComparisonStage:
+    """The protocol comparison (:mod:`sliding.study.comparison`).
+
+    Attributes
+    ----------
+    records : dict
+        ``records[tier][design]`` (the ``comparison`` section of the metrics) and
+        ``records["protocol"]``.
+    results : dict
+        ``results[tier][design]``: the runs on the paper's trajectory.
+    """
+
+    records: dict
+    results: dict
+
+
+def comparison_stage(config, s, progress):
+    """Every registered design in both information tiers under the protocol."""
+    from .comparison import ComparisonContext, run_comparison
+
+    ctx = ComparisonContext(
+        robot=s.robot,
+        reference=s.reference,
+        alpha_nominal=tuple(map(float, s.alpha_nominal)),
+        alpha_bound=tuple(map(float, paper.ALPHA_BOUND)),
+        q_design=s.q_design,
+        lam0=s.lam0,
+        sample_time=config.sample_time,
+        pd_filter_tau=config.pd_filter_tau,
+        k_f=config.force_loop_gain,
+        motion_poles=tuple(config.motion_poles),
+        force_poles=tuple(config.force_poles),
+    )
+    records, results = run_comparison(ctx, progress=progress.stage)
+    return ComparisonStage(records=records, results=results)
+
+
 def setup(config):
     """The paper's robot and reference at the design point of ``config``."""
     robot = paper.robot()
@@ -343,8 +384,15 @@ def trajectory_stage(config, s, design, progress):
 
 def disturbance_stage(config, s, design, runs, progress):
     """The step input disturbance and the filter scan of the 1 kHz PD."""
+    slow_tau = {"smc": 1.0 / abs(runs.slow_modes["multiplier"].slow_eigenvalue)}
     dist_runs, scan_runs, dist = _disturbance_experiment(
-        s.robot, runs.sweep_config, s.q_design, config.disturbance_designs, progress, config
+        s.robot,
+        runs.sweep_config,
+        s.q_design,
+        config.disturbance_designs,
+        progress,
+        config,
+        slow_tau=slow_tau,
     )
     for entry in dist["filter_scan"]:
         tau = entry["tau_s"]
@@ -373,16 +421,15 @@ def sweep_stage(config, s, design, runs, progress, *, executor=None, client=None
         scheduler=scheduler,
         progress=progress.bar,
     )
-    alphas = sweep.table[:, 3:6]
     S_bl = _boundary_layer_rate(s.robot, s.reference, paper.T_FINAL)
     return SweepStage(
         sweep=sweep,
         boundary_layer_rate=S_bl,
-        boundary_layer_gains=_boundary_layer_gains(s.robot, S_bl, alphas),
+        boundary_layer_gains=_sweep_boundary_layer_gains(sweep, paper.T_FINAL),
         boundary_layer_nominal=float(_boundary_layer_gains(s.robot, S_bl, [s.alpha_nominal])[0]),
         alpha_critical=_alpha_critical(s.robot, S_bl, s.alpha_nominal),
         linear_unstable={
-            gain: _linear_sweep_stability(d, s.robot, s.q_design, s.lam0, alphas)
+            gain: _sweep_linear_stability(d, config.design_q1, s.lam0, sweep)
             for gain, d in design.designs.items()
         },
     )

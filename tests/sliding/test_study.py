@@ -42,7 +42,34 @@ REQUIRED = (
     "robustness.smc.worst_tracking_error_rad",
     "robustness.pd.worst_tracking_error_rad",
     "model",
+    "comparison.protocol",
 )
+#: Reference: issue 16's contract for the protocol comparison.
+COMPARISON_DESIGNS = ("smc", "smc_force_loop", "pd", "pd_integral", "lqr",
+                      "computed_torque_force_pi")  # fmt: skip
+COMPARISON_KEYS = ("max_tracking_error_rad", "final_force_error", "max_torque", "chattering")
+
+
+def test_comparison_section_has_every_design_in_both_tiers(metrics):
+    c = metrics["comparison"]
+    assert "bounds_only" in c["protocol"] and "nominal_model" in c["protocol"]
+    for tier in ("bounds_only", "nominal_model"):
+        for name in COMPARISON_DESIGNS:
+            rec = c[tier][name]
+            if rec["available"] and not rec.get("failed"):
+                for key in COMPARISON_KEYS:
+                    assert math.isfinite(rec[key])
+                # the protocol's rule: fastest pole within Ts |p| <= r (5 % slack)
+                assert rec["Ts_times_fastest"] <= 1.05 * c["rate_rule"]
+            else:
+                assert len(rec.get("reason", rec.get("error", ""))) > 10
+    # the nominal-model SMC (alpha_hat = alpha_nom) regulates the force: the paper's law
+    # with a model; the bounds-only one keeps the slow mode of erratum 9
+    assert c["nominal_model"]["smc"]["final_force_error"] < 1e-6
+    assert c["bounds_only"]["smc"]["final_force_error"] > 1e-3
+    # same first force reading for every design: no first-sample torque kick for the SMC
+    kick = c["nominal_model"]["smc"]["max_torque"] / c["nominal_model"]["pd"]["max_torque"]
+    assert kick < 1.01
 
 
 def _get(d, dotted):
@@ -148,22 +175,9 @@ def test_both_pd_gains_are_measured_and_reported(study_dir, metrics):
     one_khz = {row["key"]: row for row in tb["realizations"]}["filter_1kHz"]["stable"]
     assert metrics["pd_toolbox"].get("failed", False) == (not one_khz)
     r = metrics["robustness"]
-    assert {"pd", "pd_toolbox", "pd_toolbox_exact"} <= set(r)
-    # sweep: the 1 kHz toolbox-default PD fails on a plant iff its sampled force-loop gain
-    # (at the design point, with that plant's inertia) is above one (margin: factor 2)
-    from sliding import design_pd, sampled_force_loop_gain
-
-    robot = paper.robot()
-    pd_tb = design_pd(robot, q0=np.radians(metrics["linearization"]["design_point"]["q_deg"]),
-                      force=paper.LAMBDA_D, motion_poles=[-30, -60], force_poles=[-50],
-                      derivative="toolbox")  # fmt: skip
-    sw = np.load(study_dir / "robustness_samples.npz")
-    cols = list(sw["columns"])
-    for row in sw["table"]:
-        alpha = row[cols.index("alpha") : cols.index("eta") + 1]
-        g = sampled_force_loop_gain(pd_tb, 0.04, alpha=alpha, robot=robot)
-        if not 0.5 < g < 2.0:
-            assert (row[cols.index("pd_toolbox.failed")] == 1) == (g > 1.0)
+    assert "pd" in r  # the toolbox-default PD is no longer in the sweep (cost); its 1 kHz
+    # failure is the realization check above, its linear loops on the sweep's plants:
+    assert isinstance(tb["linear_unstable_sweep_samples"], int)
     report = (study_dir / "report.md").read_text()
     assert "toolbox default" in report and "force-rate" in report
     assert "cancels the inertia" not in report and "1 % parameter error" not in report
@@ -246,7 +260,8 @@ def test_the_report_is_built_from_the_metrics_document(study_dir, metrics):
     assert text == (study_dir / "report.md").read_text(encoding="utf-8")
     headings = [line for line in text.splitlines() if line.startswith("## ")]
     assert len(headings) == len(SECTIONS) - 1  # the first section has the title (# ...)
-    assert headings[0].startswith("## Headline") and headings[-1] == "## Files"
+    assert headings[0].startswith("## The comparison protocol") and headings[-1] == "## Files"
+    assert headings[1].startswith("## The comparison under the protocol")  # protocol first
 
 
 def test_study_config_is_frozen_and_checked(tmp_path):
