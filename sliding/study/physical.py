@@ -231,7 +231,7 @@ def draw_physical(rng, ranges=DEFAULT_RANGES):
     >>> s = draw_physical(np.random.default_rng(0))
     >>> a, b, e = s.alpha
     >>> bool(a * b >= e * e), sorted(s.values)[:3]
-    (True, ['coulomb_friction', 'contact_stiffness', 'epsilon'])
+    (True, ['contact_stiffness', 'coulomb_friction', 'epsilon'])
     """
     v = {}
     v["l1"] = _draw(rng, ranges.l1)
