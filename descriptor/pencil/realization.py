@@ -24,13 +24,12 @@ exact reduction of a perturbation of the data of norm at most the sum of the lar
 dropped singular values.
 """
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
-from scipy.linalg.blas import drot
-from scipy.linalg.lapack import dgeqrf, dormqr
+from scipy.linalg.blas import dgemm
+from scipy.linalg.lapack import dgeqrf
 
 from ..tolerance import svd, svd_values
 
@@ -127,6 +126,21 @@ class RankDecision:
         )
 
 
+def _scalar_multiple_of_identity(G):
+    """``g`` if ``G = g I`` exactly with ``g != 0``, else None."""
+    n = G.shape[0]
+    g = G[0, 0] if n else 0.0
+    if g != 0.0 and np.count_nonzero(G) == n and np.all(np.diagonal(G) == g):
+        return float(g)
+    return None
+
+
+def _singular_values(M):
+    """Singular values of ``M`` (exactly ``|g|`` for ``M = g I``, else an SVD)."""
+    g = _scalar_multiple_of_identity(M)
+    return np.full(M.shape[0], abs(g)) if g is not None else svd_values(M)
+
+
 def _decide(s, tol, stage, step, states_removed):
     """Rank of the singular values ``s`` at ``tol`` and its :class:`RankDecision`."""
     s = np.asarray(s, dtype=float)
@@ -136,72 +150,81 @@ def _decide(s, tol, stage, step, states_removed):
     return r, RankDecision(stage, step, float(tol), r, int(s.size), kept, dropped, states_removed)
 
 
-#: Orders above which the staircase uses Givens rotations (``O(n^3)``) instead of dense
-#: SVD / RQ steps (``O(n^4 / m)`` in BLAS-3 operations, faster for small orders).
-GIVENS_ABOVE = 60
+def _pivot_svd(M):
+    """Singular values and right singular vectors (full ``Vt``) of a pivot block ``M``.
+
+    A tall pivot is first reduced by a Householder QR, ``M = Q R``, and the SVD is taken of
+    the small ``R`` (same singular values and right vectors): ``O(N w^2)`` for an
+    ``N x w`` pivot.  Returns ``(qr, tau, k, Ur, s, Vt)`` with the LAPACK ``dgeqrf``
+    factors (``k = min(N, w)`` reflectors) and the left singular vectors ``Ur`` of ``R``.
+    """
+    qr, tau, _, _ = dgeqrf(M)
+    k = min(M.shape)
+    Ur, s, Vt = svd(np.triu(qr[:k]), full_matrices=True)
+    return qr, tau, k, Ur, s, Vt
 
 
-def _staircase_dense(F, G, B, C, tol, stage, decisions):
-    """Dense staircase steps: SVD of the pivot on the rows, RQ of ``G`` on the columns."""
-    n = F.shape[0]
-    r0, prev, step = 0, None, 0
-    while r0 < n:
-        M = B[r0:] if prev is None else F[r0:, prev]
-        if M.shape[1] == 0:
-            break
-        U, s, _ = svd(M)
-        rho, dec = _decide(s, tol, stage, step, 0)
-        decisions.append(dec)
-        step += 1
-        if rho == 0:
-            break
-        F[r0:] = U.T @ F[r0:]
-        G[r0:, r0:] = U.T @ G[r0:, r0:]
-        B[r0:] = U.T @ B[r0:]
-        if prev is None:
-            B[r0 + rho :] = 0.0
-        else:
-            F[r0 + rho :, prev] = 0.0
-        if r0 + rho < n:
-            R, W = sla.rq(G[r0:, r0:], check_finite=False)
-            F[:, r0:] = F[:, r0:] @ W.T
-            G[:r0, r0:] = G[:r0, r0:] @ W.T
-            G[r0:, r0:] = np.triu(R)
-            C[:, r0:] = C[:, r0:] @ W.T
-        prev = slice(r0, r0 + rho)
-        r0 += rho
-    return F, G, B, C, r0
+def _compact_wy(qr, tau, k):
+    """``V`` and ``T`` with ``H_1 ... H_k = I - V T V'`` (LAPACK ``dlarft``, forward)."""
+    V = np.tril(qr[:, :k], -1)
+    V[np.arange(k), np.arange(k)] = 1.0
+    VtV = V.T @ V
+    T = np.zeros((k, k))
+    for i in range(k):
+        T[i, i] = tau[i]
+        if i:
+            T[:i, i] = -tau[i] * (T[:i, :i] @ VtV[:i, i])
+    return V, T
+
+
+def _rank_update_rows(M, r0, V, T):
+    """``M[r0:] <- (I - V T' V') M[r0:]`` in place (``M`` C-contiguous: one BLAS ``dgemm``
+    on the transposed, Fortran-contiguous view of the rows)."""
+    rows = M[r0:]
+    if rows.size == 0:
+        return
+    W = T.T @ (V.T @ rows)
+    out = dgemm(-1.0, W, V, 1.0, rows.T, trans_a=1, trans_b=1, overwrite_c=1)
+    if not np.shares_memory(out, M):  # pragma: no cover - a copying BLAS wrapper
+        rows[...] = out.T
 
 
 def _staircase_identity(F, G, B, C, tol, stage, decisions):
     """Staircase steps for ``G = g I``: each row transformation is applied as a similarity.
 
-    The rows of the pivot are compressed by the ``rho`` Householder reflectors that map its
-    leading left singular vectors to the leading coordinates (LAPACK ``dgeqrf`` /
-    ``dormqr``), applied on both sides, so ``G = I`` is kept: ``O(n^2 rho)`` flops per step,
-    ``O(n^3)`` in all (the standard staircase of SLICOT TB01PD).
+    Each step factors the pivot ``M = Q R`` (Householder, LAPACK ``dgeqrf``) and takes the
+    SVD ``R = U_r S V_r'`` of the small triangular factor (the rank decision); the
+    transformation ``Q diag(U_r, I)`` is applied on both sides, so ``G = g I`` is kept:
+    the reflectors as two rank-``w`` matrix products per side (compact WY form
+    ``I - V T V'``), ``O(n N w)`` flops per step and ``O(n^3)`` in all (the staircase of
+    SLICOT TB01PD in BLAS-3 operations).
     """
     n = F.shape[0]
+    F, B = np.ascontiguousarray(F), np.ascontiguousarray(B)
     r0, prev, step = 0, None, 0
     while r0 < n:
         M = B[r0:] if prev is None else F[r0:, prev]
         if M.shape[1] == 0:
             break
-        U, s, _ = svd(M, full_matrices=False)
+        qr, tau, k, Ur, s, _ = _pivot_svd(M)
         rho, dec = _decide(s, tol, stage, step, 0)
         decisions.append(dec)
         step += 1
         if rho == 0:
             break
-        N = n - r0
-        if rho < N:
-            qr, tau, _, info = dgeqrf(U[:, :rho])
-            lwork = max(1, 64 * n)
-            F[r0:] = dormqr("L", "T", qr, tau, F[r0:], lwork)[0]
-            F[:, r0:] = dormqr("R", "N", qr, tau, F[:, r0:], lwork)[0]
-            B[r0:] = dormqr("L", "T", qr, tau, B[r0:], max(1, 64 * B.shape[1]))[0]
+        if rho < n - r0:
+            V, T = _compact_wy(qr, tau, k)
+            rows = slice(r0, r0 + k)
+            # rows: (I - V T' V') then U_r'; columns: (I - V T V') then U_r
+            _rank_update_rows(F, r0, V, T)
+            F[:, r0:] -= (F[:, r0:] @ V) @ (T @ V.T)
+            F[rows] = Ur.T @ F[rows]
+            F[:, rows] = F[:, rows] @ Ur
+            _rank_update_rows(B, r0, V, T)
+            B[rows] = Ur.T @ B[rows]
             if C.shape[0]:
-                C[:, r0:] = dormqr("R", "N", qr, tau, C[:, r0:], max(1, 64 * C.shape[0]))[0]
+                C[:, r0:] -= (C[:, r0:] @ V) @ (T @ V.T)
+                C[:, rows] = C[:, rows] @ Ur
             if prev is None:
                 B[r0 + rho :] = 0.0
             else:
@@ -211,28 +234,39 @@ def _staircase_identity(F, G, B, C, tol, stage, decisions):
     return F, G, B, C, r0
 
 
-def _staircase_givens(F, G, B, C, tol, stage, decisions):
-    """Staircase steps by rotations that keep ``G`` upper triangular (SLICOT TG01HD style).
+#: Rows of the windows of :func:`_staircase_windows`: each window compresses the pivot
+#: over this many rows (at least twice the pivot rank) by one Householder QR and restores
+#: the triangular ``G`` on its diagonal block by one RQ.
+WINDOW = 32
+
+
+def _staircase_windows(F, G, B, C, tol, stage, decisions, window=None):
+    """Staircase steps that keep the trailing ``G`` upper triangular, in BLAS-3 windows.
 
     Each step rotates the columns of the pivot block by the right singular vectors of its
     SVD (the input columns for the first step, undone at the end), so that its leading
-    ``rho`` columns have full column rank and the others are dropped, then annihilates
-    those columns below the pivot rows by rotations of adjacent rows, bottom up; each
-    row rotation makes one entry below the diagonal of ``G``, removed at once by a
-    rotation of the two adjacent state columns.  ``O(n)`` flops per rotation and about
-    ``n * nc`` rotations: ``O(n^2 nc)`` in all.
+    ``rho`` columns have full column rank and the others are dropped.  Those ``rho``
+    columns are then annihilated below the pivot rows bottom up, a window of ``h``
+    adjacent rows at a time: a Householder QR of the pivot rows of the window maps them to
+    its top ``rho`` rows, which fills the ``h x h`` diagonal block of ``G``; an RQ
+    factorization of that block restores it to triangular form by a transformation of the
+    ``h`` state columns.  The next window overlaps the top ``rho`` rows of this one.
+    Both transformations are applied by matrix products: ``O(n N h)`` flops per step and
+    ``O(n^2 nc h / rho)`` in all, with ``N / (h - rho)`` windows per step (SLICOT TG01HD
+    does the same with Givens rotations, ``h = 2``).
     """
     n, m = B.shape
+    h0 = WINDOW if window is None else int(window)
     X = np.ascontiguousarray(np.hstack([B, F]))  # pivot blocks: column blocks of [B, F]
     G = np.ascontiguousarray(G)
+    C = np.ascontiguousarray(C)
     Vin = np.eye(m)
     r0, pc, step = 0, slice(0, m), 0
     while r0 < n:
         M = X[r0:, pc]
         if M.shape[1] == 0:
             break
-        # the full V (w x w); thin U unless the pivot is wider than tall (then small)
-        _, s, Vt = svd(M, full_matrices=M.shape[0] < M.shape[1])
+        *_, s, Vt = _pivot_svd(M)
         rho, dec = _decide(s, tol, stage, step, 0)
         decisions.append(dec)
         step += 1
@@ -247,29 +281,22 @@ def _staircase_givens(F, G, B, C, tol, stage, decisions):
             C[:, st] = C[:, st] @ Vt.T
         X[r0:, pc.start + rho : pc.stop] = 0.0
         c0 = pc.start
-        for j in range(rho):
-            col = c0 + j
-            for i in range(n - 1, r0 + j, -1):
-                b = X[i, col]
-                if b == 0.0:
-                    continue
-                a = X[i - 1, col]
-                r = math.hypot(a, b)
-                c, sn = a / r, b / r
-                # rows are contiguous (C order): BLAS drot in place
-                drot(X[i - 1, c0:], X[i, c0:], c, sn, overwrite_x=1, overwrite_y=1)
-                X[i, col] = 0.0
-                drot(G[i - 1, i - 1 :], G[i, i - 1 :], c, sn, overwrite_x=1, overwrite_y=1)
-                g1, g2 = G[i, i - 1], G[i, i]
-                if g1 == 0.0:
-                    continue
-                r2 = math.hypot(g1, g2)
-                c2, s2 = g2 / r2, g1 / r2
-                crot = np.array([[c2, s2], [-s2, c2]])
-                G[: i + 1, i - 1 : i + 1] = G[: i + 1, i - 1 : i + 1] @ crot
-                G[i, i - 1] = 0.0
-                X[:, m + i - 1 : m + i + 1] = X[:, m + i - 1 : m + i + 1] @ crot
-                C[:, i - 1 : i + 1] = C[:, i - 1 : i + 1] @ crot
+        piv = slice(c0, c0 + rho)
+        h = max(h0, 2 * rho)
+        hi = n
+        while hi - r0 > rho:
+            lo = max(r0, hi - h)
+            rows = slice(lo, hi)
+            Q, _ = sla.qr(X[rows, piv], check_finite=False)
+            X[rows, c0:] = Q.T @ X[rows, c0:]
+            X[lo + rho : hi, piv] = 0.0
+            G[rows, lo:] = Q.T @ G[rows, lo:]
+            Rg, W = sla.rq(G[rows, rows], check_finite=False)
+            G[rows, rows] = np.triu(Rg)
+            G[:lo, rows] = G[:lo, rows] @ W.T
+            X[:, m + lo : m + hi] = X[:, m + lo : m + hi] @ W.T
+            C[:, rows] = C[:, rows] @ W.T
+            hi = lo + rho
         pc = slice(m + r0, m + r0 + rho)
         r0 += rho
     B = X[:, :m] @ Vin
@@ -288,8 +315,9 @@ def controllable_part(A, E, B, C, tol, *, infinite=False, stage=None):
 
     where ``(F, G) = (A, E)`` and ``lambda = s`` (finite controllability) or, with
     ``infinite=True``, ``(F, G) = (E, A)`` and ``lambda = mu = 1/s`` (controllability at
-    infinity).  ``G11`` is upper triangular and the sub-diagonal blocks of ``F11`` in the
-    staircase have full row rank, so ``[B1, F11 - lambda G11]`` has full row rank for
+    infinity).  ``G11`` is block upper triangular in the partition of the staircase (its
+    sub-diagonal blocks are zero) and the sub-diagonal blocks of ``F11`` have full row
+    rank, so ``[B1, F11 - lambda G11]`` has full row rank for
     every finite ``lambda``.  Since the trailing block is not reached by the input,
     ``C Z[:, :nc] (s E11 - A11)^{-1} B1 = C (sE - A)^{-1} B``.
 
@@ -318,13 +346,14 @@ def controllable_part(A, E, B, C, tol, *, infinite=False, stage=None):
     Generalized controllability staircase of Varga (1990) (SLICOT TG01HD): after one QR
     factorization of ``G``, each step compresses the current block (``B``, then the
     sub-diagonal block of ``F``) by an SVD (the rank decision) and restores the upper
-    triangular ``G`` by transformations of the columns.  Three implementations of the
-    same step: for ``G = g I`` the compression is applied as a similarity (Householder
-    reflectors, ``O(n^2 m)`` per step, ``O(n^3)`` in all, as SLICOT TB01PD); for orders
-    above ``GIVENS_ABOVE`` the pivot is annihilated by rotations of adjacent rows, each
-    followed by one rotation of two columns that restores the triangular ``G``
-    (``O(n)`` flops per rotation, ``O(n^2 nc)`` in all); for small orders one dense SVD and
-    one RQ factorization per step (BLAS-3, ``O(n^4 / m)``).
+    triangular ``G`` by transformations of the columns.  Two implementations of the
+    same step, both in BLAS-3 operations: for ``G = g I`` the compression is applied as
+    a similarity (Householder reflectors in compact WY form, ``O(n N m)`` per step,
+    ``O(n^3)`` in all, as SLICOT TB01PD); otherwise the pivot is annihilated in windows
+    of ``WINDOW`` adjacent rows, each by one Householder QR followed by one RQ of the
+    diagonal block of ``G`` that it filled (``O(n^2 nc)`` flops in all, the blocked
+    form of the rotations of TG01HD).  The rank of each pivot is the number of its
+    singular values above ``tol`` (SVD of the triangular factor of its QR).
 
     References
     ----------
@@ -339,14 +368,14 @@ def controllable_part(A, E, B, C, tol, *, infinite=False, stage=None):
     if n == 0:
         return A[:0, :0], E[:0, :0], B[:0], C[:, :0], decisions
     C = np.array(C, dtype=float)
-    if G[0, 0] != 0.0 and np.array_equal(G, G[0, 0] * np.eye(n)):
+    if _scalar_multiple_of_identity(G) is not None:
         # G = g I: a similarity staircase keeps it (Householder reflectors, O(n^3))
         F, B, G = np.array(F, dtype=float), np.array(B, dtype=float), np.array(G, dtype=float)
         kernel = _staircase_identity
     else:
         Q0, R0 = sla.qr(G, check_finite=False)
         F, G, B = Q0.T @ F, np.triu(R0), Q0.T @ B
-        kernel = _staircase_dense if n <= GIVENS_ABOVE else _staircase_givens
+        kernel = _staircase_windows
     F, G, B, C, r0 = kernel(F, G, B, C, tol, stage, decisions)
     nc = r0
     # which states hinge on each decision
@@ -437,7 +466,7 @@ def irreducible_reduction(A, E, B, C, tol, *, check=None):
         n0 = data[0].shape[0]
         if infinite and n0:
             # no infinite eigenvalue when E is nonsingular: nothing to remove at infinity
-            r, dec = _decide(svd_values(data[1]), tol, stage + " (rank E)", 0, 0)
+            r, dec = _decide(_singular_values(data[1]), tol, stage + " (rank E)", 0, 0)
             if r == n0:
                 decisions.append(dec)
                 removed.append((stage, 0))
@@ -500,6 +529,11 @@ def remove_nondynamic_modes(A, E, B, C, D, tol):
     n = A.shape[0]
     if n == 0:
         return (A, E, B, C, D), [], 1.0
+    g = _scalar_multiple_of_identity(E)
+    if g is not None:  # E = g I: its singular values are |g|, no SVD needed
+        _, dec_e = _decide(np.full(n, abs(g)), tol, "rank E (non-dynamic modes)", 0, 0)
+        if dec_e.rank == n:
+            return (A, E, B, C, D), [dec_e], 1.0
     U, s, Vt = svd(E)
     r, dec_e = _decide(s, tol, "rank E (non-dynamic modes)", 0, 0)
     decisions = [dec_e]

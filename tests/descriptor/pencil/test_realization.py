@@ -200,28 +200,63 @@ def orthogonal_pair(rng, n):
     )
 
 
-@pytest.mark.parametrize("singular_E", [False, True], ids=["E=I", "E=QZ"])
-def test_givens_identity_and_dense_kernels_agree(singular_E, monkeypatch):
+@pytest.mark.parametrize("window", [8, 32, 10**9], ids=["window=8", "window=32", "dense"])
+def test_identity_and_window_kernels_agree(window, monkeypatch):
+    """The same system as ``(A, I, B, C)`` (the similarity kernel, E = I) and as
+    ``(A Z, Z, B, C Z)`` with a random orthogonal ``Z`` (the window kernel, E = Z not
+    triangular, with windows of 8 rows, of the default size, or one window: the dense
+    step): same staircase ranks, same order, same transfer matrix."""
     import descriptor.pencil.realization as R
 
-    rng = np.random.default_rng(4)
-    A, E, B, C = _staircase_case(rng, 48, 24, 4, singular_E)
+    # seed 0: the last pivot (zero in exact arithmetic) is at 0.1-0.25 times the threshold
+    # for every kernel (this family is near the edge: A11 is a defective block chain)
+    rng = np.random.default_rng(0)
+    A, E, B, C = _staircase_case(rng, 48, 24, 4, False)
+    Z = orthogonal_pair(rng, A.shape[0])[0]
     tol = rank_tolerance(A, E, B)
+    monkeypatch.setattr(R, "WINDOW", window)
     results = {}
-    for name, limit in (("dense", 10**9), ("fast", -1)):
-        monkeypatch.setattr(R, "GIVENS_ABOVE", limit)
-        A1, E1, B1, C1, dec = R.controllable_part(A, E, B, C, tol)
+    for name, (A0, E0, C0) in {"identity": (A, E, C), "window": (A @ Z, Z, C @ Z)}.items():
+        A1, E1, B1, C1, dec = R.controllable_part(A0, E0, B, C0, tol)
         # the finite stage may keep uncontrollable infinite eigenvalues (the E-null
         # states of the unreachable part): the infinite stage removes them
-        results[name] = R.controllable_part(A1, E1, B1, C1, tol, infinite=True)
+        results[name] = (*R.controllable_part(A1, E1, B1, C1, tol, infinite=True), dec)
     D = np.zeros((2, 4))
     g0 = _g(A, E, B, C, D, PTS)
-    for A1, E1, B1, C1, _ in results.values():
+    for A1, E1, B1, C1, _, _ in results.values():
         assert A1.shape[0] == 48
         # G carries 3^11 / s^12 terms: its evaluation has a condition of about 1e6
         np.testing.assert_allclose(_g(A1, E1, B1, C1, D, PTS), g0, rtol=1e-6 * 3**11 / 1e3)
-    assert results["dense"][0].shape == results["fast"][0].shape
-    assert [d.rank for d in results["dense"][-1]] == [d.rank for d in results["fast"][-1]]
+    ranks = {k: [d.rank for d in v[-1]] for k, v in results.items()}
+    assert ranks["identity"] == ranks["window"] == [4] * 12 + [0]
+
+
+@pytest.mark.parametrize("window", [8, 10**9], ids=["window=8", "dense"])
+def test_window_kernel_keeps_E_triangular_and_the_staircase(window, monkeypatch):
+    """Structure of the windowed staircase on a pencil with singular E (constructed: the
+    reachable part of order 48 known): ``E11`` block upper triangular in the partition of
+    the staircase, the sub-diagonal blocks of ``A11`` of full row rank and zero below
+    them, ``B1`` zero below its first block."""
+    import descriptor.pencil.realization as R
+
+    rng = np.random.default_rng(5)
+    A, E, B, C = _staircase_case(rng, 48, 24, 4, True)
+    tol = rank_tolerance(A, E, B)
+    monkeypatch.setattr(R, "WINDOW", window)
+    A1, E1, B1, C1, dec = R.controllable_part(A, E, B, C, tol)
+    n1 = A1.shape[0]
+    assert n1 >= 48
+    sizes = [d.rank for d in dec if d.rank]
+    assert sum(sizes) == n1 and sizes[:12] == [4] * 12
+    edges = np.cumsum([0] + sizes)
+    for k in range(len(sizes)):
+        blk, below = slice(edges[k], edges[k + 1]), slice(edges[k + 1], n1)
+        np.testing.assert_array_equal(E1[below, blk], 0.0)
+        if k + 1 < len(sizes):
+            nxt = slice(edges[k + 1], edges[k + 2])
+            np.testing.assert_array_equal(A1[edges[k + 2] :, blk], 0.0)
+            assert np.linalg.svd(A1[nxt, blk], compute_uv=False)[-1] > tol
+    np.testing.assert_array_equal(B1[sizes[0] :], 0.0)
 
 
 @pytest.mark.xfail(
