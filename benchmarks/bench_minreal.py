@@ -22,19 +22,33 @@ python-control; it prints the orders found and the accuracy ``max_k ||G_r(s_k) -
 interleaved rounds in the same run (the machine may be shared: compare ratios, not
 seconds).
 
-Run: ``.venv/bin/python benchmarks/bench_minreal.py [--n 400] [--m 4] [--repeat 2]``.
+The BLAS runs on one thread unless ``--threads=K`` is given (set before numpy is
+imported): on a shared machine, threads of several processes competing for the cores make
+the blocked operations erratically slower and the ratios meaningless.  Several orders can
+be given (``--n 100 200 400``); the last lines then give the growth exponents of the
+times, ``log(t_2 / t_1) / log(n_2 / n_1)``.
+
+Run: ``.venv/bin/python benchmarks/bench_minreal.py [--n 400 ...] [--m 4] [--repeat 3]
+[--threads=1]``.
 """
 
-import argparse
-import warnings
+import os
+import sys
 
-import control as ct
-import numpy as np
-import scipy.linalg as sla
-from _common import best_of, orthogonal
+THREADS = next((a.split("=", 1)[1] for a in sys.argv[1:] if a.startswith("--threads=")), "1")
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ[_var] = THREADS
 
-import descriptor as ds
-from descriptor.exceptions import IllConditionedWarning
+import argparse  # noqa: E402
+import warnings  # noqa: E402
+
+import control as ct  # noqa: E402
+import numpy as np  # noqa: E402
+import scipy.linalg as sla  # noqa: E402
+from _common import best_of_interleaved, orthogonal  # noqa: E402
+
+import descriptor as ds  # noqa: E402
+from descriptor.exceptions import IllConditionedWarning  # noqa: E402
 
 
 def well_conditioned_part(k, m, rng):
@@ -109,44 +123,68 @@ def accuracy(Gr, G, pts):
     return float(np.max(np.linalg.norm(a - b, axis=(0, 1)) / np.linalg.norm(b, axis=(0, 1))))
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--n", type=int, default=400)
-    parser.add_argument("--m", type=int, default=4)
-    parser.add_argument("--repeat", type=int, default=2)
-    args = parser.parse_args()
+def run(n, m, repeat, pts):
+    """Times and accuracies of both families at order ``n``; returns the ratios."""
     rng = np.random.default_rng(0)
-    # |s + 0.1| = 3, the gain of the chains of the test systems: there G and its
-    # evaluation are well conditioned (near the origin G has entries of size 3^(n/m),
-    # far out of size (3/|s|)^(n/m))
-    pts = -0.1 + 3.0 * np.exp(1j * np.linspace(0.2, 2.9, 8))
-    warnings.simplefilter("ignore", IllConditionedWarning)
-
-    G, nmin = descriptor_case(args.n, args.m, rng)
+    G, nmin = descriptor_case(n, m, rng)
     A, E = np.asarray(G.A), np.asarray(G.E)
-    t_qz, _ = best_of(lambda: sla.qz(A, E, output="real"), args.repeat)
-    t_mr, Gm = best_of(lambda: ds.minimal_realization(G), args.repeat)
-    print(f"(a) descriptor, n = {args.n}, m = p = {args.m}, minimal order {nmin}")
+    (t_qz, _), (t_mr, Gm) = best_of_interleaved(
+        [lambda: sla.qz(A, E, output="real"), lambda: ds.minimal_realization(G)], repeat
+    )
+    print(f"(a) descriptor, n = {n}, m = p = {m}, minimal order {nmin}")
     print(f"    minimal_realization: order {Gm.nstates}, {t_mr:.3f} s")
     print(f"    one QZ of (A, E):    {t_qz:.3f} s    ratio {t_mr / t_qz:.2f} (goal <= 2)")
     print(f"    accuracy: {accuracy(Gm, G, pts):.2e}")
 
-    P, n1 = state_space_case(args.n, args.m, rng)
+    P, n1 = state_space_case(n, m, rng)
     Gp = ds.dss(P)
-    t_qz, _ = best_of(lambda: sla.qz(np.asarray(P.A), np.eye(args.n), output="real"), args.repeat)
-    t_ct, Pr = best_of(lambda: ct.minimal_realization(P, verbose=False), args.repeat)
-    t_mr, Gr = best_of(lambda: ds.minimal_realization(Gp), args.repeat)
-    print(f"(b) state space (E = I), n = {args.n}, m = p = {args.m}, minimal order {n1}")
-    print(f"    minimal_realization:          order {Gr.nstates}, {t_mr:.3f} s")
+    (t_qz2, _), (t_ct, Pr), (t_mr2, Gr) = best_of_interleaved(
+        [
+            lambda: sla.qz(np.asarray(P.A), np.eye(n), output="real"),
+            lambda: ct.minimal_realization(P, verbose=False),
+            lambda: ds.minimal_realization(Gp),
+        ],
+        repeat,
+    )
+    print(f"(b) state space (E = I), n = {n}, m = p = {m}, minimal order {n1}")
+    print(f"    minimal_realization:          order {Gr.nstates}, {t_mr2:.3f} s")
     print(f"    control.minimal_realization:  order {Pr.nstates}, {t_ct:.3f} s")
     print(
-        f"    ratio to python-control {t_mr / t_ct:.2f} (goal <= 1.5); to one QZ "
-        f"{t_mr / t_qz:.2f} ({t_qz:.3f} s)"
+        f"    ratio to python-control {t_mr2 / t_ct:.2f} (goal <= 1.5); to one QZ "
+        f"{t_mr2 / t_qz2:.2f} ({t_qz2:.3f} s)"
     )
     print(
         f"    accuracy: descriptor {accuracy(Gr, Gp, pts):.2e}, python-control "
         f"{accuracy(ds.dss(Pr), Gp, pts):.2e}"
     )
+    return t_mr, t_qz, t_mr2, t_ct
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--n", type=int, nargs="+", default=[400])
+    parser.add_argument("--m", type=int, default=4)
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--threads", default=THREADS, help="BLAS threads (--threads=K)")
+    args = parser.parse_args()
+    # |s + 0.1| = 3, the gain of the chains of the test systems: there G and its
+    # evaluation are well conditioned (near the origin G has entries of size 3^(n/m),
+    # far out of size (3/|s|)^(n/m))
+    pts = -0.1 + 3.0 * np.exp(1j * np.linspace(0.2, 2.9, 8))
+    warnings.simplefilter("ignore", IllConditionedWarning)
+    print(f"BLAS threads: {THREADS}")
+    rows = [(n, *run(n, args.m, args.repeat, pts)) for n in args.n]
+    if len(rows) > 1:
+        print("   n   (a) t/QZ   (b) t/python-control")
+        for n, t_mr, t_qz, t_mr2, t_ct in rows:
+            print(f"{n:5d}   {t_mr / t_qz:8.2f}   {t_mr2 / t_ct:8.2f}")
+        names = ("(a) minimal_realization", "(a) QZ", "(b) minimal_realization", "(b) control")
+        for (n1, *t1), (n2, *t2) in zip(rows, rows[1:], strict=False):
+            growth = ", ".join(
+                f"{name} {np.log(b / a) / np.log(n2 / n1):.2f}"
+                for name, a, b in zip(names, t1, t2, strict=True)
+            )
+            print(f"growth exponents {n1} -> {n2}: {growth}")
 
 
 if __name__ == "__main__":

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 from scipy.linalg.blas import dgemm
-from scipy.linalg.lapack import dgeqrf
+from scipy.linalg.lapack import dgeqrf, dgesvd
 
 from ..tolerance import svd, svd_values
 
@@ -160,14 +160,21 @@ def _pivot_svd(M):
     """
     qr, tau, _, _ = dgeqrf(M)
     k = min(M.shape)
-    Ur, s, Vt = svd(np.triu(qr[:k]), full_matrices=True)
+    R = qr[:k].copy()
+    for i in range(1, k):
+        R[i, :i] = 0.0
+    Ur, s, Vt, info = dgesvd(R, compute_uv=1, full_matrices=1)
+    if info != 0 or not np.isfinite(s).all():  # pragma: no cover - LAPACK failure
+        Ur, s, Vt = svd(R, full_matrices=True)
     return qr, tau, k, Ur, s, Vt
 
 
 def _compact_wy(qr, tau, k):
     """``V`` and ``T`` with ``H_1 ... H_k = I - V T V'`` (LAPACK ``dlarft``, forward)."""
-    V = np.tril(qr[:, :k], -1)
-    V[np.arange(k), np.arange(k)] = 1.0
+    V = qr[:, :k].copy()
+    for i in range(k):
+        V[:i, i] = 0.0
+        V[i, i] = 1.0
     VtV = V.T @ V
     T = np.zeros((k, k))
     for i in range(k):
@@ -177,33 +184,27 @@ def _compact_wy(qr, tau, k):
     return V, T
 
 
-def _rank_update_rows(M, r0, V, T):
-    """``M[r0:] <- (I - V T' V') M[r0:]`` in place (``M`` C-contiguous: one BLAS ``dgemm``
-    on the transposed, Fortran-contiguous view of the rows)."""
-    rows = M[r0:]
-    if rows.size == 0:
-        return
-    W = T.T @ (V.T @ rows)
-    out = dgemm(-1.0, W, V, 1.0, rows.T, trans_a=1, trans_b=1, overwrite_c=1)
-    if not np.shares_memory(out, M):  # pragma: no cover - a copying BLAS wrapper
-        rows[...] = out.T
-
-
 def _staircase_identity(F, G, B, C, tol, stage, decisions):
     """Staircase steps for ``G = g I``: each row transformation is applied as a similarity.
 
     Each step factors the pivot ``M = Q R`` (Householder, LAPACK ``dgeqrf``) and takes the
     SVD ``R = U_r S V_r'`` of the small triangular factor (the rank decision); the
-    transformation ``Q diag(U_r, I)`` is applied on both sides, so ``G = g I`` is kept:
-    the reflectors as two rank-``w`` matrix products per side (compact WY form
-    ``I - V T V'``), ``O(n N w)`` flops per step and ``O(n^3)`` in all (the staircase of
-    SLICOT TB01PD in BLAS-3 operations).
+    transformation ``Q diag(U_r, I)`` is applied on both sides, so ``G = g I`` is kept.
+    The data are held in one Fortran-ordered array ``[[F, B], [C, 0]]``: the reflectors
+    (compact WY form ``I - V T V'``) act on its columns by one in-place BLAS ``dgemm``
+    (``F`` and ``C`` together) and on the rows of the trailing block (the rows of ``F``
+    and ``B`` below the staircase are zero to the left of the pivot) by two matrix
+    products; ``O(n N w)`` flops per step and ``O(n^3)`` in all (the staircase of SLICOT
+    TB01PD in BLAS-3 operations).
     """
-    n = F.shape[0]
-    F, B = np.ascontiguousarray(F), np.ascontiguousarray(B)
+    n, m = B.shape
+    p = C.shape[0]
+    X = np.zeros((n + p, n + m), order="F")
+    X[:n, :n], X[:n, n:], X[n:, :n] = F, B, C
     r0, prev, step = 0, None, 0
     while r0 < n:
-        M = B[r0:] if prev is None else F[r0:, prev]
+        piv = slice(n, n + m) if prev is None else prev
+        M = X[r0:n, piv]
         if M.shape[1] == 0:
             break
         qr, tau, k, Ur, s, _ = _pivot_svd(M)
@@ -215,23 +216,21 @@ def _staircase_identity(F, G, B, C, tol, stage, decisions):
         if rho < n - r0:
             V, T = _compact_wy(qr, tau, k)
             rows = slice(r0, r0 + k)
+            # rows r0: of F are zero left of the pivot, those of B after the first step
+            cs = slice(0, n + m) if prev is None else slice(piv.start, n)
             # rows: (I - V T' V') then U_r'; columns: (I - V T V') then U_r
-            _rank_update_rows(F, r0, V, T)
-            F[:, r0:] -= (F[:, r0:] @ V) @ (T @ V.T)
-            F[rows] = Ur.T @ F[rows]
-            F[:, rows] = F[:, rows] @ Ur
-            _rank_update_rows(B, r0, V, T)
-            B[rows] = Ur.T @ B[rows]
-            if C.shape[0]:
-                C[:, r0:] -= (C[:, r0:] @ V) @ (T @ V.T)
-                C[:, rows] = C[:, rows] @ Ur
-            if prev is None:
-                B[r0 + rho :] = 0.0
-            else:
-                F[r0 + rho :, prev] = 0.0
+            Xr = X[r0:n, cs]
+            Xr -= V @ (T.T @ (V.T @ Xr))
+            Xc = X[:, r0:n]
+            out = dgemm(-1.0, Xc @ V, T @ V.T, 1.0, Xc, overwrite_c=1)
+            if not np.shares_memory(out, X):  # pragma: no cover - a copying BLAS wrapper
+                Xc[...] = out
+            X[rows, cs] = Ur.T @ X[rows, cs]
+            X[:, rows] = X[:, rows] @ Ur
+            X[r0 + rho : n, piv] = 0.0
         prev = slice(r0, r0 + rho)
         r0 += rho
-    return F, G, B, C, r0
+    return X[:n, :n], G, X[:n, n:], X[n:, :n], r0
 
 
 #: Rows of the windows of :func:`_staircase_windows`: each window compresses the pivot
