@@ -328,3 +328,87 @@ def test_property_padded_hidden_scaled(seed, nf, chains, n_unc, n_unobs, n_nd, e
     pts = PTS * t  # points on the time scale of the system
     a, b = Gm(pts, squeeze=False), G(pts, squeeze=False)
     assert np.max(np.abs(a - b)) <= 1e-7 * max(np.max(np.abs(b)), 1e-300)
+
+
+# ------------------------------------------------------------------ unreachable mixed blocks
+def chain_part(k, m, rng):
+    """Minimal ``(A, B, C)`` of order ``k`` (a multiple of ``m``), far from uncontrollable
+    and unobservable: block lower bidiagonal ``A`` (sub-diagonal blocks ``3 I``, small
+    diagonal blocks), ``B = [I; 0]``, ``C = [0, I]`` (the staircases have pivots 3)."""
+    nb = k // m
+    A = 3.0 * np.kron(np.eye(nb, k=-1), np.eye(m))
+    for i in range(nb):
+        blk = slice(i * m, (i + 1) * m)
+        A[blk, blk] = 0.05 * rng.standard_normal((m, m)) - 0.1 * np.eye(m)
+    B = np.zeros((k, m))
+    B[:m] = np.eye(m)
+    C = np.zeros((m, k))
+    C[:, k - m :] = np.eye(m)
+    return A, B, C
+
+
+def unreachable_mixed_system(rng, nb, m, nu_f, chains):
+    """A system of minimal order ``nb * m`` plus an unreachable block with ``nu_f`` finite
+    eigenvalues and infinite ones (one nilpotent chain per entry of ``chains``, length 1 =
+    a non-dynamic mode), constructed block upper triangular (``B2 = 0``, ``A21 = E21 =
+    0``), the unreachable block coupled into the minimal part (``A12``, ``E12``), its
+    finite part driving its infinite part, all of it seen by the output; hidden once by
+    random orthogonal ``Q``, ``Z``.  Known minimal order: ``nb * m`` (every state of the
+    unreachable block is uncontrollable at its eigenvalue, the minimal part is a chain
+    with pivots 3)."""
+    k = nb * m
+    A1, B1, C1 = chain_part(k, m, rng)
+    ni = sum(chains)
+    nu = nu_f + ni
+    n = k + nu
+    A = np.zeros((n, n))
+    E = np.zeros((n, n))
+    A[:k, :k], E[:k, :k] = A1, np.eye(k)
+    f, i = slice(k, k + nu_f), slice(k + nu_f, n)
+    A[f, f] = rng.standard_normal((nu_f, nu_f)) / np.sqrt(max(nu_f, 1)) - 2 * np.eye(nu_f)
+    E[f, f] = np.eye(nu_f)
+    A[i, i] = np.eye(ni)
+    off = k + nu_f
+    for c in chains:
+        E[off : off + c, off : off + c] = np.eye(c, k=1)
+        off += c
+    A[i, f] = rng.standard_normal((ni, nu_f)) / np.sqrt(max(nu_f, 1))
+    A[:k, k:] = 0.3 * rng.standard_normal((k, nu)) / np.sqrt(max(nu, 1))
+    E[:k, k:] = 0.3 * rng.standard_normal((k, nu)) / np.sqrt(max(nu, 1))
+    B = np.vstack([B1, np.zeros((nu, m))])
+    C = np.hstack([C1, rng.standard_normal((m, nu))])
+    Q, Z = orthogonal(rng, n), orthogonal(rng, n)
+    return ds.dss(Q @ A @ Z, Q @ B, C @ Z, 0, Q @ E @ Z), k
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_unreachable_block_with_finite_and_infinite_eigenvalues(seed):
+    # the case of the former known limitation (order 72 = 48 + 24 with 5 infinite
+    # eigenvalues in the unreachable block): the minimal order comes back, no warning
+    rng = np.random.default_rng(seed)
+    G, nmin = unreachable_mixed_system(rng, 12, 4, 19, [1, 1, 1, 2])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", IllConditionedWarning)
+        Gm, rep = ds.minimal_realization(G, report=True)
+    assert Gm.nstates == nmin == 48
+    removed = dict(rep.removed)
+    assert removed["finite controllability"] == 19  # the finite part of the block
+    assert removed["infinite controllability"] == 5  # its infinite part
+    assert close(Gm, G, pts=PTS * 3, rtol=1e-8)
+
+
+@settings(max_examples=N_EXAMPLES, deadline=None)
+@given(
+    seed=st.integers(0, 2**31 - 1),
+    nb=st.integers(1, 8),
+    m=st.integers(1, 4),
+    nu_f=st.integers(0, 20),
+    chains=st.lists(st.integers(1, 3), max_size=6),
+)
+def test_property_unreachable_mixed_block(seed, nb, m, nu_f, chains):
+    # sizes up to 32 + 20 + 18 = 70
+    rng = np.random.default_rng(seed)
+    G, nmin = unreachable_mixed_system(rng, nb, m, nu_f, chains)
+    Gm = ds.minimal_realization(G)
+    assert Gm.nstates == nmin
+    assert close(Gm, G, pts=PTS * 3, rtol=1e-8)

@@ -257,29 +257,3 @@ def test_window_kernel_keeps_E_triangular_and_the_staircase(window, monkeypatch)
             np.testing.assert_array_equal(A1[edges[k + 2] :, blk], 0.0)
             assert np.linalg.svd(A1[nxt, blk], compute_uv=False)[-1] > tol
     np.testing.assert_array_equal(B1[sizes[0] :], 0.0)
-
-
-@pytest.mark.xfail(
-    reason="known limitation: an unreachable block with both finite and infinite "
-    "eigenvalues, hidden by orthogonal transformations, can leave staircase noise within "
-    "a factor 10 of the threshold at n ~ 70; the finite stage then keeps states (a "
-    "non-minimal order, with an IllConditionedWarning, the transfer matrix exact)",
-    strict=False,
-)
-def test_unreachable_block_with_finite_and_infinite_eigenvalues():
-    import warnings
-
-    import descriptor as ds
-
-    rng = np.random.default_rng(2)
-    A, E, B, C = _staircase_case(rng, 48, 24, 4, True)
-    n = A.shape[0]
-    Q, Z = orthogonal_pair(rng, n)
-    E = np.eye(n)
-    E[np.arange(49, n, 5), np.arange(49, n, 5)] = 0.0  # unreachable algebraic states
-    E = Q @ E @ Z
-    A = Q @ A @ Z
-    B, C = Q @ B, C @ Z
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        assert ds.minimal_realization(ds.dss(A, B, C, 0, E)).nstates <= 48
