@@ -57,15 +57,28 @@ class MinimalRealizationReport:
         Orders of the given and of the returned realization.
     removed : tuple of (str, int)
         States removed by each stage, in order: finite and infinite controllability,
-        finite and infinite observability, non-dynamic modes.
+        finite and infinite observability, non-dynamic modes.  A stage removes the whole
+        block its staircase does not reach, which can hold eigenvalues of the other kind
+        (the finite controllability stage removes the infinite eigenvalues of an
+        unreachable block with the finite ones): see ``modes`` for the kinds.
+    modes : tuple of (str, int)
+        Removed modes by kind: ``"uncontrollable finite"``, ``"uncontrollable infinite"``,
+        ``"unobservable finite"``, ``"unobservable infinite"`` (eigenvalues counted with
+        their multiplicity, from the pencil structure of each removed block) and
+        ``"non-dynamic"`` (the residualized simple infinite eigenvalues; only for
+        :func:`minimal_realization`).  A mode both uncontrollable and unobservable counts
+        as uncontrollable.
     decisions : tuple of RankDecision
         Every rank decision (see :class:`descriptor.pencil.realization.RankDecision`).
     threshold : float
         The rank threshold, ``max(atol, rtol * max ||M||_1)`` over the scaled data.
-    scaling : tuple of int
-        Exponents ``(ke, kb, kc)``: the decisions are taken on ``(A, E 2^ke, B 2^kb,
-        C 2^kc)``, exact scalings that make them independent of the time unit and of the
-        units of the inputs and outputs.
+    scaling : tuple
+        ``(se, sb, sc)``: the decisions are taken on ``(A, se E, B diag(sb), diag(sc)
+        C)``, with ``||se E||_1``, every column of ``B diag(sb)`` and every row of
+        ``diag(sc) C`` of 1-norm ``||A||_1`` (``sb`` one factor per input, ``sc`` one per
+        output, 1 for a zero column or row): the decisions do not depend on the time
+        unit, on the unit of each input and output, nor on a common unit of the states
+        or of the equations.
     mismatch : float
         Largest ``||G_r(s_k) - G(s_k)||_F / bound_k`` over the check points (at most
         ``CHECK_FACTOR`` in a returned result).
@@ -76,6 +89,7 @@ class MinimalRealizationReport:
     order_in: int
     order: int
     removed: tuple
+    modes: tuple
     decisions: tuple
     threshold: float
     scaling: tuple
@@ -93,7 +107,7 @@ class MinimalRealizationReport:
         return min((d.gap for d in self.decisions), default=float("inf"))
 
     def __repr__(self):
-        removed = ", ".join(f"{name}: {k}" for name, k in self.removed if k)
+        removed = ", ".join(f"{name}: {k}" for name, k in self.modes if k)
         return (
             f"MinimalRealizationReport(order {self.order_in} -> {self.order}; "
             f"removed {{{removed or 'nothing'}}}; {len(self.decisions)} rank decisions at "
@@ -103,8 +117,8 @@ class MinimalRealizationReport:
 
     def __str__(self):
         lines = [f"order {self.order_in} -> {self.order} (threshold {self.threshold:.3g})"]
-        for name, k in self.removed:
-            lines.append(f"  {name:<26} removed {k}")
+        for name, k in self.modes:
+            lines.append(f"  {name + ' modes':<30} removed {k}")
         lines.append(f"  smallest gap kept/dropped: {self.smallest_gap:.3g}")
         for d in self.fragile:
             lines.append("  fragile: " + d.describe())
@@ -112,11 +126,13 @@ class MinimalRealizationReport:
         return "\n".join(lines)
 
 
-def _exponent(M, scale):
-    norm = np.linalg.norm(M, 1) if M.size else 0.0
-    if norm == 0.0 or scale == 0.0:
-        return 0
-    return int(np.floor(np.log2(scale / norm)))
+def _normalizers(M, scale, axis):
+    """Factors that bring each column (``axis=0``) or row (``axis=1``) of ``M`` to the
+    1-norm ``scale`` (1 for a zero one)."""
+    if M.size == 0 or scale == 0.0:
+        return np.ones(M.shape[1 - axis])
+    norms = np.abs(M).sum(axis=axis)
+    return np.where(norms > 0, scale / np.where(norms > 0, norms, 1.0), 1.0)
 
 
 def _tolerances(tol, atol, rtol):
@@ -175,12 +191,16 @@ def _reduce(sys, tol, atol, rtol, *, minimal, what):
     atol, rtol = _tolerances(tol, atol, rtol)
     A, B, C, D, E = (np.array(M, dtype=float) for M in sys._data())
     n = A.shape[0]
+    # unit-free data: E, every column of B and every row of C brought to ||A||_1 (a
+    # change of the time unit, of each input's and each output's unit, of the unit of
+    # the equations and of the states: the scaled data are then the same up to one
+    # common factor and rounding, and so are the decisions)
     nA, nE = np.linalg.norm(A, 1), np.linalg.norm(E, 1)
-    ke = int(np.floor(np.log2(nA / nE))) if (nA > 0 and nE > 0) else 0
-    E = np.ldexp(E, ke)
+    se = nA / nE if (nA > 0 and nE > 0) else 1.0
+    E = E * se
     scale = max(nA, np.linalg.norm(E, 1))
-    kb, kc = _exponent(B, scale), _exponent(C, scale)
-    B, C, D = np.ldexp(B, kb), np.ldexp(C, kc), np.ldexp(D, kb + kc)
+    sb, sc = _normalizers(B, scale, 0), _normalizers(C, scale, 1)
+    B, C, D = B * sb, sc[:, None] * C, sc[:, None] * D * sb
     threshold = rank_tolerance(A, E, B, C, atol=atol, rtol=rtol)
     # a DescriptorStateSpace is regular at the default tolerance (checked when it was
     # built); other tolerances get their own check
@@ -197,12 +217,15 @@ def _reduce(sys, tol, atol, rtol, *, minimal, what):
         else:
             checker.fresh = False
 
-    (A, E, B, C), removed, _ = irreducible_reduction(A, E, B, C, threshold, check=check)
+    (A, E, B, C), removed, _, modes = irreducible_reduction(
+        A, E, B, C, threshold, check=check, kinds=True
+    )
     condition = 1.0
     if minimal:
         (A, E, B, C, D), dec, condition = remove_nondynamic_modes(A, E, B, C, D, threshold)
         n0 = n - sum(k for _, k in removed)
         removed.append(("non-dynamic modes", n0 - A.shape[0]))
+        modes.append(("non-dynamic", removed[-1][1]))
         decisions += dec
         extra = A.shape[0] * EPS * checker.scale * condition
         if removed[-1][1] or not checker.fresh:
@@ -213,9 +236,10 @@ def _reduce(sys, tol, atol, rtol, *, minimal, what):
         order_in=n,
         order=A.shape[0],
         removed=tuple(removed),
+        modes=tuple(modes),
         decisions=tuple(decisions),
         threshold=float(threshold),
-        scaling=(ke, kb, kc),
+        scaling=(float(se), tuple(float(x) for x in sb), tuple(float(x) for x in sc)),
         mismatch=float(checker.worst),
         nondynamic_condition=float(condition),
     )
@@ -232,10 +256,10 @@ def _reduce(sys, tol, atol, rtol, *, minimal, what):
         )
     out = DescriptorStateSpace._from_arrays(
         A,
-        np.ldexp(B, -kb),
-        np.ldexp(C, -kc),
-        np.ldexp(D, -(kb + kc)),
-        np.ldexp(E, -ke),
+        B / sb,
+        C / sc[:, None],
+        D / sc[:, None] / sb,
+        E / se,
         sys.dt,
         check_regular=False,
         names={"inputs": sys.input_labels, "outputs": sys.output_labels},
@@ -253,8 +277,8 @@ _SHARED_DOC = """
         tol)`` passes it); an alias of ``rtol``.  None or 0: the default.
     atol, rtol : float, optional
         Rank tolerances (see :mod:`descriptor.tolerance`): one threshold
-        ``max(atol, rtol * max ||M||_1)`` over the scaled data ``(A, E 2^ke, B 2^kb,
-        C 2^kc)`` for every decision.
+        ``max(atol, rtol * max ||M||_1)`` over the scaled data ``(A, se E, B diag(sb),
+        diag(sc) C)`` for every decision (see ``MinimalRealizationReport.scaling``).
     report : bool, optional
         Also return the :class:`MinimalRealizationReport` (default False).
 """
@@ -309,12 +333,17 @@ def minimal_realization(sys, tol=None, *, atol=None, rtol=None, verbose=False, r
         Sec. 10.3), which keeps these properties; a realization with both is minimal
         (Verghese, Lévy and Kailath 1981).
 
-        *Decisions and units.*  The decisions are taken on the exactly scaled data
-        ``(A, E 2^ke, B 2^kb, C 2^kc)`` with powers of two chosen so that ``||E 2^ke||_1``,
-        ``||B 2^kb||_1`` and ``||C 2^kc||_1`` are within a factor 2 of ``||A||_1``: the order
-        does not depend on the time unit (``A -> a A``) nor on the units of the inputs and
-        outputs.  Each decision is recorded (threshold, smallest singular value kept, largest
-        dropped).
+        *Decisions and units.*  The decisions are taken on the scaled data ``(A, se E,
+        B diag(sb), diag(sc) C)``, ``se`` and the factors ``sb`` (one per input) and ``sc``
+        (one per output) chosen so that ``||se E||_1`` and the 1-norm of every column of
+        ``B diag(sb)`` and of every row of ``diag(sc) C`` equal ``||A||_1``: a change of the
+        time unit, of the unit of any input or output, or of a common unit of the states or
+        of the equations changes the scaled data by one common factor (and rounding), so
+        the orders, the decisions and the warnings stay the same.  States in units far
+        apart from each other are a different matter (no diagonal balancing is applied
+        automatically): balance such a system first (:func:`descriptor.balance`).  The
+        scalings are undone on the result.  Each decision is recorded (threshold,
+        smallest singular value kept, largest dropped).
 
         *Verification.*  After every stage the transfer matrix is compared with the given one
         at three fixed points (LU solves, ``O(n^3)``) against the first-order bound

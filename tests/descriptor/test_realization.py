@@ -412,3 +412,127 @@ def test_property_unreachable_mixed_block(seed, nb, m, nu_f, chains):
     Gm = ds.minimal_realization(G)
     assert Gm.nstates == nmin
     assert close(Gm, G, pts=PTS * 3, rtol=1e-8)
+
+
+# ------------------------------------------------------------------ report: kinds of modes
+def every_kind_system():
+    """Constructed (2 inputs, 2 outputs): minimal part 1/(s+1) (1 state); removed: one
+    uncontrollable finite mode (-2), an uncontrollable impulsive chain (2 states), one
+    unobservable finite mode (-3), an unobservable impulsive chain (2 states, driven by
+    u2) and one non-dynamic mode (0 = x8 + u1, seen by y2)."""
+    import scipy.linalg as sla
+
+    A = sla.block_diag([[-1.0]], [[-2.0]], np.eye(2), [[-3.0]], np.eye(2), [[1.0]])
+    E = sla.block_diag([[1.0]], [[1.0]], np.eye(2, k=1), [[1.0]], np.eye(2, k=1), [[0.0]])
+    B = np.zeros((8, 2))
+    B[0, 0] = B[4, 0] = B[7, 0] = 1.0
+    B[6, 1] = 1.0
+    C = np.zeros((2, 8))
+    C[0, 0] = C[0, 1] = 1.0
+    C[1, 2] = C[1, 3] = 1.0
+    C[1, 7] = 2.0
+    return A, E, B, C
+
+
+@pytest.mark.parametrize("hidden", [False, True], ids=["block-diagonal", "hidden"])
+def test_report_names_each_kind_of_removed_mode(hidden):
+    A, E, B, C = every_kind_system()
+    if hidden:
+        rng = np.random.default_rng(1)
+        Q, Z = orthogonal(rng, 8), orthogonal(rng, 8)
+        A, E, B, C = Q @ A @ Z, Q @ E @ Z, Q @ B, C @ Z
+    G = ds.dss(A, B, C, 0, E)
+    Gm, rep = ds.minimal_realization(G, report=True)
+    assert Gm.nstates == 1 and close(Gm, G)
+    assert dict(rep.modes) == {
+        "uncontrollable finite": 1,
+        "uncontrollable infinite": 2,  # the chain: not "finite controllability"
+        "unobservable finite": 1,
+        "unobservable infinite": 2,
+        "non-dynamic": 1,
+    }
+    text = str(rep)
+    for line in (
+        "uncontrollable finite modes    removed 1",
+        "uncontrollable infinite modes  removed 2",
+        "unobservable finite modes      removed 1",
+        "unobservable infinite modes    removed 2",
+        "non-dynamic modes              removed 1",
+    ):
+        assert line in text
+    assert "controllability" not in text  # kinds of modes, not names of stages
+    assert "uncontrollable infinite: 2" in repr(rep)
+
+
+# ------------------------------------------------------------------ units
+def unit_change(G, rng):
+    """``G`` in other units: time by ``t``, each input and output by its own factor, the
+    states and the equations by a common factor, all in 1e-6..1e6."""
+    A, B, C, D, E = (np.array(M) for M in G._data())
+    q, a, t = 10.0 ** rng.uniform(-6, 6, 3)
+    u = 10.0 ** rng.uniform(-6, 6, B.shape[1])
+    y = 10.0 ** rng.uniform(-6, 6, C.shape[0])
+    return ds.dss(q * A * a, q * B * u, C * a / y[:, None], D * u / y[:, None], q * E * a / t)
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_units_do_not_change_the_decisions(seed):
+    rng = np.random.default_rng(seed)
+    G, nmin = padded_system(rng, 4, [3, 2], 3, 2, 2, 2, 2)
+    Gs = unit_change(G, rng)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IllConditionedWarning)
+        Gm, rep = ds.minimal_realization(G, report=True)
+        Gsm, reps = ds.minimal_realization(Gs, report=True)
+    assert Gm.nstates == Gsm.nstates == nmin
+    assert rep.removed == reps.removed and rep.modes == reps.modes
+    assert [d.rank for d in rep.decisions] == [d.rank for d in reps.decisions]
+    assert len(rep.fragile) == len(reps.fragile)
+    # with a singular E the column blocks of the staircase are not unique (any basis of
+    # {z : E z in the reached rows} will do), so the kept singular values after the first
+    # step depend on rounding by O(1) factors: same ranks, values of the same size
+    k1 = np.array([d.smallest_kept / d.threshold for d in rep.decisions if d.rank])
+    k2 = np.array([d.smallest_kept / d.threshold for d in reps.decisions if d.rank])
+    assert np.all((k2 / k1 > 0.1) & (k2 / k1 < 10))
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_units_do_not_change_the_singular_values_for_nonsingular_E(seed):
+    # E nonsingular: every block of the staircase is unique, so are its singular values;
+    # the scaled data of both copies are equal up to one factor and rounding (with
+    # power-of-two scalings within a factor 2 of each other they differed by up to 2)
+    rng = np.random.default_rng(seed)
+    G, nmin = padded_system(rng, 6, [], 3, 0, 0, 2, 2)
+    Gs = unit_change(G, rng)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IllConditionedWarning)
+        Gm, rep = ds.minimal_realization(G, report=True)
+        Gsm, reps = ds.minimal_realization(Gs, report=True)
+    # (a random part of order 6 with 2 inputs can be nearly uncontrollable: seed 1 keeps
+    # sigma ~3x the threshold in both units, order 9 in both)
+    assert Gm.nstates == Gsm.nstates
+    assert [d.rank for d in rep.decisions] == [d.rank for d in reps.decisions]
+    assert len(rep.fragile) == len(reps.fragile)
+    # up to the first fragile decision (after it the blocks depend on rounding)
+    first = next((i for i, d in enumerate(rep.decisions) if d.fragile), len(rep.decisions))
+    k1 = np.array([d.smallest_kept / d.threshold for d in rep.decisions[:first] if d.rank])
+    k2 = np.array([d.smallest_kept / d.threshold for d in reps.decisions[:first] if d.rank])
+    assert k1.size >= 3
+    np.testing.assert_allclose(k2, k1, rtol=1e-6)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_units_do_not_change_the_warning(seed):
+    # the reviewer's case: a clean system (no decision near the threshold) does not warn
+    # in any units; a weakly coupled one (kept sigma ~1e-11 of the data) warns in all
+    rng = np.random.default_rng(seed)
+    A, E, B, C = tg01jd_example()
+    clean = ds.dss(A, B, C, 0, E)
+    weak = ds.dss(np.diag([-1.0, -2.0]), [[1.0], [1e-11]], [[1.0, 1.0]], 0, np.eye(2))
+    for G in (clean, unit_change(clean, rng)):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", IllConditionedWarning)
+            assert ds.minimal_realization(G).nstates == 7
+    for G in (weak, unit_change(weak, rng)):
+        with pytest.warns(IllConditionedWarning, match="depends on the tolerance"):
+            assert ds.minimal_realization(G).nstates == 2

@@ -142,8 +142,9 @@ def test_remove_nondynamic_modes_residualizes_into_D():
 def test_rank_decision_margins():
     d = RankDecision("s", 0, 1e-12, 1, 2, 5e-10, 1e-16)
     assert d.fragile_kept and not d.fragile_dropped and d.gap == pytest.approx(5e6)
-    d = RankDecision("s", 0, 1e-12, 1, 2, 1.0, 5e-13)
+    d = RankDecision("s", 0, 1e-12, 1, 2, 1.0, 6e-13)  # within DROP_MARGIN = 2
     assert d.fragile_dropped and not d.fragile_kept
+    assert not RankDecision("s", 0, 1e-12, 1, 2, 1.0, 4e-13).fragile_dropped
     assert "dropped sigma" in d.describe()
     assert not RankDecision("s", 0, 1e-12, 1, 2, 1.0, 1e-16).fragile
 
