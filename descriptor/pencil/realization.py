@@ -24,12 +24,11 @@ exact reduction of a perturbation of the data of norm at most the sum of the lar
 dropped singular values.
 """
 
-import math
 
 import numpy as np
 import scipy.linalg as sla
-from scipy.linalg.blas import drot
-from scipy.linalg.lapack import dgeqrf, dormqr
+from scipy.linalg.blas import dgemm
+from scipy.linalg.lapack import dgeqrf, dgesvd
 
 from ..tolerance import svd, svd_values
 from .decisions import DROP_MARGIN, FLIP_FACTOR, RankDecision
@@ -41,9 +40,25 @@ __all__ = [
     "controllable_part",
     "observable_part",
     "irreducible_reduction",
+    "MODE_KINDS",
     "remove_nondynamic_modes",
     "transfer_values",
 ]
+
+
+def _scalar_multiple_of_identity(G):
+    """``g`` if ``G = g I`` exactly with ``g != 0``, else None."""
+    n = G.shape[0]
+    g = G[0, 0] if n else 0.0
+    if g != 0.0 and np.count_nonzero(G) == n and np.all(np.diagonal(G) == g):
+        return float(g)
+    return None
+
+
+def _singular_values(M):
+    """Singular values of ``M`` (exactly ``|g|`` for ``M = g I``, else an SVD)."""
+    g = _scalar_multiple_of_identity(M)
+    return np.full(M.shape[0], abs(g)) if g is not None else svd_values(M)
 
 
 def _decide(s, tol, stage, step, states_removed):
@@ -55,103 +70,122 @@ def _decide(s, tol, stage, step, states_removed):
     return r, RankDecision(stage, step, float(tol), r, int(s.size), kept, dropped, states_removed)
 
 
-#: Orders above which the staircase uses Givens rotations (``O(n^3)``) instead of dense
-#: SVD / RQ steps (``O(n^4 / m)`` in BLAS-3 operations, faster for small orders).
-GIVENS_ABOVE = 60
+def _pivot_svd(M):
+    """Singular values and right singular vectors (full ``Vt``) of a pivot block ``M``.
+
+    A tall pivot is first reduced by a Householder QR, ``M = Q R``, and the SVD is taken of
+    the small ``R`` (same singular values and right vectors): ``O(N w^2)`` for an
+    ``N x w`` pivot.  Returns ``(qr, tau, k, Ur, s, Vt)`` with the LAPACK ``dgeqrf``
+    factors (``k = min(N, w)`` reflectors) and the left singular vectors ``Ur`` of ``R``.
+    """
+    qr, tau, _, _ = dgeqrf(M)
+    k = min(M.shape)
+    R = qr[:k].copy()
+    for i in range(1, k):
+        R[i, :i] = 0.0
+    Ur, s, Vt, info = dgesvd(R, compute_uv=1, full_matrices=1)
+    if info != 0 or not np.isfinite(s).all():  # pragma: no cover - LAPACK failure
+        Ur, s, Vt = svd(R, full_matrices=True)
+    return qr, tau, k, Ur, s, Vt
 
 
-def _staircase_dense(F, G, B, C, tol, stage, decisions):
-    """Dense staircase steps: SVD of the pivot on the rows, RQ of ``G`` on the columns."""
-    n = F.shape[0]
-    r0, prev, step = 0, None, 0
-    while r0 < n:
-        M = B[r0:] if prev is None else F[r0:, prev]
-        if M.shape[1] == 0:
-            break
-        U, s, _ = svd(M)
-        rho, dec = _decide(s, tol, stage, step, 0)
-        decisions.append(dec)
-        step += 1
-        if rho == 0:
-            break
-        F[r0:] = U.T @ F[r0:]
-        G[r0:, r0:] = U.T @ G[r0:, r0:]
-        B[r0:] = U.T @ B[r0:]
-        if prev is None:
-            B[r0 + rho :] = 0.0
-        else:
-            F[r0 + rho :, prev] = 0.0
-        if r0 + rho < n:
-            R, W = sla.rq(G[r0:, r0:], check_finite=False)
-            F[:, r0:] = F[:, r0:] @ W.T
-            G[:r0, r0:] = G[:r0, r0:] @ W.T
-            G[r0:, r0:] = np.triu(R)
-            C[:, r0:] = C[:, r0:] @ W.T
-        prev = slice(r0, r0 + rho)
-        r0 += rho
-    return F, G, B, C, r0
+def _compact_wy(qr, tau, k):
+    """``V`` and ``T`` with ``H_1 ... H_k = I - V T V'`` (LAPACK ``dlarft``, forward)."""
+    V = qr[:, :k].copy()
+    for i in range(k):
+        V[:i, i] = 0.0
+        V[i, i] = 1.0
+    VtV = V.T @ V
+    T = np.zeros((k, k))
+    for i in range(k):
+        T[i, i] = tau[i]
+        if i:
+            T[:i, i] = -tau[i] * (T[:i, :i] @ VtV[:i, i])
+    return V, T
 
 
 def _staircase_identity(F, G, B, C, tol, stage, decisions):
     """Staircase steps for ``G = g I``: each row transformation is applied as a similarity.
 
-    The rows of the pivot are compressed by the ``rho`` Householder reflectors that map its
-    leading left singular vectors to the leading coordinates (LAPACK ``dgeqrf`` /
-    ``dormqr``), applied on both sides, so ``G = I`` is kept: ``O(n^2 rho)`` flops per step,
-    ``O(n^3)`` in all (the standard staircase of SLICOT TB01PD).
+    Each step factors the pivot ``M = Q R`` (Householder, LAPACK ``dgeqrf``) and takes the
+    SVD ``R = U_r S V_r'`` of the small triangular factor (the rank decision); the
+    transformation ``Q diag(U_r, I)`` is applied on both sides, so ``G = g I`` is kept.
+    The data are held in one Fortran-ordered array ``[[F, B], [C, 0]]``: the reflectors
+    (compact WY form ``I - V T V'``) act on its columns by one in-place BLAS ``dgemm``
+    (``F`` and ``C`` together) and on the rows of the trailing block (the rows of ``F``
+    and ``B`` below the staircase are zero to the left of the pivot) by two matrix
+    products; ``O(n N w)`` flops per step and ``O(n^3)`` in all (the staircase of SLICOT
+    TB01PD in BLAS-3 operations).
     """
-    n = F.shape[0]
+    n, m = B.shape
+    p = C.shape[0]
+    X = np.zeros((n + p, n + m), order="F")
+    X[:n, :n], X[:n, n:], X[n:, :n] = F, B, C
     r0, prev, step = 0, None, 0
     while r0 < n:
-        M = B[r0:] if prev is None else F[r0:, prev]
+        piv = slice(n, n + m) if prev is None else prev
+        M = X[r0:n, piv]
         if M.shape[1] == 0:
             break
-        U, s, _ = svd(M, full_matrices=False)
+        qr, tau, k, Ur, s, _ = _pivot_svd(M)
         rho, dec = _decide(s, tol, stage, step, 0)
         decisions.append(dec)
         step += 1
         if rho == 0:
             break
-        N = n - r0
-        if rho < N:
-            qr, tau, _, info = dgeqrf(U[:, :rho])
-            lwork = max(1, 64 * n)
-            F[r0:] = dormqr("L", "T", qr, tau, F[r0:], lwork)[0]
-            F[:, r0:] = dormqr("R", "N", qr, tau, F[:, r0:], lwork)[0]
-            B[r0:] = dormqr("L", "T", qr, tau, B[r0:], max(1, 64 * B.shape[1]))[0]
-            if C.shape[0]:
-                C[:, r0:] = dormqr("R", "N", qr, tau, C[:, r0:], max(1, 64 * C.shape[0]))[0]
-            if prev is None:
-                B[r0 + rho :] = 0.0
-            else:
-                F[r0 + rho :, prev] = 0.0
+        if rho < n - r0:
+            V, T = _compact_wy(qr, tau, k)
+            rows = slice(r0, r0 + k)
+            # rows r0: of F are zero left of the pivot, those of B after the first step
+            cs = slice(0, n + m) if prev is None else slice(piv.start, n)
+            # rows: (I - V T' V') then U_r'; columns: (I - V T V') then U_r
+            Xr = X[r0:n, cs]
+            Xr -= V @ (T.T @ (V.T @ Xr))
+            Xc = X[:, r0:n]
+            out = dgemm(-1.0, Xc @ V, T @ V.T, 1.0, Xc, overwrite_c=1)
+            if not np.shares_memory(out, X):  # pragma: no cover - a copying BLAS wrapper
+                Xc[...] = out
+            X[rows, cs] = Ur.T @ X[rows, cs]
+            X[:, rows] = X[:, rows] @ Ur
+            X[r0 + rho : n, piv] = 0.0
         prev = slice(r0, r0 + rho)
         r0 += rho
-    return F, G, B, C, r0
+    return X[:n, :n], G, X[:n, n:], X[n:, :n], r0
 
 
-def _staircase_givens(F, G, B, C, tol, stage, decisions):
-    """Staircase steps by rotations that keep ``G`` upper triangular (SLICOT TG01HD style).
+#: Rows of the windows of :func:`_staircase_windows`: each window compresses the pivot
+#: over this many rows (at least twice the pivot rank) by one Householder QR and restores
+#: the triangular ``G`` on its diagonal block by one RQ.
+WINDOW = 32
+
+
+def _staircase_windows(F, G, B, C, tol, stage, decisions, window=None):
+    """Staircase steps that keep the trailing ``G`` upper triangular, in BLAS-3 windows.
 
     Each step rotates the columns of the pivot block by the right singular vectors of its
     SVD (the input columns for the first step, undone at the end), so that its leading
-    ``rho`` columns have full column rank and the others are dropped, then annihilates
-    those columns below the pivot rows by rotations of adjacent rows, bottom up; each
-    row rotation makes one entry below the diagonal of ``G``, removed at once by a
-    rotation of the two adjacent state columns.  ``O(n)`` flops per rotation and about
-    ``n * nc`` rotations: ``O(n^2 nc)`` in all.
+    ``rho`` columns have full column rank and the others are dropped.  Those ``rho``
+    columns are then annihilated below the pivot rows bottom up, a window of ``h``
+    adjacent rows at a time: a Householder QR of the pivot rows of the window maps them to
+    its top ``rho`` rows, which fills the ``h x h`` diagonal block of ``G``; an RQ
+    factorization of that block restores it to triangular form by a transformation of the
+    ``h`` state columns.  The next window overlaps the top ``rho`` rows of this one.
+    Both transformations are applied by matrix products: ``O(n N h)`` flops per step and
+    ``O(n^2 nc h / rho)`` in all, with ``N / (h - rho)`` windows per step (SLICOT TG01HD
+    does the same with Givens rotations, ``h = 2``).
     """
     n, m = B.shape
+    h0 = WINDOW if window is None else int(window)
     X = np.ascontiguousarray(np.hstack([B, F]))  # pivot blocks: column blocks of [B, F]
     G = np.ascontiguousarray(G)
+    C = np.ascontiguousarray(C)
     Vin = np.eye(m)
     r0, pc, step = 0, slice(0, m), 0
     while r0 < n:
         M = X[r0:, pc]
         if M.shape[1] == 0:
             break
-        # the full V (w x w); thin U unless the pivot is wider than tall (then small)
-        _, s, Vt = svd(M, full_matrices=M.shape[0] < M.shape[1])
+        *_, s, Vt = _pivot_svd(M)
         rho, dec = _decide(s, tol, stage, step, 0)
         decisions.append(dec)
         step += 1
@@ -166,36 +200,29 @@ def _staircase_givens(F, G, B, C, tol, stage, decisions):
             C[:, st] = C[:, st] @ Vt.T
         X[r0:, pc.start + rho : pc.stop] = 0.0
         c0 = pc.start
-        for j in range(rho):
-            col = c0 + j
-            for i in range(n - 1, r0 + j, -1):
-                b = X[i, col]
-                if b == 0.0:
-                    continue
-                a = X[i - 1, col]
-                r = math.hypot(a, b)
-                c, sn = a / r, b / r
-                # rows are contiguous (C order): BLAS drot in place
-                drot(X[i - 1, c0:], X[i, c0:], c, sn, overwrite_x=1, overwrite_y=1)
-                X[i, col] = 0.0
-                drot(G[i - 1, i - 1 :], G[i, i - 1 :], c, sn, overwrite_x=1, overwrite_y=1)
-                g1, g2 = G[i, i - 1], G[i, i]
-                if g1 == 0.0:
-                    continue
-                r2 = math.hypot(g1, g2)
-                c2, s2 = g2 / r2, g1 / r2
-                crot = np.array([[c2, s2], [-s2, c2]])
-                G[: i + 1, i - 1 : i + 1] = G[: i + 1, i - 1 : i + 1] @ crot
-                G[i, i - 1] = 0.0
-                X[:, m + i - 1 : m + i + 1] = X[:, m + i - 1 : m + i + 1] @ crot
-                C[:, i - 1 : i + 1] = C[:, i - 1 : i + 1] @ crot
+        piv = slice(c0, c0 + rho)
+        h = max(h0, 2 * rho)
+        hi = n
+        while hi - r0 > rho:
+            lo = max(r0, hi - h)
+            rows = slice(lo, hi)
+            Q, _ = sla.qr(X[rows, piv], check_finite=False)
+            X[rows, c0:] = Q.T @ X[rows, c0:]
+            X[lo + rho : hi, piv] = 0.0
+            G[rows, lo:] = Q.T @ G[rows, lo:]
+            Rg, W = sla.rq(G[rows, rows], check_finite=False)
+            G[rows, rows] = np.triu(Rg)
+            G[:lo, rows] = G[:lo, rows] @ W.T
+            X[:, m + lo : m + hi] = X[:, m + lo : m + hi] @ W.T
+            C[:, rows] = C[:, rows] @ W.T
+            hi = lo + rho
         pc = slice(m + r0, m + r0 + rho)
         r0 += rho
     B = X[:, :m] @ Vin
     return X[:, m:], G, B, C, r0
 
 
-def controllable_part(A, E, B, C, tol, *, infinite=False, stage=None):
+def controllable_part(A, E, B, C, tol, *, infinite=False, stage=None, trailing=False):
     """Leading controllable part of the orthogonal staircase of ``[B, A - sE]``.
 
     Computes orthogonal ``Q``, ``Z`` with
@@ -207,8 +234,9 @@ def controllable_part(A, E, B, C, tol, *, infinite=False, stage=None):
 
     where ``(F, G) = (A, E)`` and ``lambda = s`` (finite controllability) or, with
     ``infinite=True``, ``(F, G) = (E, A)`` and ``lambda = mu = 1/s`` (controllability at
-    infinity).  ``G11`` is upper triangular and the sub-diagonal blocks of ``F11`` in the
-    staircase have full row rank, so ``[B1, F11 - lambda G11]`` has full row rank for
+    infinity).  ``G11`` is block upper triangular in the partition of the staircase (its
+    sub-diagonal blocks are zero) and the sub-diagonal blocks of ``F11`` have full row
+    rank, so ``[B1, F11 - lambda G11]`` has full row rank for
     every finite ``lambda``.  Since the trailing block is not reached by the input,
     ``C Z[:, :nc] (s E11 - A11)^{-1} B1 = C (sE - A)^{-1} B``.
 
@@ -224,6 +252,8 @@ def controllable_part(A, E, B, C, tol, *, infinite=False, stage=None):
         Separate the part controllable at infinity (default: the finite eigenvalues).
     stage : str, optional
         Name recorded in the decisions.
+    trailing : bool, optional
+        Also return the removed block ``(A2, E2)`` (the pencil ``F22 - lambda G22``).
 
     Returns
     -------
@@ -231,19 +261,22 @@ def controllable_part(A, E, B, C, tol, *, infinite=False, stage=None):
         The controllable part (order ``nc``).
     decisions : list of RankDecision
         One per staircase step.
+    (A2, E2) : tuple of ndarray
+        The removed, uncontrollable block (only with ``trailing=True``).
 
     Notes
     -----
     Generalized controllability staircase of Varga (1990) (SLICOT TG01HD): after one QR
     factorization of ``G``, each step compresses the current block (``B``, then the
     sub-diagonal block of ``F``) by an SVD (the rank decision) and restores the upper
-    triangular ``G`` by transformations of the columns.  Three implementations of the
-    same step: for ``G = g I`` the compression is applied as a similarity (Householder
-    reflectors, ``O(n^2 m)`` per step, ``O(n^3)`` in all, as SLICOT TB01PD); for orders
-    above ``GIVENS_ABOVE`` the pivot is annihilated by rotations of adjacent rows, each
-    followed by one rotation of two columns that restores the triangular ``G``
-    (``O(n)`` flops per rotation, ``O(n^2 nc)`` in all); for small orders one dense SVD and
-    one RQ factorization per step (BLAS-3, ``O(n^4 / m)``).
+    triangular ``G`` by transformations of the columns.  Two implementations of the
+    same step, both in BLAS-3 operations: for ``G = g I`` the compression is applied as
+    a similarity (Householder reflectors in compact WY form, ``O(n N m)`` per step,
+    ``O(n^3)`` in all, as SLICOT TB01PD); otherwise the pivot is annihilated in windows
+    of ``WINDOW`` adjacent rows, each by one Householder QR followed by one RQ of the
+    diagonal block of ``G`` that it filled (``O(n^2 nc)`` flops in all, the blocked
+    form of the rotations of TG01HD).  The rank of each pivot is the number of its
+    singular values above ``tol`` (SVD of the triangular factor of its QR).
 
     References
     ----------
@@ -256,16 +289,18 @@ def controllable_part(A, E, B, C, tol, *, infinite=False, stage=None):
     n, m = B.shape
     decisions = []
     if n == 0:
+        if trailing:
+            return A[:0, :0], E[:0, :0], B[:0], C[:, :0], decisions, (A[:0, :0], E[:0, :0])
         return A[:0, :0], E[:0, :0], B[:0], C[:, :0], decisions
     C = np.array(C, dtype=float)
-    if G[0, 0] != 0.0 and np.array_equal(G, G[0, 0] * np.eye(n)):
+    if _scalar_multiple_of_identity(G) is not None:
         # G = g I: a similarity staircase keeps it (Householder reflectors, O(n^3))
         F, B, G = np.array(F, dtype=float), np.array(B, dtype=float), np.array(G, dtype=float)
         kernel = _staircase_identity
     else:
         Q0, R0 = sla.qr(G, check_finite=False)
         F, G, B = Q0.T @ F, np.triu(R0), Q0.T @ B
-        kernel = _staircase_dense if n <= GIVENS_ABOVE else _staircase_givens
+        kernel = _staircase_windows
     F, G, B, C, r0 = kernel(F, G, B, C, tol, stage, decisions)
     nc = r0
     # which states hinge on each decision
@@ -285,17 +320,20 @@ def controllable_part(A, E, B, C, tol, *, infinite=False, stage=None):
         done += dec.rank
     F1, G1 = F[:nc, :nc], G[:nc, :nc]
     A1, E1 = (G1, F1) if infinite else (F1, G1)
+    if trailing:
+        F2, G2 = F[nc:, nc:], G[nc:, nc:]
+        return A1, E1, B[:nc], C[:, :nc], decisions, ((G2, F2) if infinite else (F2, G2))
     return A1, E1, B[:nc], C[:, :nc], decisions
 
 
-def observable_part(A, E, B, C, tol, *, infinite=False, stage=None):
+def observable_part(A, E, B, C, tol, *, infinite=False, stage=None, trailing=False):
     """Leading observable part of the staircase of ``[A - sE; C]`` (dual of
     :func:`controllable_part`).
 
     Parameters
     ----------
-    A, E, B, C, tol, infinite
-        As in :func:`controllable_part`.
+    A, E, B, C, tol, infinite, trailing
+        As in :func:`controllable_part` (the removed block is the unobservable one).
     stage : str, optional
         Name recorded in the decisions (default ``"finite observability"`` or
         ``"infinite observability"``).
@@ -312,7 +350,12 @@ def observable_part(A, E, B, C, tol, *, infinite=False, stage=None):
     """
     if stage is None:
         stage = "infinite observability" if infinite else "finite observability"
-    At, Et, Ct, Bt, dec = controllable_part(A.T, E.T, C.T, B.T, tol, infinite=infinite, stage=stage)
+    out = controllable_part(
+        A.T, E.T, C.T, B.T, tol, infinite=infinite, stage=stage, trailing=trailing
+    )
+    At, Et, Ct, Bt, dec = out[:5]
+    if trailing:
+        return At.T, Et.T, Bt.T, Ct.T, dec, (out[5][0].T, out[5][1].T)
     return At.T, Et.T, Bt.T, Ct.T, dec
 
 
@@ -325,7 +368,7 @@ STAGES = (
 )
 
 
-def irreducible_reduction(A, E, B, C, tol, *, check=None):
+def irreducible_reduction(A, E, B, C, tol, *, check=None, kinds=False):
     """Irreducible (finite and infinite controllable and observable) part of a realization.
 
     Parameters
@@ -337,26 +380,35 @@ def irreducible_reduction(A, E, B, C, tol, *, check=None):
     check : callable, optional
         ``check(stage, A, E, B, C, decisions)`` called after each stage with the stage's
         decisions (the residual checks of the system layer).
+    kinds : bool, optional
+        Also return the kinds of the removed modes (default False).
 
     Returns
     -------
     (A, E, B, C) : tuple of ndarray
         The irreducible realization.
     removed : list of (str, int)
-        States removed by each stage.
+        States removed by each stage.  A stage removes the whole block that its staircase
+        does not reach: the finite controllability stage can remove infinite eigenvalues
+        too (an unreachable block with finite and infinite eigenvalues), so the stage
+        names are not the kinds of the removed modes.
     decisions : list of RankDecision
+    kinds : list of (str, int)
+        Only with ``kinds=True``: the number of removed eigenvalues of each kind of
+        :data:`MODE_KINDS`, from the pencil structure of each removed block
+        (:func:`descriptor.pencil.pencil_structure` at the threshold ``tol``).
 
     References
     ----------
     A. Varga, Kybernetika 26 (1990) 89-106 (the order of the stages and their proof).
     """
-    removed, decisions = [], []
+    removed, decisions, modes = [], [], []
     data = (A, E, B, C)
     for stage, dual, infinite in STAGES:
         n0 = data[0].shape[0]
         if infinite and n0:
             # no infinite eigenvalue when E is nonsingular: nothing to remove at infinity
-            r, dec = _decide(svd_values(data[1]), tol, stage + " (rank E)", 0, 0)
+            r, dec = _decide(_singular_values(data[1]), tol, stage + " (rank E)", 0, 0)
             if r == n0:
                 decisions.append(dec)
                 removed.append((stage, 0))
@@ -364,13 +416,49 @@ def irreducible_reduction(A, E, B, C, tol, *, check=None):
                     check(stage, *data, [dec])
                 continue
         kernel = observable_part if dual else controllable_part
-        *data, dec = kernel(*data, tol, infinite=infinite, stage=stage)
+        *data, dec, (A2, E2) = kernel(*data, tol, infinite=infinite, stage=stage, trailing=True)
         data = tuple(data)
         decisions += dec
         removed.append((stage, n0 - data[0].shape[0]))
+        modes.append((dual, A2, E2))
         if check is not None:
             check(stage, *data, dec)
+    if kinds:
+        return data, removed, decisions, _removed_kinds(modes, tol)
     return data, removed, decisions
+
+
+#: Kinds of removed modes, in the order of :func:`irreducible_reduction`'s count.
+MODE_KINDS = (
+    "uncontrollable finite",
+    "uncontrollable infinite",
+    "unobservable finite",
+    "unobservable infinite",
+)
+
+
+def _removed_kinds(blocks, tol):
+    """``[(kind, count)]`` of the eigenvalues of the removed blocks (finite or infinite,
+    by the pencil structure of each block at the same threshold; an uncontrollable block
+    found by the observability stages counts as unobservable)."""
+    from .structure import pencil_structure
+
+    counts = dict.fromkeys(MODE_KINDS, 0)
+    for dual, A2, E2 in blocks:
+        k = A2.shape[0]
+        if k == 0:
+            continue
+        g = _scalar_multiple_of_identity(E2)
+        if np.count_nonzero(E2) == 0 or (g is not None and abs(g) <= tol):
+            n_fin = 0
+        elif g is not None:
+            n_fin = k
+        else:
+            n_fin = pencil_structure(A2, E2, atol=tol, rtol=0.0).n_finite
+        side = "unobservable" if dual else "uncontrollable"
+        counts[side + " finite"] += n_fin
+        counts[side + " infinite"] += k - n_fin
+    return list(counts.items())
 
 
 def remove_nondynamic_modes(A, E, B, C, D, tol):
@@ -419,6 +507,11 @@ def remove_nondynamic_modes(A, E, B, C, D, tol):
     n = A.shape[0]
     if n == 0:
         return (A, E, B, C, D), [], 1.0
+    g = _scalar_multiple_of_identity(E)
+    if g is not None:  # E = g I: its singular values are |g|, no SVD needed
+        _, dec_e = _decide(np.full(n, abs(g)), tol, "rank E (non-dynamic modes)", 0, 0)
+        if dec_e.rank == n:
+            return (A, E, B, C, D), [dec_e], 1.0
     U, s, Vt = svd(E)
     r, dec_e = _decide(s, tol, "rank E (non-dynamic modes)", 0, 0)
     decisions = [dec_e]
