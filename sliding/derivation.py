@@ -300,6 +300,22 @@ def _lambdify(args, expr):
     return sp.lambdify(args, _float_entries(expr), modules=[_MATH_NAMESPACE, "numpy"], cse=True)
 
 
+def _rest_jacobians(sym, lam):
+    """``(dG/dq, d(J^T lambda)/dq)``: the only Jacobians of the residual at rest.
+
+    At ``q' = 0`` and ``q'' = 0`` the residual ``F = D q'' + B q' + G - J^T lambda`` has
+    ``dF/dq = dG/dq - d(J^T lambda)/dq`` (the terms ``dD/dq q''`` and ``dB/dq q'`` vanish)
+    and ``dF/dq' = 0`` (``B(q, q') q'`` is quadratic in ``q'``); the same holds for the
+    reduced residual with ``q' = L q1'``.  ``dG/dq`` is the Hessian of ``V`` and
+    ``d(J^T lambda)/dq = sum_i lambda_i d^2 psi_i / dq^2``: small expressions whatever the
+    size of the arm (:func:`sliding.linearization.linearize` needs nothing else).
+    """
+    qv = sp.Matrix(sym.q)
+    dG = sp.ImmutableMatrix(sp.Matrix(sym.G).jacobian(qv))
+    Hf = sp.ImmutableMatrix((sp.Matrix(sym.J).T * sp.Matrix(lam)).jacobian(qv))
+    return dG, Hf
+
+
 def _compile(sym):
     """Lambdify the numeric functions (constants passed as the last argument).
 
@@ -307,6 +323,8 @@ def _compile(sym):
     arrays; vectors are returned as ``(1, k)`` rows.  ``kkt(q, dq, u, alpha, c, w)`` returns
     the matrix (row-major) and right-hand side of the stabilised acceleration-level system
     as one flat list (the simulator's kernel, one call per right-hand-side evaluation).
+    ``rest(q, lam, alpha, c)`` returns ``(dG/dq, d(J^T lambda)/dq)`` (the linearization at
+    rest, see :func:`_rest_jacobians`).
     """
     q, dq, p, c = list(sym.q), list(sym.dq), list(sym.parameters), list(sym.constants)
     v, a = list(sym.v), list(sym.a)
@@ -315,6 +333,7 @@ def _compile(sym):
     n, m = sym.n, sym.m
     u = list(sp.symbols(f"_u0:{n}", cls=sp.Dummy))
     w = sp.Dummy("w")
+    lam = list(sp.symbols(f"_lam0:{m}", cls=sp.Dummy))
     K = sp.zeros(n + m, n + m)
     K[:n, :n] = sym.D
     K[:n, n:] = -sym.J.T
@@ -336,6 +355,7 @@ def _compile(sym):
         "B": _lambdify([q, dq, p, c], sym.B),
         "G": _lambdify([q, p, c], _row(sym.G)),
         "energy": _lambdify([q, dq, p, c], (sym.T, sym.V)),
+        "rest": _lambdify([q, lam, p, c], _rest_jacobians(sym, lam)),
     }
     if sym.H is not None:
         funcs["H"] = _lambdify([q, c], _row(sym.H))

@@ -16,8 +16,12 @@ holds the multiplier ``lambda0`` under the torque
 
 which exists for every ``lambda0`` when ``J(q0)`` has full row rank ``m``
 (:func:`equilibrium`).  :func:`linearize` gives the small-signal model around that
-equilibrium, with *exact* Jacobians: the residuals are differentiated symbolically (sympy,
-once per robot model and partition, cached and compiled) and evaluated at the point.
+equilibrium, with *exact* Jacobians.  At rest only two of them are not zero (see below):
+the gravity stiffness ``dG/dq`` (the Hessian of ``V``) and the constraint curvature
+``d(J^T lambda)/dq``; both are differentiated symbolically once, when the robot model is
+built (:class:`~sliding.model.ConstrainedRobot` compiles them with the rest of its
+kernels), so a linearization is numeric: it costs milliseconds whatever the number of
+links.
 
 Two forms
 ---------
@@ -33,7 +37,7 @@ as the algebraic equation,
 with ``F(q, q', q'', lambda) = D q'' + B q' + G - J^T lambda`` and its Jacobians
 ``F_q = dF/dq`` (gravity stiffness minus the constraint curvature
 ``sum_i lambda0_i d^2 psi_i / dq^2``), ``F_q' = dF/dq'`` (zero at rest: the Coriolis terms
-are quadratic in ``q'``).  This is the classical index-3 form of a mechanical system with
+are quadratic in ``q'``; likewise ``dD/dq q'' = 0`` at ``q'' = 0``).  This is the classical index-3 form of a mechanical system with
 position constraints.
 
 ``form="reduced"``: the reduced model (14) of the paper, ``q = q(q1)`` on the manifold
@@ -306,7 +310,9 @@ def _compile_reduced(sym, red):
 
 
 def _jacobian_functions(robot, form):
-    """Compiled exact Jacobians of the residual of ``form`` (cached per model and partition).
+    """Compiled exact Jacobians of the residual of ``form`` at any state (cached per model
+    and partition; the general form of what :func:`linearize` evaluates at rest, where it
+    needs only the robot's ``rest`` kernel -- kept as the independent check of the tests).
 
     ``full``: ``f(q, q', q'', lam, alpha, c) -> (F_q, F_q', D, J, d(J^T lam)/dq)``;
     ``reduced``: ``f(q, q1', q1'', lam, alpha, c) -> (F_q, F_q1', D L, J, L, d(J^T lam)/dq)``
@@ -441,10 +447,13 @@ def linearize(
     q0l = eq.q.tolist()
     p = eq.alpha.tolist()
     lam_l = eq.lam.tolist()
+    # the Jacobians at rest (module notes): F_q = dG/dq - d(J^T lambda)/dq, F_q' = 0
+    dG, Hf = robot._f["rest"](q0l, lam_l, p, robot._cl)
+    Fq = dG - Hf
+    D = robot._k_D(eq.q, p)
+    J = robot.jacobian(eq.q)
     if form == "full":
-        Fq, Fdq, D, J, Hf = _jacobian_functions(robot, "full")(
-            q0l, [0.0] * n, [0.0] * n, lam_l, p, robot._cl
-        )
+        Fdq = np.zeros((n, n))
         N = 2 * n + m
         E = np.zeros((N, N))
         A = np.zeros((N, N))
@@ -460,10 +469,10 @@ def linearize(
         Pq = np.hstack([np.eye(n), np.zeros((n, n + m))])
         Pdq = np.hstack([np.zeros((n, n)), np.eye(n), np.zeros((n, m))])
     else:
-        robot._check_J2(robot.jacobian(eq.q))
-        Fq, Fv, DL, J, L, Hf = _jacobian_functions(robot, "reduced")(
-            q0l, [0.0] * k, [0.0] * k, lam_l, p, robot._cl
-        )
+        robot._check_J2(J)
+        L = robot.L(eq.q)
+        DL = D @ L
+        Fv = np.zeros((n, k))
         N = 2 * k + m
         E = np.zeros((N, N))
         A = np.zeros((N, N))

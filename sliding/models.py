@@ -1,4 +1,4 @@
-"""Example constrained robots: the paper's two-link arm on a circle and planar three-link arms.
+"""Example constrained robots: the paper's two-link arm on a circle and planar n-link arms.
 
 All models are planar serial arms with revolute joints, ``q_k`` the angle of link ``k``
 relative to link ``k - 1`` (link 1 relative to the x axis), the y axis pointing up
@@ -34,6 +34,7 @@ __all__ = [
     "planar_point_mass_energy",
     "three_link_on_line",
     "three_link_tip_fixed",
+    "planar_arm_on_line",
 ]
 
 _DEG = math.pi / 180.0
@@ -255,26 +256,27 @@ def planar_point_mass_energy(q, dq, lengths, masses, g):
     return T, V, tip
 
 
-def _three_link_symbols():
-    q = sp.symbols("q1:4")
-    dq = sp.symbols("q1:4_dot")
-    masses = sp.symbols("m1:4", positive=True)
-    lengths = sp.symbols("l1:4", positive=True)
+def _chain_symbols(links):
+    q = sp.symbols(f"q1:{links + 1}")
+    dq = sp.symbols(f"q1:{links + 1}_dot")
+    masses = sp.symbols(f"m1:{links + 1}", positive=True)
+    lengths = sp.symbols(f"l1:{links + 1}", positive=True)
     g = sp.Symbol("g")
     return q, dq, masses, lengths, g
 
 
-def _three_link(lengths, masses, g, operating_point, independent, constraint, name):
-    """A planar three-link arm with point masses whose tip obeys ``constraint``.
+def _three_link(lengths, masses, g, operating_point, independent, constraint, name, links=3):
+    """A planar arm of ``links`` links with point masses whose tip obeys ``constraint``.
 
     ``constraint(x, y, p0) -> (phi, constants)`` gives the constraint in the tip
     coordinates and the values of its own symbols, ``p0`` the tip at ``operating_point``.
     """
-    q, dq, ms, ls, gs = _three_link_symbols()
+    q, dq, ms, ls, gs = _chain_symbols(links)
     T, V, tip = planar_point_mass_energy(q, dq, ls, ms, gs)
     x, y = sp.symbols("x y")
-    q0 = as_vector(operating_point, 3, "operating_point")
-    lengths = as_vector(lengths, 3, "lengths")
+    q0 = as_vector(operating_point, links, "operating_point")
+    lengths = as_vector(lengths, links, "lengths")
+    masses = as_vector(masses, links, "masses")
     if np.any(lengths <= 0):
         raise ArgumentError("link lengths must be positive")
     phi, extra = constraint(x, y, _three_link_tip(q0, lengths))
@@ -372,6 +374,93 @@ def three_link_on_line(
     return _three_link(
         lengths, masses, g, operating_point, independent, line, "three-link arm, tip on a line"
     )
+
+
+def planar_arm_on_line(
+    *,
+    lengths=(1.0, 0.8, 0.6, 0.5, 0.4),
+    masses=(1.0, 0.8, 0.5, 0.4, 0.3),
+    g=9.81,
+    operating_point=None,
+    line_angle=90.0 * _DEG,
+    independent=None,
+):
+    """A planar arm of any number of links whose tip is held on a straight line (m = 1).
+
+    The general form of :func:`three_link_on_line`: ``n = len(lengths)`` revolute joints,
+    point masses at the link ends, the tip on the line through its position at
+    ``operating_point`` with direction ``line_angle``,
+    ``phi(x, y) = nx x + ny y - d`` with ``(nx, ny) = (-sin a, cos a)``.  The default is a
+    five-link arm (the size the benchmark ``benchmarks/bench_sliding.py`` designs on).
+
+    Parameters
+    ----------
+    lengths, masses : sequences of n floats
+        Link lengths (positive) and the nominal point masses (the parameters).
+    g : float
+    operating_point : sequence of n floats, optional
+        Configuration (rad) that defines the line and the partition (default: the shoulder
+        at -60 degrees, the other joints sharing a 150 degree bend).
+    line_angle : float
+        Direction of the line (rad; default vertical, a wall).
+    independent : sequence of n - 1 ints, optional
+
+    Returns
+    -------
+    ConstrainedRobot
+        Parameters ``(m1, ..., mn)``; constants ``l1, ..., ln, g, nx, ny, d``.
+
+    Raises
+    ------
+    ArgumentError
+        Fewer than two links, link lengths that are not positive, a ``g`` or
+        ``line_angle`` that is not a finite number.
+    DimensionError, NonFiniteError
+        ``masses`` or ``operating_point`` not ``n`` finite numbers.
+    SingularPartitionError
+        At ``operating_point`` the tip cannot move across the line (``J = 0``), or the
+        given ``independent`` leaves a singular ``J2``.
+
+    Notes
+    -----
+    The symbolic derivation (energy, Christoffel symbols, ``L``, ``L'``, the regressors)
+    grows quickly with ``n`` (about 10 s for five links); it is done once per symbolic
+    description and cached, and other lengths, masses or lines reuse it.  Everything
+    downstream (:func:`sliding.linearize`, :func:`sliding.design_pd`) is numeric.
+
+    References
+    ----------
+    M. W. Spong, S. Hutchinson, M. Vidyasagar, *Robot Modeling and Control*, Wiley, 2006
+    (planar serial arms).  N. H. McClamroch, D. Wang, "Feedback stabilization and
+    tracking of constrained robots", IEEE Trans. Autom. Control 33 (1988) 419-426.
+
+    Examples
+    --------
+    >>> from sliding.models import planar_arm_on_line
+    >>> robot = planar_arm_on_line(lengths=(1.0, 0.8), masses=(1.0, 0.5),
+    ...                            operating_point=(-0.5, 1.0))
+    >>> robot.n, robot.m, robot.parameters
+    (2, 1, (m1, m2))
+    """
+    try:
+        links = len(lengths)
+    except TypeError:
+        raise ArgumentError(f"lengths must be a sequence of numbers, got {lengths!r}") from None
+    if links < 2:
+        raise ArgumentError(f"the arm needs at least two links, got {links}")
+    if operating_point is None:
+        operating_point = [-60.0 * _DEG] + [150.0 * _DEG / (links - 1)] * (links - 1)
+    line_angle = as_real(line_angle, "line_angle")
+    nvec = np.array([-math.sin(line_angle), math.cos(line_angle)])
+
+    def line(x, y, p0):
+        nx, ny, d = sp.symbols("nx ny d")
+        return [nx * x + ny * y - d], {nx: float(nvec[0]), ny: float(nvec[1]), d: float(nvec @ p0)}
+
+    return _three_link(
+        lengths, masses, g, operating_point, independent, line,
+        f"{links}-link arm, tip on a line", links=links,
+    )  # fmt: skip
 
 
 def three_link_tip_fixed(
