@@ -37,8 +37,8 @@ as the algebraic equation,
 with ``F(q, q', q'', lambda) = D q'' + B q' + G - J^T lambda`` and its Jacobians
 ``F_q = dF/dq`` (gravity stiffness minus the constraint curvature
 ``sum_i lambda0_i d^2 psi_i / dq^2``), ``F_q' = dF/dq'`` (zero at rest: the Coriolis terms
-are quadratic in ``q'``; likewise ``dD/dq q'' = 0`` at ``q'' = 0``).  This is the classical index-3 form of a mechanical system with
-position constraints.
+are quadratic in ``q'``; likewise ``dD/dq q'' = 0`` at ``q'' = 0``).  This is the
+classical index-3 form of a mechanical system with position constraints.
 
 ``form="reduced"``: the reduced model (14) of the paper, ``q = q(q1)`` on the manifold
 (``dq/dq1 = L``, ``q' = L q1'``, ``q'' = L q1'' + L' q1'``), state
