@@ -43,13 +43,15 @@ adaptive per-sample runs (``dopri5``, ``rtol = 1e-8``) to about 1e-13 rad over 5
 
 Batched controllers
 -------------------
-:func:`batch_controller` stacks per-sample controllers of one law into a batched one:
-:class:`~sliding.controller.SlidingModeController` (``sat`` or ``sgn`` switching,
-multiplier reading of the force error), :class:`~sliding.force_loop.ForceLoopSlidingController`
-around it, and :class:`~sliding.pd.PDController` with ``derivatives="filter"``.  Every
-parameter may differ between the samples (gains, bounds, ``epsilon``, nominal
-parameters, filter constants); robot and reference are shared.  The reference is computed
-once per instant for all samples.
+:mod:`sliding.batch_control` has the batched laws (the paper's sliding-mode law, the
+force-loop variant and the filtered PD, all sampled, and the continuous "exact" PD) and
+:func:`~sliding.batch_control.batch_controller`, which stacks per-sample controllers of one
+law into a batched one.  Every parameter may differ between the samples; robot and
+reference are shared, and the reference is computed once per instant for all samples.
+Several batched controllers can be simulated as one batch (the plant work is shared).
+A continuous-time controller (``continuous = True``) is evaluated at every Runge-Kutta
+stage instead of being held, with the step ``sample_time / substeps`` and the output
+recorded every ``sample_time``.
 
 A sample whose state, torque or multiplier becomes non-finite or leaves the divergence
 limit of :func:`sliding.plant.simulate` is marked failed (with the time) and frozen; the
@@ -79,10 +81,6 @@ from .model import require_robot
 __all__ = [
     "BATCH_METRICS",
     "BatchResult",
-    "BatchSlidingModeController",
-    "BatchForceLoopController",
-    "BatchPDController",
-    "batch_controller",
     "simulate_batch",
 ]
 
@@ -229,358 +227,6 @@ class _ReferenceTable:
         if feedforward:  # D(q_d) q_d'' + h(q_d, q_d') = Y(q_d, q_d', q_d', q_d'') alpha
             self.Y = np.array([robot.regressor(p.q, p.dq, p.dq, p.ddq) for p in pts])
             self.JTlam = np.array([p.lam @ robot.jacobian(p.q) for p in pts]).T
-
-
-# --------------------------------------------------------------------------- controllers
-
-
-class BatchSlidingModeController:
-    """The sliding-mode law of :class:`~sliding.controller.SlidingModeController` for many
-    samples at once (multiplier reading of the force error).
-
-    Parameters
-    ----------
-    robot : ConstrainedRobot
-    reference : Reference
-        Shared by all samples.
-    samples : int
-    Lambda1 : (k, k) array or (S, k, k) array, or a scalar
-    Lambda2 : (k, m) array or (S, k, m) array, or a scalar
-    alpha_bound, epsilon, alpha_nominal : scalar, (r,) or (S, r)
-        As in the per-sample law (``alpha_nominal`` default zero).
-    switching : {"sat", "sgn"}
-
-    Raises
-    ------
-    ArgumentError
-        Unknown ``switching``, negative bounds, nonpositive ``epsilon``.
-    DimensionError, NonFiniteError
-        Parameters of the wrong shape or with NaN or Inf.
-
-    Notes
-    -----
-    The law, (17)-(24) of the paper, is :mod:`sliding.controller`'s; ``z = e_f``
-    (``n_states = m``), ``e_f' = lambda - lambda_d``.
-
-    References
-    ----------
-    "Force/Motion Control of Constrained Robots Using Sliding Mode" (the seed paper),
-    Section III.
-
-    Examples
-    --------
-    >>> from sliding import paper
-    >>> from sliding.batch import BatchSlidingModeController
-    >>> robot = paper.robot()
-    >>> c = BatchSlidingModeController(robot, paper.reference(robot), 4, Lambda1=30.0,
-    ...     Lambda2=1.0, alpha_bound=paper.ALPHA_BOUND, epsilon=[[0.05] * 3] * 4)
-    >>> c.samples, c.n_states
-    (4, 1)
-    """
-
-    feedthrough = frozenset({"force"})
-
-    def __init__(self, robot, reference, samples, *, Lambda1, Lambda2, alpha_bound,
-                 epsilon=0.05, alpha_nominal=0.0, switching="sat"):  # fmt: skip
-        self.robot = require_robot(robot)
-        self.reference = reference
-        S = self.samples = int(samples)
-        n, m, r = robot.n, robot.m, robot.r
-        k = n - m
-        if switching not in ("sat", "sgn"):
-            raise ArgumentError(f"switching must be 'sat' or 'sgn', got {switching!r}")
-        self._sat = switching == "sat"
-        self.Lambda1 = (
-            float(Lambda1) * np.eye(k)
-            if np.ndim(Lambda1) == 0
-            else _matrix_param(Lambda1, (k, k), S, "Lambda1")
-        )
-        self.Lambda2 = (
-            float(Lambda2) * np.ones((k, m))
-            if np.ndim(Lambda2) == 0
-            else _matrix_param(Lambda2, (k, m), S, "Lambda2")
-        )
-        self.alpha_bound = _vector_param(alpha_bound, r, S, "alpha_bound")
-        if np.any(self.alpha_bound < 0):
-            raise ArgumentError("alpha_bound must be nonnegative")
-        eps = _vector_param(epsilon, r, S, "epsilon")
-        if self._sat and np.any(eps <= 0):
-            raise ArgumentError("epsilon must be positive")
-        self._inv_eps = 1.0 / eps if self._sat else None
-        self.alpha_nominal = _vector_param(alpha_nominal, r, S, "alpha_nominal")
-        self.n_states = m
-        self.lam0_measured = None  # the sampled default: zero (erratum 11)
-
-    def initial_state(self, q0, dq0):
-        return np.zeros((self.n_states, self.samples))
-
-    def _law(self, ref, k, q, dq, lam, e_f, kern, c):
-        i1 = self.robot._i1
-        dq1 = dq[i1]
-        e_m = q[i1] - ref.q1[:, k, None]
-        de_m = dq1 - ref.dq1[:, k, None]
-        lam_d = ref.lam[:, k, None]
-        de_f = lam - lam_d
-        dqr = ref.dq1[:, k, None] - _mv(self.Lambda1, e_m) - _mv(self.Lambda2, e_f)
-        ddqr = ref.ddq1[:, k, None] - _mv(self.Lambda1, de_m) - _mv(self.Lambda2, de_f)
-        s = dq1 - dqr
-        n, m, r = self.robot.n, self.robot.m, self.robot.r
-        out = kern["ctrl"](q.shape[1], q, dq, dqr, ddqr, c)
-        J = out[: m * n].reshape(m, n, -1)
-        L = out[m * n : m * n + n * len(i1)].reshape(n, len(i1), -1)
-        Y1 = out[m * n + n * len(i1) :].reshape(n, r, -1)
-        Ls = np.einsum("iks,ks->is", L, s)
-        sigma = np.einsum("is,irs->rs", Ls, Y1)
-        if self._sat:
-            phi = -self.alpha_bound * np.clip(sigma * self._inv_eps, -1.0, 1.0)
-        else:
-            phi = -self.alpha_bound * np.sign(sigma)
-        u = (
-            np.einsum("irs,rs->is", Y1, self.alpha_nominal + phi)
-            - Ls
-            - np.einsum("mis,ms->is", J, np.broadcast_to(lam_d, (m, q.shape[1])))
-        )
-        return u, de_f, J
-
-    def update(self, ref, k, q, dq, lam, z, kern, c):
-        """``(u, z')`` of all samples at instant ``k`` (arrays ``(entries, S)``)."""
-        u, de_f, _ = self._law(ref, k, q, dq, lam, z, kern, c)
-        return u, de_f
-
-
-class BatchForceLoopController:
-    """:class:`~sliding.force_loop.ForceLoopSlidingController` for many samples:
-    ``u = u_smc + J^T (k_f xi)``, ``xi' = lambda - lambda_d``.
-
-    Parameters
-    ----------
-    smc : BatchSlidingModeController
-        The motion part (``Lambda2 = 0`` for the decoupled law).
-    k_f : scalar, (m,) or (S, m)
-        Integral gains of the force loop (1/s, positive).
-
-    Raises
-    ------
-    ArgumentError
-        ``smc`` not a :class:`BatchSlidingModeController`; ``k_f`` not positive.
-    DimensionError, NonFiniteError
-        ``k_f`` of the wrong shape or with NaN or Inf.
-
-    References
-    ----------
-    N. H. McClamroch, D. Wang, IEEE Trans. Autom. Control 33 (1988) 419-426 (the ``J^T``
-    channel of the contact force).
-
-    Examples
-    --------
-    >>> from sliding import paper
-    >>> from sliding.batch import BatchSlidingModeController, BatchForceLoopController
-    >>> robot = paper.robot()
-    >>> smc = BatchSlidingModeController(robot, paper.reference(robot), 2, Lambda1=30.0,
-    ...     Lambda2=0.0, alpha_bound=paper.ALPHA_BOUND)
-    >>> BatchForceLoopController(smc, k_f=[[50.0], [80.0]]).n_states
-    2
-    """
-
-    feedthrough = frozenset({"force"})
-
-    def __init__(self, smc, *, k_f):
-        if not isinstance(smc, BatchSlidingModeController):
-            raise ArgumentError(
-                f"smc must be a BatchSlidingModeController, got {type(smc).__name__}"
-            )
-        self.smc = smc
-        self.robot, self.reference, self.samples = smc.robot, smc.reference, smc.samples
-        m = self.robot.m
-        self.k_f = _vector_param(k_f, m, self.samples, "k_f")
-        if np.any(self.k_f <= 0):
-            raise ArgumentError(f"k_f must be positive, got {k_f!r}")
-        self.n_states = smc.n_states + m
-        self.lam0_measured = None
-
-    def initial_state(self, q0, dq0):
-        return np.zeros((self.n_states, self.samples))
-
-    def update(self, ref, k, q, dq, lam, z, kern, c):
-        ns = self.smc.n_states
-        u, dzs, J = self.smc._law(ref, k, q, dq, lam, z[:ns], kern, c)
-        u = u + np.einsum("mis,ms->is", J, self.k_f * z[ns:])
-        return u, np.concatenate((dzs, lam - ref.lam[:, k, None]))
-
-
-class BatchPDController:
-    """:class:`~sliding.pd.PDController` with ``derivatives="filter"`` for many samples.
-
-    ``u = u_ff - Kp x - Kd_q e_v - Kd_lambda lambda'_est [- Kd_v (q1''_est - q1_d'')]`` with
-    the dirty-derivative estimates ``(y - w) / tau``, ``tau w' = y - w``, and the
-    inverse-dynamics feedforward ``u_ff = Y(q_d, q_d', q_d', q_d'') alpha_hat - J(q_d)^T
-    lambda_d`` (the regressor form of ``D q_d'' + h - J^T lambda_d``).
-
-    Parameters
-    ----------
-    robot : ConstrainedRobot
-    reference : Reference
-    samples : int
-    Kp, Kd : (n, 2k + m) or (S, n, 2k + m)
-        The gains (:func:`sliding.design_pd`).
-    filter_tau : scalar or (S,)
-        Filter time constants (s, positive).
-    alpha_hat : scalar, (r,) or (S, r)
-        The feedforward's parameters.
-    lam0 : scalar, (m,) or (S, m), optional
-        Initial filter state and first force reading (default ``lambda_d(0)``).
-
-    Raises
-    ------
-    ArgumentError
-        A nonpositive ``filter_tau``.
-    DimensionError, NonFiniteError
-        Parameters of the wrong shape or with NaN or Inf.
-
-    References
-    ----------
-    K. J. Astrom, T. Hagglund, *PID Controllers*, 2nd ed., ISA, 1995 (the filtered
-    derivative).  A. Bunse-Gerstner, V. Mehrmann, N. K. Nichols, SIAM J. Matrix Anal.
-    Appl. 13 (1992) 46-67 (the PD gains).
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> from sliding import paper, design_pd
-    >>> from sliding.batch import BatchPDController
-    >>> robot = paper.robot()
-    >>> pd = design_pd(robot, force=10.0, motion_poles=[-30, -60], force_poles=[-50])
-    >>> c = BatchPDController(robot, paper.reference(robot), 3, Kp=pd.Kp, Kd=pd.Kd,
-    ...                       filter_tau=[0.02, 0.04, 0.08], alpha_hat=paper.ALPHA_TRUE)
-    >>> c.n_states
-    1
-    """
-
-    feedthrough = frozenset({"force"})
-
-    def __init__(self, robot, reference, samples, *, Kp, Kd, filter_tau, alpha_hat, lam0=None):
-        self.robot = require_robot(robot)
-        self.reference = reference
-        S = self.samples = int(samples)
-        n, m, r = robot.n, robot.m, robot.r
-        k = n - m
-        N = 2 * k + m
-        self.Kp = _matrix_param(Kp, (n, N), S, "Kp")
-        Kd = _matrix_param(Kd, (n, N), S, "Kd")
-        self._Kd_q, self._Kd_v, self._Kd_l = Kd[:, :k], Kd[:, k : 2 * k], Kd[:, 2 * k :]
-        self._use_acc = bool(np.any(self._Kd_v))
-        tau = np.asarray(filter_tau, dtype=float)
-        tau = np.full((1, 1), float(tau)) if tau.ndim == 0 else tau.reshape(1, -1)
-        if tau.shape[1] not in (1, S):
-            raise DimensionError(f"filter_tau must be a scalar or {S} values, got {tau.shape}")
-        if not np.all(np.isfinite(tau)) or np.any(tau <= 0):
-            raise ArgumentError(f"filter_tau must be positive, got {filter_tau!r}")
-        self._inv_tau = 1.0 / tau
-        self.alpha_hat = _vector_param(alpha_hat, r, S, "alpha_hat")
-        lam_d0 = np.asarray(reference(0.0).lam, dtype=float)
-        self.lam0_measured = (
-            np.broadcast_to(lam_d0[:, None], (m, S)).copy()
-            if lam0 is None
-            else np.broadcast_to(_vector_param(lam0, m, S, "lam0"), (m, S)).copy()
-        )
-        self.n_states = m + (k if self._use_acc else 0)
-
-    def initial_state(self, q0, dq0):
-        z = [self.lam0_measured]
-        if self._use_acc:
-            z.append(np.broadcast_to(dq0[self.robot._i1], (len(self.robot._i1), self.samples)))
-        return np.concatenate(z).copy()
-
-    def update(self, ref, k, q, dq, lam, z, kern, c):
-        i1, m = self.robot._i1, self.robot.m
-        e_q = q[i1] - ref.q1[:, k, None]
-        e_v = dq[i1] - ref.dq1[:, k, None]
-        u_ff = ref.Y[k] @ self.alpha_hat - ref.JTlam[:, k, None]
-        dlam = (lam - z[:m]) * self._inv_tau
-        x = np.concatenate((e_q, e_v, lam - ref.lam[:, k, None]))
-        u = u_ff - _mv(self.Kp, x) - _mv(self._Kd_q, e_v) - _mv(self._Kd_l, dlam)
-        if not self._use_acc:
-            return u, dlam
-        ddq1 = (dq[i1] - z[m:]) * self._inv_tau
-        u = u - _mv(self._Kd_v, ddq1 - ref.ddq1[:, k, None])
-        return u, np.concatenate((dlam, ddq1))
-
-
-def batch_controller(controllers):
-    """One batched controller from per-sample controllers of the same law, or ``None``.
-
-    Parameters
-    ----------
-    controllers : sequence
-        :class:`~sliding.controller.SlidingModeController` (multiplier reading),
-        :class:`~sliding.force_loop.ForceLoopSlidingController` around one, or
-        :class:`~sliding.pd.PDController` with ``derivatives="filter"``; all with the same
-        robot and reference object and the same options (switching, Kd structure).
-
-    Returns
-    -------
-    BatchSlidingModeController, BatchForceLoopController, BatchPDController or None
-        ``None`` when the law has no batched version (the caller simulates the samples one
-        by one).
-
-    Examples
-    --------
-    >>> from sliding import paper
-    >>> from sliding.batch import batch_controller
-    >>> robot = paper.robot()
-    >>> ref = paper.reference(robot)
-    >>> ctrls = [paper.controller(robot, epsilon=e) for e in (0.05, 0.1)]
-    >>> for c in ctrls:
-    ...     c.reference = ref
-    >>> type(batch_controller(ctrls)).__name__
-    'BatchSlidingModeController'
-    """
-    from .controller import SlidingModeController
-    from .force_loop import ForceLoopSlidingController
-    from .pd import PDController
-
-    ctrls = list(controllers)
-    if not ctrls:
-        raise ArgumentError("batch_controller needs at least one controller")
-    first = ctrls[0]
-    if any(type(c) is not type(first) for c in ctrls):
-        return None
-    if any(c.robot is not first.robot or c.reference is not first.reference for c in ctrls):
-        return None
-    S = len(ctrls)
-    if type(first) is SlidingModeController:
-        if first._joint or any(c.switching != first.switching for c in ctrls):
-            return None
-        return BatchSlidingModeController(
-            first.robot, first.reference, S,
-            Lambda1=np.array([c.Lambda1 for c in ctrls]),
-            Lambda2=np.array([c.Lambda2 for c in ctrls]),
-            alpha_bound=np.array([c.alpha_bound for c in ctrls]),
-            epsilon=np.array([c.epsilon for c in ctrls]),
-            alpha_nominal=np.array([c.alpha_nominal for c in ctrls]),
-            switching=first.switching,
-        )  # fmt: skip
-    if type(first) is ForceLoopSlidingController:
-        smc = batch_controller([c.smc for c in ctrls])
-        if not isinstance(smc, BatchSlidingModeController):
-            return None
-        return BatchForceLoopController(smc, k_f=np.array([c.k_f for c in ctrls]))
-    if type(first) is PDController:
-        if any(c.derivatives != "filter" for c in ctrls):
-            return None
-        if len({c._use_acc for c in ctrls}) != 1:
-            return None
-        lam0 = None if all(c._lam0 is None for c in ctrls) else None
-        if any(c._lam0 is not None for c in ctrls):
-            ref0 = np.asarray(first.reference(0.0).lam, dtype=float)
-            lam0 = np.array([ref0 if c._lam0 is None else c._lam0 for c in ctrls])
-        return BatchPDController(
-            first.robot, first.reference, S,
-            Kp=np.array([c.Kp for c in ctrls]), Kd=np.array([c.Kd for c in ctrls]),
-            filter_tau=np.array([c.tau for c in ctrls]),
-            alpha_hat=np.array([c.alpha_hat for c in ctrls]), lam0=lam0,
-        )  # fmt: skip
-    return None
 
 
 # --------------------------------------------------------------------------- result
@@ -736,10 +382,19 @@ class _BatchPlant:
     def rhs(self, q, dq, u):
         return self.solve(self.factor(q, dq), u, dq)
 
-    def project(self, q, dq):
+    def project(self, q, dq, tol=1e-12):
+        """``D``-weighted correction of ``(q, q')`` onto ``psi = 0``, ``J q' = 0`` (one
+        Newton step, then the velocity), skipped while every sample's residuals are below
+        ``tol`` (relative, as :func:`sliding.plant.simulate`); returns ``psi`` at the new
+        ``q`` too."""
         n, m, S = self.n, self.m, self.S
         pj = self.kern["psiJ"](S, q, self.c)
         psi, J = pj[:m], pj[m:].reshape(m, n, S)
+        Jdq = np.einsum("mis,is->ms", J, dq)
+        qs = 1.0 + np.abs(q).max(0)
+        vs = (1.0 + np.abs(dq).max(0)) * (1.0 + np.abs(J).max(axis=(0, 1)))
+        if np.all(np.abs(psi).max(0) <= tol * qs) and np.all(np.abs(Jdq).max(0) <= tol * vs):
+            return q, dq, psi
         D = self.kern["D"](S, q, self.alpha, self.c).reshape(n, n, S)
         E = _Elimination([[D[i, j] for j in range(n)] for i in range(n)])
         DiJt = np.array([E.solve(J[i]) for i in range(m)])  # (m, n, S): rows of (D^-1 J^T)^T
@@ -755,6 +410,53 @@ class _BatchPlant:
         return q, dq, psi
 
 
+class _Stacked:
+    """Several batched (sampled) controllers simulated as one batch, samples in order."""
+
+    continuous = False
+
+    def __init__(self, parts):
+        self.parts = list(parts)
+        first = self.parts[0]
+        if any(p.reference is not first.reference for p in self.parts):
+            raise ArgumentError("stacked batched controllers must share their reference")
+        if any(getattr(p, "continuous", False) for p in self.parts):
+            raise ArgumentError("a continuous-time controller cannot be stacked with others")
+        self.reference = first.reference
+        self.robot = first.robot
+        self.samples = sum(p.samples for p in self.parts)
+        self.n_states = max(p.n_states for p in self.parts)
+        self.feedforward = any(getattr(p, "feedforward", False) for p in self.parts)
+        self._slices, a = [], 0
+        for p in self.parts:
+            self._slices.append(slice(a, a + p.samples))
+            a += p.samples
+        m = self.robot.m
+        lam0 = [
+            np.zeros((m, p.samples)) if p.lam0_measured is None else p.lam0_measured
+            for p in self.parts
+        ]
+        self.lam0_measured = np.concatenate(lam0, axis=1)
+
+    def initial_state(self, q0, dq0):
+        z = np.zeros((self.n_states, self.samples))
+        for p, sl in zip(self.parts, self._slices, strict=True):
+            z[: p.n_states, sl] = p.initial_state(q0, dq0)
+        return z
+
+    def update(self, ref, k, q, dq, lam, z, kern, c):
+        u = np.empty_like(q)
+        dz = np.zeros_like(z)
+        for p, sl in zip(self.parts, self._slices, strict=True):
+            cs = c if isinstance(c, list) and not isinstance(c[0], np.ndarray) else [
+                v[sl] for v in c
+            ]  # fmt: skip
+            u[:, sl], dz[: p.n_states, sl] = p.update(
+                ref, k, q[:, sl], dq[:, sl], lam[:, sl], z[: p.n_states, sl], kern, cs
+            )
+        return u, dz
+
+
 def _per_joint(value, n, S, name):
     if value is None:
         return None
@@ -767,6 +469,7 @@ def _per_joint(value, n, S, name):
 def _run(robot, ctrl, ref, kern, alpha, c, q0, dq0, lam0, N, Ts, substeps, w, fric, tau,
          projection, limit, record):  # fmt: skip
     n, m, S = robot.n, robot.m, ctrl.samples
+    cont = bool(getattr(ctrl, "continuous", False))
     plant = _BatchPlant(robot, alpha, c, w, *fric, kern, S)
     h = Ts / substeps
     q = np.broadcast_to(q0[:, None], (n, S)).copy()
@@ -790,21 +493,28 @@ def _run(robot, ctrl, ref, kern, alpha, c, q0, dq0, lam0, N, Ts, substeps, w, fr
     u_prev = None
     series = {"q": [], "lam": [], "u": [], "e": []}
     big = FORCE_LIMIT_FACTOR * limit if limit is not None else None
-    psi = None
+
+    def continuous_stage(qs, vs, zs, i):
+        kv = kern["kkt"].values(qs, vs, alpha, c, w)
+        us, dzs = ctrl.update_continuous(ref, i, qs, vs, zs, kv)
+        a_, l_ = plant.solve(_KKT(kv, n, m), us, vs)
+        return a_, l_, dzs, us
+
     for k in range(N + 1):
         t = k * Ts
+        kr = 2 * k * substeps if cont else k  # the row of the reference table
         if k and projection:
             q, dq, psi = plant.project(q, dq)
-        elif psi is None or k:
+        else:
             psi = kern["psiJ"](S, q, c)[:m]
-        kkt = plant.factor(q, dq)
-        if k:
-            if tau is None:
-                lam_meas = plant.solve(kkt, u_prev, dq)[1]
-            else:
-                lam_meas = filt
-        u, dz = ctrl.update(ref, k, q, dq, lam_meas, z, kern, c)
-        a, lam_plus = plant.solve(kkt, u, dq)
+        if cont:
+            a, lam_plus, dz, u = continuous_stage(q, dq, z, kr)
+        else:
+            kkt = plant.factor(q, dq)
+            if k:
+                lam_meas = plant.solve(kkt, u_prev, dq)[1] if tau is None else filt
+            u, dz = ctrl.update(ref, k, q, dq, lam_meas, z, kern, c)
+            a, lam_plus = plant.solve(kkt, u, dq)
         # divergence: torques and multipliers (and the states, below)
         bad = ~np.isfinite(u).all(0) | ~np.isfinite(lam_plus).all(0)
         if big is not None:
@@ -813,8 +523,8 @@ def _run(robot, ctrl, ref, kern, alpha, c, q0, dq0, lam0, N, Ts, substeps, w, fr
         if bad.any():
             failed |= bad
             t_fail[bad] = t
-        e = q - ref.q[:, k, None]
-        ef = lam_plus - ref.lam[:, k, None]
+        e = q - ref.q[:, kr, None]
+        ef = lam_plus - ref.lam[:, kr, None]
         np.maximum(max_e, np.abs(e), out=max_e)
         sum_e2 += e * e
         np.maximum(max_f, np.abs(ef), out=max_f)
@@ -827,35 +537,49 @@ def _run(robot, ctrl, ref, kern, alpha, c, q0, dq0, lam0, N, Ts, substeps, w, fr
             series["lam"].append(lam_plus.copy())
             series["u"].append(u.copy())
         series["e"].append(e[i1].copy())
-        if k == N:
+        if k == N or failed.all():
             break
         energy += Ts * np.sum(u * u, axis=0)
-        # fourth-order Runge-Kutta with the torque held
+        # fourth-order Runge-Kutta (torque held, or the continuous law at every stage)
         for j in range(substeps):
+            i = 2 * (k * substeps + j)
             if j:
-                a, lam = plant.rhs(q, dq, u)
+                if cont:
+                    a, lam, dz, _ = continuous_stage(q, dq, z, i)
+                else:
+                    a, lam = plant.rhs(q, dq, u)
             else:
                 lam = lam_plus
-            k1q, k1v = dq, a
+            k1v, k1z = a, dz
             k1f = None if tau is None else (lam - filt) * inv_tau
-            q2, v2 = q + 0.5 * h * k1q, dq + 0.5 * h * k1v
-            a2, l2 = plant.rhs(q2, v2, u)
-            q3, v3 = q + 0.5 * h * v2, dq + 0.5 * h * a2
-            a3, l3 = plant.rhs(q3, v3, u)
-            q4, v4 = q + h * v3, dq + h * a3
-            a4, l4 = plant.rhs(q4, v4, u)
+            q2, v2 = q + 0.5 * h * dq, dq + 0.5 * h * k1v
+            if cont:
+                a2, l2, d2, _ = continuous_stage(q2, v2, z + 0.5 * h * k1z, i + 1)
+                q3, v3 = q + 0.5 * h * v2, dq + 0.5 * h * a2
+                a3, l3, d3, _ = continuous_stage(q3, v3, z + 0.5 * h * d2, i + 1)
+                q4, v4 = q + h * v3, dq + h * a3
+                a4, l4, d4, _ = continuous_stage(q4, v4, z + h * d3, i + 2)
+                z = z + (h / 6.0) * (k1z + 2.0 * d2 + 2.0 * d3 + d4)
+            else:
+                a2, l2 = plant.rhs(q2, v2, u)
+                q3, v3 = q + 0.5 * h * v2, dq + 0.5 * h * a2
+                a3, l3 = plant.rhs(q3, v3, u)
+                q4, v4 = q + h * v3, dq + h * a3
+                a4, l4 = plant.rhs(q4, v4, u)
             if tau is not None:
                 f2 = (l2 - (filt + 0.5 * h * k1f)) * inv_tau
                 f3 = (l3 - (filt + 0.5 * h * f2)) * inv_tau
                 f4 = (l4 - (filt + h * f3)) * inv_tau
                 filt = filt + (h / 6.0) * (k1f + 2.0 * f2 + 2.0 * f3 + f4)
-            q = q + (h / 6.0) * (k1q + 2.0 * v2 + 2.0 * v3 + v4)
-            dq = dq + (h / 6.0) * (k1v + 2.0 * a2 + 2.0 * a3 + a4)
-        z = z + Ts * dz
+            q, dq = (
+                q + (h / 6.0) * (dq + 2.0 * v2 + 2.0 * v3 + v4),
+                dq + (h / 6.0) * (k1v + 2.0 * a2 + 2.0 * a3 + a4),
+            )
+        if not cont:
+            z = z + Ts * dz  # forward Euler of the sampled controller's states
         bad = ~(np.isfinite(q).all(0) & np.isfinite(dq).all(0) & np.isfinite(z).all(0))
         if limit is not None:
-            with np.errstate(invalid="ignore"):
-                bad |= (np.abs(q).max(0) > limit) | (np.abs(dq).max(0) > limit)
+            bad |= (np.abs(q).max(0) > limit) | (np.abs(dq).max(0) > limit)
         bad |= failed
         if bad.any():
             new = bad & ~failed
@@ -910,8 +634,10 @@ def simulate_batch(
     Parameters
     ----------
     robot : ConstrainedRobot
-    controller : BatchSlidingModeController, BatchForceLoopController or BatchPDController
-        (see :func:`batch_controller`).
+    controller : batched controller, or a sequence of them
+        From :mod:`sliding.batch_control` (see :func:`~sliding.batch_control.batch_controller`);
+        a sequence is simulated as one batch, its samples in order (the controllers share
+        the reference; their laws may differ).
     t_final : float
         Length (s), a multiple of ``sample_time``.
     alpha : (r,) or (S, r), optional
@@ -979,7 +705,8 @@ def simulate_batch(
     --------
     >>> import numpy as np
     >>> from sliding import paper
-    >>> from sliding.batch import batch_controller, simulate_batch
+    >>> from sliding.batch import simulate_batch
+    >>> from sliding.batch_control import batch_controller
     >>> robot = paper.robot()
     >>> ref = paper.reference(robot)
     >>> ctrls = [paper.controller(robot) for _ in range(3)]
@@ -993,9 +720,12 @@ def simulate_batch(
     """
     t0 = time.perf_counter()
     require_robot(robot)
-    if not all(hasattr(controller, a) for a in ("samples", "update", "initial_state")):
+    if isinstance(controller, list | tuple):
+        controller = controller[0] if len(controller) == 1 else _Stacked(controller)
+    step = "update_continuous" if getattr(controller, "continuous", False) else "update"
+    if not all(hasattr(controller, a) for a in ("samples", step, "initial_state")):
         raise ArgumentError(
-            "controller must be a batched controller (see sliding.batch.batch_controller), "
+            "controller must be a batched controller (see sliding.batch_control), "
             f"got {type(controller).__name__}"
         )
     n, m, r, S = robot.n, robot.m, robot.r, controller.samples
@@ -1033,9 +763,28 @@ def simulate_batch(
     w = as_positive(baumgarte, "baumgarte", allow_zero=True)
     limit = None if divergence_limit is None else as_positive(divergence_limit, "divergence_limit")
     kern = _kernels(robot)
-    ref = _ReferenceTable(
-        controller.reference, robot, Ts, N, feedforward=isinstance(controller, BatchPDController)
-    )
+    ff = getattr(controller, "feedforward", False)
+    cont = bool(getattr(controller, "continuous", False))
+    if cont:
+        if tau is not None:
+            raise ArgumentError("a continuous-time controller reads no force sensor here")
+        if not np.allclose(controller.plant_alpha, alpha, rtol=1e-12, atol=0.0) or (
+            controller.baumgarte != w
+        ):
+            raise ArgumentError(
+                "the exact PD realization uses the plant's own equations: its plant_alpha "
+                "and baumgarte must be the simulation's alpha and baumgarte"
+            )
+        projection = False  # the continuous mode of sliding.plant.simulate has none
+
+    def table(steps):
+        if cont:  # the reference at every Runge-Kutta stage: a grid of half steps
+            return _ReferenceTable(
+                controller.reference, robot, Ts / (2 * steps), 2 * N * steps, feedforward=ff
+            )
+        return _ReferenceTable(controller.reference, robot, Ts, N, feedforward=ff)
+
+    ref = table(substeps)
     fric = (visc, coul, v_c)
     run = (robot, controller, ref, kern, alpha, c, q0, dq0, lam0, N, Ts)
     opts = (w, fric, tau, bool(projection), limit)
@@ -1043,7 +792,8 @@ def simulate_batch(
         metrics, failed, t_fail, series, n_solves = _run(*run, substeps, *opts, record)
         est = None
         if error_estimate:
-            _, failed2, _, series2, _ = _run(*run, 2 * substeps, *opts, False)
+            run2 = (robot, controller, table(2 * substeps) if cont else ref, *run[3:])
+            _, failed2, _, series2, _ = _run(*run2, 2 * substeps, *opts, False)
             diff = np.abs(np.array(series["e"]) - np.array(series2["e"]))
             est = diff.max(axis=(0, 1))
             est[failed | failed2] = np.nan
@@ -1061,8 +811,8 @@ def simulate_batch(
         q=stack("q"),
         lam=stack("lam"),
         u=stack("u"),
-        q_d=ref.q.T.copy(),
-        lam_d=ref.lam.T.copy(),
+        q_d=ref.q[:, :: 2 * substeps].T.copy() if cont else ref.q.T.copy(),
+        lam_d=ref.lam[:, :: 2 * substeps].T.copy() if cont else ref.lam.T.copy(),
         info={
             "samples": S,
             "substeps": int(substeps),
