@@ -19,8 +19,12 @@ With ``S`` samples, the Baumgarte-stabilised KKT system of :mod:`sliding.plant`
 
 is assembled for all samples by one vectorized kernel (the model's sympy expressions
 lambdified for numpy arrays with common subexpressions, the parameters ``alpha`` and, if
-wanted, the constants per sample) and solved by one ``numpy.linalg.solve`` on the stacked
-``(S, n + m, n + m)`` matrices.  Optional joint friction per sample,
+wanted, the constants per sample) and solved by block elimination on arrays over the
+samples (``D a = b + J^T lambda``, then the Schur complement ``J D^-1 J^T``; Gaussian
+elimination without pivoting, backward stable for the positive definite ``D``).  Every
+operation is elementwise over the samples, in a fixed order (no BLAS reduction): a
+sample's numbers do not depend on the other samples of the batch, bit for bit.
+Optional joint friction per sample,
 ``tau_f = -b_v q' - b_c tanh(q' / v_c)`` (viscous and a smooth Coulomb term), and an
 optional first-order force sensor ``lambda_m' = (lambda - lambda_m) / tau`` (per-sample
 ``tau``) are integrated with the plant.  The contact is the rigid, bilateral constraint
@@ -169,10 +173,35 @@ def _kernels(robot):
 
 
 def _mv(M, v):
-    """``M v`` per sample: ``M`` of shape ``(a, b)`` (shared) or ``(a, b, S)``, ``v (b, S)``."""
+    """``M v`` per sample: ``M`` of shape ``(a, b)`` (shared) or ``(a, b, S)``, ``v (b, S)``.
+
+    Written as elementwise products summed in a fixed order (no BLAS call), so that the
+    result of a sample does not depend on how many samples share the batch.
+    """
     if M.ndim == 2:
-        return M @ v
-    return np.einsum("ijs,js->is", M, v)
+        M = M[:, :, None]
+    acc = M[:, 0] * v[0]
+    for j in range(1, M.shape[1]):
+        acc = acc + M[:, j] * v[j]
+    return acc
+
+
+def _tmv(M, v):
+    """``M^T v`` per sample (the sum over the first axis of ``M``), in a fixed order."""
+    if M.ndim == 2:
+        M = M[:, :, None]
+    acc = M[0] * v[0]
+    for i in range(1, M.shape[0]):
+        acc = acc + M[i] * v[i]
+    return acc
+
+
+def _rows_sum(x):
+    """``x.sum(0)`` in a fixed order (row by row)."""
+    acc = x[0]
+    for i in range(1, x.shape[0]):
+        acc = acc + x[i]
+    return acc
 
 
 def _vector_param(value, length, S, name):
@@ -390,7 +419,7 @@ class _BatchPlant:
         n, m, S = self.n, self.m, self.S
         pj = self.kern["psiJ"](S, q, self.c)
         psi, J = pj[:m], pj[m:].reshape(m, n, S)
-        Jdq = np.einsum("mis,is->ms", J, dq)
+        Jdq = _mv(J, dq)
         qs = 1.0 + np.abs(q).max(0)
         vs = (1.0 + np.abs(dq).max(0)) * (1.0 + np.abs(J).max(axis=(0, 1)))
         if np.all(np.abs(psi).max(0) <= tol * qs) and np.all(np.abs(Jdq).max(0) <= tol * vs):
@@ -398,15 +427,15 @@ class _BatchPlant:
         D = self.kern["D"](S, q, self.alpha, self.c).reshape(n, n, S)
         E = _Elimination([[D[i, j] for j in range(n)] for i in range(n)])
         DiJt = np.array([E.solve(J[i]) for i in range(m)])  # (m, n, S): rows of (D^-1 J^T)^T
-        C = _Elimination([[np.sum(J[i] * DiJt[c], axis=0) for c in range(m)] for i in range(m)])
+        C = _Elimination([[_rows_sum(J[i] * DiJt[c]) for c in range(m)] for i in range(m)])
         mu = np.array(C.solve(list(psi)))
-        q = q - np.einsum("mis,ms->is", DiJt, mu)
+        q = q - _tmv(DiJt, mu)
         pj = self.kern["psiJ"](S, q, self.c)
         psi, J = pj[:m], pj[m:].reshape(m, n, S)
-        C = _Elimination([[np.sum(J[i] * DiJt[c], axis=0) for c in range(m)] for i in range(m)])
-        Jdq = np.einsum("mis,is->ms", J, dq)
+        C = _Elimination([[_rows_sum(J[i] * DiJt[c]) for c in range(m)] for i in range(m)])
+        Jdq = _mv(J, dq)
         nu = np.array(C.solve(list(Jdq)))
-        dq = dq - np.einsum("mis,ms->is", DiJt, nu)
+        dq = dq - _tmv(DiJt, nu)
         return q, dq, psi
 
 
@@ -539,7 +568,7 @@ def _run(robot, ctrl, ref, kern, alpha, c, q0, dq0, lam0, N, Ts, substeps, w, fr
         series["e"].append(e[i1].copy())
         if k == N or failed.all():
             break
-        energy += Ts * np.sum(u * u, axis=0)
+        energy += Ts * _rows_sum(u * u)
         # fourth-order Runge-Kutta (torque held, or the continuous law at every stage)
         for j in range(substeps):
             i = 2 * (k * substeps + j)
@@ -594,12 +623,12 @@ def _run(robot, ctrl, ref, kern, alpha, c, q0, dq0, lam0, N, Ts, substeps, w, fr
     cnt = N + 1
     metrics = {
         "max_tracking_error_rad": max_e.max(0),
-        "rms_tracking_error_rad": np.sqrt((sum_e2 / cnt).sum(0)),
+        "rms_tracking_error_rad": np.sqrt(_rows_sum(sum_e2 / cnt)),
         "final_force_error": np.abs(ef).max(0),
         "max_force_error": max_f.max(0),
-        "rms_force_error": np.sqrt((sum_f2 / cnt).sum(0)),
+        "rms_force_error": np.sqrt(_rows_sum(sum_f2 / cnt)),
         "control_energy": energy,
-        "chattering": chat.sum(0),
+        "chattering": _rows_sum(chat),
         "max_constraint_drift": drift,
     }
     for v in metrics.values():
@@ -794,8 +823,11 @@ def simulate_batch(
         if error_estimate:
             run2 = (robot, controller, table(2 * substeps) if cont else ref, *run[3:])
             _, failed2, _, series2, _ = _run(*run2, 2 * substeps, *opts, False)
-            diff = np.abs(np.array(series["e"]) - np.array(series2["e"]))
-            est = diff.max(axis=(0, 1))
+            if len(series["e"]) == len(series2["e"]):
+                diff = np.abs(np.array(series["e"]) - np.array(series2["e"]))
+                est = diff.max(axis=(0, 1))
+            else:  # every sample failed in one of the runs
+                est = np.full(S, np.nan)
             est[failed | failed2] = np.nan
     ts = np.arange(N + 1) * Ts
 

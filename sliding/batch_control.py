@@ -24,7 +24,8 @@ III (the sliding-mode law).  N. H. McClamroch, D. Wang, IEEE Trans. Autom. Contr
 
 import numpy as np
 
-from .batch import _matrix_param, _mv, _vector_param
+from .batch import _Elimination, _matrix_param, _mv, _tmv, _vector_param
+from .batch import sum_ as sum_j
 from .exceptions import ArgumentError, DimensionError
 from .model import require_robot
 
@@ -132,16 +133,16 @@ class BatchSlidingModeController:
         J = out[: m * n].reshape(m, n, -1)
         L = out[m * n : m * n + n * len(i1)].reshape(n, len(i1), -1)
         Y1 = out[m * n + n * len(i1) :].reshape(n, r, -1)
-        Ls = np.einsum("iks,ks->is", L, s)
-        sigma = np.einsum("is,irs->rs", Ls, Y1)
+        Ls = _mv(L, s)
+        sigma = _tmv(Y1, Ls)
         if self._sat:
             phi = -self.alpha_bound * np.clip(sigma * self._inv_eps, -1.0, 1.0)
         else:
             phi = -self.alpha_bound * np.sign(sigma)
         u = (
-            np.einsum("irs,rs->is", Y1, self.alpha_nominal + phi)
+            _mv(Y1, self.alpha_nominal + phi)
             - Ls
-            - np.einsum("mis,ms->is", J, np.broadcast_to(lam_d, (m, q.shape[1])))
+            - _tmv(J, np.broadcast_to(lam_d, (m, q.shape[1])))
         )
         return u, de_f, J
 
@@ -207,7 +208,7 @@ class BatchForceLoopController:
     def update(self, ref, k, q, dq, lam, z, kern, c):
         ns = self.smc.n_states
         u, dzs, J = self.smc._law(ref, k, q, dq, lam, z[:ns], kern, c)
-        u = u + np.einsum("mis,ms->is", J, self.k_f * z[ns:])
+        u = u + _tmv(J, self.k_f * z[ns:])
         return u, np.concatenate((dzs, lam - ref.lam[:, k, None]))
 
 
@@ -299,7 +300,7 @@ class BatchPDController:
         i1, m = self.robot._i1, self.robot.m
         e_q = q[i1] - ref.q1[:, k, None]
         e_v = dq[i1] - ref.dq1[:, k, None]
-        u_ff = ref.Y[k] @ self.alpha_hat - ref.JTlam[:, k, None]
+        u_ff = _mv(ref.Y[k], self.alpha_hat) - ref.JTlam[:, k, None]
         dlam = (lam - z[:m]) * self._inv_tau
         x = np.concatenate((e_q, e_v, lam - ref.lam[:, k, None]))
         u = u_ff - _mv(self.Kp, x) - _mv(self._Kd_q, e_v) - _mv(self._Kd_l, dlam)
@@ -410,7 +411,9 @@ class BatchPDExactController:
     and ``u = r - Kd_v q1'' - Kd_lambda lambda'``, ``r = u_ff - Kp x - Kd_q e_v + Kd_v
     q1_d''`` (module notes of :mod:`sliding.pd`); the state is ``lambda_c``
     (``z' = lambda'``, ``z(0) = lambda_d(0)``).  The engine integrates it with the plant
-    (``continuous = True``), one stacked ``numpy.linalg.solve`` per stage.
+    (``continuous = True``); the loop is solved by block elimination on the samples
+    (``A = D + Kd_v S1`` eliminated without pivoting, then the Schur complement
+    ``J A^-1 Kd_lambda``).
 
     Parameters
     ----------
@@ -483,7 +486,7 @@ class BatchPDExactController:
         S = q.shape[1]
         e_q = q[i1] - ref.q1[:, i, None]
         e_v = dq[i1] - ref.dq1[:, i, None]
-        u_ff = ref.Y[i] @ self.alpha_hat - ref.JTlam[:, i, None]
+        u_ff = _mv(ref.Y[i], self.alpha_hat) - ref.JTlam[:, i, None]
         lam_c = z[:m]
         x = np.concatenate((e_q, e_v, lam_c - ref.lam[:, i, None]))
         r = (
@@ -492,23 +495,25 @@ class BatchPDExactController:
             - _mv(self._Kd_q, e_v)
             + _mv(self._Kd_v, np.broadcast_to(ref.ddq1[:, i, None], (k, S)))
         )
-        M = np.zeros((Nk, Nk, S))
-        for a in range(n):
-            for b in range(n):
-                M[a, b] = kv[a * Nk + b]
+        Kv = self._Kd_v if self._Kd_v.ndim == 3 else self._Kd_v[:, :, None]
+        Kl = self._Kd_l if self._Kd_l.ndim == 3 else self._Kd_l[:, :, None]
+        A = [[kv[a * Nk + b] for b in range(n)] for a in range(n)]
         for j in range(k):
-            M[:n, i1[j]] += self._Kd_v[:, j] if self._Kd_v.ndim == 3 else self._Kd_v[:, j, None]
-        M[:n, n:] = self._Kd_l if self._Kd_l.ndim == 3 else self._Kd_l[:, :, None]
-        for a in range(m):
-            for b in range(n):
-                M[n + a, b] = kv[(n + a) * Nk + b]
-        J = M[n:, :n]
-        rhs = np.empty((Nk, S))
-        for a in range(n):  # r + J^T lambda_c - h, with -h the kernel's b0
-            rhs[a] = r[a] + np.sum(J[:, a] * lam_c, axis=0) + kv[Nk * Nk + a]
-        for a in range(m):
-            rhs[n + a] = kv[Nk * Nk + n + a]
-        sol = np.linalg.solve(M.transpose(2, 0, 1), rhs.T[..., None])[..., 0].T
-        ddq, dlam = sol[:n], sol[n:]
+            for a in range(n):
+                A[a][i1[j]] = A[a][i1[j]] + Kv[a, j]
+        J = [[kv[(n + a) * Nk + b] for b in range(n)] for a in range(m)]
+        EA = _Elimination(A)
+        # r + J^T lambda_c - h, with -h the kernel's b0
+        r1 = [r[a] + sum_j(J[i][a] * lam_c[i] for i in range(m)) + kv[Nk * Nk + a]
+              for a in range(n)]  # fmt: skip
+        xr = EA.solve(r1)
+        XK = [EA.solve([Kl[a, i] for a in range(n)]) for i in range(m)]  # A^-1 Kd_lambda
+        C = _Elimination(
+            [[sum_j(J[i][b] * XK[c][b] for b in range(n)) for c in range(m)] for i in range(m)]
+        )
+        gam = [kv[Nk * Nk + n + i] for i in range(m)]
+        dl = C.solve([sum_j(J[i][b] * xr[b] for b in range(n)) - gam[i] for i in range(m)])
+        dlam = np.array(dl)
+        ddq = np.array([xr[b] - sum_j(XK[i][b] * dl[i] for i in range(m)) for b in range(n)])
         u = r - _mv(self._Kd_v, ddq[i1]) - _mv(self._Kd_l, dlam)
         return u, dlam

@@ -22,7 +22,12 @@ integrators of :mod:`scipy.integrate` keep global state, so processes, not threa
 a Dask ``distributed`` client (imported lazily; optional dependency ``dask``); results are
 written into the table by sample index as they arrive, and a progress callback is called
 per chunk.  Memory is ``O(samples x metrics)``: 100,000 samples of three designs take
-about 30 MB.
+about 30 MB.  Within a chunk the designs that have a batched realization
+(:mod:`sliding.batch`: the sampled sliding-mode, force-loop and filtered PD laws, and the
+continuous exact PD) are simulated for all the chunk's samples together
+(``engine="batch"``, the default; fixed-step RK4, agreeing with the adaptive per-sample
+runs to about 1e-13 rad for the sampled designs and 1e-8 rad for the exact PD); the others
+run one adaptive simulation per sample (``engine="per-sample"`` for all).
 """
 
 import math
@@ -334,8 +339,59 @@ def scalar_metrics(result):
     }
 
 
-def run_chunk(config, indices):
+#: Simulation keywords that the batched engine takes from :func:`make_controller`.
+_BATCH_KEYWORDS = frozenset({"sample_time", "lam0_measured"})
+
+
+def _run_batched(config, alphas):
+    """``{design: rows}`` of the designs that have a batched realization
+    (:mod:`sliding.batch`): their samples stepped together, the sampled designs in one
+    batch.  A design without one (another law, other simulation keywords) is left out and
+    runs sample by sample."""
+    from .. import paper
+    from ..batch import simulate_batch
+    from ..batch_control import batch_controller
+
+    robot, reference = _setup()
+    alphas = np.asarray(alphas, dtype=float)
+    S, m = alphas.shape[0], robot.m
+    sampled, continuous = [], []
+    for name in config.designs:
+        made = [make_controller(name, config, a, robot=robot, reference=reference) for a in alphas]
+        kws = [kw for _, kw in made]
+        times = {kw.get("sample_time") for kw in kws}
+        ctrl = batch_controller([c for c, _ in made])
+        if ctrl is None or len(times) != 1 or any(set(kw) - _BATCH_KEYWORDS for kw in kws):
+            continue
+        lam0 = np.array([kw.get("lam0_measured", np.zeros(m)) for kw in kws], dtype=float)
+        (continuous if None in times else sampled).append((name, ctrl, lam0, times.pop()))
+    out = {}
+    common = dict(t_final=config.t_final, q0=paper.Q0, dq0=(0.0, 0.0))
+    groups = [[d] for d in continuous]
+    for Ts in {d[3] for d in sampled}:
+        groups.append([d for d in sampled if d[3] == Ts])
+    for group in groups:
+        res = simulate_batch(
+            robot, [d[1] for d in group], alpha=np.tile(alphas, (len(group), 1)),
+            lam0_measured=np.concatenate([d[2] for d in group]),
+            sample_time=group[0][3] or 1e-3, **common,
+        )  # fmt: skip
+        for j, (name, *_) in enumerate(group):
+            sl = slice(j * S, (j + 1) * S)
+            rows = np.column_stack([res.metrics[k][sl] for k in SWEEP_METRICS[:-1]])
+            failed = res.failed[sl] | ~np.all(np.isfinite(rows), axis=1)
+            rows[failed] = np.nan
+            out[name] = np.column_stack([rows, failed.astype(float)])
+    return out
+
+
+def run_chunk(config, indices, engine="batch"):
     """Run every design of ``config`` on the samples ``indices``.
+
+    ``engine="batch"`` (default) steps the samples of the designs that have a batched
+    realization together (:func:`sliding.batch.simulate_batch`; the others, and every
+    design with ``engine="per-sample"``, run one :func:`sliding.plant.simulate` per
+    sample).
 
     Returns
     -------
@@ -352,11 +408,18 @@ def run_chunk(config, indices):
     cols = config.columns()
     out = np.full((indices.size, len(cols)), np.nan)
     nm = len(SWEEP_METRICS)
+    draws = [sample_parameters(config, i) for i in indices]
+    if engine not in ("batch", "per-sample"):
+        raise ArgumentError(f"engine must be 'batch' or 'per-sample', got {engine!r}")
+    batched = _run_batched(config, [d[0] for d in draws]) if engine == "batch" else {}
     for row, i in enumerate(indices):
-        alpha, within, ratio = sample_parameters(config, i)
+        alpha, within, ratio = draws[row]
         out[row, :6] = (i, float(within), ratio, *alpha)
         for j, name in enumerate(config.designs):
             start = 6 + j * nm
+            if name in batched:
+                out[row, start : start + nm] = batched[name][row]
+                continue
             try:
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore")
@@ -379,7 +442,9 @@ def _chunks(n, size):
     return [list(range(a, min(n, a + size))) for a in range(0, n, size)]
 
 
-def _default_chunk_size(n, workers):
+def _default_chunk_size(n, workers, engine="per-sample"):
+    if engine == "batch":  # few large batches: the per-step cost is shared by the samples
+        return int(max(1, min(500, math.ceil(n / max(1, workers)))))
     return int(max(1, min(50, math.ceil(n / (16 * max(1, workers))))))
 
 
@@ -410,6 +475,7 @@ def run_sweep(
     chunk_size=None,
     max_workers=None,
     progress=None,
+    engine="batch",
 ):
     """Run ``samples`` Monte Carlo samples of ``config`` and summarize them.
 
@@ -430,6 +496,10 @@ def run_sweep(
         Samples per task (default: about sixteen tasks per worker, at most 50 samples).
     progress : callable, optional
         ``progress(done, total)`` after every chunk.
+    engine : {"batch", "per-sample"}, optional
+        How a chunk is simulated (:func:`run_chunk`): the batched engine for the designs
+        that have it (default; chunks of about ``samples / workers``), or one adaptive
+        simulation per sample and design.
 
     Returns
     -------
@@ -456,7 +526,9 @@ def run_sweep(
         workers = max_workers
     else:
         workers = getattr(executor, "_max_workers", max_workers)
-    size = int(chunk_size) if chunk_size else _default_chunk_size(samples, workers)
+    if engine not in ("batch", "per-sample"):
+        raise ArgumentError(f"engine must be 'batch' or 'per-sample', got {engine!r}")
+    size = int(chunk_size) if chunk_size else _default_chunk_size(samples, workers, engine)
     if size < 1:
         raise ArgumentError(f"chunk_size must be positive, got {chunk_size}")
     chunks = _chunks(samples, size)
@@ -478,7 +550,7 @@ def run_sweep(
         try:
             from dask.distributed import as_completed as dask_as_completed
 
-            futures = [cl.submit(run_chunk, config, c, pure=False) for c in chunks]
+            futures = [cl.submit(run_chunk, config, c, engine, pure=False) for c in chunks]
             for fut in dask_as_completed(futures):
                 collect(*fut.result())
         finally:
@@ -487,13 +559,13 @@ def run_sweep(
     elif executor == "serial":
         backend = "serial"
         for c in chunks:
-            collect(*run_chunk(config, c))
+            collect(*run_chunk(config, c, engine))
     else:
         own = executor is None
         ex = ProcessPoolExecutor(max_workers=min(workers, len(chunks))) if own else executor
         backend = f"processes ({min(workers, len(chunks))} workers)" if own else type(ex).__name__
         try:
-            futures = [ex.submit(run_chunk, config, c) for c in chunks]
+            futures = [ex.submit(run_chunk, config, c, engine) for c in chunks]
             for fut in as_completed(futures):
                 collect(*fut.result())
         finally:
