@@ -22,7 +22,9 @@ Where things are:
   :class:`ForceLoopSlidingController`, :class:`PDController`, :class:`OpenLoop` (the
   interface: :class:`Controller`);
 * the simulation: :func:`simulate` (sampled or continuous controller, the algebraic force
-  loop, the solvers: module notes of :mod:`sliding.plant`), :class:`ClosedLoop`;
+  loop, the solvers: module notes of :mod:`sliding.plant`), :class:`ClosedLoop`; many
+  samples at once: :func:`simulate_batch` with the batched laws of
+  :mod:`sliding.batch_control` (:func:`batch_controller`);
 * the descriptor side: :func:`equilibrium`, :func:`linearize`, :func:`feedback_analysis`,
   :func:`design_pd`;
 * the paper's example: :mod:`sliding.paper`; the comparison study: :mod:`sliding.study`
@@ -40,6 +42,10 @@ only through its public API.
 import importlib
 
 from . import exceptions, models, paper
+from .batch import *  # noqa: F403
+from .batch import __all__ as _batch_all
+from .batch_control import *  # noqa: F403
+from .batch_control import __all__ as _batch_control_all
 from .controller import *  # noqa: F403
 from .controller import __all__ as _controller_all
 from .derivation import *  # noqa: F403
@@ -75,6 +81,8 @@ __all__ = [
     "FeedbackAnalysis",
     *_pd_all,
     *_force_loop_all,
+    *_batch_all,
+    *_batch_control_all,
 ]
 
 

@@ -254,8 +254,8 @@ class _ReferenceTable:
         self.lam = np.array([p.lam for p in pts]).T
         self.Y = self.JTlam = None
         if feedforward:  # D(q_d) q_d'' + h(q_d, q_d') = Y(q_d, q_d', q_d', q_d'') alpha
-            self.Y = np.array([robot.regressor(p.q, p.dq, p.dq, p.ddq) for p in pts])
-            self.JTlam = np.array([p.lam @ robot.jacobian(p.q) for p in pts]).T
+            self.Y = np.array([robot._k_Y(p.q, p.dq, p.dq, p.ddq) for p in pts])
+            self.JTlam = np.array([p.lam @ robot._k_psiJ(p.q)[1] for p in pts]).T
 
 
 # --------------------------------------------------------------------------- result

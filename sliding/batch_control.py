@@ -330,6 +330,16 @@ def batch_controller(controllers):
         ``None`` when the law has no batched version (the caller simulates the samples one
         by one).
 
+    Raises
+    ------
+    ArgumentError
+        An empty sequence.
+
+    References
+    ----------
+    "Force/Motion Control of Constrained Robots Using Sliding Mode" (the seed paper),
+    Section III (the law that is stacked); :mod:`sliding.pd` (the PD realizations).
+
     Examples
     --------
     >>> from sliding import paper

@@ -1,0 +1,205 @@
+"""The batched engine (sliding.batch, sliding.batch_control) against the per-sample path.
+
+Reference values: the adaptive per-sample simulations of the sweep
+(:func:`sliding.study._sweep.simulate_design`, ``dopri5`` with ``rtol = 1e-8`` for the
+sampled designs, ``LSODA`` for the continuous exact PD) and of :func:`sliding.simulate`
+(the sensor lag); an independent integration of the plant (``solve_ivp``, ``rtol = 1e-11``,
+the model's public :meth:`ConstrainedRobot.accelerations`) under the batch's own torques
+for the friction; the batch's contract that a sample's numbers do not depend on the other
+samples.
+"""
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from sliding import design_pd, paper
+from sliding.batch import BATCH_METRICS, simulate_batch
+from sliding.batch_control import BatchSlidingModeController, batch_controller
+from sliding.exceptions import ArgumentError, DimensionError, DivergenceError
+from sliding.plant import simulate
+from sliding.study._sweep import (
+    SWEEP_METRICS,
+    SweepConfig,
+    _setup,
+    make_controller,
+    run_sweep,
+    sample_parameters,
+    simulate_design,
+)
+
+T = 1.0  # s: long enough for the boundary layer and the force transients
+
+
+@pytest.fixture(scope="module")
+def setup():
+    robot, reference = _setup()
+    q0 = robot.complete([math.radians(15.0)])
+    kw = dict(q0=q0, force=10.0, motion_poles=[-30, -60], force_poles=[-50])
+    pd, pdt = design_pd(robot, **kw), design_pd(robot, derivative="toolbox", **kw)
+    config = SweepConfig(
+        seed=7,
+        designs=("smc", "smc_force_loop", "pd", "pd_toolbox", "pd_toolbox_exact"),
+        alpha_nominal=paper.ALPHA_TRUE, alpha_bound=paper.ALPHA_BOUND,
+        scale_low=0.5, scale_high=2.0,
+        pd_Kp=tuple(map(tuple, pd.Kp)), pd_Kd=tuple(map(tuple, pd.Kd)),
+        pd_filter_tau=0.04, k_f=50.0, t_final=T,
+        pd_toolbox_Kp=tuple(map(tuple, pdt.Kp)), pd_toolbox_Kd=tuple(map(tuple, pdt.Kd)),
+    )  # fmt: skip
+    return robot, reference, config
+
+
+def _batch(name, config, alphas, robot, reference, **kw):
+    made = [make_controller(name, config, a, robot=robot, reference=reference) for a in alphas]
+    lam0 = np.array([k.get("lam0_measured", np.zeros(robot.m)) for _, k in made])
+    ctrl = batch_controller([c for c, _ in made])
+    return simulate_batch(
+        robot, ctrl, t_final=config.t_final, alpha=alphas, q0=paper.Q0, lam0_measured=lam0, **kw
+    )
+
+
+@pytest.mark.parametrize("name", ["smc", "smc_force_loop", "pd", "pd_toolbox_exact"])
+def test_batched_sweep_agrees_with_the_adaptive_per_sample_runs(setup, name):
+    """On 4 samples (2 within, 2 beyond the bounds) the tracking error agrees to 1e-6 rad
+    at every sample instant, and the step-halving estimate says so too."""
+    robot, reference, config = setup
+    alphas = np.array([sample_parameters(config, i)[0] for i in range(4)])
+    res = _batch(name, config, alphas, robot, reference, record=True, error_estimate=True)
+    assert not res.failed.any()
+    for s, a in enumerate(alphas):
+        ref_run = simulate_design(name, config, a, robot=robot, reference=reference)
+        e_ref = ref_run.q - ref_run.q_d
+        e_batch = res.q[s] - res.q_d
+        assert np.max(np.abs(e_batch - e_ref)) < 1e-6
+        m = ref_run.metrics
+        assert res.metrics["max_tracking_error_rad"][s] == pytest.approx(
+            float(np.max(m.max_tracking_error)), abs=1e-6
+        )
+        assert res.metrics["chattering"][s] == pytest.approx(float(np.sum(m.chattering)), rel=1e-5)
+    assert np.all(res.error_estimate >= 0) and np.all(res.error_estimate < 1e-6)
+
+
+def test_a_sample_does_not_depend_on_the_batch(setup):
+    robot, reference, config = setup
+    alphas = np.array([sample_parameters(config, i)[0] for i in range(3)])
+    together = _batch("smc", config, alphas, robot, reference)
+    alone = _batch("smc", config, alphas[1:2], robot, reference)
+    for k in BATCH_METRICS:
+        assert together.metrics[k][1] == alone.metrics[k][0]
+
+
+def test_failed_samples_are_marked_and_the_others_go_on(setup):
+    """The toolbox-gain PD diverges at 1 kHz (the per-sample run raises); stacked with the
+    paper's SMC in one batch, the SMC samples are unaffected."""
+    robot, reference, config = setup
+    alphas = np.array([sample_parameters(config, i)[0] for i in range(2)])
+    with pytest.raises(DivergenceError):
+        simulate_design("pd_toolbox", config, alphas[0], robot=robot, reference=reference)
+    parts, lam0 = [], []
+    for name in ("pd_toolbox", "smc"):
+        made = [make_controller(name, config, a, robot=robot, reference=reference) for a in alphas]
+        parts.append(batch_controller([c for c, _ in made]))
+        lam0 += [k.get("lam0_measured", np.zeros(1)) for _, k in made]
+    res = simulate_batch(robot, parts, t_final=T, alpha=np.tile(alphas, (2, 1)), q0=paper.Q0,
+                         lam0_measured=np.array(lam0))  # fmt: skip
+    assert res.failed.tolist() == [True, True, False, False]
+    assert np.all(np.isnan(res.metrics["max_tracking_error_rad"][:2]))
+    assert np.all(res.failure_time[:2] < T)
+    alone = _batch("smc", config, alphas, robot, reference)
+    np.testing.assert_array_equal(res.metrics["chattering"][2:], alone.metrics["chattering"])
+
+
+def test_sensor_lag_agrees_with_the_simulator(setup):
+    robot, reference, config = setup
+    alphas = np.array([sample_parameters(config, i)[0] for i in range(2)])
+    taus = np.array([1e-3, 5e-3])
+    res = _batch("pd", config, alphas, robot, reference, sensor_tau=taus, record=True)
+    for s in range(2):
+        ctrl, kw = make_controller("pd", config, alphas[s], robot=robot, reference=reference)
+        run = simulate(robot, ctrl, t_final=T, alpha=alphas[s], q0=paper.Q0, dq0=(0.0, 0.0),
+                       sensor_tau=taus[s], **kw)  # fmt: skip
+        assert np.max(np.abs(run.q - res.q[s])) < 1e-6
+
+
+def test_friction_matches_an_independent_integration(setup):
+    """Viscous and smooth Coulomb friction: the batch's trajectory is the plant's response
+    to the batch's own (held) torques, integrated independently."""
+    robot, reference, config = setup
+    alpha = np.array([paper.ALPHA_TRUE])
+    bv, bc, vc = np.array([0.3, 0.2]), np.array([0.5, 0.1]), 0.05
+    t_end = 0.2
+    made = [make_controller("smc", config, alpha[0], robot=robot, reference=reference)]
+    res = simulate_batch(robot, batch_controller([made[0][0]]), t_final=t_end, alpha=alpha,
+                         q0=paper.Q0, friction_viscous=bv, friction_coulomb=bc,
+                         coulomb_velocity=vc, record=True)  # fmt: skip
+    u = res.u[0]
+
+    def f(t, y, uk):
+        q, dq = y[:2], y[2:]
+        tau = uk - bv * dq - bc * np.tanh(dq / vc)
+        ddq, _ = robot.accelerations(q, dq, tau, alpha[0], baumgarte=20.0)
+        return np.concatenate((dq, ddq))
+
+    y = np.concatenate((paper.Q0, np.zeros(2)))
+    Ts = 1e-3
+    for k in range(int(round(t_end / Ts))):
+        sol = solve_ivp(f, (k * Ts, (k + 1) * Ts), y, args=(u[k],), rtol=1e-11, atol=1e-13)
+        y = sol.y[:, -1]
+        assert np.max(np.abs(y[:2] - res.q[0, k + 1])) < 1e-8
+    frictionless = simulate_batch(robot, batch_controller([made[0][0]]), t_final=t_end,
+                                  alpha=alpha, q0=paper.Q0, record=True)  # fmt: skip
+    assert np.max(np.abs(frictionless.u[0] - u)) > 1e-3  # the friction did act
+
+
+def test_per_sample_controller_parameters(setup):
+    """Two epsilons in one batch: each sample is its own law (the per-sample simulator)."""
+    robot, reference, _ = setup
+    ctrls = [paper.controller(robot, epsilon=e) for e in (0.05, 0.2)]
+    for c in ctrls:
+        c.reference = reference
+    res = simulate_batch(robot, batch_controller(ctrls), t_final=0.5,
+                         alpha=[paper.ALPHA_TRUE] * 2, q0=paper.Q0)  # fmt: skip
+    for s, c in enumerate(ctrls):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            run = simulate(robot, c, t_final=0.5, alpha=paper.ALPHA_TRUE, q0=paper.Q0)
+        assert res.metrics["chattering"][s] == pytest.approx(
+            float(np.sum(run.metrics.chattering)), rel=1e-6
+        )
+
+
+def test_run_sweep_engines_agree(setup):
+    robot, reference, config = setup
+    cfg = SweepConfig(**{**config.__dict__, "t_final": 0.2})
+    batch = run_sweep(cfg, 3, executor="serial")
+    per = run_sweep(cfg, 3, executor="serial", engine="per-sample")
+    np.testing.assert_array_equal(np.isnan(batch.table), np.isnan(per.table))
+    ok = ~np.isnan(per.table)
+    np.testing.assert_allclose(batch.table[ok], per.table[ok], rtol=1e-6, atol=1e-9)
+    failed = [f"{d}.failed" for d in cfg.designs]
+    assert [batch.column(c).tolist() for c in failed] == [per.column(c).tolist() for c in failed]
+    with pytest.raises(ArgumentError):
+        run_sweep(cfg, 1, executor="serial", engine="fast")
+    assert len(SWEEP_METRICS) == len(BATCH_METRICS) + 1
+
+
+def test_bad_input_is_refused(setup):
+    robot, reference, _ = setup
+    c = BatchSlidingModeController(robot, reference, 2, Lambda1=30.0, Lambda2=1.0,
+                                   alpha_bound=paper.ALPHA_BOUND)  # fmt: skip
+    with pytest.raises(DimensionError):
+        simulate_batch(robot, c, t_final=0.1, alpha=np.ones((3, 3)))
+    with pytest.raises(ArgumentError):
+        simulate_batch(robot, c, t_final=0.1005)
+    with pytest.raises(ArgumentError):
+        simulate_batch(robot, c, t_final=0.1, substeps=0)
+    with pytest.raises(ArgumentError):
+        simulate_batch(robot, object(), t_final=0.1)
+    with pytest.raises(ArgumentError):
+        simulate_batch(robot, c, t_final=0.1, friction_viscous=-1.0)
+    with pytest.raises(DimensionError):
+        BatchSlidingModeController(robot, reference, 2, Lambda1=30.0, Lambda2=1.0,
+                                   alpha_bound=np.ones((3, 3)))  # fmt: skip
