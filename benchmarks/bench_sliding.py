@@ -1,9 +1,22 @@
-"""Benchmark of sliding/: model construction, controller evaluation, the 5 s paper simulation.
+"""Benchmark of sliding/: the speed goals of issue 16, model construction, the controller,
+the 5 s paper simulation and the integrator alternatives.
 
-Prints each time next to its baseline measured in the same run: real time for the
-simulation (goal: at least 10x faster), the 1 ms period of a 1 kHz loop for the controller
-(goal: a wide margin), the uncached construction for the cached one, numpy-only lambdified
-kernels for the math-scalar ones, and the default integrator for the alternatives.
+The three goals, each against a baseline measured in the same run:
+
+1. ``design_pd`` on a five-link arm (:func:`sliding.models.planar_arm_on_line`) under 3 s;
+   baseline: the symbolic path it replaced (the general Jacobians of the reduced residual
+   differentiated and compiled, ``sliding.linearization._jacobian_functions``; skipped
+   with ``--quick``, it takes minutes).
+2. a 5 s paper simulation (1 kHz SMC, ZOH) at least 30x faster than real time.
+3. a 200-sample sweep of the study's designs at least 10x faster with the batched engine
+   (``run_chunk(..., engine="batch")``) than with the per-sample path
+   (``engine="per-sample"``), both in this process; the per-sample path is timed on a
+   subset of the samples and extrapolated linearly (its cost is per sample).
+
+Then: real time for the simulation, the 1 ms period of a 1 kHz loop for the controller
+(goal: a wide margin), the uncached construction for the cached one, numpy-only
+lambdified kernels for the math-scalar ones, and the default integrator for the
+alternatives.
 
 Run: ``.venv/bin/python benchmarks/bench_sliding.py [--quick]``.
 """
@@ -97,7 +110,7 @@ def bench_simulation(quick):
         walls.append(paper.run().info["wall_time"])
         cpus.append(time.process_time() - c0)
     best, cpu = min(walls), min(cpus)
-    print("5 s paper simulation (sampled 1 kHz, ZOH, dopri5 per interval, projection)")
+    print("5 s paper simulation (sampled 1 kHz, ZOH, default integrator, projection)")
     print(f"  wall {best:6.3f} s   vs real time {t_real:.0f} s: {t_real / best:6.1f}x faster")
     print(f"  cpu  {cpu:6.3f} s   vs real time {t_real:.0f} s: {t_real / cpu:6.1f}x faster")
     return best
@@ -126,12 +139,112 @@ def bench_solvers(default_wall, quick):
         )
 
 
+def goal_design_pd(quick):
+    """Goal 1: design_pd on a five-link arm (the symbolic work done at construction)."""
+    from sliding import design_pd
+    from sliding.linearization import _JACOBIAN_CACHE, _jacobian_functions
+    from sliding.models import planar_arm_on_line
+
+    t0 = time.perf_counter()
+    robot = planar_arm_on_line()
+    construct = time.perf_counter() - t0
+    poles = -10.0 * np.arange(1.0, 2 * (robot.n - robot.m) + 1)
+    walls = []
+    for _ in range(2 if quick else 3):
+        t0 = time.perf_counter()
+        pd = design_pd(robot, force=5.0, motion_poles=poles, force_poles=[-50.0])
+        walls.append(time.perf_counter() - t0)
+    wall = min(walls)
+    err = float(np.max(np.abs(np.sort(pd.poles.real) - np.sort(np.r_[poles, -50.0]))))
+    print(f"goal 1: design_pd on a {robot.n}-link arm on a line (goal < 3 s)")
+    print(f"  model construction (sympy, once, cached)  {construct:7.2f} s")
+    print(f"  design_pd                                 {wall:7.3f} s   pole error {err:.1e}")
+    if quick:
+        print("  baseline (symbolic Jacobians of the reduced residual): skipped (--quick)")
+        return wall
+    _JACOBIAN_CACHE.clear()
+    t0 = time.perf_counter()
+    k = robot.n - robot.m
+    _jacobian_functions(robot, "reduced")(
+        robot.operating_point.tolist(), [0.0] * k, [0.0] * k, [5.0], robot.nominal.tolist(),
+        robot._cl,
+    )  # fmt: skip
+    base = time.perf_counter() - t0 + wall
+    print(f"  baseline: symbolic Jacobians + design     {base:7.1f} s   ratio {base / wall:6.0f}x")
+    return wall
+
+
+def goal_simulation(quick):
+    """Goal 2: the 5 s paper simulation against real time."""
+    from sliding import paper
+
+    paper.run(t_final=0.2)  # warm-up (model cache)
+    reps = 3 if quick else 5
+    walls = [paper.run().info["wall_time"] for _ in range(reps)]
+    best = min(walls)
+    print("goal 2: 5 s paper simulation, 1 kHz SMC (goal: >= 30x faster than real time)")
+    print(f"  wall {best:6.3f} s (best of {reps})  vs real time {paper.T_FINAL:.0f} s: "
+          f"{paper.T_FINAL / best:6.1f}x faster")  # fmt: skip
+    return best
+
+
+def _sweep_config(t_final):
+    import math
+
+    from sliding import design_pd, paper
+    from sliding.study._sweep import DESIGNS, SweepConfig, _setup
+
+    robot, _ = _setup()
+    q0 = robot.complete([math.radians(15.0)])
+    kw = dict(q0=q0, force=10.0, motion_poles=[-30, -60], force_poles=[-50])
+    pd, pdt = design_pd(robot, **kw), design_pd(robot, derivative="toolbox", **kw)
+    try:
+        from sliding.study.config import SWEEP_DESIGNS as designs
+    except ImportError:  # pragma: no cover - the study's config moved
+        designs = DESIGNS
+    return SweepConfig(
+        seed=0, designs=tuple(designs), alpha_nominal=paper.ALPHA_TRUE,
+        alpha_bound=paper.ALPHA_BOUND, scale_low=0.5, scale_high=2.0,
+        pd_Kp=tuple(map(tuple, pd.Kp)), pd_Kd=tuple(map(tuple, pd.Kd)), pd_filter_tau=0.04,
+        k_f=50.0, t_final=t_final, pd_toolbox_Kp=tuple(map(tuple, pdt.Kp)),
+        pd_toolbox_Kd=tuple(map(tuple, pdt.Kd)),
+    )  # fmt: skip
+
+
+def goal_sweep(quick):
+    """Goal 3: a 200-sample sweep, batched against per sample (one process each)."""
+    from sliding.study._sweep import run_chunk
+
+    samples = 50 if quick else 200  # --quick: a 50-sample sweep
+    subset = 2 if quick else 4
+    cfg = _sweep_config(5.0)
+    run_chunk(cfg, [0], engine="batch")  # warm-up: kernels, reference memo
+    t0 = time.perf_counter()
+    _, batched = run_chunk(cfg, list(range(samples)), engine="batch")
+    t_batch = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    _, per = run_chunk(cfg, list(range(subset)), engine="per-sample")
+    t_per = (time.perf_counter() - t0) * samples / subset
+    diff = np.nanmax(np.abs(batched[:subset] - per) / (1e-9 + np.abs(per)))
+    print(f"goal 3: sweep of {samples} samples x {len(cfg.designs)} designs, 5 s each "
+          f"(goal: >= 10x; {', '.join(cfg.designs)})")  # fmt: skip
+    print(f"  batched engine (one process)       {t_batch:7.1f} s")
+    print(f"  per-sample path (one process)      {t_per:7.1f} s   (timed on {subset} samples, "
+          f"x {samples // subset})   ratio {t_per / t_batch:5.1f}x")  # fmt: skip
+    print(f"  largest relative difference of the metrics on those samples: {diff:.1e}")
+    return t_batch, t_per
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer repetitions and cases")
     args = parser.parse_args()
     from sliding import paper
 
+    goal_design_pd(args.quick)
+    goal_simulation(args.quick)
+    goal_sweep(args.quick)
+    print()
     bench_construction()
     robot = paper.robot()
     bench_kernels(robot)
