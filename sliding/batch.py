@@ -42,8 +42,11 @@ minimum-norm correction of ``q'``).  The step is fixed, so the engine estimates 
 error by step halving: ``error_estimate=True`` repeats the run with ``2 substeps`` and
 reports, per sample, the largest difference of the tracking error (about 16/15 of the
 error of the coarse run for a fourth-order method; Hairer, Norsett and Wanner, Sec. II.4).
-With the default one step per millisecond the paper's closed loops agree with the
-adaptive per-sample runs (``dopri5``, ``rtol = 1e-8``) to about 1e-13 rad over 5 s.
+With the default one step per millisecond the paper's sampled closed loops agree with the
+adaptive per-sample runs (``dopri5``, ``rtol = 1e-8``) to about 1e-13 rad over 5 s; the
+continuous exact PD (four steps per millisecond by default) agrees with ``LSODA`` to about
+5e-7 rad (its error is dominated by the step across the jump of the reference
+acceleration at ``t = pi / 1.26``, first order in the step there).
 
 Batched controllers
 -------------------
@@ -647,7 +650,7 @@ def simulate_batch(
     dq0=None,
     sample_time=1e-3,
     lam0_measured=None,
-    substeps=1,
+    substeps=None,
     baumgarte=20.0,
     projection=True,
     friction_viscous=None,
@@ -681,8 +684,11 @@ def simulate_batch(
     lam0_measured : (m,) or (S, m), optional
         The first force reading (default: the controller's, zero for the sliding-mode laws,
         ``lambda_d(0)`` for the PD).
-    substeps : int
-        Runge-Kutta steps per sample period (default 1).
+    substeps : int, optional
+        Runge-Kutta steps per sample period (default 1 for a sampled controller, 4 for a
+        continuous one: its reference enters at every stage, and a reference whose
+        acceleration jumps between two grid points, as the paper's at ``t = pi / 1.26``,
+        costs the fixed step its order there).
     baumgarte : float
         Baumgarte frequency (rad/s).
     projection : bool
@@ -763,6 +769,8 @@ def simulate_batch(
     N = int(round(t_final / Ts))
     if N < 1 or abs(N * Ts - t_final) > 1e-9 * t_final:
         raise ArgumentError("t_final must be a positive multiple of sample_time")
+    if substeps is None:
+        substeps = 4 if getattr(controller, "continuous", False) else 1
     if isinstance(substeps, bool) or not isinstance(substeps, int | np.integer) or substeps < 1:
         raise ArgumentError(f"substeps must be a positive int, got {substeps!r}")
     alpha = _vector_param(robot._alpha(None) if alpha is None else alpha, r, S, "alpha")

@@ -26,7 +26,7 @@ about 30 MB.  Within a chunk the designs that have a batched realization
 (:mod:`sliding.batch`: the sampled sliding-mode, force-loop and filtered PD laws, and the
 continuous exact PD) are simulated for all the chunk's samples together
 (``engine="batch"``, the default; fixed-step RK4, agreeing with the adaptive per-sample
-runs to about 1e-13 rad for the sampled designs and 1e-8 rad for the exact PD); the others
+runs to about 1e-13 rad for the sampled designs and 5e-7 rad for the exact PD); the others
 run one adaptive simulation per sample (``engine="per-sample"`` for all).
 """
 

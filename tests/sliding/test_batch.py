@@ -32,6 +32,7 @@ from sliding.study._sweep import (
 )
 
 T = 1.0  # s: long enough for the boundary layer and the force transients
+T_ACROSS = 2.6  # s: past the jump of the reference acceleration at pi / 1.26 = 2.49 s
 
 
 @pytest.fixture(scope="module")
@@ -66,6 +67,7 @@ def test_batched_sweep_agrees_with_the_adaptive_per_sample_runs(setup, name):
     """On 4 samples (2 within, 2 beyond the bounds) the tracking error agrees to 1e-6 rad
     at every sample instant, and the step-halving estimate says so too."""
     robot, reference, config = setup
+    config = SweepConfig(**{**config.__dict__, "t_final": T_ACROSS})
     alphas = np.array([sample_parameters(config, i)[0] for i in range(4)])
     res = _batch(name, config, alphas, robot, reference, record=True, error_estimate=True)
     assert not res.failed.any()
@@ -78,7 +80,10 @@ def test_batched_sweep_agrees_with_the_adaptive_per_sample_runs(setup, name):
         assert res.metrics["max_tracking_error_rad"][s] == pytest.approx(
             float(np.max(m.max_tracking_error)), abs=1e-6
         )
-        assert res.metrics["chattering"][s] == pytest.approx(float(np.sum(m.chattering)), rel=1e-5)
+        # the total variation of u: sensitive, for the continuous law, to the torque's jump
+        # with the reference acceleration at 2.49 s (within 0.3 %); sampled laws 1e-5
+        rel = 3e-3 if name.endswith("exact") else 1e-5
+        assert res.metrics["chattering"][s] == pytest.approx(float(np.sum(m.chattering)), rel=rel)
     assert np.all(res.error_estimate >= 0) and np.all(res.error_estimate < 1e-6)
 
 
