@@ -37,7 +37,7 @@ above each plateau, up to ``RAISE_MAX = 1e6`` times the default, and returns the
 of the widest plateau (in decades, above the rounding level ``eps max ||M_k||_1``) at the
 centre of that plateau, recording the default in ``PencilStructure.default_tol``.  An
 explicit ``atol`` or ``rtol`` is used exactly as given.  A decision that would flip for a
-threshold ``FLIP_FACTOR`` times larger or ``DROP_MARGIN = 10`` times smaller is reported by
+threshold ``FLIP_FACTOR`` times larger or ``DROP_MARGIN = 2`` times smaller is reported by
 an :class:`~descriptor.exceptions.IllConditionedWarning` naming the step.
 
 References

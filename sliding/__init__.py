@@ -25,7 +25,9 @@ Where things are:
   loop, the solvers: module notes of :mod:`sliding.plant`), :class:`ClosedLoop`; real
   hardware (:class:`Actuator`, :class:`Sensors`, :class:`Friction`, the preset
   :data:`REALISTIC`: :mod:`sliding.hardware`) and a compliant contact (:class:`Compliant`:
-  :mod:`sliding.contact`);
+  :mod:`sliding.contact`); many
+  samples at once: :func:`simulate_batch` with the batched laws of
+  :mod:`sliding.batch_control` (:func:`batch_controller`);
 * the descriptor side: :func:`equilibrium`, :func:`linearize`, :func:`feedback_analysis`,
   :func:`design_pd`;
 * the paper's example: :mod:`sliding.paper`; the comparison study: :mod:`sliding.study`
@@ -45,6 +47,10 @@ import importlib
 from . import contact, exceptions, hardware, models, paper
 from .bandwidth import *  # noqa: F403
 from .bandwidth import __all__ as _bandwidth_all
+from .batch import *  # noqa: F403
+from .batch import __all__ as _batch_all
+from .batch_control import *  # noqa: F403
+from .batch_control import __all__ as _batch_control_all
 from .contact import *  # noqa: F403
 from .contact import __all__ as _contact_all
 from .controller import *  # noqa: F403
@@ -101,6 +107,8 @@ __all__ = [
     "contact",
     *_hardware_all,
     *_contact_all,
+    *_batch_all,
+    *_batch_control_all,
 ]
 
 
