@@ -24,7 +24,6 @@ exact reduction of a perturbation of the data of norm at most the sum of the lar
 dropped singular values.
 """
 
-
 import numpy as np
 import scipy.linalg as sla
 from scipy.linalg.blas import dgemm
