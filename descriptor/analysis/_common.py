@@ -5,12 +5,15 @@ controllability (or, on the dual, observability) question.
 
 import functools
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from .._coerce import as_descriptor
 from .._validation import nonnegative_number
 from ..exceptions import ArgumentError
+from ..pencil._scaling import time_scale
+from ..pencil.controllability import uncontrollable_modes
 from ..pencil.regularity import check_regular
 from ..tolerance import EPS, default_rtol, rank_tolerance
 
@@ -22,6 +25,7 @@ __all__ = [
     "check_offset",
     "unit_exponent",
     "mode_floor",
+    "CtrbProblem",
     "prepare_ctrb",
     "system_only",
 ]
@@ -100,17 +104,55 @@ def unit_exponent(M, A, E, atol=None):
     return int(np.floor(np.log2(scale / norm)))
 
 
+@dataclass(frozen=True, eq=False)
+class CtrbProblem:
+    """The data of a controllability question (result of :func:`prepare_ctrb`).
+
+    ``A`` is the time-normalized ``c A`` (``c = time_scale``, a power of two; 1 for an
+    explicit tolerance), ``B`` the input matrix scaled by a power of two to the scale of
+    ``(c A, E)`` (for observability: the dual data ``(c A^T, E^T, C^T 2^k)``); ``tol``
+    decides the ranks of ``[sE - c A, B]``, ``pencil_tol`` those of ``sE - c A`` alone.
+    """
+
+    sys: object
+    A: np.ndarray
+    E: np.ndarray
+    B: np.ndarray
+    tol: float
+    pencil_tol: float
+    time_scale: float = 1.0
+
+    @property
+    def user_A(self):
+        """``A`` in the units of the data (``A / time_scale``, exact)."""
+        return self.A / self.time_scale
+
+    def modes(self, what):
+        """The uncontrollable finite modes, in the units of the data."""
+        modes = uncontrollable_modes(self.A, self.E, self.B, self.tol, what, self.pencil_tol)
+        return modes / self.time_scale
+
+
 def prepare_ctrb(sys, atol, rtol, what, dual=False, check=False):
-    """``(sys, A, E, B, tol, pencil_tol)`` of a controllability question (or, ``dual``, the
+    """The :class:`CtrbProblem` of a controllability question (or, ``dual``, of the
     observability question on ``(A^T, E^T, C^T)``).
 
-    ``B`` (``C^T``) is scaled by ``2^k`` (:func:`unit_exponent`); ``tol`` is the threshold
-    of ``A, E`` and the scaled ``B`` (``C``), computed on the original orientation (the
-    transposition changes 1-norms), and ``pencil_tol = rank_tolerance(A, E)`` decides the
-    regularity and the finite/infinite split of ``sE - A`` alone.
+    With the default tolerance the decisions are made in the time-normalized unit:
+    ``A -> c A`` with ``c = ||E||_1 / ||A||_1`` a power of two
+    (:func:`~descriptor.pencil.structure.time_normalization`), so that a decision on ``E``
+    is relative to ``E`` and one on ``A`` relative to ``A`` in every unit of time; the
+    modes are divided by ``c`` again.  ``B`` (``C^T``) is then scaled by ``2^k``
+    (:func:`unit_exponent`); ``tol`` is the threshold of ``c A, E`` and the scaled ``B``
+    (``C``), computed on the original orientation (the transposition changes 1-norms), and
+    ``pencil_tol = rank_tolerance(c A, E)`` decides the regularity and the finite/infinite
+    split of ``sE - A`` alone.  Every step is exact (powers of two), so no verdict depends
+    on the units of time, inputs or outputs.
     """
     sys = as_descriptor(sys, what)
     A, B, C, _, E = matrices(sys)
+    c = time_scale(A, E, atol, rtol)
+    if c != 1.0:
+        A = c * A
     M = C if dual else B
     M = np.ldexp(M, unit_exponent(M, A, E, atol))
     tol = rank_tolerance(A, E, M, atol=atol, rtol=rtol)
@@ -121,7 +163,7 @@ def prepare_ctrb(sys, atol, rtol, what, dual=False, check=False):
         B = M
     if check:
         check_regular(A, E, pencil_tol, what)
-    return sys, A, E, B, tol, pencil_tol
+    return CtrbProblem(sys, A, E, B, tol, pencil_tol, float(c))
 
 
 def system_only(system_function):

@@ -4,11 +4,14 @@ controllability, stabilizability and their duals).
 Thin wrappers of :mod:`descriptor.pencil.controllability` (the uncontrollable finite modes)
 and :mod:`descriptor.pencil.infinity` (the rank tests at infinity); observability is decided
 on the dual ``(A^T, E^T, C^T)`` with the threshold of the original data ``A, E, C``.
+With the default tolerance every decision is made in the time-normalized unit (``A``
+multiplied by the power of two ``c = ||E||_1 / ||A||_1``) with ``B`` (``C``) brought to
+the same scale by a power of two, so that no verdict depends on the units of time, inputs
+or outputs (see :func:`descriptor.analysis._common.prepare_ctrb`).
 """
 
 import numpy as np
 
-from ..pencil.controllability import uncontrollable_modes
 from ..pencil.infinity import impulse_controllable, rank_EB
 from ._common import check_offset, is_discrete, mode_floor, prepare_ctrb, unstable_mask
 
@@ -91,8 +94,7 @@ def is_r_controllable(sys, *, atol=None, rtol=None):
     >>> ds.is_r_controllable(sys), ds.is_impulse_controllable(sys)
     (False, True)
     """
-    _, A, E, B, tol, ptol = prepare_ctrb(sys, atol, rtol, "is_r_controllable")
-    return uncontrollable_modes(A, E, B, tol, "is_r_controllable", ptol).size == 0
+    return prepare_ctrb(sys, atol, rtol, "is_r_controllable").modes("is_r_controllable").size == 0
 
 
 def is_impulse_controllable(sys, *, atol=None, rtol=None):
@@ -150,8 +152,8 @@ def is_impulse_controllable(sys, *, atol=None, rtol=None):
     >>> ds.is_impulse_controllable(ds.dss(np.eye(2), [[1], [0]], C, 0, E))
     False
     """
-    _, A, E, B, tol, ptol = prepare_ctrb(sys, atol, rtol, "is_impulse_controllable", check=True)
-    return impulse_controllable(A, E, B, tol)
+    p = prepare_ctrb(sys, atol, rtol, "is_impulse_controllable", check=True)
+    return impulse_controllable(p.A, p.E, p.B, p.tol)
 
 
 def is_c_controllable(sys, *, atol=None, rtol=None):
@@ -197,10 +199,10 @@ def is_c_controllable(sys, *, atol=None, rtol=None):
     >>> ds.is_c_controllable(ds.dss(np.eye(2), [[0], [1]], C, 0, E))   # rank [E, B] = 2
     True
     """
-    _, A, E, B, tol, ptol = prepare_ctrb(sys, atol, rtol, "is_c_controllable")
-    if uncontrollable_modes(A, E, B, tol, "is_c_controllable", ptol).size:
+    p = prepare_ctrb(sys, atol, rtol, "is_c_controllable")
+    if p.modes("is_c_controllable").size:
         return False
-    return rank_EB(E, B, tol) == A.shape[0]
+    return rank_EB(p.E, p.B, p.tol) == p.A.shape[0]
 
 
 def is_stabilizable(sys, *, atol=None, rtol=None, offset=None):
@@ -262,11 +264,11 @@ def is_stabilizable(sys, *, atol=None, rtol=None, offset=None):
     False
     """
     offset = check_offset(offset)
-    sys, A, E, B, tol, ptol = prepare_ctrb(sys, atol, rtol, "is_stabilizable")
-    modes = uncontrollable_modes(A, E, B, tol, "is_stabilizable", ptol)
-    if np.any(unstable_mask(modes, is_discrete(sys), offset, mode_floor(A, E))):
+    p = prepare_ctrb(sys, atol, rtol, "is_stabilizable")
+    modes = p.modes("is_stabilizable")
+    if np.any(unstable_mask(modes, is_discrete(p.sys), offset, mode_floor(p.user_A, p.E))):
         return False
-    return impulse_controllable(A, E, B, tol)
+    return impulse_controllable(p.A, p.E, p.B, p.tol)
 
 
 def is_r_observable(sys, *, atol=None, rtol=None):
@@ -308,8 +310,8 @@ def is_r_observable(sys, *, atol=None, rtol=None):
     >>> ds.is_r_observable(ds.dss(A, np.ones((2, 1)), C, 0, np.eye(2)))
     False
     """
-    _, A, E, B, tol, ptol = prepare_ctrb(sys, atol, rtol, "is_r_observable", dual=True)
-    return uncontrollable_modes(A, E, B, tol, "is_r_observable", ptol).size == 0
+    p = prepare_ctrb(sys, atol, rtol, "is_r_observable", dual=True)
+    return p.modes("is_r_observable").size == 0
 
 
 def is_impulse_observable(sys, *, atol=None, rtol=None):
@@ -355,10 +357,8 @@ def is_impulse_observable(sys, *, atol=None, rtol=None):
     >>> ds.is_impulse_observable(ds.dss(np.eye(2), B, [[0, 1]], 0, E))
     False
     """
-    _, A, E, B, tol, ptol = prepare_ctrb(
-        sys, atol, rtol, "is_impulse_observable", dual=True, check=True
-    )
-    return impulse_controllable(A, E, B, tol)
+    p = prepare_ctrb(sys, atol, rtol, "is_impulse_observable", dual=True, check=True)
+    return impulse_controllable(p.A, p.E, p.B, p.tol)
 
 
 def is_c_observable(sys, *, atol=None, rtol=None):
@@ -398,10 +398,10 @@ def is_c_observable(sys, *, atol=None, rtol=None):
     >>> ds.is_c_observable(ds.dss(np.eye(2), B, [[1, 0]], 0, E))
     True
     """
-    _, A, E, B, tol, ptol = prepare_ctrb(sys, atol, rtol, "is_c_observable", dual=True)
-    if uncontrollable_modes(A, E, B, tol, "is_c_observable", ptol).size:
+    p = prepare_ctrb(sys, atol, rtol, "is_c_observable", dual=True)
+    if p.modes("is_c_observable").size:
         return False
-    return rank_EB(E, B, tol) == A.shape[0]
+    return rank_EB(p.E, p.B, p.tol) == p.A.shape[0]
 
 
 def is_detectable(sys, *, atol=None, rtol=None, offset=None):
@@ -447,8 +447,8 @@ def is_detectable(sys, *, atol=None, rtol=None, offset=None):
     False
     """
     offset = check_offset(offset)
-    sys, A, E, B, tol, ptol = prepare_ctrb(sys, atol, rtol, "is_detectable", dual=True)
-    modes = uncontrollable_modes(A, E, B, tol, "is_detectable", ptol)
-    if np.any(unstable_mask(modes, is_discrete(sys), offset, mode_floor(A, E))):
+    p = prepare_ctrb(sys, atol, rtol, "is_detectable", dual=True)
+    modes = p.modes("is_detectable")
+    if np.any(unstable_mask(modes, is_discrete(p.sys), offset, mode_floor(p.user_A, p.E))):
         return False
-    return impulse_controllable(A, E, B, tol)
+    return impulse_controllable(p.A, p.E, p.B, p.tol)

@@ -14,6 +14,7 @@ import numpy as np
 from .._coerce import as_descriptor
 from .._results import complex_list, format_values, frozen, yes_no
 from ..pencil import PencilStructure, pencil_structure
+from ..pencil._scaling import time_scale
 from ..pencil.controllability import separate_uncontrollable
 from ..pencil.decisions import gap_text, narrowest
 from ..pencil.infinity import (
@@ -265,11 +266,15 @@ class ObservabilityReport(_ModesReport):
         return self._unstable_modes()
 
 
-def _ctrb_fields(A, E, B, tol, ptol, discrete, offset, what):
+def _ctrb_fields(p, discrete, offset, what):
+    """The fields of a controllability (observability) report of the
+    :class:`~descriptor.analysis._common.CtrbProblem` ``p``: decisions on the
+    time-normalized data, modes and offset floor in the units of the data."""
+    A, E, B, tol, ptol, c = p.A, p.E, p.B, p.tol, p.pencil_tol, p.time_scale
     sep = separate_uncontrollable(A, E, B, tol, what, ptol)
-    modes = sep.uncontrollable
+    modes = sep.uncontrollable / c
     inf = infinite_structure(A, E, B, tol)
-    floor = None if offset is not None else mode_floor(A, E)
+    floor = None if offset is not None else mode_floor(p.user_A, E)
     unstable = bool(np.any(unstable_mask(modes, discrete, offset, floor or 0.0)))
     return {
         "n": int(A.shape[0]),
@@ -338,8 +343,8 @@ def controllability_report(sys, *, atol=None, rtol=None, offset=None):
     (True, 3, False, True)
     """
     offset = check_offset(offset)
-    sys, A, E, B, tol, ptol = prepare_ctrb(sys, atol, rtol, "controllability_report")
-    f = _ctrb_fields(A, E, B, tol, ptol, is_discrete(sys), offset, "controllability_report")
+    p = prepare_ctrb(sys, atol, rtol, "controllability_report")
+    f = _ctrb_fields(p, is_discrete(p.sys), offset, "controllability_report")
     return ControllabilityReport(
         n=f["n"],
         rank_E=f["rank_E"],
@@ -396,8 +401,8 @@ def observability_report(sys, *, atol=None, rtol=None, offset=None):
     (True, False, 1, False)
     """
     offset = check_offset(offset)
-    sys, A, E, B, tol, ptol = prepare_ctrb(sys, atol, rtol, "observability_report", dual=True)
-    f = _ctrb_fields(A, E, B, tol, ptol, is_discrete(sys), offset, "observability_report")
+    p = prepare_ctrb(sys, atol, rtol, "observability_report", dual=True)
+    f = _ctrb_fields(p, is_discrete(p.sys), offset, "observability_report")
     return ObservabilityReport(
         n=f["n"],
         rank_E=f["rank_E"],
@@ -596,13 +601,17 @@ def structure_report(sys, *, atol=None, rtol=None, offset=None):
     sys = as_descriptor(sys, "structure_report")
     offset = check_offset(offset)
     A, B, C, D, E = matrices(sys)
-    tol_s = rank_tolerance(A, E, atol=atol, rtol=rtol)
-    check_regular(A, E, tol_s, "structure_report")
+    # the decisions in the time-normalized unit (A, B -> c A, c B; exact), as every
+    # function of the analysis layer makes them (see prepare_ctrb and system_zeros)
+    c = time_scale(A, E, atol, rtol)
+    An, Bn = c * A, c * B
+    tol_s = rank_tolerance(An, E, atol=atol, rtol=rtol)
+    check_regular(An, E, tol_s, "structure_report")
     st = pencil_structure(A, E, atol=atol, rtol=rtol)
-    impulse_free = impulse_controllable(A, E, np.zeros((A.shape[0], 0)), tol_s)
-    kb, kc = unit_exponent(B, A, E, atol), unit_exponent(C, A, E, atol)
-    Bz, Cz, Dz = np.ldexp(B, kb), np.ldexp(C, kc), np.ldexp(D, kb + kc)
-    tol_z = rank_tolerance(A, E, Bz, Cz, Dz, atol=atol, rtol=rtol)
+    impulse_free = impulse_controllable(An, E, np.zeros((A.shape[0], 0)), tol_s)
+    kb, kc = unit_exponent(Bn, An, E, atol), unit_exponent(C, An, E, atol)
+    Bz, Cz, Dz = np.ldexp(Bn, kb), np.ldexp(C, kc), np.ldexp(D, kb + kc)
+    tol_z = rank_tolerance(An, E, Bz, Cz, Dz, atol=atol, rtol=rtol)
     ctrb = controllability_report(sys, atol=atol, rtol=rtol, offset=offset)
     obsv = observability_report(sys, atol=atol, rtol=rtol, offset=offset)
     return StructureReport(
@@ -616,7 +625,7 @@ def structure_report(sys, *, atol=None, rtol=None, offset=None):
         controllability=ctrb,
         observability=obsv,
         zeros=zeros_of(
-            A,
+            An,
             Bz,
             Cz,
             Dz,
@@ -625,5 +634,6 @@ def structure_report(sys, *, atol=None, rtol=None, offset=None):
             atol,
             rtol,
             (ctrb.uncontrollable_eigenvalues, obsv.unobservable_eigenvalues),
+            time_scale=c,
         ),
     )

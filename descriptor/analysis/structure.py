@@ -10,7 +10,7 @@ import numpy as np
 from .._coerce import as_descriptor
 from ..exceptions import SingularPencilError
 from ..pencil import pencil_structure
-from ..pencil._scaling import check_scaling
+from ..pencil._scaling import check_scaling, time_scale
 from ..pencil.infinity import (
     InfinitePoleStructure,
     impulse_controllable,
@@ -177,6 +177,9 @@ def is_impulse_free(sys, *, atol=None, rtol=None):
     """
     sys = as_descriptor(sys, "is_impulse_free")
     A, _, _, _, E = matrices(sys)
+    # with the default tolerance in the time-normalized unit (A -> c A, exact), as every
+    # rank decision on a pencil (see descriptor.tolerance)
+    A = time_scale(A, E, atol, rtol) * A
     tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
     check_scaling(A, E, tol, atol=atol, rtol=rtol, what="is_impulse_free")
     check_regular(A, E, tol, "is_impulse_free")

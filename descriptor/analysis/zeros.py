@@ -4,6 +4,7 @@ structure of the system pencil (thin wrapper of :mod:`descriptor.pencil.zeros`).
 import numpy as np
 
 from .._coerce import as_descriptor
+from ..pencil._scaling import time_scale
 from ..pencil.regularity import check_regular
 from ..pencil.zeros import SystemZeros, zeros_of
 from ..tolerance import rank_tolerance
@@ -72,11 +73,15 @@ def system_zeros(sys, *, atol=None, rtol=None):
     """
     sys = as_descriptor(sys, "system_zeros")
     A, B, C, D, E = matrices(sys)
-    # regularity at the pencil's own threshold; the zeros on B 2^kb, C 2^kc, D 2^(kb + kc)
-    # (a diagonal equivalence of the system pencil by powers of two: exact, same zeros), so
-    # that they do not depend on the units of the inputs and outputs
+    # with the default tolerance, the time-normalized data (c A, c B): the system pencil
+    # times diag(c, 1), its zeros times c (c a power of two: exact); regularity at the
+    # pencil's own threshold; the zeros on B 2^kb, C 2^kc, D 2^(kb + kc) (a diagonal
+    # equivalence of the system pencil by powers of two: exact, same zeros), so that they
+    # do not depend on the units of time, inputs and outputs
+    c = time_scale(A, E, atol, rtol)
+    A, B = c * A, c * B
     check_regular(A, E, rank_tolerance(A, E, atol=atol, rtol=rtol), "system_zeros")
     kb, kc = unit_exponent(B, A, E, atol), unit_exponent(C, A, E, atol)
     B, C, D = np.ldexp(B, kb), np.ldexp(C, kc), np.ldexp(D, kb + kc)
     tol = rank_tolerance(A, E, B, C, D, atol=atol, rtol=rtol)
-    return zeros_of(A, B, C, D, E, tol, atol, rtol)
+    return zeros_of(A, B, C, D, E, tol, atol, rtol, time_scale=c)

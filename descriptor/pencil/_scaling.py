@@ -1,4 +1,22 @@
-"""Scaling diagnosis of the rank threshold of a pencil ``sE - A`` (private).
+"""Time normalization and scaling diagnosis of the rank threshold of a pencil ``sE - A``
+(private; the names of ``__all__`` are shared by the pencil, analysis and conversion layers).
+
+Time normalization
+------------------
+``A -> a A`` is a change of the unit of time (``s -> a s``): it changes no rank decision of
+exact arithmetic and multiplies the finite eigenvalues by ``a``.  One threshold
+``rtol * max(||A||_1, ||E||_1)`` is not invariant under it: with ``A`` large, the singular
+values of ``E`` are judged against ``||A||``.  With the default tolerance (``atol`` and
+``rtol`` both None) every rank decision on a pencil is therefore made on the
+*time-normalized* pencil ``(c A, E)``, ``c = ||E||_1 / ||A||_1`` rounded to a power of two
+(:func:`time_normalization`; :func:`time_scale` applies the rule), in which ``A`` and ``E``
+have equal norms: a decision on ``E`` is then relative to ``E``, one on ``A`` relative to
+``A``, and the decisions are the same in every unit of time.  The factor is exact, so
+finite eigenvalues are divided by ``c`` and transformed ``A`` blocks multiplied back by
+``1 / c`` without rounding.  Inputs and outputs are brought to the same scale by powers of
+two afterwards (``B 2^kb``, ``C 2^kc``), so that ``[sE - A, B]`` and ``[sE - A; C]`` are
+decided on data of one scale.  An explicit ``atol`` or ``rtol`` is used exactly as given,
+on the data as given.
 
 The tolerance policy (:mod:`descriptor.tolerance`) uses one threshold for a problem,
 ``tol = max(atol, rtol * max_k ||M_k||_1)``.  When ``E`` is tiny compared with ``A`` (units of
@@ -20,6 +38,7 @@ threshold of the whole problem) both thresholds coincide and nothing is checked:
 problem is diagnosed once, where the user's tolerance becomes a threshold.
 """
 
+import math
 import os
 import sys
 import warnings
@@ -29,7 +48,7 @@ import numpy as np
 from ..exceptions import IllConditionedWarning
 from ..tolerance import default_rtol, svd, svd_values
 
-__all__ = ["check_scaling"]
+__all__ = ["check_scaling", "time_normalization", "time_scale", "normalizes_time"]
 
 _PACKAGE_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -44,6 +63,34 @@ def _user_stacklevel():
         frame = frame.f_back
         level += 1
     return level
+
+
+def time_normalization(A, E):
+    """``c = ||E||_1 / ||A||_1`` rounded to a power of two (1 when either is zero): the factor
+    of the time unit in which ``(c A, E)`` have equal norms (up to a factor sqrt(2)).
+
+    ``s E - A`` and ``s' E - c A`` with ``s' = c s`` have the same Kronecker structure and
+    finite eigenvalues in the ratio ``c``.  A power of two makes the scaling exact.
+    """
+    a = float(np.linalg.norm(A, 1)) if np.size(A) else 0.0
+    e = float(np.linalg.norm(E, 1)) if np.size(E) else 0.0
+    if not (a > 0 and e > 0 and np.isfinite(a) and np.isfinite(e)):
+        return 1.0
+    return float(2.0 ** round(math.log2(e / a)))
+
+
+def normalizes_time(atol, rtol):
+    """True when the rank decisions are made on the time-normalized pencil: with the
+    default tolerance only (``atol`` and ``rtol`` both None); an explicit tolerance is
+    used exactly as given, on the data as given."""
+    return atol is None and rtol is None
+
+
+def time_scale(A, E, atol=None, rtol=None):
+    """The factor ``c`` by which the rank decisions of the tolerance ``(atol, rtol)``
+    multiply ``A``: :func:`time_normalization` with the default tolerance, 1 otherwise
+    (:func:`normalizes_time`)."""
+    return time_normalization(A, E) if normalizes_time(atol, rtol) else 1.0
 
 
 def own_thresholds(A, E, atol, rtol, n=None):

@@ -28,7 +28,7 @@ generalized Sylvester equation and estimating the separation between regular mat
 pairs", ACM Trans. Math. Software 22 (1996) 78-103.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.linalg as sla
@@ -43,7 +43,7 @@ from ..tolerance import (
     svd,
     svd_values,
 )
-from ._scaling import check_scaling
+from ._scaling import check_scaling, time_scale
 from ._staircase import count_above, svd_full
 from .controllability import DECISION_MARGIN, Decisions, controllable_part
 from .decisions import decide
@@ -234,7 +234,9 @@ class AtInfinity:
     ``split`` is the finite-first split of ``sE - A`` at ``tol``; ``B``, ``C`` are ``Q^T B``
     and ``C Z``; ``Bi``, ``Ci`` the input and the effective output matrices of the infinite
     subsystem ``(Ai, Ei)`` (``Ci + Cf R``), scaled by the powers of two of the problem;
-    ``c_tol = tol (1 + ||R||_2)`` is the threshold of decisions on ``Ci``.
+    ``c_tol = tol (1 + ||R||_2)`` is the threshold of decisions on ``Ci``.  ``split`` is
+    that of the time-normalized pencil ``(c A, E)``, ``c = time_scale`` (the decisions
+    are made there); :attr:`user_split` is the same split in the units of the data.
     """
 
     split: object
@@ -244,6 +246,18 @@ class AtInfinity:
     Ci: np.ndarray
     tol: float
     c_tol: float
+    time_scale: float = 1.0
+
+    @property
+    def user_split(self):
+        """The split of ``sE - A`` in the units of the data (``A`` blocks divided by the
+        power of two ``time_scale``, exactly)."""
+        c = self.time_scale
+        if c == 1.0:
+            return self.split
+        A = self.split.A / c
+        A.setflags(write=False)
+        return replace(self.split, A=A, time_scale=c)
 
     def significant_degrees(self):
         """Degrees of the entries' polynomial parts judged from their coefficients.
@@ -323,7 +337,7 @@ class AtInfinity:
         return t + [0]
 
 
-def _at_infinity(split, B, C, tol, kb, kc, what):
+def _at_infinity(split, B, C, tol, kb, kc, what, c=1.0):
     """The :class:`AtInfinity` of a problem (IllPosedError when ``Dif <= tol``)."""
     nf = split.n_finite
     Bt, Ct = split.Q.T @ B, C @ split.Z
@@ -340,7 +354,7 @@ def _at_infinity(split, B, C, tol, kb, kc, what):
         )
     Ci = np.ldexp(Ct[:, nf:] + Ct[:, :nf] @ R, kc)
     c_tol = tol * (1.0 + (np.linalg.norm(R, 2) if R.size else 0.0))
-    return AtInfinity(split, Bt, Ct, np.ldexp(Bt[nf:], kb), Ci, tol, c_tol)
+    return AtInfinity(split, Bt, Ct, np.ldexp(Bt[nf:], kb), Ci, tol, c_tol, c)
 
 
 @dataclass(frozen=True, eq=False)
@@ -352,7 +366,9 @@ class PolynomialPart:
     within the tolerance can remove (``significant``, smallest margin ``ratio``).  For
     index <= 1, ``elimination`` is the orthogonal elimination of the algebraic part and
     ``inf`` is None; otherwise ``inf`` is the decoupled split.  ``infinite_divisors`` are
-    those of ``sE - A`` at ``tol``.
+    those of ``sE - A`` at ``tol``.  The decisions are made on the time-normalized data
+    (``c A``, ``c = time_scale``, see :func:`polynomial_part`); ``elimination`` and
+    ``inf.user_split`` are in the units of the data.
     """
 
     tol: float
@@ -364,6 +380,7 @@ class PolynomialPart:
     significant: np.ndarray
     ratio: float
     decisions: tuple
+    time_scale: float = 1.0
 
     @property
     def degree(self):
@@ -432,18 +449,31 @@ def polynomial_part(A, B, C, E, *, atol, rtol, what):
     decoupling ``R`` (IllPosedError when ``Dif <= tol``), the staircase orders of every
     entry and the coefficient test.  A singular pencil raises SingularPencilError naming
     ``what``.
+
+    With the default tolerance the decisions are made on the time-normalized pencil
+    ``(c A, E)`` (``c = ||E||_1 / ||A||_1`` a power of two, the unit of time
+    ``s' = c s``; ``B`` and ``C`` are then brought to its scale by powers of two), so that
+    they do not depend on the unit of time; the elimination and ``inf.user_split`` are
+    returned in the units of the data (``inf.B``, ``inf.C`` are ``Q^T B`` and ``C Z``).
     """
     n, m = B.shape
     p = C.shape[0]
+    c = time_scale(A, E, atol, rtol)
+    if c != 1.0:
+        A = c * A  # exact: c is a power of two
     kb, kc = _io_scaling(A, E, B, C)
     tol = rank_tolerance(A, E, np.ldexp(B, kb), np.ldexp(C, kc), atol=atol, rtol=rtol)
     zeros = np.zeros((p, m), dtype=int)
     nothing = dict(degrees=zeros, structural=zeros, significant=zeros, ratio=np.inf)
+    nothing["time_scale"] = float(c)
     if n == 0:
         return PolynomialPart(tol, (), None, None, decisions=(), **nothing)
     svd_E = svd(E)
     check_scaling(A, E, tol, atol=atol, rtol=rtol, n=max(n, m, p), svd_E=svd_E, what=what)
     el = eliminate_index1(A, B, E, tol, svd_E=svd_E)
+    if el is not None and c != 1.0:
+        # with c A: Ar is c times that of A, XB = A22^{-1} B2 is 1/c times; XA, Br unchanged
+        el = replace(el, Ar=el.Ar / c, XB=el.XB * c)
     if el is not None:
         return PolynomialPart(tol, (1,) * (n - el.r), el, None, decisions=(), **nothing)
     try:
@@ -453,7 +483,7 @@ def polynomial_part(A, B, C, E, *, atol, rtol, what):
     divisors = tuple(int(h) for h in split.infinite_divisors)
     if m == 0 or p == 0:
         return PolynomialPart(tol, divisors, None, None, decisions=(), **nothing)
-    inf = _at_infinity(split, B, C, tol, kb, kc, what)
+    inf = _at_infinity(split, B, C, tol, kb, kc, what, c)
     orders, decisions = inf.entry_orders()
     structural = np.maximum(orders - 1, 0)
     significant, ratio = inf.significant_degrees()
@@ -467,6 +497,7 @@ def polynomial_part(A, B, C, E, *, atol, rtol, what):
         significant=significant,
         ratio=ratio,
         decisions=tuple(tuple(row) for row in decisions),
+        time_scale=float(c),
     )
 
 

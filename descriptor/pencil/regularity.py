@@ -19,7 +19,7 @@ import scipy.linalg as sla
 
 from ..exceptions import SingularPencilError
 from ..tolerance import rank_tolerance
-from ._scaling import check_scaling
+from ._scaling import check_scaling, time_scale
 from .structure import is_regular, normal_rank
 
 __all__ = [
@@ -91,9 +91,15 @@ def is_regular_pencil(A, E, *, atol=None, rtol=None):
     The certificate :func:`regularity_certificate` first; the orthogonal staircase of
     :func:`descriptor.pencil.is_regular` only when it concludes nothing, so the answer is
     the staircase's whenever the pencil is not clearly regular.  Empty pencils are regular.
+    With the default tolerance the decision is made on the time-normalized pencil
+    ``(c A, E)`` (:func:`~descriptor.pencil.structure.time_normalization`), as every
+    default-tolerance decision of the pencil layer.
     """
     if A.shape[0] == 0:
         return True
+    c = time_scale(A, E, atol, rtol)
+    if c != 1.0:
+        A = c * A
     tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
     if regularity_certificate(A, E, tol):
         return True
@@ -101,7 +107,11 @@ def is_regular_pencil(A, E, *, atol=None, rtol=None):
 
 
 def singular_pencil_error(A, E, what, atol=None, rtol=None):
-    """A SingularPencilError for the square pencil ``sE - A``, with its normal rank."""
+    """A SingularPencilError for the square pencil ``sE - A``, with its normal rank (decided
+    as :func:`is_regular_pencil` decides)."""
+    c = time_scale(A, E, atol, rtol)
+    if c != 1.0:
+        A = c * A
     tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
     check_scaling(A, E, tol, atol=atol, rtol=rtol, what=what)
     nrank = int(normal_rank(A, E, atol=tol, rtol=0.0))

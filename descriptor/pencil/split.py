@@ -7,7 +7,7 @@ import numpy as np
 from .._validation import as_square_pencil
 from ..exceptions import ArgumentError, SingularPencilError
 from ..tolerance import rank_tolerance
-from ._scaling import check_scaling
+from ._scaling import check_scaling, time_scale
 from ._staircase import infinite_divisors_from, reduce_pencil, right_indices_from
 
 __all__ = ["FiniteInfiniteSplit", "finite_infinite_split"]
@@ -45,9 +45,15 @@ class FiniteInfiniteSplit:
     order : str
         ``"finite_first"`` or ``"infinite_first"``.
     tol : float
-        The rank threshold used.
+        The rank threshold used, on the pencil ``(time_scale * A, E)``.
     decisions : tuple of RankDecision
-        The rank decisions of the staircase (see :mod:`descriptor.pencil.decisions`).
+        The rank decisions of the staircase (see :mod:`descriptor.pencil.decisions`), made
+        on the pencil ``(time_scale * A, E)``.
+    time_scale : float
+        The power of two ``c`` of the time normalization on which the decisions were made
+        (:func:`descriptor.pencil.structure.time_normalization`; 1 for an explicit
+        tolerance).  ``A`` (and every block of it) is in the units of the data: the
+        transformed ``c A`` is multiplied back by ``1 / c``, exactly.
 
     Notes
     -----
@@ -67,6 +73,7 @@ class FiniteInfiniteSplit:
     order: str
     tol: float
     decisions: tuple = ()
+    time_scale: float = 1.0
 
     @property
     def n(self):
@@ -149,7 +156,11 @@ def finite_infinite_split(A, E, *, atol=None, rtol=None, order="finite_first"):
     A, E : (n, n) array_like
         A regular pencil ``sE - A``.
     atol, rtol : float, optional
-        Tolerances of the rank decisions (see :func:`pencil_structure`).
+        Tolerances of the rank decisions (see :func:`pencil_structure`).  With the default
+        (both None) the decisions are made on the time-normalized pencil ``(c A, E)``,
+        ``c = ||E||_1 / ||A||_1`` rounded to a power of two (``time_scale`` of the result),
+        so that they do not depend on the unit of time; an explicit ``atol`` or ``rtol``
+        is used exactly as given, on ``(A, E)``.
     order : {"finite_first", "infinite_first"}, optional
         Which part comes first.  ``"infinite_first"`` is the right staircase of the pencil
         itself (the infinite part in the leading rows and columns, with its staircase
@@ -204,6 +215,9 @@ def finite_infinite_split(A, E, *, atol=None, rtol=None, order="finite_first"):
         raise ArgumentError(f"order must be one of {_ORDERS}, got {order!r}")
     A, E = as_square_pencil(A, E)
     n = A.shape[0]
+    c = time_scale(A, E, atol, rtol)
+    if c != 1.0:
+        A = c * A  # exact: c is a power of two
     tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
     check_scaling(A, E, tol, atol=atol, rtol=rtol, what="finite_infinite_split")
     red = reduce_pencil(
@@ -237,6 +251,8 @@ def finite_infinite_split(A, E, *, atol=None, rtol=None, order="finite_first"):
         Aout, Eout = red.A, red.E
         Aout[n_inf:, :n_inf] = 0.0
         Eout[n_inf:, :n_inf] = 0.0
+    if c != 1.0:
+        Aout = Aout / c  # back in the units of the data (exact)
     for M in (red.Q, red.Z, Aout, Eout):
         M.setflags(write=False)
     return FiniteInfiniteSplit(
@@ -250,4 +266,5 @@ def finite_infinite_split(A, E, *, atol=None, rtol=None, order="finite_first"):
         order=order,
         tol=float(tol),
         decisions=tuple(red.decisions or ()),
+        time_scale=float(c),
     )

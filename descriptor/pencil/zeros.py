@@ -14,7 +14,7 @@ P. Misra, P. Van Dooren and A. Varga, "Computation of structural invariants of
 generalized state-space systems", Automatica 30 (1994) 1921-1936.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -53,7 +53,9 @@ class SystemZeros:
     system_pencil : PencilStructure
         The full Kronecker structure of the system pencil.
     tol : float
-        Rank threshold of the system pencil (data ``A, E, B, C, D``); the decoupling zeros
+        Rank threshold of the system pencil (data ``A, E, B, C, D``; with the default
+        tolerance the time-normalized data ``c A, E`` and ``B``, ``C`` scaled by powers of
+        two to their scale, see :func:`descriptor.system_zeros`); the decoupling zeros
         use the thresholds of ``A, E, B`` and ``A, E, C``, as the reports.
     """
 
@@ -121,17 +123,27 @@ def system_pencil(A, B, C, D, E):
     return As, Es
 
 
-def zeros_of(A, B, C, D, E, tol, atol, rtol, decoupling=None):
+def zeros_of(A, B, C, D, E, tol, atol, rtol, decoupling=None, time_scale=1.0):
     """The :class:`SystemZeros`; ``decoupling`` = ``(idz, odz)`` when already computed
-    (with the thresholds of ``A, E, B`` and ``A, E, C``, as in :func:`descriptor.system_zeros`)."""
+    (with the thresholds of ``A, E, B`` and ``A, E, C``, as in :func:`descriptor.system_zeros`).
+
+    ``(A, B, C, D, E)`` may be the time-normalized data ``(c A, c B, C, D, E)`` of a system
+    (``c = time_scale``, a power of two: the system pencil is multiplied by ``diag(c, 1)``
+    on the left and its variable by ``c``), on which the rank decisions are made; the zeros
+    (and the finite eigenvalues of ``system_pencil``) are divided by ``c`` again, and
+    ``decoupling`` is given in the units of the data.
+    """
     n = A.shape[0]
+    c = float(time_scale)
     As, Es = system_pencil(A, B, C, D, E)
     st = pencil_structure(As, Es, atol=tol, rtol=0.0)
+    if c != 1.0:
+        st = replace(st, finite_eigenvalues=frozen(st.finite_eigenvalues / c))
     if decoupling is None:
         tol_c = rank_tolerance(A, E, B, atol=atol, rtol=rtol)
         tol_o = rank_tolerance(A, E, C, atol=atol, rtol=rtol)
-        idz = uncontrollable_modes(A, E, B, tol_c, "system_zeros")
-        odz = uncontrollable_modes(A.T, E.T, C.T, tol_o, "system_zeros")
+        idz = uncontrollable_modes(A, E, B, tol_c, "system_zeros") / c
+        odz = uncontrollable_modes(A.T, E.T, C.T, tol_o, "system_zeros") / c
     else:
         idz, odz = decoupling
     return SystemZeros(

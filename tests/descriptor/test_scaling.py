@@ -10,10 +10,11 @@ import warnings
 
 import numpy as np
 import pytest
+import scipy.linalg as sla
 import sympy as sp
 
 import descriptor as ds
-from descriptor.exceptions import IllConditionedWarning
+from descriptor.exceptions import DescriptorError, IllConditionedWarning
 
 R, L, C = 50.0, 1e-9, 1e-12  # ohm, henry, farad: E = diag(L, C, 0) tiny next to A
 
@@ -84,32 +85,104 @@ def test_structure_of_the_unbalanced_rlc_is_right_without_warning():
         assert np.all(np.abs(eig - a * roots) <= 1e-12 * np.abs(a * roots))
 
 
+def _rlc_quiet():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IllConditionedWarning)
+        return _rlc()
+
+
+def _close(got, want, rel):
+    """Same multiset of eigenvalues to the relative accuracy ``rel`` (sorted by imaginary
+    part: the real parts of a conjugate pair differ by rounding)."""
+    got, want = np.asarray(got, dtype=complex), np.asarray(want, dtype=complex)
+    got, want = got[np.argsort(got.imag)], want[np.argsort(want.imag)]
+    return got.shape == want.shape and bool(np.all(np.abs(got - want) <= rel * np.abs(want)))
+
+
+_POINTS = np.array([1e9j, 1e10j, 3e10j, -1e10 + 5e9j, 2e8])
+
+
+def _check_tf(H, G_exact):
+    got = np.array([complex(np.squeeze(H(x))) for x in _POINTS])
+    want = G_exact(_POINTS)
+    return bool(np.all(np.abs(got - want) <= 1e-9 * np.abs(want)))
+
+
+def test_unbalanced_rlc_is_right_everywhere_without_warning():
+    """Every default-tolerance rank decision on the unbalanced RLC is made on the
+    time-normalized pencil: index 1, proper, the exact poles and transfer function (sympy
+    reference above), and no warning, from every function that used to warn."""
+    G = _rlc_quiet()
+    coeffs, G_exact = _exact_rlc()
+    roots = np.roots(coeffs)
+    assert _quiet(ds.is_impulse_free, G)
+    assert _quiet(ds.is_proper, G)
+    ips = _quiet(ds.infinite_pole_structure, G)
+    assert ips.infinite_divisors == (1,) and ips.proper and ips.n_impulsive == 0
+    S = _quiet(ds.to_ss, G)
+    assert S.nstates == 2
+    assert _close(np.linalg.eigvals(S.A), roots, 1e-10)
+    assert _check_tf(S, G_exact)
+    assert _check_tf(_quiet(ds.to_tf, G), G_exact)
+    sp = _quiet(ds.finite_infinite_split, G.A, G.E)
+    assert sp.n_finite == 2 and sp.infinite_divisors == (1,)
+    # the blocks are in the units of the data (the power of two undone exactly)
+    assert np.allclose(sp.Q.T @ G.A @ sp.Z, sp.A, rtol=0, atol=1e-13 * np.abs(G.A).max())
+    assert _close(sla.eigvals(sp.Af, sp.Ef), roots, 1e-10)
+    W = _quiet(ds.weierstrass, G.A, G.E)
+    assert W.n_finite == 2 and W.infinite_blocks == (1,)
+    assert _close(np.linalg.eigvals(W.J), roots, 1e-10)
+    for M, canonical in ((G.E, W.E_canonical), (G.A, W.A_canonical)):
+        scale = np.linalg.norm(W.P, 2) * np.linalg.norm(M, 2) * np.linalg.norm(W.Q, 2)
+        assert np.linalg.norm(W.P @ M @ W.Q - canonical, 2) <= 1e-12 * scale
+    rep = _quiet(ds.structure_report, G)
+    assert rep.index == 1 and rep.impulse_free and rep.proper
+    assert _close(rep.structure.finite_eigenvalues, roots, 1e-10)
+    assert _quiet(ds.is_c_controllable, G) and _quiet(ds.is_c_observable, G)
+
+
 @pytest.mark.parametrize(
     "call",
     [
-        ds.is_impulse_free,
-        ds.is_proper,
-        ds.to_ss,
-        ds.to_tf,
-        ds.infinite_pole_structure,
-        lambda G: ds.step_response(G, np.linspace(0.0, 1e-9, 5)),
-        lambda G: ds.kronecker_like_form(G.A, G.E),
-        lambda G: ds.finite_infinite_split(G.A, G.E),
-        lambda G: ds.weierstrass(G.A, G.E),
+        lambda G, rtol: ds.is_impulse_free(G, rtol=rtol),
+        lambda G, rtol: ds.to_tf(G, rtol=rtol),
+        lambda G, rtol: ds.finite_infinite_split(G.A, G.E, rtol=rtol),
+        lambda G, rtol: ds.weierstrass(G.A, G.E, rtol=rtol),
+        lambda G, rtol: ds.pencil_structure(G.A, G.E, rtol=rtol),
     ],
 )
-def test_badly_scaled_system_warns(call):
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", IllConditionedWarning)
-        G = _rlc()
+def test_explicit_rtol_on_the_unbalanced_rlc_still_warns(call):
+    """An explicit ``rtol`` is used as given, on the data as given (one threshold
+    ``rtol max ||M_k||_1``): at ``rtol = 1e-12`` it exceeds the singular value ``1e-12`` of
+    E, and the scaling diagnosis says so."""
+    G = _rlc_quiet()
+    with pytest.warns(IllConditionedWarning, match=r"singular value.*of E.*descriptor\.balance"):
+        try:
+            call(G, 1e-12)
+        except DescriptorError:
+            pass  # a wrong structure at that threshold may also be refused: the warning came
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda G: ds.step_response(G, np.linspace(0.0, 1e-9, 5)),
+        lambda G: ds.kronecker_like_form(G.A, G.E),
+    ],
+)
+def test_kernels_outside_the_time_normalization_still_warn(call):
+    """Not yet time-normalized (kernels in ``timeresp/_decoupling.py`` and
+    ``pencil/structure.py``): they still decide on the combined threshold and warn.  When
+    they are normalized this test must be replaced by right answers without a warning."""
+    G = _rlc_quiet()
     with pytest.warns(IllConditionedWarning, match=r"singular value.*of E.*descriptor\.balance"):
         call(G)
 
 
 def test_warning_points_at_the_caller():
-    G = _rlc()
+    G = _rlc_quiet()
     with pytest.warns(IllConditionedWarning) as record:
-        ds.to_tf(G)
+        ds.to_tf(G, rtol=1e-12)
     assert [w.filename for w in record] == [__file__]
 
 
