@@ -138,7 +138,13 @@ def test_unbalanced_rlc_is_right_everywhere_without_warning():
     rep = _quiet(ds.structure_report, G)
     assert rep.index == 1 and rep.impulse_free and rep.proper
     assert _close(rep.structure.finite_eigenvalues, roots, 1e-10)
-    assert _quiet(ds.is_c_controllable, G) and _quiet(ds.is_c_observable, G)
+    # G = 1 / (LC s^2 + RC s + 1) has no cancellation: R-controllable and R-observable;
+    # index 1: impulse controllable and observable; rank [E, B] = rank [E; C] = 2 < 3
+    assert _quiet(ds.is_r_controllable, G) and _quiet(ds.is_r_observable, G)
+    assert _quiet(ds.is_impulse_controllable, G) and _quiet(ds.is_impulse_observable, G)
+    assert not _quiet(ds.is_c_controllable, G) and not _quiet(ds.is_c_observable, G)
+    z = _quiet(ds.system_zeros, G)
+    assert z.invariant_zeros.size == 0
 
 
 @pytest.mark.parametrize(
