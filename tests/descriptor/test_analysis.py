@@ -1115,10 +1115,10 @@ def test_tolerance_is_reported():
     sys = ds.dss(np.diag([-1.0, -2.0]), [[1.0], [1.0]], [[1.0, 1.0]], 0, np.eye(2))
     assert ds.controllability_report(sys, atol=1e-3).tol == 1e-3
     # the default threshold is that of the time-normalized data: c A with
-    # c = ||E||_1 / ||A||_1 = 1/2 (a power of two) and B brought to their scale, 2^1 B
+    # c = ||E||_1 / ||A||_1 = 1/2 (a power of two) and B brought to their scale, B / 2
     assert math.isclose(
         ds.controllability_report(sys).tol,
-        ds.tolerance.rank_tolerance(0.5 * sys.A, sys.E, 2.0 * sys.B),
+        ds.tolerance.rank_tolerance(0.5 * sys.A, sys.E, 0.5 * sys.B),
     )
     # an explicit rtol is the threshold of the data as given
     rtol = ds.tolerance.default_rtol(2)
