@@ -473,7 +473,9 @@ def to_tf(sys, *, atol=None, rtol=None):
         data = index1_state_space(part.elimination, A, B, C, D, E)
         result = tf(StateSpace(*data, sys.dt, remove_useless_states=False))
         return TransferFunction(result, **names)
-    Af, Ef, q, Cf, D0, coeffs = _laurent_coefficients(part.inf.user_split, part.inf.B, part.inf.C, D)
+    Af, Ef, q, Cf, D0, coeffs = _laurent_coefficients(
+        part.inf.user_split, part.inf.B, part.inf.C, D
+    )
     if part.closeness_text():
         warnings.warn(
             f"to_tf: the polynomial part (degree {int(part.structural.max())}) is close to "

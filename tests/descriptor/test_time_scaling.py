@@ -1,0 +1,218 @@
+"""Every verdict is invariant under the unit of time, of the inputs and of the outputs
+(issue 17): the default tolerance decides on the time-normalized data.
+
+References: systems of hidden known structure (``test_analysis._build``: a controllable
+finite part, uncontrollable modes ``unc``, Jordan chains at infinity ``inf_sizes`` and the
+input matrices of the Weierstrass form, hidden by random orthogonal or general
+transformations), whose verdicts are exact by construction
+(``test_analysis.exact_control_verdicts``); observability is checked on the dual
+construction.  The mathematics: ``A -> a A`` multiplies the finite poles, zeros and
+uncontrollable modes by ``a`` and changes no structure; ``B -> b B``, ``C -> c C`` change
+nothing but ``G`` by a constant.
+"""
+
+import os
+import sys
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import descriptor as ds
+from descriptor.exceptions import IllConditionedWarning
+from descriptor.pencil._scaling import normalizes_time, time_normalization, time_scale
+from descriptor.pencil.structure import time_normalization as structure_time_normalization
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from test_analysis import _build, assert_same_eigenvalues, exact_control_verdicts  # noqa: E402
+from test_analysis import structures as _structures  # noqa: E402
+
+TIME_UNITS = (1e-9, 1e-6, 1e-3, 1e3, 1e6, 1e9)
+HEAVY = settings.default.max_examples > 100
+FEW = settings(max_examples=settings.default.max_examples if HEAVY else 25, deadline=None)
+
+
+def _scaled(G, a=1.0, b=1.0, c=1.0, d=None):
+    d = b * c if d is None else d
+    return ds.dss(a * G.A, b * G.B, c * G.C, d * G.D, G.E, dt=G.dt)
+
+
+def _quietly(fn, *args, **kwargs):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IllConditionedWarning)
+        return fn(*args, **kwargs)
+
+
+def _exact(c):
+    want = exact_control_verdicts(c["J"], c["B1"], c["N"], c["B2"])
+    unc = np.asarray(c["unc"], dtype=complex)
+    want["stab"] = want["impulse"] and bool(np.all(unc.real < 0))
+    want["index"] = max(c["inf_sizes"], default=0)
+    want["unc"] = unc
+    return want
+
+
+def _structure_verdicts(G):
+    st_ = ds.structure(G)
+    return {
+        "regular": st_.regular,
+        "index": ds.index(G),
+        "divisors": st_.infinite_divisors,
+        "n_finite": st_.n_finite,
+        "impulse_free": ds.is_impulse_free(G),
+        "proper": ds.is_proper(G),
+    }
+
+
+def assert_scaled_values(computed, reference, a, what):
+    """``computed / a`` and ``reference`` are the same multiset, to ``1e-4`` relative:
+    the accuracy of a defective eigenvalue of order up to 3 (``eps^(1/3)``), far below any
+    difference a lost or spurious value would make."""
+    from scipy.optimize import linear_sum_assignment
+
+    x = np.asarray(computed, dtype=complex) / a
+    y = np.asarray(reference, dtype=complex)
+    assert x.shape == y.shape, f"{what}: {x} vs {y}"
+    if x.size:
+        cost = np.abs(x[:, None] - y[None, :])
+        r, k = linear_sum_assignment(cost)
+        assert np.all(cost[r, k] <= 1e-4 * np.maximum(1.0, np.abs(y[k]))), f"{what}: {x} vs {y}"
+
+
+def structures():
+    # no defective finite eigenvalue (they move like eps^(1/k) and make the pole
+    # comparison a matter of the cluster tolerance, not of the units)
+    return _structures(eigs=(-2.0, -1.0, -0.5, 1.0, 2.0, complex(-1, 1), complex(0.5, 2)))
+
+
+@FEW
+@given(structures(), st.sampled_from(TIME_UNITS), st.integers(-9, 9), st.integers(-9, 9))
+def test_controllability_and_structure_do_not_depend_on_units(spec, a, kb, kc):
+    G0, c = _build(spec)
+    if G0 is None:
+        return
+    want = _exact(c)
+    G = _scaled(G0, a, 10.0**kb, 10.0**kc)
+    v = _quietly(_structure_verdicts, G)
+    assert v["regular"] and v["index"] == want["index"]
+    assert v["divisors"] == tuple(sorted(h for h in c["inf_sizes"]))
+    assert v["impulse_free"] is (want["index"] <= 1)
+    assert v == _quietly(_structure_verdicts, G0)
+    if want["index"] <= 1:
+        assert v["proper"]
+    got = _quietly(
+        lambda: (
+            ds.is_r_controllable(G),
+            ds.is_impulse_controllable(G),
+            ds.is_c_controllable(G),
+            ds.is_stabilizable(G),
+        )
+    )
+    assert got == (want["r"], want["impulse"], want["c"], want["stab"])
+    rep = _quietly(ds.controllability_report, G)
+    assert rep.rank_EB == want["rank_EB"]
+    assert_same_eigenvalues(rep.uncontrollable_eigenvalues / a, want["unc"], "modes")
+    # poles scale with the time unit
+    poles = _quietly(ds.structure, G).finite_eigenvalues
+    assert_scaled_values(poles, _quietly(ds.structure, G0).finite_eigenvalues, a, "poles")
+
+
+@FEW
+@given(structures(), st.sampled_from(TIME_UNITS), st.integers(-9, 9), st.integers(-9, 9))
+def test_observability_does_not_depend_on_units(spec, a, kb, kc):
+    G0, c = _build(spec, dual=True)
+    if G0 is None:
+        return
+    want = _exact(c)
+    G = _scaled(G0, a, 10.0**kb, 10.0**kc)
+    got = _quietly(
+        lambda: (
+            ds.is_r_observable(G),
+            ds.is_impulse_observable(G),
+            ds.is_c_observable(G),
+            ds.is_detectable(G),
+        )
+    )
+    assert got == (want["r"], want["impulse"], want["c"], want["stab"])
+    rep = _quietly(ds.observability_report, G)
+    assert rep.rank_EC == want["rank_EB"]
+    assert_same_eigenvalues(rep.unobservable_eigenvalues / a, want["unc"], "modes")
+
+
+@FEW
+@given(structures(), st.sampled_from(TIME_UNITS), st.integers(-6, 6), st.integers(-6, 6))
+def test_zeros_scale_with_the_time_unit(spec, a, kb, kc):
+    """``(a A, a b B, c C, b c D, E)`` is the system in the time unit ``s' = a s``
+    (``G'(s') = b c G(s' / a)``): its zeros are ``a`` times those of the unscaled system;
+    the input-decoupling zeros are the hidden uncontrollable modes (exact)."""
+    G0, c = _build(spec)
+    if G0 is None:
+        return
+    z0 = _quietly(ds.system_zeros, G0)
+    z = _quietly(ds.system_zeros, _scaled(G0, a, a * 10.0**kb, 10.0**kc, 10.0 ** (kb + kc)))
+    assert_same_eigenvalues(z.input_decoupling_zeros / a, _exact(c)["unc"], "decoupling zeros")
+    assert z.infinite_zero_orders == z0.infinite_zero_orders
+    assert z.normal_rank == z0.normal_rank
+    assert (z.right_indices, z.left_indices) == (z0.right_indices, z0.left_indices)
+    assert_scaled_values(z.invariant_zeros, z0.invariant_zeros, a, "invariant zeros")
+
+
+@FEW
+@given(structures(), st.sampled_from(TIME_UNITS))
+def test_split_and_weierstrass_do_not_depend_on_the_time_unit(spec, a):
+    """The default split and Weierstrass form of ``(a A, E)``: the same structure, the
+    blocks of ``A`` in the user's units (the power of two undone exactly), the finite
+    eigenvalues ``a`` times the hidden ones."""
+    G0, c = _build(spec)
+    if G0 is None:
+        return
+    A, E = a * G0.A, G0.E
+    sp = _quietly(ds.finite_infinite_split, A, E)
+    assert sp.infinite_divisors == tuple(sorted(c["inf_sizes"]))
+    scale = np.linalg.norm(A, 1)
+    assert np.linalg.norm(sp.Q.T @ A @ sp.Z - sp.A, 1) <= 1e-12 * scale
+    assert sp.time_scale == time_normalization(A, E)
+    W = _quietly(ds.weierstrass, A, E)
+    assert W.n_finite == sp.n_finite == G0.nstates - sum(c["inf_sizes"])
+    assert_scaled_values(
+        np.linalg.eigvals(W.J), _quietly(ds.structure, G0).finite_eigenvalues, a, "J"
+    )
+
+
+@pytest.mark.parametrize("a", TIME_UNITS)
+def test_a_tiny_e_next_to_a_is_judged_against_its_own_norm(a):
+    """``E = diag(1, 1e-6, 0)``, ``A = I``, times ``a`` in time: index 1, two finite
+    eigenvalues ``a`` and ``1e6 a`` (constructed pencil) in every unit, no warning."""
+    E = np.diag([1.0, 1e-6, 0.0])
+    A = a * np.eye(3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", IllConditionedWarning)
+        G = ds.dss(A, [[1.0], [1.0], [1.0]], [[1.0, 1.0, 1.0]], 0, E)
+        assert ds.index(G) == 1 and ds.is_impulse_free(G) and ds.is_proper(G)
+        sp = ds.finite_infinite_split(A, E)
+        assert sp.n_finite == 2
+        assert ds.to_ss(G).nstates == 2
+        assert ds.is_r_controllable(G) and ds.is_r_observable(G)
+    # the Sylvester decoupling of weierstrass (LAPACK tgsyl) runs in the user's units and
+    # may warn for the far-apart eigenvalues a and 1e6 a; its structure and J are right
+    w = np.sort(np.abs(_quietly(ds.weierstrass, A, E).J.diagonal()))
+    assert np.allclose(w, [a, 1e6 * a], rtol=1e-9)
+
+
+def test_the_rule_is_one():
+    """Default tolerance: normalized; an explicit atol or rtol: used as given; the factor
+    of the pencil layer and of the structure are the same power of two."""
+    rng = np.random.default_rng(0)
+    assert normalizes_time(None, None)
+    assert not normalizes_time(1e-9, None) and not normalizes_time(None, 1e-9)
+    for _ in range(20):
+        A = rng.standard_normal((4, 4)) * 10.0 ** rng.uniform(-12, 12)
+        E = rng.standard_normal((4, 4)) * 10.0 ** rng.uniform(-12, 12)
+        c = time_normalization(A, E)
+        assert c == structure_time_normalization(A, E)
+        assert np.log2(c) == round(np.log2(c))
+        assert 0.5 <= np.linalg.norm(c * A, 1) / np.linalg.norm(E, 1) <= 2.0
+        assert time_scale(A, E, atol=1e-3) == time_scale(A, E, rtol=1e-3) == 1.0
+    assert time_normalization(np.zeros((2, 2)), np.eye(2)) == 1.0
