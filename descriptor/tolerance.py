@@ -20,6 +20,22 @@ Defaults follow the convention of MatrixPencils.jl: ``atol = 0`` and
 ``eps`` the machine epsilon; when a positive ``atol`` is given and ``rtol`` is not, then
 ``rtol = 0`` so that the absolute tolerance is used as given.
 
+Units of time, inputs and outputs
+---------------------------------
+``A -> a A`` (a change of the unit of time) changes no exact rank, but one threshold
+``rtol * max(||A||_1, ||E||_1)`` would judge the singular values of a tiny ``E`` against a
+large ``A``.  With the default tolerance (``atol`` and ``rtol`` both None) every rank
+decision on a pencil is therefore made on the *time-normalized* data ``(c A, E)``,
+``c = ||E||_1 / ||A||_1`` rounded to a power of two (the rule lives in
+``descriptor/pencil/_scaling.py``: ``time_normalization``, ``time_scale``), and ``B``,
+``C`` are brought to that scale by powers of two; so the default threshold is relative to
+each matrix and no verdict depends on the units of time, inputs or outputs.  Every factor is
+exact: eigenvalues, poles and zeros are divided by ``c`` again and returned matrices are in
+the units of the data.  The ``tol`` reported by a result is the threshold of the normalized
+data.  An explicit ``atol`` or ``rtol`` keeps its exact meaning: the formula above on the
+data as given (and an :class:`~descriptor.exceptions.IllConditionedWarning` when that
+makes a decision depend on the relative scale of ``A`` and ``E``).
+
 A tolerance relative to a small sub-block of the data would turn rounding noise into rank;
 so sub-problems (steps of a staircase reduction, blocks of a transformed pencil) reuse the
 threshold of the whole problem.
