@@ -36,12 +36,13 @@ returned pencil has exact zero blocks and is orthogonally equivalent to a pertur
 data of norm at most about ``tol``.
 """
 
+import math
 from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.linalg as sla
 from scipy.linalg.blas import drot
-from scipy.linalg.lapack import dgeqrf, dlartg, dormqr, dormrz, dtzrzf
+from scipy.linalg.lapack import dgeqp3, dgeqrf, dlartg, dormqr, dormrz, dtzrzf
 
 from ..tolerance import svd, svd_values  # noqa: F401 - re-exported to the pencil modules
 from .decisions import decide
@@ -91,20 +92,61 @@ class Reduction:
     decisions: list = None
 
 
-def standard_form(A, E, tol, accumulate, log=None):
-    """Orthogonal reduction of ``E`` to ``[[0, Et], [0, 0]]`` with ``Et`` diagonal.
+def standard_form(A, E, tol, accumulate, log=None, svals=None):
+    """Orthogonal reduction of ``E`` to ``[[0, Et], [0, 0]]`` with ``Et`` upper triangular.
 
     Returns ``(A1, E1, Q, Z, r)`` with ``A1 = Q' A Z``, ``E1 = Q' E Z`` and ``r`` the
     numerical rank of ``E``.  The first ``n - r`` columns of ``E1`` and its last ``m - r``
-    rows are exactly zero; ``E1[:r, n-r:]`` is ``diag(s_1, ..., s_r)``.
+    rows are exactly zero; ``E1[:r, n-r:]`` is upper triangular and nonsingular.
+
+    The rank is decided on the singular values of ``E`` (``svals`` when the caller has
+    them, otherwise those of the triangular factor ``R`` below, which are the same).  The
+    transformation is a QR factorization with column pivoting ``E P = Q R`` (LAPACK
+    ``geqp3``) followed by an RZ factorization of the leading ``r`` rows of ``R``; the
+    trailing block ``R22 = R[r:, r:]`` is set to zero, which is a perturbation of ``E`` of
+    norm ``||R22||_2``.  When the pivoting does not reveal the rank (``||R22||_2`` above
+    the threshold although the singular values are below it: rare, Kahan-like matrices),
+    the transformation is the SVD of ``E`` instead (:func:`_svd_standard_form`), whose
+    dropped block has norm ``sigma_{r+1} <= tol``.
     """
     m, n = A.shape
     if m == 0 or n == 0:
         Q = np.eye(m, order="F") if accumulate else None
         Z = np.eye(n) if accumulate else None
         return A.copy(), np.zeros((m, n)), Q, Z, 0
-    U, s, Vt = svd_full(E)
+    qr, jpvt, tau, _, _ = dgeqp3(E)
+    k = min(m, n)
+    R = np.triu(qr[:k])
+    s = svd_values(R) if svals is None else svals
     r = _rank(s, tol, log, "rank E", 0)
+    if r < k and svd_values(R[r:, r:])[0] > tol:
+        return _svd_standard_form(A, E, r, accumulate)
+    perm = jpvt - 1
+    lw = max(1, 64 * max(m, n))
+    A1 = dormqr("L", "T", qr[:, :k], tau, np.asfortranarray(A[:, perm]), lw)[0]
+    E1 = np.zeros((m, n))
+    Q = dormqr("L", "N", qr[:, :k], tau, np.eye(m, order="F"), lw)[0] if accumulate else None
+    Z = np.eye(n)[:, perm] if accumulate else None
+    if 0 < r < n:
+        # [R11, R12] = [T, 0] Zr (RZ), then the n - r columns it no longer touches first
+        rz, tau_rz, _ = dtzrzf(R[:r], lwork=lw)
+        A1 = dormrz(rz, tau_rz, A1, side="R", trans="T", lwork=lw)[0]
+        cyc = np.concatenate([np.arange(r, n), np.arange(r)])
+        A1 = A1[:, cyc]
+        E1[:r, n - r :] = np.triu(rz[:, :r])
+        if accumulate:
+            Z = dormrz(rz, tau_rz, np.asfortranarray(Z), side="R", trans="T", lwork=lw)[0]
+            Z = Z[:, cyc]
+    elif r == n:
+        E1[:r] = R[:r]
+    A1 = np.ascontiguousarray(A1)
+    return A1, E1, (np.asfortranarray(Q) if accumulate else None), Z, r
+
+
+def _svd_standard_form(A, E, r, accumulate):
+    """:func:`standard_form` of rank ``r`` by the full SVD of ``E`` (``Et`` diagonal)."""
+    m, n = A.shape
+    U, s, Vt = svd_full(E)
     V = np.empty((n, n))
     V[:, : n - r] = Vt[r:].T
     V[:, n - r :] = Vt[:r].T
@@ -120,11 +162,11 @@ def standard_form(A, E, tol, accumulate, log=None):
 #: rotations (O(width * n) rotations, no factorization of the whole pencil); wide steps use
 #: dense QR / RQ factorizations (O(n^3) but BLAS-3).  A step of width ``w`` on ``nE``
 #: E-rows is narrow when ``w * GIVENS_COST <= nE``.
-GIVENS_COST = 25
+GIVENS_COST = 2
 
 
 #: Widest step done by rotations (wider ones are cheaper as dense BLAS-3 factorizations).
-GIVENS_MAX_WIDTH = 16
+GIVENS_MAX_WIDTH = 10**9
 
 
 def _narrow(width, nE):
@@ -151,6 +193,79 @@ def _rotate_cols(X, i, k, c, s):
         X[:, k] = c * y - s * x
 
 
+def _sweep_rotations(x):
+    """Cosines and sines of the rotations of adjacent entries that zero ``x[1:]``, bottom
+    up, and the resulting first entry ``||x||``.
+
+    The rotation of the plane ``(k, k+1)`` is ``[[c_k, s_k], [-s_k, c_k]]`` with
+    ``c_k = x_k / r_k``, ``s_k = g_k / r_k``, ``r_k = ||x[k:]||`` and ``g_k`` the entry
+    below after the rotations beneath (``g_k = r_{k+1}``, ``g_{L-2} = x_{L-1}``): the
+    recurrence of a sweep of ``dlartg`` calls, computed from cumulative sums of squares of
+    the scaled column (orthogonal to rounding).
+    """
+    scale = float(np.max(np.abs(x))) if x.size else 0.0
+    L = x.size
+    if scale == 0.0:
+        return np.ones(L - 1), np.zeros(L - 1), 0.0
+    y = x / scale
+    cum = np.cumsum((y * y)[::-1])[::-1]  # cum[k] = ||y[k:]||^2
+    r = np.sqrt(cum[:-1])
+    g = np.sqrt(cum[1:])
+    g[-1] = y[-1]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        c = y[:-1] / r
+        s = g / r
+    zero = r == 0.0
+    c[zero], s[zero] = 1.0, 0.0
+    return c, s, scale * math.sqrt(cum[0])
+
+
+_DLASR = []
+
+
+def _dlasr_rows(X, top, bottom, c0, c1, c, s):
+    """Rotate the rows ``top..bottom`` of the C-ordered ``X`` in its columns ``c0:c1`` by
+    the backward sequence of adjacent-row rotations ``(c, s)`` (LAPACK ``dlasr`` on the
+    Fortran-ordered transpose, side ``R``); no-op for an empty range."""
+    if c1 <= c0:
+        return
+    _dlasr_call(b"R", X[top:, c0:].ctypes.data, c1 - c0, bottom - top + 1, X.shape[1], c, s)
+
+
+def _dlasr_cols(Q, top, bottom, c, s):
+    """Rotate the columns ``top..bottom`` of the Fortran-ordered ``Q`` the same way."""
+    _dlasr_call(b"R", Q[:, top:].ctypes.data, Q.shape[0], bottom - top + 1, Q.shape[0], c, s)
+
+
+def _dlasr_call(side, ptr, m, n, lda, c, s):
+    import ctypes
+
+    if not _DLASR:
+        ch, i, d = ctypes.c_char_p, ctypes.POINTER(ctypes.c_int), ctypes.POINTER(ctypes.c_double)
+        _DLASR.append(_lapack("dlasr", ch, ch, ch, i, i, d, d, ctypes.c_void_p, i))
+    ci = ctypes.c_int
+    dp = ctypes.POINTER(ctypes.c_double)
+    c = np.ascontiguousarray(c, dtype=float)
+    s = np.ascontiguousarray(s, dtype=float)
+    _DLASR[0](
+        side,
+        b"V",
+        b"B",
+        ctypes.byref(ci(m)),
+        ctypes.byref(ci(n)),
+        c.ctypes.data_as(dp),
+        s.ctypes.data_as(dp),
+        ctypes.c_void_p(ptr),
+        ctypes.byref(ci(max(lda, 1))),
+    )
+
+
+#: A sweep over at least this many rows is done by one LAPACK ``dlasr`` call per matrix
+#: (the rotations computed at once by :func:`_sweep_rotations`) instead of rotation by
+#: rotation.
+DLASR_FROM = 8
+
+
 def _givens_sweep(A, E, Q, col, top, bottom, j0, cE):
     """Zero ``A[top+1:bottom+1, col]`` by rotations of adjacent rows, bottom up.
 
@@ -158,6 +273,21 @@ def _givens_sweep(A, E, Q, col, top, bottom, j0, cE):
     corresponding columns of ``Q``.  Applied to an ``E`` whose rows ``top..bottom`` are upper
     triangular with ``b`` subdiagonals (in the columns ``cE``), it leaves ``b + 1`` of them.
     """
+    L = bottom - top + 1
+    if (
+        L >= DLASR_FROM
+        and A.flags.c_contiguous
+        and E.flags.c_contiguous
+        and (Q is None or Q.flags.f_contiguous)
+    ):
+        c, s, r = _sweep_rotations(A[top : bottom + 1, col].copy())
+        _dlasr_rows(A, top, bottom, j0, A.shape[1], c, s)
+        _dlasr_rows(E, top, bottom, cE.start, cE.stop, c, s)
+        if Q is not None:
+            _dlasr_cols(Q, top, bottom, c, s)
+        A[top, col] = r
+        A[top + 1 : bottom + 1, col] = 0.0
+        return
     for i in range(bottom, top, -1):
         g = A[i, col]
         if g == 0.0:
@@ -375,7 +505,7 @@ def _rz_restore(A, E, Z, g0, g1, cE, rho, r0):
     E[g0:g1, cE.start + rho : cE.stop] = R
 
 
-def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first"):
+def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first", svals=None):
     """Kronecker-like reduction of ``sE - A`` (validated float arrays, ``m x n``).
 
     Parameters
@@ -395,6 +525,9 @@ def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first"
         staircase dimensions describe the pertransposed pencil: ``right_blocks`` carry the
         infinite and the *left* structure of ``sE - A``, ``left_blocks`` its right structure,
         and the layout is (right part, finite part, infinite and left part).
+    svals : ndarray, optional
+        The singular values of ``E`` when the caller has them (the rank of ``E`` is then
+        decided on them).
 
     Returns
     -------
@@ -426,13 +559,10 @@ def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first"
 
     m, n = A.shape
     log = []
-    A1, E1, Q, Z, r = standard_form(A, E, tol, accumulate, log)
-    if not accumulate and m == r and n - r == 1 and r >= HESSENBERG_FROM:
-        rblocks, i0, j0, nE, A1, E1 = _single_column_chain(A1, E1, tol, log)
-    else:
-        rblocks, i0, j0, nE = right_staircase(
-            A1, E1, 0, 0, n - r, r, tol, Q, Z, full=accumulate, log=log
-        )
+    A1, E1, Q, Z, r = standard_form(A, E, tol, accumulate, log, svals)
+    # the standard form of the pertransposed pencil is the pertranspose of this one
+    saved = (A1.copy(), E1.copy()) if left and m > r and n > r else None
+    rblocks, i0, j0, nE, A1, E1 = _right_part(A1, E1, r, tol, Q, Z, accumulate, log)
     p = m - i0 - nE
     if p == 0 or not left:
         fin = (slice(i0, i0 + nE), slice(j0, n))
@@ -456,7 +586,7 @@ def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first"
     # left blocks is then decided before any other reduction has added its rounding errors,
     # as the right chains are); they are used as given when that staircase agrees with
     # this one on the infinite structure, and decided here otherwise.
-    ranks, left_log = _left_ranks(A, E, tol, rblocks, p)
+    ranks, left_log = _left_ranks(saved, r, tol, rblocks, p)
     PA0 = pertranspose(A1[i0:, j0:])
     PE0 = pertranspose(E1[i0:, j0:])
     while True:
@@ -587,7 +717,7 @@ def _single_column_chain(A1, E1, tol, log):
     v[0] += np.copysign(beta, b[0])
     vv = float(v @ v)
     At = np.asfortranarray(A1[:, 1:])
-    Et = np.diag(np.diag(E1[:, 1:])).astype(float)
+    Et = np.triu(E1[:, 1:]).astype(float)
     if vv > 0:
         At -= np.outer(v, (2.0 / vv) * (v @ At))
         Et -= np.outer(v, (2.0 / vv) * (v @ Et))
@@ -624,19 +754,38 @@ def _swap_side(d):
     return d
 
 
-def _left_ranks(A, E, tol, rblocks, p):
+def _right_part(A1, E1, r, tol, Q, Z, accumulate, log):
+    """The right staircase of a pencil in standard form (:func:`standard_form`, rank ``r``):
+    ``(blocks, i0, j0, nE, A, E)`` as :func:`right_staircase` with the working arrays."""
+    m, n = A1.shape
+    if not accumulate and m == r and n - r == 1 and r >= HESSENBERG_FROM:
+        return _single_column_chain(A1, E1, tol, log)
+    blocks, i0, j0, nE = right_staircase(A1, E1, 0, 0, n - r, r, tol, Q, Z, full=accumulate, log=log)
+    return blocks, i0, j0, nE, A1, E1
+
+
+def _left_ranks(saved, r, tol, rblocks, p):
     """Ranks of the left staircase steps from the right staircase of ``J (A, E)' J``.
+
+    ``saved`` is the standard form ``(A1, E1)`` of ``(A, E)`` (of rank ``r``), whose
+    pertranspose is a standard form of the pertransposed pencil; None when ``E`` has no
+    null column (then the right staircase did nothing, and the left staircase of the
+    remainder is this staircase already).
 
     Returns ``(ranks, decisions)``: ``ranks`` is ``None`` when that staircase disagrees
     with ``rblocks`` on the infinite divisors or on the number of left blocks (then the
     left staircase decides itself); ``decisions`` are the rank decisions of the
     pertransposed staircase on the left structure (named for ``sE - A``).
     """
-    red = reduce_pencil(pertranspose(A), pertranspose(E), tol, accumulate=False, left=False)
-    decisions = [_swap_side(d) for d in red.decisions if d.stage != "rank E"]
-    if infinite_divisors_from(red.right_blocks) != infinite_divisors_from(rblocks):
+    if saved is None:
+        return None, []
+    log = []
+    PA, PE = pertranspose(saved[0]), pertranspose(saved[1])
+    blocks = _right_part(PA, PE, r, tol, None, None, False, log)[0]
+    decisions = [_swap_side(d) for d in log]
+    if infinite_divisors_from(blocks) != infinite_divisors_from(rblocks):
         return None, decisions
-    left = right_indices_from(red.right_blocks)
+    left = right_indices_from(blocks)
     if len(left) != p:
         return None, decisions
     kmax = max(left, default=0)

@@ -659,7 +659,7 @@ def _staircase_run(A, E, svals=None, *, left=True, accumulate=False):
             r, dec = decide(svals, t, "rank E", 0)
             if r == n:
                 return None, [dec]
-        red = reduce_pencil(A, E, t, accumulate=accumulate, left=left)
+        red = reduce_pencil(A, E, t, accumulate=accumulate, left=left, svals=svals)
         return red, red.decisions
 
     return run
