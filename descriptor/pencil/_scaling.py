@@ -100,9 +100,10 @@ def check_scaling(A, E, tol, *, atol=None, rtol=None, n=None, svd_E=None, what=N
         return False
     tol_A, tol_E = own_thresholds(A, E, atol, rtol, n)
     messages = []
+    if svd_E is None and E.size and (tol_E < tol or tol_A < tol):
+        svd_E = svd_values(E)  # once, for both checks
     if tol_E < tol and E.size:
-        s = svd_E[1] if isinstance(svd_E, tuple) else svd_E
-        s = svd_values(E) if s is None else np.asarray(s)
+        s = np.asarray(svd_E[1] if isinstance(svd_E, tuple) else svd_E)
         lost = s[(s > tol_E) & (s <= tol)]
         if lost.size:
             messages.append(
@@ -116,9 +117,15 @@ def check_scaling(A, E, tol, *, atol=None, rtol=None, n=None, svd_E=None, what=N
         if isinstance(svd_E, tuple):
             U, s, Vt = svd_E
         else:
-            U, s, Vt = svd(E) if E.size else (np.eye(E.shape[0]), np.zeros(0), np.eye(E.shape[1]))
+            # the rank first (from the values, when given): the vectors only when needed
+            s = np.zeros(0) if svd_E is None else np.asarray(svd_E)
+            U = Vt = None
         r = int(np.count_nonzero(s > tol))
         if r < min(A.shape):
+            if U is None:
+                U, s, Vt = (
+                    svd(E) if E.size else (np.eye(E.shape[0]), np.zeros(0), np.eye(E.shape[1]))
+                )
             A22 = U[:, r:].T @ A @ Vt[r:].T
             sa = svd_values(A22)
             lost = sa[(sa > tol_A) & (sa <= tol)]

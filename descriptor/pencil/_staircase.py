@@ -42,7 +42,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import scipy.linalg as sla
 from scipy.linalg.blas import drot
-from scipy.linalg.lapack import dgeqp3, dgeqrf, dlartg, dormqr, dormrz, dtzrzf
+from scipy.linalg.lapack import dgehrd, dgeqp3, dgeqrf, dlartg, dormqr, dormrz, dtzrzf
 
 from ..tolerance import svd, svd_values  # noqa: F401 - re-exported to the pencil modules
 from .decisions import decide
@@ -117,7 +117,12 @@ def standard_form(A, E, tol, accumulate, log=None, svals=None):
     qr, jpvt, tau, _, _ = dgeqp3(E)
     k = min(m, n)
     R = np.triu(qr[:k])
-    s = svd_values(R) if svals is None else svals
+    if svals is not None:
+        s = svals
+    elif np.count_nonzero(R) == np.count_nonzero(np.diagonal(R)):
+        s = np.sort(np.abs(np.diagonal(R)))[::-1]  # a diagonal R: its exact singular values
+    else:
+        s = svd_values(R)
     r = _rank(s, tol, log, "rank E", 0)
     if r < k and svd_values(R[r:, r:])[0] > tol:
         return _svd_standard_form(A, E, r, accumulate)
@@ -718,13 +723,27 @@ def _single_column_chain(A1, E1, tol, log):
     vv = float(v @ v)
     At = np.asfortranarray(A1[:, 1:])
     Et = np.triu(E1[:, 1:]).astype(float)
-    if vv > 0:
-        At -= np.outer(v, (2.0 / vv) * (v @ At))
-        Et -= np.outer(v, (2.0 / vv) * (v @ Et))
-    Rt, Qr = sla.rq(Et, check_finite=False)
-    H = np.asfortranarray(At @ Qr.T)
-    T = np.asfortranarray(np.triu(Rt))
-    _dgghrd(H, T)
+    alpha = Et[0, 0]
+    if np.count_nonzero(Et) == r and np.all(np.diagonal(Et) == alpha):
+        # Et = alpha I (a state-space E = I): P (At - s alpha I) P with the reflection P
+        # from both sides, then one Hessenberg reduction (LAPACK gehrd, whose reflectors
+        # act on rows and columns 2..n only) keeps T = alpha I
+        if vv > 0:
+            At -= np.outer(v, (2.0 / vv) * (v @ At))
+            At -= np.outer((2.0 / vv) * (At @ v), v)
+        hq, _, info = dgehrd(At, overwrite_a=1)
+        if info != 0:  # pragma: no cover - gehrd only fails on bad arguments
+            raise np.linalg.LinAlgError(f"LAPACK dgehrd failed (info={info})")
+        H = np.triu(hq, -1)
+        T = alpha * np.eye(r)
+    else:
+        if vv > 0:
+            At -= np.outer(v, (2.0 / vv) * (v @ At))
+            Et -= np.outer(v, (2.0 / vv) * (v @ Et))
+        Rt, Qr = sla.rq(Et, check_finite=False)
+        H = np.asfortranarray(At @ Qr.T)
+        T = np.asfortranarray(np.triu(Rt))
+        _dgghrd(H, T)
     sub = np.abs(np.diagonal(H, -1))
     blocks = [(1, 1)]
     k = 1

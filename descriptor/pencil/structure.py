@@ -461,6 +461,20 @@ def _make_structure(eigs, inf_div, right, left, shape, tol, decisions=(), defaul
     )
 
 
+def _singular_values(E):
+    """Singular values of ``E`` (decreasing, ``min(m, n)`` of them); exact and in
+    ``O(mn)`` when ``E`` has at most one nonzero in every row and column (a scaled partial
+    permutation such as ``[I, 0]``: the absolute values of its entries), otherwise by an
+    SVD (:func:`descriptor.tolerance.svd_values`)."""
+    nz = E != 0
+    if nz.sum(axis=0).max(initial=0) <= 1 and nz.sum(axis=1).max(initial=0) <= 1:
+        s = np.zeros(min(E.shape))
+        vals = np.sort(np.abs(E[nz]))[::-1]
+        s[: vals.size] = vals
+        return s
+    return svd_values(E)
+
+
 def time_normalization(A, E):
     """``c = ||E||_1 / ||A||_1`` (1 when either is zero, or an exact power of two): the
     factor of the time unit in which ``(c A, E)`` have equal norms.
@@ -622,7 +636,7 @@ def pencil_structure(A, E=None, *, atol=None, rtol=None, balance=False, method="
         if c != 1.0:
             A = c * A
             tol = rank_tolerance(A, E, rtol=rtol)
-    s = svd_values(E) if m == n and n > 0 else None
+    s = _singular_values(E) if E.size else None
     check_scaling(A, E, tol, atol=atol, rtol=rtol, svd_E=s, what="pencil_structure")
     if method == "ag08bd":
         return _structure_ag08bd(A, E, tol)
@@ -652,10 +666,10 @@ def _staircase_run(A, E, svals=None, *, left=True, accumulate=False):
     With the singular values ``svals`` of a square ``E``, a nonsingular ``E`` gives
     ``(None, [the decision on rank E])`` (the whole pencil is finite).
     """
-    n = A.shape[1]
+    m, n = A.shape
 
     def run(t):
-        if svals is not None:
+        if svals is not None and m == n:
             r, dec = decide(svals, t, "rank E", 0)
             if r == n:
                 return None, [dec]
@@ -689,7 +703,7 @@ def structure_at(A, E, tol):
     ``tol``, with its decisions and without warnings (kernel of the analysis functions,
     which report the decisions themselves)."""
     m, n = A.shape
-    s = svd_values(E) if m == n and n > 0 else None
+    s = _singular_values(E) if E.size else None
     red, decisions = _staircase_run(A, E, s)(tol)
     if red is None:
         return _make_structure(_finite_eigenvalues(A, E), (), (), (), (m, n), tol, decisions)
