@@ -13,8 +13,9 @@ block ``L_n``: ``n`` staircase steps, the worst case for the number of steps), i
 ``pencil_structure`` (full structure, finite eigenvalues included), one
 ``scipy.linalg.qz`` of the same pencil (for (c): of ``(A, I)``; the cost floor named by the
 performance goal: at most twice its time), a direct ``slycot.ag08bd`` call (structure and
-the regular finite part, without its eigenvalues) and ``pencil_structure(...,
-method="ag08bd")`` (AG08BD plus the QZ of its finite part), and prints the ratios.
+the regular finite part, without its eigenvalues) and the same call followed by the QZ
+eigenvalues of its finite part (``scipy.linalg.eigvals``; the baseline named by the goal,
+without any validation or scaling check), and prints the ratios.
 Timings are the best of ``--repeat`` interleaved rounds in the same run (the machine may be
 shared: compare ratios, not seconds).
 
@@ -115,7 +116,10 @@ def best_times(funcs, args, repeat):
 
 
 def _ag08bd_structure(A, E):
-    return pencil_structure(A, E, method="ag08bd")
+    """The baseline: AG08BD (default tolerance) plus the QZ eigenvalues of its finite part."""
+    out = ag08bd(A, E)
+    Af, Ef = out["Af"], out["Ef"]
+    return out, (sla.eigvals(Af, Ef, check_finite=False) if Af.size else np.zeros(0))
 
 
 def run(sizes, repeat):
