@@ -6,11 +6,13 @@ absolute rank threshold ``tol`` computed once for the whole problem by
 
 The reduction (Van Dooren 1979; Beelen and Van Dooren 1988) has three stages.
 
-*Standard form.*  One SVD of ``E`` gives orthogonal ``Q0, Z0`` with::
+*Standard form.*  The rank ``r`` of ``E`` is decided on its singular values; a QR
+factorization with column pivoting and an RZ factorization (an SVD when the pivoting does
+not reveal the rank) give orthogonal ``Q0, Z0`` with::
 
     Q0' E Z0 = [[0, Et], [0, 0]],      Q0' A Z0 = [[B, At], [D, C]]
 
-where ``Et`` (``r x r``, ``r = rank E``) is diagonal and nonsingular.  The columns of ``B/D``
+where ``Et`` (``r x r``) is upper triangular and nonsingular.  The columns of ``B/D``
 (``E``-null columns) come first, the rows of ``D/C`` (``E``-null rows) last.
 
 *Right staircase* (the right Kronecker indices and the infinite elementary divisors).  Each
@@ -19,8 +21,9 @@ rotates its pivot rows into the ``E``-rows keeping ``Et`` triangular, compresses
 ``B`` (SVD), and restores the triangular ``Et`` of the trailing rows.  Narrow steps do the
 rotations with Givens rotations of adjacent rows and the restoration with one RZ
 factorization of an upper trapezoidal block (``O(width n^2)`` flops, the structure-preserving
-scheme of Beelen and Van Dooren); wide steps use one dense QR and one dense RQ
-factorization (BLAS-3).  Step ``i`` peels off a ``nu_i x mu_i`` block of
+scheme of Beelen and Van Dooren; each sweep of rotations is one LAPACK ``dlasr`` call per
+matrix); steps that are wide compared with the remaining pencil use one dense QR and one
+dense RQ factorization (BLAS-3).  Step ``i`` peels off a ``nu_i x mu_i`` block of
 full row rank whose columns are ``E``-null in the remaining rows; ``mu_i - nu_i`` is the
 number of blocks ``L_{i-1}`` and ``nu_i - mu_{i+1}`` the number of Jordan blocks of order
 ``i`` at infinity.  The reduction stops when no ``E``-null column is left; the remaining
@@ -166,11 +169,14 @@ def _svd_standard_form(A, E, r, accumulate):
 #: Narrow steps (few columns compressed into many E-rows) use structure-preserving Givens
 #: rotations (O(width * n) rotations, no factorization of the whole pencil); wide steps use
 #: dense QR / RQ factorizations (O(n^3) but BLAS-3).  A step of width ``w`` on ``nE``
-#: E-rows is narrow when ``w * GIVENS_COST <= nE``.
+#: E-rows is narrow when ``w * GIVENS_COST <= nE``.  With the sweeps done by ``dlasr``
+#: (measured on the 800 x 800 pencil with 40 Jordan blocks at infinity of
+#: ``benchmarks/bench_pencil.py``: 2.6 s with dense steps of width > 16, 0.84 s with
+#: rotations up to width nE / 2) the rotations win up to about half the remaining order.
 GIVENS_COST = 2
 
 
-#: Widest step done by rotations (wider ones are cheaper as dense BLAS-3 factorizations).
+#: Widest step done by rotations (no limit: ``GIVENS_COST`` decides).
 GIVENS_MAX_WIDTH = 10**9
 
 
@@ -779,7 +785,9 @@ def _right_part(A1, E1, r, tol, Q, Z, accumulate, log):
     m, n = A1.shape
     if not accumulate and m == r and n - r == 1 and r >= HESSENBERG_FROM:
         return _single_column_chain(A1, E1, tol, log)
-    blocks, i0, j0, nE = right_staircase(A1, E1, 0, 0, n - r, r, tol, Q, Z, full=accumulate, log=log)
+    blocks, i0, j0, nE = right_staircase(
+        A1, E1, 0, 0, n - r, r, tol, Q, Z, full=accumulate, log=log
+    )
     return blocks, i0, j0, nE, A1, E1
 
 

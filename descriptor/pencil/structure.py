@@ -398,14 +398,13 @@ def _sort_finite(w):
     # units: the real eigenvalues and the pairs (represented by their positive member)
     units = np.concatenate([real, pos])
     order = np.lexsort((np.abs(units.imag), units.real))
-    out = []
-    for i in order:
-        if i < real.size:
-            out.append(units[i])
-        else:
-            k = i - real.size
-            out.extend([pos[k], np.conj(negc[k])])
-    return np.array(out, dtype=complex)
+    pair = order >= real.size
+    counts = np.where(pair, 2, 1)
+    start = np.cumsum(counts) - counts
+    out = np.empty(w.size, dtype=complex)
+    out[start] = units[order]
+    out[start[pair] + 1] = np.conj(negc[order[pair] - real.size])
+    return out
 
 
 def _finite_eigenvalues(fA, fE):
@@ -548,10 +547,12 @@ def pencil_structure(A, E=None, *, atol=None, rtol=None, balance=False, method="
 
     Notes
     -----
-    With ``r = rank E``, one SVD brings the pencil to the form ``[[B, At - s Et], [D, C]]``
-    with ``Et`` diagonal and nonsingular.  The right staircase (Van Dooren 1979, the
-    "reversed-pencil" algorithm for the eigenvalue at infinity of ``E - mu A``, in the
-    structure-preserving form of Beelen and Van Dooren 1988) then compresses, step after
+    With ``r = rank E`` (decided on the singular values of ``E``), a QR factorization with
+    column pivoting and an RZ factorization bring the pencil to the form
+    ``[[B, At - s Et], [D, C]]`` with ``Et`` upper triangular and nonsingular.  The right
+    staircase (Van Dooren 1979, the "reversed-pencil" algorithm for the eigenvalue at
+    infinity of ``E - mu A``, in the structure-preserving form of Beelen and Van Dooren
+    1988) then compresses, step after
     step, the ``E``-null columns: step ``i`` finds a block of ``nu_i`` rows and ``mu_i``
     columns, and
 
