@@ -398,14 +398,13 @@ def _sort_finite(w):
     # units: the real eigenvalues and the pairs (represented by their positive member)
     units = np.concatenate([real, pos])
     order = np.lexsort((np.abs(units.imag), units.real))
-    out = []
-    for i in order:
-        if i < real.size:
-            out.append(units[i])
-        else:
-            k = i - real.size
-            out.extend([pos[k], np.conj(negc[k])])
-    return np.array(out, dtype=complex)
+    pair = order >= real.size
+    counts = np.where(pair, 2, 1)
+    start = np.cumsum(counts) - counts
+    out = np.empty(w.size, dtype=complex)
+    out[start] = units[order]
+    out[start[pair] + 1] = np.conj(negc[order[pair] - real.size])
+    return out
 
 
 def _finite_eigenvalues(fA, fE):
@@ -459,6 +458,20 @@ def _make_structure(eigs, inf_div, right, left, shape, tol, decisions=(), defaul
         decisions=tuple(decisions),
         default_tol=None if default_tol is None else float(default_tol),
     )
+
+
+def _singular_values(E):
+    """Singular values of ``E`` (decreasing, ``min(m, n)`` of them); exact and in
+    ``O(mn)`` when ``E`` has at most one nonzero in every row and column (a scaled partial
+    permutation such as ``[I, 0]``: the absolute values of its entries), otherwise by an
+    SVD (:func:`descriptor.tolerance.svd_values`)."""
+    nz = E != 0
+    if nz.sum(axis=0).max(initial=0) <= 1 and nz.sum(axis=1).max(initial=0) <= 1:
+        s = np.zeros(min(E.shape))
+        vals = np.sort(np.abs(E[nz]))[::-1]
+        s[: vals.size] = vals
+        return s
+    return svd_values(E)
 
 
 def time_normalization(A, E):
@@ -534,10 +547,12 @@ def pencil_structure(A, E=None, *, atol=None, rtol=None, balance=False, method="
 
     Notes
     -----
-    With ``r = rank E``, one SVD brings the pencil to the form ``[[B, At - s Et], [D, C]]``
-    with ``Et`` diagonal and nonsingular.  The right staircase (Van Dooren 1979, the
-    "reversed-pencil" algorithm for the eigenvalue at infinity of ``E - mu A``, in the
-    structure-preserving form of Beelen and Van Dooren 1988) then compresses, step after
+    With ``r = rank E`` (decided on the singular values of ``E``), a QR factorization with
+    column pivoting and an RZ factorization bring the pencil to the form
+    ``[[B, At - s Et], [D, C]]`` with ``Et`` upper triangular and nonsingular.  The right
+    staircase (Van Dooren 1979, the "reversed-pencil" algorithm for the eigenvalue at
+    infinity of ``E - mu A``, in the structure-preserving form of Beelen and Van Dooren
+    1988) then compresses, step after
     step, the ``E``-null columns: step ``i`` finds a block of ``nu_i`` rows and ``mu_i``
     columns, and
 
@@ -622,7 +637,7 @@ def pencil_structure(A, E=None, *, atol=None, rtol=None, balance=False, method="
         if c != 1.0:
             A = c * A
             tol = rank_tolerance(A, E, rtol=rtol)
-    s = svd_values(E) if m == n and n > 0 else None
+    s = _singular_values(E) if E.size else None
     check_scaling(A, E, tol, atol=atol, rtol=rtol, svd_E=s, what="pencil_structure")
     if method == "ag08bd":
         return _structure_ag08bd(A, E, tol)
@@ -652,14 +667,14 @@ def _staircase_run(A, E, svals=None, *, left=True, accumulate=False):
     With the singular values ``svals`` of a square ``E``, a nonsingular ``E`` gives
     ``(None, [the decision on rank E])`` (the whole pencil is finite).
     """
-    n = A.shape[1]
+    m, n = A.shape
 
     def run(t):
-        if svals is not None:
+        if svals is not None and m == n:
             r, dec = decide(svals, t, "rank E", 0)
             if r == n:
                 return None, [dec]
-        red = reduce_pencil(A, E, t, accumulate=accumulate, left=left)
+        red = reduce_pencil(A, E, t, accumulate=accumulate, left=left, svals=svals)
         return red, red.decisions
 
     return run
@@ -689,7 +704,7 @@ def structure_at(A, E, tol):
     ``tol``, with its decisions and without warnings (kernel of the analysis functions,
     which report the decisions themselves)."""
     m, n = A.shape
-    s = svd_values(E) if m == n and n > 0 else None
+    s = _singular_values(E) if E.size else None
     red, decisions = _staircase_run(A, E, s)(tol)
     if red is None:
         return _make_structure(_finite_eigenvalues(A, E), (), (), (), (m, n), tol, decisions)
