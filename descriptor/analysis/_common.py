@@ -139,7 +139,7 @@ def prepare_ctrb(sys, atol, rtol, what, dual=False, check=False):
 
     With the default tolerance the decisions are made in the time-normalized unit:
     ``A -> c A`` with ``c = ||E||_1 / ||A||_1`` a power of two
-    (:func:`~descriptor.pencil.structure.time_normalization`), so that a decision on ``E``
+    (:func:`~descriptor.pencil._scaling.time_normalization`), so that a decision on ``E``
     is relative to ``E`` and one on ``A`` relative to ``A`` in every unit of time; the
     modes are divided by ``c`` again.  ``B`` (``C^T``) is then scaled by ``2^k``
     (:func:`unit_exponent`); ``tol`` is the threshold of ``c A, E`` and the scaled ``B``

@@ -92,7 +92,7 @@ def is_regular_pencil(A, E, *, atol=None, rtol=None):
     :func:`descriptor.pencil.is_regular` only when it concludes nothing, so the answer is
     the staircase's whenever the pencil is not clearly regular.  Empty pencils are regular.
     With the default tolerance the decision is made on the time-normalized pencil
-    ``(c A, E)`` (:func:`~descriptor.pencil.structure.time_normalization`), as every
+    ``(c A, E)`` (:func:`~descriptor.pencil._scaling.time_normalization`), as every
     default-tolerance decision of the pencil layer.
     """
     if A.shape[0] == 0:

@@ -51,7 +51,7 @@ class FiniteInfiniteSplit:
         on the pencil ``(time_scale * A, E)``.
     time_scale : float
         The power of two ``c`` of the time normalization on which the decisions were made
-        (:func:`descriptor.pencil.structure.time_normalization`; 1 for an explicit
+        (:func:`descriptor.pencil._scaling.time_normalization`; 1 for an explicit
         tolerance).  ``A`` (and every block of it) is in the units of the data: the
         transformed ``c A`` is multiplied back by ``1 / c``, exactly.
 

@@ -17,7 +17,6 @@ singular values with one threshold for the whole problem
 so infinite eigenvalues are never counted by thresholding ``beta``.
 """
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -27,7 +26,7 @@ from numpy.linalg import LinAlgError
 from .._validation import as_pencil
 from ..exceptions import ArgumentError, NonFiniteError
 from ..tolerance import EPS, rank_tolerance
-from ._scaling import check_scaling
+from ._scaling import check_scaling, time_normalization
 from ._slicot import ag08bd
 from ._staircase import (
     count_above,
@@ -48,7 +47,6 @@ __all__ = [
     "sort_eigenvalues",
     "pencil_matrices",
     "structure_at",
-    "time_normalization",
 ]
 
 
@@ -472,21 +470,6 @@ def _singular_values(E):
         s[: vals.size] = vals
         return s
     return svd_values(E)
-
-
-def time_normalization(A, E):
-    """``c = ||E||_1 / ||A||_1`` (1 when either is zero, or an exact power of two): the
-    factor of the time unit in which ``(c A, E)`` have equal norms.
-
-    ``s E - A`` and ``s' E - c A`` with ``s = c s'`` have the same Kronecker structure and
-    eigenvalues in the ratio ``c``; a relative threshold on ``(c A, E)`` is relative to each
-    matrix alone, so that the decisions do not depend on the unit of time.  The factor is
-    rounded to a power of two, so the scaling itself is exact.
-    """
-    a, e = np.linalg.norm(A, 1), np.linalg.norm(E, 1)
-    if not (a > 0 and e > 0):
-        return 1.0
-    return float(2.0 ** round(math.log2(e / a)))
 
 
 def _prepare(A, E, atol, rtol, balance):

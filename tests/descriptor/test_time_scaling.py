@@ -23,7 +23,6 @@ from hypothesis import strategies as st
 import descriptor as ds
 from descriptor.exceptions import IllConditionedWarning
 from descriptor.pencil._scaling import normalizes_time, time_normalization, time_scale
-from descriptor.pencil.structure import time_normalization as structure_time_normalization
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from test_analysis import _build, assert_same_eigenvalues, exact_control_verdicts  # noqa: E402
@@ -211,7 +210,6 @@ def test_the_rule_is_one():
         A = rng.standard_normal((4, 4)) * 10.0 ** rng.uniform(-12, 12)
         E = rng.standard_normal((4, 4)) * 10.0 ** rng.uniform(-12, 12)
         c = time_normalization(A, E)
-        assert c == structure_time_normalization(A, E)
         assert np.log2(c) == round(np.log2(c))
         assert 0.5 <= np.linalg.norm(c * A, 1) / np.linalg.norm(E, 1) <= 2.0
         assert time_scale(A, E, atol=1e-3) == time_scale(A, E, rtol=1e-3) == 1.0
