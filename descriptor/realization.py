@@ -27,6 +27,7 @@ from .exceptions import ArgumentError, IllConditionedWarning, IllPosedError
 from .pencil.realization import (
     irreducible_reduction,
     remove_nondynamic_modes,
+    state_space_reduction,
     transfer_values,
 )
 from .pencil.regularity import check_regular
@@ -45,6 +46,13 @@ CHECK_FACTOR = 100.0
 #: Check points (in the scaled problem, where ``||A||_1 ~ ||E||_1``): fixed, in the upper
 #: half plane, moduli 0.83 and 1.7, away from the real and imaginary axes.
 CHECK_POINTS = np.array([0.83 * np.exp(0.31j * np.pi), 1.7 * np.exp(0.58j * np.pi)])
+
+#: Check points for ``E = g I`` (state space): real, so the LU factorizations are real
+#: (a quarter of the flops of a complex one).  With ``||se E||_1 = ||A||_1`` the
+#: eigenvalues lie in the closed unit disc: ``-1.7`` is outside it (``||(sE - A)^{-1}||_1
+#: <= 1 / (0.7 ||A||_1)``), ``0.83`` inside it, on the side away from the poles of a
+#: stable system, where modes deep in a chain still change the value.
+STATE_SPACE_CHECK_POINTS = np.array([0.83, -1.7], dtype=complex)
 
 
 @dataclass(frozen=True, repr=False)
@@ -149,8 +157,8 @@ def _tolerances(tol, atol, rtol):
 class _Checker:
     """Residual checks of the transfer matrix at :data:`CHECK_POINTS` (scaled problem)."""
 
-    def __init__(self, A, E, B, C, D, tol):
-        self.points = CHECK_POINTS
+    def __init__(self, A, E, B, C, D, tol, points=CHECK_POINTS):
+        self.points = points
         self.values, xn, yn = transfer_values(A, E, B, C, D, self.points)
         self.kappa = yn * xn * (np.abs(self.points) + 1.0) + xn + yn
         self.n = A.shape[0]
@@ -207,7 +215,10 @@ def _reduce(sys, tol, atol, rtol, *, minimal, what):
     given = atol is not None or rtol is not None
     if given:  # the pencil's regularity, with the pencil's own threshold
         check_regular(A, E, rank_tolerance(A, E, atol=atol, rtol=rtol), what)
-    checker = _Checker(A, E, B, C, D, threshold)
+    n_e = E.shape[0]
+    scalar_e = n_e > 0 and np.count_nonzero(E) == n_e and np.all(np.diagonal(E) == E[0, 0])
+    points = STATE_SPACE_CHECK_POINTS if scalar_e else CHECK_POINTS
+    checker = _Checker(A, E, B, C, D, threshold, points)
     decisions = []
 
     def check(stage, A1, E1, B1, C1, stage_decisions):
@@ -217,9 +228,22 @@ def _reduce(sys, tol, atol, rtol, *, minimal, what):
         else:
             checker.fresh = False
 
-    (A, E, B, C), removed, _, modes = irreducible_reduction(
-        A, E, B, C, threshold, check=check, kinds=True
-    )
+    # E = g I: SLICOT TB01PD, when its staircase forms certify the decisions at the
+    # threshold and its result passes the residual check (else the staircases below)
+    fast = state_space_reduction(A, E, B, C, threshold) if scalar_e else None
+    if fast is not None:
+        try:
+            checker("SLICOT TB01PD", *fast[0], D, fast[2])
+        except IllPosedError:
+            fast = None
+            checker.worst, checker.last_order, checker.fresh = 0.0, n, False
+    if fast is not None:
+        (A, E, B, C), removed, stage_decisions, modes = fast
+        decisions.extend(stage_decisions)
+    else:
+        (A, E, B, C), removed, _, modes = irreducible_reduction(
+            A, E, B, C, threshold, check=check, kinds=True
+        )
     condition = 1.0
     if minimal:
         (A, E, B, C, D), dec, condition = remove_nondynamic_modes(A, E, B, C, D, threshold)

@@ -12,7 +12,17 @@ import numpy as np
 
 from ..exceptions import SlycotError
 
-__all__ = ["ag08bd", "tg01ad", "sb02md", "sg02ad", "sg03ad", "sb03od", "sg03bd", "SlicotFailure"]
+__all__ = [
+    "ag08bd",
+    "tg01ad",
+    "sb02md",
+    "sg02ad",
+    "sg03ad",
+    "sb03od",
+    "sg03bd",
+    "tb01pd",
+    "SlicotFailure",
+]
 
 
 def _slycot():
@@ -251,3 +261,75 @@ def sg03bd(*args):
     """SLICOT SG03BD (Cholesky factor of a generalized Lyapunov solution), slycot's
     arguments."""
     return _raw("sg03bd", *args)
+
+
+def tb01pd(A, B, C, *, job="M", tol=0.0):
+    """Controllable (``job="C"``), observable (``"O"``) or minimal (``"M"``) part of the
+    state-space triple ``(A, B, C)`` by SLICOT TB01PD, without balancing.
+
+    TB01PD decides each rank by a QR factorization with column pivoting and incremental
+    condition estimation (SLICOT MB03OY): a column is kept when the estimated smallest
+    singular value of the triangular factor is at least ``tol`` times the Frobenius norm
+    of ``B`` (first step) or of ``A`` (later steps) and at least ``tol`` times its
+    estimated largest one.  The result is in staircase form with exact zeros: for
+    ``job="C"``, ``Br`` has nonzero rows only in its first block and ``Ar`` is block upper
+    Hessenberg; for ``"O"`` and ``"M"`` the pertransposed form (``Cr`` nonzero only in
+    its last block columns).
+
+    Parameters
+    ----------
+    A : (n, n) ndarray
+    B : (n, m) ndarray
+    C : (p, n) ndarray
+    job : {"M", "C", "O"}, optional
+    tol : float, optional
+        TB01PD's relative tolerance, in ``[0, 1]`` (0: its default ``n^2 eps``).
+
+    Returns
+    -------
+    Ar, Br, Cr : ndarray
+        The reduced triple, of order ``nr``.
+
+    Raises
+    ------
+    SlycotError
+        If the arguments are inconsistent or TB01PD reports an error.
+    """
+    slycot = _slycot()
+    A, B, C = (np.asarray(M, dtype=float) for M in (A, B, C))
+    if A.ndim != 2 or A.shape[0] != A.shape[1]:
+        raise SlycotError(f"TB01PD needs a square A, got shape {A.shape}")
+    n = A.shape[0]
+    if B.ndim != 2 or C.ndim != 2 or B.shape[0] != n or C.shape[1] != n:
+        raise SlycotError(f"TB01PD: inconsistent triple, A {A.shape}, B {B.shape}, C {C.shape}")
+    if job not in ("M", "C", "O"):
+        raise SlycotError(f"TB01PD: job must be 'M', 'C' or 'O', got {job!r}")
+    tol = float(tol)
+    if not 0.0 <= tol <= 1.0:
+        raise SlycotError(f"TB01PD needs a relative tolerance in [0, 1], got {tol!r}")
+    m, p = B.shape[1], C.shape[0]
+    if n == 0:
+        return A.copy(), B.copy(), C.copy()
+    w = max(m, p, 1)
+    try:
+        Ar, Br, Cr, nr = slycot.tb01pd(
+            n,
+            m,
+            p,
+            np.asfortranarray(A),
+            _padded(B, n, w),
+            _padded(C, w, n),
+            job=job,
+            equil="N",
+            tol=tol,
+        )
+    except Exception as exc:  # slycot raises its own exception types (and ValueError)
+        raise SlycotError(f"SLICOT TB01PD failed on a system of order {n}: {exc}") from None
+    nr = int(nr)
+    if not 0 <= nr <= n:  # pragma: no cover - a broken wrapper
+        raise SlycotError(f"SLICOT TB01PD returned the order {nr} for a system of order {n}")
+    return (
+        np.array(Ar[:nr, :nr], dtype=float),
+        np.array(Br[:nr, :m], dtype=float),
+        np.array(Cr[:p, :nr], dtype=float),
+    )

@@ -14,6 +14,9 @@ regular pencil ``sE - A``:
 * :func:`remove_nondynamic_modes` -- the residualization of the non-dynamic modes (simple
   infinite eigenvalues) of an irreducible realization, which leaves a minimal one
   (Verghese, Lévy and Kailath 1981);
+* :func:`state_space_reduction` -- for ``E = g I``, the controllable and observable part
+  by SLICOT TB01PD, accepted only when its staircase forms certify the decisions that the
+  threshold ``tol`` makes (else None: the caller runs the staircases above);
 * :func:`transfer_values` -- ``G`` at a few points by LU solves, for the residual checks.
 
 Every rank decision is a singular-value count against one absolute threshold ``tol`` (the
@@ -30,7 +33,9 @@ import scipy.linalg as sla
 from scipy.linalg.blas import dgemm
 from scipy.linalg.lapack import dgeqrf, dgesvd
 
+from ..exceptions import SlycotError
 from ..tolerance import svd, svd_values
+from ._slicot import tb01pd
 from .decisions import DROP_MARGIN, FLIP_FACTOR, RankDecision
 
 __all__ = [
@@ -42,6 +47,7 @@ __all__ = [
     "irreducible_reduction",
     "MODE_KINDS",
     "remove_nondynamic_modes",
+    "state_space_reduction",
     "transfer_values",
 ]
 
@@ -559,13 +565,146 @@ def remove_nondynamic_modes(A, E, B, C, D, tol):
     return (A_new, E_new, B_new, C_new, D_new), decisions, condition
 
 
+def _certified_staircase(F, B, tol, bound, stage, n):
+    """Decisions of a controllability staircase form ``(F, B)`` returned by TB01PD, or
+    None when the form does not certify the decisions the threshold ``tol`` would make.
+
+    The blocks are read from the exact zeros of the form (the last nonzero row of each
+    block column); each pivot's singular values are computed (SVD).  Certified means: every
+    pivot has full row rank with its smallest singular value above ``FLIP_FACTOR * tol``
+    (kept, far from the threshold), no step dropped part of a pivot (each rank is
+    ``min(rows left, width)``), and the staircase ends either with all ``n`` states or with
+    a pivot TB01PD found negligible, whose largest singular value is then at most
+    ``bound`` (its column-norm test) -- the value recorded as ``largest_dropped``, since
+    TB01PD does not return the block.
+    """
+    nc, m = F.shape[0], B.shape[1]
+    # last nonzero row of every column of [B, F] (-1 for a zero column)
+    nz = np.hstack([B, F]) != 0.0
+    last = nc - 1 - np.argmax(nz[::-1], axis=0) if nc else np.zeros(m + nc, dtype=int)
+    last[~nz.any(axis=0)] = -1
+    sizes, r0, c0, width = [], 0, 0, m
+    while r0 < nc:
+        k = int(last[c0 : c0 + width].max()) + 1 - r0
+        if k <= 0 or k != min(n - r0, width):  # a partial drop, or not a staircase form
+            return None
+        sizes.append((r0, c0, k, width))
+        r0, c0, width = r0 + k, m + r0, k
+    if r0 != nc:  # pragma: no cover - not a staircase form
+        return None
+    # smallest singular value of every pivot (full row rank: k <= width), batched by shape
+    smallest = np.empty(len(sizes))
+    groups = {}
+    for i, (r, c, k, w) in enumerate(sizes):
+        groups.setdefault((k, w), []).append(i)
+    M = np.hstack([B, F])
+    for (k, w), idx in groups.items():
+        stack = np.stack([M[sizes[i][0] : sizes[i][0] + k, sizes[i][1] : sizes[i][1] + w] for i in idx])
+        smallest[idx] = np.linalg.svd(stack, compute_uv=False)[:, k - 1]
+    if not np.all(smallest > FLIP_FACTOR * tol):
+        return None
+    decisions = [
+        RankDecision(stage, step, float(tol), k, k, float(smallest[step]), 0.0, 0)
+        for step, (_, _, k, _) in enumerate(sizes)
+    ]
+    if nc < n:  # TB01PD found the next pivot negligible: its column-norm test bounds it
+        width = sizes[-1][2] if sizes else m
+        dropped = min(float(bound * np.sqrt(width)), tol / DROP_MARGIN)
+        decisions.append(
+            RankDecision(stage, len(sizes), float(tol), 0, min(n - nc, width), np.inf, dropped, 0)
+        )
+    return decisions
+
+
+def state_space_reduction(A, E, B, C, tol):
+    """Controllable and observable part of a realization with ``E = g I`` by SLICOT TB01PD,
+    certified against the threshold ``tol``; None when it cannot be certified.
+
+    TB01PD (``job="C"``, then ``job="O"`` on the result, no balancing) is called with the
+    relative tolerance ``rcond = tol / (DROP_MARGIN sqrt(w) nu)``, ``w = max(m, p)`` and
+    ``nu = max(||A||_F, ||B||_F, ||C||_F)``, so that a pivot it finds negligible (every
+    column norm below ``rcond`` times the norm of ``B``, ``C`` or ``A``) has singular
+    values at most ``tol / DROP_MARGIN``: a decision the threshold makes the same way,
+    and not fragile.  The kept side is then checked on the staircase forms it returns
+    (exact zeros below the pivots): the singular values of every pivot, computed by SVD,
+    must lie above ``FLIP_FACTOR * tol`` and no step may drop part of a pivot.  When all
+    this holds the decisions are those of :func:`controllable_part` and
+    :func:`observable_part` at ``tol`` (the staircase of a realization is unique up to
+    orthogonal transformations within its blocks, and so are the singular values of its
+    pivots), in ``O(n^3)`` Fortran operations; otherwise (a fragile or partial decision,
+    a rank-deficient ``B`` or ``C``, a SLICOT failure, ``E`` not a multiple of ``I``)
+    the result is None.  The transfer matrix is not checked here (the caller's residual
+    check).
+
+    Parameters
+    ----------
+    A, E, B, C : ndarray
+        The realization.
+    tol : float
+        Absolute rank threshold.
+
+    Returns
+    -------
+    None or tuple
+        ``((A, E, B, C), removed, decisions, kinds)`` as
+        :func:`irreducible_reduction` with ``kinds=True``.
+
+    References
+    ----------
+    P. Van Dooren, IEEE Trans. Automat. Control 26 (1981) 111-129 (Algorithm 1; SLICOT
+    TB01PD).  M. M. Konstantinov, P. Hr. Petkov and N. D. Christov, "Orthogonal invariants
+    and canonical forms for linear controllable systems", Proc. 8th IFAC World Congress,
+    1981 (the invariance of the staircase).
+    """
+    n, m = B.shape
+    p = C.shape[0]
+    g = _scalar_multiple_of_identity(E)
+    if g is None or n == 0 or m == 0 or p == 0 or not abs(g) > FLIP_FACTOR * tol:
+        return None
+    nu = max(np.linalg.norm(A), np.linalg.norm(B), np.linalg.norm(C))
+    test = tol / (DROP_MARGIN * np.sqrt(max(m, p)))
+    rcond = test / nu if nu > 0 else 0.0
+    if not 0.0 < rcond < 1.0:
+        return None
+    try:
+        Ac, Bc, Cc = tb01pd(A, B, C, job="C", tol=rcond)
+        nc = Ac.shape[0]
+        dec_c = _certified_staircase(Ac, Bc, tol, test, "finite controllability", n)
+        if dec_c is None:
+            return None
+        Ao, Bo, Co = tb01pd(Ac, Bc, Cc, job="O", tol=rcond) if nc else (Ac, Bc, Cc)
+    except SlycotError:
+        return None
+    nr = Ao.shape[0]
+    # the dual of the pertransposed form is a controllability staircase form
+    dec_o = _certified_staircase(
+        Ao[::-1, ::-1].T, Co[:, ::-1].T, tol, test, "finite observability", nc
+    ) if nc else []
+    if dec_o is None:
+        return None
+    rank_e = [
+        _decide(np.full(k, abs(g)), tol, stage + " (rank E)", 0, 0)[1]
+        for k, stage in ((nc, "infinite controllability"), (nr, "infinite observability"))
+    ]
+    decisions = dec_c + [rank_e[0]] + dec_o + [rank_e[1]]
+    removed = [
+        ("finite controllability", n - nc),
+        ("infinite controllability", 0),
+        ("finite observability", nc - nr),
+        ("infinite observability", 0),
+    ]
+    kinds = dict.fromkeys(MODE_KINDS, 0)
+    kinds["uncontrollable finite"], kinds["unobservable finite"] = n - nc, nc - nr
+    return (Ao, g * np.eye(nr), Bo, Co), removed, decisions, list(kinds.items())
+
+
 def transfer_values(A, E, B, C, D, points):
     """``G(s_k)``, ``X_k = (s_k E - A)^{-1} B`` and ``Y_k = C (s_k E - A)^{-1}`` norms.
 
-    Returns ``(values, xnorms, ynorms)``: ``values`` of shape ``(len(points), p, m)``,
-    and the Frobenius norms of ``X_k`` and ``Y_k`` (for first-order error bounds).  LU
-    factorizations with partial pivoting; a point where ``s E - A`` is exactly singular
-    gives ``inf``.
+    Returns ``(values, xnorms, ynorms)``: ``values`` of shape ``(len(points), p, m)``
+    (complex), and the Frobenius norms of ``X_k`` and ``Y_k`` (for first-order error
+    bounds).  LU factorizations with partial pivoting, in real arithmetic at a real point;
+    a point where ``s E - A`` is exactly singular gives ``inf``.
     """
     n = A.shape[0]
     p, m = D.shape
@@ -576,11 +715,13 @@ def transfer_values(A, E, B, C, D, points):
         if n == 0:
             values[i] = D
             continue
-        M = z * E - A
+        # a real point: real arithmetic (a quarter of the flops of a complex LU)
+        kind = float if np.imag(z) == 0 else complex
+        M = (z.real if kind is float else z) * E - A
         try:
             lu = sla.lu_factor(M, check_finite=False)
-            X = sla.lu_solve(lu, B.astype(complex), check_finite=False)
-            Y = sla.lu_solve(lu, C.T.astype(complex), trans=1, check_finite=False).T
+            X = sla.lu_solve(lu, B.astype(kind), check_finite=False)
+            Y = sla.lu_solve(lu, C.T.astype(kind), trans=1, check_finite=False).T
         except (np.linalg.LinAlgError, ValueError):
             values[i] = np.inf
             xn[i] = yn[i] = np.inf
