@@ -47,12 +47,15 @@ CHECK_FACTOR = 100.0
 #: half plane, moduli 0.83 and 1.7, away from the real and imaginary axes.
 CHECK_POINTS = np.array([0.83 * np.exp(0.31j * np.pi), 1.7 * np.exp(0.58j * np.pi)])
 
-#: Check points for ``E = g I`` (state space): real, so the LU factorizations are real
-#: (a quarter of the flops of a complex one).  With ``||se E||_1 = ||A||_1`` the
-#: eigenvalues lie in the closed unit disc: ``-1.7`` is outside it (``||(sE - A)^{-1}||_1
-#: <= 1 / (0.7 ||A||_1)``), ``0.83`` inside it, on the side away from the poles of a
-#: stable system, where modes deep in a chain still change the value.
-STATE_SPACE_CHECK_POINTS = np.array([0.83, -1.7], dtype=complex)
+#: Check points for ``E = g I`` (state space): real, so the LU factorizations are real (a
+#: quarter of the flops of a complex one), on the positive real axis (away from the poles
+#: of a stable system) and well inside the disc ``|s| <= 1`` that holds the eigenvalues
+#: of the scaled problem (``||se E||_1 = ||A||_1``): far out, the resolvent of a staircase
+#: form decays along the staircase and the check stops seeing its deep states (a change
+#: of ``1e-4 ||A||_1`` in one entry of the result of a random 20-state system went
+#: unnoticed in 8 of 20 cases at the moduli 0.83 and 1.7 of :data:`CHECK_POINTS`, in
+#: none at these points).
+STATE_SPACE_CHECK_POINTS = np.array([0.3, 0.83], dtype=complex)
 
 
 @dataclass(frozen=True, repr=False)
@@ -369,11 +372,26 @@ def minimal_realization(sys, tol=None, *, atol=None, rtol=None, verbose=False, r
         scalings are undone on the result.  Each decision is recorded (threshold,
         smallest singular value kept, largest dropped).
 
+        *State space* (``E = g I``).  SLICOT TB01PD (python-control's path) reduces the
+        system first, with a relative tolerance chosen so that what it drops has singular
+        values at most ``threshold / DROP_MARGIN``; its result is accepted only when its
+        staircase forms certify the decisions of the threshold (every pivot's smallest
+        singular value, by SVD, above ``FLIP_FACTOR`` times the threshold; no step
+        dropping part of a pivot) and it passes the residual check below.  Otherwise the
+        staircases above run as for any ``E``: same order, same decisions (on this path
+        the largest dropped value of a stage's last step is TB01PD's bound, not a
+        measured value: TB01PD does not return the block).  See
+        :func:`descriptor.pencil.realization.state_space_reduction`.
+
         *Verification.*  After every stage the transfer matrix is compared with the given one
-        at three fixed points (LU solves, ``O(n^3)``) against the first-order bound
-        ``delta (||Y|| ||X|| (|s| + 1) + ||X|| + ||Y||)``, ``X = (sE - A)^{-1} B``,
-        ``Y = C (sE - A)^{-1}``, ``delta`` the sum of the dropped singular values plus
-        rounding; a mismatch above ``CHECK_FACTOR`` times the bound raises IllPosedError.
+        at two fixed points (LU solves, ``O(n^3)``; real points for ``E = g I``) against
+        the first-order bound ``delta (||Y|| ||X|| (|s| + 1) + ||X|| + ||Y||)``,
+        ``X = (sE - A)^{-1} B``, ``Y = C (sE - A)^{-1}``, ``delta`` the sum of the dropped
+        singular values plus rounding; a mismatch above ``CHECK_FACTOR`` times the bound
+        raises IllPosedError (on the TB01PD path it sends the system to the staircases
+        instead).  The bound is a worst case over perturbations of norm ``delta``: where
+        ``||Y|| ||X||`` is large (long chains, a transfer matrix that is ill conditioned to
+        evaluate) the check is correspondingly weaker.
 
         References
         ----------

@@ -609,7 +609,7 @@ def _certified_staircase(F, B, tol, bound, stage, n):
     ]
     if nc < n:  # TB01PD found the next pivot negligible: its column-norm test bounds it
         width = sizes[-1][2] if sizes else m
-        dropped = min(float(bound * np.sqrt(width)), tol / DROP_MARGIN)
+        dropped = float(min(bound * np.sqrt(width), tol / DROP_MARGIN))
         decisions.append(
             RankDecision(stage, len(sizes), float(tol), 0, min(n - nc, width), np.inf, dropped, 0)
         )

@@ -536,3 +536,127 @@ def test_units_do_not_change_the_warning(seed):
     for G in (weak, unit_change(weak, rng)):
         with pytest.warns(IllConditionedWarning, match="depends on the tolerance"):
             assert ds.minimal_realization(G).nstates == 2
+
+
+# ------------------------------------------------------------------ E = g I: SLICOT TB01PD
+def _hidden_state_space(rng, n1=12, n_unc=5, n_unobs=4, m=2, p=2, g=1.0):
+    """``E = g I`` system with a minimal part of order ``n1``, ``n_unc`` uncontrollable and
+    ``n_unobs`` unobservable (controllable) modes, hidden by a random orthogonal Q
+    (constructed: the minimal order is ``n1`` by the block structure)."""
+    n = n1 + n_unc + n_unobs
+    A = rng.standard_normal((n, n)) / np.sqrt(n) - 1.5 * np.eye(n)
+    c, o, u = slice(0, n1), slice(n1, n1 + n_unobs), slice(n1 + n_unobs, n)
+    A[u, : n1 + n_unobs] = 0.0  # not reached by the input
+    A[c, o] = 0.0  # the unobservable block does not drive the minimal part
+    B = np.zeros((n, m))
+    B[: n1 + n_unobs] = rng.standard_normal((n1 + n_unobs, m))
+    C = rng.standard_normal((p, n))
+    C[:, o] = 0.0
+    Q = orthogonal(rng, n)
+    return ds.dss(Q @ A @ Q.T, Q @ B, C @ Q.T, rng.standard_normal((p, m)), g * np.eye(n)), n1
+
+
+def _staircases_only(monkeypatch):
+    import descriptor.realization as R
+
+    monkeypatch.setattr(R, "state_space_reduction", lambda *args: None)
+
+
+@pytest.mark.parametrize("seed, g", [(0, 1.0), (1, -2.5), (2, 1e-3), (3, 40.0)])
+def test_state_space_path_matches_the_staircases(seed, g, monkeypatch):
+    # constructed E = g I systems: TB01PD's certified result has the order, the removed
+    # counts and the kept decisions of the staircases, and the same transfer matrix
+    G, n1 = _hidden_state_space(np.random.default_rng(300 + seed), g=g)
+    Gf, rf = ds.minimal_realization(G, report=True)
+    with monkeypatch.context() as mp:
+        _staircases_only(mp)
+        Gs, rs = ds.minimal_realization(G, report=True)
+    assert Gf.nstates == Gs.nstates == n1
+    assert rf.removed == rs.removed and rf.modes == rs.modes
+    assert [(d.stage, d.rank, d.size) for d in rf.decisions] == [
+        (d.stage, d.rank, d.size) for d in rs.decisions
+    ]
+    kept = [(a.smallest_kept, b.smallest_kept) for a, b in zip(rf.decisions, rs.decisions)]
+    assert all(a == b or abs(a - b) <= 1e-9 * b for a, b in kept)
+    assert all(d.largest_dropped <= d.threshold / 2 for d in rf.decisions)
+    assert not rf.fragile
+    assert close(Gf, G) and close(Gf, Gs)
+    assert np.allclose(np.asarray(Gf.E), g * np.eye(n1), rtol=1e-14, atol=0)
+
+
+def _spy_staircases(monkeypatch):
+    import descriptor.realization as R
+
+    calls = []
+    real = R.irreducible_reduction
+
+    def spy(*args, **kwargs):
+        calls.append(1)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(R, "irreducible_reduction", spy)
+    return calls
+
+
+# (seed 4 gives a numerically uncontrollable random part: fragile pivots, TB01PD's result
+# is not certified and the staircases warn; it is left out)
+@pytest.mark.parametrize("seed", [0, 1, 2, 3, 5])
+@pytest.mark.parametrize("corruption", ["entry", "state", "input"])
+def test_a_corrupted_slicot_result_is_caught(seed, corruption, monkeypatch):
+    # the residual check must catch a wrong reduction on the TB01PD path: the result is
+    # corrupted (one entry of A changed by 1e-4 ||A||_1, a state dropped, B changed by
+    # 1e-4 ||B||_1) and the system goes to the staircases, whose result is right
+    import descriptor.realization as R
+
+    rng = np.random.default_rng(400 + seed)
+    G, n1 = _hidden_state_space(rng)
+    real = R.state_space_reduction
+    seen = []
+
+    def corrupted(A, E, B, C, tol):
+        out = real(A, E, B, C, tol)
+        assert out is not None  # the constructed systems are certified
+        (Ar, Er, Br, Cr), *rest = out
+        Ar, Br = Ar.copy(), Br.copy()
+        if corruption == "entry":
+            i, j = rng.integers(0, Ar.shape[0], 2)
+            Ar[i, j] += 1e-4 * np.linalg.norm(Ar, 1)
+        elif corruption == "state":
+            k = Ar.shape[0] - 1
+            Ar, Er, Br, Cr = Ar[:k, :k], Er[:k, :k], Br[:k], Cr[:, :k]
+        else:
+            Br[rng.integers(0, Br.shape[0])] += 1e-4 * np.linalg.norm(Br, 1)
+        seen.append(1)
+        return ((Ar, Er, Br, Cr), *rest)
+
+    monkeypatch.setattr(R, "state_space_reduction", corrupted)
+    calls = _spy_staircases(monkeypatch)
+    Gm = ds.minimal_realization(G)
+    assert seen and calls  # TB01PD's result was rejected, the staircases ran
+    assert Gm.nstates == n1 and close(Gm, G)
+
+
+def test_an_uncorrupted_slicot_result_is_used(monkeypatch):
+    calls = _spy_staircases(monkeypatch)
+    G, n1 = _hidden_state_space(np.random.default_rng(5))
+    assert ds.minimal_realization(G).nstates == n1
+    assert not calls
+
+
+def test_weak_coupling_on_the_state_space_path_warns_as_the_staircases(monkeypatch):
+    # a pivot of singular value ~ 10 x threshold is fragile: TB01PD's result is not
+    # certified, the staircases decide and warn (the same warning with or without TB01PD)
+    rng = np.random.default_rng(11)
+    n = 8
+    A = np.diag(-np.arange(1.0, n + 1))
+    A[n - 1, n - 2] = 1e-11  # the last state is reached only through a weak coupling
+    A[:-1, :-1] += np.diag(np.ones(n - 2), -1)
+    B = np.zeros((n, 1))
+    B[0] = 1.0
+    C = np.ones((1, n))
+    Q = orthogonal(rng, n)
+    G = ds.dss(Q @ A @ Q.T, Q @ B, C @ Q.T, 0, np.eye(n))
+    calls = _spy_staircases(monkeypatch)
+    with pytest.warns(IllConditionedWarning):
+        Gm, rep = ds.minimal_realization(G, report=True)
+    assert calls and rep.fragile

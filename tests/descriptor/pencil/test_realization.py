@@ -16,8 +16,11 @@ from descriptor.pencil.realization import (
     irreducible_reduction,
     observable_part,
     remove_nondynamic_modes,
+    state_space_reduction,
     transfer_values,
 )
+from descriptor.exceptions import SlycotError
+from descriptor.pencil._slicot import tb01pd
 from descriptor.tolerance import rank_tolerance
 
 # SLICOT TG01HD documentation example (doc/TG01HD.html, SLICOT-Reference), JOBCON = 'C'
@@ -258,3 +261,75 @@ def test_window_kernel_keeps_E_triangular_and_the_staircase(window, monkeypatch)
             np.testing.assert_array_equal(A1[edges[k + 2] :, blk], 0.0)
             assert np.linalg.svd(A1[nxt, blk], compute_uv=False)[-1] > tol
     np.testing.assert_array_equal(B1[sizes[0] :], 0.0)
+
+
+# ------------------------------------------------------------------ SLICOT TB01PD path
+def _hidden_state_space(rng, nc, nu, m, p, g=1.0):
+    """E = g I, a controllable part of order nc and an uncontrollable one of order nu
+    (not reached by B), hidden by a random orthogonal Q."""
+    n = nc + nu
+    A = rng.standard_normal((n, n)) / np.sqrt(n) - 1.5 * np.eye(n)
+    A[nc:, :nc] = 0.0
+    B = np.zeros((n, m))
+    B[:nc] = rng.standard_normal((nc, m))
+    C = rng.standard_normal((p, n))
+    Q = np.linalg.qr(rng.standard_normal((n, n)))[0]
+    return Q @ A @ Q.T, g * np.eye(n), Q @ B, C @ Q.T
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_state_space_reduction_has_the_staircase_decisions(seed):
+    # constructed (order nc by the block structure): the certified TB01PD result has the
+    # order, ranks and kept singular values of the staircases (the pivots' singular
+    # values are invariants of the orthogonal staircase form)
+    rng = np.random.default_rng(500 + seed)
+    A, E, B, C = _hidden_state_space(rng, 8, 4, 2, 2, g=-1.7)
+    tol = rank_tolerance(A, E, B, C)
+    (Ar, Er, Br, Cr), removed, dec, kinds = state_space_reduction(A, E, B, C, tol)
+    (As, Es, Bs, Cs), removed_s, dec_s, kinds_s = irreducible_reduction(
+        A, E, B, C, tol, kinds=True
+    )
+    assert Ar.shape == As.shape == (8, 8) and removed == removed_s and kinds == kinds_s
+    assert [(d.stage, d.rank, d.size) for d in dec] == [(d.stage, d.rank, d.size) for d in dec_s]
+    for a, b in zip(dec, dec_s):
+        assert a.smallest_kept == pytest.approx(b.smallest_kept, rel=1e-9)
+        assert a.largest_dropped <= tol / 2 and b.largest_dropped <= tol / 2
+    np.testing.assert_array_equal(Er, -1.7 * np.eye(8))
+    D = np.zeros((2, 2))
+    np.testing.assert_allclose(
+        _g(Ar, Er, Br, Cr, D, PTS), _g(A, E, B, C, D, PTS), rtol=1e-10, atol=1e-12
+    )
+
+
+def test_state_space_reduction_declines_what_it_cannot_certify():
+    rng = np.random.default_rng(3)
+    A, E, B, C = _hidden_state_space(rng, 6, 3, 2, 2)
+    tol = rank_tolerance(A, E, B, C)
+    assert state_space_reduction(A, E, B, C, tol) is not None
+    # E not a multiple of the identity
+    E2 = E.copy()
+    E2[0, 1] = 0.1
+    assert state_space_reduction(A, E2, B, C, tol) is None
+    # dependent input columns: the first step drops part of its pivot
+    B2 = np.hstack([B[:, :1], B[:, :1]])
+    assert state_space_reduction(A, E, B2, C, rank_tolerance(A, E, B2, C)) is None
+    # a threshold that makes a kept pivot fragile (within FLIP_FACTOR of it)
+    assert state_space_reduction(A, E, B, C, 1e-4 * np.linalg.norm(A, 1)) is None
+    # no input
+    assert state_space_reduction(A, E, B[:, :0], C, tol) is None
+
+
+def test_tb01pd_wrapper_errors():
+    A, B, C = np.eye(3), np.ones((3, 1)), np.ones((1, 3))
+    with pytest.raises(SlycotError, match="job"):
+        tb01pd(A, B, C, job="X")
+    with pytest.raises(SlycotError, match="tolerance"):
+        tb01pd(A, B, C, tol=2.0)
+    with pytest.raises(SlycotError, match="inconsistent"):
+        tb01pd(A, B[:2], C)
+    with pytest.raises(SlycotError, match="square"):
+        tb01pd(A[:2], B, C)
+    # SLICOT TB01PD documentation example (doc/TB01PD.html): JOB = 'M', N = 3 -> NR = 3
+    # is not used here; a diagonal A with B reaching one mode: controllable order 1
+    Ar, Br, Cr = tb01pd(np.diag([1.0, 2.0, 3.0]), np.array([[1.0], [0], [0]]), C, job="C")
+    assert Ar.shape == (1, 1) and Ar[0, 0] == 1.0
