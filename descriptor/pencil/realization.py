@@ -31,7 +31,7 @@ dropped singular values.
 import numpy as np
 import scipy.linalg as sla
 from scipy.linalg.blas import dgemm
-from scipy.linalg.lapack import dgeqrf, dgesvd
+from scipy.linalg.lapack import dgeqrf, dgesvd, dgetrf, dgetrs, zgetrf, zgetrs
 
 from ..exceptions import SlycotError
 from ..tolerance import svd, svd_values
@@ -583,9 +583,10 @@ def _certified_staircase(F, B, tol, bound, stage, n):
     nz = np.hstack([B, F]) != 0.0
     last = nc - 1 - np.argmax(nz[::-1], axis=0) if nc else np.zeros(m + nc, dtype=int)
     last[~nz.any(axis=0)] = -1
+    last = last.tolist()
     sizes, r0, c0, width = [], 0, 0, m
     while r0 < nc:
-        k = int(last[c0 : c0 + width].max()) + 1 - r0
+        k = max(last[c0 : c0 + width]) + 1 - r0
         if k <= 0 or k != min(n - r0, width):  # a partial drop, or not a staircase form
             return None
         sizes.append((r0, c0, k, width))
@@ -703,8 +704,9 @@ def transfer_values(A, E, B, C, D, points):
 
     Returns ``(values, xnorms, ynorms)``: ``values`` of shape ``(len(points), p, m)``
     (complex), and the Frobenius norms of ``X_k`` and ``Y_k`` (for first-order error
-    bounds).  LU factorizations with partial pivoting, in real arithmetic at a real point;
-    a point where ``s E - A`` is exactly singular gives ``inf``.
+    bounds).  LU factorizations with partial pivoting (LAPACK ``getrf``/``getrs``), in
+    real arithmetic at a real point; a point where ``s E - A`` is exactly singular gives
+    ``inf``.
     """
     n = A.shape[0]
     p, m = D.shape
@@ -716,16 +718,20 @@ def transfer_values(A, E, B, C, D, points):
             values[i] = D
             continue
         # a real point: real arithmetic (a quarter of the flops of a complex LU)
-        kind = float if np.imag(z) == 0 else complex
-        M = (z.real if kind is float else z) * E - A
-        try:
-            lu = sla.lu_factor(M, check_finite=False)
-            X = sla.lu_solve(lu, B.astype(kind), check_finite=False)
-            Y = sla.lu_solve(lu, C.T.astype(kind), trans=1, check_finite=False).T
-        except (np.linalg.LinAlgError, ValueError):
-            values[i] = np.inf
+        real = np.imag(z) == 0
+        getrf, getrs = (dgetrf, dgetrs) if real else (zgetrf, zgetrs)
+        M = (z.real if real else z) * E - A
+        lu, piv, info = getrf(M, overwrite_a=1)
+        if info == 0:
+            kind = float if real else complex
+            X, info = getrs(lu, piv, B.astype(kind))
+            if info == 0:
+                Yt, info = getrs(lu, piv, C.T.astype(kind), trans=1)
+        if info != 0 or not (np.isfinite(X).all() and np.isfinite(Yt).all()):
+            values[i] = np.inf  # exactly singular at the point (or overflow)
             xn[i] = yn[i] = np.inf
             continue
+        Y = Yt.T
         values[i] = C @ X + D
         xn[i] = np.linalg.norm(X)
         yn[i] = np.linalg.norm(Y)
