@@ -17,10 +17,15 @@ Two families of padded systems of order ``n`` (default 400) with ``m`` inputs an
 
 It times ``minimal_realization`` (with its residual checks), one ``scipy.linalg.qz`` of the
 pencil (the cost floor named by the performance goal: at most twice its time) and, for (b),
-python-control; it prints the orders found and the accuracy ``max_k ||G_r(s_k) - G(s_k)|| /
-||G(s_k)||`` at 8 points with ``|s + 0.1| = 3``.  Timings are the best of ``--repeat``
-interleaved rounds in the same run (the machine may be shared: compare ratios, not
-seconds).
+python-control.  For (b) ``minimal_realization`` runs SLICOT TB01PD twice (``job="C"``,
+then ``"O"``: python-control runs it once with ``job="M"``, the same work), certifies its
+staircase forms (an SVD of every pivot) and checks the transfer matrix at two real points
+(two real LU factorizations of order ``n`` and two of the minimal order), so its time is
+about ``1 + (checks) / (TB01PD)`` that of python-control; the line ``(b) without TB01PD``
+gives the time of the staircases alone (``--staircases``).  It prints the orders found
+and the accuracy ``max_k ||G_r(s_k) - G(s_k)|| / ||G(s_k)||`` at 8 points with
+``|s + 0.1| = 3``.  Timings are the best of ``--repeat`` interleaved rounds in the same
+run (the machine may be shared: compare ratios, not seconds).
 
 The BLAS runs on one thread unless ``--threads=K`` is given (set before numpy is
 imported): on a shared machine, threads of several processes competing for the cores make
@@ -29,7 +34,7 @@ be given (``--n 100 200 400``); the last lines then give the growth exponents of
 times, ``log(t_2 / t_1) / log(n_2 / n_1)``.
 
 Run: ``.venv/bin/python benchmarks/bench_minreal.py [--n 400 ...] [--m 4] [--repeat 3]
-[--threads=1]``.
+[--threads=1] [--staircases]``.
 """
 
 import os
@@ -123,7 +128,7 @@ def accuracy(Gr, G, pts):
     return float(np.max(np.linalg.norm(a - b, axis=(0, 1)) / np.linalg.norm(b, axis=(0, 1))))
 
 
-def run(n, m, repeat, pts):
+def run(n, m, repeat, pts, staircases=False):
     """Times and accuracies of both families at order ``n``; returns the ratios."""
     rng = np.random.default_rng(0)
     G, nmin = descriptor_case(n, m, rng)
@@ -138,13 +143,22 @@ def run(n, m, repeat, pts):
 
     P, n1 = state_space_case(n, m, rng)
     Gp = ds.dss(P)
-    (t_qz2, _), (t_ct, Pr), (t_mr2, Gr) = best_of_interleaved(
-        [
-            lambda: sla.qz(np.asarray(P.A), np.eye(n), output="real"),
-            lambda: ct.minimal_realization(P, verbose=False),
-            lambda: ds.minimal_realization(Gp),
-        ],
-        repeat,
+    import descriptor.realization as R
+
+    def without_tb01pd():
+        fast, R.state_space_reduction = R.state_space_reduction, lambda *args: None
+        try:
+            return ds.minimal_realization(Gp)
+        finally:
+            R.state_space_reduction = fast
+
+    funcs = [
+        lambda: sla.qz(np.asarray(P.A), np.eye(n), output="real"),
+        lambda: ct.minimal_realization(P, verbose=False),
+        lambda: ds.minimal_realization(Gp),
+    ]
+    (t_qz2, _), (t_ct, Pr), (t_mr2, Gr), *extra = best_of_interleaved(
+        funcs + ([without_tb01pd] if staircases else []), repeat
     )
     print(f"(b) state space (E = I), n = {n}, m = p = {m}, minimal order {n1}")
     print(f"    minimal_realization:          order {Gr.nstates}, {t_mr2:.3f} s")
@@ -157,6 +171,12 @@ def run(n, m, repeat, pts):
         f"    accuracy: descriptor {accuracy(Gr, Gp, pts):.2e}, python-control "
         f"{accuracy(ds.dss(Pr), Gp, pts):.2e}"
     )
+    if extra:
+        ((t_st, Gs),) = extra
+        print(
+            f"    (b) without TB01PD (staircases): order {Gs.nstates}, {t_st:.3f} s, ratio "
+            f"{t_st / t_ct:.2f}, accuracy {accuracy(Gs, Gp, pts):.2e}"
+        )
     return t_mr, t_qz, t_mr2, t_ct
 
 
@@ -166,6 +186,9 @@ def main():
     parser.add_argument("--m", type=int, default=4)
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--threads", default=THREADS, help="BLAS threads (--threads=K)")
+    parser.add_argument(
+        "--staircases", action="store_true", help="also time (b) without the TB01PD path"
+    )
     args = parser.parse_args()
     # |s + 0.1| = 3, the gain of the chains of the test systems: there G and its
     # evaluation are well conditioned (near the origin G has entries of size 3^(n/m),
@@ -173,7 +196,7 @@ def main():
     pts = -0.1 + 3.0 * np.exp(1j * np.linspace(0.2, 2.9, 8))
     warnings.simplefilter("ignore", IllConditionedWarning)
     print(f"BLAS threads: {THREADS}")
-    rows = [(n, *run(n, args.m, args.repeat, pts)) for n in args.n]
+    rows = [(n, *run(n, args.m, args.repeat, pts, args.staircases)) for n in args.n]
     if len(rows) > 1:
         print("   n   (a) t/QZ   (b) t/python-control")
         for n, t_mr, t_qz, t_mr2, t_ct in rows:

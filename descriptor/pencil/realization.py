@@ -27,7 +27,6 @@ exact reduction of a perturbation of the data of norm at most the sum of the lar
 dropped singular values.
 """
 
-
 import numpy as np
 import scipy.linalg as sla
 from scipy.linalg.blas import dgemm
@@ -596,11 +595,13 @@ def _certified_staircase(F, B, tol, bound, stage, n):
     # smallest singular value of every pivot (full row rank: k <= width), batched by shape
     smallest = np.empty(len(sizes))
     groups = {}
-    for i, (r, c, k, w) in enumerate(sizes):
+    for i, (_, _, k, w) in enumerate(sizes):
         groups.setdefault((k, w), []).append(i)
     M = np.hstack([B, F])
     for (k, w), idx in groups.items():
-        stack = np.stack([M[sizes[i][0] : sizes[i][0] + k, sizes[i][1] : sizes[i][1] + w] for i in idx])
+        stack = np.stack(
+            [M[sizes[i][0] : sizes[i][0] + k, sizes[i][1] : sizes[i][1] + w] for i in idx]
+        )
         smallest[idx] = np.linalg.svd(stack, compute_uv=False)[:, k - 1]
     if not np.all(smallest > FLIP_FACTOR * tol):
         return None
@@ -678,9 +679,11 @@ def state_space_reduction(A, E, B, C, tol):
         return None
     nr = Ao.shape[0]
     # the dual of the pertransposed form is a controllability staircase form
-    dec_o = _certified_staircase(
-        Ao[::-1, ::-1].T, Co[:, ::-1].T, tol, test, "finite observability", nc
-    ) if nc else []
+    dec_o = (
+        _certified_staircase(Ao[::-1, ::-1].T, Co[:, ::-1].T, tol, test, "finite observability", nc)
+        if nc
+        else []
+    )
     if dec_o is None:
         return None
     rank_e = [

@@ -576,7 +576,8 @@ def test_state_space_path_matches_the_staircases(seed, g, monkeypatch):
     assert [(d.stage, d.rank, d.size) for d in rf.decisions] == [
         (d.stage, d.rank, d.size) for d in rs.decisions
     ]
-    kept = [(a.smallest_kept, b.smallest_kept) for a, b in zip(rf.decisions, rs.decisions)]
+    pairs = zip(rf.decisions, rs.decisions, strict=True)
+    kept = [(a.smallest_kept, b.smallest_kept) for a, b in pairs]
     assert all(a == b or abs(a - b) <= 1e-9 * b for a, b in kept)
     assert all(d.largest_dropped <= d.threshold / 2 for d in rf.decisions)
     assert not rf.fragile

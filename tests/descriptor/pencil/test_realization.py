@@ -3,12 +3,15 @@
 References: the SLICOT documentation example of TG01HD (controllability staircase, NCONT = 3,
 NIUCON = 1, staircase row dimensions (2, 1)); constructed pencils of known structure
 (controllable / uncontrollable blocks hidden by random orthogonal transformations); the
-generalized Sylvester equation checked by its residual.
+generalized Sylvester equation checked by its residual; for the SLICOT TB01PD path, E = g I
+systems of known controllable order (constructed), compared with the staircases.
 """
 
 import numpy as np
 import pytest
 
+from descriptor.exceptions import SlycotError
+from descriptor.pencil._slicot import tb01pd
 from descriptor.pencil.decouple import block_diagonalize, ordered_finite_schur
 from descriptor.pencil.realization import (
     RankDecision,
@@ -19,8 +22,6 @@ from descriptor.pencil.realization import (
     state_space_reduction,
     transfer_values,
 )
-from descriptor.exceptions import SlycotError
-from descriptor.pencil._slicot import tb01pd
 from descriptor.tolerance import rank_tolerance
 
 # SLICOT TG01HD documentation example (doc/TG01HD.html, SLICOT-Reference), JOBCON = 'C'
@@ -286,12 +287,10 @@ def test_state_space_reduction_has_the_staircase_decisions(seed):
     A, E, B, C = _hidden_state_space(rng, 8, 4, 2, 2, g=-1.7)
     tol = rank_tolerance(A, E, B, C)
     (Ar, Er, Br, Cr), removed, dec, kinds = state_space_reduction(A, E, B, C, tol)
-    (As, Es, Bs, Cs), removed_s, dec_s, kinds_s = irreducible_reduction(
-        A, E, B, C, tol, kinds=True
-    )
+    (As, Es, Bs, Cs), removed_s, dec_s, kinds_s = irreducible_reduction(A, E, B, C, tol, kinds=True)
     assert Ar.shape == As.shape == (8, 8) and removed == removed_s and kinds == kinds_s
     assert [(d.stage, d.rank, d.size) for d in dec] == [(d.stage, d.rank, d.size) for d in dec_s]
-    for a, b in zip(dec, dec_s):
+    for a, b in zip(dec, dec_s, strict=True):
         assert a.smallest_kept == pytest.approx(b.smallest_kept, rel=1e-9)
         assert a.largest_dropped <= tol / 2 and b.largest_dropped <= tol / 2
     np.testing.assert_array_equal(Er, -1.7 * np.eye(8))
@@ -329,7 +328,6 @@ def test_tb01pd_wrapper_errors():
         tb01pd(A, B[:2], C)
     with pytest.raises(SlycotError, match="square"):
         tb01pd(A[:2], B, C)
-    # SLICOT TB01PD documentation example (doc/TB01PD.html): JOB = 'M', N = 3 -> NR = 3
-    # is not used here; a diagonal A with B reaching one mode: controllable order 1
+    # constructed: a diagonal A with B reaching one mode has the controllable order 1
     Ar, Br, Cr = tb01pd(np.diag([1.0, 2.0, 3.0]), np.array([[1.0], [0], [0]]), C, job="C")
     assert Ar.shape == (1, 1) and Ar[0, 0] == 1.0
