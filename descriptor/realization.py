@@ -376,8 +376,9 @@ def minimal_realization(sys, tol=None, *, atol=None, rtol=None, verbose=False, r
         system first, with a relative tolerance chosen so that what it drops has singular
         values at most ``threshold / DROP_MARGIN``; its result is accepted only when its
         staircase forms certify the decisions of the threshold (every pivot's smallest
-        singular value, by SVD, above ``FLIP_FACTOR`` times the threshold; no step
-        dropping part of a pivot) and it passes the residual check below.  Otherwise the
+        singular value, by SVD, above ``FLIP_FACTOR`` times the threshold; the part of a
+        pivot a step dropped measured, at most ``threshold / DROP_MARGIN``) and it passes
+        the residual check below.  Otherwise the
         staircases above run as for any ``E``: same order, same decisions (on this path
         the largest dropped value of a stage's last step is TB01PD's bound, not a
         measured value: TB01PD does not return the block).  See

@@ -310,15 +310,17 @@ def tb01pd(A, B, C, *, job="M", tol=0.0):
     m, p = B.shape[1], C.shape[0]
     if n == 0:
         return A.copy(), B.copy(), C.copy()
-    w = max(m, p, 1)
+    w = max(m, p, 1)  # TB01PD's B is n x max(m, p), its C max(m, p) x n
+    Bw, Cw = np.zeros((n, w), order="F"), np.zeros((w, n), order="F")
+    Bw[:, :m], Cw[:p] = B, C
     try:
         Ar, Br, Cr, nr = slycot.tb01pd(
             n,
             m,
             p,
             np.asfortranarray(A),
-            _padded(B, n, w),
-            _padded(C, w, n),
+            Bw,
+            Cw,
             job=job,
             equil="N",
             tol=tol,

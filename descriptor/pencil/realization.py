@@ -564,58 +564,119 @@ def remove_nondynamic_modes(A, E, B, C, D, tol):
     return (A_new, E_new, B_new, C_new, D_new), decisions, condition
 
 
-def _certified_staircase(F, B, tol, bound, stage, n):
-    """Decisions of a controllability staircase form ``(F, B)`` returned by TB01PD, or
-    None when the form does not certify the decisions the threshold ``tol`` would make.
+def _staircase_blocks(F, B, n):
+    """Blocks ``(r0, c0, k, w, size)`` of a controllability staircase form ``(F, B)`` of
+    order ``nc`` (of a system of order ``n``) returned by TB01PD, or None.
 
-    The blocks are read from the exact zeros of the form (the last nonzero row of each
-    block column); each pivot's singular values are computed (SVD).  Certified means: every
-    pivot has full row rank with its smallest singular value above ``FLIP_FACTOR * tol``
-    (kept, far from the threshold), no step dropped part of a pivot (each rank is
-    ``min(rows left, width)``), and the staircase ends either with all ``n`` states or with
-    a pivot TB01PD found negligible, whose largest singular value is then at most
-    ``bound`` (its column-norm test) -- the value recorded as ``largest_dropped``, since
-    TB01PD does not return the block.
+    Pivot ``i`` is the ``k x w`` block of ``[B, F]`` at rows ``r0``, columns ``c0``, read
+    from the exact zeros of the form (the last nonzero row of each block column); ``size =
+    min(n - r0, w)`` is the number of singular values the staircase decides on, so
+    ``k < size`` is a step that dropped part of its pivot.
     """
     nc, m = F.shape[0], B.shape[1]
-    # last nonzero row of every column of [B, F] (-1 for a zero column)
     nz = np.hstack([B, F]) != 0.0
     last = nc - 1 - np.argmax(nz[::-1], axis=0) if nc else np.zeros(m + nc, dtype=int)
-    last[~nz.any(axis=0)] = -1
+    last[~nz.any(axis=0)] = -1  # the last nonzero row of every column (-1: none)
     last = last.tolist()
-    sizes, r0, c0, width = [], 0, 0, m
+    blocks, r0, c0, width = [], 0, 0, m
     while r0 < nc:
         k = max(last[c0 : c0 + width]) + 1 - r0
-        if k <= 0 or k != min(n - r0, width):  # a partial drop, or not a staircase form
+        size = min(n - r0, width)
+        if k <= 0 or k > size:  # pragma: no cover - not a staircase form
             return None
-        sizes.append((r0, c0, k, width))
+        blocks.append((r0, c0, k, width, size))
         r0, c0, width = r0 + k, m + r0, k
-    if r0 != nc:  # pragma: no cover - not a staircase form
-        return None
-    # smallest singular value of every pivot (full row rank: k <= width), batched by shape
-    smallest = np.empty(len(sizes))
-    groups = {}
-    for i, (_, _, k, w) in enumerate(sizes):
-        groups.setdefault((k, w), []).append(i)
+    return blocks
+
+
+def _stage_decisions(form, blocks, n, tol, bound, stage, dropped_norm):
+    """Decisions of a TB01PD staircase stage, or None when they are not certified.
+
+    Kept: the smallest singular value of every pivot (SVD, batched by shape) must lie
+    above ``FLIP_FACTOR * tol``.  Dropped: the part of a pivot that a step dropped, and the
+    last pivot of an incomplete staircase, measured by ``dropped_norm(r, c0, w)`` (its
+    2-norm) when the transformation is known, else (only for the last pivot) TB01PD's
+    column-norm bound ``bound sqrt(w)``; each must be at most ``tol / DROP_MARGIN``.
+    """
+    F, B = form
     M = np.hstack([B, F])
+    smallest = np.empty(len(blocks))
+    groups = {}
+    for i, (_, _, k, w, _) in enumerate(blocks):
+        groups.setdefault((k, w), []).append(i)
     for (k, w), idx in groups.items():
-        stack = np.stack(
-            [M[sizes[i][0] : sizes[i][0] + k, sizes[i][1] : sizes[i][1] + w] for i in idx]
-        )
+        stack = np.stack([M[r : r + k, c : c + w] for r, c, *_ in (blocks[i] for i in idx)])
         smallest[idx] = np.linalg.svd(stack, compute_uv=False)[:, k - 1]
     if not np.all(smallest > FLIP_FACTOR * tol):
         return None
-    decisions = [
-        RankDecision(stage, step, float(tol), k, k, float(smallest[step]), 0.0, 0)
-        for step, (_, _, k, _) in enumerate(sizes)
-    ]
-    if nc < n:  # TB01PD found the next pivot negligible: its column-norm test bounds it
-        width = sizes[-1][2] if sizes else m
-        dropped = float(min(bound * np.sqrt(width), tol / DROP_MARGIN))
+    decisions = []
+    for step, (r0, c0, k, w, size) in enumerate(blocks):
+        lost = dropped_norm(r0 + k, c0, w) if k < size else 0.0
+        if lost is None:
+            return None
         decisions.append(
-            RankDecision(stage, len(sizes), float(tol), 0, min(n - nc, width), np.inf, dropped, 0)
+            RankDecision(stage, step, float(tol), k, size, float(smallest[step]), lost, 0)
         )
+    nc = F.shape[0]
+    if nc < n:  # TB01PD found the next pivot negligible: the last kept block's columns
+        c0, w = (B.shape[1] + blocks[-1][0], blocks[-1][2]) if blocks else (0, B.shape[1])
+        lost = dropped_norm(nc, c0, w)
+        if lost is None:  # <= tol / DROP_MARGIN but for rounding (bound sqrt(max(m, p)))
+            lost = float(min(bound * np.sqrt(w), tol / DROP_MARGIN))
+        decisions.append(
+            RankDecision(stage, len(blocks), float(tol), 0, min(n - nc, w), np.inf, lost, 0)
+        )
+    if any(d.largest_dropped > tol / DROP_MARGIN for d in decisions):
+        return None
     return decisions
+
+
+def _tb01pd_stage(A, B, C, job, rcond, tol, bound, stage):
+    """One certified TB01PD stage: ``job="C"`` (controllable part of ``(A, B, C)``) or
+    ``"O"`` (observable part, read as the controllability staircase of the dual).
+
+    Returns ``(Ar, Br, Cr, decisions)`` or None.  When a step dropped part of a pivot,
+    TB01PD runs again with ``C`` (``"C"``) or ``B`` (``"O"``) augmented by the identity,
+    which carries the leading columns ``Z1`` of its orthogonal transformation; the dropped
+    part is then measured: the 2-norm of ``(I - Z1[:, :r] Z1[:, :r]') W`` for the pivot
+    column block ``W`` of ``[B, A Z1]`` (``[C', A' Z1]`` for the dual) and ``r`` the kept
+    rows -- the norm of the rows the staircase did not keep, in any orthonormal basis.
+    """
+    n, m = B.shape
+    p = C.shape[0]
+    F0, B0 = (A, B) if job == "C" else (A.T, C.T)
+
+    def form(Ar, Br, Cr):
+        return (Ar, Br) if job == "C" else (Ar[::-1, ::-1].T, Cr[:, ::-1].T)
+
+    Ar, Br, Cr = tb01pd(A, B, C, job=job, tol=rcond)
+    blocks = _staircase_blocks(*form(Ar, Br, Cr), n)
+    if blocks is None:  # pragma: no cover - not a staircase form
+        return None
+    Z1 = None
+    if any(k < size for _, _, k, _, size in blocks):
+        eye = np.eye(n)
+        if job == "C":
+            Ar, Br, Ca = tb01pd(A, B, np.vstack([C, eye]), job="C", tol=rcond)
+            Cr, Z1 = Ca[:p], Ca[p:]
+        else:
+            Ar, Ba, Cr = tb01pd(A, np.hstack([B, eye]), C, job="O", tol=rcond)
+            Br, Z1 = Ba[:, :m], Ba[::-1, m:].T
+        if _staircase_blocks(*form(Ar, Br, Cr), n) != blocks:  # pragma: no cover
+            return None
+
+    def dropped_norm(r, c0, w):
+        if Z1 is None:
+            return None
+        mi = B0.shape[1]
+        W = B0 if c0 < mi else F0 @ Z1[:, c0 - mi : c0 - mi + w]
+        Zr = Z1[:, :r]
+        return float(np.linalg.norm(W - Zr @ (Zr.T @ W), 2))
+
+    decisions = _stage_decisions(form(Ar, Br, Cr), blocks, n, tol, bound, stage, dropped_norm)
+    if decisions is None:
+        return None
+    return Ar, Br, Cr, decisions
 
 
 def state_space_reduction(A, E, B, C, tol):
@@ -627,16 +688,21 @@ def state_space_reduction(A, E, B, C, tol):
     ``nu = max(||A||_F, ||B||_F, ||C||_F)``, so that a pivot it finds negligible (every
     column norm below ``rcond`` times the norm of ``B``, ``C`` or ``A``) has singular
     values at most ``tol / DROP_MARGIN``: a decision the threshold makes the same way,
-    and not fragile.  The kept side is then checked on the staircase forms it returns
-    (exact zeros below the pivots): the singular values of every pivot, computed by SVD,
-    must lie above ``FLIP_FACTOR * tol`` and no step may drop part of a pivot.  When all
-    this holds the decisions are those of :func:`controllable_part` and
-    :func:`observable_part` at ``tol`` (the staircase of a realization is unique up to
-    orthogonal transformations within its blocks, and so are the singular values of its
-    pivots), in ``O(n^3)`` Fortran operations; otherwise (a fragile or partial decision,
-    a rank-deficient ``B`` or ``C``, a SLICOT failure, ``E`` not a multiple of ``I``)
-    the result is None.  The transfer matrix is not checked here (the caller's residual
-    check).
+    and not fragile.  Each stage is then certified on the staircase form it returns
+    (exact zeros below the pivots, :func:`_staircase_blocks`): the singular values of
+    every pivot, computed by SVD, must lie above ``FLIP_FACTOR * tol``; a step that
+    dropped part of its pivot (rank below ``min(rows left, width)``) makes TB01PD run
+    again with the identity appended to ``C`` (``B`` for the dual), which returns the
+    leading columns of its transformation, and the dropped part is measured (its 2-norm,
+    at most ``tol / DROP_MARGIN``).  The kept rows bound the kept singular value of our
+    staircase from below and the dropped part bounds the dropped one from above, so the
+    decisions are those of :func:`controllable_part` and :func:`observable_part` at
+    ``tol`` (the staircase is unique up to orthogonal transformations within its
+    blocks), in ``O(n^3)`` Fortran operations.  Otherwise (a fragile decision, a SLICOT
+    failure, ``E`` not a multiple of ``I``) the result is None.  The last pivot of an
+    incomplete staircase is recorded with TB01PD's bound ``rcond nu sqrt(w)`` as
+    ``largest_dropped`` when no transformation was needed (TB01PD does not return the
+    block).  The transfer matrix is not checked here (the caller's residual check).
 
     Parameters
     ----------
@@ -669,23 +735,18 @@ def state_space_reduction(A, E, B, C, tol):
     if not 0.0 < rcond < 1.0:
         return None
     try:
-        Ac, Bc, Cc = tb01pd(A, B, C, job="C", tol=rcond)
-        nc = Ac.shape[0]
-        dec_c = _certified_staircase(Ac, Bc, tol, test, "finite controllability", n)
-        if dec_c is None:
+        out_c = _tb01pd_stage(A, B, C, "C", rcond, tol, test, "finite controllability")
+        if out_c is None:
             return None
-        Ao, Bo, Co = tb01pd(Ac, Bc, Cc, job="O", tol=rcond) if nc else (Ac, Bc, Cc)
+        Ac, Bc, Cc, dec_c = out_c
+        nc = Ac.shape[0]
+        out_o = _tb01pd_stage(Ac, Bc, Cc, "O", rcond, tol, test, "finite observability")
+        if out_o is None:
+            return None
+        Ao, Bo, Co, dec_o = out_o
     except SlycotError:
         return None
     nr = Ao.shape[0]
-    # the dual of the pertransposed form is a controllability staircase form
-    dec_o = (
-        _certified_staircase(Ao[::-1, ::-1].T, Co[:, ::-1].T, tol, test, "finite observability", nc)
-        if nc
-        else []
-    )
-    if dec_o is None:
-        return None
     rank_e = [
         _decide(np.full(k, abs(g)), tol, stage + " (rank E)", 0, 0)[1]
         for k, stage in ((nc, "infinite controllability"), (nr, "infinite observability"))

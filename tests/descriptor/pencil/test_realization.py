@@ -279,22 +279,30 @@ def _hidden_state_space(rng, nc, nu, m, p, g=1.0):
 
 
 @pytest.mark.parametrize("seed", range(4))
-def test_state_space_reduction_has_the_staircase_decisions(seed):
-    # constructed (order nc by the block structure): the certified TB01PD result has the
+@pytest.mark.parametrize("case", ["full steps", "partial steps", "dependent inputs"])
+def test_state_space_reduction_has_the_staircase_decisions(seed, case):
+    # constructed (order 8 by the block structure): the certified TB01PD result has the
     # order, ranks and kept singular values of the staircases (the pivots' singular
-    # values are invariants of the orthogonal staircase form)
+    # values are invariants of the orthogonal staircase form).  With 3 inputs the
+    # controllability staircase has a step that drops part of its pivot (ranks 3, 3, 2 of
+    # 3, 3, 3); with two equal input columns the first step does (rank 1 of 2): the
+    # dropped parts are then measured through TB01PD's transformation
     rng = np.random.default_rng(500 + seed)
-    A, E, B, C = _hidden_state_space(rng, 8, 4, 2, 2, g=-1.7)
+    A, E, B, C = _hidden_state_space(rng, 8, 4, 3 if case == "partial steps" else 2, 2, g=-1.7)
+    if case == "dependent inputs":
+        B = np.hstack([B[:, :1], B[:, :1]])
     tol = rank_tolerance(A, E, B, C)
     (Ar, Er, Br, Cr), removed, dec, kinds = state_space_reduction(A, E, B, C, tol)
     (As, Es, Bs, Cs), removed_s, dec_s, kinds_s = irreducible_reduction(A, E, B, C, tol, kinds=True)
     assert Ar.shape == As.shape == (8, 8) and removed == removed_s and kinds == kinds_s
+    if case != "full steps":
+        assert any(d.rank < d.size and d.largest_dropped > 0 for d in dec)
     assert [(d.stage, d.rank, d.size) for d in dec] == [(d.stage, d.rank, d.size) for d in dec_s]
     for a, b in zip(dec, dec_s, strict=True):
         assert a.smallest_kept == pytest.approx(b.smallest_kept, rel=1e-9)
         assert a.largest_dropped <= tol / 2 and b.largest_dropped <= tol / 2
-    np.testing.assert_array_equal(Er, -1.7 * np.eye(8))
-    D = np.zeros((2, 2))
+    np.testing.assert_array_equal(Er, -1.7 * np.eye(Ar.shape[0]))
+    D = np.zeros((C.shape[0], B.shape[1]))
     np.testing.assert_allclose(
         _g(Ar, Er, Br, Cr, D, PTS), _g(A, E, B, C, D, PTS), rtol=1e-10, atol=1e-12
     )
@@ -309,9 +317,6 @@ def test_state_space_reduction_declines_what_it_cannot_certify():
     E2 = E.copy()
     E2[0, 1] = 0.1
     assert state_space_reduction(A, E2, B, C, tol) is None
-    # dependent input columns: the first step drops part of its pivot
-    B2 = np.hstack([B[:, :1], B[:, :1]])
-    assert state_space_reduction(A, E, B2, C, rank_tolerance(A, E, B2, C)) is None
     # a threshold that makes a kept pivot fragile (within FLIP_FACTOR of it)
     assert state_space_reduction(A, E, B, C, 1e-4 * np.linalg.norm(A, 1)) is None
     # no input
