@@ -689,7 +689,7 @@ def state_space_reduction(A, E, B, C, tol):
     column norm below ``rcond`` times the norm of ``B``, ``C`` or ``A``) has singular
     values at most ``tol / DROP_MARGIN``: a decision the threshold makes the same way,
     and not fragile.  Each stage is then certified on the staircase form it returns
-    (exact zeros below the pivots, :func:`_staircase_blocks`): the singular values of
+    (exact zeros below the pivots, read by ``_staircase_blocks``): the singular values of
     every pivot, computed by SVD, must lie above ``FLIP_FACTOR * tol``; a step that
     dropped part of its pivot (rank below ``min(rows left, width)``) makes TB01PD run
     again with the identity appended to ``C`` (``B`` for the dual), which returns the
