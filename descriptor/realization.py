@@ -27,6 +27,7 @@ from .exceptions import ArgumentError, IllConditionedWarning, IllPosedError
 from .pencil.realization import (
     irreducible_reduction,
     remove_nondynamic_modes,
+    state_space_reduction,
     transfer_values,
 )
 from .pencil.regularity import check_regular
@@ -45,6 +46,16 @@ CHECK_FACTOR = 100.0
 #: Check points (in the scaled problem, where ``||A||_1 ~ ||E||_1``): fixed, in the upper
 #: half plane, moduli 0.83 and 1.7, away from the real and imaginary axes.
 CHECK_POINTS = np.array([0.83 * np.exp(0.31j * np.pi), 1.7 * np.exp(0.58j * np.pi)])
+
+#: Check points for ``E = g I`` (state space): real, so the LU factorizations are real (a
+#: quarter of the flops of a complex one), on the positive real axis (away from the poles
+#: of a stable system) and well inside the disc ``|s| <= 1`` that holds the eigenvalues
+#: of the scaled problem (``||se E||_1 = ||A||_1``): far out, the resolvent of a staircase
+#: form decays along the staircase and the check stops seeing its deep states (a change
+#: of ``1e-4 ||A||_1`` in one entry of the result of a random 20-state system went
+#: unnoticed in 8 of 20 cases at the moduli 0.83 and 1.7 of :data:`CHECK_POINTS`, in
+#: none at these points).
+STATE_SPACE_CHECK_POINTS = np.array([0.3, 0.83], dtype=complex)
 
 
 @dataclass(frozen=True, repr=False)
@@ -149,8 +160,8 @@ def _tolerances(tol, atol, rtol):
 class _Checker:
     """Residual checks of the transfer matrix at :data:`CHECK_POINTS` (scaled problem)."""
 
-    def __init__(self, A, E, B, C, D, tol):
-        self.points = CHECK_POINTS
+    def __init__(self, A, E, B, C, D, tol, points=CHECK_POINTS):
+        self.points = points
         self.values, xn, yn = transfer_values(A, E, B, C, D, self.points)
         self.kappa = yn * xn * (np.abs(self.points) + 1.0) + xn + yn
         self.n = A.shape[0]
@@ -207,7 +218,10 @@ def _reduce(sys, tol, atol, rtol, *, minimal, what):
     given = atol is not None or rtol is not None
     if given:  # the pencil's regularity, with the pencil's own threshold
         check_regular(A, E, rank_tolerance(A, E, atol=atol, rtol=rtol), what)
-    checker = _Checker(A, E, B, C, D, threshold)
+    n_e = E.shape[0]
+    scalar_e = n_e > 0 and np.count_nonzero(E) == n_e and np.all(np.diagonal(E) == E[0, 0])
+    points = STATE_SPACE_CHECK_POINTS if scalar_e else CHECK_POINTS
+    checker = _Checker(A, E, B, C, D, threshold, points)
     decisions = []
 
     def check(stage, A1, E1, B1, C1, stage_decisions):
@@ -217,9 +231,22 @@ def _reduce(sys, tol, atol, rtol, *, minimal, what):
         else:
             checker.fresh = False
 
-    (A, E, B, C), removed, _, modes = irreducible_reduction(
-        A, E, B, C, threshold, check=check, kinds=True
-    )
+    # E = g I: SLICOT TB01PD, when its staircase forms certify the decisions at the
+    # threshold and its result passes the residual check (else the staircases below)
+    fast = state_space_reduction(A, E, B, C, threshold) if scalar_e else None
+    if fast is not None:
+        try:
+            checker("SLICOT TB01PD", *fast[0], D, fast[2])
+        except IllPosedError:
+            fast = None
+            checker.worst, checker.last_order, checker.fresh = 0.0, n, False
+    if fast is not None:
+        (A, E, B, C), removed, stage_decisions, modes = fast
+        decisions.extend(stage_decisions)
+    else:
+        (A, E, B, C), removed, _, modes = irreducible_reduction(
+            A, E, B, C, threshold, check=check, kinds=True
+        )
     condition = 1.0
     if minimal:
         (A, E, B, C, D), dec, condition = remove_nondynamic_modes(A, E, B, C, D, threshold)
@@ -345,11 +372,27 @@ def minimal_realization(sys, tol=None, *, atol=None, rtol=None, verbose=False, r
         scalings are undone on the result.  Each decision is recorded (threshold,
         smallest singular value kept, largest dropped).
 
+        *State space* (``E = g I``).  SLICOT TB01PD (python-control's path) reduces the
+        system first, with a relative tolerance chosen so that what it drops has singular
+        values at most ``threshold / DROP_MARGIN``; its result is accepted only when its
+        staircase forms certify the decisions of the threshold (every pivot's smallest
+        singular value, by SVD, above ``FLIP_FACTOR`` times the threshold; the part of a
+        pivot a step dropped measured, at most ``threshold / DROP_MARGIN``) and it passes
+        the residual check below.  Otherwise the
+        staircases above run as for any ``E``: same order, same decisions (on this path
+        the largest dropped value of a stage's last step is TB01PD's bound, not a
+        measured value: TB01PD does not return the block).  See
+        :func:`descriptor.pencil.realization.state_space_reduction`.
+
         *Verification.*  After every stage the transfer matrix is compared with the given one
-        at three fixed points (LU solves, ``O(n^3)``) against the first-order bound
-        ``delta (||Y|| ||X|| (|s| + 1) + ||X|| + ||Y||)``, ``X = (sE - A)^{-1} B``,
-        ``Y = C (sE - A)^{-1}``, ``delta`` the sum of the dropped singular values plus
-        rounding; a mismatch above ``CHECK_FACTOR`` times the bound raises IllPosedError.
+        at two fixed points (LU solves, ``O(n^3)``; real points for ``E = g I``) against
+        the first-order bound ``delta (||Y|| ||X|| (|s| + 1) + ||X|| + ||Y||)``,
+        ``X = (sE - A)^{-1} B``, ``Y = C (sE - A)^{-1}``, ``delta`` the sum of the dropped
+        singular values plus rounding; a mismatch above ``CHECK_FACTOR`` times the bound
+        raises IllPosedError (on the TB01PD path it sends the system to the staircases
+        instead).  The bound is a worst case over perturbations of norm ``delta``: where
+        ``||Y|| ||X||`` is large (long chains, a transfer matrix that is ill conditioned to
+        evaluate) the check is correspondingly weaker.
 
         References
         ----------

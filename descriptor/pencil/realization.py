@@ -14,6 +14,9 @@ regular pencil ``sE - A``:
 * :func:`remove_nondynamic_modes` -- the residualization of the non-dynamic modes (simple
   infinite eigenvalues) of an irreducible realization, which leaves a minimal one
   (Verghese, Lévy and Kailath 1981);
+* :func:`state_space_reduction` -- for ``E = g I``, the controllable and observable part
+  by SLICOT TB01PD, accepted only when its staircase forms certify the decisions that the
+  threshold ``tol`` makes (else None: the caller runs the staircases above);
 * :func:`transfer_values` -- ``G`` at a few points by LU solves, for the residual checks.
 
 Every rank decision is a singular-value count against one absolute threshold ``tol`` (the
@@ -27,9 +30,11 @@ dropped singular values.
 import numpy as np
 import scipy.linalg as sla
 from scipy.linalg.blas import dgemm
-from scipy.linalg.lapack import dgeqrf, dgesvd
+from scipy.linalg.lapack import dgeqrf, dgesvd, dgetrf, dgetrs, zgetrf, zgetrs
 
+from ..exceptions import SlycotError
 from ..tolerance import svd, svd_values
+from ._slicot import tb01pd
 from .decisions import DROP_MARGIN, FLIP_FACTOR, RankDecision
 
 __all__ = [
@@ -41,6 +46,7 @@ __all__ = [
     "irreducible_reduction",
     "MODE_KINDS",
     "remove_nondynamic_modes",
+    "state_space_reduction",
     "transfer_values",
 ]
 
@@ -558,13 +564,213 @@ def remove_nondynamic_modes(A, E, B, C, D, tol):
     return (A_new, E_new, B_new, C_new, D_new), decisions, condition
 
 
+def _staircase_blocks(F, B, n):
+    """Blocks ``(r0, c0, k, w, size)`` of a controllability staircase form ``(F, B)`` of
+    order ``nc`` (of a system of order ``n``) returned by TB01PD, or None.
+
+    Pivot ``i`` is the ``k x w`` block of ``[B, F]`` at rows ``r0``, columns ``c0``, read
+    from the exact zeros of the form (the last nonzero row of each block column); ``size =
+    min(n - r0, w)`` is the number of singular values the staircase decides on, so
+    ``k < size`` is a step that dropped part of its pivot.
+    """
+    nc, m = F.shape[0], B.shape[1]
+    nz = np.hstack([B, F]) != 0.0
+    last = nc - 1 - np.argmax(nz[::-1], axis=0) if nc else np.zeros(m + nc, dtype=int)
+    last[~nz.any(axis=0)] = -1  # the last nonzero row of every column (-1: none)
+    last = last.tolist()
+    blocks, r0, c0, width = [], 0, 0, m
+    while r0 < nc:
+        k = max(last[c0 : c0 + width]) + 1 - r0
+        size = min(n - r0, width)
+        if k <= 0 or k > size:  # pragma: no cover - not a staircase form
+            return None
+        blocks.append((r0, c0, k, width, size))
+        r0, c0, width = r0 + k, m + r0, k
+    return blocks
+
+
+def _stage_decisions(form, blocks, n, tol, bound, stage, dropped_norm):
+    """Decisions of a TB01PD staircase stage, or None when they are not certified.
+
+    Kept: the smallest singular value of every pivot (SVD, batched by shape) must lie
+    above ``FLIP_FACTOR * tol``.  Dropped: the part of a pivot that a step dropped, and the
+    last pivot of an incomplete staircase, measured by ``dropped_norm(r, c0, w)`` (its
+    2-norm) when the transformation is known, else (only for the last pivot) TB01PD's
+    column-norm bound ``bound sqrt(w)``; each must be at most ``tol / DROP_MARGIN``.
+    """
+    F, B = form
+    M = np.hstack([B, F])
+    smallest = np.empty(len(blocks))
+    groups = {}
+    for i, (_, _, k, w, _) in enumerate(blocks):
+        groups.setdefault((k, w), []).append(i)
+    for (k, w), idx in groups.items():
+        stack = np.stack([M[r : r + k, c : c + w] for r, c, *_ in (blocks[i] for i in idx)])
+        smallest[idx] = np.linalg.svd(stack, compute_uv=False)[:, k - 1]
+    if not np.all(smallest > FLIP_FACTOR * tol):
+        return None
+    decisions = []
+    for step, (r0, c0, k, w, size) in enumerate(blocks):
+        lost = dropped_norm(r0 + k, c0, w) if k < size else 0.0
+        if lost is None:
+            return None
+        decisions.append(
+            RankDecision(stage, step, float(tol), k, size, float(smallest[step]), lost, 0)
+        )
+    nc = F.shape[0]
+    if nc < n:  # TB01PD found the next pivot negligible: the last kept block's columns
+        c0, w = (B.shape[1] + blocks[-1][0], blocks[-1][2]) if blocks else (0, B.shape[1])
+        lost = dropped_norm(nc, c0, w)
+        if lost is None:  # <= tol / DROP_MARGIN but for rounding (bound sqrt(max(m, p)))
+            lost = float(min(bound * np.sqrt(w), tol / DROP_MARGIN))
+        decisions.append(
+            RankDecision(stage, len(blocks), float(tol), 0, min(n - nc, w), np.inf, lost, 0)
+        )
+    if any(d.largest_dropped > tol / DROP_MARGIN for d in decisions):
+        return None
+    return decisions
+
+
+def _tb01pd_stage(A, B, C, job, rcond, tol, bound, stage):
+    """One certified TB01PD stage: ``job="C"`` (controllable part of ``(A, B, C)``) or
+    ``"O"`` (observable part, read as the controllability staircase of the dual).
+
+    Returns ``(Ar, Br, Cr, decisions)`` or None.  When a step dropped part of a pivot,
+    TB01PD runs again with ``C`` (``"C"``) or ``B`` (``"O"``) augmented by the identity,
+    which carries the leading columns ``Z1`` of its orthogonal transformation; the dropped
+    part is then measured: the 2-norm of ``(I - Z1[:, :r] Z1[:, :r]') W`` for the pivot
+    column block ``W`` of ``[B, A Z1]`` (``[C', A' Z1]`` for the dual) and ``r`` the kept
+    rows -- the norm of the rows the staircase did not keep, in any orthonormal basis.
+    """
+    n, m = B.shape
+    p = C.shape[0]
+    F0, B0 = (A, B) if job == "C" else (A.T, C.T)
+
+    def form(Ar, Br, Cr):
+        return (Ar, Br) if job == "C" else (Ar[::-1, ::-1].T, Cr[:, ::-1].T)
+
+    Ar, Br, Cr = tb01pd(A, B, C, job=job, tol=rcond)
+    blocks = _staircase_blocks(*form(Ar, Br, Cr), n)
+    if blocks is None:  # pragma: no cover - not a staircase form
+        return None
+    Z1 = None
+    if any(k < size for _, _, k, _, size in blocks):
+        eye = np.eye(n)
+        if job == "C":
+            Ar, Br, Ca = tb01pd(A, B, np.vstack([C, eye]), job="C", tol=rcond)
+            Cr, Z1 = Ca[:p], Ca[p:]
+        else:
+            Ar, Ba, Cr = tb01pd(A, np.hstack([B, eye]), C, job="O", tol=rcond)
+            Br, Z1 = Ba[:, :m], Ba[::-1, m:].T
+        if _staircase_blocks(*form(Ar, Br, Cr), n) != blocks:  # pragma: no cover
+            return None
+
+    def dropped_norm(r, c0, w):
+        if Z1 is None:
+            return None
+        mi = B0.shape[1]
+        W = B0 if c0 < mi else F0 @ Z1[:, c0 - mi : c0 - mi + w]
+        Zr = Z1[:, :r]
+        return float(np.linalg.norm(W - Zr @ (Zr.T @ W), 2))
+
+    decisions = _stage_decisions(form(Ar, Br, Cr), blocks, n, tol, bound, stage, dropped_norm)
+    if decisions is None:
+        return None
+    return Ar, Br, Cr, decisions
+
+
+def state_space_reduction(A, E, B, C, tol):
+    """Controllable and observable part of a realization with ``E = g I`` by SLICOT TB01PD,
+    certified against the threshold ``tol``; None when it cannot be certified.
+
+    TB01PD (``job="C"``, then ``job="O"`` on the result, no balancing) is called with the
+    relative tolerance ``rcond = tol / (DROP_MARGIN sqrt(w) nu)``, ``w = max(m, p)`` and
+    ``nu = max(||A||_F, ||B||_F, ||C||_F)``, so that a pivot it finds negligible (every
+    column norm below ``rcond`` times the norm of ``B``, ``C`` or ``A``) has singular
+    values at most ``tol / DROP_MARGIN``: a decision the threshold makes the same way,
+    and not fragile.  Each stage is then certified on the staircase form it returns
+    (exact zeros below the pivots, read by ``_staircase_blocks``): the singular values of
+    every pivot, computed by SVD, must lie above ``FLIP_FACTOR * tol``; a step that
+    dropped part of its pivot (rank below ``min(rows left, width)``) makes TB01PD run
+    again with the identity appended to ``C`` (``B`` for the dual), which returns the
+    leading columns of its transformation, and the dropped part is measured (its 2-norm,
+    at most ``tol / DROP_MARGIN``).  The kept rows bound the kept singular value of our
+    staircase from below and the dropped part bounds the dropped one from above, so the
+    decisions are those of :func:`controllable_part` and :func:`observable_part` at
+    ``tol`` (the staircase is unique up to orthogonal transformations within its
+    blocks), in ``O(n^3)`` Fortran operations.  Otherwise (a fragile decision, a SLICOT
+    failure, ``E`` not a multiple of ``I``) the result is None.  The last pivot of an
+    incomplete staircase is recorded with TB01PD's bound ``rcond nu sqrt(w)`` as
+    ``largest_dropped`` when no transformation was needed (TB01PD does not return the
+    block).  The transfer matrix is not checked here (the caller's residual check).
+
+    Parameters
+    ----------
+    A, E, B, C : ndarray
+        The realization.
+    tol : float
+        Absolute rank threshold.
+
+    Returns
+    -------
+    None or tuple
+        ``((A, E, B, C), removed, decisions, kinds)`` as
+        :func:`irreducible_reduction` with ``kinds=True``.
+
+    References
+    ----------
+    P. Van Dooren, IEEE Trans. Automat. Control 26 (1981) 111-129 (Algorithm 1; SLICOT
+    TB01PD).  M. M. Konstantinov, P. Hr. Petkov and N. D. Christov, "Orthogonal invariants
+    and canonical forms for linear controllable systems", Proc. 8th IFAC World Congress,
+    1981 (the invariance of the staircase).
+    """
+    n, m = B.shape
+    p = C.shape[0]
+    g = _scalar_multiple_of_identity(E)
+    if g is None or n == 0 or m == 0 or p == 0 or not abs(g) > FLIP_FACTOR * tol:
+        return None
+    nu = max(np.linalg.norm(A), np.linalg.norm(B), np.linalg.norm(C))
+    test = tol / (DROP_MARGIN * np.sqrt(max(m, p)))
+    rcond = test / nu if nu > 0 else 0.0
+    if not 0.0 < rcond < 1.0:
+        return None
+    try:
+        out_c = _tb01pd_stage(A, B, C, "C", rcond, tol, test, "finite controllability")
+        if out_c is None:
+            return None
+        Ac, Bc, Cc, dec_c = out_c
+        nc = Ac.shape[0]
+        out_o = _tb01pd_stage(Ac, Bc, Cc, "O", rcond, tol, test, "finite observability")
+        if out_o is None:
+            return None
+        Ao, Bo, Co, dec_o = out_o
+    except SlycotError:
+        return None
+    nr = Ao.shape[0]
+    rank_e = [
+        _decide(np.full(k, abs(g)), tol, stage + " (rank E)", 0, 0)[1]
+        for k, stage in ((nc, "infinite controllability"), (nr, "infinite observability"))
+    ]
+    decisions = dec_c + [rank_e[0]] + dec_o + [rank_e[1]]
+    removed = [
+        ("finite controllability", n - nc),
+        ("infinite controllability", 0),
+        ("finite observability", nc - nr),
+        ("infinite observability", 0),
+    ]
+    kinds = dict.fromkeys(MODE_KINDS, 0)
+    kinds["uncontrollable finite"], kinds["unobservable finite"] = n - nc, nc - nr
+    return (Ao, g * np.eye(nr), Bo, Co), removed, decisions, list(kinds.items())
+
+
 def transfer_values(A, E, B, C, D, points):
     """``G(s_k)``, ``X_k = (s_k E - A)^{-1} B`` and ``Y_k = C (s_k E - A)^{-1}`` norms.
 
-    Returns ``(values, xnorms, ynorms)``: ``values`` of shape ``(len(points), p, m)``,
-    and the Frobenius norms of ``X_k`` and ``Y_k`` (for first-order error bounds).  LU
-    factorizations with partial pivoting; a point where ``s E - A`` is exactly singular
-    gives ``inf``.
+    Returns ``(values, xnorms, ynorms)``: ``values`` of shape ``(len(points), p, m)``
+    (complex), and the Frobenius norms of ``X_k`` and ``Y_k`` (for first-order error
+    bounds).  LU factorizations with partial pivoting (LAPACK ``getrf``/``getrs``), in
+    real arithmetic at a real point; a point where ``s E - A`` is exactly singular gives
+    ``inf``.
     """
     n = A.shape[0]
     p, m = D.shape
@@ -575,15 +781,21 @@ def transfer_values(A, E, B, C, D, points):
         if n == 0:
             values[i] = D
             continue
-        M = z * E - A
-        try:
-            lu = sla.lu_factor(M, check_finite=False)
-            X = sla.lu_solve(lu, B.astype(complex), check_finite=False)
-            Y = sla.lu_solve(lu, C.T.astype(complex), trans=1, check_finite=False).T
-        except (np.linalg.LinAlgError, ValueError):
-            values[i] = np.inf
+        # a real point: real arithmetic (a quarter of the flops of a complex LU)
+        real = np.imag(z) == 0
+        getrf, getrs = (dgetrf, dgetrs) if real else (zgetrf, zgetrs)
+        M = (z.real if real else z) * E - A
+        lu, piv, info = getrf(M, overwrite_a=1)
+        if info == 0:
+            kind = float if real else complex
+            X, info = getrs(lu, piv, B.astype(kind))
+            if info == 0:
+                Yt, info = getrs(lu, piv, C.T.astype(kind), trans=1)
+        if info != 0 or not (np.isfinite(X).all() and np.isfinite(Yt).all()):
+            values[i] = np.inf  # exactly singular at the point (or overflow)
             xn[i] = yn[i] = np.inf
             continue
+        Y = Yt.T
         values[i] = C @ X + D
         xn[i] = np.linalg.norm(X)
         yn[i] = np.linalg.norm(Y)
