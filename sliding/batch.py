@@ -167,6 +167,7 @@ def _kernels(robot):
         "ctrl": _Kernel(
             [q, dq, list(red.dqr), list(red.ddqr), c], list(sym.J) + list(red.L) + list(red.Y1)
         ),
+        "ff": _Kernel([q, dq, list(sym.v), list(sym.a), c], list(sym.Y) + list(sym.J)),
     }
     _KERNELS[key] = kern
     return kern
@@ -246,9 +247,16 @@ def _matrix_param(value, shape, S, name):
 
 
 class _ReferenceTable:
-    """The reference at the sample instants ``k Ts``, ``k = 0..N`` (shared by the samples)."""
+    """The reference at the sample instants ``k Ts``, ``k = 0..N`` (shared by the samples).
 
-    def __init__(self, reference, robot, Ts, N, feedforward=False):
+    With ``feedforward`` the inverse-dynamics feedforward ``Y(q_d, q_d', q_d', q_d'')``
+    and ``J(q_d)^T lambda_d`` are tabulated once (robot constants shared by the samples),
+    or evaluated per instant for every sample from the model's kernel when the constants
+    differ per sample (``constants`` a list of ``(S,)`` arrays: other link lengths);
+    :meth:`feedforward` gives ``Y alpha_hat - J^T lambda_d`` either way.
+    """
+
+    def __init__(self, reference, robot, Ts, N, feedforward=False, kern=None, constants=None):
         pts = [reference(k * Ts) for k in range(N + 1)]
         self.q1 = np.array([p.q1 for p in pts]).T
         self.dq1 = np.array([p.dq1 for p in pts]).T
@@ -256,9 +264,42 @@ class _ReferenceTable:
         self.q = np.array([p.q for p in pts]).T
         self.lam = np.array([p.lam for p in pts]).T
         self.Y = self.JTlam = None
-        if feedforward:  # D(q_d) q_d'' + h(q_d, q_d') = Y(q_d, q_d', q_d', q_d'') alpha
+        self._c = self._ff = None
+        self._n, self._r = robot.n, robot.r
+        if feedforward and _per_sample(constants):
+            self.dq = np.array([p.dq for p in pts]).T
+            self.ddq = np.array([p.ddq for p in pts]).T
+            self._c, self._ff = list(constants), kern["ff"]
+        elif feedforward:  # D(q_d) q_d'' + h(q_d, q_d') = Y(q_d, q_d', q_d', q_d'') alpha
             self.Y = np.array([robot._k_Y(p.q, p.dq, p.dq, p.ddq) for p in pts])
             self.JTlam = np.array([p.lam @ robot._k_psiJ(p.q)[1] for p in pts]).T
+
+    def part(self, sl):
+        """The table for the samples ``sl`` of a stacked batch (same points)."""
+        if self._c is None:
+            return self
+        view = object.__new__(_ReferenceTable)
+        view.__dict__.update(self.__dict__)
+        view._c = [v[sl] for v in self._c]
+        return view
+
+    def feedforward(self, i, alpha_hat):
+        """``Y(q_d, q_d', q_d', q_d'') alpha_hat - J(q_d)^T lambda_d`` at point ``i``,
+        ``(n, S)`` (or ``(n, 1)`` for shared constants and parameters)."""
+        if self._c is None:
+            return _mv(self.Y[i], alpha_hat) - self.JTlam[:, i, None]
+        n, r = self._n, self._r
+        S = self._c[0].size
+        qd, vd, ad = list(self.q[:, i]), list(self.dq[:, i]), list(self.ddq[:, i])
+        out = self._ff(S, qd, vd, vd, ad, self._c)
+        Y = out[: n * r].reshape(n, r, S)
+        J = out[n * r :].reshape(-1, n, S)
+        return _mv(Y, alpha_hat) - _tmv(J, self.lam[:, i, None])
+
+
+def _per_sample(c):
+    """Constants given per sample (a list of arrays), not the robot's shared floats."""
+    return c is not None and len(c) > 0 and isinstance(c[0], np.ndarray)
 
 
 # --------------------------------------------------------------------------- result
@@ -480,11 +521,9 @@ class _Stacked:
         u = np.empty_like(q)
         dz = np.zeros_like(z)
         for p, sl in zip(self.parts, self._slices, strict=True):
-            cs = c if isinstance(c, list) and not isinstance(c[0], np.ndarray) else [
-                v[sl] for v in c
-            ]  # fmt: skip
+            cs = [v[sl] for v in c] if _per_sample(c) else c
             u[:, sl], dz[: p.n_states, sl] = p.update(
-                ref, k, q[:, sl], dq[:, sl], lam[:, sl], z[: p.n_states, sl], kern, cs
+                ref.part(sl), k, q[:, sl], dq[:, sl], lam[:, sl], z[: p.n_states, sl], kern, cs
             )
         return u, dz
 
@@ -676,7 +715,12 @@ def simulate_batch(
         True parameters of the plants (default ``robot.nominal``).
     constants : (c,) or (S, c), optional
         Values of the model's constants (:attr:`ConstrainedRobot.constants`, in that
-        order) per sample (default the robot's; the controller keeps the robot's).
+        order), shared or per sample (default the robot's): other link lengths per
+        sample.  The plants *and* the controllers use them (the kinematics are known to
+        every design: the controllers' kernels and the PD's inverse-dynamics feedforward
+        are evaluated with each sample's constants); the reference table is shared, so the
+        joint reference must not depend on them (it does not for the paper's circle,
+        ``q2_d = q2*`` for every length).
     q0, dq0 : (n,), optional
         Initial state, shared (default the operating point at rest).
     sample_time : float
@@ -778,7 +822,7 @@ def simulate_batch(
         c = robot._cl
     else:
         c = _vector_param(constants, len(robot._cl), S, "constants")
-        c = list(c)
+        c = [np.array(np.broadcast_to(v, (S,))) for v in c]  # per sample, even if shared
     q0 = robot.operating_point if q0 is None else q0
     q0 = as_vector(q0, n, "q0")
     dq0 = np.zeros(n) if dq0 is None else as_vector(dq0, n, "dq0")
@@ -815,11 +859,12 @@ def simulate_batch(
         projection = False  # the continuous mode of sliding.plant.simulate has none
 
     def table(steps):
+        tk = dict(feedforward=ff, kern=kern, constants=c)
         if cont:  # the reference at every Runge-Kutta stage: a grid of half steps
             return _ReferenceTable(
-                controller.reference, robot, Ts / (2 * steps), 2 * N * steps, feedforward=ff
+                controller.reference, robot, Ts / (2 * steps), 2 * N * steps, **tk
             )
-        return _ReferenceTable(controller.reference, robot, Ts, N, feedforward=ff)
+        return _ReferenceTable(controller.reference, robot, Ts, N, **tk)
 
     ref = table(substeps)
     fric = (visc, coul, v_c)

@@ -300,7 +300,7 @@ class BatchPDController:
         i1, m = self.robot._i1, self.robot.m
         e_q = q[i1] - ref.q1[:, k, None]
         e_v = dq[i1] - ref.dq1[:, k, None]
-        u_ff = _mv(ref.Y[k], self.alpha_hat) - ref.JTlam[:, k, None]
+        u_ff = ref.feedforward(k, self.alpha_hat)
         dlam = (lam - z[:m]) * self._inv_tau
         x = np.concatenate((e_q, e_v, lam - ref.lam[:, k, None]))
         u = u_ff - _mv(self.Kp, x) - _mv(self._Kd_q, e_v) - _mv(self._Kd_l, dlam)
@@ -496,7 +496,7 @@ class BatchPDExactController:
         S = q.shape[1]
         e_q = q[i1] - ref.q1[:, i, None]
         e_v = dq[i1] - ref.dq1[:, i, None]
-        u_ff = _mv(ref.Y[i], self.alpha_hat) - ref.JTlam[:, i, None]
+        u_ff = ref.feedforward(i, self.alpha_hat)
         lam_c = z[:m]
         x = np.concatenate((e_q, e_v, lam_c - ref.lam[:, i, None]))
         r = (

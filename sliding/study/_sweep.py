@@ -26,8 +26,13 @@ about 30 MB.  Within a chunk the designs that have a batched realization
 (:mod:`sliding.batch`: the sampled sliding-mode, force-loop and filtered PD laws, and the
 continuous exact PD) are simulated for all the chunk's samples together
 (``engine="batch"``, the default; fixed-step RK4, agreeing with the adaptive per-sample
-runs to about 1e-13 rad for the sampled designs and 5e-7 rad for the exact PD); the others
-run one adaptive simulation per sample (``engine="per-sample"`` for all).
+runs to about 1e-13 rad for the sampled designs and 5e-7 rad for the exact PD, below 1e-6
+rad with a lagging force sensor, stepped at half its time constant); the others run one
+adaptive simulation per sample (``engine="per-sample"`` for all).  The physical sampler is
+batched too: every sample keeps its own link lengths (the constants of the plant, of the
+controllers' kernels and of the PD's feedforward; the joint reference is the same for
+every length, ``q2_d = q2*`` on the circle of radius ``r(l1, l2)``), its friction, its
+``epsilon`` and its sensor lag; samples are grouped by sampling period and by lag.
 """
 
 import math
@@ -374,7 +379,8 @@ def make_controller(
     -------
     controller, dict
         The second item holds the :func:`sliding.plant.simulate` keywords of the design's
-        realization (``sample_time``, ``lam0_measured``, ``sensor_tau``).  Every sampled
+        realization (``sample_time``, ``lam0_measured``, ``sensor_tau``, ``friction``: the
+        sample's viscous and Coulomb joint friction, sampled designs only).  Every sampled
         design starts with the same force reading, ``lambda_d(0)`` (the force it is asked
         to hold), so that no design gets a first-sample torque kick the others do not.
     """
@@ -401,6 +407,12 @@ def make_controller(
     sampled = {"sample_time": Ts, "lam0_measured": lam_d0}
     if lag > 0:
         sampled["sensor_tau"] = lag
+    fv = float(plant.get("viscous_friction", 0.0))
+    fc = float(plant.get("coulomb_friction", 0.0))
+    if fv > 0 or fc > 0:  # acts on the sampled runs (the plant's friction, unknown to all)
+        from ..hardware import Friction
+
+        sampled["friction"] = Friction(coulomb=fc, viscous=fv)
     if name == "smc":
         ctrl = SlidingModeController(robot, reference, Lambda2=paper.LAMBDA2, **smc_kw)
         return ctrl, dict(sampled)
@@ -470,48 +482,107 @@ def scalar_metrics(result):
 
 
 #: Simulation keywords that the batched engine takes from :func:`make_controller`.
-_BATCH_KEYWORDS = frozenset({"sample_time", "lam0_measured"})
+_BATCH_KEYWORDS = frozenset({"sample_time", "lam0_measured", "sensor_tau", "friction"})
 
 
-def _run_batched(config, alphas):
+def _sample_robots(config, values):
+    """Per sample: the robot constants (the sample's lengths) and the nominal model on its
+    measured kinematics (physical sampler); ``(None, [None] * S)`` for the scale sampler."""
+    if config.sampler != "physical":
+        return None, [None] * len(values)
+    consts = np.array([_plant_setup(v)[0]._cl for v in values], dtype=float)
+    ahats = [nominal_parameters(v["l1"], v["l2"]) for v in values]
+    return consts, ahats
+
+
+def _batch_group_key(kw):
+    """Samples simulated together: same period, same kind of force reading."""
+    return (kw.get("sample_time"), "sensor_tau" in kw)
+
+
+def _run_batched(config, draws):
     """``{design: rows}`` of the designs that have a batched realization
-    (:mod:`sliding.batch`): their samples stepped together, the sampled designs in one
-    batch.  A design without one (another law, other simulation keywords) is left out and
-    runs sample by sample."""
+    (:mod:`sliding.batch`): their samples stepped together.
+
+    Every sample keeps its own plant: parameters ``alpha``, robot constants (its link
+    lengths: plant, controller kernels and the PD's feedforward), joint friction, the
+    SMC's ``epsilon``, the force-sensor lag and the sampling rate.  Samples are grouped by
+    sampling period and by whether their force sensor lags (one batch per group, the
+    sampled designs of a group stacked in one batch; a continuous design alone).  A
+    design without a batched law (or with other simulation keywords) is left out and runs
+    sample by sample.
+    """
     from .. import paper
     from ..batch import simulate_batch
     from ..batch_control import batch_controller
 
     robot, reference = _setup()
-    alphas = np.asarray(alphas, dtype=float)
-    S, m = alphas.shape[0], robot.m
-    sampled, continuous = [], []
+    values = [d[0] for d in draws]
+    alphas = np.array([d[1] for d in draws], dtype=float)
+    S, n, m = alphas.shape[0], robot.n, robot.m
+    consts, ahats = _sample_robots(config, values)
+    groups = {}  # (continuous, Ts, lag) -> list of (name, sample indices, controllers, kws)
     for name in config.designs:
-        made = [make_controller(name, config, a, robot=robot, reference=reference) for a in alphas]
-        kws = [kw for _, kw in made]
-        times = {kw.get("sample_time") for kw in kws}
-        ctrl = batch_controller([c for c, _ in made])
-        if ctrl is None or len(times) != 1 or any(set(kw) - _BATCH_KEYWORDS for kw in kws):
+        made = [
+            make_controller(name, config, alphas[s], robot=robot, reference=reference,
+                            alpha_hat=ahats[s], plant=values[s])
+            for s in range(S)
+        ]  # fmt: skip
+        if any(set(kw) - _BATCH_KEYWORDS for _, kw in made):
             continue
-        lam0 = np.array([kw.get("lam0_measured", np.zeros(m)) for kw in kws], dtype=float)
-        (continuous if None in times else sampled).append((name, ctrl, lam0, times.pop()))
+        by_key = {}
+        for s, (_, kw) in enumerate(made):
+            by_key.setdefault(_batch_group_key(kw), []).append(s)
+        parts = []
+        for key, idx in by_key.items():
+            ctrl = batch_controller([made[s][0] for s in idx])
+            if ctrl is None:
+                break
+            parts.append((key, idx, ctrl, [made[s][1] for s in idx]))
+        else:
+            for key, idx, ctrl, kws in parts:
+                cont = key[0] is None
+                gk = (name, *key) if cont else (None, *key)
+                groups.setdefault(gk, []).append((name, idx, ctrl, kws))
     out = {}
     common = dict(t_final=config.t_final, q0=paper.Q0, dq0=(0.0, 0.0))
-    groups = [[d] for d in continuous]
-    for Ts in {d[3] for d in sampled}:
-        groups.append([d for d in sampled if d[3] == Ts])
-    for group in groups:
+    for key, group in groups.items():
+        Ts, lag = key[1], key[2]
+        idx = np.concatenate([np.asarray(g[1], dtype=int) for g in group])
+        kws = [kw for g in group for kw in g[3]]
+        fr = [kw.get("friction") for kw in kws]
+        kw_batch = {}
+        if any(f is not None for f in fr):
+            co = [f.coefficients(n) if f is not None else (np.zeros(n), np.zeros(n), None)
+                  for f in fr]  # fmt: skip
+            widths = {float(w_) for c_ in co if c_[2] is not None for w_ in c_[2]}
+            if len(widths) != 1:
+                raise ArgumentError(f"one Coulomb width per batch, got {sorted(widths)}")
+            kw_batch.update(
+                friction_coulomb=np.array([c_[0] for c_ in co]),
+                friction_viscous=np.array([c_[1] for c_ in co]),
+                coulomb_velocity=widths.pop(),
+            )  # fmt: skip
+        if lag:  # RK4 steps of at most half the shortest lag (the filter is stiff)
+            taus = np.array([kw["sensor_tau"] for kw in kws])
+            kw_batch["sensor_tau"] = taus
+            kw_batch["substeps"] = max(1, math.ceil(2.0 * (Ts or 1e-3) / float(taus.min())))
+        if consts is not None:
+            kw_batch["constants"] = consts[idx]
+        lam0 = np.array([kw.get("lam0_measured", np.zeros(m)) for kw in kws], dtype=float)
         res = simulate_batch(
-            robot, [d[1] for d in group], alpha=np.tile(alphas, (len(group), 1)),
-            lam0_measured=np.concatenate([d[2] for d in group]),
-            sample_time=group[0][3] or 1e-3, **common,
+            robot, [g[2] for g in group], alpha=alphas[idx], lam0_measured=lam0,
+            sample_time=Ts or 1e-3, **kw_batch, **common,
         )  # fmt: skip
-        for j, (name, *_) in enumerate(group):
-            sl = slice(j * S, (j + 1) * S)
+        a = 0
+        for name, gidx, *_ in group:
+            sl = slice(a, a + len(gidx))
+            a += len(gidx)
             rows = np.column_stack([res.metrics[k][sl] for k in SWEEP_METRICS[:-1]])
             failed = res.failed[sl] | ~np.all(np.isfinite(rows), axis=1)
             rows[failed] = np.nan
-            out[name] = np.column_stack([rows, failed.astype(float)])
+            table = out.setdefault(name, np.full((S, len(SWEEP_METRICS)), np.nan))
+            table[gidx] = np.column_stack([rows, failed.astype(float)])
     return out
 
 
@@ -542,9 +613,7 @@ def run_chunk(config, indices, engine="batch"):
     draws = [sample_plant(config, i) for i in indices]
     if engine not in ("batch", "per-sample"):
         raise ArgumentError(f"engine must be 'batch' or 'per-sample', got {engine!r}")
-    batched = {}
-    if engine == "batch" and config.sampler == "scale":
-        batched = _run_batched(config, [d[1] for d in draws])
+    batched = _run_batched(config, draws) if engine == "batch" else {}
     for row, i in enumerate(indices):
         values, alpha, within, ratio = draws[row]
         out[row, :6] = (i, float(within), ratio, *alpha)

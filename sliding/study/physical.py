@@ -50,9 +50,9 @@ __all__ = [
 #: The physical columns of the sweep table (SI units: m, kg, N m s/rad, N m, N/m, s).
 PHYSICAL_COLUMNS = ("l1", "l2", "m1", "m2", "lc1", "lc2", "k2", "payload")
 #: Implementation and environment columns: sampled and recorded; ``sample_time``,
-#: ``epsilon`` and ``sensor_tau`` act on the runs, ``viscous_friction``,
-#: ``coulomb_friction`` and ``contact_stiffness`` are recorded only until the plant has
-#: friction and a compliant contact (``applied`` in the metrics says which).
+#: ``epsilon``, ``sensor_tau``, ``viscous_friction`` and ``coulomb_friction`` act on the
+#: sweep's runs (both engines); ``contact_stiffness`` is recorded only (the sweep's plants
+#: have the rigid contact; the compliant contact is the comparison's separate run).
 IMPLEMENTATION_COLUMNS = (
     "viscous_friction",
     "coulomb_friction",

@@ -208,3 +208,36 @@ def test_bad_input_is_refused(setup):
     with pytest.raises(DimensionError):
         BatchSlidingModeController(robot, reference, 2, Lambda1=30.0, Lambda2=1.0,
                                    alpha_bound=np.ones((3, 3)))  # fmt: skip
+
+
+def test_physical_sweep_batched_per_sample_robots(setup):
+    """The physical sampler batched: every sample its own link lengths (plant, controller
+    kernels, PD feedforward), friction, epsilon and force-sensor lag, against the adaptive
+    per-sample runs on each sample's own robot (reference: ``engine="per-sample"``, which
+    builds ``paper.robot(l1=..., l2=...)`` per sample) to 1e-6 rad."""
+    from sliding.study._sweep import run_chunk
+    from sliding.study.physical import PhysicalRanges
+
+    _, _, config = setup
+    ranges = PhysicalRanges(sensor_tau=(5e-4, 2e-3), epsilon=(0.03, 0.1))
+    cfg = SweepConfig(**{**config.__dict__, "designs": ("smc", "smc_force_loop", "pd",
+                         "pd_exact"), "ranges": ranges})  # fmt: skip
+    idx = [0, 1, 2]
+    _, A = run_chunk(cfg, idx, "batch")
+    _, B = run_chunk(cfg, idx, "per-sample")
+    cols = cfg.columns()
+    lengths = A[:, cols.index("l1")]
+    assert len(set(lengths.tolist())) == 3  # three robots
+    assert np.all(A[:, cols.index("viscous_friction")] > 0)
+    for d in cfg.designs:
+        j = cols.index(f"{d}.max_tracking_error_rad")
+        assert np.all(A[:, cols.index(f"{d}.failed")] == 0)
+        np.testing.assert_allclose(A[:, j], B[:, j], rtol=0, atol=1e-6)
+        k = cols.index(f"{d}.final_force_error")
+        np.testing.assert_allclose(A[:, k], B[:, k], rtol=1e-4, atol=1e-6)
+    # the friction acts: without it the tracking errors change
+    still = PhysicalRanges(sensor_tau=ranges.sensor_tau, epsilon=ranges.epsilon,
+                           viscous_friction=(0.0, 0.0), coulomb_friction=(0.0, 0.0))  # fmt: skip
+    _, C = run_chunk(SweepConfig(**{**cfg.__dict__, "ranges": still}), idx, "batch")
+    j = cols.index("pd.max_tracking_error_rad")
+    assert np.all(np.abs(C[:, j] - A[:, j]) > 1e-9)
