@@ -46,6 +46,11 @@ __all__ = [
     "ComparisonContext",
     "comparison_metrics",
     "run_comparison",
+    "HARDWARE",
+    "VELOCITY_FILTER_TAU",
+    "hardware_keywords",
+    "compliant_contact",
+    "record_of",
     "manifold_poles",
     "epsilon_for_rate",
 ]
@@ -58,6 +63,7 @@ COMPARISON_DESIGNS = (
     "pd_integral",
     "lqr",
     "computed_torque_force_pi",
+    "lqg",
 )
 TIERS = ("bounds_only", "nominal_model")
 
@@ -367,15 +373,114 @@ def _ct_poles(ctx, tier, ctrl):
     return np.concatenate((np.asarray(ctx.motion_poles, complex), [complex(ctx.force_poles[0])]))
 
 
+def _scale_for_rate(rate_of, s0, target, grow=4.0):
+    """The smallest scale ``s >= s0`` (to the secant's accuracy) with ``rate_of(s) <=
+    target``, for a rate that falls with ``s`` (a design made slower by a larger noise or
+    torque scale).  Returns ``(s, rate)``; ``s0`` when it already meets the rule."""
+    r0 = rate_of(s0)
+    if r0 <= target:
+        return s0, r0
+    e0, e1 = s0, grow * s0
+    r1 = rate_of(e1)
+    for _ in range(10):
+        if abs(math.log(r1 / target)) < 2e-3:
+            break
+        if r1 == r0:
+            break
+        slope = (math.log(r1) - math.log(r0)) / (math.log(e1) - math.log(e0))
+        e2 = math.exp(math.log(e1) + (math.log(target) - math.log(r1)) / slope)
+        e0, r0 = e1, r1
+        e1, r1 = e2, rate_of(e2)
+    if r1 > target * (1 + 5e-3):  # the last secant step from above: one safe step up
+        e1 = e1 * (r1 / target) ** 2
+        r1 = rate_of(e1)
+    return e1, r1
+
+
+def _true_reduced(ctx):
+    from ..linearization import linearize
+
+    key = ("true_reduced",)
+    if key not in ctx.cache:
+        ctx.cache[key] = linearize(
+            ctx.robot, ctx.q_design, ctx.lam0, form="reduced", alpha=ctx.alpha_nominal
+        )
+    return ctx.cache[key]
+
+
+def _lqr_design(ctx, tier):
+    """Bryson's LQR (:func:`sliding.design_lqr`) on the tier's model; its torque scale
+    raised, if needed, until the fastest pole on the true plant meets the rule."""
+    from .. import design_lqr
+
+    key = ("lqr", tier)
+    if key not in ctx.cache:
+        sys_true = _true_reduced(ctx)
+
+        def make(ts):
+            return design_lqr(ctx.robot, q0=ctx.q_design, force=ctx.lam0,
+                              alpha=ctx.alpha_hat(tier), torque_scale=ts)  # fmt: skip
+
+        def rate(ts):
+            p = make(ts).closed_loop_poles(system=sys_true)
+            return ctx.sample_time * float(np.max(np.abs(p)))
+
+        ts, _ = _scale_for_rate(rate, 2.0, ctx.rate_rule)
+        ctx.cache[key] = (make(ts), ts)
+    return ctx.cache[key]
+
+
 def _lqr_build(ctx, tier):
-    try:
-        from .. import lqr as _lqr_module  # noqa: F401  (the LQR issue's design)
-    except ImportError:
-        raise NotAvailable(
-            "not available in this build: the LQR/LQG design on the reduced descriptor "
-            "model (branch 'designs') has not been merged"
-        ) from None
-    raise NotAvailable("not available in this build: no LQR controller registered")
+    from .. import LQRController
+
+    d, ts = _lqr_design(ctx, tier)
+    lam_d0 = ctx.sampled()["lam0_measured"]
+    ctrl = LQRController(d, ctx.robot, ctx.reference, alpha_hat=ctx.alpha_hat(tier),
+                         lam0_measured=lam_d0)  # fmt: skip
+    return ctrl, ctx.sampled(), {"alpha_hat": list(ctx.alpha_hat(tier)), "torque_scale": ts,
+                                 "weights": "Bryson: 1 mrad, 0.1 N/m, torque_scale N m"}  # fmt: skip
+
+
+def _lqr_poles(ctx, tier, ctrl):
+    return _lqr_design(ctx, tier)[0].closed_loop_poles(system=_true_reduced(ctx))
+
+
+def _lqg_design(ctx, tier):
+    """Sampled LQG (:func:`sliding.design_lqg`, measured ``q1`` and ``lambda``); its
+    measurement-noise scales raised together, if needed, until the fastest pole (regulator
+    and estimator, ``ln(z) / Ts``) meets the rule."""
+    from .. import design_lqg
+
+    key = ("lqg", tier)
+    if key not in ctx.cache:
+
+        def make(f):
+            return design_lqg(ctx.robot, q0=ctx.q_design, force=ctx.lam0,
+                              sample_time=ctx.sample_time, alpha=ctx.alpha_hat(tier),
+                              position_noise=1e-4 * f, force_noise=0.01 * f)  # fmt: skip
+
+        def rate(f):
+            return ctx.sample_time * float(np.max(np.abs(make(f).closed_loop_poles())))
+
+        f, _ = _scale_for_rate(rate, 1.0, ctx.rate_rule)
+        ctx.cache[key] = (make(f), f)
+    return ctx.cache[key]
+
+
+def _lqg_build(ctx, tier):
+    from .. import LQGController
+
+    d, f = _lqg_design(ctx, tier)
+    lam_d0 = ctx.sampled()["lam0_measured"]
+    ctrl = LQGController(d, ctx.robot, ctx.reference, alpha_hat=ctx.alpha_hat(tier),
+                         lam0_measured=lam_d0)  # fmt: skip
+    return ctrl, ctx.sampled(), {"alpha_hat": list(ctx.alpha_hat(tier)),
+                                 "measurement_noise_scale": f,
+                                 "measured": "q1 and lambda (no velocity)"}  # fmt: skip
+
+
+def _lqg_poles(ctx, tier, ctrl):
+    return _lqg_design(ctx, tier)[0].closed_loop_poles()
 
 
 def _none_poles(ctx, tier, ctrl):
@@ -389,9 +494,12 @@ REGISTRY = {
                                   _smc_builder(0.0, True), _smc_pole_fn),
     "pd": DesignEntry("descriptor PD (force-rate Kd, filtered)", _pd_build, _pd_poles),
     "pd_integral": DesignEntry("descriptor PD + integral force", _pdi_build, _pdi_poles),
-    "lqr": DesignEntry("LQR on the reduced descriptor model", _lqr_build, _none_poles),
+    "lqr": DesignEntry("LQR on the reduced descriptor model (Bryson weights)", _lqr_build,
+                       _lqr_poles),
     "computed_torque_force_pi": DesignEntry("computed torque + force PI (McClamroch-Wang)",
                                             _ct_build, _ct_poles),
+    "lqg": DesignEntry("sampled LQG (measures q1 and lambda, Kalman estimate)", _lqg_build,
+                       _lqg_poles),
 }  # fmt: skip
 
 
@@ -442,22 +550,132 @@ def _poles_record(w, Ts):
     }
 
 
-def run_comparison(ctx, designs=COMPARISON_DESIGNS, tiers=TIERS, progress=None):
-    """Run every design of ``designs`` in every tier on the paper's trajectory.
+#: The hardware variants of the comparison: ``"realistic"`` (the headline tables,
+#: ``comparison.<tier>``) and ``"ideal"`` (``comparison.ideal.<tier>``).
+HARDWARE = ("realistic", "ideal")
+#: Time constant of the velocity estimate every design gets with realistic hardware (s).
+VELOCITY_FILTER_TAU = 4e-3
+#: The compliant-contact run: Cartesian stiffness of the environment (N/m), damping ratio
+#: and length (s).
+COMPLIANT_STIFFNESS_N_PER_M = 1e5
+COMPLIANT_DAMPING_RATIO = 0.5
+COMPLIANT_T_FINAL = 1.5
 
-    Returns
-    -------
-    records : dict
-        ``records[tier][design]``: the metrics (:func:`comparison_metrics`), the design's
-        information and its poles, or ``{"available": False, "reason": ...}``; plus
-        ``records["protocol"]``.
-    results : dict
-        ``results[tier][design]``: the :class:`~sliding.results.SimulationResult`.
-    """
+
+def hardware_keywords(variant):
+    """The :func:`sliding.plant.simulate` hardware keywords of ``variant`` (the same for
+    every design): ``{}`` for ``"ideal"``; for ``"realistic"`` the
+    :data:`sliding.hardware.REALISTIC` actuator and friction and its sensors with the
+    velocity channel handed to the protocol's estimate (``velocity="exact"`` in the
+    sensor record, replaced by :class:`sliding.protocol.EstimatedVelocity` of the
+    quantized angles around every controller, :data:`VELOCITY_FILTER_TAU`)."""
+    import dataclasses
+
+    from ..hardware import REALISTIC
+
+    if variant == "ideal":
+        return {}
+    if variant != "realistic":
+        raise ValueError(f"unknown hardware variant {variant!r}")
+    return {
+        "actuator": REALISTIC["actuator"],
+        "sensors": dataclasses.replace(REALISTIC["sensors"], velocity="exact"),
+        "friction": REALISTIC["friction"],
+    }
+
+
+def _with_hardware(ctrl, variant):
+    if variant == "ideal":
+        return ctrl
+    from ..protocol import EstimatedVelocity
+
+    return EstimatedVelocity(ctrl, tau=VELOCITY_FILTER_TAU)
+
+
+def compliant_contact(ctx):
+    """The environment of the compliant run: ``k = k_x / (4 r^2)`` (``psi`` units: the
+    circle's ``|grad psi| = 2 r``), damping ratio :data:`COMPLIANT_DAMPING_RATIO` at the
+    final set point."""
+    from ..contact import Compliant
+
+    r = {sym.name: float(v) for sym, v in ctx.robot.constants.items()}["r"]
+    k = COMPLIANT_STIFFNESS_N_PER_M / (4.0 * r * r)
+    return Compliant.critically_damped(ctx.robot, k, q=ctx.q_design, alpha=ctx.alpha_nominal,
+                                       ratio=COMPLIANT_DAMPING_RATIO)  # fmt: skip
+
+
+def _run_one(ctx, tier, name, variant, *, contact=None, t_final=None):
+    """Build, linearize and simulate one design: its record and result (or None)."""
     import warnings
 
     from ..plant import simulate
 
+    entry = REGISTRY[name]
+    rec = {"label": entry.label, "tier": tier, "hardware": variant}
+    try:
+        ctrl, kw, info = entry.build(ctx, tier)
+    except NotAvailable as exc:
+        return {**rec, "available": False, "reason": str(exc)}, None
+    rec.update({"available": True, **info})
+    try:
+        rec.update(_poles_record(entry.poles(ctx, tier, ctrl), ctx.sample_time))
+    except (SlidingError, ArithmeticError, np.linalg.LinAlgError) as exc:
+        rec["poles_error"] = f"{type(exc).__name__}: {exc}"
+    kw = {**kw, **hardware_keywords(variant)}
+    if contact is not None:
+        kw["contact"] = contact
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            res = simulate(
+                ctx.robot, _with_hardware(ctrl, variant),
+                t_final=ctx.t_final if t_final is None else t_final,
+                alpha=ctx.alpha_nominal, q0=paper.Q0, dq0=np.zeros(ctx.robot.n), **kw,
+            )  # fmt: skip
+    except (SlidingError, ArithmeticError, np.linalg.LinAlgError) as exc:
+        rec.update({"failed": True, "failed_at_s": getattr(exc, "t", None),
+                    "error": f"{type(exc).__name__}: {exc}"})  # fmt: skip
+        return rec, None
+    rec["failed"] = False
+    rec.update(comparison_metrics(res))
+    if contact is not None:
+        lost = res.lam[:, 0] <= 0.0
+        rec["contact_lost_fraction"] = float(np.mean(lost))
+        rec["contact_lost_samples"] = int(np.sum(lost))
+        rec["contact_switches"] = int(res.info.get("contact_switches", 0))
+    return rec, res
+
+
+def record_of(records, key, name):
+    """The record of design ``name`` for a key of the ``results`` of
+    :func:`run_comparison` (``tier``, ``"<variant>_<tier>"`` or ``"compliant"``)."""
+    if key == "compliant":
+        return records["compliant"]["designs"][name]
+    if key in records and isinstance(records[key], dict) and name in records[key]:
+        return records[key][name]
+    variant, tier = key.split("_", 1)
+    return records[variant][tier][name]
+
+
+def run_comparison(ctx, designs=COMPARISON_DESIGNS, tiers=TIERS, progress=None,
+                   hardware=HARDWARE, compliant=True):  # fmt: skip
+    """Run every design of ``designs`` in every tier on the paper's trajectory, with every
+    hardware variant, and the compliant-contact run.
+
+    Returns
+    -------
+    records : dict
+        ``records[tier][design]`` (realistic hardware, or the first variant of
+        ``hardware``): the metrics (:func:`comparison_metrics`), the design's information
+        and its poles, or ``{"available": False, "reason": ...}``;
+        ``records[variant][tier][design]`` for the other variants (``"ideal"``);
+        ``records["compliant"]`` (``stiffness_N_per_m``, ``damping_ratio``, ``t_final``,
+        ``designs``: per design, realistic hardware, tier ``nominal_model``, with
+        ``contact_lost_fraction``); plus ``records["protocol"]`` and ``"hardware"``.
+    results : dict
+        ``results[key][design]``: the :class:`~sliding.results.SimulationResult`, ``key``
+        ``tier`` (headline variant), ``"<variant>_<tier>"`` or ``"compliant"``.
+    """
     records = {"protocol": PROTOCOL, "rate_rule": ctx.rate_rule}
     paper_smc = _smc_make(ctx, "bounds_only", paper.LAMBDA2, False)(paper.EPSILON)
     rec = _poles_record(_smc_poles(ctx, paper_smc), ctx.sample_time)
@@ -466,37 +684,47 @@ def run_comparison(ctx, designs=COMPARISON_DESIGNS, tiers=TIERS, progress=None):
         "poles": rec.get("all_poles", []),
         "Ts_times_fastest": rec["Ts_times_fastest"],
     }
+    records["hardware"] = {
+        "variants": list(hardware),
+        "realistic": "sliding.hardware.REALISTIC for every design: actuator 30 N m, "
+        "1.5e4 N m/s; 2^16-count encoder; force sensor noise 0.02, bias 0.05 (N/m), lag "
+        "1 ms; one sample of computation delay; friction 0.3 N m Coulomb, 0.1 N m s/rad "
+        f"viscous. Velocity: every design reads the same estimate, the filtered "
+        f"derivative s/(tau s + 1) of the quantized angles, tau = {VELOCITY_FILTER_TAU} s "
+        "(sliding.protocol.EstimatedVelocity)",
+        "velocity_filter_tau_s": VELOCITY_FILTER_TAU,
+        "ideal": "exact q, q', lambda(t_k^-); no limits, delay or friction",
+    }
     results = {}
-    for tier in tiers:
-        records[tier], results[tier] = {}, {}
+    for vi, variant in enumerate(hardware):
+        for tier in tiers:
+            key = tier if vi == 0 else f"{variant}_{tier}"
+            target = records.setdefault(tier, {}) if vi == 0 else (
+                records.setdefault(variant, {}).setdefault(tier, {}))  # fmt: skip
+            results[key] = {}
+            for name in designs:
+                if progress is not None:
+                    progress(f"comparison: {variant} hardware, {tier}, {REGISTRY[name].label}")
+                rec, res = _run_one(ctx, tier, name, variant)
+                target[name] = rec
+                if res is not None:
+                    results[key][name] = res
+    if compliant:
+        contact = compliant_contact(ctx)
+        k, d = (float(v[0]) for v in contact.coefficients(ctx.robot.m))
+        variant = hardware[0] if hardware else "ideal"
+        comp = {"stiffness_N_per_m": COMPLIANT_STIFFNESS_N_PER_M, "stiffness_psi": k,
+                "damping_psi": d, "damping_ratio": COMPLIANT_DAMPING_RATIO,
+                "t_final": COMPLIANT_T_FINAL, "tier": "nominal_model", "hardware": variant,
+                "designs": {}}  # fmt: skip
+        results["compliant"] = {}
         for name in designs:
-            entry = REGISTRY[name]
-            rec = {"label": entry.label, "tier": tier}
-            try:
-                ctrl, kw, info = entry.build(ctx, tier)
-            except NotAvailable as exc:
-                records[tier][name] = {**rec, "available": False, "reason": str(exc)}
-                continue
-            rec.update({"available": True, **info})
-            try:
-                rec.update(_poles_record(entry.poles(ctx, tier, ctrl), ctx.sample_time))
-            except (SlidingError, ArithmeticError, np.linalg.LinAlgError) as exc:
-                rec["poles_error"] = f"{type(exc).__name__}: {exc}"
             if progress is not None:
-                progress(f"comparison: {tier}, {entry.label}")
-            try:
-                with warnings.catch_warnings():
-                    warnings.simplefilter("ignore")
-                    res = simulate(
-                        ctx.robot, ctrl, t_final=ctx.t_final, alpha=ctx.alpha_nominal,
-                        q0=paper.Q0, dq0=np.zeros(ctx.robot.n), **kw,
-                    )  # fmt: skip
-            except (SlidingError, ArithmeticError, np.linalg.LinAlgError) as exc:
-                rec.update({"failed": True, "failed_at_s": getattr(exc, "t", None),
-                            "error": f"{type(exc).__name__}: {exc}"})  # fmt: skip
-            else:
-                rec["failed"] = False
-                rec.update(comparison_metrics(res))
-                results[tier][name] = res
-            records[tier][name] = rec
+                progress(f"comparison: compliant contact, {REGISTRY[name].label}")
+            rec, res = _run_one(ctx, "nominal_model", name, variant, contact=contact,
+                                t_final=COMPLIANT_T_FINAL)  # fmt: skip
+            comp["designs"][name] = rec
+            if res is not None:
+                results["compliant"][name] = res
+        records["compliant"] = comp
     return records, results

@@ -185,19 +185,21 @@ def write_figures(
 
 
 _MARKERS = {"smc": "o", "smc_force_loop": "s", "pd": "^", "pd_integral": "v", "lqr": "D",
-            "computed_torque_force_pi": "P"}  # fmt: skip
-_CMP_COLORS = {"pd_integral": "tab:cyan", "lqr": "tab:olive",
+            "lqg": "X", "computed_torque_force_pi": "P"}  # fmt: skip
+_CMP_COLORS = {"pd_integral": "tab:cyan", "lqr": "tab:olive", "lqg": "tab:brown",
                "computed_torque_force_pi": "tab:gray"}  # fmt: skip
 
 
 def _comparison_figures(out, records, results):
     """Time series of every design per tier, and the Pareto view."""
+    from .comparison import record_of
+
     files = []
     for tier, runs in results.items():
         fig, axes = _figure(3, 2.6)
         for name, r in runs.items():
             c = _COLORS.get(name, _CMP_COLORS.get(name, "k"))
-            lab = records[tier][name]["label"]
+            lab = record_of(records, tier, name)["label"]
             axes[0].semilogy(r.t, np.maximum(np.max(np.abs(r.q - r.q_d), axis=1), 1e-12),
                              color=c, lw=0.9, label=lab)  # fmt: skip
             axes[1].plot(r.t, r.lam[:, 0], color=c, lw=0.9)
@@ -209,8 +211,11 @@ def _comparison_figures(out, records, results):
         axes[1].set_ylim(paper.LAMBDA_D - 2.5, paper.LAMBDA_D + 2.5)
         axes[2].set_ylabel("u1 (N m)")
         axes[2].set_xlabel("t (s)")
-        axes[0].set_title(f"Protocol comparison, tier {tier}: every design (1 kHz, same "
-                          "sensors and first force reading)")  # fmt: skip
+        what = ("compliant contact, realistic hardware, nominal model" if tier == "compliant"
+                else f"{tier} (realistic hardware)" if tier in records
+                else tier.replace("_", " hardware, tier ", 1))  # fmt: skip
+        axes[0].set_title(f"Protocol comparison, {what}: every design (1 kHz, same "
+                          "sensors and first force reading)", fontsize=8)  # fmt: skip
         axes[0].legend(fontsize=6)
         _save(fig, out / f"comparison_{tier}.png", files)
     from matplotlib.figure import Figure

@@ -11,6 +11,7 @@ import numpy as np
 
 from ..exceptions import ArgumentError
 from . import stages
+from .comparison import record_of
 from .config import DEFAULT_CONFIG, QUICK_SAMPLES, StudyConfig
 from .figures import write_figures
 from .metrics import save_timeseries, study_metrics, write_metrics
@@ -229,7 +230,7 @@ def run_study(
     for tier, by_design in cmp.results.items():
         for name, res in by_design.items():
             p = out / f"comparison_{tier}_{name}_timeseries.npz"
-            save_timeseries(p, res, name, {name: cmp.records[tier][name]["label"]})
+            save_timeseries(p, res, name, {name: record_of(cmp.records, tier, name)["label"]})
             files.append(p)
     p = out / "robustness_samples.npz"
     np.savez_compressed(p, table=sweep.sweep.table, columns=np.array(sweep.sweep.config.columns()))
