@@ -218,17 +218,22 @@ def epsilon_for_rate(make, ctx, target):
 
     ``make(epsilon)`` builds the controller; it is linearized at its equilibrium near the
     final set point (inside the layer) on the nominal plant; the fastest pole falls
-    monotonically with ``epsilon`` over the range searched; a secant search on
-    ``log |p|`` against ``log epsilon``.  Returns ``(epsilon, Ts |p_fast|)``.
+    monotonically with ``epsilon`` over the range searched (about as ``1 / epsilon``,
+    which gives the first step); a secant search on ``log |p|`` against ``log epsilon``.
+    Returns ``(epsilon, Ts |p_fast|)``.
     """
 
     def rate(eps):
         return ctx.sample_time * float(np.max(np.abs(_smc_poles(ctx, make(eps)))))
 
-    e0, e1 = paper.EPSILON, 10 * paper.EPSILON
-    r0, r1 = rate(e0), rate(e1)
+    e0 = paper.EPSILON
+    r0 = rate(e0)
     if r0 <= target:
         return e0, r0
+    # the layer's fast pole is about bar alpha |L^T Y1|^2 / (epsilon L^T D L): 1/epsilon
+    # gives the first step, the secant the rest (two or three linearizations)
+    e1 = e0 * r0 / target
+    r1 = rate(e1)
     for _ in range(8):
         if abs(math.log(r1 / target)) < 2e-3:
             break

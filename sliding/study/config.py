@@ -40,8 +40,8 @@ PD_FILTER_TAU = 0.04
 FORCE_LOOP_GAIN = 50.0
 #: Range of the scale factors of the true parameters in the sweep.
 SCALE_RANGE = (0.5, 2.0)
-DEFAULT_SAMPLES = 48
-QUICK_SAMPLES = 4
+DEFAULT_SAMPLES = 200
+QUICK_SAMPLES = 16
 #: The designs and their names in the report.
 DESIGN_LABELS = MappingProxyType(
     {

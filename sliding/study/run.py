@@ -2,6 +2,7 @@
 :mod:`sliding.study.stages` in order, writes ``metrics.json`` once from their typed
 results (:mod:`sliding.study.metrics`), the time series, the figures and the report."""
 
+import os
 import sys
 import time
 from dataclasses import dataclass
@@ -201,21 +202,57 @@ def run_study(
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     prog = _Progress(progress)
+    # the comparison's two tiers are independent of the rest: they start at once in a
+    # process pool (which then runs the sweep's chunks too), the rest runs here
+    pool = None
+    if executor is None and client is None and scheduler is None:
+        from concurrent.futures import ProcessPoolExecutor
+
+        pool = ProcessPoolExecutor(max_workers=max(1, min(2, os.cpu_count() or 1)))
+        cmp_futures = stages.submit_comparison(config, pool)
+        prog.stage("the protocol comparison: both tiers started in worker processes")
+    try:
+        return _run(config, out, prog, pool, executor, client, scheduler, quick, t_start,
+                    cmp_futures if pool is not None else None)  # fmt: skip
+    finally:
+        if pool is not None:
+            pool.shutdown()
+
+
+def _run(config, out, prog, pool, executor, client, scheduler, quick, t_start, cmp_futures):
+    timer = {}
+    t_mark = [time.perf_counter()]
+
+    def lap(name):
+        now = time.perf_counter()
+        timer[name] = now - t_mark[0]
+        t_mark[0] = now
+
     s = stages.setup(config)
 
     prog.stage("linearization and analysis of both descriptor forms")
     lin = stages.linearization_stage(config, s)
+    lap("linearization")
     prog.stage("PD design by descriptor pole placement")
     design = stages.pd_design_stage(config, s, prog)
+    lap("pd_design")
     runs = stages.trajectory_stage(config, s, design, prog)
+    lap("trajectory")
     prog.stage("force-disturbance experiment at the final set point")
     dist = stages.disturbance_stage(config, s, design, runs, prog)
+    lap("disturbance")
     sweep = stages.sweep_stage(
-        config, s, design, runs, prog, executor=executor, client=client, scheduler=scheduler
-    )
-
-    prog.stage("the protocol comparison: every design in both information tiers")
-    cmp = stages.comparison_stage(config, s, prog)
+        config, s, design, runs, prog, executor=pool if pool is not None else executor,
+        client=client, scheduler=scheduler,
+    )  # fmt: skip
+    lap("sweep")
+    if cmp_futures is not None:
+        prog.stage("the protocol comparison: collecting both tiers")
+        cmp = stages.merge_comparison([f.result() for f in cmp_futures])
+    else:
+        prog.stage("the protocol comparison: every design in both information tiers")
+        cmp = stages.comparison_stage(config, s, prog)
+    lap("comparison (wait)")
 
     prog.stage("writing metrics, time series, figures and the report")
     m = study_metrics(config, s, lin, design, runs, dist, sweep)
@@ -249,8 +286,24 @@ def run_study(
         comparison=(cmp.records, cmp.results),
     )
     files += figs
+    lap("writing")
     wall = time.perf_counter() - t_start
-    m["timing"] = {"wall_time_s": wall, "quick": bool(quick)}
+    import resource
+
+    own, kids = (
+        resource.getrusage(resource.RUSAGE_SELF),
+        resource.getrusage(resource.RUSAGE_CHILDREN),
+    )
+    m["timing"] = {
+        "wall_time_s": wall,
+        "quick": bool(quick),
+        "stages_s": timer,
+        "cpu_user_s": own.ru_utime + kids.ru_utime,
+        "cpu_sys_s": own.ru_stime + kids.ru_stime,
+        "note": "stages_s: wall time of each stage in the main process; the comparison's "
+        "tiers run in worker processes from the start (comparison (wait): the time left "
+        "to wait for them); cpu_*: this process and its finished workers",
+    }
     p = out / "report.md"
     p.write_text(markdown(m, figs, config), encoding="utf-8")
     files.append(p)

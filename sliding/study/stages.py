@@ -230,11 +230,10 @@ class ComparisonStage:
     results: dict
 
 
-def comparison_stage(config, s, progress):
-    """Every registered design in both information tiers under the protocol."""
-    from .comparison import ComparisonContext, run_comparison
+def _comparison_context(config, s):
+    from .comparison import ComparisonContext
 
-    ctx = ComparisonContext(
+    return ComparisonContext(
         robot=s.robot,
         reference=s.reference,
         alpha_nominal=tuple(map(float, s.alpha_nominal)),
@@ -247,7 +246,66 @@ def comparison_stage(config, s, progress):
         motion_poles=tuple(config.motion_poles),
         force_poles=tuple(config.force_poles),
     )
-    records, results = run_comparison(ctx, progress=progress.stage)
+
+
+def comparison_task(config, tier, compliant):
+    """One tier of the comparison (every design, every hardware variant; the compliant run
+    with the ``nominal_model`` tier): an independent task for a worker process (it builds
+    its own robot, so it needs only the picklable ``config``)."""
+    from .comparison import run_comparison
+
+    import dataclasses
+
+    ctx = _comparison_context(config, setup(config))
+    records, results = run_comparison(ctx, tiers=(tier,), compliant=compliant)
+    plain = {
+        key: {n: dataclasses.replace(r, info=_plain(r.info)) for n, r in runs.items()}
+        for key, runs in results.items()
+    }  # the hardware records of ``info`` hold read-only mappings: sent as plain values
+    return records, plain
+
+
+def _plain(value):
+    """``value`` with mappings as dicts and unknown objects as their ``repr`` (picklable)."""
+    if isinstance(value, dict) or type(value).__name__ == "mappingproxy":
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    if value is None or isinstance(value, bool | int | float | str | np.ndarray | np.generic):
+        return value
+    return repr(value)
+
+
+def submit_comparison(config, executor):
+    """Submit the comparison's tasks (one per tier) to ``executor``; returns the futures."""
+    from .comparison import TIERS
+
+    # the read-only label mappings of the config do not pickle: plain dicts for the workers
+    sent = config.replace(labels=dict(config.labels), realizations=dict(config.realizations))
+    return [executor.submit(comparison_task, sent, t, t == "nominal_model") for t in TIERS]
+
+
+def merge_comparison(parts):
+    """One :class:`ComparisonStage` from the ``(records, results)`` of the tier tasks."""
+    records, results = {}, {}
+    for rec, res in parts:
+        for key, value in rec.items():
+            if key in records and isinstance(value, dict) and isinstance(records[key], dict):
+                if key in ("hardware", "smc_paper_epsilon"):
+                    continue
+                records[key] = {**records[key], **value}  # "ideal": tiers side by side
+            else:
+                records.setdefault(key, value)
+        results.update(res)
+    return ComparisonStage(records=records, results=results)
+
+
+def comparison_stage(config, s, progress):
+    """Every registered design in both information tiers under the protocol (in this
+    process)."""
+    from .comparison import run_comparison
+
+    records, results = run_comparison(_comparison_context(config, s), progress=progress.stage)
     return ComparisonStage(records=records, results=results)
 
 
