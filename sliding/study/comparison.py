@@ -9,9 +9,12 @@ The protocol (:data:`PROTOCOL`, written into ``metrics.json`` and the report)
    ``bar alpha / 2`` (:func:`sliding.protocol.tier_alpha`), the paper's SMC its own
    ``hat alpha = 0`` with the bounds ``bar alpha`` (the same information).
    ``nominal_model``: every design gets ``alpha_nom``, the SMC as ``alpha_nominal``.
-2. **Same implementation**: the same plant, 1 kHz zero-order hold, sensors (``q``,
-   ``q'``, the last sampled ``lambda``), first force reading ``lambda_d(0)`` and torque
-   limits (none, for every design, until the plant has saturation) for all designs.
+2. **Same implementation**: the same plant, 1 kHz zero-order hold, first force reading
+   ``lambda_d(0)`` and hardware for all designs: :func:`hardware_keywords` (the
+   :data:`sliding.hardware.REALISTIC` preset, the velocity of every design one estimate,
+   :class:`sliding.protocol.EstimatedVelocity` with :data:`VELOCITY_FILTER_TAU`) in the
+   headline tables, ideal sensors in the second set (``HARDWARE``), and one short run on
+   a compliant one-sided contact (:func:`compliant_contact`).
 3. **Matched bandwidth, one tuning rule for the sampling rate**: every design's fastest
    closed-loop pole of its linearization at the final set point satisfies
    ``Ts |p| <= r`` with ``r`` the PD's own ``Ts max |p|`` (0.06 at 1 kHz, its poles
@@ -75,9 +78,14 @@ PROTOCOL = (
     "alpha. nominal_model - every design gets the nominal alpha_nom = (0.8, 0.32, 0.4), "
     "the SMC as alpha_nominal (hat alpha = alpha_nom, bounds unchanged). "
     "Implementation: the same plant (true alpha = alpha_nom on the paper's trajectory), "
-    "the same 1 kHz zero-order hold, the same sensors (q, q' and the last sampled "
-    "multiplier lambda in N/m), the same first force reading lambda_d(0) = 10 N/m, the same "
-    "torque limits (none for every design: this build has no actuator saturation). "
+    "the same 1 kHz zero-order hold, the same first force reading lambda_d(0) = 10 N/m and "
+    "the same hardware for every design: realistic (sliding.hardware.REALISTIC: 30 N m "
+    "torque limit, 1.5e4 N m/s rate limit, 2^16-count encoder, force-sensor noise, bias "
+    "and 1 ms lag, one sample of computation delay, Coulomb and viscous joint friction; "
+    "the velocity every design reads is one estimate, the filtered derivative of the "
+    "quantized angles, tau = 4 ms) in the headline tables, ideal sensors (q, q' and the "
+    "last sampled multiplier lambda in N/m, no limits) in the second set; one short run "
+    "with a compliant one-sided contact (1e5 N/m) for every design. "
     "Bandwidth: every design is tuned for the sampling rate by one rule, Ts |p_fast| <= r "
     "with p_fast the fastest pole of its closed loop linearized at the final set point "
     "and r the PD's own Ts max|p| (poles -30, -60, -50: r = 0.06); the SMC's boundary "
@@ -442,8 +450,9 @@ def _lqr_build(ctx, tier):
     lam_d0 = ctx.sampled()["lam0_measured"]
     ctrl = LQRController(d, ctx.robot, ctx.reference, alpha_hat=ctx.alpha_hat(tier),
                          lam0_measured=lam_d0)  # fmt: skip
-    return ctrl, ctx.sampled(), {"alpha_hat": list(ctx.alpha_hat(tier)), "torque_scale": ts,
-                                 "weights": "Bryson: 1 mrad, 0.1 N/m, torque_scale N m"}  # fmt: skip
+    info = {"alpha_hat": list(ctx.alpha_hat(tier)), "torque_scale": ts,
+            "weights": "Bryson: 1 mrad, 0.1 N/m, torque_scale N m"}  # fmt: skip
+    return ctrl, ctx.sampled(), info
 
 
 def _lqr_poles(ctx, tier, ctrl):

@@ -252,9 +252,9 @@ def comparison_task(config, tier, compliant):
     """One tier of the comparison (every design, every hardware variant; the compliant run
     with the ``nominal_model`` tier): an independent task for a worker process (it builds
     its own robot, so it needs only the picklable ``config``)."""
-    from .comparison import run_comparison
-
     import dataclasses
+
+    from .comparison import run_comparison
 
     ctx = _comparison_context(config, setup(config))
     records, results = run_comparison(ctx, tiers=(tier,), compliant=compliant)

@@ -46,30 +46,52 @@ REQUIRED = (
 )
 #: Reference: issue 16's contract for the protocol comparison.
 COMPARISON_DESIGNS = ("smc", "smc_force_loop", "pd", "pd_integral", "lqr",
-                      "computed_torque_force_pi")  # fmt: skip
+                      "computed_torque_force_pi", "lqg")  # fmt: skip
 COMPARISON_KEYS = ("max_tracking_error_rad", "final_force_error", "max_torque", "chattering")
+
+
+def _check_tier(c, recs):
+    for name in COMPARISON_DESIGNS:
+        rec = recs[name]
+        if rec["available"] and not rec.get("failed"):
+            for key in COMPARISON_KEYS:
+                assert math.isfinite(rec[key])
+            # the protocol's rule: fastest pole within Ts |p| <= r (5 % slack)
+            assert rec["Ts_times_fastest"] <= 1.05 * c["rate_rule"]
+        else:
+            assert len(rec.get("reason", rec.get("error", ""))) > 10
 
 
 def test_comparison_section_has_every_design_in_both_tiers(metrics):
     c = metrics["comparison"]
     assert "bounds_only" in c["protocol"] and "nominal_model" in c["protocol"]
     for tier in ("bounds_only", "nominal_model"):
+        _check_tier(c, c[tier])  # the headline: realistic hardware
+        _check_tier(c, c["ideal"][tier])
+        assert {c[tier][n]["hardware"] for n in COMPARISON_DESIGNS} == {"realistic"}
+        assert {c["ideal"][tier][n]["hardware"] for n in COMPARISON_DESIGNS} == {"ideal"}
+        # LQR and LQG are registered and run in both tiers
+        assert c[tier]["lqr"]["available"] and c[tier]["lqg"]["available"]
+    ideal = c["ideal"]
+    # ideal sensors: the nominal-model SMC (alpha_hat = alpha_nom) regulates the force (the
+    # paper's law with a model); the bounds-only one keeps the slow mode of erratum 9
+    assert ideal["nominal_model"]["smc"]["final_force_error"] < 1e-6
+    assert ideal["bounds_only"]["smc"]["final_force_error"] > 1e-3
+    # same first force reading for every design: no first-sample torque kick for the SMC
+    kick = ideal["nominal_model"]["smc"]["max_torque"] / ideal["nominal_model"]["pd"]["max_torque"]
+    assert kick < 1.01
+    # realistic hardware: the actuator's 30 N m limit holds for every design
+    for tier in ("bounds_only", "nominal_model"):
         for name in COMPARISON_DESIGNS:
             rec = c[tier][name]
             if rec["available"] and not rec.get("failed"):
-                for key in COMPARISON_KEYS:
-                    assert math.isfinite(rec[key])
-                # the protocol's rule: fastest pole within Ts |p| <= r (5 % slack)
-                assert rec["Ts_times_fastest"] <= 1.05 * c["rate_rule"]
-            else:
-                assert len(rec.get("reason", rec.get("error", ""))) > 10
-    # the nominal-model SMC (alpha_hat = alpha_nom) regulates the force: the paper's law
-    # with a model; the bounds-only one keeps the slow mode of erratum 9
-    assert c["nominal_model"]["smc"]["final_force_error"] < 1e-6
-    assert c["bounds_only"]["smc"]["final_force_error"] > 1e-3
-    # same first force reading for every design: no first-sample torque kick for the SMC
-    kick = c["nominal_model"]["smc"]["max_torque"] / c["nominal_model"]["pd"]["max_torque"]
-    assert kick < 1.01
+                assert rec["max_torque"] <= 30.0 * (1 + 1e-12)
+    # the compliant-contact run: every design, loss of contact counted
+    comp = c["compliant"]
+    assert comp["stiffness_N_per_m"] > 0 and set(comp["designs"]) == set(COMPARISON_DESIGNS)
+    for rec in comp["designs"].values():
+        if rec["available"] and not rec.get("failed"):
+            assert 0.0 <= rec["contact_lost_fraction"] <= 1.0
 
 
 def _get(d, dotted):
