@@ -96,9 +96,11 @@ def test_planar_arm_four_links_design_is_numeric():
     q0 = robot.operating_point
     np.testing.assert_allclose(robot.jacobian(q0) @ robot.L(q0), 0.0, atol=1e-14)
     poles = -10.0 * np.arange(1.0, 7.0)
-    pd = design_pd(robot, force=5.0, motion_poles=poles, force_poles=[-50.0])
+    pd = design_pd(
+        robot, force=5.0, motion_poles=poles, force_poles=[-70.0]
+    )  # apart from -50: a double pole is sqrt(eps)-sensitive
     got = np.sort(pd.poles.real)
-    np.testing.assert_allclose(got, np.sort(np.r_[poles, -50.0]), rtol=1e-8)
+    np.testing.assert_allclose(got, np.sort(np.r_[poles, -70.0]), rtol=1e-8)
     eq = pd.equilibrium
     np.testing.assert_allclose(
         robot.gravity(eq.q), eq.u + robot.jacobian(eq.q).T @ eq.lam, atol=1e-12

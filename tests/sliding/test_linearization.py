@@ -355,8 +355,8 @@ def test_complex_motion_pair_is_not_split(paper_robot):
     pd = design_pd(paper_robot, force=10.0, motion_poles=[-30 + 5j, -30 - 5j],
                    force_poles=[-50.0])  # fmt: skip
     np.testing.assert_allclose(pd.force_poles, [-50.0], atol=_tolerance(pd))
-    np.testing.assert_allclose(np.sort_complex(pd.motion_poles), [-30 - 5j, -30 + 5j],
-                               atol=_tolerance(pd))  # fmt: skip
+    pair = sorted(pd.motion_poles, key=lambda p: p.imag)  # equal real parts: sort by imag
+    np.testing.assert_allclose(pair, [-30 - 5j, -30 + 5j], atol=_tolerance(pd))
 
 
 def test_pd_feedback_moves_no_uncontrollable_rank(pd_design):
