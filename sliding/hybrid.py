@@ -199,7 +199,7 @@ class ComputedTorqueForcePI(_LastEvaluation):
     ------
     ArgumentError
         Bad poles (see :func:`motion_gains_from_poles`), ``force_pole >= 0``,
-        ``kp_f <= -1``, a zero model, ``robot`` not a robot.
+        ``|kp_f| >= 1``, a zero model, ``robot`` not a robot.
     DimensionError, NonFiniteError
         ``alpha_hat`` or ``lam0_measured`` of the wrong length, or with NaN or Inf.
 
@@ -249,8 +249,13 @@ class ComputedTorqueForcePI(_LastEvaluation):
         if not pf < 0:
             raise ArgumentError(f"force_pole must be negative, got {force_pole!r}")
         kp = as_real(kp_f, "kp_f")
-        if not kp > -1:
-            raise ArgumentError(f"kp_f must be > -1 (1 + kp_f > 0), got {kp_f!r}")
+        if not abs(kp) < 1:
+            # the sampled force loop z^2 - (1 - kp) z + (ki Ts - kp) has a root near -kp for
+            # small Ts (force_pi_sampled_poles): |kp_f| >= 1 is unstable at any sample rate
+            raise ArgumentError(
+                f"kp_f must satisfy |kp_f| < 1 (the sampled force loop has a root near -kp_f), "
+                f"got {kp_f!r}"
+            )
         self.force_pole, self.kp_f, self.ki_f = pf, kp, -pf * (1.0 + kp)
         self.alpha_hat = robot._alpha(alpha_hat)
         if not np.any(self.alpha_hat):

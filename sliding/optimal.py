@@ -66,7 +66,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._numerics import as_positive, as_vector
-from .exceptions import ArgumentError, DimensionError
+from .exceptions import ArgumentError, DimensionError, NonFiniteError
 from .linearization import equilibrium, linearize
 from .model import require_robot
 
@@ -230,13 +230,33 @@ def design_lqr(robot, *, q0=None, force, Q=None, R=None, alpha=None, **scales):
     k = n - m
     eq, sys = _design_point(robot, q0, force, alpha)
     Qb, Rb = bryson_weights(k, m, n, **scales)
-    Q = Qb if Q is None else np.asarray(Q, dtype=float)
-    R = Rb if R is None else np.asarray(R, dtype=float)
+    Q = Qb if Q is None else _weight(Q, sys.nstates, "Q", definite=False)
+    R = Rb if R is None else _weight(R, sys.ninputs, "R", definite=True)
     K, S, poles = ds.lqr(sys, Q, R)
     return LQRDesign(
         equilibrium=eq, system=sys, Q=Q, R=R, K=np.asarray(K), S=np.asarray(S),
         poles=np.asarray(poles), independent=tuple(robot.independent),
     )  # fmt: skip
+
+
+def _weight(W, size, name, *, definite):
+    """``W`` as a symmetric ``size x size`` weight, positive (semi)definite (typed errors)."""
+    try:
+        W = np.asarray(W, dtype=float)
+    except (TypeError, ValueError):
+        raise ArgumentError(f"{name} must be a real matrix, got {W!r}") from None
+    if W.shape != (size, size):
+        raise DimensionError(f"{name} must be {size} x {size}, got shape {W.shape}")
+    if not np.all(np.isfinite(W)):
+        raise NonFiniteError(f"{name} contains NaN or Inf entries")
+    scale = np.linalg.norm(W, 1)
+    if np.linalg.norm(W - W.T, 1) > 1e-12 * scale:
+        raise ArgumentError(f"{name} must be symmetric")
+    low = np.linalg.eigvalsh((W + W.T) / 2).min() if size else 0.0
+    if low <= 0 if definite else low < -1e-12 * scale:
+        kind = "positive definite" if definite else "positive semidefinite"
+        raise ArgumentError(f"{name} must be {kind} (smallest eigenvalue {low:.3g})")
+    return W
 
 
 class _Feedforward:

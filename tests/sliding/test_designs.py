@@ -331,3 +331,23 @@ def test_estimated_velocity_same_filter_for_all(robot, q_set):
     assert filt.metrics.max_tracking_error[0] < 10 * plain.metrics.max_tracking_error[0] + 1e-4
     with pytest.raises(ArgumentError):
         EstimatedVelocity(object(), tau=0.01)
+
+
+def test_bad_weights_and_force_gain_are_refused(paper_robot):
+    """Found by a new-user review: a negative-definite Q reached the Riccati solver (an
+    error about the reduced problem), and kp_f = 5 built a controller whose sampled force
+    loop has a root near -5 (force_pi_sampled_poles) and diverged in simulation."""
+    import sliding
+
+    with pytest.raises(sliding.exceptions.ArgumentError, match="positive semidefinite"):
+        sliding.design_lqr(paper_robot, force=10.0, Q=-np.eye(3))
+    with pytest.raises(sliding.exceptions.ArgumentError, match="positive definite"):
+        sliding.design_lqr(paper_robot, force=10.0, R=np.zeros((2, 2)))
+    with pytest.raises(sliding.exceptions.DimensionError):
+        sliding.design_lqr(paper_robot, force=10.0, Q=np.eye(2))
+    ref = sliding.paper.reference(paper_robot)
+    z = sliding.force_pi_sampled_poles(5.0, 300.0, 1e-3)
+    assert np.max(np.abs(z)) > 1  # the loop the check refuses is unstable
+    for kp in (5.0, 1.0, -1.0):
+        with pytest.raises(sliding.exceptions.ArgumentError, match="kp_f"):
+            sliding.ComputedTorqueForcePI(paper_robot, ref, kp_f=kp)
