@@ -108,6 +108,81 @@ class _IntervalIntegrator:
         return solver.y
 
 
+#: Every ``RK4_CHECK_EVERY``-th sample interval of a fixed-step ``"rk4"`` run is also
+#: integrated with two half steps (step halving) for the error estimate of ``result.info``.
+RK4_CHECK_EVERY = 50
+
+
+class _RK4Integrator:
+    """One classical fourth-order Runge-Kutta step per sample interval, on Python lists.
+
+    ``fun(t, y, u) -> y'`` takes and returns lists of floats (for the small states of
+    these robots list arithmetic costs less than numpy's per-call overhead).  There is no
+    error control: every :data:`RK4_CHECK_EVERY`-th interval (the first included) is
+    integrated again with two steps of half the length, and the difference of the two
+    results, times 16/15, estimates the local error of the full step (Richardson
+    extrapolation: for a fourth-order method ``y_h - y(t_1) ~ 16/15 (y_h - y_h/2)``).  The
+    largest estimate over the checked intervals is kept per state entry in
+    :attr:`local_error` (the local error of one interval; the global error of the sampled
+    closed loop is of the order of this estimate times the number of intervals when the
+    loop does not damp it, usually much less).
+
+    ``fun`` may raise: the exception propagates (no Fortran code in between).  A ``fun``
+    written for the guarded integrators (storing ``(t, exc)`` in :attr:`failure` and
+    returning zeros) works too: the stored exception is raised after the step.
+
+    References
+    ----------
+    E. Hairer, S. P. Norsett, G. Wanner, *Solving Ordinary Differential Equations I*, 2nd
+    ed., Springer, 1993, Sec. II.1 (the method) and II.4 (step halving).
+    """
+
+    method = "rk4"
+
+    def __init__(self, fun, size, check_every=RK4_CHECK_EVERY):
+        self.fun = fun
+        self.failure = None
+        self.check_every = int(check_every)
+        self.local_error = [0.0] * size
+        self.n_checks = 0
+        self._count = 0
+
+    def _step(self, t, y, u, h, k1=None):
+        f = self.fun
+        h2 = 0.5 * h
+        if k1 is None:
+            k1 = f(t, y, u)
+        k2 = f(t + h2, [a + h2 * b for a, b in zip(y, k1)], u)
+        k3 = f(t + h2, [a + h2 * b for a, b in zip(y, k2)], u)
+        k4 = f(t + h, [a + h * b for a, b in zip(y, k3)], u)
+        h6 = h / 6.0
+        return [
+            a + h6 * (b1 + 2.0 * (b2 + b3) + b4)
+            for a, b1, b2, b3, b4 in zip(y, k1, k2, k3, k4)
+        ], k1
+
+    def __call__(self, t0, t1, y0, u):
+        """``y(t1)`` (a list) from ``y(t0) = y0`` (a list) with the input ``u`` held."""
+        h = t1 - t0
+        y, k1 = self._step(t0, y0, u, h)
+        if self._count % self.check_every == 0 and self.failure is None:
+            tm = t0 + 0.5 * h
+            y_half, _ = self._step(t0, y0, u, 0.5 * h, k1)  # k1 = f(t0, y0) is shared
+            y_fine, _ = self._step(tm, y_half, u, 0.5 * h)
+            err = self.local_error
+            for i, (a, b) in enumerate(zip(y, y_fine)):
+                e = abs(a - b) * (16.0 / 15.0)
+                if not e <= err[i]:  # NaN propagates to the report
+                    err[i] = e
+            self.n_checks += 1
+        self._count += 1
+        if self.failure is not None:
+            t, exc = self.failure
+            self.failure = None
+            _reraise(exc, t, "the plant's equations")
+        return y
+
+
 #: Meaning of the negative return codes of the ``scipy.integrate.ode`` integrators.
 _ODE_CODES = {
     -1: "too many steps (or, for vode, excess work)",

@@ -122,6 +122,7 @@ from ._integration import (
     _check_finite_limit,
     _IntervalIntegrator,
     _reraise,
+    _RK4Integrator,
 )
 from ._numerics import as_positive, as_vector, solve_lists, solve_small
 from ._realistic import hardware_options, run_realistic
@@ -480,7 +481,9 @@ def simulate(
         method = "dopri5" if sample_time is not None else "LSODA"
         if contact is not None:
             method = "LSODA"
-    allowed = (*_IVP_SOLVERS, *_ODE_SOLVERS) if sample_time is not None else tuple(_IVP_SOLVERS)
+    allowed = (
+        (*_IVP_SOLVERS, *_ODE_SOLVERS, "rk4") if sample_time is not None else tuple(_IVP_SOLVERS)
+    )
     if contact is not None:
         allowed = tuple(_IVP_SOLVERS)  # the contact events need a dense output
     if method not in allowed:
@@ -624,12 +627,14 @@ def _run_sampled(
     # it gives lambda(t_k+1^-).  Both are checked before they are reused.
     calls = {"first": None, "last": None}
 
+    rk4 = opts["method"] == "rk4"
+
     def rhs(t, y, ul):
         # guarded (see _IntervalIntegrator): no exception may reach the Fortran integrators
         if integrate.failure is not None:
-            return np.zeros(n2 + nf)
+            return [0.0] * (n2 + nf) if rk4 else np.zeros(n2 + nf)
         try:
-            yl = y.tolist()
+            yl = y if rk4 else y.tolist()  # the fixed-step RK4 works on lists
             sol = plant.solve_lists(yl[:n], yl[n:n2], ul, t)
             entry = (t, yl, sol)
             if calls["first"] is None:
@@ -639,12 +644,15 @@ def _run_sampled(
             if nf:
                 sig = sol[n:] + sol[:n] if use_acc else sol[n:]
                 out += [(s - f) * inv_tau for s, f in zip(sig, yl[n2:], strict=True)]
-            return np.array(out)
+            return out if rk4 else np.array(out)
         except BaseException as exc:  # noqa: BLE001 - re-raised when the integrator returns
             integrate.failure = (float(t), exc)
-            return np.zeros(n2 + nf)
+            return [0.0] * (n2 + nf) if rk4 else np.zeros(n2 + nf)
 
-    integrate = _IntervalIntegrator(rhs, opts["method"], opts["rtol"], opts["atol"], Ts)
+    if rk4:
+        integrate = _RK4Integrator(rhs, n2 + nf)
+    else:
+        integrate = _IntervalIntegrator(rhs, opts["method"], opts["rtol"], opts["atol"], Ts)
     ref = _reference_of(controller)
     u = ul = None
     pending_minus = None
@@ -678,12 +686,16 @@ def _run_sampled(
             lam_plus = plant.solve_lists(q.tolist(), dq.tolist(), ul, t)[n:]
             _record(rec, ref, t, q, dq, lam_plus, lam_meas, u, diag)
             break
-        y0 = np.concatenate((q, dq, filt))
         calls["first"] = calls["last"] = None
         t1 = (k + 1) * Ts
-        y = integrate(t, t1, y0, ul)
+        if rk4:
+            y0l = q.tolist() + dq.tolist() + filt.tolist()
+            y = np.array(integrate(t, t1, y0l, ul))
+        else:
+            y0 = np.concatenate((q, dq, filt))
+            y = integrate(t, t1, y0, ul)
+            y0l = y0.tolist()
         first, last = calls["first"], calls["last"]
-        y0l = y0.tolist()
         if first is not None and first[0] == t and first[1] == y0l[:n2]:
             lam_plus = first[2][n:]
         else:  # pragma: no cover - every scipy solver starts with f(t0, y0)
@@ -701,7 +713,20 @@ def _run_sampled(
         q, dq = y[:n].copy(), y[n:n2].copy()
         filt = y[n2:].copy()
         z = z + Ts * dz
-    return rec, {"mode": "sampled", "n_controller": N + 1, "max_loop_gain": float("nan")}
+    info = {"mode": "sampled", "n_controller": N + 1, "max_loop_gain": float("nan")}
+    if rk4:
+        info.update(_rk4_info(integrate, n))
+    return rec, info
+
+
+def _rk4_info(integrate, n):
+    """The step-halving estimates of a fixed-step RK4 run for ``result.info``."""
+    err = integrate.local_error
+    return {
+        "rk4_local_error_q": max(err[:n]),
+        "rk4_local_error_dq": max(err[n : 2 * n]),
+        "rk4_checks": integrate.n_checks,
+    }
 
 
 def _solve_loop(plant, controller, t, q, dq, z, ft, guess, stats):
