@@ -152,13 +152,13 @@ class _RK4Integrator:
         h2 = 0.5 * h
         if k1 is None:
             k1 = f(t, y, u)
-        k2 = f(t + h2, [a + h2 * b for a, b in zip(y, k1)], u)
-        k3 = f(t + h2, [a + h2 * b for a, b in zip(y, k2)], u)
-        k4 = f(t + h, [a + h * b for a, b in zip(y, k3)], u)
+        k2 = f(t + h2, [a + h2 * b for a, b in zip(y, k1, strict=True)], u)
+        k3 = f(t + h2, [a + h2 * b for a, b in zip(y, k2, strict=True)], u)
+        k4 = f(t + h, [a + h * b for a, b in zip(y, k3, strict=True)], u)
         h6 = h / 6.0
         return [
             a + h6 * (b1 + 2.0 * (b2 + b3) + b4)
-            for a, b1, b2, b3, b4 in zip(y, k1, k2, k3, k4)
+            for a, b1, b2, b3, b4 in zip(y, k1, k2, k3, k4, strict=True)
         ], k1
 
     def __call__(self, t0, t1, y0, u):
@@ -170,7 +170,7 @@ class _RK4Integrator:
             y_half, _ = self._step(t0, y0, u, 0.5 * h, k1)  # k1 = f(t0, y0) is shared
             y_fine, _ = self._step(tm, y_half, u, 0.5 * h)
             err = self.local_error
-            for i, (a, b) in enumerate(zip(y, y_fine)):
+            for i, (a, b) in enumerate(zip(y, y_fine, strict=True)):
                 e = abs(a - b) * (16.0 / 15.0)
                 if not e <= err[i]:  # NaN propagates to the report
                     err[i] = e

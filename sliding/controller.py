@@ -88,10 +88,13 @@ Force/Motion Control of Constrained Robots Using Sliding Mode, Sections III-IV
 Nonlinear Control*, 1991, Sec. 7.2 (boundary layer).
 """
 
+import math
 from dataclasses import dataclass
+from operator import mul
 from typing import Protocol, runtime_checkable
 
 import numpy as np
+import sympy as sp
 
 from ._numerics import as_positive, as_square_or_scalar, as_vector
 from .exceptions import ArgumentError, DimensionError
@@ -158,6 +161,39 @@ class ControlEvaluation:
             f"ControlEvaluation(u={np.round(self.u, 6).tolist()}, "
             f"s={np.round(self.s, 6).tolist()}, phi={np.round(self.phi, 6).tolist()})"
         )
+
+
+#: The law's kernels, keyed by (model, independent coordinates).
+_KERNELS = {}
+
+
+def _ctrl_kernel(robot):
+    """``ctrl(q, dq, dqr, ddqr, c) -> [J..., L..., Y1...]`` (row-major, Python floats).
+
+    The model's ``J``, ``L`` and reduced regressor ``Y1`` (18) lambdified once per model and
+    partition with :mod:`math` scalars and common subexpressions eliminated.
+    """
+    key = (robot._key, robot.independent)
+    found = _KERNELS.get(key)
+    if found is None:
+        sym, red = robot.symbolic, robot.reduced_symbolic
+        exprs = [
+            sp.Float(e) if e.is_Number else e for M in (sym.J, red.L, red.Y1) for e in sp.Matrix(M)
+        ]
+        args = [list(sym.q), list(sym.dq), list(red.dqr), list(red.ddqr), list(sym.constants)]
+        found = _KERNELS[key] = sp.lambdify(args, exprs, modules="math", cse=True)
+    return found
+
+
+def _check_J2_rows(robot, J):
+    """The robot's test of ``J2`` (:class:`~sliding.exceptions.SingularPartitionError`) on
+    the rows ``J`` (lists); for one constraint without building an array."""
+    if robot.m == 1:
+        row = J[0]
+        tol = max(robot._tol_abs, robot._tol_rel * max(max(map(abs, row)), robot._J_scale))
+        if abs(row[robot._i2l[0]]) > tol:
+            return
+    robot._check_J2(np.array(J))
 
 
 class _LastEvaluation:
@@ -308,6 +344,13 @@ class SlidingModeController(_LastEvaluation):
         self._sat = switching == "sat"
         self._neg_bound = -self.alpha_bound
         self._inv_eps = 1.0 / self.epsilon if self._sat else None
+        # the lean evaluation's copies (Python floats) and the model's kernel
+        self._k = k
+        self._L1l, self._L2l = self.Lambda1.tolist(), self.Lambda2.tolist()
+        self._neg_bound_l = self._neg_bound.tolist()
+        self._inv_eps_l = self._inv_eps.tolist() if self._sat else [1.0] * r
+        self._alpha_nominal_l = self.alpha_nominal.tolist()
+        self._kernel = _ctrl_kernel(robot)
 
     # ------------------------------------------------------------------ interface
 
@@ -315,33 +358,81 @@ class SlidingModeController(_LastEvaluation):
         """``e_f(0) = 0`` (erratum 11: the accumulated force error starts at zero)."""
         return np.zeros(self.n_states)
 
-    def _compute(self, t, q, dq, lam, z):
+    def _reference_lists(self, t):
+        """``(lambda_d, f_d, q1_d, q1_d', q1_d'')`` as lists (lean for a Reference)."""
+        ref = self.reference
+        lean = getattr(ref, "_lists", None)
+        if lean is not None:
+            _, _, _, lam, f, q1, dq1, ddq1 = lean(float(t))
+            return lam, f, q1, dq1, ddq1
+        p = ref(t)
+        return p.lam.tolist(), p.f.tolist(), p.q1.tolist(), p.dq1.tolist(), p.ddq1.tolist()
+
+    def _compute_lists(self, t, ql, dql, laml, zl):
+        """The law (17)-(20), (24) on Python floats (lists in, lists out).
+
+        On the small vectors of these robots numpy's per-call overhead costs more than the
+        arithmetic; the model's ``J, L, Y1`` come from one lambdified kernel returning
+        floats (:func:`_ctrl_kernel`).
+        """
         robot = self.robot
-        ref = self.reference(t)
-        i1 = self._i1
-        dq1 = dq[i1]
-        e_m = q[i1] - ref.q1
-        de_m = dq1 - ref.dq1
-        # The products use ndarray.dot, not @: for these tiny operands matmul's dispatch
-        # costs twice as much as dot's (the arithmetic is the same).  x.dot(J) is J^T x.
-        L1, L2 = self.Lambda1, self.Lambda2
+        n, m, k, r = robot.n, robot.m, self._k, robot.r
+        lam_d, f_d, rq1, rdq1, rddq1 = self._reference_lists(t)
+        i1 = robot._i1l
+        dq1 = [dql[i] for i in i1]
+        e_m = [ql[i] - v for i, v in zip(i1, rq1, strict=True)]
+        de_m = [a - b for a, b in zip(dq1, rdq1, strict=True)]
         if self._joint:
-            de_f = np.asarray(lam, dtype=float).dot(robot._k_psiJ(q)[1]) - ref.f
+            Jq = robot._k_psiJ(np.array(ql))[1].tolist()
+            de_f = [
+                sum(laml[i] * Jq[i][j] for i in range(m)) - f_d[j] for j in range(n)
+            ]  # J^T lambda - f_d
         else:
-            de_f = lam - ref.lam
-        dqr = ref.dq1 - L1.dot(e_m) - L2.dot(z)
-        ddqr = ref.ddq1 - L1.dot(de_m) - L2.dot(de_f)
-        s = dq1 - dqr
-        J, L, Y1 = robot._k_ctrl(q, dq, dqr, ddqr)
-        Ls = L.dot(s)
-        sigma = Ls.dot(Y1)
-        if self._sat:
-            x = sigma * self._inv_eps
-            phi = self._neg_bound * np.minimum(np.maximum(x, -1.0), 1.0)
+            de_f = [a - b for a, b in zip(laml, lam_d, strict=True)]
+        L1, L2 = self._L1l, self._L2l
+        dqr = [rdq1[i] - sum(map(mul, L1[i], e_m)) - sum(map(mul, L2[i], zl)) for i in range(k)]
+        ddqr = [
+            rddq1[i] - sum(map(mul, L1[i], de_m))
+            - sum(map(mul, L2[i], de_f))
+            for i in range(k)
+        ]  # fmt: skip
+        s = [a - b for a, b in zip(dq1, dqr, strict=True)]
+        try:
+            flat = self._kernel(ql, dql, dqr, ddqr, robot._cl)
+        except ZeroDivisionError:
+            robot._check_J2(robot._k_psiJ(np.array(ql))[1])
+            raise  # pragma: no cover - _check_J2 raises first
+        J = [flat[i * n : (i + 1) * n] for i in range(m)]
+        _check_J2_rows(robot, J)
+        o = m * n
+        L = [flat[o + i * k : o + (i + 1) * k] for i in range(n)]
+        o += n * k
+        Y1 = [flat[o + i * r : o + (i + 1) * r] for i in range(n)]
+        Ls = [sum(map(mul, row, s)) for row in L]
+        sigma = [sum(Ls[i] * Y1[i][j] for i in range(n)) for j in range(r)]
+        nb = self._neg_bound_l
+        if self._sat:  # -bar alpha_i sat(sigma_i / epsilon_i); NaN stays NaN
+            xs = [x * ie for x, ie in zip(sigma, self._inv_eps_l, strict=True)]
+            phi = [
+                b * (1.0 if x > 1.0 else (-1.0 if x < -1.0 else x))
+                for b, x in zip(nb, xs, strict=True)
+            ]
         else:
-            phi = self._neg_bound * np.sign(sigma)
-        u = Y1.dot(self.alpha_nominal + phi) - Ls - ref.lam.dot(J)
+            phi = [
+                b * ((x > 0.0) - (x < 0.0)) if x == x else math.nan
+                for b, x in zip(nb, sigma, strict=True)
+            ]
+        w = [a + b for a, b in zip(self._alpha_nominal_l, phi, strict=True)]
+        u = [
+            sum(map(mul, Y1[i], w)) - Ls[i] - sum(lam_d[l] * J[l][i] for l in range(m))
+            for i in range(n)
+        ]
         return u, s, e_m, de_m, de_f, dqr, ddqr, Y1, sigma, phi, L
+
+    def _compute(self, t, q, dq, lam, z):
+        lam = np.asarray(lam, dtype=float)
+        out = self._compute_lists(t, q.tolist(), dq.tolist(), lam.tolist(), z.tolist())
+        return tuple(np.array(v, dtype=float) for v in out)
 
     def output(self, t, q, dq, lam, z, ddq=None):
         """Joint torques ``u`` (20) from the measured ``q, q', lambda`` and the state ``e_f``."""
@@ -378,8 +469,9 @@ class SlidingModeController(_LastEvaluation):
 
     def update(self, t, q, dq, lam, z, ddq=None):
         """``(u, e_f', diagnostics)`` from one evaluation (what the simulator calls)."""
-        ev = self._evaluate(t, q, dq, lam, z)
-        return ev[0], ev[4], {"s": ev[1], "e_m": ev[2], "e_f": np.array(z, dtype=float)}
+        zl = z.tolist()
+        ev = self._compute_lists(t, q.tolist(), dq.tolist(), np.asarray(lam).tolist(), zl)
+        return np.array(ev[0]), np.array(ev[4]), {"s": ev[1], "e_m": ev[2], "e_f": zl}
 
     def diagnostics(self, t, q, dq, lam, z, ddq=None):
         """Signals recorded by the simulator: ``s`` (19), ``e_m`` (15), ``e_f`` (16)."""

@@ -587,7 +587,12 @@ def _record(rec, ref, t, q, dq, lam, lam_meas, u, diag):
     rec["lam"].append(lam)
     rec["lam_meas"].append(np.array(lam_meas, dtype=float))
     rec["u"].append(u)
-    if ref is not None:
+    lean = getattr(ref, "_lists", None)
+    if lean is not None:  # a Reference: its lists, no ReferencePoint built
+        vals = lean(t)
+        rec["q_d"].append(vals[0])
+        rec["lam_d"].append(vals[3])
+    elif ref is not None:
         p = ref(t)
         rec["q_d"].append(p.q)
         rec["lam_d"].append(p.lam)

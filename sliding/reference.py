@@ -11,12 +11,43 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import sympy as sp
 
-from ._numerics import as_vector
-from .exceptions import ArgumentError, DimensionError, NonFiniteError
+from ._numerics import as_vector, solve_small
+from .exceptions import ArgumentError, DimensionError, NonFiniteError, OffManifoldError
 from .model import require_robot
 
 __all__ = ["Reference", "ReferencePoint"]
+
+
+#: The list kernels of :class:`Reference`, keyed by (model, independent coordinates).
+_KERNELS = {}
+
+
+def _kernels(robot):
+    """``(psiJ(q, c), lkin1(q, dq1, c))`` returning flat lists of floats.
+
+    ``psiJ`` gives ``[psi..., J row-major...]``; ``lkin1`` gives ``[J..., L..., L'...]``
+    (row-major, ``q' = L q1'`` substituted in ``L'``).  The model's expressions lambdified
+    once per model and partition with :mod:`math` scalars (common subexpressions
+    eliminated), so that the reference is evaluated on Python floats throughout.
+    """
+    key = (robot._key, robot.independent)
+    found = _KERNELS.get(key)
+    if found is None:
+        sym, red = robot.symbolic, robot.reduced_symbolic
+        q, c = list(sym.q), list(sym.constants)
+        dq1 = [sp.Dummy(f"dq1_{i}") for i in range(red.L.shape[1])]
+        on = dict(zip(sym.dq, sp.Matrix(red.L) * sp.Matrix(dq1), strict=True))
+        Ld = sp.Matrix(red.Ldot).xreplace(on)
+
+        def flat(*mats):
+            return [sp.Float(e) if e.is_Number else e for M in mats for e in sp.Matrix(M)]
+
+        psiJ = sp.lambdify([q, c], flat(sym.psi, sym.J), modules="math", cse=True)
+        lkin1 = sp.lambdify([q, dq1, c], flat(sym.J, red.L, Ld), modules="math", cse=True)
+        found = _KERNELS[key] = (psiJ, lkin1)
+    return found
 
 
 @dataclass(frozen=True, eq=False)
@@ -130,9 +161,11 @@ class Reference:
             if robot.operating_point is None:
                 raise ArgumentError("Reference needs a guess (the robot has no operating point)")
             guess = robot.operating_point
-        self._last = as_vector(guess, robot.n, "guess").copy()
-        self._cache_t = None
-        self._cache = None
+        self._last = as_vector(guess, robot.n, "guess").tolist()
+        self._lam_list = None if self._lam_const is None else self._lam_const.tolist()
+        self._cache_t = self._cache = None
+        self._lists_t = self._lists_val = None
+        self._kernels = _kernels(robot)
 
     def _motion_at(self, t):
         """``motion(t)`` as a validated ``(3, n - m)`` float array (rows ``q1, q1', q1''``)."""
@@ -156,34 +189,112 @@ class Reference:
             raise NonFiniteError(f"motion(t) contains NaN or Inf at t = {t:g}")
         return arr
 
+    def _motion_lists(self, t):
+        """``(q1_d, q1_d', q1_d'')`` as three validated lists of floats."""
+        k = self._k
+        out = self.motion(t)
+        try:  # the usual case, three sequences of k numbers: converted entry by entry
+            q1, dq1, ddq1 = ([float(v) for v in row] for row in out)
+        except (TypeError, ValueError):
+            q1 = None
+        if q1 is None or len(q1) != k or len(dq1) != k or len(ddq1) != k:
+            q1, dq1, ddq1 = self._motion_at(t).tolist()  # scalars, columns; or the error
+        # one NaN or Inf makes the sum non-finite
+        elif not math.isfinite(sum(q1) + sum(dq1) + sum(ddq1)):
+            raise NonFiniteError(f"motion(t) contains NaN or Inf at t = {t:g}")
+        return q1, dq1, ddq1
+
+    def _check_J2(self, Jr):
+        """The robot's test of ``J2`` (:class:`SingularPartitionError`), on list rows."""
+        robot = self.robot
+        if robot.m == 1:  # the hot path, the robot's rule on one row without arrays
+            row = Jr[0]
+            norm1 = max(map(abs, row))
+            tol = max(robot._tol_abs, robot._tol_rel * max(norm1, robot._J_scale))
+            if abs(row[robot._i2l[0]]) > tol:
+                return
+        robot._check_J2(np.array(Jr))
+
+    def _newton(self, q, tol=1e-13, maxiter=50):
+        """``(q, J rows)`` on the manifold from ``q`` (its dependent entries solved): the
+        algorithm of :meth:`~sliding.model.ConstrainedRobot.complete` on lists."""
+        robot = self.robot
+        n, m = robot.n, robot.m
+        psiJ, cl, i2 = self._kernels[0], robot._cl, robot._i2l
+        res = math.inf
+        for _ in range(maxiter):
+            flat = psiJ(q, cl)
+            psi = flat[:m]
+            Jr = [flat[m + i * n : m + (i + 1) * n] for i in range(m)]
+            res = max(map(abs, psi))
+            scale = 1.0 + max(map(abs, q))
+            if res <= tol * scale:
+                return q, Jr
+            self._check_J2(Jr)
+            if m == 1:
+                step = [psi[0] / Jr[0][i2[0]]]
+            else:
+                J2 = np.array([[row[j] for j in i2] for row in Jr])
+                step = solve_small(J2, np.array(psi)).tolist()
+            for j, d in zip(i2, step, strict=True):
+                q[j] -= d
+            if max(map(abs, step)) <= tol * scale:
+                flat = psiJ(q, cl)
+                return q, [flat[m + i * n : m + (i + 1) * n] for i in range(m)]
+        raise OffManifoldError(
+            f"no point of the manifold found near {q} (|psi| = {res:.3g})", residual=res
+        )
+
+    def _lists(self, t):
+        """``(q, dq, ddq, lam, f, q1, dq1, ddq1)`` at ``t`` as lists of floats.
+
+        The lean evaluation behind :meth:`__call__` (and what the sliding-mode law reads):
+        on these small vectors Python floats cost less than numpy's per-call overhead.
+        """
+        if self._lists_t == t:
+            return self._lists_val
+        robot = self.robot
+        n, m, k = robot.n, robot.m, self._k
+        q1, dq1, ddq1 = self._motion_lists(t)
+        q = self._last[:]
+        for i, v in zip(robot._i1l, q1, strict=True):
+            q[i] = v
+        q, Jr = self._newton(q)
+        self._last = q
+        flat = self._kernels[1](q, dq1, robot._cl)
+        self._check_J2([flat[i * n : (i + 1) * n] for i in range(m)])
+        Lf, Ldf = flat[m * n : m * n + n * k], flat[m * n + n * k :]
+        dq = [sum(Lf[i * k + j] * dq1[j] for j in range(k)) for i in range(n)]
+        ddq = [
+            sum(Lf[i * k + j] * ddq1[j] + Ldf[i * k + j] * dq1[j] for j in range(k))
+            for i in range(n)
+        ]
+        if self._lam_const is not None:
+            lam = self._lam_list
+        else:
+            try:
+                lam = np.asarray(self._lam(t), dtype=float).reshape(m).tolist()
+            except (TypeError, ValueError):
+                raise DimensionError(
+                    f"lam(t) must return {m} multipliers, got {self._lam(t)!r} at t = {t:g}"
+                ) from None
+        f = [sum(lam[i] * Jr[i][j] for i in range(m)) for j in range(n)]  # J^T lambda_d
+        val = (q, dq, ddq, lam, f, q1, dq1, ddq1)
+        self._lists_t, self._lists_val = t, val
+        return val
+
     def __call__(self, t):
         """The :class:`ReferencePoint` at time ``t``."""
         t = float(t)
         if self._cache_t == t:
             return self._cache
-        robot = self.robot
-        arr = self._motion_at(t)
-        q1, dq1, ddq1 = arr[0], arr[1], arr[2]
-        q = self._last.copy()
-        q[robot._i1] = q1
-        q, J = robot._newton_dependent(q, return_jacobian=True)
-        self._last = q
-        _, L, Ld = robot._k_L_Ldot_on(q, dq1)
-        # ndarray.dot rather than @: half the dispatch cost on these tiny operands
-        dq = L.dot(dq1)
-        ddq = L.dot(ddq1) + Ld.dot(dq1)
-        if self._lam_const is not None:
-            lam = self._lam_const
-        else:
-            try:
-                lam = np.asarray(self._lam(t), dtype=float).reshape(robot.m)
-            except (TypeError, ValueError):
-                raise DimensionError(
-                    f"lam(t) must return {robot.m} multipliers, got {self._lam(t)!r} at t = {t:g}"
-                ) from None
-        f = lam.dot(J)  # J^T lambda_d
-        # q1 is the motion's q1_d itself: Newton's method changes only the dependent entries
-        point = ReferencePoint(t=t, q=q, dq=dq, ddq=ddq, lam=lam, f=f, q1=q1, dq1=dq1, ddq1=ddq1)
+        q, dq, ddq, lam, f, q1, dq1, ddq1 = self._lists(t)
+        arr = np.array
+        lam_a = self._lam_const if self._lam_const is not None else arr(lam)
+        point = ReferencePoint(
+            t=t, q=arr(q), dq=arr(dq), ddq=arr(ddq), lam=lam_a, f=arr(f), q1=arr(q1),
+            dq1=arr(dq1), ddq1=arr(ddq1),
+        )  # fmt: skip
         self._cache_t, self._cache = t, point
         return point
 
