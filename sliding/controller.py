@@ -97,8 +97,8 @@ import numpy as np
 import sympy as sp
 
 from ._numerics import as_positive, as_square_or_scalar, as_vector
-from .exceptions import ArgumentError, DimensionError
-from .model import require_robot
+from .exceptions import ArgumentError
+from .reference import check_reference
 
 __all__ = ["Controller", "SlidingModeController", "ControlEvaluation"]
 
@@ -300,16 +300,7 @@ class SlidingModeController(_LastEvaluation):
         force_error="multiplier",
         alpha_nominal=None,
     ):
-        require_robot(robot)
-        if not callable(reference) or not hasattr(reference, "robot"):
-            raise ArgumentError(
-                "reference must be a Reference (or a callable t -> ReferencePoint with a "
-                f"robot attribute), got {type(reference).__name__}"
-            )
-        if reference.robot is not robot and (
-            reference.robot.n != robot.n or reference.robot.m != robot.m
-        ):
-            raise DimensionError("reference and controller belong to robots of other sizes")
+        check_reference(robot, reference)
         n, m, r = robot.n, robot.m, robot.r
         k = n - m
         if switching not in ("sat", "sgn"):

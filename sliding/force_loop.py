@@ -40,6 +40,7 @@ import numpy as np
 
 from ._numerics import as_positive, as_vector
 from .exceptions import ArgumentError
+from .reference import check_reference
 
 __all__ = ["ForceLoopSlidingController"]
 
@@ -96,6 +97,7 @@ class ForceLoopSlidingController:
                 f"smc must be a SlidingModeController (it has no {', '.join(missing)}), got "
                 f"{type(smc).__name__}"
             )
+        check_reference(smc.robot, smc.reference)
         self.smc = smc
         self.robot = smc.robot
         self.reference = smc.reference

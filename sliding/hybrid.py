@@ -59,6 +59,7 @@ import numpy as np
 from ._numerics import as_real, as_vector
 from .controller import _LastEvaluation
 from .exceptions import ArgumentError, DimensionError
+from .reference import check_reference
 
 __all__ = [
     "ComputedTorqueForcePI",
@@ -242,6 +243,7 @@ class ComputedTorqueForcePI(_LastEvaluation):
             raise DimensionError("reference must be a Reference of a robot of this size")
         n, m = robot.n, robot.m
         k = n - m
+        check_reference(robot, reference)
         self.robot, self.reference = robot, reference
         self.Kp, self.Kv = motion_gains_from_poles(motion_poles, k)
         self.motion_poles = np.asarray(motion_poles, dtype=complex).ravel()

@@ -69,6 +69,7 @@ from ._numerics import as_positive, as_vector
 from .exceptions import ArgumentError, DimensionError
 from .linearization import equilibrium, linearize
 from .model import require_robot
+from .reference import check_reference
 
 __all__ = [
     "LQRDesign",
@@ -315,6 +316,7 @@ class LQRController:
     def __init__(self, design, robot, reference, *, alpha_hat=None, feedforward=True,
                  lam0_measured=None):  # fmt: skip
         _check_design(design, LQRDesign, robot, "design_lqr")
+        check_reference(robot, reference)
         self.design, self.robot, self.reference = design, robot, reference
         self._ff = _Feedforward(robot, alpha_hat, feedforward)
         self.alpha_hat = self._ff.alpha_hat
@@ -602,6 +604,7 @@ class LQGController:
     def __init__(self, design, robot, reference, *, alpha_hat=None, feedforward=True,
                  lam0_measured=None):  # fmt: skip
         _check_design(design, LQGDesign, robot, "design_lqg")
+        check_reference(robot, reference)
         self.design, self.robot, self.reference = design, robot, reference
         self._ff = _Feedforward(robot, alpha_hat, feedforward)
         self.alpha_hat = self._ff.alpha_hat

@@ -114,6 +114,7 @@ from .controller import _LastEvaluation
 from .exceptions import AlgebraicLoopError, ArgumentError, DimensionError, NonFiniteError
 from .linearization import equilibrium, linearize
 from .model import require_robot
+from .reference import check_reference
 
 __all__ = [
     "ForceMotionPD",
@@ -754,6 +755,7 @@ class PDController(_LastEvaluation):
             )
         self.pd = pd
         self.robot = robot
+        check_reference(robot, reference)
         self.reference = reference
         self.derivatives = derivatives
         self.alpha_hat = robot._alpha(alpha_hat)

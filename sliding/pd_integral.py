@@ -82,6 +82,7 @@ from .controller import _LastEvaluation
 from .exceptions import ArgumentError, DimensionError, NonFiniteError
 from .model import require_robot
 from .pd import design_pd
+from .reference import check_reference
 
 __all__ = ["PDIntegralDesign", "design_pd_integral", "PDIntegralController"]
 
@@ -381,6 +382,7 @@ class PDIntegralController(_LastEvaluation):
         k = n - m
         if design.Kp.shape != (n, 2 * k + 2 * m) or tuple(robot.independent) != design.independent:
             raise DimensionError("the design does not belong to this robot or partition")
+        check_reference(robot, reference)
         self.design, self.robot, self.reference = design, robot, reference
         self.alpha_hat = robot._alpha(alpha_hat)
         self.feedforward = bool(feedforward)

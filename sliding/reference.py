@@ -17,7 +17,7 @@ from ._numerics import as_vector, solve_small
 from .exceptions import ArgumentError, DimensionError, NonFiniteError, OffManifoldError
 from .model import require_robot
 
-__all__ = ["Reference", "ReferencePoint"]
+__all__ = ["Reference", "ReferencePoint", "check_reference"]
 
 
 #: The list kernels of :class:`Reference`, keyed by (model, independent coordinates).
@@ -300,3 +300,69 @@ class Reference:
 
     def __repr__(self):
         return f"Reference(robot={self.robot.name!r})"
+
+
+def check_reference(robot, reference):
+    """Check that ``reference`` can drive a controller built on ``robot``.
+
+    Every controller of :mod:`sliding` reads the reference in the coordinates of its own
+    robot: ``q1_d`` are the independent coordinates of the *reference's* robot, ``e_m =
+    q1 - q1_d`` those of the *controller's*.  The two must be the same robot or robots of
+    the same size and the same partition of the coordinates; a
+    :class:`~sliding.task_space.PathReference` may carry a re-partitioned copy
+    ``reference.robot`` (its automatic choice of the independent coordinates), and a
+    controller built on the original robot would then compute wrong torques silently.
+
+    Parameters
+    ----------
+    robot : ConstrainedRobot
+        The controller's model.
+    reference : Reference
+        Or any callable ``t -> ReferencePoint`` with a ``robot`` attribute.
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    ArgumentError
+        ``robot`` is not a :class:`~sliding.model.ConstrainedRobot`, ``reference`` has no
+        ``robot`` or is not callable, or the two robots have other independent coordinates
+        (the message says to build the controller with ``reference.robot``).
+    DimensionError
+        The two robots have other numbers of joints or constraints.
+
+    References
+    ----------
+    "Force/Motion Control of Constrained Robots Using Sliding Mode" (the seed paper),
+    (10)-(11): the partition ``q = (q1, q2)`` that defines ``q1`` and ``L``.
+
+    Examples
+    --------
+    >>> from sliding import paper
+    >>> from sliding.reference import check_reference
+    >>> robot = paper.robot()
+    >>> check_reference(robot, paper.reference(robot)) is None
+    True
+    """
+    require_robot(robot)
+    other = getattr(reference, "robot", None)
+    if not callable(reference) or other is None:
+        raise ArgumentError(
+            "reference must be a Reference (or a callable t -> ReferencePoint with a robot "
+            f"attribute), got {type(reference).__name__}"
+        )
+    if other is robot:
+        return
+    if other.n != robot.n or other.m != robot.m:
+        raise DimensionError(
+            f"reference and controller belong to robots of other sizes (reference: n = "
+            f"{other.n}, m = {other.m}; controller: n = {robot.n}, m = {robot.m})"
+        )
+    if tuple(other.independent) != tuple(robot.independent):
+        raise ArgumentError(
+            f"the reference's robot has the independent coordinates {tuple(other.independent)}"
+            f", the controller's robot {tuple(robot.independent)}: build the controller with "
+            "reference.robot (the robot with the reference's partition)"
+        )
