@@ -94,8 +94,8 @@ from operator import mul
 from typing import Protocol, runtime_checkable
 
 import numpy as np
-import sympy as sp
 
+from ._kernels import check_J2_rows, sliding_law
 from ._numerics import as_positive, as_square_or_scalar, as_vector
 from .exceptions import ArgumentError
 from .reference import check_reference
@@ -161,39 +161,6 @@ class ControlEvaluation:
             f"ControlEvaluation(u={np.round(self.u, 6).tolist()}, "
             f"s={np.round(self.s, 6).tolist()}, phi={np.round(self.phi, 6).tolist()})"
         )
-
-
-#: The law's kernels, keyed by (model, independent coordinates).
-_KERNELS = {}
-
-
-def _ctrl_kernel(robot):
-    """``ctrl(q, dq, dqr, ddqr, c) -> [J..., L..., Y1...]`` (row-major, Python floats).
-
-    The model's ``J``, ``L`` and reduced regressor ``Y1`` (18) lambdified once per model and
-    partition with :mod:`math` scalars and common subexpressions eliminated.
-    """
-    key = (robot._key, robot.independent)
-    found = _KERNELS.get(key)
-    if found is None:
-        sym, red = robot.symbolic, robot.reduced_symbolic
-        exprs = [
-            sp.Float(e) if e.is_Number else e for M in (sym.J, red.L, red.Y1) for e in sp.Matrix(M)
-        ]
-        args = [list(sym.q), list(sym.dq), list(red.dqr), list(red.ddqr), list(sym.constants)]
-        found = _KERNELS[key] = sp.lambdify(args, exprs, modules="math", cse=True)
-    return found
-
-
-def _check_J2_rows(robot, J):
-    """The robot's test of ``J2`` (:class:`~sliding.exceptions.SingularPartitionError`) on
-    the rows ``J`` (lists); for one constraint without building an array."""
-    if robot.m == 1:
-        row = J[0]
-        tol = max(robot._tol_abs, robot._tol_rel * max(max(map(abs, row)), robot._J_scale))
-        if abs(row[robot._i2l[0]]) > tol:
-            return
-    robot._check_J2(np.array(J))
 
 
 class _LastEvaluation:
@@ -337,11 +304,11 @@ class SlidingModeController(_LastEvaluation):
         self._inv_eps = 1.0 / self.epsilon if self._sat else None
         # the lean evaluation's copies (Python floats) and the model's kernel
         self._k = k
-        self._L1l, self._L2l = self.Lambda1.tolist(), self.Lambda2.tolist()
+        self._L1f, self._L2f = self.Lambda1.ravel().tolist(), self.Lambda2.ravel().tolist()
         self._neg_bound_l = self._neg_bound.tolist()
         self._inv_eps_l = self._inv_eps.tolist() if self._sat else [1.0] * r
         self._alpha_nominal_l = self.alpha_nominal.tolist()
-        self._kernel = _ctrl_kernel(robot)
+        self._kernel = sliding_law(robot, self._joint)
 
     # ------------------------------------------------------------------ interface
 
@@ -359,48 +326,44 @@ class SlidingModeController(_LastEvaluation):
         p = ref(t)
         return p.lam.tolist(), p.f.tolist(), p.q1.tolist(), p.dq1.tolist(), p.ddq1.tolist()
 
+    def _law_flat(self, t, ql, dql, laml, zl):
+        """The kernel's flat output and its block offsets (``J2`` checked)."""
+        robot = self.robot
+        lam_d, f_d, rq1, rdq1, rddq1 = self._reference_lists(t)
+        fun, o = self._kernel
+        try:
+            flat = fun(ql, dql, laml, zl, lam_d, f_d, rq1, rdq1, rddq1, self._L1f, self._L2f,
+                       robot._cl)  # fmt: skip
+        except ZeroDivisionError:
+            robot._check_J2(robot._k_psiJ(np.array(ql))[1])
+            raise  # pragma: no cover - _check_J2 raises first
+        n = robot.n
+        check_J2_rows(robot, [flat[i * n : (i + 1) * n] for i in range(robot.m)])
+        return flat, o
+
     def _compute_lists(self, t, ql, dql, laml, zl):
         """The law (17)-(20), (24) on Python floats (lists in, lists out).
 
         On the small vectors of these robots numpy's per-call overhead costs more than the
-        arithmetic; the model's ``J, L, Y1`` come from one lambdified kernel returning
-        floats (:func:`_ctrl_kernel`).
+        arithmetic: the smooth part is one lambdified kernel
+        (:func:`sliding._kernels.sliding_law`), the switching term is applied here.
         """
         robot = self.robot
-        n, m, k, r = robot.n, robot.m, self._k, robot.r
-        lam_d, f_d, rq1, rdq1, rddq1 = self._reference_lists(t)
-        i1 = robot._i1l
-        dq1 = [dql[i] for i in i1]
-        e_m = [ql[i] - v for i, v in zip(i1, rq1, strict=True)]
-        de_m = [a - b for a, b in zip(dq1, rdq1, strict=True)]
-        if self._joint:
-            Jq = robot._k_psiJ(np.array(ql))[1].tolist()
-            de_f = [
-                sum(laml[i] * Jq[i][j] for i in range(m)) - f_d[j] for j in range(n)
-            ]  # J^T lambda - f_d
-        else:
-            de_f = [a - b for a, b in zip(laml, lam_d, strict=True)]
-        L1, L2 = self._L1l, self._L2l
-        dqr = [rdq1[i] - sum(map(mul, L1[i], e_m)) - sum(map(mul, L2[i], zl)) for i in range(k)]
-        ddqr = [
-            rddq1[i] - sum(map(mul, L1[i], de_m))
-            - sum(map(mul, L2[i], de_f))
-            for i in range(k)
-        ]  # fmt: skip
-        s = [a - b for a, b in zip(dq1, dqr, strict=True)]
-        try:
-            flat = self._kernel(ql, dql, dqr, ddqr, robot._cl)
-        except ZeroDivisionError:
-            robot._check_J2(robot._k_psiJ(np.array(ql))[1])
-            raise  # pragma: no cover - _check_J2 raises first
-        J = [flat[i * n : (i + 1) * n] for i in range(m)]
-        _check_J2_rows(robot, J)
-        o = m * n
-        L = [flat[o + i * k : o + (i + 1) * k] for i in range(n)]
-        o += n * k
-        Y1 = [flat[o + i * r : o + (i + 1) * r] for i in range(n)]
-        Ls = [sum(map(mul, row, s)) for row in L]
-        sigma = [sum(Ls[i] * Y1[i][j] for i in range(n)) for j in range(r)]
+        n, k, r = robot.n, self._k, robot.r
+        flat, o = self._law_flat(t, ql, dql, laml, zl)
+        phi, u = self._switching(flat, o)
+        Y1f, sigma = flat[o[2] : o[3]], flat[o[3] : o[4]]
+        s1, e_m, de_m = flat[o[6] : o[7]], flat[o[7] : o[8]], flat[o[8] : o[9]]
+        dqr, ddqr, de_f = flat[o[9] : o[10]], flat[o[10] : o[11]], flat[o[5] : o[6]]
+        L = [flat[o[1] + i * k : o[1] + (i + 1) * k] for i in range(n)]
+        Y1 = [Y1f[i * r : (i + 1) * r] for i in range(n)]
+        return u, s1, e_m, de_m, de_f, dqr, ddqr, Y1, sigma, phi, L
+
+    def _switching(self, flat, o):
+        """``(phi, u)`` from the kernel's output: (24) and ``u = Y1 (hat alpha + phi) +
+        (-L s1 - J^T lambda_d)`` (20)."""
+        r = self.robot.r
+        Y1f, sigma, rest = flat[o[2] : o[3]], flat[o[3] : o[4]], flat[o[4] : o[5]]
         nb = self._neg_bound_l
         if self._sat:  # -bar alpha_i sat(sigma_i / epsilon_i); NaN stays NaN
             xs = [x * ie for x, ie in zip(sigma, self._inv_eps_l, strict=True)]
@@ -414,11 +377,8 @@ class SlidingModeController(_LastEvaluation):
                 for b, x in zip(nb, sigma, strict=True)
             ]
         w = [a + b for a, b in zip(self._alpha_nominal_l, phi, strict=True)]
-        u = [
-            sum(map(mul, Y1[i], w)) - Ls[i] - sum(lam_d[l] * J[l][i] for l in range(m))
-            for i in range(n)
-        ]
-        return u, s, e_m, de_m, de_f, dqr, ddqr, Y1, sigma, phi, L
+        u = [rest[i] + sum(map(mul, Y1f[i * r : (i + 1) * r], w)) for i in range(len(rest))]
+        return phi, u
 
     def _compute(self, t, q, dq, lam, z):
         lam = np.asarray(lam, dtype=float)
@@ -461,8 +421,10 @@ class SlidingModeController(_LastEvaluation):
     def update(self, t, q, dq, lam, z, ddq=None):
         """``(u, e_f', diagnostics)`` from one evaluation (what the simulator calls)."""
         zl = z.tolist()
-        ev = self._compute_lists(t, q.tolist(), dq.tolist(), np.asarray(lam).tolist(), zl)
-        return np.array(ev[0]), np.array(ev[4]), {"s": ev[1], "e_m": ev[2], "e_f": zl}
+        flat, o = self._law_flat(t, q.tolist(), dq.tolist(), np.asarray(lam).tolist(), zl)
+        u = self._switching(flat, o)[1]
+        diag = {"s": flat[o[6] : o[7]], "e_m": flat[o[7] : o[8]], "e_f": zl}
+        return np.array(u), np.array(flat[o[5] : o[6]]), diag
 
     def diagnostics(self, t, q, dq, lam, z, ddq=None):
         """Signals recorded by the simulator: ``s`` (19), ``e_m`` (15), ``e_f`` (16)."""

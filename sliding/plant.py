@@ -110,6 +110,7 @@ gives ``reason="integrator"`` with its return code explained.
 import math
 import time
 import warnings
+from operator import mul
 
 import numpy as np
 import scipy.linalg as sla
@@ -124,6 +125,7 @@ from ._integration import (
     _reraise,
     _RK4Integrator,
 )
+from ._kernels import psi_jacobian
 from ._numerics import as_positive, as_vector, solve_lists, solve_small
 from ._realistic import hardware_options, run_realistic
 from .exceptions import (
@@ -227,6 +229,7 @@ class _Plant:
         self.w = as_positive(baumgarte, "baumgarte", allow_zero=True)
         self._kkt = robot._f["kkt"]
         self._cl = robot._cl
+        self._psiJ = psi_jacobian(robot)
         self._zero_u = [0.0] * robot.n
         self._N = robot.n + robot.m
         self._N2 = self._N**2
@@ -266,13 +269,18 @@ class _Plant:
         ``tol`` (relative to ``1 + max|q|`` and ``||J|| (1 + max|q'|)``).
         """
         robot = self.robot
-        psi, J = robot._k_psiJ(q)
-        Jdq = J.dot(dq)  # ndarray.dot: cheaper than @ on tiny operands
-        qs = 1.0 + max(map(abs, q.tolist()))
-        vs = (1.0 + max(map(abs, dq.tolist()))) * (1.0 + max(map(abs, J.ravel().tolist())))
+        n, m = self.n, self.m
+        ql, dql = q.tolist(), dq.tolist()
+        flat = self._psiJ(ql, self._cl)  # [psi..., J row-major...] as floats
+        Jf = flat[m:]
+        qs = 1.0 + max(map(abs, ql))
+        vs = (1.0 + max(map(abs, dql))) * (1.0 + max(map(abs, Jf)))
         ptol, vtol = tol * qs, tol * vs
-        if max(map(abs, psi.tolist())) <= ptol and max(map(abs, Jdq.tolist())) <= vtol:
+        if max(map(abs, flat[:m])) <= ptol and all(
+            abs(sum(map(mul, Jf[i * n : (i + 1) * n], dql))) <= vtol for i in range(m)
+        ):
             return q, dq, False
+        psi, J = robot._k_psiJ(q)
         for _ in range(10):
             if max(abs(v) for v in psi.tolist()) <= 1e-3 * ptol:
                 break
@@ -581,11 +589,13 @@ def _evaluate_controller(controller, t, q, dq, lam_meas, z, acc_meas):
 
 
 def _record(rec, ref, t, q, dq, lam, lam_meas, u, diag):
+    # lists of floats are copies already (and cheaper to keep than small arrays)
     rec["t"].append(t)
-    rec["q"].append(q.copy())
-    rec["dq"].append(dq.copy())
+    rec["q"].append(q.tolist())
+    rec["dq"].append(dq.tolist())
     rec["lam"].append(lam)
-    rec["lam_meas"].append(np.array(lam_meas, dtype=float))
+    rec["lam_meas"].append(lam_meas.tolist() if type(lam_meas) is np.ndarray else
+                           np.array(lam_meas, dtype=float))  # fmt: skip
     rec["u"].append(u)
     lean = getattr(ref, "_lists", None)
     if lean is not None:  # a Reference: its lists, no ReferencePoint built
@@ -599,10 +609,10 @@ def _record(rec, ref, t, q, dq, lam, lam_meas, u, diag):
     else:
         rec["q_d"].append(np.full(q.shape, np.nan))
         rec["lam_d"].append(np.full(np.shape(lam), np.nan))
-    if "s" in diag:
-        rec["s"].append(np.asarray(diag["s"], dtype=float))
-    if "e_f" in diag:
-        rec["e_f"].append(np.asarray(diag["e_f"], dtype=float))
+    for key in ("s", "e_f"):
+        if key in diag:
+            v = diag[key]
+            rec[key].append(v if type(v) is list else np.array(v, dtype=float))
 
 
 def _new_record():
@@ -654,7 +664,25 @@ def _run_sampled(
             integrate.failure = (float(t), exc)
             return [0.0] * (n2 + nf) if rk4 else np.zeros(n2 + nf)
 
-    if rk4:
+    if rk4 and not nf:
+        # the lean right-hand side of the fixed step: the KKT kernel and its solve inline
+        kkt, solve, N_kkt = plant._kkt, solve_lists, plant._N
+        pl, cl, w = plant.pl, plant._cl, plant.w
+
+        def rhs_rk4(t, yl, ul):
+            dql = yl[n:]
+            try:
+                sol = solve(kkt(yl[:n], dql, ul, pl, cl, w), N_kkt)
+            except np.linalg.LinAlgError:
+                plant.solve_lists(yl[:n], dql, ul, t)  # raises the typed error
+                raise  # pragma: no cover
+            plant.n_rhs += 1
+            if calls["first"] is None:
+                calls["first"] = (t, yl, sol)
+            return dql + sol[:n]
+
+        integrate = _RK4Integrator(rhs_rk4, n2)
+    elif rk4:
         integrate = _RK4Integrator(rhs, n2 + nf)
     else:
         integrate = _IntervalIntegrator(rhs, opts["method"], opts["rtol"], opts["atol"], Ts)
@@ -695,7 +723,10 @@ def _run_sampled(
         t1 = (k + 1) * Ts
         if rk4:
             y0l = q.tolist() + dq.tolist() + filt.tolist()
-            y = np.array(integrate(t, t1, y0l, ul))
+            try:
+                y = np.array(integrate(t, t1, y0l, ul))
+            except (ArithmeticError, ValueError) as exc:
+                _reraise(exc, t, "the plant's equations")
         else:
             y0 = np.concatenate((q, dq, filt))
             y = integrate(t, t1, y0, ul)

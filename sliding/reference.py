@@ -11,43 +11,13 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import sympy as sp
 
+from ._kernels import check_J2_rows, reference_kernels
 from ._numerics import as_vector, solve_small
 from .exceptions import ArgumentError, DimensionError, NonFiniteError, OffManifoldError
 from .model import require_robot
 
 __all__ = ["Reference", "ReferencePoint", "check_reference"]
-
-
-#: The list kernels of :class:`Reference`, keyed by (model, independent coordinates).
-_KERNELS = {}
-
-
-def _kernels(robot):
-    """``(psiJ(q, c), lkin1(q, dq1, c))`` returning flat lists of floats.
-
-    ``psiJ`` gives ``[psi..., J row-major...]``; ``lkin1`` gives ``[J..., L..., L'...]``
-    (row-major, ``q' = L q1'`` substituted in ``L'``).  The model's expressions lambdified
-    once per model and partition with :mod:`math` scalars (common subexpressions
-    eliminated), so that the reference is evaluated on Python floats throughout.
-    """
-    key = (robot._key, robot.independent)
-    found = _KERNELS.get(key)
-    if found is None:
-        sym, red = robot.symbolic, robot.reduced_symbolic
-        q, c = list(sym.q), list(sym.constants)
-        dq1 = [sp.Dummy(f"dq1_{i}") for i in range(red.L.shape[1])]
-        on = dict(zip(sym.dq, sp.Matrix(red.L) * sp.Matrix(dq1), strict=True))
-        Ld = sp.Matrix(red.Ldot).xreplace(on)
-
-        def flat(*mats):
-            return [sp.Float(e) if e.is_Number else e for M in mats for e in sp.Matrix(M)]
-
-        psiJ = sp.lambdify([q, c], flat(sym.psi, sym.J), modules="math", cse=True)
-        lkin1 = sp.lambdify([q, dq1, c], flat(sym.J, red.L, Ld), modules="math", cse=True)
-        found = _KERNELS[key] = (psiJ, lkin1)
-    return found
 
 
 @dataclass(frozen=True, eq=False)
@@ -165,7 +135,7 @@ class Reference:
         self._lam_list = None if self._lam_const is None else self._lam_const.tolist()
         self._cache_t = self._cache = None
         self._lists_t = self._lists_val = None
-        self._kernels = _kernels(robot)
+        self._kernels = reference_kernels(robot)
 
     def _motion_at(self, t):
         """``motion(t)`` as a validated ``(3, n - m)`` float array (rows ``q1, q1', q1''``)."""
@@ -194,7 +164,8 @@ class Reference:
         k = self._k
         out = self.motion(t)
         try:  # the usual case, three sequences of k numbers: converted entry by entry
-            q1, dq1, ddq1 = ([float(v) for v in row] for row in out)
+            a, b, c = out
+            q1, dq1, ddq1 = [*map(float, a)], [*map(float, b)], [*map(float, c)]
         except (TypeError, ValueError):
             q1 = None
         if q1 is None or len(q1) != k or len(dq1) != k or len(ddq1) != k:
@@ -204,20 +175,9 @@ class Reference:
             raise NonFiniteError(f"motion(t) contains NaN or Inf at t = {t:g}")
         return q1, dq1, ddq1
 
-    def _check_J2(self, Jr):
-        """The robot's test of ``J2`` (:class:`SingularPartitionError`), on list rows."""
-        robot = self.robot
-        if robot.m == 1:  # the hot path, the robot's rule on one row without arrays
-            row = Jr[0]
-            norm1 = max(map(abs, row))
-            tol = max(robot._tol_abs, robot._tol_rel * max(norm1, robot._J_scale))
-            if abs(row[robot._i2l[0]]) > tol:
-                return
-        robot._check_J2(np.array(Jr))
-
     def _newton(self, q, tol=1e-13, maxiter=50):
-        """``(q, J rows)`` on the manifold from ``q`` (its dependent entries solved): the
-        algorithm of :meth:`~sliding.model.ConstrainedRobot.complete` on lists."""
+        """``q`` on the manifold from ``q`` (its dependent entries solved): the algorithm of
+        :meth:`~sliding.model.ConstrainedRobot.complete` on lists."""
         robot = self.robot
         n, m = robot.n, robot.m
         psiJ, cl, i2 = self._kernels[0], robot._cl, robot._i2l
@@ -229,8 +189,8 @@ class Reference:
             res = max(map(abs, psi))
             scale = 1.0 + max(map(abs, q))
             if res <= tol * scale:
-                return q, Jr
-            self._check_J2(Jr)
+                return q
+            check_J2_rows(robot, Jr)
             if m == 1:
                 step = [psi[0] / Jr[0][i2[0]]]
             else:
@@ -239,8 +199,7 @@ class Reference:
             for j, d in zip(i2, step, strict=True):
                 q[j] -= d
             if max(map(abs, step)) <= tol * scale:
-                flat = psiJ(q, cl)
-                return q, [flat[m + i * n : m + (i + 1) * n] for i in range(m)]
+                return q
         raise OffManifoldError(
             f"no point of the manifold found near {q} (|psi| = {res:.3g})", residual=res
         )
@@ -254,21 +213,13 @@ class Reference:
         if self._lists_t == t:
             return self._lists_val
         robot = self.robot
-        n, m, k = robot.n, robot.m, self._k
+        n, m = robot.n, robot.m
         q1, dq1, ddq1 = self._motion_lists(t)
         q = self._last[:]
         for i, v in zip(robot._i1l, q1, strict=True):
             q[i] = v
-        q, Jr = self._newton(q)
+        q = self._newton(q)
         self._last = q
-        flat = self._kernels[1](q, dq1, robot._cl)
-        self._check_J2([flat[i * n : (i + 1) * n] for i in range(m)])
-        Lf, Ldf = flat[m * n : m * n + n * k], flat[m * n + n * k :]
-        dq = [sum(Lf[i * k + j] * dq1[j] for j in range(k)) for i in range(n)]
-        ddq = [
-            sum(Lf[i * k + j] * ddq1[j] + Ldf[i * k + j] * dq1[j] for j in range(k))
-            for i in range(n)
-        ]
         if self._lam_const is not None:
             lam = self._lam_list
         else:
@@ -278,7 +229,10 @@ class Reference:
                 raise DimensionError(
                     f"lam(t) must return {m} multipliers, got {self._lam(t)!r} at t = {t:g}"
                 ) from None
-        f = [sum(lam[i] * Jr[i][j] for i in range(m)) for j in range(n)]  # J^T lambda_d
+        flat = self._kernels[1](q, dq1, ddq1, lam, robot._cl)
+        o = m * n
+        check_J2_rows(robot, [flat[i * n : (i + 1) * n] for i in range(m)])
+        dq, ddq, f = flat[o : o + n], flat[o + n : o + 2 * n], flat[o + 2 * n :]
         val = (q, dq, ddq, lam, f, q1, dq1, ddq1)
         self._lists_t, self._lists_val = t, val
         return val

@@ -1,0 +1,137 @@
+"""Kernels of the simulator's hot path on Python floats (not public).
+
+The sliding-mode law, the reference and the plant's projection are evaluated at every
+sample on vectors of a few entries, where numpy's per-call overhead costs more than the
+arithmetic.  The functions here lambdify the model's sympy expressions once per model and
+partition (cached) with :mod:`math` scalars and common subexpressions eliminated, taking
+and returning flat lists of floats; their callers (:mod:`sliding.controller`,
+:mod:`sliding.reference`, :mod:`sliding.plant`) do the little that is left on lists.
+"""
+
+import numpy as np
+import sympy as sp
+
+__all__ = []
+
+#: The compiled kernels, keyed by (model, independent coordinates, kind).
+_CACHE = {}
+
+
+def psi_jacobian(robot):
+    """``psiJ(q, c) -> [psi..., J row-major...]`` (flat list of floats)."""
+    key = (robot._key, None, "psiJ")
+    found = _CACHE.get(key)
+    if found is None:
+        sym = robot.symbolic
+        exprs = [sp.Float(e) if e.is_Number else e for M in (sym.psi, sym.J) for e in sp.Matrix(M)]
+        found = _CACHE[key] = sp.lambdify(
+            [list(sym.q), list(sym.constants)], exprs, modules="math", cse=True
+        )
+    return found
+
+
+def reference_kernels(robot):
+    """``(psiJ(q, c), point(q, dq1, ddq1, lam, c))`` returning flat lists of floats.
+
+    ``psiJ`` gives ``[psi..., J row-major...]`` (Newton's method); ``point`` gives
+    ``[J..., q'..., q''..., f...]`` with ``q' = L q1'``, ``q'' = L q1'' + L' q1'`` and
+    ``f = J^T lambda``.  The model's expressions lambdified once per model and partition
+    with :mod:`math` scalars (common subexpressions eliminated), so that the reference is
+    evaluated on Python floats throughout.
+    """
+    key = (robot._key, robot.independent, "reference")
+    found = _CACHE.get(key)
+    if found is None:
+        sym, red = robot.symbolic, robot.reduced_symbolic
+        q, c = list(sym.q), list(sym.constants)
+        k = red.L.shape[1]
+        dq1 = [sp.Dummy(f"dq1_{i}") for i in range(k)]
+        ddq1 = [sp.Dummy(f"ddq1_{i}") for i in range(k)]
+        lam = [sp.Dummy(f"lam_{i}") for i in range(robot.m)]
+        on = dict(zip(sym.dq, sp.Matrix(red.L) * sp.Matrix(dq1), strict=True))
+        L, Ld = sp.Matrix(red.L), sp.Matrix(red.Ldot).xreplace(on)
+        J = sp.Matrix(sym.J)
+        dq = L * sp.Matrix(dq1)
+        ddq = L * sp.Matrix(ddq1) + Ld * sp.Matrix(dq1)
+        f = J.T * sp.Matrix(lam)
+
+        def flat(*mats):
+            return [sp.Float(e) if e.is_Number else e for M in mats for e in sp.Matrix(M)]
+
+        psiJ = psi_jacobian(robot)
+        point = sp.lambdify([q, dq1, ddq1, lam, c], flat(J, dq, ddq, f), modules="math", cse=True)
+        found = _CACHE[key] = (psiJ, point)
+    return found
+
+
+def sliding_law(robot, joint):
+    """The law's smooth part as one function returning a flat list of Python floats.
+
+    ``law(q, dq, lam, z, lam_d, f_d, q1_d, q1_d', q1_d'', Lambda1, Lambda2, c)`` (the
+    gains row-major) returns, concatenated, ``J`` (row-major), ``L``, ``Y1`` (18),
+    ``sigma = Y1^T L s1``, ``-L s1 - J^T lambda_d``, ``e_f'`` (16), ``s1`` (19), ``e_m``
+    (15), ``e_m'``, ``qr1'`` and ``qr1''`` (17): everything of (17)-(20) but the switching
+    term, whose ``sat``/``sgn`` is applied to ``sigma`` outside (then ``u = Y1 (hat alpha +
+    phi) - L s1 - J^T lambda_d``).  The model's expressions with the reference velocity
+    substituted, lambdified once per model, partition and reading with :mod:`math`
+    scalars and common subexpressions eliminated: one call per evaluation of the law.
+    """
+    key = (robot._key, robot.independent, joint)
+    found = _CACHE.get(key)
+    if found is not None:
+        return found
+    sym, red = robot.symbolic, robot.reduced_symbolic
+    n, m, r = robot.n, robot.m, robot.r
+    k, cols = n - m, (robot.n if joint else robot.m)
+
+    def syms(name, size):
+        return [sp.Dummy(f"{name}{i}") for i in range(size)]
+
+    q, dq, c = list(sym.q), list(sym.dq), list(sym.constants)
+    lam, z, lam_d, f_d = syms("lam", m), syms("z", cols), syms("lamd", m), syms("fd", n)
+    q1d, dq1d, ddq1d = syms("q1d", k), syms("dq1d", k), syms("ddq1d", k)
+    l1, l2 = syms("L1_", k * k), syms("L2_", k * cols)
+    L1, L2 = sp.Matrix(k, k, l1), sp.Matrix(k, cols, l2)
+    i1 = list(robot.independent)
+    J = sp.Matrix(sym.J)
+    e_m = sp.Matrix([q[i] - v for i, v in zip(i1, q1d, strict=True)])
+    de_m = sp.Matrix([dq[i] - v for i, v in zip(i1, dq1d, strict=True)])
+    if joint:
+        de_f = J.T * sp.Matrix(lam) - sp.Matrix(f_d)
+    else:
+        de_f = sp.Matrix(lam) - sp.Matrix(lam_d)
+    dqr = sp.Matrix(dq1d) - L1 * e_m - L2 * sp.Matrix(z)
+    ddqr = sp.Matrix(ddq1d) - L1 * de_m - L2 * de_f
+    s1 = sp.Matrix([dq[i] for i in i1]) - dqr
+    sub = dict(zip(red.dqr, dqr, strict=True))
+    sub.update(zip(red.ddqr, ddqr, strict=True))
+    Y1 = sp.Matrix(red.Y1).xreplace(sub)
+    L = sp.Matrix(red.L)
+    Ls = L * s1
+    sigma = Y1.T * Ls
+    rest = -Ls - J.T * sp.Matrix(lam_d)
+    exprs = [
+        sp.Float(e) if e.is_Number else e
+        for M in (J, L, Y1, sigma, rest, de_f, s1, e_m, de_m, dqr, ddqr)
+        for e in M
+    ]
+    args = [q, dq, lam, z, lam_d, f_d, q1d, dq1d, ddq1d, l1, l2, c]
+    fun = sp.lambdify(args, exprs, modules="math", cse=True)
+    # offsets of the blocks in the flat output
+    sizes = (m * n, n * k, n * r, r, n, cols, k, k, k, k, k)
+    offsets = [0]
+    for size in sizes:
+        offsets.append(offsets[-1] + size)
+    found = _CACHE[key] = (fun, tuple(offsets))
+    return found
+
+
+def check_J2_rows(robot, J):
+    """The robot's test of ``J2`` (:class:`~sliding.exceptions.SingularPartitionError`) on
+    the rows ``J`` (lists); for one constraint without building an array."""
+    if robot.m == 1:
+        row = J[0]
+        tol = max(robot._tol_abs, robot._tol_rel * max(max(map(abs, row)), robot._J_scale))
+        if abs(row[robot._i2l[0]]) > tol:
+            return
+    robot._check_J2(np.array(J))
