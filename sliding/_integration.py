@@ -162,7 +162,10 @@ class _RK4Integrator:
         ], k1
 
     def __call__(self, t0, t1, y0, u):
-        """``y(t1)`` (a list) from ``y(t0) = y0`` (a list) with the input ``u`` held."""
+        """``y(t1)`` from ``y(t0) = y0`` with the input ``u`` held (a list for a list ``y0``,
+        an array for an array)."""
+        if type(y0) is not list:
+            return np.array(self(t0, t1, y0.tolist(), u))
         h = t1 - t0
         y, k1 = self._step(t0, y0, u, h)
         if self._count % self.check_every == 0 and self.failure is None:

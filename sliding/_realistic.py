@@ -17,6 +17,7 @@ from ._integration import (
     _check_finite_limit,
     _IntervalIntegrator,
     _reraise,
+    _RK4Integrator,
     _SwitchedIntegrator,
 )
 from ._numerics import solve_small
@@ -170,7 +171,10 @@ def run_realistic(
                 integrate.failure = (float(t), exc)
                 return np.zeros(n2 + nf)
 
-        integrate = _IntervalIntegrator(rhs, opts["method"], opts["rtol"], opts["atol"], Ts)
+        if opts["method"] == "rk4":
+            integrate = _RK4Integrator(lambda t, yl, ul: rhs(t, np.array(yl), ul).tolist(), n2 + nf)
+        else:
+            integrate = _IntervalIntegrator(rhs, opts["method"], opts["rtol"], opts["atol"], Ts)
 
         def signals(q, dq, ul):
             """``(q'', lambda)`` at the state with the torque ``ul`` acting."""
@@ -307,4 +311,11 @@ def run_realistic(
         "delay_samples": d_samples,
         "delay_fraction": r_delay,
     }
+    if opts["method"] == "rk4":
+        err = integrate.local_error
+        info.update(
+            rk4_local_error_q=max(err[:n]),
+            rk4_local_error_dq=max(err[n:n2]),
+            rk4_checks=integrate.n_checks,
+        )
     return rec, info

@@ -85,7 +85,22 @@ bookkeeping): one step per 1 ms interval meets ``rtol = 1e-8``.  The implicit co
 continuous-time realization the boundary layer (``bar alpha_i |L^T Y1|^2 / epsilon``, of
 order 10^3 1/s) is inside the right-hand side: explicit ``RK45`` needs about four times
 more evaluations than ``LSODA``/``BDF``, so the default there is ``LSODA``.  The benchmark
-``benchmarks/bench_sliding.py`` measures the alternatives.  The Fortran integrators of
+``benchmarks/bench_sliding.py`` measures the alternatives.
+
+``method="rk4"`` (sampled mode) takes instead one classical fourth-order Runge-Kutta step
+per sample interval, on Python floats: five plant evaluations per sample (four stages and
+the force ``lambda(t_k^-)`` read by the controller) instead of the seven to eight of
+``dopri5``, and no error control.  Its accuracy is checked by step halving: every 50th
+interval (the first included) is also integrated with two half steps, and the largest
+estimate ``16/15 |y_h - y_h/2|`` of the local error of one interval is reported in
+``result.info`` (``rk4_local_error_q`` in rad, ``rk4_local_error_dq`` in rad/s, and the
+number of checked intervals ``rk4_checks``).  On the paper's closed loops the estimate
+is about 1e-15 rad and the 5 s runs agree with ``dopri5`` to about 1e-14 rad (the batch
+engine :mod:`sliding.batch` steps the same way); a fast mode of the plant or of a sensor
+filter (``sensor_tau`` of the order of the sample time or less) makes the fixed step
+inaccurate or unstable, which the estimate shows.  The adaptive ``dopri5`` stays the
+default (the reference runs of :mod:`sliding.paper` use it); ``"rk4"`` is for speed (about
+twice as fast on the paper's run, see the benchmark).  The Fortran integrators of
 ``scipy.integrate.ode`` keep global state: run concurrent simulations in processes, not
 threads (or pass a ``solve_ivp`` method such as ``"RK45"``).
 
@@ -357,11 +372,13 @@ def simulate(
         The force the controller sees first (default zero: erratum 11).
     method : str, optional
         Integrator: ``"dopri5"`` (default, sampled), ``"dop853"``, ``"lsoda"``, ``"vode"``
-        (``scipy.integrate.ode``; sampled mode only) or a ``solve_ivp`` method
-        ``"RK23"``, ``"RK45"``, ``"DOP853"``, ``"Radau"``, ``"BDF"``, ``"LSODA"`` (default
-        of the continuous mode).
+        (``scipy.integrate.ode``; sampled mode only), ``"rk4"`` (one fixed fourth-order
+        Runge-Kutta step per sample interval with a step-halving error estimate in
+        ``result.info``; sampled mode, rigid contact only; see the module notes) or a
+        ``solve_ivp`` method ``"RK23"``, ``"RK45"``, ``"DOP853"``, ``"Radau"``, ``"BDF"``,
+        ``"LSODA"`` (default of the continuous mode).
     rtol, atol : float, optional
-        Solver tolerances (``rtol > 0``, ``atol >= 0``).
+        Solver tolerances (``rtol > 0``, ``atol >= 0``; not used by ``"rk4"``).
     baumgarte : float, optional
         Baumgarte frequency ``omega`` (rad/s, ``>= 0``) of the constraint stabilisation
         (0: none).
@@ -429,7 +446,8 @@ def simulate(
     J. R. Dormand, P. J. Prince, "A family of embedded Runge-Kutta formulae", J. Comput.
     Appl. Math. 6 (1980) 19-26 (``dopri5``, ``RK45``).
     E. Hairer, S. P. Norsett, G. Wanner, *Solving Ordinary Differential Equations I*, 2nd
-    ed., Springer, 1993 (the DOPRI5 and DOP853 codes).
+    ed., Springer, 1993 (the DOPRI5 and DOP853 codes; Sec. II.1 and II.4, the classical
+    Runge-Kutta method and step halving of ``"rk4"``).
     L. R. Petzold, "Automatic selection of methods for solving stiff and nonstiff systems
     of ordinary differential equations", SIAM J. Sci. Stat. Comput. 4 (1983) 136-148
     (LSODA).
@@ -724,30 +742,32 @@ def _run_sampled(
         if rk4:
             y0l = q.tolist() + dq.tolist() + filt.tolist()
             try:
-                y = np.array(integrate(t, t1, y0l, ul))
+                yl = integrate(t, t1, y0l, ul)
             except (ArithmeticError, ValueError) as exc:
                 _reraise(exc, t, "the plant's equations")
         else:
             y0 = np.concatenate((q, dq, filt))
             y = integrate(t, t1, y0, ul)
             y0l = y0.tolist()
+            yl = y.tolist()
         first, last = calls["first"], calls["last"]
-        if first is not None and first[0] == t and first[1] == y0l[:n2]:
+        if first is not None and first[0] == t and (first[1] is y0l or first[1] == y0l[:n2]):
             lam_plus = first[2][n:]
         else:  # pragma: no cover - every scipy solver starts with f(t0, y0)
             lam_plus = plant.solve_lists(y0l[:n], y0l[n:n2], ul, t)[n:]
         _record(rec, ref, t, q, dq, lam_plus, lam_meas, u, diag)
-        if limit is not None and max(map(abs, ul + list(lam_plus))) > FORCE_LIMIT_FACTOR * limit:
+        if limit is not None and max(map(abs, ul + lam_plus)) > FORCE_LIMIT_FACTOR * limit:
             _check_finite_limit(t, limit, u=u, **{"lambda": np.asarray(lam_plus)})
-        yl = y.tolist()
         if not math.isfinite(sum(yl)) or (limit is not None and max(map(abs, yl[:n2])) > limit):
+            y = np.array(yl)
             _check_finite_limit(t1, limit, q=y[:n], dq=y[n:n2], **{"sensor state": y[n2:]})
         if last is not None and last[0] == t1 and last[1] == yl[:n2]:
             pending_minus = last[2]
         else:
             pending_minus = None
-        q, dq = y[:n].copy(), y[n:n2].copy()
-        filt = y[n2:].copy()
+        q, dq = np.array(yl[:n]), np.array(yl[n:n2])
+        if nf:
+            filt = np.array(yl[n2:])
         z = z + Ts * dz
     info = {"mode": "sampled", "n_controller": N + 1, "max_loop_gain": float("nan")}
     if rk4:
