@@ -7,7 +7,8 @@ The three goals, each against a baseline measured in the same run:
    baseline: the symbolic path it replaced (the general Jacobians of the reduced residual
    differentiated and compiled, ``sliding.linearization._jacobian_functions``; skipped
    with ``--quick``, it takes minutes).
-2. a 5 s paper simulation (1 kHz SMC, ZOH) at least 30x faster than real time.
+2. a 5 s paper simulation (1 kHz SMC, ZOH) at least 30x faster than real time, with the
+   adaptive default integrator and with ``method="rk4"`` (one fixed step per sample).
 3. a 200-sample sweep of the study's designs at least 10x faster with the batched engine
    (``run_chunk(..., engine="batch")``) than with the per-sample path
    (``engine="per-sample"``), both in this process; the per-sample path is timed on a
@@ -120,7 +121,9 @@ def bench_solvers(default_wall, quick):
     from sliding import paper
 
     print("integrator alternatives (paper run, 5 s; ratio = wall / default)")
-    cases = [("sampled", m, {}) for m in ("dopri5", "dop853", "RK45", "RK23", "lsoda", "LSODA")]
+    cases = [
+        ("sampled", m, {}) for m in ("dopri5", "rk4", "dop853", "RK45", "RK23", "lsoda", "LSODA")
+    ]
     if not quick:
         cases += [("sampled", m, {}) for m in ("Radau", "BDF")]
     cases += [
@@ -175,17 +178,40 @@ def goal_design_pd(quick):
 
 
 def goal_simulation(quick):
-    """Goal 2: the 5 s paper simulation against real time."""
+    """Goal 2: the 5 s paper simulation against real time, for both integrators.
+
+    The adaptive ``dopri5`` (the default, the paper's reference runs) and the fixed-step
+    ``method="rk4"``, interleaved in the same run (best of N; wall and process time, the
+    latter less sensitive to other processes on the machine), with the agreement of the
+    two and the step-halving estimate of the fixed step.
+    """
     from sliding import paper
 
-    paper.run(t_final=0.2)  # warm-up (model cache)
-    reps = 3 if quick else 5
-    walls = [paper.run().info["wall_time"] for _ in range(reps)]
-    best = min(walls)
+    paper.run(t_final=0.2)  # warm-up (model cache, kernels)
+    paper.run(t_final=0.2, method="rk4")
+    reps = 3 if quick else 7
+    runs = {"dopri5": {}, "rk4": {}}
+    walls = {name: [] for name in runs}
+    cpus = {name: [] for name in runs}
+    for _ in range(reps):
+        for name in runs:
+            kw = {} if name == "dopri5" else {"method": "rk4"}
+            c0 = time.process_time()
+            res = paper.run(**kw)
+            cpus[name].append(time.process_time() - c0)
+            walls[name].append(res.info["wall_time"])
+            runs[name] = res
+    T = paper.T_FINAL
     print("goal 2: 5 s paper simulation, 1 kHz SMC (goal: >= 30x faster than real time)")
-    print(f"  wall {best:6.3f} s (best of {reps})  vs real time {paper.T_FINAL:.0f} s: "
-          f"{paper.T_FINAL / best:6.1f}x faster")  # fmt: skip
-    return best
+    for name, label in (("dopri5", "adaptive dopri5 (default)"), ("rk4", 'fixed-step "rk4"')):
+        w, c = min(walls[name]), min(cpus[name])
+        print(f"  {label:26s} wall {w:6.3f} s: {T / w:5.1f}x real time   "
+              f"cpu {c:6.3f} s: {T / c:5.1f}x   (best of {reps})")  # fmt: skip
+    a, b = runs["dopri5"], runs["rk4"]
+    print(f"  rk4 / dopri5 wall ratio {min(walls['rk4']) / min(walls['dopri5']):5.2f};  "
+          f"|q_rk4 - q_dopri5| {np.max(np.abs(a.q - b.q)):.1e} rad;  step-halving estimate "
+          f"{b.info['rk4_local_error_q']:.1e} rad per step")  # fmt: skip
+    return min(walls["rk4"])
 
 
 def _sweep_config(t_final):

@@ -1,0 +1,220 @@
+"""The sampled closed loop of :func:`sliding.simulate` (not public).
+
+At ``t_k = k Ts`` the controller reads ``q, q'`` and the force ``lambda(t_k^-)`` and its
+output is held over ``[t_k, t_k+1]`` while the plant is integrated (an adaptive scipy code
+or one fixed RK4 step, :mod:`sliding._integration`); the realizations and the solver
+choice are described in the module notes of :mod:`sliding.plant`.  Also the recording
+helpers shared with the continuous mode.
+"""
+
+import math
+
+import numpy as np
+
+from ._integration import (
+    FORCE_LIMIT_FACTOR,
+    _check_finite_limit,
+    _IntervalIntegrator,
+    _reraise,
+    _RK4Integrator,
+)
+from ._numerics import solve_lists
+from .exceptions import ArgumentError
+
+__all__ = []
+
+
+def _reference_of(controller):
+    return getattr(controller, "reference", None)
+
+
+def _evaluate_controller(controller, t, q, dq, lam_meas, z, acc_meas):
+    """``(u, z', diagnostics)`` from ``update`` when the controller has it (one evaluation)."""
+    upd = getattr(controller, "update", None)
+    if upd is not None:
+        u, dz, diag = upd(t, q, dq, lam_meas, z, acc_meas)
+        return np.asarray(u, dtype=float), np.asarray(dz, dtype=float), diag
+    u = np.asarray(controller.output(t, q, dq, lam_meas, z, acc_meas), dtype=float)
+    dz = np.asarray(controller.state_derivative(t, q, dq, lam_meas, z, acc_meas), dtype=float)
+    diag_fn = getattr(controller, "diagnostics", None)
+    diag = diag_fn(t, q, dq, lam_meas, z, acc_meas) if diag_fn is not None else {}
+    return u, dz, diag
+
+
+def _record(rec, ref, t, q, dq, lam, lam_meas, u, diag):
+    # lists of floats are copies already (and cheaper to keep than small arrays)
+    rec["t"].append(t)
+    rec["q"].append(q.tolist())
+    rec["dq"].append(dq.tolist())
+    rec["lam"].append(lam)
+    rec["lam_meas"].append(lam_meas.tolist() if type(lam_meas) is np.ndarray else
+                           np.array(lam_meas, dtype=float))  # fmt: skip
+    rec["u"].append(u)
+    lean = getattr(ref, "_lists", None)
+    if lean is not None:  # a Reference: its lists, no ReferencePoint built
+        vals = lean(t)
+        rec["q_d"].append(vals[0])
+        rec["lam_d"].append(vals[3])
+    elif ref is not None:
+        p = ref(t)
+        rec["q_d"].append(p.q)
+        rec["lam_d"].append(p.lam)
+    else:
+        rec["q_d"].append(np.full(q.shape, np.nan))
+        rec["lam_d"].append(np.full(np.shape(lam), np.nan))
+    for key in ("s", "e_f"):
+        if key in diag:
+            v = diag[key]
+            rec[key].append(v if type(v) is list else np.array(v, dtype=float))
+
+
+def _new_record():
+    return {k: [] for k in ("t", "q", "dq", "lam", "lam_meas", "u", "q_d", "lam_d", "s", "e_f")}
+
+
+def _run_sampled(
+    robot, plant, controller, nz, ft, q0, dq0, z0, lam0, t_final, Ts, tau, projection, opts,
+    limit,
+):  # fmt: skip
+    n, m = robot.n, robot.m
+    use_acc = "acceleration" in ft
+    nf = (m + (n if use_acc else 0)) if tau is not None else 0
+    N = int(round(t_final / Ts))
+    if abs(N * Ts - t_final) > 1e-9 * t_final:
+        raise ArgumentError("t_final must be a multiple of sample_time")
+    q, dq, z = q0.copy(), dq0.copy(), z0.copy()
+    lam_meas = lam0.copy()
+    acc_meas = np.zeros(n)
+    filt = np.concatenate((lam0, np.zeros(n if use_acc else 0))) if nf else np.zeros(0)
+    rec = _new_record()
+    n2 = 2 * n
+    inv_tau = 0.0 if tau is None else 1.0 / tau
+
+    # The first right-hand-side evaluation of an interval is at (t_k, y_k) with u_k: it gives
+    # lambda(t_k^+); the last one of an explicit Runge-Kutta interval is at (t_k+1, y_k+1):
+    # it gives lambda(t_k+1^-).  Both are checked before they are reused.
+    calls = {"first": None, "last": None}
+
+    rk4 = opts["method"] == "rk4"
+
+    def rhs(t, y, ul):
+        # guarded (see _IntervalIntegrator): no exception may reach the Fortran integrators
+        if integrate.failure is not None:
+            return [0.0] * (n2 + nf) if rk4 else np.zeros(n2 + nf)
+        try:
+            yl = y if rk4 else y.tolist()  # the fixed-step RK4 works on lists
+            sol = plant.solve_lists(yl[:n], yl[n:n2], ul, t)
+            entry = (t, yl, sol)
+            if calls["first"] is None:
+                calls["first"] = entry
+            calls["last"] = entry
+            out = yl[n:n2] + sol[:n]  # (q', q''): one array from one list is the cheapest
+            if nf:
+                sig = sol[n:] + sol[:n] if use_acc else sol[n:]
+                out += [(s - f) * inv_tau for s, f in zip(sig, yl[n2:], strict=True)]
+            return out if rk4 else np.array(out)
+        except BaseException as exc:  # noqa: BLE001 - re-raised when the integrator returns
+            integrate.failure = (float(t), exc)
+            return [0.0] * (n2 + nf) if rk4 else np.zeros(n2 + nf)
+
+    if rk4 and not nf:
+        # the lean right-hand side of the fixed step: the KKT kernel and its solve inline
+        kkt, solve, N_kkt = plant._kkt, solve_lists, plant._N
+        pl, cl, w = plant.pl, plant._cl, plant.w
+
+        def rhs_rk4(t, yl, ul):
+            dql = yl[n:]
+            try:
+                sol = solve(kkt(yl[:n], dql, ul, pl, cl, w), N_kkt)
+            except np.linalg.LinAlgError:
+                plant.solve_lists(yl[:n], dql, ul, t)  # raises the typed error
+                raise  # pragma: no cover
+            plant.n_rhs += 1
+            if calls["first"] is None:
+                calls["first"] = (t, yl, sol)
+            return dql + sol[:n]
+
+        integrate = _RK4Integrator(rhs_rk4, n2)
+    elif rk4:
+        integrate = _RK4Integrator(rhs, n2 + nf)
+    else:
+        integrate = _IntervalIntegrator(rhs, opts["method"], opts["rtol"], opts["atol"], Ts)
+    ref = _reference_of(controller)
+    u = ul = None
+    pending_minus = None
+    for k in range(N + 1):
+        t = k * Ts
+        try:
+            if k:
+                changed = False
+                if projection:
+                    q, dq, changed = plant.project(q, dq)
+                if not nf:
+                    if pending_minus is not None and not changed:
+                        sol = pending_minus
+                    else:
+                        sol = plant.solve_lists(q.tolist(), dq.tolist(), ul, t)
+                    acc_meas, lam_meas = np.array(sol[:n]), np.array(sol[n:])
+        except (ArithmeticError, ValueError) as exc:
+            _reraise(exc, t, "the plant's equations")
+        if nf:
+            lam_meas = filt[:m]
+            if use_acc:
+                acc_meas = filt[m:]
+        try:
+            u, dz, diag = _evaluate_controller(controller, t, q, dq, lam_meas, z, acc_meas)
+        except (ArithmeticError, ValueError) as exc:
+            _reraise(exc, t, "the controller")
+        ul = u.tolist()
+        if not (math.isfinite(sum(ul)) and math.isfinite(sum(dz.tolist()))):
+            _check_finite_limit(t, None, u=u, **{"z'": dz})
+        if k == N:
+            lam_plus = plant.solve_lists(q.tolist(), dq.tolist(), ul, t)[n:]
+            _record(rec, ref, t, q, dq, lam_plus, lam_meas, u, diag)
+            break
+        calls["first"] = calls["last"] = None
+        t1 = (k + 1) * Ts
+        if rk4:
+            y0l = q.tolist() + dq.tolist() + filt.tolist()
+            try:
+                yl = integrate(t, t1, y0l, ul)
+            except (ArithmeticError, ValueError) as exc:
+                _reraise(exc, t, "the plant's equations")
+        else:
+            y0 = np.concatenate((q, dq, filt))
+            y = integrate(t, t1, y0, ul)
+            y0l = y0.tolist()
+            yl = y.tolist()
+        first, last = calls["first"], calls["last"]
+        if first is not None and first[0] == t and (first[1] is y0l or first[1] == y0l[:n2]):
+            lam_plus = first[2][n:]
+        else:  # pragma: no cover - every scipy solver starts with f(t0, y0)
+            lam_plus = plant.solve_lists(y0l[:n], y0l[n:n2], ul, t)[n:]
+        _record(rec, ref, t, q, dq, lam_plus, lam_meas, u, diag)
+        if limit is not None and max(map(abs, ul + lam_plus)) > FORCE_LIMIT_FACTOR * limit:
+            _check_finite_limit(t, limit, u=u, **{"lambda": np.asarray(lam_plus)})
+        if not math.isfinite(sum(yl)) or (limit is not None and max(map(abs, yl[:n2])) > limit):
+            y = np.array(yl)
+            _check_finite_limit(t1, limit, q=y[:n], dq=y[n:n2], **{"sensor state": y[n2:]})
+        if last is not None and last[0] == t1 and last[1] == yl[:n2]:
+            pending_minus = last[2]
+        else:
+            pending_minus = None
+        q, dq = np.array(yl[:n]), np.array(yl[n:n2])
+        if nf:
+            filt = np.array(yl[n2:])
+        z = z + Ts * dz
+    info = {"mode": "sampled", "n_controller": N + 1, "max_loop_gain": float("nan")}
+    if rk4:
+        info.update(_rk4_info(integrate, n))
+    return rec, info
+
+
+def _rk4_info(integrate, n):
+    """The step-halving estimates of a fixed-step RK4 run for ``result.info``."""
+    err = integrate.local_error
+    return {
+        "rk4_local_error_q": max(err[:n]),
+        "rk4_local_error_dq": max(err[n : 2 * n]),
+        "rk4_checks": integrate.n_checks,
+    }
