@@ -44,11 +44,12 @@ def _evaluate_controller(controller, t, q, dq, lam_meas, z, acc_meas):
 def _record(rec, ref, t, q, dq, lam, lam_meas, u, diag):
     # lists of floats are copies already (and cheaper to keep than small arrays)
     rec["t"].append(t)
-    rec["q"].append(q.tolist())
-    rec["dq"].append(dq.tolist())
+    rec["q"].append(q if type(q) is list else q.tolist())
+    rec["dq"].append(dq if type(dq) is list else dq.tolist())
     rec["lam"].append(lam)
-    rec["lam_meas"].append(lam_meas.tolist() if type(lam_meas) is np.ndarray else
-                           np.array(lam_meas, dtype=float))  # fmt: skip
+    if type(lam_meas) is not list:
+        lam_meas = np.array(lam_meas, dtype=float).tolist()
+    rec["lam_meas"].append(lam_meas)
     rec["u"].append(u)
     lean = getattr(ref, "_lists", None)
     if lean is not None:  # a Reference: its lists, no ReferencePoint built
@@ -96,6 +97,9 @@ def _run_sampled(
     calls = {"first": None, "last": None}
 
     rk4 = opts["method"] == "rk4"
+    if rk4 and not nf and not use_acc and hasattr(controller, "_update_lists"):
+        return _run_rk4_lists(robot, plant, controller, q0, dq0, z0, lam0, N, Ts, projection,
+                              limit)  # fmt: skip
 
     def rhs(t, y, ul):
         # guarded (see _IntervalIntegrator): no exception may reach the Fortran integrators
@@ -218,3 +222,75 @@ def _rk4_info(integrate, n):
         "rk4_local_error_dq": max(err[n : 2 * n]),
         "rk4_checks": integrate.n_checks,
     }
+
+
+def _run_rk4_lists(robot, plant, controller, q0, dq0, z0, lam0, N, Ts, projection, limit):
+    """The sampled loop of :func:`_run_sampled` with ``"rk4"``, on Python lists.
+
+    For a controller with the list interface ``_update_lists(t, q, dq, lam, z) -> (u, z',
+    diagnostics)`` (lists of floats in and out: :class:`~sliding.controller.
+    SlidingModeController`), no sensor filter and no acceleration feedthrough: the same
+    steps, checks and records as the general loop, without a numpy array per signal and
+    sample (on these small vectors their construction costs more than the arithmetic).
+    """
+    n = robot.n
+    n2 = 2 * n
+    kkt, N_kkt = plant._kkt, plant._N
+    pl, cl, w = plant.pl, plant._cl, plant.w
+    first = [None]
+
+    def rhs(t, yl, ul):
+        dql = yl[n:]
+        try:
+            sol = solve_lists(kkt(yl[:n], dql, ul, pl, cl, w), N_kkt)
+        except np.linalg.LinAlgError:
+            plant.solve_lists(yl[:n], dql, ul, t)  # raises the typed error
+            raise  # pragma: no cover
+        plant.n_rhs += 1
+        if first[0] is None:
+            first[0] = sol
+        return dql + sol[:n]
+
+    integrate = _RK4Integrator(rhs, n2)
+    update = controller._update_lists
+    ref = _reference_of(controller)
+    ql, dql, zl = q0.tolist(), dq0.tolist(), z0.tolist()
+    lam_meas = lam0.tolist()
+    big_force = None if limit is None else FORCE_LIMIT_FACTOR * limit
+    rec = _new_record()
+    ul = None
+    for k in range(N + 1):
+        t = k * Ts
+        if k:
+            try:
+                if projection:
+                    ql, dql = plant.project_lists(ql, dql)
+                lam_meas = plant.solve_lists(ql, dql, ul, t)[n:]
+            except (ArithmeticError, ValueError) as exc:
+                _reraise(exc, t, "the plant's equations")
+        try:
+            ul, dzl, diag = update(t, ql, dql, lam_meas, zl)
+        except (ArithmeticError, ValueError) as exc:
+            _reraise(exc, t, "the controller")
+        if not (math.isfinite(sum(ul)) and math.isfinite(sum(dzl))):
+            _check_finite_limit(t, None, u=ul, **{"z'": dzl})
+        if k == N:
+            lam_plus = plant.solve_lists(ql, dql, ul, t)[n:]
+            _record(rec, ref, t, ql, dql, lam_plus, lam_meas, ul, diag)
+            break
+        first[0] = None
+        try:
+            yl = integrate(t, (k + 1) * Ts, ql + dql, ul)
+        except (ArithmeticError, ValueError) as exc:
+            _reraise(exc, t, "the plant's equations")
+        lam_plus = first[0][n:]
+        _record(rec, ref, t, ql, dql, lam_plus, lam_meas, ul, diag)
+        if big_force is not None and max(map(abs, ul + lam_plus)) > big_force:
+            _check_finite_limit(t, limit, u=ul, **{"lambda": lam_plus})
+        if not math.isfinite(sum(yl)) or (limit is not None and max(map(abs, yl)) > limit):
+            _check_finite_limit((k + 1) * Ts, limit, q=yl[:n], dq=yl[n:])
+        ql, dql = yl[:n], yl[n:]
+        zl = [a + Ts * b for a, b in zip(zl, dzl, strict=True)]
+    info = {"mode": "sampled", "n_controller": N + 1, "max_loop_gain": float("nan")}
+    info.update(_rk4_info(integrate, n))
+    return rec, info

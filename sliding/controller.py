@@ -426,6 +426,12 @@ class SlidingModeController(_LastEvaluation):
         diag = {"s": flat[o[6] : o[7]], "e_m": flat[o[7] : o[8]], "e_f": zl}
         return np.array(u), np.array(flat[o[5] : o[6]]), diag
 
+    def _update_lists(self, t, ql, dql, laml, zl):
+        """:meth:`update` on lists of floats (the simulator's list interface)."""
+        flat, o = self._law_flat(t, ql, dql, laml, zl)
+        u = self._switching(flat, o)[1]
+        return u, flat[o[5] : o[6]], {"s": flat[o[6] : o[7]], "e_m": flat[o[7] : o[8]], "e_f": zl}
+
     def diagnostics(self, t, q, dq, lam, z, ddq=None):
         """Signals recorded by the simulator: ``s`` (19), ``e_m`` (15), ``e_f`` (16)."""
         ev = self._evaluate(t, q, dq, lam, z)

@@ -275,6 +275,21 @@ class _Plant:
         flat = np.array(self._kkt(q.tolist(), dq.tolist(), self._zero_u, self.pl, self._cl, self.w))
         return flat[: self._N2].reshape(self._N, self._N), flat[self._N2 :]
 
+    def project_lists(self, ql, dql, tol=1e-12):
+        """:meth:`project` on lists: ``(q, q')`` as lists (the same ones when on the
+        manifold)."""
+        n, m = self.n, self.m
+        flat = self._psiJ(ql, self._cl)  # [psi..., J row-major...] as floats
+        Jf = flat[m:]
+        ptol = tol * (1.0 + max(map(abs, ql)))
+        vtol = tol * (1.0 + max(map(abs, dql))) * (1.0 + max(map(abs, Jf)))
+        if max(map(abs, flat[:m])) <= ptol and all(
+            abs(sum(map(mul, Jf[i * n : (i + 1) * n], dql))) <= vtol for i in range(m)
+        ):
+            return ql, dql
+        q, dq, _ = self.project(np.array(ql), np.array(dql), tol)
+        return q.tolist(), dq.tolist()
+
     def project(self, q, dq, tol=1e-12):
         """``D``-weighted projection of ``(q, q')`` onto ``psi = 0``, ``J q' = 0``.
 
