@@ -92,10 +92,17 @@ def bench_controller(robot):
         # a new t each call (wrapping within the run): no cache hit, reference recomputed
         ctrl((next(counter) % 5000) * 1e-3, q, dq, lam, z)
 
+    def call_update():
+        ctrl.update((next(counter) % 5000) * 1e-3, q, dq, lam, z)
+
     per_call = _best(call, 5000)
+    per_update = _best(call_update, 5000)
     budget = 1e-3
     print("controller evaluation (sliding-mode law incl. reference, per call)")
-    print(f"  {per_call * 1e6:7.1f} us   vs 1 kHz period 1000 us: margin {budget / per_call:6.1f}x")
+    print(f"  output (all signals)   {per_call * 1e6:7.1f} us   vs 1 kHz period 1000 us: margin "
+          f"{budget / per_call:6.1f}x")  # fmt: skip
+    print(f"  update (the simulator) {per_update * 1e6:7.1f} us   vs 1 kHz period 1000 us: margin "
+          f"{budget / per_update:6.1f}x")  # fmt: skip
     return per_call
 
 
