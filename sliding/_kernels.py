@@ -135,3 +135,66 @@ def check_J2_rows(robot, J):
         if abs(row[robot._i2l[0]]) > tol:
             return
     robot._check_J2(np.array(J))
+
+
+#: Largest robot (joints) whose constrained dynamics are compiled as one solved kernel.
+_SOLVED_MAX_N = 3
+
+
+def plant_solution(robot):
+    """``solve(q, dq, u, alpha, c, w) -> [q''..., lambda...]`` or ``None`` (large robots).
+
+    The Baumgarte-stabilised KKT system of :mod:`sliding.plant`, ``D q'' - J^T lambda =
+    u - B q' - G`` and ``J q'' = -J' q' - 2 w J q' - w^2 psi``, solved by block elimination
+    in one lambdified function: ``X = D^-1 [b, J^T]`` by Gaussian elimination without
+    pivoting (backward stable for the positive definite ``D``), then the Schur complement
+    ``S = J D^-1 J^T`` (positive definite for a full-rank ``J``), ``lambda = S^-1 (c - J
+    X_b)`` and ``q'' = X_b + X_J lambda``.  The elimination is generated on placeholder
+    entries and the model's expressions are substituted, so common subexpressions are
+    shared (one call per right-hand-side evaluation instead of the KKT kernel and a
+    pivoted solve).  An exactly singular system raises ``ZeroDivisionError`` (the caller
+    falls back to the pivoted solve and its typed error).  Only for robots of at most
+    :data:`_SOLVED_MAX_N` joints (the generated code grows as ``n^3``).
+
+    References
+    ----------
+    G. H. Golub, C. F. Van Loan, *Matrix Computations*, 4th ed., Johns Hopkins, 2013,
+    Sec. 4.2 (Gaussian elimination without pivoting for positive definite systems) and
+    Sec. 11.5 / saddle-point systems (the Schur complement).
+    """
+    if robot.n > _SOLVED_MAX_N:
+        return None
+    key = (robot._key, None, "solved")
+    found = _CACHE.get(key)
+    if found is not None:
+        return found
+    sym = robot.symbolic
+    n, m = robot.n, robot.m
+    q, dq, p, c = list(sym.q), list(sym.dq), list(sym.parameters), list(sym.constants)
+    u = [sp.Dummy(f"u{i}") for i in range(n)]
+    w = sp.Dummy("w")
+    dqv = sp.Matrix(dq)
+    J = sp.Matrix(sym.J)
+    b = sp.Matrix(u) - (sp.Matrix(sym.B) * dqv + sp.Matrix(sym.G))
+    cv = -sp.Matrix(sym.Jdot) * dqv - 2 * w * J * dqv - w**2 * sp.Matrix(sym.psi)
+    # the elimination on placeholders (D symmetric)
+    dph = {(i, j): sp.Dummy(f"d{i}{j}") for i in range(n) for j in range(i, n)}
+    Dp = sp.Matrix(n, n, lambda i, j: dph[(min(i, j), max(i, j))])
+    Jp = sp.Matrix(m, n, lambda i, j: sp.Dummy(f"j{i}{j}"))
+    bp = sp.Matrix([sp.Dummy(f"b{i}") for i in range(n)])
+    cp = sp.Matrix([sp.Dummy(f"c{i}") for i in range(m)])
+    X = Dp.LUsolve(sp.Matrix.hstack(bp, Jp.T))
+    Xb, XJ = X[:, 0], X[:, 1:]
+    S = Jp * XJ
+    rhs = cp - Jp * Xb
+    lam = sp.Matrix([rhs[0] / S[0, 0]]) if m == 1 else S.LUsolve(rhs)
+    acc = Xb + XJ * lam
+    D = sp.Matrix(sym.D)
+    sub = {dph[k]: D[k] for k in dph}
+    sub.update({Jp[i, j]: J[i, j] for i in range(m) for j in range(n)})
+    sub.update({bp[i]: b[i] for i in range(n)})
+    sub.update({cp[i]: cv[i] for i in range(m)})
+    exprs = [e.xreplace(sub) for e in list(acc) + list(lam)]
+    exprs = [sp.Float(e) if e.is_Number else e for e in exprs]
+    found = _CACHE[key] = sp.lambdify([q, dq, u, p, c, w], exprs, modules="math", cse=True)
+    return found

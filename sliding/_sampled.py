@@ -18,6 +18,7 @@ from ._integration import (
     _reraise,
     _RK4Integrator,
 )
+from ._kernels import plant_solution
 from ._numerics import solve_lists
 from .exceptions import ArgumentError
 
@@ -61,7 +62,7 @@ def _record(rec, ref, t, q, dq, lam, lam_meas, u, diag):
         rec["q_d"].append(p.q)
         rec["lam_d"].append(p.lam)
     else:
-        rec["q_d"].append(np.full(q.shape, np.nan))
+        rec["q_d"].append(np.full(np.shape(q), np.nan))
         rec["lam_d"].append(np.full(np.shape(lam), np.nan))
     for key in ("s", "e_f"):
         if key in diag:
@@ -237,16 +238,24 @@ def _run_rk4_lists(robot, plant, controller, q0, dq0, z0, lam0, N, Ts, projectio
     n2 = 2 * n
     kkt, N_kkt = plant._kkt, plant._N
     pl, cl, w = plant.pl, plant._cl, plant.w
+    solved = plant_solution(robot)  # None for a large robot: the KKT kernel and a solve
     first = [None]
+
+    def solve(ql, dql, ul, t):
+        """``[q''..., lambda...]``: the solved kernel, or the pivoted KKT solve."""
+        try:
+            if solved is not None:
+                sol = solved(ql, dql, ul, pl, cl, w)
+            else:
+                sol = solve_lists(kkt(ql, dql, ul, pl, cl, w), N_kkt)
+        except (ZeroDivisionError, np.linalg.LinAlgError):
+            return plant.solve_lists(ql, dql, ul, t)  # pivoted; or the typed error
+        plant.n_rhs += 1
+        return sol
 
     def rhs(t, yl, ul):
         dql = yl[n:]
-        try:
-            sol = solve_lists(kkt(yl[:n], dql, ul, pl, cl, w), N_kkt)
-        except np.linalg.LinAlgError:
-            plant.solve_lists(yl[:n], dql, ul, t)  # raises the typed error
-            raise  # pragma: no cover
-        plant.n_rhs += 1
+        sol = solve(yl[:n], dql, ul, t)
         if first[0] is None:
             first[0] = sol
         return dql + sol[:n]
@@ -265,7 +274,7 @@ def _run_rk4_lists(robot, plant, controller, q0, dq0, z0, lam0, N, Ts, projectio
             try:
                 if projection:
                     ql, dql = plant.project_lists(ql, dql)
-                lam_meas = plant.solve_lists(ql, dql, ul, t)[n:]
+                lam_meas = solve(ql, dql, ul, t)[n:]
             except (ArithmeticError, ValueError) as exc:
                 _reraise(exc, t, "the plant's equations")
         try:
@@ -275,7 +284,7 @@ def _run_rk4_lists(robot, plant, controller, q0, dq0, z0, lam0, N, Ts, projectio
         if not (math.isfinite(sum(ul)) and math.isfinite(sum(dzl))):
             _check_finite_limit(t, None, u=ul, **{"z'": dzl})
         if k == N:
-            lam_plus = plant.solve_lists(ql, dql, ul, t)[n:]
+            lam_plus = solve(ql, dql, ul, t)[n:]
             _record(rec, ref, t, ql, dql, lam_plus, lam_meas, ul, diag)
             break
         first[0] = None

@@ -570,12 +570,15 @@ def _finish(robot, controller, rec, info):
     q, dq = np.asarray(rec["q"]), np.asarray(rec["dq"])
     lam, lam_meas, u = np.asarray(rec["lam"]), np.asarray(rec["lam_meas"]), np.asarray(rec["u"])
     q_d, lam_d = np.asarray(rec["q_d"]), np.asarray(rec["lam_d"])
-    psi = np.empty((t.size, robot.m))
-    Jdq = np.empty((t.size, robot.m))
-    for k in range(t.size):
-        p, J = robot._k_psiJ(q[k])
-        psi[k] = p
-        Jdq[k] = J @ dq[k]
+    n, m = robot.n, robot.m
+    psiJ, cl = psi_jacobian(robot), robot._cl
+    psi_rows, jdq_rows = [], []
+    for qk, dqk in zip(q.tolist(), dq.tolist(), strict=True):  # floats: the list kernel
+        flat = psiJ(qk, cl)
+        psi_rows.append(flat[:m])
+        jdq_rows.append([sum(map(mul, flat[m + i * n : m + (i + 1) * n], dqk)) for i in range(m)])
+    psi = np.array(psi_rows, dtype=float).reshape(t.size, m)
+    Jdq = np.array(jdq_rows, dtype=float).reshape(t.size, m)
     s = np.asarray(rec["s"]) if rec["s"] else None
     e_f = np.asarray(rec["e_f"]) if rec["e_f"] else None
     metrics = _metrics(t, q, dq, lam, u, q_d, lam_d, psi, Jdq)

@@ -79,3 +79,41 @@ def test_rk4_reports_a_failure_of_the_plant_typed(paper_robot):
     spin = OpenLoop(lambda t: [1e200 * t, 0.0])  # overflows the plant's equations
     with pytest.raises(SimulationError):
         simulate(paper_robot, spin, t_final=0.1, method="rk4")
+
+
+@pytest.mark.parametrize("which", ["paper", "line"])
+def test_solved_kernel_is_the_kkt_solution(which, paper_robot, line_robot):
+    """The block-eliminated kernel of the fixed-step path against the pivoted solve of the
+    assembled KKT system (``ConstrainedRobot.accelerations``), to rounding."""
+    from sliding._kernels import plant_solution
+
+    robot = paper_robot if which == "paper" else line_robot
+    solve = plant_solution(robot)
+    rng = np.random.default_rng(1)
+    alpha = robot.nominal
+    for _ in range(20):
+        q = robot.complete(robot.operating_point[list(robot.independent)] + 0.05 * rng.normal(
+            size=robot.n - robot.m))  # fmt: skip
+        dq = robot.L(q) @ rng.normal(size=robot.n - robot.m)
+        u = 5.0 * rng.normal(size=robot.n)
+        got = solve(q.tolist(), dq.tolist(), u.tolist(), alpha.tolist(), robot._cl, 20.0)
+        ddq, lam = robot.accelerations(q, dq, u, alpha, baumgarte=20.0)
+        want = np.concatenate((ddq, lam))
+        assert np.max(np.abs(np.array(got) - want)) < 1e-12 * (1.0 + np.max(np.abs(want)))
+
+
+def test_large_robots_take_the_kkt_path():
+    from sliding._kernels import plant_solution
+    from sliding.models import planar_arm_on_line
+
+    assert plant_solution(planar_arm_on_line()) is None  # five joints: no solved kernel
+
+
+def test_the_kkt_path_of_the_fixed_step_agrees(monkeypatch, paper_runs):
+    """The fall-back of large robots (KKT kernel and pivoted solve) gives the same run."""
+    from sliding import _sampled
+
+    monkeypatch.setattr(_sampled, "plant_solution", lambda robot: None)
+    res = paper.run(method="rk4", t_final=1.0)
+    ref = paper_runs[0]
+    assert np.max(np.abs(res.q - ref.q[: res.q.shape[0]])) < 1e-9
