@@ -282,11 +282,13 @@ class _Plant:
         flat = self._psiJ(ql, self._cl)  # [psi..., J row-major...] as floats
         Jf = flat[m:]
         ptol = tol * (1.0 + max(map(abs, ql)))
-        vtol = tol * (1.0 + max(map(abs, dql))) * (1.0 + max(map(abs, Jf)))
-        if max(map(abs, flat[:m])) <= ptol and all(
-            abs(sum(map(mul, Jf[i * n : (i + 1) * n], dql))) <= vtol for i in range(m)
-        ):
-            return ql, dql
+        if max(map(abs, flat[:m])) <= ptol:
+            vtol = tol * (1.0 + max(map(abs, dql))) * (1.0 + max(map(abs, Jf)))
+            if m == 1:  # one constraint: J q' is one product
+                if abs(sum(map(mul, Jf, dql))) <= vtol:
+                    return ql, dql
+            elif all(abs(sum(map(mul, Jf[i * n : (i + 1) * n], dql))) <= vtol for i in range(m)):
+                return ql, dql
         q, dq, _ = self.project(np.array(ql), np.array(dql), tol)
         return q.tolist(), dq.tolist()
 
