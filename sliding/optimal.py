@@ -69,6 +69,7 @@ from ._numerics import as_positive, as_vector
 from .exceptions import ArgumentError, DimensionError, NonFiniteError
 from .linearization import equilibrium, linearize
 from .model import require_robot
+from .reference import check_reference
 
 __all__ = [
     "LQRDesign",
@@ -335,6 +336,7 @@ class LQRController:
     def __init__(self, design, robot, reference, *, alpha_hat=None, feedforward=True,
                  lam0_measured=None):  # fmt: skip
         _check_design(design, LQRDesign, robot, "design_lqr")
+        check_reference(robot, reference)
         self.design, self.robot, self.reference = design, robot, reference
         self._ff = _Feedforward(robot, alpha_hat, feedforward)
         self.alpha_hat = self._ff.alpha_hat
@@ -622,6 +624,7 @@ class LQGController:
     def __init__(self, design, robot, reference, *, alpha_hat=None, feedforward=True,
                  lam0_measured=None):  # fmt: skip
         _check_design(design, LQGDesign, robot, "design_lqg")
+        check_reference(robot, reference)
         self.design, self.robot, self.reference = design, robot, reference
         self._ff = _Feedforward(robot, alpha_hat, feedforward)
         self.alpha_hat = self._ff.alpha_hat

@@ -85,7 +85,22 @@ bookkeeping): one step per 1 ms interval meets ``rtol = 1e-8``.  The implicit co
 continuous-time realization the boundary layer (``bar alpha_i |L^T Y1|^2 / epsilon``, of
 order 10^3 1/s) is inside the right-hand side: explicit ``RK45`` needs about four times
 more evaluations than ``LSODA``/``BDF``, so the default there is ``LSODA``.  The benchmark
-``benchmarks/bench_sliding.py`` measures the alternatives.  The Fortran integrators of
+``benchmarks/bench_sliding.py`` measures the alternatives.
+
+``method="rk4"`` (sampled mode) takes instead one classical fourth-order Runge-Kutta step
+per sample interval, on Python floats: five plant evaluations per sample (four stages and
+the force ``lambda(t_k^-)`` read by the controller) instead of the seven to eight of
+``dopri5``, and no error control.  Its accuracy is checked by step halving: every 50th
+interval (the first included) is also integrated with two half steps, and the largest
+estimate ``16/15 |y_h - y_h/2|`` of the local error of one interval is reported in
+``result.info`` (``rk4_local_error_q`` in rad, ``rk4_local_error_dq`` in rad/s, and the
+number of checked intervals ``rk4_checks``).  On the paper's closed loops the estimate
+is about 1e-15 rad and the 5 s runs agree with ``dopri5`` to about 1e-14 rad (the batch
+engine :mod:`sliding.batch` steps the same way); a fast mode of the plant or of a sensor
+filter (``sensor_tau`` of the order of the sample time or less) makes the fixed step
+inaccurate or unstable, which the estimate shows.  The adaptive ``dopri5`` stays the
+default (the reference runs of :mod:`sliding.paper` use it); ``"rk4"`` is for speed (about
+twice as fast on the paper's run, see the benchmark).  The Fortran integrators of
 ``scipy.integrate.ode`` keep global state: run concurrent simulations in processes, not
 threads (or pass a ``solve_ivp`` method such as ``"RK45"``).
 
@@ -110,6 +125,7 @@ gives ``reason="integrator"`` with its return code explained.
 import math
 import time
 import warnings
+from operator import mul
 
 import numpy as np
 import scipy.linalg as sla
@@ -118,13 +134,13 @@ from scipy.integrate import solve_ivp
 from ._integration import (
     _IVP_SOLVERS,
     _ODE_SOLVERS,
-    FORCE_LIMIT_FACTOR,
     _check_finite_limit,
-    _IntervalIntegrator,
     _reraise,
 )
+from ._kernels import psi_jacobian
 from ._numerics import as_positive, as_vector, solve_lists, solve_small
 from ._realistic import hardware_options, run_realistic
+from ._sampled import _evaluate_controller, _new_record, _record, _reference_of, _run_sampled
 from .exceptions import (
     AlgebraicLoopError,
     AlgebraicLoopWarning,
@@ -226,6 +242,7 @@ class _Plant:
         self.w = as_positive(baumgarte, "baumgarte", allow_zero=True)
         self._kkt = robot._f["kkt"]
         self._cl = robot._cl
+        self._psiJ = psi_jacobian(robot)
         self._zero_u = [0.0] * robot.n
         self._N = robot.n + robot.m
         self._N2 = self._N**2
@@ -258,6 +275,23 @@ class _Plant:
         flat = np.array(self._kkt(q.tolist(), dq.tolist(), self._zero_u, self.pl, self._cl, self.w))
         return flat[: self._N2].reshape(self._N, self._N), flat[self._N2 :]
 
+    def project_lists(self, ql, dql, tol=1e-12):
+        """:meth:`project` on lists: ``(q, q')`` as lists (the same ones when on the
+        manifold)."""
+        n, m = self.n, self.m
+        flat = self._psiJ(ql, self._cl)  # [psi..., J row-major...] as floats
+        Jf = flat[m:]
+        ptol = tol * (1.0 + max(map(abs, ql)))
+        if max(map(abs, flat[:m])) <= ptol:
+            vtol = tol * (1.0 + max(map(abs, dql))) * (1.0 + max(map(abs, Jf)))
+            if m == 1:  # one constraint: J q' is one product
+                if abs(sum(map(mul, Jf, dql))) <= vtol:
+                    return ql, dql
+            elif all(abs(sum(map(mul, Jf[i * n : (i + 1) * n], dql))) <= vtol for i in range(m)):
+                return ql, dql
+        q, dq, _ = self.project(np.array(ql), np.array(dql), tol)
+        return q.tolist(), dq.tolist()
+
     def project(self, q, dq, tol=1e-12):
         """``D``-weighted projection of ``(q, q')`` onto ``psi = 0``, ``J q' = 0``.
 
@@ -265,13 +299,18 @@ class _Plant:
         ``tol`` (relative to ``1 + max|q|`` and ``||J|| (1 + max|q'|)``).
         """
         robot = self.robot
-        psi, J = robot._k_psiJ(q)
-        Jdq = J.dot(dq)  # ndarray.dot: cheaper than @ on tiny operands
-        qs = 1.0 + max(map(abs, q.tolist()))
-        vs = (1.0 + max(map(abs, dq.tolist()))) * (1.0 + max(map(abs, J.ravel().tolist())))
+        n, m = self.n, self.m
+        ql, dql = q.tolist(), dq.tolist()
+        flat = self._psiJ(ql, self._cl)  # [psi..., J row-major...] as floats
+        Jf = flat[m:]
+        qs = 1.0 + max(map(abs, ql))
+        vs = (1.0 + max(map(abs, dql))) * (1.0 + max(map(abs, Jf)))
         ptol, vtol = tol * qs, tol * vs
-        if max(map(abs, psi.tolist())) <= ptol and max(map(abs, Jdq.tolist())) <= vtol:
+        if max(map(abs, flat[:m])) <= ptol and all(
+            abs(sum(map(mul, Jf[i * n : (i + 1) * n], dql))) <= vtol for i in range(m)
+        ):
             return q, dq, False
+        psi, J = robot._k_psiJ(q)
         for _ in range(10):
             if max(abs(v) for v in psi.tolist()) <= 1e-3 * ptol:
                 break
@@ -348,11 +387,13 @@ def simulate(
         The force the controller sees first (default zero: erratum 11).
     method : str, optional
         Integrator: ``"dopri5"`` (default, sampled), ``"dop853"``, ``"lsoda"``, ``"vode"``
-        (``scipy.integrate.ode``; sampled mode only) or a ``solve_ivp`` method
-        ``"RK23"``, ``"RK45"``, ``"DOP853"``, ``"Radau"``, ``"BDF"``, ``"LSODA"`` (default
-        of the continuous mode).
+        (``scipy.integrate.ode``; sampled mode only), ``"rk4"`` (one fixed fourth-order
+        Runge-Kutta step per sample interval with a step-halving error estimate in
+        ``result.info``; sampled mode, rigid contact only; see the module notes) or a
+        ``solve_ivp`` method ``"RK23"``, ``"RK45"``, ``"DOP853"``, ``"Radau"``, ``"BDF"``,
+        ``"LSODA"`` (default of the continuous mode).
     rtol, atol : float, optional
-        Solver tolerances (``rtol > 0``, ``atol >= 0``).
+        Solver tolerances (``rtol > 0``, ``atol >= 0``; not used by ``"rk4"``).
     baumgarte : float, optional
         Baumgarte frequency ``omega`` (rad/s, ``>= 0``) of the constraint stabilisation
         (0: none).
@@ -420,7 +461,8 @@ def simulate(
     J. R. Dormand, P. J. Prince, "A family of embedded Runge-Kutta formulae", J. Comput.
     Appl. Math. 6 (1980) 19-26 (``dopri5``, ``RK45``).
     E. Hairer, S. P. Norsett, G. Wanner, *Solving Ordinary Differential Equations I*, 2nd
-    ed., Springer, 1993 (the DOPRI5 and DOP853 codes).
+    ed., Springer, 1993 (the DOPRI5 and DOP853 codes; Sec. II.1 and II.4, the classical
+    Runge-Kutta method and step halving of ``"rk4"``).
     L. R. Petzold, "Automatic selection of methods for solving stiff and nonstiff systems
     of ordinary differential equations", SIAM J. Sci. Stat. Comput. 4 (1983) 136-148
     (LSODA).
@@ -480,7 +522,9 @@ def simulate(
         method = "dopri5" if sample_time is not None else "LSODA"
         if contact is not None:
             method = "LSODA"
-    allowed = (*_IVP_SOLVERS, *_ODE_SOLVERS) if sample_time is not None else tuple(_IVP_SOLVERS)
+    allowed = (
+        (*_IVP_SOLVERS, *_ODE_SOLVERS, "rk4") if sample_time is not None else tuple(_IVP_SOLVERS)
+    )
     if contact is not None:
         allowed = tuple(_IVP_SOLVERS)  # the contact events need a dense output
     if method not in allowed:
@@ -528,12 +572,15 @@ def _finish(robot, controller, rec, info):
     q, dq = np.asarray(rec["q"]), np.asarray(rec["dq"])
     lam, lam_meas, u = np.asarray(rec["lam"]), np.asarray(rec["lam_meas"]), np.asarray(rec["u"])
     q_d, lam_d = np.asarray(rec["q_d"]), np.asarray(rec["lam_d"])
-    psi = np.empty((t.size, robot.m))
-    Jdq = np.empty((t.size, robot.m))
-    for k in range(t.size):
-        p, J = robot._k_psiJ(q[k])
-        psi[k] = p
-        Jdq[k] = J @ dq[k]
+    n, m = robot.n, robot.m
+    psiJ, cl = psi_jacobian(robot), robot._cl
+    psi_rows, jdq_rows = [], []
+    for qk, dqk in zip(q.tolist(), dq.tolist(), strict=True):  # floats: the list kernel
+        flat = psiJ(qk, cl)
+        psi_rows.append(flat[:m])
+        jdq_rows.append([sum(map(mul, flat[m + i * n : m + (i + 1) * n], dqk)) for i in range(m)])
+    psi = np.array(psi_rows, dtype=float).reshape(t.size, m)
+    Jdq = np.array(jdq_rows, dtype=float).reshape(t.size, m)
     s = np.asarray(rec["s"]) if rec["s"] else None
     e_f = np.asarray(rec["e_f"]) if rec["e_f"] else None
     metrics = _metrics(t, q, dq, lam, u, q_d, lam_d, psi, Jdq)
@@ -558,150 +605,6 @@ def _finish(robot, controller, rec, info):
         q_measured=np.asarray(rec["q_meas"]) if "q_meas" in rec else q,
         dq_measured=np.asarray(rec["dq_meas"]) if "dq_meas" in rec else dq,
     )
-
-
-def _reference_of(controller):
-    return getattr(controller, "reference", None)
-
-
-def _evaluate_controller(controller, t, q, dq, lam_meas, z, acc_meas):
-    """``(u, z', diagnostics)`` from ``update`` when the controller has it (one evaluation)."""
-    upd = getattr(controller, "update", None)
-    if upd is not None:
-        u, dz, diag = upd(t, q, dq, lam_meas, z, acc_meas)
-        return np.asarray(u, dtype=float), np.asarray(dz, dtype=float), diag
-    u = np.asarray(controller.output(t, q, dq, lam_meas, z, acc_meas), dtype=float)
-    dz = np.asarray(controller.state_derivative(t, q, dq, lam_meas, z, acc_meas), dtype=float)
-    diag_fn = getattr(controller, "diagnostics", None)
-    diag = diag_fn(t, q, dq, lam_meas, z, acc_meas) if diag_fn is not None else {}
-    return u, dz, diag
-
-
-def _record(rec, ref, t, q, dq, lam, lam_meas, u, diag):
-    rec["t"].append(t)
-    rec["q"].append(q.copy())
-    rec["dq"].append(dq.copy())
-    rec["lam"].append(lam)
-    rec["lam_meas"].append(np.array(lam_meas, dtype=float))
-    rec["u"].append(u)
-    if ref is not None:
-        p = ref(t)
-        rec["q_d"].append(p.q)
-        rec["lam_d"].append(p.lam)
-    else:
-        rec["q_d"].append(np.full(q.shape, np.nan))
-        rec["lam_d"].append(np.full(np.shape(lam), np.nan))
-    if "s" in diag:
-        rec["s"].append(np.asarray(diag["s"], dtype=float))
-    if "e_f" in diag:
-        rec["e_f"].append(np.asarray(diag["e_f"], dtype=float))
-
-
-def _new_record():
-    return {k: [] for k in ("t", "q", "dq", "lam", "lam_meas", "u", "q_d", "lam_d", "s", "e_f")}
-
-
-def _run_sampled(
-    robot, plant, controller, nz, ft, q0, dq0, z0, lam0, t_final, Ts, tau, projection, opts,
-    limit,
-):  # fmt: skip
-    n, m = robot.n, robot.m
-    use_acc = "acceleration" in ft
-    nf = (m + (n if use_acc else 0)) if tau is not None else 0
-    N = int(round(t_final / Ts))
-    if abs(N * Ts - t_final) > 1e-9 * t_final:
-        raise ArgumentError("t_final must be a multiple of sample_time")
-    q, dq, z = q0.copy(), dq0.copy(), z0.copy()
-    lam_meas = lam0.copy()
-    acc_meas = np.zeros(n)
-    filt = np.concatenate((lam0, np.zeros(n if use_acc else 0))) if nf else np.zeros(0)
-    rec = _new_record()
-    n2 = 2 * n
-    inv_tau = 0.0 if tau is None else 1.0 / tau
-
-    # The first right-hand-side evaluation of an interval is at (t_k, y_k) with u_k: it gives
-    # lambda(t_k^+); the last one of an explicit Runge-Kutta interval is at (t_k+1, y_k+1):
-    # it gives lambda(t_k+1^-).  Both are checked before they are reused.
-    calls = {"first": None, "last": None}
-
-    def rhs(t, y, ul):
-        # guarded (see _IntervalIntegrator): no exception may reach the Fortran integrators
-        if integrate.failure is not None:
-            return np.zeros(n2 + nf)
-        try:
-            yl = y.tolist()
-            sol = plant.solve_lists(yl[:n], yl[n:n2], ul, t)
-            entry = (t, yl, sol)
-            if calls["first"] is None:
-                calls["first"] = entry
-            calls["last"] = entry
-            out = yl[n:n2] + sol[:n]  # (q', q''): one array from one list is the cheapest
-            if nf:
-                sig = sol[n:] + sol[:n] if use_acc else sol[n:]
-                out += [(s - f) * inv_tau for s, f in zip(sig, yl[n2:], strict=True)]
-            return np.array(out)
-        except BaseException as exc:  # noqa: BLE001 - re-raised when the integrator returns
-            integrate.failure = (float(t), exc)
-            return np.zeros(n2 + nf)
-
-    integrate = _IntervalIntegrator(rhs, opts["method"], opts["rtol"], opts["atol"], Ts)
-    ref = _reference_of(controller)
-    u = ul = None
-    pending_minus = None
-    for k in range(N + 1):
-        t = k * Ts
-        try:
-            if k:
-                changed = False
-                if projection:
-                    q, dq, changed = plant.project(q, dq)
-                if not nf:
-                    if pending_minus is not None and not changed:
-                        sol = pending_minus
-                    else:
-                        sol = plant.solve_lists(q.tolist(), dq.tolist(), ul, t)
-                    acc_meas, lam_meas = np.array(sol[:n]), np.array(sol[n:])
-        except (ArithmeticError, ValueError) as exc:
-            _reraise(exc, t, "the plant's equations")
-        if nf:
-            lam_meas = filt[:m]
-            if use_acc:
-                acc_meas = filt[m:]
-        try:
-            u, dz, diag = _evaluate_controller(controller, t, q, dq, lam_meas, z, acc_meas)
-        except (ArithmeticError, ValueError) as exc:
-            _reraise(exc, t, "the controller")
-        ul = u.tolist()
-        if not (math.isfinite(sum(ul)) and math.isfinite(sum(dz.tolist()))):
-            _check_finite_limit(t, None, u=u, **{"z'": dz})
-        if k == N:
-            lam_plus = plant.solve_lists(q.tolist(), dq.tolist(), ul, t)[n:]
-            _record(rec, ref, t, q, dq, lam_plus, lam_meas, u, diag)
-            break
-        y0 = np.concatenate((q, dq, filt))
-        calls["first"] = calls["last"] = None
-        t1 = (k + 1) * Ts
-        y = integrate(t, t1, y0, ul)
-        first, last = calls["first"], calls["last"]
-        y0l = y0.tolist()
-        if first is not None and first[0] == t and first[1] == y0l[:n2]:
-            lam_plus = first[2][n:]
-        else:  # pragma: no cover - every scipy solver starts with f(t0, y0)
-            lam_plus = plant.solve_lists(y0l[:n], y0l[n:n2], ul, t)[n:]
-        _record(rec, ref, t, q, dq, lam_plus, lam_meas, u, diag)
-        if limit is not None and max(map(abs, ul + list(lam_plus))) > FORCE_LIMIT_FACTOR * limit:
-            _check_finite_limit(t, limit, u=u, **{"lambda": np.asarray(lam_plus)})
-        yl = y.tolist()
-        if not math.isfinite(sum(yl)) or (limit is not None and max(map(abs, yl[:n2])) > limit):
-            _check_finite_limit(t1, limit, q=y[:n], dq=y[n:n2], **{"sensor state": y[n2:]})
-        if last is not None and last[0] == t1 and last[1] == yl[:n2]:
-            pending_minus = last[2]
-        else:
-            pending_minus = None
-        q, dq = y[:n].copy(), y[n:n2].copy()
-        filt = y[n2:].copy()
-        z = z + Ts * dz
-    return rec, {"mode": "sampled", "n_controller": N + 1, "max_loop_gain": float("nan")}
 
 
 def _solve_loop(plant, controller, t, q, dq, z, ft, guess, stats):

@@ -12,11 +12,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._numerics import as_vector
-from .exceptions import ArgumentError, DimensionError, NonFiniteError
+from ._kernels import check_J2_rows, reference_kernels
+from ._numerics import as_vector, solve_small
+from .exceptions import ArgumentError, DimensionError, NonFiniteError, OffManifoldError
 from .model import require_robot
 
-__all__ = ["Reference", "ReferencePoint"]
+__all__ = ["Reference", "ReferencePoint", "check_reference"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -130,9 +131,11 @@ class Reference:
             if robot.operating_point is None:
                 raise ArgumentError("Reference needs a guess (the robot has no operating point)")
             guess = robot.operating_point
-        self._last = as_vector(guess, robot.n, "guess").copy()
-        self._cache_t = None
-        self._cache = None
+        self._last = as_vector(guess, robot.n, "guess").tolist()
+        self._lam_list = None if self._lam_const is None else self._lam_const.tolist()
+        self._cache_t = self._cache = None
+        self._lists_t = self._lists_val = None
+        self._kernels = reference_kernels(robot)
 
     def _motion_at(self, t):
         """``motion(t)`` as a validated ``(3, n - m)`` float array (rows ``q1, q1', q1''``)."""
@@ -156,36 +159,164 @@ class Reference:
             raise NonFiniteError(f"motion(t) contains NaN or Inf at t = {t:g}")
         return arr
 
+    def _motion_lists(self, t):
+        """``(q1_d, q1_d', q1_d'')`` as three validated lists of floats."""
+        k = self._k
+        out = self.motion(t)
+        try:  # the usual case, three sequences of k numbers: converted entry by entry
+            a, b, c = out
+            q1, dq1, ddq1 = [*map(float, a)], [*map(float, b)], [*map(float, c)]
+        except (TypeError, ValueError):
+            q1 = None
+        if q1 is None or len(q1) != k or len(dq1) != k or len(ddq1) != k:
+            q1, dq1, ddq1 = self._motion_at(t).tolist()  # scalars, columns; or the error
+        # one NaN or Inf makes the sum non-finite
+        elif not math.isfinite(sum(q1) + sum(dq1) + sum(ddq1)):
+            raise NonFiniteError(f"motion(t) contains NaN or Inf at t = {t:g}")
+        return q1, dq1, ddq1
+
+    def _newton(self, q, tol=1e-13, maxiter=50):
+        """``q`` on the manifold from ``q`` (its dependent entries solved): the algorithm of
+        :meth:`~sliding.model.ConstrainedRobot.complete` on lists."""
+        robot = self.robot
+        n, m = robot.n, robot.m
+        psiJ, cl, i2 = self._kernels[0], robot._cl, robot._i2l
+        res = math.inf
+        for _ in range(maxiter):
+            flat = psiJ(q, cl)
+            psi = flat[:m]
+            Jr = [flat[m + i * n : m + (i + 1) * n] for i in range(m)]
+            res = max(map(abs, psi))
+            scale = 1.0 + max(map(abs, q))
+            if res <= tol * scale:
+                return q
+            check_J2_rows(robot, Jr)
+            if m == 1:
+                step = [psi[0] / Jr[0][i2[0]]]
+            else:
+                J2 = np.array([[row[j] for j in i2] for row in Jr])
+                step = solve_small(J2, np.array(psi)).tolist()
+            for j, d in zip(i2, step, strict=True):
+                q[j] -= d
+            if max(map(abs, step)) <= tol * scale:
+                return q
+        raise OffManifoldError(
+            f"no point of the manifold found near {q} (|psi| = {res:.3g})", residual=res
+        )
+
+    def _lists(self, t):
+        """``(q, dq, ddq, lam, f, q1, dq1, ddq1)`` at ``t`` as lists of floats.
+
+        The lean evaluation behind :meth:`__call__` (and what the sliding-mode law reads):
+        on these small vectors Python floats cost less than numpy's per-call overhead.
+        """
+        if self._lists_t == t:
+            return self._lists_val
+        robot = self.robot
+        n, m = robot.n, robot.m
+        q1, dq1, ddq1 = self._motion_lists(t)
+        q = self._last[:]
+        for i, v in zip(robot._i1l, q1, strict=True):
+            q[i] = v
+        q = self._newton(q)
+        self._last = q
+        if self._lam_const is not None:
+            lam = self._lam_list
+        else:
+            try:
+                lam = np.asarray(self._lam(t), dtype=float).reshape(m).tolist()
+            except (TypeError, ValueError):
+                raise DimensionError(
+                    f"lam(t) must return {m} multipliers, got {self._lam(t)!r} at t = {t:g}"
+                ) from None
+        flat = self._kernels[1](q, dq1, ddq1, lam, robot._cl)
+        o = m * n
+        check_J2_rows(robot, [flat[i * n : (i + 1) * n] for i in range(m)])
+        dq, ddq, f = flat[o : o + n], flat[o + n : o + 2 * n], flat[o + 2 * n :]
+        val = (q, dq, ddq, lam, f, q1, dq1, ddq1)
+        self._lists_t, self._lists_val = t, val
+        return val
+
     def __call__(self, t):
         """The :class:`ReferencePoint` at time ``t``."""
         t = float(t)
         if self._cache_t == t:
             return self._cache
-        robot = self.robot
-        arr = self._motion_at(t)
-        q1, dq1, ddq1 = arr[0], arr[1], arr[2]
-        q = self._last.copy()
-        q[robot._i1] = q1
-        q, J = robot._newton_dependent(q, return_jacobian=True)
-        self._last = q
-        _, L, Ld = robot._k_L_Ldot_on(q, dq1)
-        # ndarray.dot rather than @: half the dispatch cost on these tiny operands
-        dq = L.dot(dq1)
-        ddq = L.dot(ddq1) + Ld.dot(dq1)
-        if self._lam_const is not None:
-            lam = self._lam_const
-        else:
-            try:
-                lam = np.asarray(self._lam(t), dtype=float).reshape(robot.m)
-            except (TypeError, ValueError):
-                raise DimensionError(
-                    f"lam(t) must return {robot.m} multipliers, got {self._lam(t)!r} at t = {t:g}"
-                ) from None
-        f = lam.dot(J)  # J^T lambda_d
-        # q1 is the motion's q1_d itself: Newton's method changes only the dependent entries
-        point = ReferencePoint(t=t, q=q, dq=dq, ddq=ddq, lam=lam, f=f, q1=q1, dq1=dq1, ddq1=ddq1)
+        q, dq, ddq, lam, f, q1, dq1, ddq1 = self._lists(t)
+        arr = np.array
+        lam_a = self._lam_const if self._lam_const is not None else arr(lam)
+        point = ReferencePoint(
+            t=t, q=arr(q), dq=arr(dq), ddq=arr(ddq), lam=lam_a, f=arr(f), q1=arr(q1),
+            dq1=arr(dq1), ddq1=arr(ddq1),
+        )  # fmt: skip
         self._cache_t, self._cache = t, point
         return point
 
     def __repr__(self):
         return f"Reference(robot={self.robot.name!r})"
+
+
+def check_reference(robot, reference):
+    """Check that ``reference`` can drive a controller built on ``robot``.
+
+    Every controller of :mod:`sliding` reads the reference in the coordinates of its own
+    robot: ``q1_d`` are the independent coordinates of the *reference's* robot, ``e_m =
+    q1 - q1_d`` those of the *controller's*.  The two must be the same robot or robots of
+    the same size and the same partition of the coordinates; a
+    :class:`~sliding.task_space.PathReference` may carry a re-partitioned copy
+    ``reference.robot`` (its automatic choice of the independent coordinates), and a
+    controller built on the original robot would then compute wrong torques silently.
+
+    Parameters
+    ----------
+    robot : ConstrainedRobot
+        The controller's model.
+    reference : Reference
+        Or any callable ``t -> ReferencePoint`` with a ``robot`` attribute.
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    ArgumentError
+        ``robot`` is not a :class:`~sliding.model.ConstrainedRobot`, ``reference`` has no
+        ``robot`` or is not callable, or the two robots have other independent coordinates
+        (the message says to build the controller with ``reference.robot``).
+    DimensionError
+        The two robots have other numbers of joints or constraints.
+
+    References
+    ----------
+    "Force/Motion Control of Constrained Robots Using Sliding Mode" (the seed paper),
+    (10)-(11): the partition ``q = (q1, q2)`` that defines ``q1`` and ``L``.
+
+    Examples
+    --------
+    >>> from sliding import paper
+    >>> from sliding.reference import check_reference
+    >>> robot = paper.robot()
+    >>> check_reference(robot, paper.reference(robot)) is None
+    True
+    """
+    require_robot(robot)
+    other = getattr(reference, "robot", None)
+    if not callable(reference) or other is None:
+        raise ArgumentError(
+            "reference must be a Reference (or a callable t -> ReferencePoint with a robot "
+            f"attribute), got {type(reference).__name__}"
+        )
+    if other is robot:
+        return
+    if other.n != robot.n or other.m != robot.m:
+        raise DimensionError(
+            f"reference and controller belong to robots of other sizes (reference: n = "
+            f"{other.n}, m = {other.m}; controller: n = {robot.n}, m = {robot.m})"
+        )
+    if tuple(other.independent) != tuple(robot.independent):
+        raise ArgumentError(
+            f"the reference's robot has the independent coordinates {tuple(other.independent)}"
+            f", the controller's robot {tuple(robot.independent)}: build the controller with "
+            "reference.robot (the robot with the reference's partition)"
+        )
