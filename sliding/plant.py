@@ -380,7 +380,9 @@ def simulate(
         Initial state on the manifold (defaults: the operating point, zero velocity).
     sample_time : float or None, optional
         Controller period with zero-order hold (default 1 ms); ``None`` for a
-        continuous-time controller.
+        continuous-time controller.  A controller with a ``sample_time`` attribute (a
+        discrete-time design such as :class:`~sliding.optimal.LQGController`) must be
+        simulated at that period.
     sensor_tau : float or None, optional
         Time constant of a first-order force (and acceleration) sensor filter.
     lam0_measured : sequence of float, optional
@@ -507,6 +509,15 @@ def simulate(
                 f"sample_time must be in (0, t_final), got {sample_time!r} for t_final = "
                 f"{t_final!r}"
             )
+    designed = getattr(controller, "sample_time", None)
+    if designed is not None and (
+        sample_time is None or abs(sample_time - designed) > 1e-12 * designed
+    ):
+        # a discrete-time design (LQGController) is exact only at its own sample time
+        raise ArgumentError(
+            f"the controller was designed for sample_time = {designed!r}; simulate it with "
+            f"that sample_time (got {sample_time!r})"
+        )
     if sensor_tau is not None:
         sensor_tau = as_positive(sensor_tau, "sensor_tau")
     if sample_time is None:

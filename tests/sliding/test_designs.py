@@ -351,3 +351,20 @@ def test_bad_weights_and_force_gain_are_refused(paper_robot):
     for kp in (5.0, 1.0, -1.0):
         with pytest.raises(sliding.exceptions.ArgumentError, match="kp_f"):
             sliding.ComputedTorqueForcePI(paper_robot, ref, kp_f=kp)
+
+
+def test_lqg_runs_only_at_its_sample_time(paper_robot):
+    """A discrete LQG designed for Ts = 10 ms simulated at 1 ms would integrate its update
+    (z_{k+1} - z_k) / Ts over the wrong interval: refused (new-user review)."""
+    import sliding
+
+    d = sliding.design_lqg(paper_robot, force=10.0, sample_time=0.01)
+    ref = sliding.paper.reference(paper_robot)
+    ctrl = sliding.LQGController(d, paper_robot, ref)
+    for Ts in (1e-3, None):
+        with pytest.raises(sliding.exceptions.ArgumentError, match="designed for sample_time"):
+            sliding.simulate(paper_robot, ctrl, t_final=0.05, sample_time=Ts,
+                             q0=sliding.paper.Q0, dq0=(0.0, 0.0))  # fmt: skip
+    res = sliding.simulate(paper_robot, ctrl, t_final=0.05, sample_time=0.01,
+                           q0=sliding.paper.Q0, dq0=(0.0, 0.0))  # fmt: skip
+    assert np.all(np.isfinite(res.q))
