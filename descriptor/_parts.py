@@ -4,25 +4,30 @@
 proper part of ``G`` together with the coefficients of its polynomial part, from the one
 decision on the polynomial part shared with :func:`descriptor.is_proper` and
 :func:`descriptor.to_ss`; :func:`minimal_part` removes the uncontrollable and unobservable
-modes of a state-space system by the orthogonal staircases of :mod:`descriptor.analysis`.
+modes of a state-space system by the orthogonal staircases of :mod:`descriptor.analysis`;
+:func:`normalized_elimination` is the index <= 1 elimination of :func:`descriptor.to_ss`
+decided on the time-normalized pencil (the reduction, the discretization and the time
+responses).
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.linalg as sla
 
-from ._elimination import balanced_state_space, index1_state_space
+from ._elimination import balanced_state_space, eliminate_index1, index1_state_space
+from .pencil._scaling import check_scaling, time_scale
 from .pencil.controllability import separate_uncontrollable
 from .pencil.decouple import decouple_finite_infinite
 from .pencil.infinity import polynomial_part
-from .tolerance import EPS, default_rtol
+from .tolerance import EPS, default_rtol, rank_tolerance
 
 __all__ = [
     "ProperReduction",
     "proper_reduction",
     "minimal_part",
     "minimal_descriptor_part",
+    "normalized_elimination",
     "on_boundary",
     "unstable",
 ]
@@ -78,7 +83,7 @@ def proper_reduction(A, B, C, D, E, *, atol=None, rtol=None, what, markov=False)
         # D0 = D - (C V2) XB; rounding in C V2 is of the order eps ||C|| (V2 orthonormal)
         d_scale = dn + float(np.linalg.norm(C, 1) * np.linalg.norm(el.XB, 1))
         return ProperReduction(Ar, Br, Cr, D0, 0, (), d_scale, part.tol)
-    split = part.inf.split if part.inf is not None else None
+    split = part.inf.user_split if part.inf is not None else None
     d = decouple_finite_infinite(A, E, B, C, split=split, atol=part.tol, rtol=0.0)
     X = sla.solve_triangular(d.A2, d.B2, check_finite=False) if d.n2 else np.zeros((0, m))
     M0 = -d.C2 @ X
@@ -93,6 +98,32 @@ def proper_reduction(A, B, C, D, E, *, atol=None, rtol=None, what, markov=False)
             coeffs.append(-d.C2 @ Xk)
     Ar, Br, Cr, D0 = balanced_state_space(d.A1, d.E1, d.B1, d.C1, D + M0)
     return ProperReduction(Ar, Br, Cr, D0, part.degree, tuple(coeffs), d_scale, part.tol)
+
+
+def normalized_elimination(A, B, E, *, atol=None, rtol=None, svd_E=None, what=None):
+    """``(el, tol, c)``: the index <= 1 elimination of ``(A, B, E)`` (n >= 1), its
+    decisions made with the rule of the pencil layer.
+
+    With the default tolerance the ranks of ``E`` and of the algebraic block ``A22`` are
+    decided on the time-normalized pencil ``(c A, E)``
+    (:func:`~descriptor.pencil._scaling.time_scale`, ``c`` a power of two; 1 for an
+    explicit ``atol``/``rtol``), at ``tol = rank_tolerance(c A, E, atol=atol, rtol=rtol)``,
+    so that they do not depend on the unit of time.  The elimination is returned in the
+    units of the data, exactly: with ``c A``, ``Ar`` is ``c`` times that of ``A`` and
+    ``XB = A22^{-1} B2`` is ``1 / c`` times; ``XA``, ``Br``, ``s`` and the singular vectors
+    are unchanged.  ``el`` is None when the index is >= 2 (or the pencil singular) at
+    ``tol``.  With ``what`` the decision is diagnosed by
+    :func:`~descriptor.pencil._scaling.check_scaling` (warning naming ``what``).
+    """
+    c = time_scale(A, E, atol, rtol)
+    An = c * A if c != 1.0 else A  # exact: c is a power of two
+    tol = rank_tolerance(An, E, atol=atol, rtol=rtol)
+    if what is not None:
+        check_scaling(An, E, tol, atol=atol, rtol=rtol, svd_E=svd_E, what=what)
+    el = eliminate_index1(An, B, E, tol, svd_E=svd_E)
+    if el is not None and c != 1.0:
+        el = replace(el, Ar=el.Ar / c, XB=el.XB * c)
+    return el, tol, c
 
 
 def minimal_part(A, B, C, tol):

@@ -22,7 +22,7 @@ import scipy.linalg as sla
 
 from . import _compat
 from ._coerce import as_descriptor
-from ._elimination import eliminate_index1
+from ._parts import normalized_elimination
 from .exceptions import (
     ArgumentError,
     DimensionError,
@@ -30,6 +30,7 @@ from .exceptions import (
     ImpulsiveSystemError,
     TimebaseError,
 )
+from .pencil._scaling import time_scale
 from .pencil.realization import transfer_values
 from .pencil.regularity import check_regular
 from .system import DescriptorStateSpace
@@ -118,12 +119,17 @@ def _verify(what, sysd_data, points, expected, kappa_scale):
         )
 
 
-def _sampled_index1(A, B, C, D, E, Ts, method, tol):
-    """zoh / foh / impulse on the exact impulse-free system (see :func:`sample_system`)."""
+def _sampled_index1(A, B, C, D, E, Ts, method, atol, rtol):
+    """zoh / foh / impulse on the exact impulse-free system (see :func:`sample_system`).
+
+    The ranks of ``E`` and of the algebraic block are decided as every rank decision on a
+    pencil: with the default tolerance on the time-normalized ``(c A, E)``
+    (:func:`descriptor._parts.normalized_elimination`), so that the result does not depend
+    on the unit of time; the elimination is in the units of the data."""
     n, m = B.shape
     svd_E = svd(E)
     U = svd_E[0]
-    el = eliminate_index1(A, B, E, tol, svd_E=svd_E)
+    el, tol, _ = normalized_elimination(A, B, E, atol=atol, rtol=rtol, svd_E=svd_E)
     if el is None:
         raise ImpulsiveSystemError(
             f"sample_system(method={method!r}) needs an impulse-free (index <= 1) system: "
@@ -379,15 +385,16 @@ def sample_system(
     names, states = _names(sys, name, copy_names, dict(kwargs))
     A, B, C, D, E = (np.array(M, dtype=float) for M in sys._data())
     n = A.shape[0]
-    tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
+    # the threshold of the (time-normalized, with the default tolerance) pencil
+    tol = rank_tolerance(time_scale(A, E, atol, rtol) * A, E, atol=atol, rtol=rtol)
     given = atol is not None or rtol is not None  # else regular by construction
-    if given:
+    if given:  # an explicit tolerance: no time normalization, the data as given
         check_regular(A, E, tol, "sample_system")
     keep_states = True
     if n == 0:
         data = (A, B, C, D.copy(), E)
     elif method in ("zoh", "foh", "impulse"):
-        data, _ = _sampled_index1(A, B, C, D, E, Ts, method, tol)
+        data, _ = _sampled_index1(A, B, C, D, E, Ts, method, atol, rtol)
     elif method == "matched":
         Hd, _ = _matched(sys, Ts, tol)
         out = DescriptorStateSpace._from_arrays(*_ss_data(Hd), Ts, check_regular=False, names=names)

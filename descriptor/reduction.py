@@ -52,9 +52,10 @@ import numpy as np
 import scipy.linalg as sla
 
 from ._coerce import as_descriptor
-from ._elimination import eliminate_index1, index1_state_space
-from ._parts import on_boundary
+from ._elimination import index1_state_space
+from ._parts import normalized_elimination, on_boundary
 from .exceptions import ArgumentError, DimensionError, IllConditionedWarning
+from .pencil._scaling import time_scale
 from .pencil.decouple import (
     decouple_finite_infinite,
     decouple_stable_unstable,
@@ -133,17 +134,20 @@ def lyap(A, Q, C=None, E=None, *, atol=None, rtol=None):
     E = np.atleast_2d(np.asarray(E, dtype=float))
     if E.shape != (n, n):
         raise DimensionError(f"lyap: E must have the shape {(n, n)} of A, got {E.shape}")
-    tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
+    # the rank of E is decided on the time-normalized pencil (c A, E) with the default
+    # tolerance, as every rank decision on a pencil (the split below does the same)
+    c = time_scale(A, E, atol, rtol)
+    tol = rank_tolerance(c * A, E, atol=atol, rtol=rtol)
     if numerical_rank(E, tol) == n:
         return generalized_lyapunov(A, Q, E)
-    return projected_lyapunov(A, E, Q, atol=tol, rtol=0.0)
+    return projected_lyapunov(A, E, Q, atol=atol, rtol=rtol)
 
 
 def _decoupled(sys, atol, rtol, what):
     sys = as_descriptor(sys, what)
     A, B, C, _, E = (np.asarray(M, dtype=float) for M in sys._data())
-    tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
-    d = decouple_finite_infinite(A, E, B, C, atol=tol, rtol=0.0)
+    # the split decides on the time-normalized pencil with the default tolerance
+    d = decouple_finite_infinite(A, E, B, C, atol=atol, rtol=rtol)
     return sys, d, bool(sys.isdtime(strict=True))
 
 
@@ -154,12 +158,12 @@ def _finite_part(sys, atol, rtol, what):
     sys = as_descriptor(sys, what)
     A, B, C, D, E = (np.asarray(M, dtype=float) for M in sys._data())
     n = A.shape[0]
-    tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
-    el = eliminate_index1(A, B, E, tol) if n else None
+    # decisions on the time-normalized pencil (c A, E), results in the units of the data
+    el = normalized_elimination(A, B, E, atol=atol, rtol=rtol)[0] if n else None
     if el is not None:
         Ar, Br, Cr, D0 = index1_state_space(el, A, B, C, D, E)
         return sys, (Ar, np.eye(el.r), Br, Cr, D0, None)
-    d = decouple_finite_infinite(A, E, B, C, atol=tol, rtol=0.0)
+    d = decouple_finite_infinite(A, E, B, C, atol=atol, rtol=rtol)
     return sys, (d.A1, d.E1, d.B1, d.C1, D, d)
 
 

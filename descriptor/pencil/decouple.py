@@ -39,7 +39,7 @@ pairs", ACM Trans. Math. Software 22 (1996) 78-103.
 """
 
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.linalg as sla
@@ -364,9 +364,12 @@ def decouple_finite_infinite(
     B : (n, m) ndarray
     C : (p, n) ndarray
     atol, rtol : float, optional
-        Tolerances of the split (see :func:`finite_infinite_split`).
+        Tolerances of the split (see :func:`finite_infinite_split`; with the default the
+        decisions are made on the time-normalized pencil ``(c A, E)``, and so is the
+        separation test below).
     split : FiniteInfiniteSplit, optional
-        A finite-first split of ``(A, E)`` already computed.
+        A finite-first split of ``(A, E)`` already computed, its ``A`` blocks in the units
+        of the data (``time_scale`` the factor ``c`` on which its decisions were made).
     select : callable, optional
         ``select(lambda)`` -> boolean array: the finite eigenvalues of part 1 (default:
         all of them).
@@ -427,7 +430,16 @@ def decouple_finite_infinite(
         Et[:nf, nf:] = Qf.T @ Et[:nf, nf:]
         At[nf:, :nf] = 0.0  # exact zeros below the diagonal blocks
         Et[nf:, :nf] = 0.0
-    d = _decouple(Q, Z, At, Et, k, B, C, warn=False)
+    c = float(getattr(sp, "time_scale", 1.0))
+    if c != 1.0:
+        # the decisions of the split were made on (c A, E): the separation Dif is measured
+        # there too (the solution (R, L) of the Sylvester equation does not change when
+        # A11, A12, A22 are multiplied by c); the A blocks come back divided by c, exactly
+        d = _decouple(Q, Z, c * At, Et, k, B, C, warn=False)
+        A1, A2 = d.A1 / c, d.A2 / c
+        d = replace(d, A1=A1, A2=A2)
+    else:
+        d = _decouple(Q, Z, At, Et, k, B, C, warn=False)
     if check and 0 < k < n and not d.dif > sp.tol:
         what = (
             "the finite and the infinite eigenvalues"

@@ -13,9 +13,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._elimination import eliminate_index1
-from ..pencil._scaling import check_scaling
-from ..tolerance import default_rtol, rank_tolerance, svd
+from .._parts import normalized_elimination
+from ..pencil._scaling import normalizes_time
+from ..tolerance import default_rtol, svd
 
 __all__ = ["Decoupled", "decouple"]
 
@@ -73,7 +73,8 @@ def decouple(A, B, C, D, E, *, atol=None, rtol=None):
     """Slow/fast decoupling of ``(A, B, C, D, E)`` (see :class:`Decoupled`).
 
     Three methods, chosen by rank decisions with one threshold
-    ``tol = rank_tolerance(A, E, atol, rtol)``:
+    ``tol = rank_tolerance(c A, E, atol, rtol)`` on the time-normalized pencil (``c`` of
+    :func:`~descriptor.pencil._scaling.time_scale`, 1 for an explicit tolerance):
 
     * ``"identity"``: ``E`` is exactly the identity (``J = A``, no transformation);
     * ``"svd"``: index <= 1.  ``E = U diag(s, 0) V^T``; with ``U^T A V = [[A11, A12],
@@ -114,10 +115,12 @@ def decouple(A, B, C, D, E, *, atol=None, rtol=None):
             finite_basis=basis,
             rtol=rtol_d,
         )
-    tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
     svd_E = svd(E)
-    check_scaling(A, E, tol, atol=atol, rtol=rtol, svd_E=svd_E, what="time response")
-    el = eliminate_index1(A, B, E, tol, svd_E=svd_E)
+    # decided on the time-normalized pencil (c A, E) with the default tolerance, as every
+    # rank decision on a pencil; the elimination comes back in the units of the data
+    el, tol, _ = normalized_elimination(
+        A, B, E, atol=atol, rtol=rtol, svd_E=svd_E, what="time response"
+    )
     if el is not None:
         r = el.r
         Q1 = el.Q1
@@ -151,7 +154,10 @@ def decouple(A, B, C, D, E, *, atol=None, rtol=None):
 
     from ..pencil import weierstrass
 
-    W = weierstrass(A, E, atol=tol, rtol=0.0)  # the threshold above (diagnosed once)
+    if normalizes_time(atol, rtol):
+        W = weierstrass(A, E)  # the default: decided on the time-normalized pencil
+    else:
+        W = weierstrass(A, E, atol=tol, rtol=0.0)  # the threshold above (diagnosed once)
     nf = int(W.n_finite)
     P, Q = np.asarray(W.P), np.asarray(W.Q)
     Qinv = np.linalg.inv(Q)
