@@ -169,17 +169,12 @@ def test_explicit_rtol_on_the_unbalanced_rlc_still_warns(call):
             pass  # a wrong structure at that threshold may also be refused: the warning came
 
 
-@pytest.mark.parametrize(
-    "call",
-    [
-        lambda G: ds.step_response(G, np.linspace(0.0, 1e-9, 5)),
-        lambda G: ds.kronecker_like_form(G.A, G.E),
-    ],
-)
+@pytest.mark.parametrize("call", [lambda G: ds.kronecker_like_form(G.A, G.E)])
 def test_kernels_outside_the_time_normalization_still_warn(call):
-    """Not yet time-normalized (kernels in ``timeresp/_decoupling.py`` and
-    ``pencil/structure.py``): they still decide on the combined threshold and warn.  When
-    they are normalized this test must be replaced by right answers without a warning."""
+    """Not yet time-normalized (``kronecker_like_form`` of ``pencil/structure.py``): it still
+    decides on the combined threshold and warns.  When it is normalized this test must be
+    replaced by right answers without a warning (the time responses are:
+    ``test_time_scaling.test_rlc_step_and_initial_responses_in_every_time_unit``)."""
     G = _rlc_quiet()
     with pytest.warns(IllConditionedWarning, match=r"singular value.*of E.*descriptor\.balance"):
         call(G)

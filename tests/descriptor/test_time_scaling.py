@@ -214,3 +214,138 @@ def test_the_rule_is_one():
         assert 0.5 <= np.linalg.norm(c * A, 1) / np.linalg.norm(E, 1) <= 2.0
         assert time_scale(A, E, atol=1e-3) == time_scale(A, E, rtol=1e-3) == 1.0
     assert time_normalization(np.zeros((2, 2)), np.eye(2)) == 1.0
+
+
+# --------------------------------------------------------------- the series RLC in SI units
+# L i' = u - R i - v_C (x1 = i, L = 1e-9 H), C v_C' = i (x2 = v_C, C = 1e-12 F),
+# 0 = u - R i - v_C - x3 (x3 = L i', R = 50 ohm); output v_C: G = 1 / (LC s^2 + RC s + 1).
+RLC_L, RLC_C, RLC_R = 1e-9, 1e-12, 50.0
+RLC_UNITS = (1e-9, 1e-6, 1.0, 1e6, 1e9)
+
+
+def _rlc_si(a=1.0):
+    """The RLC in the time unit ``t = a t'``: ``E dx/dt' = a A x + a B u`` (A and B times
+    ``a``, E unchanged), so that ``G'(s') = G(s' / a)`` and the poles are ``a`` times."""
+    E = np.diag([RLC_L, RLC_C, 0.0])
+    A = np.array([[0.0, 0, 1], [1, 0, 0], [-RLC_R, -1, -1]])
+    return ds.dss(a * A, a * np.array([[0.0], [0], [1]]), [[0.0, 1, 0]], 0, E)
+
+
+def _rlc_state_space():
+    """The eliminated state-space model (by hand: x3 = u - R i - v_C), states (i, v_C)."""
+    M = np.array([[-RLC_R / RLC_L, -1 / RLC_L], [1 / RLC_C, 0.0]])
+    return M, np.array([[1 / RLC_L], [0.0]]), np.array([[0.0, 1.0]])
+
+
+def _rlc_poles():
+    """The exact poles: roots of L C s^2 + R C s + 1 (quadratic formula, complex pair)."""
+    a2, a1 = RLC_L * RLC_C, RLC_R * RLC_C
+    disc = np.sqrt(complex(a1**2 - 4 * a2))
+    return (-a1 + disc) / (2 * a2), (-a1 - disc) / (2 * a2)
+
+
+def _rlc_step(t):
+    """Exact step response of G: the partial fractions of G(s) / s at the exact poles,
+    ``y = 1 + sum_k e^{p_k t} / (L C p_k (p_k - p_j))``."""
+    p1, p2 = _rlc_poles()
+    lc = RLC_L * RLC_C
+    y = 1 + np.exp(p1 * t) / (lc * p1 * (p1 - p2)) + np.exp(p2 * t) / (lc * p2 * (p2 - p1))
+    return y.real
+
+
+def _strict(fn, *args, **kwargs):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", IllConditionedWarning)
+        return fn(*args, **kwargs)
+
+
+def test_rlc_hankel_reference():
+    """The reference values: control.hsvd of the hand-eliminated state-space model."""
+    import control as ct
+
+    hsv = np.asarray(ct.hsvd(ct.ss(*_rlc_state_space(), 0)))
+    assert np.allclose(hsv, [0.653, 0.153], atol=1e-3)
+    assert np.allclose(_rlc_step(np.array([0.0])), 0.0, atol=1e-12)
+
+
+@pytest.mark.parametrize("a", RLC_UNITS)
+def test_rlc_hsvd_and_gram_in_every_time_unit(a):
+    """Hankel singular values are invariant under the unit of time (a unitary change of
+    the time axis of the Hankel operator); with ``t = a t'`` the proper Gramians are
+    ``a Gpc`` and ``Gpo / a`` (see :func:`descriptor.gram`).  Reference: control.hsvd and
+    control.gram of the hand-eliminated model, lifted by ``x3 = -R i - v_C``."""
+    import control as ct
+
+    M, b, c = _rlc_state_space()
+    ref = np.asarray(ct.hsvd(ct.ss(M, b, c, 0)))
+    G = _rlc_si(a)
+    hsv = _strict(ds.hsvd, G)
+    assert hsv.shape == (2,)
+    assert np.allclose(hsv, ref, rtol=1e-8, atol=0)
+    lift = np.array([[1.0, 0], [0, 1], [-RLC_R, -1]])
+    Pc = lift @ np.asarray(ct.gram(ct.ss(M, b, c, 0), "c")) @ lift.T
+    Gpc = _strict(ds.gram, G, "c")
+    assert np.allclose(Gpc, a * Pc, rtol=1e-8, atol=1e-8 * a * np.abs(Pc).max())
+    Gpo = _strict(ds.gram, G, "o")
+    Gpo_1 = _strict(ds.gram, _rlc_si(1.0), "o")
+    assert np.abs(Gpo).max() > 0
+    assert np.allclose(Gpo, Gpo_1 / a, rtol=1e-8, atol=1e-8 * np.abs(Gpo_1).max() / a)
+    E = G.E
+    assert np.allclose(np.sort(np.sqrt(np.linalg.eigvals(Gpc @ E.T @ Gpo @ E).real.clip(0)))[
+        ::-1][:2], ref, rtol=1e-6)  # fmt: skip
+
+
+@pytest.mark.parametrize("a", RLC_UNITS)
+def test_rlc_balanced_reduction_in_every_time_unit(a):
+    """Order 1 of the two-state RLC: the error bound of balanced truncation,
+    ``sigma_2 <= ||G - G_r||_inf <= 2 sigma_2`` (sigma from control.hsvd of the
+    hand-eliminated model), in every unit of time; the reduced pole is ``a`` times the
+    one of the unit 1."""
+    import control as ct
+
+    sig = np.asarray(ct.hsvd(ct.ss(*_rlc_state_space(), 0)))
+    G = _rlc_si(a)
+    Gr = _strict(ds.balanced_reduction, G, 1)
+    assert Gr.nstates == 1
+    err = ds.linfnorm(G - Gr)[0]
+    assert sig[1] * (1 - 1e-6) <= err <= 2 * sig[1] * (1 + 1e-6)
+    p1 = _strict(ds.balanced_reduction, _rlc_si(1.0), 1).poles()
+    assert np.allclose(Gr.poles(), a * p1, rtol=1e-8)
+
+
+@pytest.mark.parametrize("a", RLC_UNITS)
+def test_rlc_sampling_in_every_time_unit(a):
+    """``sample_system(G', Ts / a)``: poles ``exp(p Ts)`` of the exact poles ``p``, in every
+    unit of time; the RLC is impulse-free, so zoh works."""
+    Ts = 1e-11
+    G = _rlc_si(a)
+    assert ds.is_impulse_free(G)
+    Gd = _strict(ds.sample_system, G, Ts / a)
+    want = np.sort_complex(np.exp(np.array(_rlc_poles()) * Ts))
+    got = np.sort_complex(Gd.poles())
+    assert got.shape == (2,)
+    assert np.allclose(got, want, rtol=1e-9)
+
+
+@pytest.mark.parametrize("a", RLC_UNITS)
+def test_rlc_step_and_initial_responses_in_every_time_unit(a):
+    """Step response: the exact one (partial fractions of G(s)/s at the exact poles), at
+    the times ``T / a`` of the unit ``t = a t'``; it rises from 0.  Initial response of a
+    consistent state: expm of the hand-eliminated model (scipy)."""
+    import scipy.linalg as sla
+
+    T = np.linspace(0.0, 1e-9, 50)
+    G = _rlc_si(a)
+    r = ds.step_response(G, T / a)
+    y = np.squeeze(r.outputs)
+    assert abs(y[0]) <= 1e-9
+    assert np.allclose(y, _rlc_step(T), atol=1e-7)
+    info = ds.step_info(G, T / a)
+    assert info["RiseTime"] > 0
+    x0 = np.array([1e-3, 1.0, 0.0])
+    x0[2] = -RLC_R * x0[0] - x0[1]  # consistent: the algebraic equation at u = 0
+    M, _, _ = _rlc_state_space()
+    ref = np.array([(sla.expm(M * t) @ x0[:2])[1] for t in T])
+    yi = np.squeeze(ds.initial_response(G, T / a, x0).outputs)
+    assert np.abs(yi).max() > 0.1
+    assert np.allclose(yi, ref, atol=1e-7 * np.abs(ref).max())
