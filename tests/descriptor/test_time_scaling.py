@@ -349,3 +349,41 @@ def test_rlc_step_and_initial_responses_in_every_time_unit(a):
     yi = np.squeeze(ds.initial_response(G, T / a, x0).outputs)
     assert np.abs(yi).max() > 0.1
     assert np.allclose(yi, ref, atol=1e-7 * np.abs(ref).max())
+
+
+@pytest.mark.parametrize("a", RLC_UNITS)
+def test_rlc_norms_in_every_time_unit(a):
+    """``||G'||_2 = sqrt(a) ||G||_2`` (``int |G(j w / a)|^2 dw = a int |G|^2``), reference
+    ``sqrt(C P C^T)`` with the Gramian of control.gram of the hand-eliminated model; the
+    L-infinity norm is invariant: 1 at w = 0 (damping ratio ``R/2 sqrt(C/L) > 1/sqrt(2)``:
+    no resonance peak)."""
+    import control as ct
+
+    M, b, c = _rlc_state_space()
+    h2 = np.sqrt((c @ np.asarray(ct.gram(ct.ss(M, b, c, 0), "c")) @ c.T)[0, 0])
+    G = _rlc_si(a)
+    assert np.isclose(_strict(ds.h2norm, G), np.sqrt(a) * h2, rtol=1e-10)
+    g, w = _strict(ds.linfnorm, G)
+    assert np.isclose(g, 1.0, rtol=1e-10) and w == 0.0
+
+
+@pytest.mark.parametrize("a", RLC_UNITS)
+def test_rlc_with_a_derivative_proper_hankel_values_in_every_time_unit(a):
+    """The RLC next to an index-2 block ``1e-9 s`` (``E = 1e-9 N_2``, ``A = I``, the
+    realization of ``G = s`` of :func:`descriptor.hsvd`): the proper part goes through the
+    finite/infinite decoupling (decided and separated on the time-normalized pencil); its
+    Hankel singular values are those of the RLC (control.hsvd) in every time unit."""
+    import control as ct
+    import scipy.linalg as sla
+
+    ref = np.asarray(ct.hsvd(ct.ss(*_rlc_state_space(), 0)))
+    G = _rlc_si(a)
+    E = sla.block_diag(G.E, 1e-9 * np.array([[0.0, 1], [0, 0]]))
+    A = sla.block_diag(G.A, a * np.eye(2))
+    B = np.vstack([G.B, a * np.array([[0.0], [-1]])])
+    C = np.hstack([G.C, [[1.0, 0]]])
+    Gi = ds.dss(A, B, C, 0, E)
+    assert _strict(ds.index, Gi) == 2
+    assert np.allclose(_strict(ds.hsvd, Gi), ref, rtol=1e-9)
+    P = _strict(ds.gram, G, "c")
+    assert np.allclose(_strict(ds.gram, Gi, "c")[:3, :3], P, atol=1e-9 * np.abs(P).max())
