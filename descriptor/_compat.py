@@ -162,6 +162,10 @@ _REPLACEMENTS = {
     "lqe": "descriptor.lqe(sys, QN, RN)",
     "dlqe": "descriptor.dlqe(sys, QN, RN)",
     "gram": "descriptor.gram(sys, type)",
+    "system_norm": (
+        "descriptor.norm(sys, p) or descriptor.system_norm(sys, p) (control.norm is "
+        "control.system_norm; H2: descriptor.h2norm, L-infinity: descriptor.linfnorm)"
+    ),
     "root_locus": "control.root_locus(descriptor.to_tf(sys)) (the exact transfer function)",
     "root_locus_map": "control.root_locus_map(descriptor.to_tf(sys)) (the exact transfer function)",
     "root_locus_plot": "control.root_locus_plot(descriptor.to_tf(sys))",
@@ -181,6 +185,7 @@ TYPE_TEST_REFUSALS = {
     "control.statesp": {"_convert_to_statespace": "ss", "ss": "ss"},
     "control.statefbk": {"lqr": "lqr", "dlqr": "dlqr", "gram": "gram"},
     "control.stochsys": {"lqe": "lqe", "dlqe": "dlqe"},
+    "control.sysnorm": {"system_norm": "system_norm"},
 }
 
 
@@ -285,7 +290,7 @@ class EntryPointGuards:
       ``initial_response`` with a time vector), of the conversions to ``StateSpace`` and
       ``TransferFunction`` (``control.ss``, ``control.tf``, ``control.feedback(tf, sys)``,
       ``control.stability_margins``, ``root_locus_map``) and of ``lqr``, ``lqe``,
-      ``gram``;
+      ``gram``, ``system_norm`` (``control.norm``);
     * ``plot_phase``: ``control.bode_plot`` takes a list without a ``StateSpace`` or
       ``TransferFunction`` for response data and reads it first;
     * ``response``, ``count``, ``contour``: the same in ``control.nyquist_plot``;

@@ -115,6 +115,8 @@ def test_the_toolbox_functions_named_give_the_exact_responses():
         (lambda G: ct.lqr(G, np.eye(2), np.eye(1)), "lqr", "descriptor.lqr"),
         (lambda G: ct.lqe(G, np.eye(1), np.eye(1)), "lqe", "descriptor.lqe"),
         (lambda G: ct.root_locus_map(G), "root_locus_map", "descriptor.to_tf"),
+        (lambda G: ct.norm(G), "system_norm", "descriptor.norm(sys, p)"),
+        (lambda G: ct.system_norm(G, "inf"), "system_norm", "descriptor.system_norm"),
         (lambda G: ct.feedback(ct.tf([1.0], [1.0, 3.0]), G), "feedback", "descriptor.feedback"),
         (lambda G: ct.feedback(1.0, G), "feedback", "descriptor.feedback"),
         (lambda G: ct.bode_plot(G), "bode_plot", "descriptor.bode_plot"),
