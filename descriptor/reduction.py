@@ -228,6 +228,14 @@ def gram(sys, type="c", *, part="proper", atol=None, rtol=None):  # noqa: A002
     ArgumentError
         An unknown ``type`` or ``part``, or (proper Gramians) an unstable finite part.
 
+    Notes
+    -----
+    Units.  With the default tolerance the finite/infinite split is decided on the
+    time-normalized pencil (as every rank decision on a pencil) and the Gramians are
+    computed on the data as given.  In the time unit ``t = a t'`` (``A -> a A``,
+    ``B -> a B``, ``E`` unchanged) the proper Gramians become ``a Gpc`` and ``Gpo / a``
+    (``int x x^T dt`` with ``dt = a dt'``), and the Hankel singular values do not change.
+
     References
     ----------
     T. Stykel, "Gramian-based model reduction for descriptor systems", Math. Control
