@@ -360,7 +360,9 @@ class SlowMode:
         )
 
 
-def closed_loop_jacobian(robot_, controller_, t, y, *, alpha=None, baumgarte=20.0):
+def closed_loop_jacobian(
+    robot_, controller_, t, y, *, alpha=None, baumgarte=20.0, evaluation="compiled"
+):
     """Exact Jacobian ``dF/dy`` of the continuous closed loop (exact force loop) at ``(t, y)``.
 
     Parameters
@@ -379,6 +381,13 @@ def closed_loop_jacobian(robot_, controller_, t, y, *, alpha=None, baumgarte=20.
     baumgarte : float, optional
         Baumgarte frequency of the plant's constraint stabilisation (the default of
         :class:`~sliding.plant.ClosedLoop`).
+    evaluation : {"compiled", "symbolic"}, optional
+        ``"compiled"`` (default): the symbolic partial derivatives are lambdified once per
+        model, partition, reading of (16) and law (with or without the force loop), every
+        number -- state, reference, gains, bounds, ``epsilon``, parameters, constants --
+        an argument, and cached; ``"symbolic"``: the same expressions with the numbers
+        substituted and evaluated by sympy at every call (about 0.3 s a call; the
+        reference of the compiled path's tests).
 
     Returns
     -------
@@ -390,7 +399,7 @@ def closed_loop_jacobian(robot_, controller_, t, y, *, alpha=None, baumgarte=20.
     ArgumentError
         A controller that is not a :class:`~sliding.controller.SlidingModeController` with
         the ``"sat"`` switching, or a state outside the boundary layer (``|sigma_i| >=
-        epsilon_i``: the law is not differentiable there).
+        epsilon_i``: the law is not differentiable there), or an unknown ``evaluation``.
     DimensionError
         ``y`` of the wrong size.
 
@@ -407,6 +416,9 @@ def closed_loop_jacobian(robot_, controller_, t, y, *, alpha=None, baumgarte=20.
     finite-difference Jacobian of the same loop is limited by the Newton tolerance of
     the loop solve divided by the step and by the stiffness ratio (about ``10^4`` here),
     which is what made the slow eigenvalue of earlier versions wrong in the second digit.
+    The compiled evaluation differentiates the same expressions with the numbers as
+    symbols (the derivatives do not depend on their values), so it is exact in the same
+    sense and agrees with the symbolic one to rounding.
 
     References
     ----------
@@ -426,10 +438,10 @@ def closed_loop_jacobian(robot_, controller_, t, y, *, alpha=None, baumgarte=20.
     >>> A.shape, sorted(np.round(np.linalg.eigvals(A).real, 1).tolist())
     ((5, 5), [-1644.1, -39.4, -20.0, -20.0, -0.1])
     """
-    import sympy as sp
-
     from .force_loop import ForceLoopSlidingController
 
+    if evaluation not in ("compiled", "symbolic"):
+        raise ArgumentError(f"evaluation must be 'compiled' or 'symbolic', got {evaluation!r}")
     k_f = None
     if isinstance(controller_, ForceLoopSlidingController):
         k_f = np.asarray(controller_.k_f, dtype=float)
@@ -449,6 +461,140 @@ def closed_loop_jacobian(robot_, controller_, t, y, *, alpha=None, baumgarte=20.
     a_true = np.asarray(rb.nominal if alpha is None else alpha, dtype=float)
     if a_true.shape != (r,):
         raise DimensionError(f"alpha must have {r} entries, got shape {a_true.shape}")
+    if evaluation == "symbolic":
+        return _closed_loop_jacobian_sympy(rb, controller_, k_f, t, y, a_true, baumgarte)
+    law = _jacobian_kernels(rb, controller_.force_error, k_f is not None, nz_smc)
+    ref = controller_.reference(float(t))
+    consts = [float(rb.constants[c]) for c in rb.symbolic.constants]
+    gains = [
+        np.asarray(ref.q1, dtype=float), np.asarray(ref.dq1, dtype=float),
+        np.asarray(ref.ddq1, dtype=float), np.asarray(ref.lam, dtype=float),
+        np.asarray(ref.f, dtype=float), np.asarray(controller_.Lambda1, dtype=float),
+        np.asarray(controller_.Lambda2, dtype=float), np.asarray(controller_.alpha_bound),
+        1.0 / np.asarray(controller_.epsilon, dtype=float),
+        np.asarray(controller_.alpha_nominal, dtype=float),
+        np.broadcast_to(k_f if k_f is not None else np.zeros(m), (m,)),
+        [float(baumgarte)], a_true, consts,
+    ]  # fmt: skip
+    par = np.concatenate([np.ravel(np.asarray(g, dtype=float)) for g in gains]).tolist()
+    yl = y.tolist()
+    w_val = np.zeros(n + m)
+    for _ in range(50):
+        res = np.asarray(law.R(yl, w_val.tolist(), par), dtype=float).ravel()
+        step = np.linalg.solve(np.asarray(law.Rw(yl, w_val.tolist(), par), dtype=float), -res)
+        w_val = w_val + step
+        if np.max(np.abs(step)) <= 1e-15 * max(1.0, float(np.max(np.abs(w_val)))):
+            break
+    Rw_v, Ry_v, sig_val, dz_y, dz_w = (
+        np.asarray(v, dtype=float) for v in law.rest(yl, w_val.tolist(), par)
+    )
+    sig_val = sig_val.ravel()
+    if np.any(np.abs(sig_val) >= controller_.epsilon):
+        raise ArgumentError(
+            f"the state is outside the boundary layer (sigma = {sig_val.tolist()}): the law "
+            "is not differentiable there"
+        )
+    dw = -np.linalg.solve(Rw_v, Ry_v.reshape(n + m, -1))
+    dim = 2 * n + nz
+    A = np.zeros((dim, dim))
+    A[:n, n : 2 * n] = np.eye(n)
+    A[n : 2 * n] = dw[:n]
+    A[2 * n :] = dz_y.reshape(nz, -1) + dz_w.reshape(nz, -1) @ dw
+    return A
+
+
+@dataclass(frozen=True)
+class _JacobianKernels:
+    """The compiled pieces of :func:`closed_loop_jacobian` (one model, reading and law)."""
+
+    model: object  # the symbolic model the kernels belong to (keeps the cache key alive)
+    R: object
+    Rw: object
+    rest: object
+
+
+#: Compiled closed-loop Jacobians, keyed by (model, partition, reading, force loop, nz).
+_JACOBIAN_CACHE = {}
+
+
+def _jacobian_kernels(rb, force_error, force_loop, nz_smc):
+    """The residual ``R(y, w)``, ``R_w`` and ``(R_w, R_y, sigma, dz/dy, dz/dw)`` of the
+    closed loop as functions of ``(y, w, p)`` with every number in ``p``, lambdified once
+    (the order of ``p`` is that of :func:`closed_loop_jacobian`)."""
+    import sympy as sp
+
+    sym, red = rb.symbolic, rb.reduced_symbolic
+    i1 = tuple(rb.independent)
+    key = (id(sym), i1, force_error, bool(force_loop), int(nz_smc))
+    found = _JACOBIAN_CACHE.get(key)
+    if found is not None and found.model is sym:
+        return found
+    n, m, r = rb.n, rb.m, rb.r
+    k = len(i1)
+
+    def vec(name, size):
+        return sp.Matrix(sp.symbols(f"{name}0:{size}")) if size else sp.zeros(0, 1)
+
+    q, dq = sp.Matrix(sym.q), sp.Matrix(sym.dq)
+    nz = nz_smc + (m if force_loop else 0)
+    z_all = vec("zeta", nz)
+    z = z_all[:nz_smc, :]
+    ddq, lam = vec("qddot", n), vec("lambda", m)
+    q1d, dq1d, ddq1d = vec("q1d", k), vec("dq1d", k), vec("ddq1d", k)
+    lam_d, f_d = vec("lamd", m), vec("fd", n)
+    L1 = sp.Matrix(k, k, sp.symbols(f"Lambda1_0:{k * k}"))
+    L2 = sp.Matrix(k, nz_smc, sp.symbols(f"Lambda2_0:{k * nz_smc}"))
+    bar, inv_eps, a_hat = vec("abar", r), vec("inveps", r), vec("ahat", r)
+    kf, w_ = vec("kf", m), sp.Symbol("baumgarte")
+    J = sym.J
+    e_m = sp.Matrix([q[i] - q1d[j] for j, i in enumerate(i1)])
+    de_m = sp.Matrix([dq[i] - dq1d[j] for j, i in enumerate(i1)])
+    de_f = J.T * lam - f_d if force_error == "joint" else lam - lam_d
+    dqr = dq1d - L1 * e_m - L2 * z
+    ddqr = ddq1d - L1 * de_m - L2 * de_f
+    s1 = sp.Matrix([dq[i] for i in i1]) - dqr
+    sub_r = dict(zip(red.dqr, dqr, strict=True))
+    sub_r.update(zip(red.ddqr, ddqr, strict=True))
+    Y1 = red.Y1.xreplace(sub_r)
+    Ls = red.L * s1
+    sigma = Y1.T * Ls
+    phi = sp.Matrix([-bar[i] * inv_eps[i] * sigma[i] for i in range(r)])
+    u = Y1 * (a_hat + phi) - Ls - J.T * lam_d
+    dz_all = de_f
+    if force_loop:
+        xi = z_all[nz_smc:, :]
+        u = u + J.T * sp.Matrix([kf[i] * xi[i] for i in range(m)])
+        dz_all = sp.Matrix.vstack(de_f, lam - lam_d)
+    R1 = sym.D * ddq + sym.h - u - J.T * lam
+    R2 = J * ddq + sym.Jdot * dq + 2 * w_ * J * dq + w_**2 * sym.psi
+    R = sp.Matrix.vstack(R1, R2)
+    ys = list(q) + list(dq) + list(z_all)
+    ws = list(ddq) + list(lam)
+    ps = [*q1d, *dq1d, *ddq1d, *lam_d, *f_d, *L1, *L2, *bar, *inv_eps, *a_hat, *kf, w_,
+          *sym.parameters, *sym.constants]  # fmt: skip
+    Rw = R.jacobian(ws)
+    args = [ys, ws, ps]
+    found = _JacobianKernels(
+        model=sym,
+        R=sp.lambdify(args, R, "numpy", cse=True),
+        Rw=sp.lambdify(args, Rw, "numpy", cse=True),
+        rest=sp.lambdify(
+            args, [Rw, R.jacobian(ys), sigma, dz_all.jacobian(ys), dz_all.jacobian(ws)],
+            "numpy", cse=True,
+        ),
+    )  # fmt: skip
+    _JACOBIAN_CACHE[key] = found
+    return found
+
+
+def _closed_loop_jacobian_sympy(rb, controller_, k_f, t, y, a_true, baumgarte):
+    """:func:`closed_loop_jacobian` with the numbers substituted and sympy evaluating
+    (``evaluation="symbolic"``)."""
+    import sympy as sp
+
+    n, m, r = rb.n, rb.m, rb.r
+    nz_smc = controller_.n_states
+    nz = nz_smc + (m if k_f is not None else 0)
     sym, red = rb.symbolic, rb.reduced_symbolic
     q, dq = sp.Matrix(sym.q), sp.Matrix(sym.dq)
     z_all = sp.Matrix(sp.symbols(f"zeta0:{nz}"))

@@ -170,3 +170,35 @@ def test_closed_loop_jacobian_poles_of_the_boundary_layer():
 def test_slow_mode_joint_reading_is_unstable():
     sj = paper.slow_mode("joint")
     assert sj.slow_eigenvalue > 0 and not sj.stable
+
+
+def test_closed_loop_jacobian_compiled_equals_symbolic():
+    """The compiled Jacobian (lambdified once, every number an argument) against the
+    symbolic evaluation (numbers substituted, sympy evaluating) of the same exact
+    derivatives: equal to rounding, for both readings of (16), the J^T force-loop variant
+    and a different epsilon and reference instant (the cached kernels take them as
+    arguments), at the equilibrium and at a point off it inside the boundary layer."""
+    from scipy.optimize import least_squares
+
+    from sliding import ForceLoopSlidingController
+    from sliding.plant import ClosedLoop
+
+    rb = paper.robot()
+    cases = [
+        (paper.controller(rb), 4.0),
+        (paper.controller(rb, force_error="joint"), 4.0),
+        (paper.controller(rb, epsilon=0.3), 4.0),
+        (paper.controller(rb, epsilon=0.3), 1.0),  # the reference still moving
+        (ForceLoopSlidingController(paper.controller(rb, Lambda2=0.0), k_f=50.0), 4.0),
+    ]
+    for ctrl, t in cases:
+        loop = ClosedLoop(rb, ctrl, alpha=paper.ALPHA_TRUE)
+        q_ref = ctrl.reference(t).q
+        y0 = loop.initial_state(q_ref, np.zeros(2))
+        y = least_squares(lambda v, f=loop, t=t: f(t, v), y0, xtol=1e-14, ftol=1e-14, gtol=1e-14).x
+        for dy in (np.zeros_like(y), 1e-5 * np.arange(1, y.size + 1)):
+            A_sym = paper.closed_loop_jacobian(rb, ctrl, t, y + dy, evaluation="symbolic")
+            A_cmp = paper.closed_loop_jacobian(rb, ctrl, t, y + dy)
+            assert np.max(np.abs(A_cmp - A_sym)) <= 1e-11 * np.max(np.abs(A_sym))
+    with pytest.raises(sliding_errors.ArgumentError, match="evaluation"):
+        paper.closed_loop_jacobian(rb, cases[0][0], 4.0, y, evaluation="fast")
