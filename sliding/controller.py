@@ -88,14 +88,17 @@ Force/Motion Control of Constrained Robots Using Sliding Mode, Sections III-IV
 Nonlinear Control*, 1991, Sec. 7.2 (boundary layer).
 """
 
+import math
 from dataclasses import dataclass
+from operator import mul
 from typing import Protocol, runtime_checkable
 
 import numpy as np
 
+from ._kernels import check_J2_rows, sliding_law
 from ._numerics import as_positive, as_square_or_scalar, as_vector
-from .exceptions import ArgumentError, DimensionError
-from .model import require_robot
+from .exceptions import ArgumentError
+from .reference import check_reference
 
 __all__ = ["Controller", "SlidingModeController", "ControlEvaluation"]
 
@@ -264,16 +267,7 @@ class SlidingModeController(_LastEvaluation):
         force_error="multiplier",
         alpha_nominal=None,
     ):
-        require_robot(robot)
-        if not callable(reference) or not hasattr(reference, "robot"):
-            raise ArgumentError(
-                "reference must be a Reference (or a callable t -> ReferencePoint with a "
-                f"robot attribute), got {type(reference).__name__}"
-            )
-        if reference.robot is not robot and (
-            reference.robot.n != robot.n or reference.robot.m != robot.m
-        ):
-            raise DimensionError("reference and controller belong to robots of other sizes")
+        check_reference(robot, reference)
         n, m, r = robot.n, robot.m, robot.r
         k = n - m
         if switching not in ("sat", "sgn"):
@@ -308,6 +302,13 @@ class SlidingModeController(_LastEvaluation):
         self._sat = switching == "sat"
         self._neg_bound = -self.alpha_bound
         self._inv_eps = 1.0 / self.epsilon if self._sat else None
+        # the lean evaluation's copies (Python floats) and the model's kernel
+        self._k = k
+        self._L1f, self._L2f = self.Lambda1.ravel().tolist(), self.Lambda2.ravel().tolist()
+        self._neg_bound_l = self._neg_bound.tolist()
+        self._inv_eps_l = self._inv_eps.tolist() if self._sat else [1.0] * r
+        self._alpha_nominal_l = self.alpha_nominal.tolist()
+        self._kernel = sliding_law(robot, self._joint)
 
     # ------------------------------------------------------------------ interface
 
@@ -315,33 +316,74 @@ class SlidingModeController(_LastEvaluation):
         """``e_f(0) = 0`` (erratum 11: the accumulated force error starts at zero)."""
         return np.zeros(self.n_states)
 
-    def _compute(self, t, q, dq, lam, z):
+    def _reference_lists(self, t):
+        """``(lambda_d, f_d, q1_d, q1_d', q1_d'')`` as lists (lean for a Reference)."""
+        ref = self.reference
+        lean = getattr(ref, "_lists", None)
+        if lean is not None:
+            _, _, _, lam, f, q1, dq1, ddq1 = lean(float(t))
+            return lam, f, q1, dq1, ddq1
+        p = ref(t)
+        return p.lam.tolist(), p.f.tolist(), p.q1.tolist(), p.dq1.tolist(), p.ddq1.tolist()
+
+    def _law_flat(self, t, ql, dql, laml, zl):
+        """The kernel's flat output and its block offsets (``J2`` checked)."""
         robot = self.robot
-        ref = self.reference(t)
-        i1 = self._i1
-        dq1 = dq[i1]
-        e_m = q[i1] - ref.q1
-        de_m = dq1 - ref.dq1
-        # The products use ndarray.dot, not @: for these tiny operands matmul's dispatch
-        # costs twice as much as dot's (the arithmetic is the same).  x.dot(J) is J^T x.
-        L1, L2 = self.Lambda1, self.Lambda2
-        if self._joint:
-            de_f = np.asarray(lam, dtype=float).dot(robot._k_psiJ(q)[1]) - ref.f
+        lam_d, f_d, rq1, rdq1, rddq1 = self._reference_lists(t)
+        fun, o = self._kernel
+        try:
+            flat = fun(ql, dql, laml, zl, lam_d, f_d, rq1, rdq1, rddq1, self._L1f, self._L2f,
+                       robot._cl)  # fmt: skip
+        except ZeroDivisionError:
+            robot._check_J2(robot._k_psiJ(np.array(ql))[1])
+            raise  # pragma: no cover - _check_J2 raises first
+        n = robot.n
+        check_J2_rows(robot, [flat[i * n : (i + 1) * n] for i in range(robot.m)])
+        return flat, o
+
+    def _compute_lists(self, t, ql, dql, laml, zl):
+        """The law (17)-(20), (24) on Python floats (lists in, lists out).
+
+        On the small vectors of these robots numpy's per-call overhead costs more than the
+        arithmetic: the smooth part is one lambdified kernel
+        (:func:`sliding._kernels.sliding_law`), the switching term is applied here.
+        """
+        robot = self.robot
+        n, k, r = robot.n, self._k, robot.r
+        flat, o = self._law_flat(t, ql, dql, laml, zl)
+        phi, u = self._switching(flat, o)
+        Y1f, sigma = flat[o[2] : o[3]], flat[o[3] : o[4]]
+        s1, e_m, de_m = flat[o[6] : o[7]], flat[o[7] : o[8]], flat[o[8] : o[9]]
+        dqr, ddqr, de_f = flat[o[9] : o[10]], flat[o[10] : o[11]], flat[o[5] : o[6]]
+        L = [flat[o[1] + i * k : o[1] + (i + 1) * k] for i in range(n)]
+        Y1 = [Y1f[i * r : (i + 1) * r] for i in range(n)]
+        return u, s1, e_m, de_m, de_f, dqr, ddqr, Y1, sigma, phi, L
+
+    def _switching(self, flat, o):
+        """``(phi, u)`` from the kernel's output: (24) and ``u = Y1 (hat alpha + phi) +
+        (-L s1 - J^T lambda_d)`` (20)."""
+        r = self.robot.r
+        Y1f, sigma, rest = flat[o[2] : o[3]], flat[o[3] : o[4]], flat[o[4] : o[5]]
+        nb = self._neg_bound_l
+        if self._sat:  # -bar alpha_i sat(sigma_i / epsilon_i); NaN stays NaN
+            xs = [x * ie for x, ie in zip(sigma, self._inv_eps_l, strict=True)]
+            phi = [
+                b * (1.0 if x > 1.0 else (-1.0 if x < -1.0 else x))
+                for b, x in zip(nb, xs, strict=True)
+            ]
         else:
-            de_f = lam - ref.lam
-        dqr = ref.dq1 - L1.dot(e_m) - L2.dot(z)
-        ddqr = ref.ddq1 - L1.dot(de_m) - L2.dot(de_f)
-        s = dq1 - dqr
-        J, L, Y1 = robot._k_ctrl(q, dq, dqr, ddqr)
-        Ls = L.dot(s)
-        sigma = Ls.dot(Y1)
-        if self._sat:
-            x = sigma * self._inv_eps
-            phi = self._neg_bound * np.minimum(np.maximum(x, -1.0), 1.0)
-        else:
-            phi = self._neg_bound * np.sign(sigma)
-        u = Y1.dot(self.alpha_nominal + phi) - Ls - ref.lam.dot(J)
-        return u, s, e_m, de_m, de_f, dqr, ddqr, Y1, sigma, phi, L
+            phi = [
+                b * ((x > 0.0) - (x < 0.0)) if x == x else math.nan
+                for b, x in zip(nb, sigma, strict=True)
+            ]
+        w = [a + b for a, b in zip(self._alpha_nominal_l, phi, strict=True)]
+        u = [rest[i] + sum(map(mul, Y1f[i * r : (i + 1) * r], w)) for i in range(len(rest))]
+        return phi, u
+
+    def _compute(self, t, q, dq, lam, z):
+        lam = np.asarray(lam, dtype=float)
+        out = self._compute_lists(t, q.tolist(), dq.tolist(), lam.tolist(), z.tolist())
+        return tuple(np.array(v, dtype=float) for v in out)
 
     def output(self, t, q, dq, lam, z, ddq=None):
         """Joint torques ``u`` (20) from the measured ``q, q', lambda`` and the state ``e_f``."""
@@ -378,8 +420,17 @@ class SlidingModeController(_LastEvaluation):
 
     def update(self, t, q, dq, lam, z, ddq=None):
         """``(u, e_f', diagnostics)`` from one evaluation (what the simulator calls)."""
-        ev = self._evaluate(t, q, dq, lam, z)
-        return ev[0], ev[4], {"s": ev[1], "e_m": ev[2], "e_f": np.array(z, dtype=float)}
+        zl = z.tolist()
+        flat, o = self._law_flat(t, q.tolist(), dq.tolist(), np.asarray(lam).tolist(), zl)
+        u = self._switching(flat, o)[1]
+        diag = {"s": flat[o[6] : o[7]], "e_m": flat[o[7] : o[8]], "e_f": zl}
+        return np.array(u), np.array(flat[o[5] : o[6]]), diag
+
+    def _update_lists(self, t, ql, dql, laml, zl):
+        """:meth:`update` on lists of floats (the simulator's list interface)."""
+        flat, o = self._law_flat(t, ql, dql, laml, zl)
+        u = self._switching(flat, o)[1]
+        return u, flat[o[5] : o[6]], {"s": flat[o[6] : o[7]], "e_m": flat[o[7] : o[8]], "e_f": zl}
 
     def diagnostics(self, t, q, dq, lam, z, ddq=None):
         """Signals recorded by the simulator: ``s`` (19), ``e_m`` (15), ``e_f`` (16)."""
