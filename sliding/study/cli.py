@@ -106,7 +106,8 @@ def add_study_arguments(parser):
     parser.add_argument(
         "--quick",
         action="store_true",
-        help=f"short run: the full 5 s simulations, {QUICK_SAMPLES} robustness samples",
+        help=f"smoke test: {QUICK_SAMPLES} robustness samples, shortened comparison and "
+        "disturbance runs, fewer random draws, low-resolution figures",
     )
     parser.add_argument("--out", default="study-output", metavar="DIR",
                         help="output folder (default: study-output)")  # fmt: skip

@@ -56,6 +56,7 @@ __all__ = [
     "record_of",
     "manifold_poles",
     "epsilon_for_rate",
+    "INTEGRATOR",
 ]
 
 #: The designs of the comparison, in the order of the tables.
@@ -569,6 +570,15 @@ def _poles_record(w, Ts):
 HARDWARE = ("realistic", "ideal")
 #: Time constant of the velocity estimate every design gets with realistic hardware (s).
 VELOCITY_FILTER_TAU = 4e-3
+#: The integrator of the ideal-hardware runs (rigid contact): one fixed RK4 step per
+#: sample interval (:func:`sliding.plant.simulate`, ``method="rk4"``); its step-halving
+#: estimate of the local error (``rk4_local_error_q``, rad, about 1e-15) is recorded with
+#: every run, and these runs agree with ``dopri5`` to about 1e-13 rad.  The realistic
+#: runs keep the adaptive ``dopri5``: with the hardware options the fixed-step runs'
+#: final force error differed from ``dopri5``'s (0.008 against 0.018 N/m for the PD,
+#: while ``dopri5`` at ``rtol`` 1e-8 and 1e-11 agree), and so does the compliant run
+#: (the contact's fast mode).
+INTEGRATOR = "rk4"
 #: The compliant-contact run: Cartesian stiffness of the environment (N/m), damping ratio
 #: and length (s).
 COMPLIANT_STIFFNESS_N_PER_M = 1e5
@@ -638,6 +648,8 @@ def _run_one(ctx, tier, name, variant, *, contact=None, t_final=None):
     kw = {**kw, **hardware_keywords(variant)}
     if contact is not None:
         kw["contact"] = contact
+    elif variant == "ideal" and kw.get("sample_time") is not None:
+        kw["method"] = INTEGRATOR  # ideal sensors, rigid contact: the fixed step
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
@@ -652,6 +664,10 @@ def _run_one(ctx, tier, name, variant, *, contact=None, t_final=None):
         return rec, None
     rec["failed"] = False
     rec.update(comparison_metrics(res))
+    rec["integrator"] = kw.get("method", "dopri5" if kw.get("sample_time") else "LSODA")
+    for key in ("rk4_local_error_q", "rk4_local_error_dq", "rk4_checks"):
+        if key in res.info:
+            rec[key] = res.info[key]
     if contact is not None:
         lost = res.lam[:, 0] <= 0.0
         rec["contact_lost_fraction"] = float(np.mean(lost))
@@ -690,7 +706,7 @@ def run_comparison(ctx, designs=COMPARISON_DESIGNS, tiers=TIERS, progress=None,
         ``results[key][design]``: the :class:`~sliding.results.SimulationResult`, ``key``
         ``tier`` (headline variant), ``"<variant>_<tier>"`` or ``"compliant"``.
     """
-    records = {"protocol": PROTOCOL, "rate_rule": ctx.rate_rule}
+    records = {"protocol": PROTOCOL, "rate_rule": ctx.rate_rule, "t_final_s": ctx.t_final}
     paper_smc = _smc_make(ctx, "bounds_only", paper.LAMBDA2, False)(paper.EPSILON)
     rec = _poles_record(_smc_poles(ctx, paper_smc), ctx.sample_time)
     records["smc_paper_epsilon"] = {
@@ -729,14 +745,15 @@ def run_comparison(ctx, designs=COMPARISON_DESIGNS, tiers=TIERS, progress=None,
         variant = hardware[0] if hardware else "ideal"
         comp = {"stiffness_N_per_m": COMPLIANT_STIFFNESS_N_PER_M, "stiffness_psi": k,
                 "damping_psi": d, "damping_ratio": COMPLIANT_DAMPING_RATIO,
-                "t_final": COMPLIANT_T_FINAL, "tier": "nominal_model", "hardware": variant,
+                "t_final": min(COMPLIANT_T_FINAL, ctx.t_final), "tier": "nominal_model",
+                "hardware": variant,
                 "designs": {}}  # fmt: skip
         results["compliant"] = {}
         for name in designs:
             if progress is not None:
                 progress(f"comparison: compliant contact, {REGISTRY[name].label}")
             rec, res = _run_one(ctx, "nominal_model", name, variant, contact=contact,
-                                t_final=COMPLIANT_T_FINAL)  # fmt: skip
+                                t_final=min(COMPLIANT_T_FINAL, ctx.t_final))  # fmt: skip
             comp["designs"][name] = rec
             if res is not None:
                 results["compliant"][name] = res

@@ -26,6 +26,7 @@ __all__ = [
     "DESIGN_Q1_DEG",
     "DEFAULT_SAMPLES",
     "QUICK_SAMPLES",
+    "QUICK_CHANGES",
     "SCALE_RANGE",
 ]
 
@@ -41,7 +42,17 @@ FORCE_LOOP_GAIN = 50.0
 #: Range of the scale factors of the true parameters in the sweep.
 SCALE_RANGE = (0.5, 2.0)
 DEFAULT_SAMPLES = 200
-QUICK_SAMPLES = 16
+QUICK_SAMPLES = 8
+#: What ``--quick`` changes (a smoke test of the whole pipeline, not the study's numbers):
+#: the fields of :class:`StudyConfig` it replaces, besides ``samples = QUICK_SAMPLES``.
+QUICK_CHANGES = MappingProxyType(
+    {
+        "comparison_t_final": 1.0,
+        "disturbance_max_t_final": 1.25,
+        "random_draws": 20,
+        "figure_dpi": 60,
+    }
+)
 #: The designs and their names in the report.
 DESIGN_LABELS = MappingProxyType(
     {
@@ -125,6 +136,14 @@ class StudyConfig:
         Filter time constants of the filter scan (s).
     realization_window : float
         Length of the realization check on the paper's trajectory (s).
+    comparison_t_final : float or None
+        Length of the protocol comparison's runs (s; ``None``: the paper's 5 s; the
+        compliant run is at most :data:`~sliding.study.comparison.COMPLIANT_T_FINAL`).
+    disturbance_max_t_final : float or None
+        Upper bound on the length of the disturbance experiment's runs (s; ``None``: none,
+        the SMC runs its five slow time constants).
+    figure_dpi : int
+        Resolution of the figures.
     analysis_trials : int
         Random PD gains tried by :func:`sliding.feedback_analysis`.
     run_designs, sweep_designs, disturbance_designs : tuple of str
@@ -151,6 +170,9 @@ class StudyConfig:
     disturbance_time_constants: float = 5.0
     filter_scan: tuple = (0.01, 0.015, 0.025, 0.04, 0.08)
     realization_window: float = 0.5
+    comparison_t_final: float = None
+    disturbance_max_t_final: float = None
+    figure_dpi: int = 110
     analysis_trials: int = 20
     run_designs: tuple = RUN_DESIGNS
     sweep_designs: tuple = SWEEP_DESIGNS

@@ -147,6 +147,8 @@ def _disturbance_experiment(robot, config, q_set, designs, progress, study, slow
         t_final = t_final_base
         if tau_slow is not None and math.isfinite(tau_slow):
             t_final = max(t_final_base, t_step + n_tc * tau_slow)
+            if study.disturbance_max_t_final is not None:  # --quick: not settled
+                t_final = min(t_final, max(study.disturbance_max_t_final, t_final_base))
             t_final = math.ceil(t_final / study.sample_time - 1e-9) * study.sample_time
         res = _disturbance_run(name, robot, config, q_set, ref, d, t_final=t_final)
         runs[name] = res

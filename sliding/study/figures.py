@@ -35,16 +35,20 @@ def _figure(rows=1, height=3.2):
     return fig, axes
 
 
+_DPI = [110]
+
+
 def _save(fig, path, files):
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=_DPI[0])
     files.append(path)
 
 
 def write_figures(
     out, *, labels, results, dist_runs, scan_runs, sweep, grid, mre, t_step, bl_gains=None,
-    comparison=None,
+    comparison=None, dpi=110,
 ):  # fmt: skip
-    """Write every figure of the study into ``out``; return their paths."""
+    """Write every figure of the study into ``out`` at ``dpi``; return their paths."""
+    _DPI[0] = int(dpi)
     files = []
     for key, fig in paper.figures(results["smc"]).items():
         _save(fig, out / f"paper_{key}.png", files)

@@ -258,6 +258,18 @@ def _section_intro(m, figs, config):
         '`smc.max_tracking_error_rad` means `metrics["smc"]["max_tracking_error_rad"]`); '
         "the time series of each design are in `<design>_timeseries.npz`.\n"
     )
+    qc = m["timing"].get("quick_changes")
+    if m["timing"].get("quick") and qc:
+        a(
+            "**Quick run (`--quick`): a smoke test of the whole pipeline, not the study's "
+            "numbers.**  Every stage ran and every section below is present, but shortened: "
+            f"{m['robustness']['samples']} robustness samples, protocol-comparison runs of "
+            f"{qc['comparison_t_final']:g} s instead of 5 s (the motion ends at 2.49 s), "
+            f"disturbance runs of at most {qc['disturbance_max_t_final']:g} s (the SMC's "
+            f"12 s slow mode not settled), {qc['random_draws']} random parameter draws per "
+            f"error level, figures at {qc['figure_dpi']} dpi.  Run without `--quick` for "
+            "the numbers of the study.\n"
+        )
     a(f"Wall time of this run: {m['timing']['wall_time_s']:.1f} s "
       f"({m['robustness']['samples']} robustness samples, backend "
       f"{m['robustness']['backend']}).\n")  # fmt: skip

@@ -13,7 +13,7 @@ import numpy as np
 from ..exceptions import ArgumentError
 from . import stages
 from .comparison import record_of
-from .config import DEFAULT_CONFIG, QUICK_SAMPLES, StudyConfig
+from .config import DEFAULT_CONFIG, QUICK_CHANGES, QUICK_SAMPLES, StudyConfig
 from .figures import write_figures
 from .metrics import save_timeseries, study_metrics, write_metrics
 from .report import markdown
@@ -124,9 +124,12 @@ def run_study(
     Parameters
     ----------
     quick : bool, optional
-        Keep every 5 s simulation of the paper's set-up but run only
-        :data:`QUICK_SAMPLES` robustness samples (instead of ``config.samples``,
-        :data:`DEFAULT_SAMPLES` by default).
+        A smoke test of the whole pipeline: every stage and every section of the report,
+        with the runs on the paper's trajectory kept at 5 s, but :data:`QUICK_SAMPLES`
+        robustness samples (instead of ``config.samples``, :data:`DEFAULT_SAMPLES` by
+        default) and the shortenings of :data:`QUICK_CHANGES` (1 s comparison runs,
+        disturbance runs of at most 1.25 s, 20 random draws per error level, figures at
+        60 dpi); the report's header says so.
     out_dir : str or path-like, optional
         Output folder (created; existing files are overwritten).
     samples : int, optional
@@ -199,6 +202,8 @@ def run_study(
         int(samples) if samples is not None else (QUICK_SAMPLES if quick else config.samples)
     )
     config = config.replace(samples=n_samples, seed=int(seed), quick=bool(quick))
+    if quick:
+        config = config.replace(**QUICK_CHANGES)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     prog = _Progress(progress)
@@ -207,6 +212,10 @@ def run_study(
     pool = None
     if executor is None and client is None and scheduler is None:
         from concurrent.futures import ProcessPoolExecutor
+
+        # the workers are forked: build the robot and compile the laws' kernels here
+        # first, so that every worker inherits them instead of deriving them again
+        _warm_up(config)
 
         pool = ProcessPoolExecutor(max_workers=max(1, min(2, os.cpu_count() or 1)))
         cmp_futures = stages.submit_comparison(config, pool)
@@ -217,6 +226,28 @@ def run_study(
     finally:
         if pool is not None:
             pool.shutdown()
+
+
+def _warm_up(config):
+    """Derive the paper's model and compile the kernels the workers use (sliding-mode law,
+    reference, closed-loop Jacobians) in this process, before the pool forks."""
+    import warnings
+
+    from .. import ForceLoopSlidingController, paper
+
+    rb = paper.robot()
+    q = rb.complete([config.design_q1])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for ctrl in (paper.controller(rb), ForceLoopSlidingController(
+                paper.controller(rb, Lambda2=0.0), k_f=config.force_loop_gain)):  # fmt: skip
+            y = np.concatenate((q, np.zeros(rb.n), np.zeros(ctrl.n_states)))
+            try:
+                paper.closed_loop_jacobian(rb, ctrl, 4.0, y)
+            except ArgumentError:  # outside the layer at this point: compiled all the same
+                pass
+            ctrl.update(4.0, q, np.zeros(rb.n), np.asarray(ctrl.reference(4.0).lam),
+                        np.zeros(ctrl.n_states))  # fmt: skip
 
 
 def _run(config, out, prog, pool, executor, client, scheduler, quick, t_start, cmp_futures):
@@ -284,6 +315,7 @@ def _run(config, out, prog, pool, executor, client, scheduler, quick, t_start, c
         t_step=dist.t_step,
         bl_gains=sweep.boundary_layer_gains,
         comparison=(cmp.records, cmp.results),
+        dpi=config.figure_dpi,
     )
     files += figs
     lap("writing")
@@ -298,6 +330,7 @@ def _run(config, out, prog, pool, executor, client, scheduler, quick, t_start, c
         "wall_time_s": wall,
         "quick": bool(quick),
         "stages_s": timer,
+        "quick_changes": {k: getattr(config, k) for k in QUICK_CHANGES} if quick else None,
         "cpu_user_s": own.ru_utime + kids.ru_utime,
         "cpu_sys_s": own.ru_stime + kids.ru_stime,
         "note": "stages_s: wall time of each stage in the main process; the comparison's "

@@ -54,6 +54,7 @@ __all__ = [
     "sweep_stage",
     "ComparisonStage",
     "comparison_stage",
+    "comparison_context",
 ]
 
 #: The two derivative gains of the PD design, by their name in the metrics.
@@ -230,7 +231,9 @@ class ComparisonStage:
     results: dict
 
 
-def _comparison_context(config, s):
+def comparison_context(config, s):
+    """The :class:`~sliding.study.comparison.ComparisonContext` of ``config`` on the set-up
+    ``s`` (what every design of the comparison is given)."""
     from .comparison import ComparisonContext
 
     return ComparisonContext(
@@ -245,6 +248,7 @@ def _comparison_context(config, s):
         k_f=config.force_loop_gain,
         motion_poles=tuple(config.motion_poles),
         force_poles=tuple(config.force_poles),
+        t_final=paper.T_FINAL if config.comparison_t_final is None else config.comparison_t_final,
     )
 
 
@@ -256,7 +260,7 @@ def comparison_task(config, tier, compliant):
 
     from .comparison import run_comparison
 
-    ctx = _comparison_context(config, setup(config))
+    ctx = comparison_context(config, setup(config))
     records, results = run_comparison(ctx, tiers=(tier,), compliant=compliant)
     plain = {
         key: {n: dataclasses.replace(r, info=_plain(r.info)) for n, r in runs.items()}
@@ -305,7 +309,7 @@ def comparison_stage(config, s, progress):
     process)."""
     from .comparison import run_comparison
 
-    records, results = run_comparison(_comparison_context(config, s), progress=progress.stage)
+    records, results = run_comparison(comparison_context(config, s), progress=progress.stage)
     return ComparisonStage(records=records, results=results)
 
 

@@ -72,14 +72,16 @@ def test_comparison_section_has_every_design_in_both_tiers(metrics):
         assert {c["ideal"][tier][n]["hardware"] for n in COMPARISON_DESIGNS} == {"ideal"}
         # LQR and LQG are registered and run in both tiers
         assert c[tier]["lqr"]["available"] and c[tier]["lqg"]["available"]
-    ideal = c["ideal"]
-    # ideal sensors: the nominal-model SMC (alpha_hat = alpha_nom) regulates the force (the
-    # paper's law with a model); the bounds-only one keeps the slow mode of erratum 9
-    assert ideal["nominal_model"]["smc"]["final_force_error"] < 1e-6
-    assert ideal["bounds_only"]["smc"]["final_force_error"] > 1e-3
-    # same first force reading for every design: no first-sample torque kick for the SMC
-    kick = ideal["nominal_model"]["smc"]["max_torque"] / ideal["nominal_model"]["pd"]["max_torque"]
-    assert kick < 1.01
+    # --quick shortens the comparison's runs (a smoke test; the report says so)
+    assert c["t_final_s"] == 1.0 and c["compliant"]["t_final"] == 1.0
+    # ideal sensors, the full 5 s runs (not in the quick fixture): below
+    # the rk4 runs of the ideal variant carry their step-halving estimate
+    for tier in ("bounds_only", "nominal_model"):
+        for name in COMPARISON_DESIGNS:
+            rec = c["ideal"][tier][name]
+            if rec["available"] and not rec.get("failed"):
+                assert rec["integrator"] == "rk4" and rec["rk4_local_error_q"] < 1e-10
+                assert c[tier][name]["integrator"] == "dopri5"
     # realistic hardware: the actuator's 30 N m limit holds for every design
     for tier in ("bounds_only", "nominal_model"):
         for name in COMPARISON_DESIGNS:
@@ -296,3 +298,21 @@ def test_study_config_is_frozen_and_checked(tmp_path):
     assert isinstance(cfg, StudyConfig)
     with pytest.raises(ArgumentError, match="StudyConfig"):
         run_study(config={"samples": 2}, out_dir=tmp_path)
+
+
+def test_comparison_settled_properties_of_the_smc_over_the_paper_run():
+    """Over the paper's 5 s run with ideal sensors (the run of the default study): the
+    nominal-model SMC (alpha_hat = alpha_nom) regulates the force (the paper's law with a
+    model), the bounds-only one keeps the slow mode of erratum 9; with the same first
+    force reading for every design there is no first-sample torque kick for the SMC."""
+    from sliding.study import DEFAULT_CONFIG, stages
+    from sliding.study.comparison import run_comparison
+
+    ctx = stages.comparison_context(DEFAULT_CONFIG, stages.setup(DEFAULT_CONFIG))
+    assert ctx.t_final == paper.T_FINAL
+    rec, _ = run_comparison(ctx, designs=("smc", "pd"), hardware=("ideal",), compliant=False)
+    nominal, bounds = rec["nominal_model"]["smc"], rec["bounds_only"]["smc"]
+    pd_nominal = rec["nominal_model"]["pd"]
+    assert nominal["final_force_error"] < 1e-6
+    assert bounds["final_force_error"] > 1e-3
+    assert nominal["max_torque"] / pd_nominal["max_torque"] < 1.01
