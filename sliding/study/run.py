@@ -267,14 +267,29 @@ def _run(config, out, prog, pool, executor, client, scheduler, quick, t_start, c
     prog.stage("PD design by descriptor pole placement")
     design = stages.pd_design_stage(config, s, prog)
     lap("pd_design")
+    early = None
+    if pool is not None:  # the sweep's chunks join the comparison in the pool at once; a
+        # thread here waits for them while this process runs the trajectory stages
+        from concurrent.futures import ThreadPoolExecutor
+
+        from ._sweep import run_sweep
+
+        waiter = ThreadPoolExecutor(max_workers=1)
+        cfg = stages.sweep_config(config, s, design)
+        prog.stage(f"robustness sweep: {config.samples} samples x {len(cfg.designs)} "
+                   "designs, started in the worker processes")  # fmt: skip
+        early = waiter.submit(run_sweep, cfg, config.samples, executor=pool)
+        waiter.shutdown(wait=False)
     runs = stages.trajectory_stage(config, s, design, prog)
     lap("trajectory")
     prog.stage("force-disturbance experiment at the final set point")
     dist = stages.disturbance_stage(config, s, design, runs, prog)
     lap("disturbance")
+    if early is not None:
+        prog.stage("robustness sweep: collecting the samples")
     sweep = stages.sweep_stage(
         config, s, design, runs, prog, executor=pool if pool is not None else executor,
-        client=client, scheduler=scheduler,
+        client=client, scheduler=scheduler, sweep=None if early is None else early.result(),
     )  # fmt: skip
     lap("sweep")
     if cmp_futures is not None:
@@ -334,8 +349,9 @@ def _run(config, out, prog, pool, executor, client, scheduler, quick, t_start, c
         "cpu_user_s": own.ru_utime + kids.ru_utime,
         "cpu_sys_s": own.ru_stime + kids.ru_stime,
         "note": "stages_s: wall time of each stage in the main process; the comparison's "
-        "tiers run in worker processes from the start (comparison (wait): the time left "
-        "to wait for them); cpu_*: this process and its finished workers",
+        "tiers run in worker processes from the start and the sweep's chunks join them "
+        "after the PD design (sweep: the time left to wait for it and its analysis; "
+        "comparison (wait): for the tiers); cpu_*: this process and its finished workers",
     }
     p = out / "report.md"
     p.write_text(markdown(m, figs, config), encoding="utf-8")

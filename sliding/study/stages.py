@@ -468,21 +468,26 @@ def disturbance_stage(config, s, design, runs, progress):
     )
 
 
-def sweep_stage(config, s, design, runs, progress, *, executor=None, client=None, scheduler=None):
-    """The Monte Carlo sweep, the boundary-layer gains and the linear loops on its plants."""
+def sweep_stage(
+    config, s, design, runs, progress, *, executor=None, client=None, scheduler=None, sweep=None
+):
+    """The Monte Carlo sweep, the boundary-layer gains and the linear loops on its plants
+    (``sweep``: the :class:`~sliding.study._sweep.SweepResult` when it has already run,
+    started early by :func:`sliding.study.run_study` in the shared pool)."""
     cfg = runs.sweep_config
-    progress.stage(
-        f"robustness sweep: {config.samples} samples x {len(cfg.designs)} designs "
-        f"({'Dask' if client is not None or scheduler is not None else 'local processes'})"
-    )
-    sweep = run_sweep(
-        cfg,
-        config.samples,
-        executor=executor,
-        client=client,
-        scheduler=scheduler,
-        progress=progress.bar,
-    )
+    if sweep is None:
+        progress.stage(
+            f"robustness sweep: {config.samples} samples x {len(cfg.designs)} designs "
+            f"({'Dask' if client is not None or scheduler is not None else 'local processes'})"
+        )
+        sweep = run_sweep(
+            cfg,
+            config.samples,
+            executor=executor,
+            client=client,
+            scheduler=scheduler,
+            progress=progress.bar,
+        )
     S_bl = _boundary_layer_rate(s.robot, s.reference, paper.T_FINAL)
     return SweepStage(
         sweep=sweep,
