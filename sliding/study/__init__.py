@@ -68,6 +68,7 @@ from .config import (
     FORCE_POLES,
     MOTION_POLES,
     PD_FILTER_TAU,
+    QUICK_CHANGES,
     QUICK_SAMPLES,
     SCALE_RANGE,
     StudyConfig,
@@ -92,6 +93,7 @@ __all__ = [
     "FORCE_LOOP_GAIN",
     "DESIGN_Q1_DEG",
     "DEFAULT_SAMPLES",
+    "QUICK_CHANGES",
     "QUICK_SAMPLES",
     "SCALE_RANGE",
 ]

@@ -165,9 +165,10 @@ def run_study(
     Notes
     -----
     See the module notes for the steps, the choices and the files.  The default run takes
-    about three minutes of two cores (the sweep: 200 plants x 3 designs x 5 s simulated at
-    1 kHz), ``quick=True`` about 20 s.  A sweep sample whose simulation fails (most often
-    a :class:`~sliding.exceptions.DivergenceError` beyond the bounds) is counted as a
+    about a minute and a half of two cores (the sweep: 200 plants x 3 designs x 5 s
+    simulated at 1 kHz, batched), ``quick=True`` under a minute on a loaded machine.  A
+    sweep sample whose simulation fails (most often a
+    :class:`~sliding.exceptions.DivergenceError` beyond the bounds) is counted as a
     failure of that design, not raised.
 
     References
