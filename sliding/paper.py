@@ -360,7 +360,9 @@ class SlowMode:
         )
 
 
-def closed_loop_jacobian(robot_, controller_, t, y, *, alpha=None, baumgarte=20.0):
+def closed_loop_jacobian(
+    robot_, controller_, t, y, *, alpha=None, baumgarte=20.0, evaluation="compiled"
+):
     """Exact Jacobian ``dF/dy`` of the continuous closed loop (exact force loop) at ``(t, y)``.
 
     Parameters
@@ -379,6 +381,13 @@ def closed_loop_jacobian(robot_, controller_, t, y, *, alpha=None, baumgarte=20.
     baumgarte : float, optional
         Baumgarte frequency of the plant's constraint stabilisation (the default of
         :class:`~sliding.plant.ClosedLoop`).
+    evaluation : {"compiled", "symbolic"}, optional
+        ``"compiled"`` (default): the symbolic partial derivatives are lambdified once per
+        model, partition, reading of (16) and law (with or without the force loop), every
+        number -- state, reference, gains, bounds, ``epsilon``, parameters, constants --
+        an argument, and cached; ``"symbolic"``: the same expressions with the numbers
+        substituted and evaluated by sympy at every call (about 0.3 s a call; the
+        reference of the compiled path's tests).
 
     Returns
     -------
@@ -390,7 +399,7 @@ def closed_loop_jacobian(robot_, controller_, t, y, *, alpha=None, baumgarte=20.
     ArgumentError
         A controller that is not a :class:`~sliding.controller.SlidingModeController` with
         the ``"sat"`` switching, or a state outside the boundary layer (``|sigma_i| >=
-        epsilon_i``: the law is not differentiable there).
+        epsilon_i``: the law is not differentiable there), or an unknown ``evaluation``.
     DimensionError
         ``y`` of the wrong size.
 
@@ -407,6 +416,9 @@ def closed_loop_jacobian(robot_, controller_, t, y, *, alpha=None, baumgarte=20.
     finite-difference Jacobian of the same loop is limited by the Newton tolerance of
     the loop solve divided by the step and by the stiffness ratio (about ``10^4`` here),
     which is what made the slow eigenvalue of earlier versions wrong in the second digit.
+    The compiled evaluation differentiates the same expressions with the numbers as
+    symbols (the derivatives do not depend on their values), so it is exact in the same
+    sense and agrees with the symbolic one to rounding.
 
     References
     ----------
@@ -426,10 +438,11 @@ def closed_loop_jacobian(robot_, controller_, t, y, *, alpha=None, baumgarte=20.
     >>> A.shape, sorted(np.round(np.linalg.eigvals(A).real, 1).tolist())
     ((5, 5), [-1644.1, -39.4, -20.0, -20.0, -0.1])
     """
-    import sympy as sp
-
+    from ._loop_jacobian import jacobian_kernels, sympy_jacobian
     from .force_loop import ForceLoopSlidingController
 
+    if evaluation not in ("compiled", "symbolic"):
+        raise ArgumentError(f"evaluation must be 'compiled' or 'symbolic', got {evaluation!r}")
     k_f = None
     if isinstance(controller_, ForceLoopSlidingController):
         k_f = np.asarray(controller_.k_f, dtype=float)
@@ -449,83 +462,45 @@ def closed_loop_jacobian(robot_, controller_, t, y, *, alpha=None, baumgarte=20.
     a_true = np.asarray(rb.nominal if alpha is None else alpha, dtype=float)
     if a_true.shape != (r,):
         raise DimensionError(f"alpha must have {r} entries, got shape {a_true.shape}")
-    sym, red = rb.symbolic, rb.reduced_symbolic
-    q, dq = sp.Matrix(sym.q), sp.Matrix(sym.dq)
-    z_all = sp.Matrix(sp.symbols(f"zeta0:{nz}"))
-    z = z_all[:nz_smc, :]
-    ddq = sp.Matrix(sp.symbols(f"qddot0:{n}"))
-    lam = sp.Matrix(sp.symbols(f"lambda0:{m}"))
-    consts = {s_: float(v) for s_, v in rb.constants.items()}
-    plant_subs = dict(consts)
-    plant_subs.update(zip(sym.parameters, map(float, a_true), strict=True))
+    if evaluation == "symbolic":
+        return sympy_jacobian(rb, controller_, k_f, t, y, a_true, baumgarte)
+    law = jacobian_kernels(rb, controller_.force_error, k_f is not None, nz_smc)
     ref = controller_.reference(float(t))
-    i1 = list(rb.independent)
-    L1 = sp.Matrix(controller_.Lambda1)
-    L2 = sp.Matrix(controller_.Lambda2)
-    J = sym.J
-    e_m = sp.Matrix([q[i] - float(ref.q1[k]) for k, i in enumerate(i1)])
-    de_m = sp.Matrix([dq[i] - float(ref.dq1[k]) for k, i in enumerate(i1)])
-    lam_d = sp.Matrix(np.asarray(ref.lam, dtype=float).tolist())
-    if controller_.force_error == "joint":
-        de_f = J.T * lam - sp.Matrix(np.asarray(ref.f, dtype=float).tolist())
-    else:
-        de_f = lam - lam_d
-    dqr = sp.Matrix(np.asarray(ref.dq1, dtype=float).tolist()) - L1 * e_m - L2 * z
-    ddqr = sp.Matrix(np.asarray(ref.ddq1, dtype=float).tolist()) - L1 * de_m - L2 * de_f
-    s1 = sp.Matrix([dq[i] for i in i1]) - dqr
-    sub_r = dict(zip(red.dqr, dqr, strict=True))
-    sub_r.update(zip(red.ddqr, ddqr, strict=True))
-    Y1 = red.Y1.subs(sub_r)
-    Ls = red.L * s1
-    sigma = Y1.T * Ls
-    bar = controller_.alpha_bound
-    inv_eps = 1.0 / controller_.epsilon
-    phi = sp.Matrix([-float(bar[i]) * float(inv_eps[i]) * sigma[i] for i in range(r)])
-    u = Y1 * (sp.Matrix(controller_.alpha_nominal.tolist()) + phi) - Ls - J.T * lam_d
-    dz_all = de_f
-    if k_f is not None:  # the J^T force loop: u += J^T k_f xi, xi' = lambda - lambda_d
-        xi = z_all[nz_smc:, :]
-        u = u + J.T * sp.Matrix([float(k_f[i]) * xi[i] for i in range(m)])
-        dz_all = sp.Matrix.vstack(de_f, lam - lam_d)
-    w_ = float(baumgarte)
-    R1 = sym.D * ddq + sym.h - u - J.T * lam
-    R2 = J * ddq + sym.Jdot * dq + 2 * w_ * J * dq + w_**2 * sym.psi
-    R = sp.Matrix.vstack(R1, R2).subs(plant_subs)
-    ys = list(q) + list(dq) + list(z_all)
-    ws = list(ddq) + list(lam)
-    point = dict(zip(ys, y.tolist(), strict=True))
-    # w = (q'', lambda) at the point: Newton on R(y, w) = 0 (u is not affine in lambda:
-    # Y1 depends on qr1'' and so does sigma)
-    Rp = R.subs(point)
-    Rw_p = Rp.jacobian(ws)
-    f_R = sp.lambdify(ws, Rp, "numpy")
-    f_Rw = sp.lambdify(ws, Rw_p, "numpy")
+    consts = [float(rb.constants[c]) for c in rb.symbolic.constants]
+    gains = [
+        np.asarray(ref.q1, dtype=float), np.asarray(ref.dq1, dtype=float),
+        np.asarray(ref.ddq1, dtype=float), np.asarray(ref.lam, dtype=float),
+        np.asarray(ref.f, dtype=float), np.asarray(controller_.Lambda1, dtype=float),
+        np.asarray(controller_.Lambda2, dtype=float), np.asarray(controller_.alpha_bound),
+        1.0 / np.asarray(controller_.epsilon, dtype=float),
+        np.asarray(controller_.alpha_nominal, dtype=float),
+        np.broadcast_to(k_f if k_f is not None else np.zeros(m), (m,)),
+        [float(baumgarte)], a_true, consts,
+    ]  # fmt: skip
+    par = np.concatenate([np.ravel(np.asarray(g, dtype=float)) for g in gains]).tolist()
+    yl = y.tolist()
     w_val = np.zeros(n + m)
     for _ in range(50):
-        res = np.asarray(f_R(*w_val), dtype=float).ravel()
-        step = np.linalg.solve(np.asarray(f_Rw(*w_val), dtype=float), -res)
+        res = np.asarray(law.R(yl, w_val.tolist(), par), dtype=float).ravel()
+        step = np.linalg.solve(np.asarray(law.Rw(yl, w_val.tolist(), par), dtype=float), -res)
         w_val = w_val + step
         if np.max(np.abs(step)) <= 1e-15 * max(1.0, float(np.max(np.abs(w_val)))):
             break
-    Rw_v = np.asarray(f_Rw(*w_val), dtype=float)
-    full = dict(point)
-    full.update(zip(ws, w_val.tolist(), strict=True))
-    sig_val = np.array(sigma.subs(consts).subs(full), dtype=float).ravel()
+    Rw_v, Ry_v, sig_val, dz_y, dz_w = (
+        np.asarray(v, dtype=float) for v in law.rest(yl, w_val.tolist(), par)
+    )
+    sig_val = sig_val.ravel()
     if np.any(np.abs(sig_val) >= controller_.epsilon):
         raise ArgumentError(
             f"the state is outside the boundary layer (sigma = {sig_val.tolist()}): the law "
             "is not differentiable there"
         )
-    Ry_v = np.array(R.jacobian(ys).subs(full), dtype=float)
-    dw = -np.linalg.solve(Rw_v, Ry_v)
-    dz_expr = dz_all.subs(consts)
-    dz_y = np.array(dz_expr.jacobian(ys).subs(full), dtype=float).reshape(nz, -1)
-    dz_w = np.array(dz_expr.jacobian(ws).subs(full), dtype=float).reshape(nz, -1)
+    dw = -np.linalg.solve(Rw_v, Ry_v.reshape(n + m, -1))
     dim = 2 * n + nz
     A = np.zeros((dim, dim))
     A[:n, n : 2 * n] = np.eye(n)
     A[n : 2 * n] = dw[:n]
-    A[2 * n :] = dz_y + dz_w @ dw
+    A[2 * n :] = dz_y.reshape(nz, -1) + dz_w.reshape(nz, -1) @ dw
     return A
 
 
