@@ -113,8 +113,20 @@ class _IntervalIntegrator:
 RK4_CHECK_EVERY = 50
 
 
+def lag_substeps(Ts, tau):
+    """RK4 steps per sample interval ``Ts`` for a first-order lag ``tau`` (None: one):
+    ``h <= tau / 4``, where RK4's damping of ``exp(-h / tau)`` is right to about 1e-5."""
+    if tau is None or not tau > 0:
+        return 1
+    return max(1, math.ceil(4.0 * Ts / tau - 1e-9))
+
+
 class _RK4Integrator:
-    """One classical fourth-order Runge-Kutta step per sample interval, on Python lists.
+    """Classical fourth-order Runge-Kutta steps over a sample interval, on Python lists.
+
+    ``substeps`` equal steps per interval (default one; the simulator takes enough steps
+    that a first-order sensor lag ``tau`` is stepped with ``h <= tau / 4``, where one step
+    of ``h = tau`` would damp the filter 2 % wrong per sample).
 
     ``fun(t, y, u) -> y'`` takes and returns lists of floats (for the small states of
     these robots list arithmetic costs less than numpy's per-call overhead).  There is no
@@ -139,8 +151,9 @@ class _RK4Integrator:
 
     method = "rk4"
 
-    def __init__(self, fun, size, check_every=RK4_CHECK_EVERY):
+    def __init__(self, fun, size, check_every=RK4_CHECK_EVERY, substeps=1):
         self.fun = fun
+        self.substeps = max(1, int(substeps))
         self.failure = None
         self.check_every = int(check_every)
         self.local_error = [0.0] * size
@@ -166,12 +179,15 @@ class _RK4Integrator:
         an array for an array)."""
         if type(y0) is not list:
             return np.array(self(t0, t1, y0.tolist(), u))
-        h = t1 - t0
+        m = self.substeps
+        h = (t1 - t0) / m
         y, k1 = self._step(t0, y0, u, h)
+        for j in range(1, m):
+            y, _ = self._step(t0 + j * h, y, u, h)
         if self._count % self.check_every == 0 and self.failure is None:
-            tm = t0 + 0.5 * h
-            y_half, _ = self._step(t0, y0, u, 0.5 * h, k1)  # k1 = f(t0, y0) is shared
-            y_fine, _ = self._step(tm, y_half, u, 0.5 * h)
+            y_fine, _ = self._step(t0, y0, u, 0.5 * h, k1)  # k1 = f(t0, y0) is shared
+            for j in range(1, 2 * m):
+                y_fine, _ = self._step(t0 + 0.5 * j * h, y_fine, u, 0.5 * h)
             err = self.local_error
             for i, (a, b) in enumerate(zip(y, y_fine, strict=True)):
                 e = abs(a - b) * (16.0 / 15.0)

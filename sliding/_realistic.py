@@ -19,6 +19,7 @@ from ._integration import (
     _reraise,
     _RK4Integrator,
     _SwitchedIntegrator,
+    lag_substeps,
 )
 from ._numerics import solve_small
 from .contact import Compliant
@@ -172,7 +173,10 @@ def run_realistic(
                 return np.zeros(n2 + nf)
 
         if opts["method"] == "rk4":
-            integrate = _RK4Integrator(lambda t, yl, ul: rhs(t, np.array(yl), ul).tolist(), n2 + nf)
+            integrate = _RK4Integrator(
+                lambda t, yl, ul: rhs(t, np.array(yl), ul).tolist(), n2 + nf,
+                substeps=lag_substeps(Ts, lag),
+            )  # fmt: skip
         else:
             integrate = _IntervalIntegrator(rhs, opts["method"], opts["rtol"], opts["atol"], Ts)
 
@@ -316,6 +320,7 @@ def run_realistic(
         info.update(
             rk4_local_error_q=max(err[:n]),
             rk4_local_error_dq=max(err[n:n2]),
+            rk4_local_error_sensor=max(err[n2:], default=0.0),
             rk4_checks=integrate.n_checks,
         )
     return rec, info

@@ -17,6 +17,7 @@ from ._integration import (
     _IntervalIntegrator,
     _reraise,
     _RK4Integrator,
+    lag_substeps,
 )
 from ._kernels import plant_solution
 from ._numerics import solve_lists
@@ -141,7 +142,7 @@ def _run_sampled(
 
         integrate = _RK4Integrator(rhs_rk4, n2)
     elif rk4:
-        integrate = _RK4Integrator(rhs, n2 + nf)
+        integrate = _RK4Integrator(rhs, n2 + nf, substeps=lag_substeps(Ts, tau))
     else:
         integrate = _IntervalIntegrator(rhs, opts["method"], opts["rtol"], opts["atol"], Ts)
     ref = _reference_of(controller)
@@ -221,6 +222,7 @@ def _rk4_info(integrate, n):
     return {
         "rk4_local_error_q": max(err[:n]),
         "rk4_local_error_dq": max(err[n : 2 * n]),
+        "rk4_local_error_sensor": max(err[2 * n :], default=0.0),
         "rk4_checks": integrate.n_checks,
     }
 

@@ -117,3 +117,20 @@ def test_the_kkt_path_of_the_fixed_step_agrees(monkeypatch, paper_runs):
     res = paper.run(method="rk4", t_final=1.0)
     ref = paper_runs[0]
     assert np.max(np.abs(res.q - ref.q[: res.q.shape[0]])) < 1e-9
+
+
+@pytest.mark.parametrize("lag", [1e-3, 2.5e-4])
+def test_rk4_steps_a_sensor_lag_finely_enough(lag):
+    """A force-sensor lag of the order of the sample time: one RK4 step of h = tau damps
+    the filter by 0.375 instead of exp(-1) = 0.368 (2 % per sample; the runs then differed
+    by 3e-7 rad from dopri5).  The simulator takes h <= tau / 4 and reports the filter's
+    step-halving estimate; the runs agree with dopri5 (rtol 1e-8) to 5e-8 rad."""
+    from sliding import Sensors
+
+    robot = paper.robot()
+    kw = dict(t_final=1.0, sample_time=1e-3, q0=paper.Q0, dq0=(0.0, 0.0),
+              sensors=Sensors(force_lag=lag))  # fmt: skip
+    a = simulate(robot, paper.controller(robot), method="dopri5", **kw)
+    b = simulate(robot, paper.controller(robot), method="rk4", **kw)
+    assert np.max(np.abs(a.q - b.q)) < 5e-8  # dopri5's own error ~1e-8; one step: 3e-7
+    assert 0.0 < b.info["rk4_local_error_sensor"] < 1e-4
