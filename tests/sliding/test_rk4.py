@@ -133,4 +133,4 @@ def test_rk4_steps_a_sensor_lag_finely_enough(lag):
     a = simulate(robot, paper.controller(robot), method="dopri5", **kw)
     b = simulate(robot, paper.controller(robot), method="rk4", **kw)
     assert np.max(np.abs(a.q - b.q)) < 5e-8  # dopri5's own error ~1e-8; one step: 3e-7
-    assert 0.0 < b.info["rk4_local_error_sensor"] < 1e-4
+    assert 0.0 < b.info["rk4_local_error_sensor"] < 1e-4 * np.max(np.abs(b.lam))
