@@ -21,7 +21,12 @@ The protocol (:data:`PROTOCOL`, written into ``metrics.json`` and the report)
    ``-30, -60, -50``); the SMC's only free implementation parameter, the boundary layer
    ``epsilon``, is chosen per tier so that its fastest pole inside the layer meets the
    rule (the paper's ``epsilon = 0.05`` gives ``Ts |p| = 1.64``).  The dominant poles of every
-   design are reported.
+   design are reported; they are the design's own.  The realistic hardware adds the same
+   dynamics to every loop (:func:`hardware_poles`: the velocity filter's pole ``-1/tau``,
+   ``Ts |p| = 0.25``, the force-sensor lag's, one sample of delay), reported per run.
+   Force errors of the realistic runs: the RMS over the last :data:`FORCE_WINDOW_S`
+   (``force_error_window_rms``), besides the final value; their floor is the force
+   sensor's bias (an integral loop regulates the *measured* force).
 4. **A Pareto view** besides the numbers: accuracy against peak torque, chattering
    (total variation of ``u`` per second) and peak force.
 
@@ -52,6 +57,8 @@ __all__ = [
     "HARDWARE",
     "VELOCITY_FILTER_TAU",
     "hardware_keywords",
+    "hardware_poles",
+    "FORCE_WINDOW_S",
     "compliant_contact",
     "record_of",
     "manifold_poles",
@@ -74,8 +81,9 @@ TIERS = ("bounds_only", "nominal_model")
 PROTOCOL = (
     "Information: two tiers. bounds_only - every design knows only the box "
     "0 < alpha_i <= bar alpha_i (bar alpha = (1, 0.5, 0.5)); model-based designs "
-    "(PD feedforward and design model, PD with integral force, computed torque) use its "
-    "centre bar alpha / 2, the paper's SMC its own hat alpha = 0 with the bounds bar "
+    "(PD feedforward and design model, PD with integral force, computed torque, and the "
+    "design models of LQR and LQG) use its centre bar alpha / 2, the paper's SMC its own "
+    "hat alpha = 0 with the bounds bar "
     "alpha. nominal_model - every design gets the nominal alpha_nom = (0.8, 0.32, 0.4), "
     "the SMC as alpha_nominal (hat alpha = alpha_nom, bounds unchanged). "
     "Implementation: the same plant (true alpha = alpha_nom on the paper's trajectory), "
@@ -89,12 +97,22 @@ PROTOCOL = (
     "with a compliant one-sided contact (1e5 N/m) for every design. "
     "Bandwidth: every design is tuned for the sampling rate by one rule, Ts |p_fast| <= r "
     "with p_fast the fastest pole of its closed loop linearized at the final set point "
-    "and r the PD's own Ts max|p| (poles -30, -60, -50: r = 0.06); the SMC's boundary "
+    "and r the PD's own Ts max|p| (poles -30, -60, -50: r = 0.06). Ts |p_fast| refers to "
+    "the design's own poles: with realistic hardware the shared velocity filter (pole "
+    "-1/tau = -250 1/s, Ts |p| = 0.25), the force-sensor lag (pole -1000 1/s, Ts |p| = 1) "
+    "and the one-sample delay are in every design's loop equally (reported per design as "
+    "hardware_poles). the SMC's boundary "
     "layer epsilon is chosen to meet it (the paper's epsilon = 0.05 gives 1.64), every "
     "design's dominant poles are reported. A Pareto view (max tracking error against peak "
     "torque, chattering and peak force) accompanies the table. Chattering is the total "
     "variation of the torques, sum_i sum_k |u_i(t_k+1) - u_i(t_k)|, divided by the run "
-    "length (N m/s). A design that cannot run in a tier says why instead of numbers."
+    "length (N m/s). Force errors: the realistic tables report the RMS of lambda - lambda_d "
+    "over the last 0.5 s (force_error_window_rms; with encoder quantization the single "
+    "final sample is not robust), the final value is kept (final_force_error); with the "
+    "force-sensor bias an integral force loop drives the measured force to lambda_d, so "
+    "the true force is off by the bias (0.05 N/m). Forces are given as lambda (N/m) and "
+    "as the Cartesian normal force |grad psi| lambda (N; |grad psi| = 2r on the circle). "
+    "A design that cannot run in a tier says why instead of numbers."
 )
 
 
@@ -503,9 +521,10 @@ def _none_poles(ctx, tier, ctrl):
 
 
 REGISTRY = {
-    "smc": DesignEntry("SMC (paper's law, Lambda2 = 1)", _smc_builder(paper.LAMBDA2, False),
-                       _smc_pole_fn),
-    "smc_force_loop": DesignEntry("SMC + J^T force loop (Lambda2 = 0, k_f = 50)",
+    "smc": DesignEntry("SMC (eps by the rate rule; paper's law, Lambda2 = 1)",
+                       _smc_builder(paper.LAMBDA2, False), _smc_pole_fn),
+    "smc_force_loop": DesignEntry("SMC + J^T force loop (eps by the rate rule; Lambda2 = 0, "
+                                  "k_f = 50)",
                                   _smc_builder(0.0, True), _smc_pole_fn),
     "pd": DesignEntry("descriptor PD (force-rate Kd, filtered)", _pd_build, _pd_poles),
     "pd_integral": DesignEntry("descriptor PD + integral force", _pdi_build, _pdi_poles),
@@ -521,20 +540,36 @@ REGISTRY = {
 # --------------------------------------------------------------------------- runs
 
 
-def comparison_metrics(result):
+#: The window of the force-error statistics at the end of a run (s): with encoder
+#: quantization the realistic runs are chaotic at the 1e-9 rad level (a change of the
+#: integrator flips quantization levels and changes the final force error by 2x), so the
+#: realistic tables report the RMS over this window, not the final sample.
+FORCE_WINDOW_S = 0.5
+
+
+def comparison_metrics(result, robot=None, window=FORCE_WINDOW_S):
     """The comparison's metrics of one run.
 
     ``max_tracking_error_rad`` (``max_t max_i |q_i - q_d,i|``), ``final_force_error``
     (``|lambda(T) - lambda_d|``, N/m), ``max_force_error`` (N/m), ``peak_force``
     (``max_t |lambda|``, N/m), ``max_torque`` (``max_t max_i |u_i|``, N m),
     ``chattering`` (``sum_i TV(u_i) / T``, N m/s: total variation per second),
-    ``rms_tracking_error_rad``, ``control_energy`` (``int u^T u dt``, N^2 m^2 s).
+    ``rms_tracking_error_rad``, ``control_energy`` (``int u^T u dt``, N^2 m^2 s);
+    over the last ``window`` seconds (:data:`FORCE_WINDOW_S`): ``force_error_window_rms``
+    (``sqrt(mean |lambda - lambda_d|^2)``, N/m) and ``force_error_window_mean_abs``
+    (``mean |lambda - lambda_d|``).  With ``robot`` (forward kinematics), the Cartesian
+    normal force ``f = |grad psi| lambda`` (N, :func:`sliding.normal_force`) of the same
+    quantities: ``final_normal_force_error_N``, ``force_error_window_rms_N``,
+    ``peak_normal_force_N`` and the factor ``normal_force_per_lambda_m`` at the end
+    (``2r`` on the paper's circle).
     """
     t, u = result.t, result.u
     T = float(t[-1] - t[0]) if t.size > 1 else float("nan")
     ef = result.lam - result.lam_d
     m = result.metrics
-    return {
+    last = t >= t[-1] - window
+    efw = np.max(np.abs(ef[last]), axis=1)
+    out = {
         "max_tracking_error_rad": float(np.max(np.abs(result.q - result.q_d))),
         "rms_tracking_error_rad": float(np.sqrt(np.sum(m.rms_tracking_error**2))),
         "final_force_error": float(np.max(np.abs(ef[-1]))),
@@ -548,8 +583,28 @@ def comparison_metrics(result):
             "force": "N/m (multiplier of psi = x^2 + y^2 - r^2)",
             "torque": "N m",
             "chattering": "N m/s",
+            "normal_force": "N (|grad psi| lambda)",
         },  # fmt: skip
+        "force_window_s": float(window),
+        "force_error_window_rms": float(np.sqrt(np.mean(efw**2))),
+        "force_error_window_mean_abs": float(np.mean(efw)),
     }
+    if robot is not None:
+        from ..task_space import normal_force
+
+        def fn(k, lam):
+            return float(np.max(np.abs(normal_force(robot, result.q[k], lam))))
+
+        k_peak = int(np.argmax(np.max(np.abs(result.lam), axis=1)))
+        idx = np.flatnonzero(last)
+        efn = np.array([fn(k, ef[k]) for k in idx])
+        out.update({
+            "final_normal_force_error_N": fn(-1, ef[-1]),
+            "force_error_window_rms_N": float(np.sqrt(np.mean(efn**2))),
+            "peak_normal_force_N": fn(k_peak, result.lam[k_peak]),
+            "normal_force_per_lambda_m": fn(-1, np.ones(result.lam.shape[1])),
+        })  # fmt: skip
+    return out
 
 
 def _poles_record(w, Ts):
@@ -608,6 +663,29 @@ def hardware_keywords(variant):
     }
 
 
+def hardware_poles(variant, sample_time):
+    """The hardware's own dynamics in every design's loop (the same for all): the velocity
+    filter's pole ``-1/tau``, the force-sensor lag's ``-1/tau_f`` and the computation
+    delay in samples, each pole with its ``Ts |p|``; ``{}`` for ``"ideal"``."""
+    kw = hardware_keywords(variant)
+    if not kw:
+        return {}
+    sensors = kw["sensors"]
+    poles = [{"what": "velocity filter", "pole": -1.0 / VELOCITY_FILTER_TAU}]
+    lag = getattr(sensors, "force_lag", None)
+    if lag:
+        poles.append({"what": "force-sensor lag", "pole": -1.0 / float(np.max(lag))})
+    for p in poles:
+        p["Ts_times_pole"] = float(sample_time * abs(p["pole"]))
+    bias = getattr(sensors, "force_bias", 0.0)
+    return {
+        "poles": poles,
+        "delay_samples": int(sensors.delay_split(sample_time)[0]),
+        "force_bias": float(np.max(np.abs(bias))) if bias is not None else 0.0,
+        "Ts_times_fastest": max(p["Ts_times_pole"] for p in poles),
+    }
+
+
 def _with_hardware(ctrl, variant):
     if variant == "ideal":
         return ctrl
@@ -663,7 +741,12 @@ def _run_one(ctx, tier, name, variant, *, contact=None, t_final=None):
                     "error": f"{type(exc).__name__}: {exc}"})  # fmt: skip
         return rec, None
     rec["failed"] = False
-    rec.update(comparison_metrics(res))
+    rec.update(comparison_metrics(res, robot=ctx.robot))
+    hw = hardware_poles(variant, ctx.sample_time)
+    if hw:
+        rec["hardware_poles"] = hw
+        if rec.get("Ts_times_fastest") is not None:
+            rec["loop_Ts_times_fastest"] = max(rec["Ts_times_fastest"], hw["Ts_times_fastest"])
     rec["integrator"] = kw.get("method", "dopri5" if kw.get("sample_time") else "LSODA")
     for key in ("rk4_local_error_q", "rk4_local_error_dq", "rk4_checks"):
         if key in res.info:
