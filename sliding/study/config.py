@@ -56,8 +56,8 @@ QUICK_CHANGES = MappingProxyType(
 #: The designs and their names in the report.
 DESIGN_LABELS = MappingProxyType(
     {
-        "smc": "SMC (paper, 1 kHz)",
-        "smc_force_loop": "SMC + J^T force loop (1 kHz)",
+        "smc": "SMC (paper eps = 0.05, 1 kHz)",
+        "smc_force_loop": "SMC + J^T force loop (paper eps = 0.05, 1 kHz)",
         "pd": "PD (1 kHz, filtered derivative)",
         "pd_exact": "PD (exact loop, ideal sensors)",
         "pd_toolbox": "PD, toolbox-default Kd (1 kHz, filtered derivative)",

@@ -244,6 +244,39 @@ def _section_intro(m, figs, config):
     return L
 
 
+def _headline_pointer(m):
+    """Where the headline numbers are: the protocol's realistic tables (generated)."""
+    c = m.get("comparison", {})
+    ran = {n: d for n, d in c.get("nominal_model", {}).items()
+           if d.get("available") and not d.get("failed")}  # fmt: skip
+    text = (
+        "The headline numbers of the study are the protocol's realistic-hardware tables "
+        "above (`comparison.<tier>`).  This section records the paper's designs as "
+        "published, with ideal sensors (the top-level keys `smc`, `smc_force_loop`, `pd`, "
+        "`pd_exact` of `metrics.json`); the SMC here is the paper's ε = 0.05"
+    )
+    if ran:
+        best = min(ran, key=lambda n: ran[n]["max_tracking_error_rad"])
+        text += (f".  For comparison, in the protocol's `nominal_model` tier with realistic "
+                 f"hardware the smallest tracking error is `{best}`'s "
+                 f"({_g(ran[best]['max_tracking_error_rad'])} rad)")  # fmt: skip
+    return text + ".\n"
+
+
+def _sweep_caveat(m):
+    """The sweep is not the protocol comparison: its SMC's Ts·|p| against the PD's."""
+    c = m.get("comparison", {})
+    smc = c.get("smc_paper_epsilon", {}).get("Ts_times_fastest")
+    r = c.get("rate_rule")
+    return (
+        "**Not the protocol comparison.**  The sweep runs the paper's SMC as published, "
+        f"ε = 0.05 with Ts·|p_fast| = {_g(smc)} inside its boundary layer, against the PD "
+        f"at Ts·|p_fast| = {_g(r)}: the bandwidth mismatch the protocol rules out.  Its "
+        "chattering and robustness findings below are about the published gains, not "
+        "about the methods; the comparison at matched bandwidth is the protocol's tables."
+    )
+
+
 def _section_headline(m, figs, config):
     """Headline numbers and the findings."""
     L = []
@@ -252,7 +285,9 @@ def _section_headline(m, figs, config):
     bu = r["boundary_layer"]["chattering_blowups"]
     pdm = m["pd_design"]
     labels = config.labels
-    a("## Headline numbers (paper's trajectory, nominal plant)\n")
+    a("## The paper's designs as published (ideal sensors, paper's trajectory, nominal "
+      "plant; outside the protocol)\n")  # fmt: skip
+    a(_headline_pointer(m))
     a("| design | max tracking error (rad) | final force error | RMS force error | "
       "control energy | chattering TV(u) | max constraint drift |")  # fmt: skip
     a("|---|---|---|---|---|---|---|")
@@ -276,7 +311,9 @@ def _section_headline(m, figs, config):
     bu = r["boundary_layer"]["chattering_blowups"]
     e9 = m["erratum9"]["smc"]
     pdm = m["pd_design"]
-    a("Findings:\n")
+    a("Findings on the designs as published (this table and the sweep of section 7, not "
+      "the protocol comparison):\n")  # fmt: skip
+    a("- " + _sweep_caveat(m))
     a(
         f"- The paper's SMC tracks within {_g(r['smc']['worst_tracking_error_rad_within_bounds'])} "
         "rad on every plant inside its bounds, but it does not regulate the force: on its "

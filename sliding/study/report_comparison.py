@@ -13,13 +13,55 @@ __all__ = ["section_protocol", "section_protocol_comparison"]
 
 # --------------------------------------------------------------------------- the protocol
 
+#: The columns of a tier's table: header, key, key of the same force in N (or None).
 _CMP_COLS = (
-    ("max tracking error (rad)", "max_tracking_error_rad"),
-    ("final force error (N/m)", "final_force_error"),
-    ("peak force λ (N/m)", "peak_force"),
-    ("max torque (N m)", "max_torque"),
-    ("chattering TV(u)/T (N m/s)", "chattering"),
-)
+    ("max tracking error (rad)", "max_tracking_error_rad", None),
+    ("final force error λ (N/m) [normal force, N]", "final_force_error",
+     "final_normal_force_error_N"),
+    ("peak force λ (N/m) [N]", "peak_force", "peak_normal_force_N"),
+    ("max torque (N m)", "max_torque", None),
+    ("chattering TV(u)/T (N m/s)", "chattering", None),
+)  # fmt: skip
+#: The realistic tables' first force column: the window statistic (the final sample of a
+#: quantized run is not robust).
+_WINDOW_COL = ("RMS force error λ, last {w} s (N/m) [N]", "force_error_window_rms",
+               "force_error_window_rms_N")  # fmt: skip
+
+
+def _cols(recs):
+    """The columns of a tier's table: the realistic ones lead with the window statistic."""
+    ran = [d for d in recs.values() if d.get("available") and not d.get("failed")]
+    if any(d.get("hardware") == "realistic" for d in ran) and all(
+        "force_error_window_rms" in d for d in ran
+    ):
+        w = _g(ran[0].get("force_window_s"))
+        return (_CMP_COLS[0], (_WINDOW_COL[0].format(w=w), *_WINDOW_COL[1:]), *_CMP_COLS[1:])
+    return _CMP_COLS
+
+
+def _cell(d, key, key_n):
+    text = _g(d.get(key))
+    if key_n and d.get(key_n) is not None:
+        text += f" [{_g(d[key_n])}]"
+    return text
+
+
+def _hardware_dynamics(recs):
+    """The hardware's own dynamics of a realistic tier (one sentence, from the records)."""
+    hw = next((d["hardware_poles"] for d in recs.values() if d.get("hardware_poles")), None)
+    if not hw:
+        return ""
+    poles = ", ".join(f"the {p['what']} (pole {_g(p['pole'])} 1/s, Ts·|p| = "
+                      f"{_g(p['Ts_times_pole'])})" for p in hw["poles"])  # fmt: skip
+    return (
+        "The poles and Ts·|p_fast| columns are each design's own closed loop.  Every "
+        f"realistic loop also contains, equally for every design, {poles} and "
+        f"{hw['delay_samples']} sample(s) of computation delay (`hardware_poles` of each "
+        'record; `loop_Ts_times_fastest` is the larger of the two, column "with '
+        "hardware\").  Force floor: the force sensor's bias is "
+        f"{_g(hw['force_bias'])} N/m; a design with integral force action drives the "
+        "*measured* force to λ_d, so the true force stays off by the bias.\n"
+    )
 
 
 def _poles_text(rec):
@@ -41,12 +83,15 @@ def section_protocol(m, figs, config):
     a(f"> {c['protocol']}\n")
     a(
         f"The rule's ratio is r = Ts·max|p| of the PD = {_g(c['rate_rule'])}.  The SMC meets it "
-        "through its boundary layer: inside the layer the paper's law with ε = 0.05 has "
+        "through its boundary layer: inside the layer the paper's law with ε = 0.05 (the "
+        "design labelled *SMC (paper eps = 0.05)* in the reproduction sections and the "
+        "top-level `smc` keys of `metrics.json`) has "
         "the poles "
         f"{', '.join(_c(z) for z in c['smc_paper_epsilon']['poles'])} 1/s "
         f"(Ts·|p| = {_g(c['smc_paper_epsilon']['Ts_times_fastest'])}), so the paper's "
         "ε was not tuned for 1 kHz; that, not the law, causes the chattering blow-ups of the "
-        "sweep (section 7).  The SMC's ε under the rule is given per tier below.  The sweep "
+        "sweep (section 7).  In the protocol tables the SMC is *SMC (eps by the rate rule)*, "
+        "its ε given per tier.  The sweep "
         "(section 7) keeps the paper's gains: it measures the published design's robustness, "
         "not the protocol's.\n"
     )
@@ -83,24 +128,34 @@ def _fair_answer(m):
 def _tier_table(a, recs, tier, what):
     """The table of one tier and its generated conclusions."""
     a(f"### Tier `{tier}`, {what}\n")
-    a("| design | " + " | ".join(h for h, _ in _CMP_COLS)
-      + " | dominant poles (1/s) | Ts·\\|p_fast\\| | ε |")  # fmt: skip
-    a("|---|" + "---|" * (len(_CMP_COLS) + 3))
+    cols = _cols(recs)
+    hw = _hardware_dynamics(recs)
+    if hw:
+        a(hw)
+    extra = " | with hardware" if hw else ""
+    n_extra = 4 if hw else 3
+    a("| design | " + " | ".join(h for h, *_ in cols)
+      + " | design's dominant poles (1/s) | Ts·\\|p_fast\\| (design)" + extra
+      + " | ε |")  # fmt: skip
+    a("|---|" + "---|" * (len(cols) + n_extra))
     for name, d in recs.items():
         if not d.get("available"):
-            a(f"| {d['label']} (`{name}`) | " + " | ".join("—" for _ in _CMP_COLS)
-              + f" | {d['reason']} | — | — |")  # fmt: skip
+            a(f"| {d['label']} (`{name}`) | " + " | ".join("—" for _ in cols)
+              + f" | {d['reason']} |" + " — |" * (n_extra - 1))  # fmt: skip
             continue
         if d.get("failed"):
             a(f"| {d['label']} (`{name}`) | failed at t = {_g(d.get('failed_at_s'))} s: "
-              f"{d['error']} |" + " |" * (len(_CMP_COLS) + 2))  # fmt: skip
+              f"{d['error']} |" + " |" * (len(cols) + n_extra - 1))  # fmt: skip
             continue
-        a(f"| {d['label']} (`{name}`) | " + " | ".join(_g(d[k]) for _, k in _CMP_COLS)
-          + f" | {_poles_text(d)} | {_g(d.get('Ts_times_fastest'))} | "
+        loop = f" | {_g(d.get('loop_Ts_times_fastest'))}" if hw else ""
+        a(f"| {d['label']} (`{name}`) | " + " | ".join(_cell(d, k, kn) for _, k, kn in cols)
+          + f" | {_poles_text(d)} | {_g(d.get('Ts_times_fastest'))}{loop} | "
           f"{_g(d.get('epsilon'))} |")  # fmt: skip
     a("")
     ran = {n: d for n, d in recs.items() if d.get("available") and not d.get("failed")}
-    if ran:
+    if ran and hw:
+        _realistic_conclusions(a, ran, tier, what)
+    elif ran:
         best = min(ran, key=lambda n: ran[n]["max_tracking_error_rad"])
         worst = max(ran, key=lambda n: ran[n]["max_tracking_error_rad"])
         scale = max(1.0, max(abs(d["final_force_error"]) for d in ran.values()))
@@ -126,6 +181,35 @@ def _tier_table(a, recs, tier, what):
           + f"; the peak torques lie between {_g(lo)} and {_g(hi)} N m; the chattering "
           f"TV(u)/T ranges from `{quiet}`'s {_g(ran[quiet]['chattering'])} to `{loud}`'s "
           f"{_g(ran[loud]['chattering'])} N m/s.\n")  # fmt: skip
+
+
+def _realistic_conclusions(a, ran, tier, what):
+    """The generated conclusions of a realistic tier: force errors by the window RMS,
+    measured against the sensor bias."""
+    best = min(ran, key=lambda n: ran[n]["max_tracking_error_rad"])
+    worst = max(ran, key=lambda n: ran[n]["max_tracking_error_rad"])
+    bias = next(d["hardware_poles"]["force_bias"] for d in ran.values())
+    w = _g(next(iter(ran.values()))["force_window_s"])
+    floor = [n for n, d in ran.items() if d["force_error_window_rms"] <= 2.0 * bias]
+    above = [n for n in ran if n not in floor]
+    lo = min(d["max_torque"] for d in ran.values())
+    hi = max(d["max_torque"] for d in ran.values())
+    quiet = min(ran, key=lambda n: ran[n]["chattering"])
+    loud = max(ran, key=lambda n: ran[n]["chattering"])
+    a(f"Conclusions for `{tier}`, {what} (generated from the table): the smallest "
+      f"tracking error is `{best}`'s ({_g(ran[best]['max_tracking_error_rad'])} rad), the "
+      f"largest `{worst}`'s ({_g(ran[worst]['max_tracking_error_rad'])} rad); the RMS force "
+      f"error over the last {w} s is at most twice the sensor bias ({_g(bias)} N/m, the "
+      "floor of a regulated measured force) for "
+      + (", ".join(f"`{n}` ({_g(ran[n]['force_error_window_rms'])})" for n in floor)
+         or "no design")
+      + ("; above it for " + ", ".join(
+          f"`{n}` ({_g(ran[n]['force_error_window_rms'])} N/m, "
+          f"{_g(ran[n].get('force_error_window_rms_N'))} N)" for n in above)
+         if above else "")
+      + f"; the peak torques lie between {_g(lo)} and {_g(hi)} N m; the chattering "
+      f"TV(u)/T ranges from `{quiet}`'s {_g(ran[quiet]['chattering'])} to `{loud}`'s "
+      f"{_g(ran[loud]['chattering'])} N m/s.\n")  # fmt: skip
 
 
 def _compliant_table(a, comp):
@@ -162,8 +246,8 @@ def _lqg_note(c):
     ratio = float(np.median(others)) / max(ok["lqg"]["chattering"], 1e-300)
     return (
         f": in `nominal_model` its TV(u)/T is {_g(ok['lqg']['chattering'])} N m/s, "
-        f"{_g(ratio)}× below the median of the others — a property of the design that "
-        "the others could buy only with a slower velocity filter (less accuracy)"
+        f"{_g(ratio)}× below the median of the others (no run here varies the velocity "
+        "filter, so what a slower filter would buy the others is not measured)"
     )
 
 
@@ -212,8 +296,10 @@ def section_protocol_comparison(m, figs, config):
     )
     if pdi.get("available") and not pdi.get("failed"):
         dist = m["disturbance"]["designs"]
-        text += (f"; here its final force error is {_g(pdi['final_force_error'])} N/m on the "
-                 "paper's trajectory")  # fmt: skip
+        text += (f"; here (realistic hardware) its force error on the paper's trajectory is "
+                 f"{_g(pdi.get('force_error_window_rms'))} N/m RMS over the last "
+                 f"{_g(pdi.get('force_window_s'))} s (final {_g(pdi['final_force_error'])} "
+                 "N/m), the force sensor's bias: it regulates the measured force")  # fmt: skip
         if "pd" in dist:
             text += (f", against the PD's {_g(dist['pd']['final_force_error'])} N/m after the "
                      "input-disturbance step of section 5")  # fmt: skip
