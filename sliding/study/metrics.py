@@ -49,7 +49,11 @@ def design_metrics(result, robot, *, label=None, realization=None, after=0.1):
         ``max_force_error``, ``max_force_error_after``, ``rms_force_error``,
         ``control_energy`` (``int u^T u dt``), ``rms_torque``, ``max_torque``,
         ``chattering`` (total variation of each ``u_i``), ``chattering_total``,
-        ``max_constraint_drift`` (``max |psi(q)|``), ``max_velocity_drift``, ``wall_time_s``.
+        ``max_constraint_drift`` (``max |psi(q)|``), ``max_velocity_drift``, ``wall_time_s``;
+        the Cartesian normal force ``f = |grad psi| lambda`` (N, :func:`sliding.normal_force`;
+        ``|grad psi| = 2r`` on the paper's circle): ``normal_force_per_lambda_m`` (at the end),
+        ``final_normal_force_error_N``, ``rms_normal_force_error_N`` (the RMS force error
+        times that factor, constant on the circle).
 
     Raises
     ------
@@ -111,6 +115,12 @@ def design_metrics(result, robot, *, label=None, realization=None, after=0.1):
         "samples": int(t.size),
         "wall_time_s": _finite(result.info.get("wall_time", float("nan"))),
     }
+    from ..task_space import normal_force
+
+    per = float(np.max(np.abs(normal_force(robot, q[-1], np.ones(lam.shape[1])))))
+    out["normal_force_per_lambda_m"] = per
+    out["final_normal_force_error_N"] = float(np.max(np.abs(normal_force(robot, q[-1], ef[-1]))))
+    out["rms_normal_force_error_N"] = out["rms_force_error"] * per
     return out
 
 

@@ -51,7 +51,7 @@ def _hardware_dynamics(recs):
     hw = next((d["hardware_poles"] for d in recs.values() if d.get("hardware_poles")), None)
     if not hw:
         return ""
-    poles = ", ".join(f"the {p['what']} (pole {_g(p['pole'])} 1/s, Ts·|p| = "
+    poles = ", ".join(f"the {p['what']} (pole {p['pole']:.0f} 1/s, Ts·|p| = "
                       f"{_g(p['Ts_times_pole'])})" for p in hw["poles"])  # fmt: skip
     return (
         "The poles and Ts·|p_fast| columns are each design's own closed loop.  Every "
@@ -119,6 +119,11 @@ def _fair_answer(m):
                 f"{n} (Ts·|p| = {_g(v)} > r = {_g(r)})" for n, v in over.items()))  # fmt: skip
         else:
             text += f"; every fastest pole meets Ts·|p| ≤ {_g(r)} (within 5 %)"
+        hwp = next((d["hardware_poles"] for d in ran.values() if d.get("hardware_poles")), None)
+        if hwp:
+            text += (" (the designs' own poles; the hardware adds Ts·|p| up to "
+                     f"{_g(hwp['Ts_times_fastest'])} and {hwp['delay_samples']} sample(s) of "
+                     "delay to every loop alike)")  # fmt: skip
         if missing:
             text += "; not run: " + "; ".join(f"{n} ({why})" for n, why in missing.items())
         out.append(text + ".")
@@ -219,16 +224,21 @@ def _compliant_table(a, comp):
       f"{_g(comp['stiffness_psi'])} per unit of ψ, ψ = x² + y² − r², |∇ψ| = 2r), damping "
       f"ratio {_g(comp['damping_ratio'])} at the final set point (d = {_g(comp['damping_psi'])}); "
       "one-sided: λ ≥ 0, loss of contact counted (samples with λ = 0).\n")  # fmt: skip
-    a("| design | max\\|e\\| (rad) | \\|λ(T) − λ_d\\| | peak torque (N m) | TV(u)/T "
+    w = next((d["force_window_s"] for d in comp["designs"].values() if "force_window_s" in d),
+             None)  # fmt: skip
+    a(f"| design | max\\|e\\| (rad) | RMS λ − λ_d, last {_g(w)} s (N/m) [N] | \\|λ(T) − λ_d\\| "
+      "(N/m) [N] | peak torque (N m) | TV(u)/T "
       "(N m/s) | contact lost (fraction of samples) | contact switches |")  # fmt: skip
-    a("|---|---|---|---|---|---|---|")
+    a("|---|---|---|---|---|---|---|---|")
     for name, d in comp["designs"].items():
         if not d.get("available") or d.get("failed"):
             why = d.get("reason", d.get("error", ""))
-            a(f"| {d['label']} (`{name}`) | {why} | | | | | |")
+            a(f"| {d['label']} (`{name}`) | {why} | | | | | | |")
             continue
         a(f"| {d['label']} (`{name}`) | {_g(d['max_tracking_error_rad'])} | "
-          f"{_g(d['final_force_error'])} | {_g(d['max_torque'])} | {_g(d['chattering'])} | "
+          f"{_cell(d, 'force_error_window_rms', 'force_error_window_rms_N')} | "
+          f"{_cell(d, 'final_force_error', 'final_normal_force_error_N')} | "
+          f"{_g(d['max_torque'])} | {_g(d['chattering'])} | "
           f"{_g(d['contact_lost_fraction'])} | {d['contact_switches']} |")  # fmt: skip
     lost = [n for n, d in comp["designs"].items() if d.get("contact_lost_fraction")]
     a("")
