@@ -96,6 +96,67 @@ def test_comparison_section_has_every_design_in_both_tiers(metrics):
             assert 0.0 <= rec["contact_lost_fraction"] <= 1.0
 
 
+def test_comparison_reports_window_force_error_normal_force_and_hardware_poles(metrics):
+    """Issue 16 review (D1, D2, D6).  References: |grad psi| = 2r for psi = x^2 + y^2 - r^2
+    on the circle (so f = 2r lambda); the hardware's own poles from their definitions
+    (velocity filter s/(tau s + 1): pole -1/tau; the REALISTIC preset's documented one
+    sample of delay and 0.05 N/m force bias); RMS >= mean |.| (Jensen) and both <= max."""
+    from sliding.study.comparison import FORCE_WINDOW_S, VELOCITY_FILTER_TAU
+
+    c = metrics["comparison"]
+    two_r = 2.0 * metrics["model"]["r"]
+    Ts = 1e-3  # the protocol's 1 kHz zero-order hold
+    for recs in (*(c[t] for t in ("bounds_only", "nominal_model")),
+                 *(c["ideal"][t] for t in ("bounds_only", "nominal_model"))):  # fmt: skip
+        for rec in recs.values():
+            if not rec["available"] or rec.get("failed"):
+                continue
+            assert rec["force_window_s"] == FORCE_WINDOW_S
+            rms, mean = rec["force_error_window_rms"], rec["force_error_window_mean_abs"]
+            assert mean <= rms * (1 + 1e-12) and rms <= rec["max_force_error"] * (1 + 1e-12)
+            assert rec["normal_force_per_lambda_m"] == pytest.approx(two_r, rel=1e-6)
+            assert rec["final_normal_force_error_N"] == pytest.approx(
+                two_r * rec["final_force_error"], rel=1e-6, abs=1e-12)  # fmt: skip
+            assert rec["force_error_window_rms_N"] == pytest.approx(two_r * rms, rel=1e-6)
+            assert rec["peak_normal_force_N"] == pytest.approx(two_r * rec["peak_force"],
+                                                               rel=1e-6)  # fmt: skip
+            if rec["hardware"] == "ideal":
+                assert "hardware_poles" not in rec
+                continue
+            hw = rec["hardware_poles"]
+            filt = next(p for p in hw["poles"] if p["what"] == "velocity filter")
+            assert filt["pole"] == pytest.approx(-1.0 / VELOCITY_FILTER_TAU)
+            assert filt["Ts_times_pole"] == pytest.approx(Ts / VELOCITY_FILTER_TAU)
+            assert hw["delay_samples"] == 1 and hw["force_bias"] == pytest.approx(0.05)
+            assert rec["loop_Ts_times_fastest"] >= rec["Ts_times_fastest"]
+            assert rec["loop_Ts_times_fastest"] >= filt["Ts_times_pole"]
+    for name in ("smc", "pd"):  # the top-level (paper reproduction) runs: new keys
+        d = metrics[name]
+        assert d["final_normal_force_error_N"] == pytest.approx(
+            two_r * d["final_force_error"], rel=1e-6, abs=1e-12)  # fmt: skip
+        assert d["rms_normal_force_error_N"] == pytest.approx(two_r * d["rms_force_error"],
+                                                              rel=1e-6)  # fmt: skip
+
+
+def test_report_labels_and_caveats_of_the_review(study_dir, metrics):
+    """Issue 16 review (D1, D3, D4, D5): the two SMCs are labelled by their eps, the
+    section of the published designs says it is outside the protocol (with the sweep's
+    Ts |p| mismatch generated), the realistic tables name the hardware's own poles, the
+    protocol lists LQR and LQG among the model-based designs, no unsupported filter claim."""
+    text = (study_dir / "report.md").read_text(encoding="utf-8")
+    c = metrics["comparison"]
+    assert "SMC (paper eps = 0.05" in text and "SMC (eps by the rate rule" in text
+    assert c["bounds_only"]["smc"]["label"].startswith("SMC (eps by the rate rule")
+    assert metrics["smc"]["label"].startswith("SMC (paper eps = 0.05")
+    assert "outside the protocol" in text and "**Not the protocol comparison.**" in text
+    smc_rate = c["smc_paper_epsilon"]["Ts_times_fastest"]
+    assert f"Ts·|p_fast| = {smc_rate:.3g} inside its boundary layer" in text
+    assert "velocity filter (pole -250 1/s, Ts·|p| = 0.25)" in text
+    assert "RMS force error λ, last 0.5 s" in text and "[N]" in text
+    assert "LQR and LQG" in c["protocol"]
+    assert "could buy only with a slower velocity filter" not in text
+
+
 def _get(d, dotted):
     for part in dotted.split("."):
         d = d[part]
