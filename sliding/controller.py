@@ -163,8 +163,26 @@ class ControlEvaluation:
         )
 
 
-class _LastEvaluation:
-    """Memo of the last ``_compute(t, q, dq, lam, z)`` of a controller.
+class _FromUpdate:
+    """``output``, ``state_derivative`` and ``__call__`` of a controller from its
+    ``update(t, q, dq, lam, z, ddq) -> (u, z', diagnostics)``."""
+
+    def output(self, t, q, dq, lam, z, ddq=None):
+        """Joint torques ``u``."""
+        return self.update(t, q, dq, lam, z, ddq)[0]
+
+    def __call__(self, t, q, dq, lam, z, ddq=None):
+        """Joint torques ``u`` (:meth:`output`)."""
+        return self.output(t, q, dq, lam, z, ddq)
+
+    def state_derivative(self, t, q, dq, lam, z, ddq=None):
+        """Derivative ``z'`` of the controller state."""
+        return self.update(t, q, dq, lam, z, ddq)[1]
+
+
+class _LastEvaluation(_FromUpdate):
+    """Memo of the last ``_compute(t, q, dq, lam, z)`` of a controller, the ``update`` of
+    the controllers built on it.
 
     The simulator asks for ``output``, ``state_derivative`` and the diagnostics at the same
     arguments (and the exact loop solver repeats arguments): one evaluation serves them
@@ -182,6 +200,10 @@ class _LastEvaluation:
         out = self._compute(t, q, dq, lam, z)
         self._last_key, self._last = key, out
         return out
+
+    def update(self, t, q, dq, lam, z, ddq=None):
+        """``(u, z', diagnostics)`` from one (memoized) evaluation."""
+        return self._evaluate(t, q, dq, lam, np.asarray(z, dtype=float))
 
 
 class SlidingModeController(_LastEvaluation):

@@ -291,20 +291,6 @@ class ComputedTorqueForcePI(_LastEvaluation):
         u = D @ (L @ a + Ld @ dq1) + h - J.T @ lam_c
         return u, -ef, {"e_m": e, "e_f": np.array(z, dtype=float)}
 
-    def update(self, t, q, dq, lam, z, ddq=None):
-        """``(u, xi', diagnostics)`` from one evaluation."""
-        return self._evaluate(t, q, dq, lam, np.asarray(z, dtype=float))
-
-    def output(self, t, q, dq, lam, z, ddq=None):
-        """Joint torques ``u``."""
-        return self.update(t, q, dq, lam, z)[0]
-
-    __call__ = output
-
-    def state_derivative(self, t, q, dq, lam, z, ddq=None):
-        """``xi' = lambda_d - lambda``."""
-        return self.update(t, q, dq, lam, z)[1]
-
     def closed_loop_poles(self, sample_time=None):
         """Poles of the error dynamics with the exact model: the motion poles and the force
         pole (continuous, ``sample_time=None``) or the sampled force loop's two poles mapped

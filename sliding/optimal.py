@@ -66,6 +66,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._numerics import as_positive, as_vector
+from .controller import _FromUpdate
 from .exceptions import ArgumentError, DimensionError, NonFiniteError
 from .linearization import equilibrium, linearize
 from .model import require_robot
@@ -286,7 +287,7 @@ def _check_design(design, cls, robot, name):
         raise DimensionError("the design does not belong to this robot or partition")
 
 
-class LQRController:
+class LQRController(_FromUpdate):
     """The LQR state feedback of an :class:`LQRDesign` on the nonlinear plant.
 
     Parameters
@@ -366,12 +367,6 @@ class LQRController:
         el = np.asarray(lam, dtype=float) - ref.lam if self._uses_force else np.zeros(ref.lam.size)
         x = np.concatenate((e, dq[i1] - ref.dq1, el))
         return self._ff(ref) - self.K @ x, np.zeros(0), {"e_m": e}
-
-    def output(self, t, q, dq, lam, z, ddq=None):
-        """Joint torques ``u``."""
-        return self.update(t, q, dq, lam, z)[0]
-
-    __call__ = output
 
     def state_derivative(self, t, q, dq, lam, z, ddq=None):
         """No state: an empty array."""
@@ -570,7 +565,7 @@ def design_lqg(
     )  # fmt: skip
 
 
-class LQGController:
+class LQGController(_FromUpdate):
     """The sampled LQG law of an :class:`LQGDesign` (measured ``q1`` and ``lambda`` only).
 
     Parameters
@@ -661,16 +656,6 @@ class LQGController:
         du = -d.K @ xc
         z_next = np.concatenate((d.Phi @ xc + d.Gamma @ du, du))
         return self._ff(ref) + du, (z_next - z) / self.sample_time, {"e_m": e}
-
-    def output(self, t, q, dq, lam, z, ddq=None):
-        """Joint torques ``u``."""
-        return self.update(t, q, dq, lam, z)[0]
-
-    __call__ = output
-
-    def state_derivative(self, t, q, dq, lam, z, ddq=None):
-        """``(z_{k+1} - z_k) / Ts``."""
-        return self.update(t, q, dq, lam, z)[1]
 
     def __repr__(self):
         return f"LQGController(Ts={self.sample_time:g}, feedforward={self.feedforward})"

@@ -853,22 +853,6 @@ class PDController(_LastEvaluation):
             dz.append(ddq1_est)
         return u, np.concatenate(dz), {"e_m": e_q}
 
-    # ---------------------------------------------------------------- interface
-
-    def output(self, t, q, dq, lam, z, ddq=None):
-        """Joint torques ``u``."""
-        return self._evaluate(t, q, dq, lam, np.asarray(z, dtype=float))[0]
-
-    __call__ = output
-
-    def state_derivative(self, t, q, dq, lam, z, ddq=None):
-        """``lambda'`` (exact) or the filter state derivatives (filter)."""
-        return self._evaluate(t, q, dq, lam, np.asarray(z, dtype=float))[1]
-
-    def update(self, t, q, dq, lam, z, ddq=None):
-        """``(u, z', diagnostics)`` from one evaluation."""
-        return self._evaluate(t, q, dq, lam, np.asarray(z, dtype=float))
-
     def __repr__(self):
         return (
             f"PDController(derivatives={self.derivatives!r}, "

@@ -424,19 +424,5 @@ class PDIntegralController(_LastEvaluation):
         u = self._feedforward(ref) - self._Kx @ x - self._Kdl @ dlam - self._Ki @ xi
         return u, np.concatenate((dlam, lam_m - ref.lam)), {"e_m": x[: len(i1)], "e_f": xi.copy()}
 
-    def update(self, t, q, dq, lam, z, ddq=None):
-        """``(u, z', diagnostics)`` from one evaluation."""
-        return self._evaluate(t, q, dq, lam, np.asarray(z, dtype=float))
-
-    def output(self, t, q, dq, lam, z, ddq=None):
-        """Joint torques ``u``."""
-        return self.update(t, q, dq, lam, z)[0]
-
-    __call__ = output
-
-    def state_derivative(self, t, q, dq, lam, z, ddq=None):
-        """``(w', xi')``."""
-        return self.update(t, q, dq, lam, z)[1]
-
     def __repr__(self):
         return f"PDIntegralController(filter_tau={self.tau:g}, design={self.design!r})"
