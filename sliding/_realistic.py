@@ -22,6 +22,7 @@ from ._integration import (
     lag_substeps,
 )
 from ._numerics import solve_small
+from ._sampled import _evaluate_controller
 from .contact import Compliant
 from .exceptions import ArgumentError, DimensionError
 from .hardware import Actuator, Friction, Sensors
@@ -66,18 +67,6 @@ def hardware_options(actuator, sensors, friction, contact, sample_time, sensor_t
     if sensors is not None and sensors.force_lag is not None and sensor_tau is not None:
         raise ArgumentError("give the force-sensor lag once: Sensors(force_lag=...) or sensor_tau")
     return Hardware(actuator, sensors, friction, contact)
-
-
-def _evaluate(controller, t, q, dq, lam_meas, z, acc_meas):
-    upd = getattr(controller, "update", None)
-    if upd is not None:
-        u, dz, diag = upd(t, q, dq, lam_meas, z, acc_meas)
-        return np.asarray(u, dtype=float), np.asarray(dz, dtype=float), diag
-    u = np.asarray(controller.output(t, q, dq, lam_meas, z, acc_meas), dtype=float)
-    dz = np.asarray(controller.state_derivative(t, q, dq, lam_meas, z, acc_meas), dtype=float)
-    diag_fn = getattr(controller, "diagnostics", None)
-    diag = diag_fn(t, q, dq, lam_meas, z, acc_meas) if diag_fn is not None else {}
-    return u, dz, diag
 
 
 _KEYS = ("t", "q", "dq", "lam", "lam_meas", "u", "q_d", "lam_d", "s", "e_f")
@@ -265,7 +254,9 @@ def run_realistic(
             dq_meas = (q_meas - q_meas_prev) / Ts
         q_meas_prev = q_meas
         try:
-            u_cmd, dz, diag = _evaluate(controller, t, q_meas, dq_meas, lam_meas, z, acc_meas)
+            u_cmd, dz, diag = _evaluate_controller(
+                controller, t, q_meas, dq_meas, lam_meas, z, acc_meas
+            )
         except (ArithmeticError, ValueError) as exc:
             _reraise(exc, t, "the controller")
         if not (math.isfinite(sum(u_cmd.tolist())) and math.isfinite(sum(dz.tolist()))):
