@@ -35,7 +35,21 @@ _IVP_SOLVERS = {
 _ODE_SOLVERS = ("dopri5", "dop853", "lsoda", "vode")
 
 
-class _IntervalIntegrator:
+class _Guarded:
+    """The failure protocol of the integrators: a right-hand side that must not raise
+    (inside Fortran code) stores ``(t, exc)`` in :attr:`failure` and returns zeros; the
+    integrator raises the stored exception, typed, once the call returns."""
+
+    failure = None
+
+    def _raise_failure(self):
+        if self.failure is not None:
+            t, exc = self.failure
+            self.failure = None
+            _reraise(exc, t, "the plant's equations")
+
+
+class _IntervalIntegrator(_Guarded):
     """Integrate ``y' = fun(t, y, u)`` over one sample interval with a scipy solver.
 
     ``scipy.integrate.ode`` integrators are restarted at every sample with
@@ -65,12 +79,6 @@ class _IntervalIntegrator:
             )
         else:
             self._cls = _IVP_SOLVERS[method]
-
-    def _raise_failure(self):
-        if self.failure is not None:
-            t, exc = self.failure
-            self.failure = None
-            _reraise(exc, t, "the plant's equations")
 
     def __call__(self, t0, t1, y0, u):
         if self.method in _ODE_SOLVERS:
@@ -121,7 +129,7 @@ def lag_substeps(Ts, tau):
     return max(1, math.ceil(4.0 * Ts / tau - 1e-9))
 
 
-class _RK4Integrator:
+class _RK4Integrator(_Guarded):
     """Classical fourth-order Runge-Kutta steps over a sample interval, on Python lists.
 
     ``substeps`` equal steps per interval (default one; the simulator takes enough steps
@@ -195,10 +203,7 @@ class _RK4Integrator:
                     err[i] = e
             self.n_checks += 1
         self._count += 1
-        if self.failure is not None:
-            t, exc = self.failure
-            self.failure = None
-            _reraise(exc, t, "the plant's equations")
+        self._raise_failure()
         return y
 
 
@@ -303,7 +308,7 @@ _LIMITED = {
 _MAX_SWITCHES = 64
 
 
-class _SwitchedIntegrator:
+class _SwitchedIntegrator(_Guarded):
     """Integrate ``y' = fun(t, y, u, mode)`` over one interval with contact-mode events.
 
     ``mode`` is an array of 1.0 and 0.0 (one entry per contact: pushing or not), held fixed within
@@ -326,12 +331,6 @@ class _SwitchedIntegrator:
         self.failure = None
         self.mode = None
         self.n_switches = 0
-
-    def _raise_failure(self):
-        if self.failure is not None:
-            t, exc = self.failure
-            self.failure = None
-            _reraise(exc, t, "the plant's equations")
 
     def _crossing(self, dense, ta, tb, sign):
         """Earliest ``t`` in ``[ta, tb]`` where an entry of ``sign * guard`` reaches 0."""

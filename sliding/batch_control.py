@@ -38,6 +38,14 @@ __all__ = [
 ]
 
 
+def _pd_gains(Kp, Kd, n, k, m, S):
+    """``Kp`` per sample and the blocks of ``Kd`` on ``(q1, q1', lambda)``."""
+    N = 2 * k + m
+    Kp = _matrix_param(Kp, (n, N), S, "Kp")
+    Kd = _matrix_param(Kd, (n, N), S, "Kd")
+    return Kp, (Kd[:, :k], Kd[:, k : 2 * k], Kd[:, 2 * k :])
+
+
 class BatchSlidingModeController:
     """The sliding-mode law of :class:`~sliding.controller.SlidingModeController` for many
     samples at once (multiplier reading of the force error).
@@ -269,10 +277,7 @@ class BatchPDController:
         S = self.samples = int(samples)
         n, m, r = robot.n, robot.m, robot.r
         k = n - m
-        N = 2 * k + m
-        self.Kp = _matrix_param(Kp, (n, N), S, "Kp")
-        Kd = _matrix_param(Kd, (n, N), S, "Kd")
-        self._Kd_q, self._Kd_v, self._Kd_l = Kd[:, :k], Kd[:, k : 2 * k], Kd[:, 2 * k :]
+        self.Kp, (self._Kd_q, self._Kd_v, self._Kd_l) = _pd_gains(Kp, Kd, n, k, m, S)
         self._use_acc = bool(np.any(self._Kd_v))
         tau = np.asarray(filter_tau, dtype=float)
         tau = np.full((1, 1), float(tau)) if tau.ndim == 0 else tau.reshape(1, -1)
@@ -471,10 +476,7 @@ class BatchPDExactController:
         S = self.samples = int(samples)
         n, m, r = robot.n, robot.m, robot.r
         k = n - m
-        N = 2 * k + m
-        self.Kp = _matrix_param(Kp, (n, N), S, "Kp")
-        Kd = _matrix_param(Kd, (n, N), S, "Kd")
-        self._Kd_q, self._Kd_v, self._Kd_l = Kd[:, :k], Kd[:, k : 2 * k], Kd[:, 2 * k :]
+        self.Kp, (self._Kd_q, self._Kd_v, self._Kd_l) = _pd_gains(Kp, Kd, n, k, m, S)
         self.alpha_hat = _vector_param(alpha_hat, r, S, "alpha_hat")
         self.plant_alpha = _vector_param(plant_alpha, r, S, "plant_alpha")
         self.baumgarte = float(baumgarte)
