@@ -13,6 +13,7 @@ import numpy as np
 from ._coerce import as_descriptor
 from .exceptions import ArgumentError, IllPosedError, SingularPencilError
 from .pencil import finite_infinite_split
+from .pencil._scaling import time_scale
 from .pencil.decouple import decouple_finite_infinite
 from .pencil.realization import transfer_values
 from .system import DescriptorStateSpace
@@ -158,7 +159,10 @@ def additive_decomposition(
         )
     A, B, C, D, E = (np.array(M, dtype=float) for M in sys._data())
     n = A.shape[0]
-    tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
+    # the rule of the pencil layer: with the default tolerance every decision (the split,
+    # the separation test, the check) is made on the time-normalized pencil (c A, E)
+    c = time_scale(A, E, atol, rtol)
+    tol = rank_tolerance(c * A, E, atol=atol, rtol=rtol)
     if n == 0:
         Z0 = np.zeros((0, 0))
         D1, D2 = (0 * D, D) if kind == "finite-infinite" else (D, 0 * D)
@@ -167,7 +171,7 @@ def additive_decomposition(
         rep = AdditiveDecomposition(kind, (0, 0), float("inf"), 0.0, 0.0, float(tol), 0.0)
         return (G1, G2, rep) if report else (G1, G2)
     try:
-        sp = finite_infinite_split(A, E, atol=tol, rtol=0.0, order="finite_first")
+        sp = finite_infinite_split(A, E, atol=atol, rtol=rtol, order="finite_first")
     except SingularPencilError as exc:
         raise SingularPencilError(
             f"additive_decomposition: the pencil sE - A is singular at the rank threshold "
@@ -177,8 +181,9 @@ def additive_decomposition(
         ) from None
     select = None if kind == "finite-infinite" else _select(kind, alpha, discrete)
     d = decouple_finite_infinite(A, E, B, C, split=sp, select=select, check=False)
+    # d.dif is measured on (c A, E) (decouple_finite_infinite follows sp.time_scale)
     k, dif, L, R = d.n1, d.dif, d.L, d.R
-    scale = max(np.linalg.norm(A, 1), np.linalg.norm(E, 1))
+    scale = max(np.linalg.norm(c * A, 1), np.linalg.norm(E, 1))
     separation = dif / scale if scale > 0 else float(dif)
     if 0 < k < n and not dif > tol:
         raise IllPosedError(
@@ -195,7 +200,7 @@ def additive_decomposition(
     D1, D2 = (np.zeros_like(D), D) if kind == "finite-infinite" else (D, np.zeros_like(D))
     G1 = _new(sys, d.A1, d.B1, d.C1, D1, d.E1)
     G2 = _new(sys, d.A2, d.B2, d.C2, D2, d.E2)
-    mismatch = _verify(A, E, B, C, D, G1, G2, tol, L, R)
+    mismatch = _verify(A, E, B, C, D, G1, G2, tol, L, R, c)
     tnorm = max(np.linalg.norm(L, 2) if L.size else 0.0, np.linalg.norm(R, 2) if R.size else 0.0)
     rep = AdditiveDecomposition(
         kind, (k, n - k), float(separation), float(tnorm), d.residual, float(tol), mismatch
@@ -216,14 +221,27 @@ def _new(sys, A, B, C, D, E):
     )
 
 
-def _verify(A, E, B, C, D, G1, G2, tol, L, R):
+def _verify(A, E, B, C, D, G1, G2, tol, L, R, c=1.0):
+    """``G1 + G2 = G`` at two points, against the first-order effect of ``tol``.
+
+    Evaluated on the time-normalized data (``c A`` and the parts' ``c A_k``, ``c`` the
+    power of two of the decisions, exact), where ``tol`` is the threshold, at points of
+    modulus about 1: ``G(s) = G_c(c s)`` with ``G_c`` the system of ``(c A, E, B, C)``
+    scaled by ``c`` (``C (sE - A)^{-1} B = c C (c s E - c A)^{-1} B``), so the ratio does
+    not depend on the unit of time.
+    """
+    A = c * A
     nA = max(np.linalg.norm(A, 1), np.linalg.norm(E, 1), EPS)
     nE = np.linalg.norm(E, 1)
     unit = np.linalg.norm(A, 1) / nE if nE > 0 and np.linalg.norm(A, 1) > 0 else 1.0
     pts = unit * np.array([0.83 * np.exp(0.31j * np.pi), 1.7j + 0.2])
     g, xn, yn = transfer_values(A, E, B, C, D, pts)
-    g1, x1, y1 = transfer_values(*(np.asarray(M) for M in (G1.A, G1.E, G1.B, G1.C, G1.D)), pts)
-    g2, x2, y2 = transfer_values(*(np.asarray(M) for M in (G2.A, G2.E, G2.B, G2.C, G2.D)), pts)
+    g1, x1, y1 = transfer_values(
+        *(np.asarray(M) for M in (c * np.asarray(G1.A), G1.E, G1.B, G1.C, G1.D)), pts
+    )
+    g2, x2, y2 = transfer_values(
+        *(np.asarray(M) for M in (c * np.asarray(G2.A), G2.E, G2.B, G2.C, G2.D)), pts
+    )
     growth = (1.0 + (np.linalg.norm(L) if L.size else 0.0)) * (
         1.0 + (np.linalg.norm(R) if R.size else 0.0)
     )

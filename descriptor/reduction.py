@@ -27,10 +27,28 @@ nilpotent ``N = Ai^{-1} Ei``:
   ``G`` (``control.hsvd`` for ``E = I``);
 * improper Gramians ``Gic = T2 Pi T2^T``, ``Gio = W2 Qi W2^T`` with
   ``Pi = sum_k N^k X X^T (N^k)^T`` (``X = Ai^{-1} Bi``) and
-  ``Ai^T Qi Ai = sum_k (Ci N^k)^T (Ci N^k)``; improper Hankel singular values
-  ``sqrt(eig(Gic A^T Gio A))``, the singular values of the block Hankel matrix of the
-  Markov parameters at infinity.  Their number of nonzero values is the order of a minimal
-  realization of the infinite part (2 for ``G = s``).
+  ``Ai^T Qi Ai = sum_k (Ci N^k)^T (Ci N^k)``; improper Hankel singular values: the
+  singular values of the block Hankel matrix ``[M_{i+j}]`` of the Markov parameters at
+  infinity ``M_k = Ci N^k X / tau^k`` in the time unit ``tau = ||E||_1 / ||A||_1`` of the
+  pencil (Stykel's ``sqrt(eig(Gic A^T Gio A))`` with ``N`` replaced by ``N / tau``).
+  Their number of nonzero values is the order of a minimal realization of the infinite
+  part (2 for ``G = s``).
+
+Units of the improper Hankel singular values
+--------------------------------------------
+The Markov parameter ``M_k`` of ``s^k`` carries the unit ``time^k``: in Stykel's
+definition (``tau = 1``) the block Hankel matrix mixes parameters of different time
+scales, so that its singular values, and the number of them above a relative threshold
+(the order that :func:`balanced_reduction` keeps), change with the unit of time (for
+``G = (1e-9 s)^2 + 1e-9 s`` in seconds, ``1e-18`` next to ``1e-9``).  In the time unit
+``tau`` of the pencil (the unrounded factor of the rule of the pencil layer,
+``descriptor/pencil/_scaling.py``: ``time_constant``), ``A -> a A, B -> a B`` (a change of
+the unit of time) gives ``tau / a`` and ``N / a``, so the values are invariant (up to
+rounding), as the proper ones are; ``B -> b B`` and ``C -> c C`` multiply them by
+``b c``.  DescriptorSystems.jl has no improper Hankel singular values (``ghanorm`` and
+``gbalmr`` take proper systems and remove the polynomial part's non-minimal states by
+rank decisions on the pencil); the improper Gramians of :func:`gram` keep Stykel's
+definition in the units of the data.
 
 References
 ----------
@@ -55,7 +73,7 @@ from ._coerce import as_descriptor
 from ._elimination import index1_state_space
 from ._parts import normalized_elimination, on_boundary
 from .exceptions import ArgumentError, DimensionError, IllConditionedWarning
-from .pencil._scaling import time_scale
+from .pencil._scaling import time_constant, time_scale
 from .pencil.decouple import (
     decouple_finite_infinite,
     decouple_stable_unstable,
@@ -167,6 +185,14 @@ def _finite_part(sys, atol, rtol, what):
     return sys, (d.A1, d.E1, d.B1, d.C1, D, d)
 
 
+def _pencil_time_constant(sys):
+    """``tau = ||E||_1 / ||A||_1`` of the system's pencil
+    (:func:`~descriptor.pencil._scaling.time_constant`): the time unit of the improper
+    Hankel singular values."""
+    A, _, _, _, E = sys._data()
+    return time_constant(np.asarray(A, dtype=float), np.asarray(E, dtype=float))
+
+
 def _stable_check(d, discrete, what):
     ev = schur_eigenvalues(d.A1, d.E1)
     if discrete:
@@ -181,13 +207,15 @@ def _stable_check(d, discrete, what):
         )
 
 
-def _improper_factors(d):
-    """``K = [X, N X, ...]`` and ``O = [Ci; Ci N; ...]`` of the infinite part."""
+def _improper_factors(d, tau=1.0):
+    """``K = [X, N X, ...]`` and ``O = [Ci; Ci N; ...]`` of the infinite part, with ``N``
+    divided by ``tau`` (the Markov parameters at infinity in the time unit ``tau``:
+    ``O K`` is the block Hankel matrix of ``Ci N^k X / tau^k``)."""
     ni = d.n2
     m, p = d.B2.shape[1], d.C2.shape[0]
     if ni == 0:
         return np.zeros((0, 0)), np.zeros((0, 0))
-    Ai, Ei = d.A2, d.E2
+    Ai, Ei = d.A2, d.E2 / tau
     X = sla.solve_triangular(Ai, d.B2, check_finite=False)
     Ks, Os = [X], [d.C2]
     for _ in range(ni - 1):
@@ -306,8 +334,9 @@ def hsvd(sys, *, part="proper", atol=None, rtol=None):
         ``E = I``); an unstable finite part contributes ``inf`` for each unstable pole (as
         MATLAB's ``hsvd``), followed by the values of the stable part.  ``"improper"``:
         the singular values of the block Hankel matrix of the Markov parameters at
-        infinity, whose number of nonzero values is the order of a minimal realization of
-        the infinite part.
+        infinity in the time unit ``||E||_1 / ||A||_1`` of the pencil (see the module
+        notes: invariant under the unit of time), whose number of nonzero values is the
+        order of a minimal realization of the infinite part.
     atol, rtol : float, optional
         Tolerances of the finite/infinite split.
 
@@ -344,7 +373,7 @@ def hsvd(sys, *, part="proper", atol=None, rtol=None):
         sys, d, discrete = _decoupled(sys, atol, rtol, "hsvd")
         if d.n2 == 0:
             return np.zeros(0)
-        K, O = _improper_factors(d)
+        K, O = _improper_factors(d, _pencil_time_constant(sys))
         if K.size == 0 or O.size == 0:
             return np.zeros(d.n2)
         s = svd_values(O @ K)
@@ -502,7 +531,11 @@ def balanced_reduction(sys, orders, method="truncate", *, atol=None, rtol=None):
     if nu:
         blocks.append((su.A2, su.E2, su.B2, su.C2))
     if d is not None and d.n2:
-        K, O = _improper_factors(d)
+        # the Hankel matrix of the Markov parameters in the time unit of the pencil (the
+        # definition of hsvd(part="improper")): the order kept does not depend on the unit
+        # of time; K and O span the same spaces as for tau = 1, so the projection is exact
+        tau = _pencil_time_constant(sys)
+        K, O = _improper_factors(d, tau)
         Oa = sla.solve_triangular(d.A2, O.T, trans="T", check_finite=False).T  # O Ai^{-1}
         if K.size and O.size:
             Zi, si, Yit = sla.svd(O @ K, lapack_driver="gesvd")
@@ -515,7 +548,8 @@ def balanced_reduction(sys, orders, method="truncate", *, atol=None, rtol=None):
             Tl = h[:, None] * (Zi[:, :ki].T @ Oa)
             Tr = (K @ Yit[:ki].T) * h[None, :]
             Ai, Ei, Bi, Ci = np.eye(ki), Tl @ d.E2 @ Tr, Tl @ d.B2, d.C2 @ Tr
-            if np.linalg.norm(Ei, 1) <= rt * np.linalg.norm(d.E2, 1) * ki:
+            # Ai = I: Ei is negligible when it is so in the time unit tau of the pencil
+            if np.linalg.norm(Ei, 1) <= rt * tau * ki:
                 D = D - Ci @ Bi  # only a constant: fold it into D
             else:
                 blocks.append((Ai, Ei, Bi, Ci))

@@ -47,6 +47,7 @@ from ..pencil import finite_infinite_split
 from ..pencil.controllability import separate_uncontrollable
 from ..tolerance import numerical_rank, svd
 from ._completion import AlgebraicPart
+from ._poles import fmt_poles
 from ._schur import SchurBreakdown, schur_place
 
 __all__ = ["Stabilization", "stabilizing_gain"]
@@ -101,7 +102,7 @@ def _self_conjugate(targets):
     return pos.size == neg.size and np.allclose(pos, neg, rtol=1e-12, atol=0)
 
 
-def stabilizing_gain(A, E, B, sdeg, tol, *, discrete=False, poles=None):
+def stabilizing_gain(A, E, B, sdeg, tol, *, discrete=False, poles=None, time=1.0):
     """The "stabilize only" gain of the module notes.
 
     Parameters
@@ -119,10 +120,15 @@ def stabilizing_gain(A, E, B, sdeg, tol, *, discrete=False, poles=None):
     poles : array_like, optional
         Targets for the moved eigenvalues (self-conjugate, as many as are moved, each with
         ``Re <= sdeg`` / ``|.| <= sdeg``); default the reflections.
+    time : float, optional
+        The factor of the time unit of the data: ``A`` and ``E`` are ``(time A_u, E_u)``
+        of the user's ``A_u`` (a power of two, :class:`descriptor.design._problem.Scaling`),
+        while ``sdeg`` and ``poles`` are in the user's units (scaled by ``time`` here).
 
     Returns
     -------
     Stabilization
+        ``kept``, ``moved`` and ``targets`` in the user's units; ``K`` the gain of the data.
 
     Raises
     ------
@@ -140,6 +146,10 @@ def stabilizing_gain(A, E, B, sdeg, tol, *, discrete=False, poles=None):
         raise ArgumentError(f"sdeg must be a real number, got {sdeg!r}") from None
     if not np.isfinite(sdeg) or (discrete and sdeg < 0):
         raise ArgumentError(f"sdeg must be a finite number (>= 0 in discrete time), got {sdeg}")
+    time = float(time)
+    sdeg = sdeg * time  # in the units of the data (exact: a power of two)
+    if poles is not None:
+        poles = np.asarray(poles, dtype=complex) * time
     n, m = B.shape
     K0 = np.zeros((m, n))
     U, s, Vt = svd(E)
@@ -167,7 +177,7 @@ def stabilizing_gain(A, E, B, sdeg, tol, *, discrete=False, poles=None):
     Bf = (sp.Q.T @ B)[ni:]
     Zf = sp.Z[:, ni:]
     if r == 0:
-        return Stabilization(K0, K0, *(np.zeros(0, dtype=complex),) * 3)
+        return Stabilization(K0, K0, *(np.zeros(0, dtype=complex),) * 3)  # nothing finite
 
     def good(alpha, beta):
         return ~_bad(np.asarray(alpha) / np.asarray(beta), sdeg, discrete)
@@ -197,24 +207,24 @@ def stabilizing_gain(A, E, B, sdeg, tol, *, discrete=False, poles=None):
         if unc.size:
             raise InfeasiblePlacementError(
                 "the system is not stabilizable by state feedback: the uncontrollable "
-                f"finite modes {np.round(unc, 6).tolist()} lie outside the region of sdeg",
+                f"finite modes {fmt_poles(unc / time)} lie outside the region of sdeg",
                 reason="not_stabilizable",
-                uncontrollable=unc,
+                uncontrollable=unc / time,
             )
         try:
             K2 = schur_place(SS[k:, k:], TT[k:, k:], B2, targets)
         except SchurBreakdown:
             raise InfeasiblePlacementError(
                 "the system is not stabilizable by state feedback: an eigenvalue to move is "
-                f"uncontrollable (among {np.round(moved, 6).tolist()})",
+                f"uncontrollable (among {fmt_poles(moved / time)})",
                 reason="not_stabilizable",
-                uncontrollable=moved,
+                uncontrollable=moved / time,
             ) from None
         K = K0 + K2 @ (Zf @ Zs[:, k:]).T
     return Stabilization(
         K=K,
         preliminary_gain=K0,
-        kept=kept.astype(complex),
-        moved=moved.astype(complex),
-        targets=targets.astype(complex),
+        kept=kept.astype(complex) / time,
+        moved=moved.astype(complex) / time,
+        targets=targets.astype(complex) / time,
     )

@@ -19,6 +19,7 @@ from .._placement._diagnostics import analyse
 from .._placement._poles import CONJ_TOL, fmt_poles, pole_floor, split_kept, validate_poles
 from .._validation import nonnegative_number
 from ..exceptions import ArgumentError, IllConditionedWarning, InfeasiblePlacementError
+from ..pencil._scaling import time_normalization
 from ..pencil.controllability import separate_uncontrollable
 from ..pencil.infinity import infinite_structure
 from ..tolerance import EPS, rank_tolerance
@@ -173,7 +174,7 @@ class Scaling:
         nA = float(np.linalg.norm(A, 1)) if A.size else 0.0
         nE = float(np.linalg.norm(E, 1)) if E.size else 0.0
         nB = float(np.linalg.norm(B, 1)) if B.size else 0.0
-        t = _power_of_two(nE / nA) if nA > 0 and nE > 0 else 1.0
+        t = time_normalization(A, E)  # the rule of the pencil layer
         s = max(nE, t * nA)
         b = _power_of_two(s / nB) if nB > 0 and s > 0 else 1.0
         return cls(time=t, input=b)

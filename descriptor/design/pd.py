@@ -370,15 +370,17 @@ def _stabilize_pd(sys, poles, sdeg, atol, rtol):
         )
     Kd = sc.gains(0.0, Kd1 @ ctrl.Z1.T)[1]
     As, E_K, Bs = sc.data(A, E + B @ Kd, B)
-    targets = None if poles is None else sc.time * validate_poles(poles, pole_floor(A, E))
-    s_deg = float(sdeg) * (sc.time if sys.isctime(strict=True) else 1.0)
-    st = stabilizing_gain(As, E_K, Bs, s_deg, tol, discrete=sys.isdtime(strict=True), poles=targets)
+    targets = None if poles is None else validate_poles(poles, pole_floor(A, E))
+    # sdeg and the targets scale with the time unit of the data (in discrete time too: a
+    # radius of the eigenvalues of (E_K, time A) is time times that of (E_K, A))
+    discrete = sys.isdtime(strict=True)
+    st = stabilizing_gain(As, E_K, Bs, sdeg, tol, discrete=discrete, poles=targets, time=sc.time)
     Kp = sc.gains(st.K, 0.0)[0]
     r = st.kept.size + st.moved.size
     problem = DesignProblem(
         sys=sys,
         feedback="pd",
-        requested=np.concatenate([st.kept, st.targets]) / sc.time,
+        requested=np.concatenate([st.kept, st.targets]),
         uncontrollable=np.zeros(0, dtype=complex),
         auto_kept=False,
         n_finite=r,

@@ -8,7 +8,15 @@ from .._placement._poles import fmt_poles, pole_floor, validate_poles
 from .._placement._stabilize import stabilizing_gain
 from ..exceptions import ArgumentError, InfeasiblePlacementError
 from ..tolerance import rank_tolerance
-from ._problem import DesignProblem, check_options, feasibility, finish, mode_name, poles_to_place
+from ._problem import (
+    DesignProblem,
+    Scaling,
+    check_options,
+    feasibility,
+    finish,
+    mode_name,
+    poles_to_place,
+)
 
 __all__ = ["place"]
 
@@ -233,19 +241,22 @@ def _stabilize(sys, poles, sdeg, atol, rtol):
     """``place(sys, sdeg=...)``: the stabilize-only gain of
     :func:`descriptor._placement._stabilize.stabilizing_gain`, verified by :func:`finish`.
 
-    The input matrix is scaled by a power of two to the norm of the pencil before the rank
-    decisions (exact, so the verdicts do not depend on the unit of the input).
+    Computed in the units of :class:`~descriptor.design._problem.Scaling` (the time unit of
+    the rule of the pencil layer, the input matrix scaled by a power of two to the norm of
+    the pencil; both exact), so that the rank decisions and the verdicts do not depend on
+    the units of time and of the input; ``sdeg`` and the target poles are rates (or, in
+    discrete time, radii of the scaled pencil) and are scaled with the time unit.
     """
     A, B, _, _, E = (np.asarray(M) for M in sys._data())
     n, m = B.shape
-    scale_pencil = max(np.linalg.norm(A, 1), np.linalg.norm(E, 1))
-    scale_B = np.linalg.norm(B, 1)
-    k = int(np.round(np.log2(scale_pencil / scale_B))) if scale_B > 0 and scale_pencil > 0 else 0
-    Bs = np.ldexp(B, k)
-    tol = rank_tolerance(A, E, Bs, atol=atol, rtol=rtol)
+    sc = Scaling.of(A, E, B, atol)
+    As, Es, Bs = sc.data(A, E, B)
+    t = sc.time
+    tol = rank_tolerance(As, Es, Bs, atol=atol, rtol=rtol)
     targets = None if poles is None else validate_poles(poles, pole_floor(A, E))
-    st = stabilizing_gain(A, E, Bs, sdeg, tol, discrete=sys.isdtime(strict=True), poles=targets)
-    K = np.ldexp(st.K, k)
+    discrete = sys.isdtime(strict=True)
+    st = stabilizing_gain(As, Es, Bs, sdeg, tol, discrete=discrete, poles=targets, time=t)
+    K, _ = sc.gains(st.K, np.zeros_like(st.K))
     r = st.kept.size + st.moved.size
     problem = DesignProblem(
         sys=sys,
@@ -259,6 +270,6 @@ def _stabilize(sys, poles, sdeg, atol, rtol):
         tol=tol,
         atol=atol,
         rtol=rtol,
-        time=1.0,
+        time=t,
     )
     return finish(problem, K, np.zeros((m, n)), "stabilize")

@@ -48,7 +48,13 @@ import numpy as np
 from ..exceptions import IllConditionedWarning
 from ..tolerance import default_rtol, svd, svd_values
 
-__all__ = ["check_scaling", "time_normalization", "time_scale", "normalizes_time"]
+__all__ = [
+    "check_scaling",
+    "time_constant",
+    "time_normalization",
+    "time_scale",
+    "normalizes_time",
+]
 
 _PACKAGE_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -65,6 +71,23 @@ def _user_stacklevel():
     return level
 
 
+def time_constant(A, E):
+    """``tau = ||E||_1 / ||A||_1`` (1 when either is zero or not finite): the time unit of
+    the pencil, in which ``(tau A, E)`` have equal norms.
+
+    ``A -> a A`` (a change of the unit of time) gives ``tau / a`` exactly (up to the rounding
+    of one division), so a quantity expressed in the unit ``tau`` does not depend on the
+    unit of time.  :func:`time_normalization` is this factor rounded to a power of two,
+    for the rank decisions (an exact scaling of the data); values that are not rank
+    decisions on transformed data (the improper Hankel singular values) use it unrounded.
+    """
+    a = float(np.linalg.norm(A, 1)) if np.size(A) else 0.0
+    e = float(np.linalg.norm(E, 1)) if np.size(E) else 0.0
+    if not (a > 0 and e > 0 and np.isfinite(a) and np.isfinite(e)):
+        return 1.0
+    return e / a
+
+
 def time_normalization(A, E):
     """``c = ||E||_1 / ||A||_1`` rounded to a power of two (1 when either is zero): the factor
     of the time unit in which ``(c A, E)`` have equal norms (up to a factor sqrt(2)).
@@ -72,11 +95,10 @@ def time_normalization(A, E):
     ``s E - A`` and ``s' E - c A`` with ``s' = c s`` have the same Kronecker structure and
     finite eigenvalues in the ratio ``c``.  A power of two makes the scaling exact.
     """
-    a = float(np.linalg.norm(A, 1)) if np.size(A) else 0.0
-    e = float(np.linalg.norm(E, 1)) if np.size(E) else 0.0
-    if not (a > 0 and e > 0 and np.isfinite(a) and np.isfinite(e)):
+    tau = time_constant(A, E)
+    if tau == 1.0:
         return 1.0
-    return float(2.0 ** round(math.log2(e / a)))
+    return float(2.0 ** round(math.log2(tau)))
 
 
 def normalizes_time(atol, rtol):

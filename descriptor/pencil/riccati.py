@@ -84,7 +84,7 @@ Riccati equations", Proc. IEEE 72 (1984) 1746-1754.
 """
 
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.linalg as sla
@@ -98,6 +98,7 @@ from ..exceptions import (
 )
 from ..tolerance import default_rtol, numerical_rank, rank_tolerance, svd, svd_values
 from . import _slicot
+from ._scaling import time_scale
 from .controllability import separate_uncontrollable
 from .structure import sort_eigenvalues
 
@@ -576,10 +577,59 @@ def _reduced(discrete, A, E, B, Q, R, N, tol, methods, svd_E):
     return (X + X.T) / 2, K, poles, res, cl, red.index, red.G @ red.V2.T, used
 
 
+def _units(discrete, A, E, B, atol, rtol):
+    """``(c, beta)``: the time factor ``c`` (:func:`~descriptor.pencil._scaling.time_scale`;
+    1 in discrete time, where ``A -> c A`` is not a change of unit) and the input factor
+    ``beta``, a power of two with ``||c beta B||_1`` at the scale of ``(c A, E)`` (1 for a
+    user ``atol``, which is absolute in the units of the data).
+
+    The problem ``(c A, E, c beta B, c Q, c beta^2 R, c beta N)`` is the given one in the
+    time unit ``c`` and the input unit ``beta``: the same ``X``, the gain ``K / beta`` and
+    the closed-loop poles ``c`` times; every factor is exact.
+    """
+    c = 1.0 if discrete else time_scale(A, E, atol, rtol)
+    if atol is not None and float(atol) > 0:
+        return c, 1.0
+    nB = float(np.linalg.norm(B, 1)) if B.size else 0.0
+    scale = max(c * float(np.linalg.norm(A, 1)) if A.size else 0.0,
+                float(np.linalg.norm(E, 1)) if E.size else 0.0)  # fmt: skip
+    if not (nB > 0 and scale > 0 and np.isfinite(nB)):
+        return c, 1.0
+    return c, float(2.0 ** round(np.log2(scale / (c * nB))))
+
+
 def _solve(discrete, A, E, B, Q, R, N, atol, rtol, method):
     if method not in _METHODS:
         raise ArgumentError(f"method must be one of {_METHODS}, got {method!r}")
     A, E, B, Q, R, N = _validate(A, E, B, Q, R, N)
+    c, beta = _units(discrete, A, E, B, atol, rtol)
+    if c == 1.0 and beta == 1.0:
+        return _solve_in_units(discrete, A, E, B, Q, R, N, atol, rtol, method)
+    try:
+        sol = _solve_in_units(
+            discrete, c * A, E, (c * beta) * B, c * Q, (c * beta * beta) * R,
+            (c * beta) * N, atol, rtol, method,
+        )  # fmt: skip
+    except RiccatiError as exc:
+        if exc.reason != "not_stabilizable" or c == 1.0:
+            raise
+        bad = exc.uncontrollable / c  # the modes in the units of the data
+        raise RiccatiError(
+            f"the system is not stabilizable: the uncontrollable finite modes {_fmt(bad)} "
+            "lie in Re s >= 0 (finite eigenvalues of [sE - A, B]), so no feedback makes the "
+            "closed loop stable",
+            reason="not_stabilizable",
+            uncontrollable=bad,
+        ) from None
+    return replace(
+        sol,
+        K=sol.K * beta,
+        preliminary_gain=sol.preliminary_gain * beta,
+        poles=sol.poles / c,
+    )
+
+
+def _solve_in_units(discrete, A, E, B, Q, R, N, atol, rtol, method):
     n = A.shape[0]
     tol = rank_tolerance(A, E, B, atol=atol, rtol=rtol)
     svd_E = svd(E)

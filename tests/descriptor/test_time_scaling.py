@@ -387,3 +387,277 @@ def test_rlc_with_a_derivative_proper_hankel_values_in_every_time_unit(a):
     assert np.allclose(_strict(ds.hsvd, Gi), ref, rtol=1e-9)
     P = _strict(ds.gram, G, "c")
     assert np.allclose(_strict(ds.gram, Gi, "c")[:3, :3], P, atol=1e-9 * np.abs(P).max())
+
+
+# ------------------------------------------- the layers above the pencil (issue 17, part 2)
+# Kronecker-like form, additive decompositions, realizations, the design layer and the
+# improper Hankel singular values: the same verdicts in every unit of time, of the inputs
+# and of the outputs.  References as above (hidden known structure, exact by construction)
+# and the constructed systems of ``test_realization.padded_system`` (known minimal order).
+
+from test_design_cases import make_case as make_design_case  # noqa: E402
+from test_design_cases import random_poles  # noqa: E402
+from test_realization import padded_system  # noqa: E402
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "pencil"))
+from strategies import pencil_cases  # noqa: E402
+
+WIDE_UNITS = (1e-9, 1e-6, 1e-3, 1.0, 1e3, 1e6, 1e9)
+
+
+def _klf_shape(klf):
+    return (klf.rows, klf.cols, klf.right_staircase, klf.left_staircase)
+
+
+@FEW
+@given(pencil_cases(max_size=16), st.sampled_from(TIME_UNITS))
+def test_kronecker_like_form_does_not_depend_on_the_time_unit(case, a):
+    """``kronecker_like_form(a A, E)``: the block sizes and staircase dimensions of
+    ``(A, E)``; the transformed ``A`` in the user's units (``Q^T (a A) Z``)."""
+    from descriptor.pencil import kronecker_like_form
+
+    A, E = case.A, case.E
+    k0 = _quietly(kronecker_like_form, A, E)
+    k1 = _quietly(kronecker_like_form, a * A, E)
+    assert _klf_shape(k1) == _klf_shape(k0)
+    scale = max(np.linalg.norm(a * A, 1), 1e-300)
+    assert np.linalg.norm(k1.Q.T @ (a * A) @ k1.Z - k1.A, 1) <= 1e-10 * scale
+
+
+def _finite_count(c):
+    return len(c["J"]) if np.ndim(c["J"]) == 2 else 0
+
+
+@FEW
+@given(structures(), st.sampled_from(TIME_UNITS), st.integers(-9, 9), st.integers(-9, 9))
+def test_additive_decomposition_does_not_depend_on_units(spec, a, kb, kc):
+    """``G1 + G2``: the orders of the finite-infinite decomposition are the number of
+    finite eigenvalues and of infinite ones of the construction in every unit; the poles
+    of ``G1`` are ``a`` times those of the unit 1; the stable-unstable orders are the
+    same as at the unit 1."""
+    G0, c = _build(spec)
+    if G0 is None:
+        return
+    n = G0.nstates
+    ni = sum(c["inf_sizes"])
+    G = _scaled(G0, a, 10.0**kb, 10.0**kc)
+    G1, G2, rep = _quietly(ds.additive_decomposition, G, report=True)
+    assert rep.orders == (n - ni, ni)
+    G1_0 = _quietly(ds.additive_decomposition, G0)[0]
+    assert_scaled_values(G1.poles(), G1_0.poles(), a, "poles of G1")
+    if n - ni and not np.any(np.abs(_quietly(ds.structure, G0).finite_eigenvalues.real) < 1e-6):
+        rep0 = _quietly(ds.additive_decomposition, G0, "stable-unstable", report=True)[2]
+        rep1 = _quietly(ds.additive_decomposition, G, "stable-unstable", report=True)[2]
+        assert rep1.orders == rep0.orders
+
+
+@settings(max_examples=settings.default.max_examples if HEAVY else 10, deadline=None)
+@given(
+    st.integers(0, 2**16),
+    st.sampled_from(WIDE_UNITS),
+    st.integers(-9, 9),
+    st.integers(-9, 9),
+    st.booleans(),
+)
+def test_minimal_and_irreducible_orders_do_not_depend_on_units(seed, a, kb, kc, minimal):
+    """The constructed systems of known minimal order (``padded_system``: a minimal part
+    with finite modes and chains at infinity, uncontrollable, unobservable and
+    non-dynamic padding, hidden), with the time scaled by ``a`` in ``1e-9..1e9`` and the
+    inputs and outputs by ``1e-9..1e9``: the same order (the known one for the minimal
+    realization) and the same kinds of removed modes."""
+    rng = np.random.default_rng(seed)
+    G0, nmin = padded_system(rng, 3, [2], 2, 2, 1, 2, 2)
+    G = _scaled(G0, a, 10.0**kb, 10.0**kc)
+    fn = ds.minimal_realization if minimal else ds.irreducible_realization
+    G0m, r0 = _quietly(fn, G0, report=True)
+    Gm, r1 = _quietly(fn, G, report=True)
+    if minimal:
+        assert G0m.nstates == nmin
+    assert Gm.nstates == G0m.nstates
+    assert r1.modes == r0.modes
+    # the stage that removes a mode may change with a decision at the rounding level
+    # (a fragile one, reported and warned about): the kinds of the modes do not
+    if not (r0.fragile or r1.fragile):
+        assert r1.removed == r0.removed
+
+
+@FEW
+@given(st.integers(0, 10_000), st.integers(2, 4), st.integers(1, 2), st.sampled_from(TIME_UNITS))
+def test_stabilizing_place_does_not_depend_on_the_time_unit(seed, nc, m, a):
+    """``place(sys, sdeg=a s)`` in the time unit ``a``: the closed loop has the same number
+    of finite poles, all with real part below ``a s`` (the stability degree is a rate)."""
+    case = make_design_case(seed, nc, m, nc, min(m, nc))
+    sdeg = -0.5
+    out = []
+    for t in (1.0, a):
+        G = ds.dss(t * case.A, case.B, np.ones((1, case.A.shape[0])), 0, case.E)
+        d = _quietly(ds.place, G, sdeg=t * sdeg)
+        w = sla_eigvals(t * case.A - case.B @ d.K, case.E)
+        w = w[np.isfinite(w)]
+        assert np.all(w.real < t * sdeg * (1 - 1e-6)), (t, w)
+        out.append((d.n_finite, d.index, w.size))
+    assert out[0] == out[1]
+
+
+@FEW
+@given(
+    st.integers(0, 10_000),
+    st.integers(2, 4),
+    st.integers(1, 2),
+    st.sampled_from(TIME_UNITS),
+    st.integers(-9, 9),
+)
+def test_given_pd_gains_are_judged_the_same_in_every_unit(seed, nc, m, a, kb):
+    """``pd_design_from_gains`` of the gains of ``place_pd`` mapped to the units
+    ``(a A, b B)`` (``Kp -> a Kp / b``, ``Kd -> Kd / b``, an identical closed loop in the
+    new units): the same number of finite poles, index and modes; the poles ``a`` times."""
+    case = make_design_case(seed, nc, m, nc - 1, min(m, nc))
+    poles = random_poles(seed, case.rank_EB)
+    C = np.ones((1, case.A.shape[0]))
+    G0 = ds.dss(case.A, case.B, C, 0, case.E)
+    d0 = _quietly(ds.place_pd, G0, poles)
+    b = 10.0**kb
+    G = ds.dss(a * case.A, b * case.B, C, 0, case.E)
+    d = _quietly(ds.pd_design_from_gains, G, a * d0.Kp / b, d0.Kd / b, a * poles)
+    assert (d.n_finite, d.index, d.modes) == (d0.n_finite, d0.index, d0.modes)
+    assert_scaled_values(d.poles, d0.poles, a, "closed-loop poles")
+
+
+def sla_eigvals(A, E):
+    import scipy.linalg as sla
+
+    return sla.eigvals(A, E)
+
+
+def _with_polynomial_part(G, a, degree):
+    """``G`` (proper, from ``_rlc_si(a)``) plus the polynomial ``tau s + (tau s)^2 ...`` of
+    ``degree`` realized by one nilpotent chain (``E = tau N``, ``A = a I``), in the time
+    unit ``a`` (the chain's ``A`` and ``B`` times ``a`` as the RLC's): a system of index
+    ``degree + 1`` whose polynomial part is ``sum_{k=1..degree} (tau s / a)^k``."""
+    import scipy.linalg as sla
+
+    k = degree + 1
+    tau = 1e-9
+    E = sla.block_diag(G.E, tau * np.eye(k, k=1))
+    A = sla.block_diag(G.A, a * np.eye(k))
+    Bi = np.zeros((k, 1))
+    Bi[-1, 0] = -a
+    Ci = np.zeros((1, k))
+    Ci[0, : k - 1] = 1.0
+    return ds.dss(A, np.vstack([G.B, Bi]), np.hstack([G.C, Ci]), 0, E)
+
+
+@pytest.mark.parametrize("degree", [1, 2])
+@pytest.mark.parametrize("a", RLC_UNITS)
+def test_improper_hankel_values_do_not_depend_on_the_time_unit(a, degree):
+    """The RLC plus ``sum_k (tau s)^k`` (``tau = 1e-9 s``, a chain of ``degree + 1`` at
+    infinity): the improper Hankel singular values are those of the block Hankel matrix
+    of the Markov parameters at infinity in the time unit of the time-normalized pencil,
+    so they are the same in every time unit (up to rounding); their number of nonzero
+    values is the order ``degree + 1`` of a minimal realization of the polynomial part
+    (the chain is minimal by construction: driven at its last state, seen at the
+    others), and the reduction and the minimal realization keep it in every unit."""
+    G = _with_polynomial_part(_rlc_si(a), a, degree)
+    G1 = _with_polynomial_part(_rlc_si(1.0), 1.0, degree)
+    h = _quietly(ds.hsvd, G, part="improper")
+    h1 = _quietly(ds.hsvd, G1, part="improper")
+    # n2 = degree + 2 infinite eigenvalues: the chain and the RLC's algebraic state x3
+    assert h.shape == h1.shape == (degree + 2,)
+    assert np.allclose(h, h1, rtol=1e-8, atol=1e-8 * h1[0])
+    assert np.count_nonzero(h > 1e-8 * h[0]) == degree + 1
+    Gr = _quietly(ds.balanced_reduction, G, 2)
+    assert Gr.nstates == 2 + degree + 1
+    assert _quietly(ds.minimal_realization, G).nstates == 2 + degree + 1
+
+
+def _fast_mode_system(a, seed=1):
+    """``E = diag(1, 1e-6, 0)``, ``A = a diag(-1, -2, 1)``, hidden by random orthogonal
+    transformations (constructed): two finite poles ``-a`` and ``-2e6 a``, one non-dynamic
+    mode (index 1); one input and one output reaching every state."""
+    rng = np.random.default_rng(seed)
+    P = np.linalg.qr(rng.standard_normal((3, 3)))[0]
+    Q = np.linalg.qr(rng.standard_normal((3, 3)))[0]
+    E = P @ np.diag([1.0, 1e-6, 0.0]) @ Q
+    A = P @ np.diag([-1.0, -2.0, 1.0]) @ Q
+    return ds.dss(a * A, P @ np.ones((3, 1)), np.ones((1, 3)) @ Q, 0, E)
+
+
+@pytest.mark.parametrize("a", TIME_UNITS)
+def test_a_fast_mode_next_to_a_slow_one_in_every_time_unit(a):
+    """The fast pole ``-2e6 a`` is a finite pole in every time unit (before: at ``a = 1e9``
+    the threshold of ``(a A, E)`` exceeded the singular value 1e-6 of ``E``, so that
+    ``additive_decomposition`` found one finite pole instead of two and
+    ``place(sdeg=...)`` raised InfeasiblePlacementError)."""
+    G = _fast_mode_system(a)
+    A, E, B = np.asarray(G.A), np.asarray(G.E), np.asarray(G.B)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", IllConditionedWarning)
+        G1, G2, rep = ds.additive_decomposition(G, report=True)
+        assert rep.orders == (2, 1)
+        assert_scaled_values(G1.poles(), [-1.0, -2e6], a, "poles of G1")
+        assert ds.additive_decomposition(G, "stable-unstable", report=True)[2].orders == (2, 1)
+        d = ds.place(G, sdeg=-3.0 * a)
+    w = sla_eigvals(A - B @ d.K, E)
+    w = w[np.isfinite(w)]
+    assert w.size == 2 and np.all(w.real < -3.0 * a)
+
+
+_KLF_PENDING = pytest.mark.xfail(
+    strict=True,
+    reason="kronecker_like_form (descriptor/pencil/structure.py, owned by the speed work) "
+    "still decides on the raw (A, E): the change is described in the report of issue 17",
+)
+
+
+@pytest.mark.parametrize(
+    "a", [pytest.param(a, marks=_KLF_PENDING) if a >= 1e9 else a for a in TIME_UNITS]
+)
+def test_kronecker_like_form_of_a_fast_mode_in_every_time_unit(a):
+    """``kronecker_like_form`` of the pencil above: one infinite eigenvalue (``rows[0]`` =
+    ``cols[0]`` = 1: the block of the infinite structure) and two finite ones in every
+    time unit."""
+    from descriptor.pencil import kronecker_like_form
+
+    G = _fast_mode_system(a)
+    klf = kronecker_like_form(np.asarray(G.A), np.asarray(G.E))
+    assert (klf.rows, klf.cols) == ((1, 2, 0), (1, 2, 0))
+
+
+def _lqr_in_units(A, E, B, a, b):
+    """``lqr`` of ``(a A, E, a b B)`` with the weights ``(a Q, a b^2 R)``, ``Q = I``,
+    ``R = I``: the problem in the time unit ``a`` and the input unit ``b`` (the cost
+    ``int x'Qx + u'Ru dt`` with ``dt = a dt'`` and ``u = b u'``): the same Riccati
+    solution, the gain ``K / b`` and the poles ``a`` times those of the unit 1."""
+    n, m = B.shape
+    return ds.lqr(a * A, a * b * B, a * np.eye(n), a * b * b * np.eye(m), E=E)
+
+
+@pytest.mark.parametrize("a", TIME_UNITS)
+@pytest.mark.parametrize("b", [1e-6, 1.0, 1e6])
+def test_lqr_of_a_fast_mode_in_every_unit(a, b):
+    """The system above: two finite closed-loop poles in every unit (before: one at
+    ``a = 1e9``, the fast pole lost in the rank of ``E``; a RiccatiError at ``1e-9``)."""
+    G = _fast_mode_system(1.0)
+    A, E, B = np.asarray(G.A), np.asarray(G.E), np.asarray(G.B)
+    K0, X0, w0 = _quietly(_lqr_in_units, A, E, B, 1.0, 1.0)
+    K, X, w = _quietly(_lqr_in_units, A, E, B, a, b)
+    assert w0.size == w.size == 2
+    assert_scaled_values(w, w0, a, "closed-loop poles")
+    assert np.allclose(K * b, K0, rtol=1e-6, atol=1e-6 * np.abs(K0).max())
+
+
+@FEW
+@given(st.integers(0, 10_000), st.integers(2, 4), st.integers(1, 2), st.sampled_from(TIME_UNITS),
+       st.integers(-6, 6))  # fmt: skip
+def test_lqr_does_not_depend_on_units(seed, nc, m, a, kb):
+    """Hidden-structure systems of ``test_design_cases`` (controllable, impulse
+    controllable, ``rank E < n``): the lqr problem in the time unit ``a`` and the input
+    unit ``b`` has the gain ``K / b`` and the closed-loop poles ``a`` times those of the
+    unit 1 (the same number: ``rank E``)."""
+    case = make_design_case(seed, nc, m, nc - 1, min(m, nc))
+    b = 10.0**kb
+    K0, _, w0 = _quietly(_lqr_in_units, case.A, case.E, case.B, 1.0, 1.0)
+    K, _, w = _quietly(_lqr_in_units, case.A, case.E, case.B, a, b)
+    assert w.size == w0.size == case.rank_E
+    assert_scaled_values(w, w0, a, "closed-loop poles")
+    assert np.allclose(K * b, K0, rtol=1e-5, atol=1e-5 * np.abs(K0).max())
