@@ -400,6 +400,7 @@ from test_design_cases import random_poles  # noqa: E402
 from test_realization import padded_system  # noqa: E402
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "pencil"))
+from _pencil_cases import match_eigenvalues  # noqa: E402
 from strategies import pencil_cases  # noqa: E402
 
 WIDE_UNITS = (1e-9, 1e-6, 1e-3, 1.0, 1e3, 1e6, 1e9)
@@ -661,3 +662,29 @@ def test_lqr_does_not_depend_on_units(seed, nc, m, a, kb):
     assert w.size == w0.size == case.rank_E
     assert_scaled_values(w, w0, a, "closed-loop poles")
     assert np.allclose(K * b, K0, rtol=1e-5, atol=1e-5 * np.abs(K0).max())
+
+
+@FEW
+@given(
+    pencil_cases(max_size=14),
+    st.sampled_from(WIDE_UNITS),
+    st.lists(st.floats(-4.0, 4.0), min_size=28, max_size=28),
+)
+def test_balanced_structure_does_not_depend_on_the_units_of_the_states(case, a, exps):
+    """``pencil_structure(Dl (a A) Dr, Dl E Dr, balance=True)`` with diagonal ``Dl``, ``Dr``
+    of entries ``10^-4..10^4`` (the units of the equations and of the states) and the time
+    unit ``a``: the constructed structure (``_pencil_cases``: blocks hidden by a random
+    equivalence) and the finite eigenvalues ``a`` times those of ``(A, E)``."""
+    A, E = case.A, case.E
+    m, n = A.shape
+    dl = 10.0 ** np.asarray(exps[:m])
+    dr = 10.0 ** np.asarray(exps[14 : 14 + n])
+    s0 = _quietly(ds.pencil_structure, A, E)
+    s1 = _quietly(ds.pencil_structure, dl[:, None] * (a * A) * dr, dl[:, None] * E * dr,
+                  balance=True)  # fmt: skip
+    assert (s1.right_indices, s1.left_indices) == (s0.right_indices, s0.left_indices)
+    assert s1.infinite_divisors == s0.infinite_divisors == case.infinite
+    assert s1.n_finite == s0.n_finite == case.eigenvalues.size
+    # the eigenvalues of the construction, within the allowance of their Jordan blocks
+    # (``match_eigenvalues``: ``(1e3 n eps ||(A, E)||)^(1/k)``, on the unscaled data)
+    assert match_eigenvalues(s1.finite_eigenvalues / a, case, factor=1e5) <= 1.0

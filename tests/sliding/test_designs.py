@@ -38,6 +38,18 @@ from sliding.exceptions import ArgumentError
 Q1_SET = math.radians(15.0)
 
 
+def assert_same_poles(actual, desired, rtol):
+    """The same multiset of poles to ``rtol`` (matched by distance: ``np.sort_complex`` of a
+    conjugate pair orders it by the last bits of the two real parts)."""
+    from scipy.optimize import linear_sum_assignment
+
+    a, d = np.asarray(actual, dtype=complex), np.asarray(desired, dtype=complex)
+    assert a.shape == d.shape, (a, d)
+    cost = np.abs(a[:, None] - d[None, :])
+    r, c = linear_sum_assignment(cost)
+    assert np.all(cost[r, c] <= rtol * np.abs(d[c])), (a, d)
+
+
 @pytest.fixture(scope="module")
 def robot():
     return paper.robot()
@@ -167,9 +179,7 @@ def test_lqr_closed_loop_poles_are_the_lqr_poles(robot, q_set):
     A, B, E = (np.asarray(M) for M in (sys.A, sys.B, sys.E))
     for p in d.poles:
         assert _pencil_residual(A - B @ d.K, E, p) < 1e-12
-    np.testing.assert_allclose(
-        np.sort_complex(d.closed_loop_poles()), np.sort_complex(d.poles), rtol=1e-10
-    )
+    assert_same_poles(d.closed_loop_poles(), d.poles, rtol=1e-10)
     assert np.all(d.K[:, 2:] == 0)  # index 1: no force column (descriptor.lqr's K on ker E)
 
 
@@ -198,9 +208,7 @@ def test_lqg_separation_and_estimator_gain(robot, q_set):
     )
     # the discrete regulator is close to the continuous LQR with the same weights
     lqr = design_lqr(robot, q0=q_set, force=10.0)
-    np.testing.assert_allclose(
-        np.sort_complex(g.closed_loop_poles()[:2]), np.sort_complex(lqr.poles), rtol=1e-3
-    )
+    assert_same_poles(g.closed_loop_poles()[:2], lqr.poles, rtol=1e-3)
 
 
 def test_lqg_tracks_the_paper_reference(robot, q_set):
