@@ -425,20 +425,53 @@ def test_kronecker_like_form_does_not_depend_on_the_time_unit(case, a):
     assert np.linalg.norm(k1.Q.T @ (a * A) @ k1.Z - k1.A, 1) <= 1e-10 * scale
 
 
-def _finite_count(c):
-    return len(c["J"]) if np.ndim(c["J"]) == 2 else 0
+def _with_fast_state(A, E, B, C, seed):
+    """``(A, E, B, C)`` with one more state ``1e-6 x' = -x + b u`` (a finite pole ``-1e6``,
+    stable, coupled to the others, seen by every output), hidden again by random orthogonal
+    transformations: one more finite pole, the same infinite structure and the same
+    controllability verdicts; at ``a = 1e9`` the singular value ``1e-6`` of ``E`` lies
+    below a threshold relative to ``a ||A||`` (constructed)."""
+    rng = np.random.default_rng(seed + 1)
+    A, E, B, C = (np.asarray(M, dtype=float) for M in (A, E, B, C))
+    n, m = B.shape
+    A1 = np.zeros((n + 1, n + 1))
+    E1 = np.zeros((n + 1, n + 1))
+    A1[:n, :n], E1[:n, :n] = A, E
+    A1[n, n], E1[n, n] = -1.0, 1e-6
+    A1[:n, n] = rng.standard_normal(n)  # the fast state drives the others
+    B1 = np.vstack([B, rng.standard_normal((1, m))])
+    C1 = np.hstack([C, rng.standard_normal((C.shape[0], 1))])
+    P = np.linalg.qr(rng.standard_normal((n + 1, n + 1)))[0]
+    Q = np.linalg.qr(rng.standard_normal((n + 1, n + 1)))[0]
+    return P @ A1 @ Q, P @ E1 @ Q, P @ B1, C1 @ Q
+
+
+def _fast(G, seed):
+    A, E, B, C = _with_fast_state(G.A, G.E, G.B, G.C, seed)
+    return ds.dss(A, B, C, G.D, E, dt=G.dt)
 
 
 @FEW
-@given(structures(), st.sampled_from(TIME_UNITS), st.integers(-9, 9), st.integers(-9, 9))
-def test_additive_decomposition_does_not_depend_on_units(spec, a, kb, kc):
+@given(
+    structures(),
+    st.sampled_from(TIME_UNITS),
+    st.integers(-9, 9),
+    st.integers(-9, 9),
+    st.booleans(),
+)
+def test_additive_decomposition_does_not_depend_on_units(spec, a, kb, kc, fast):
     """``G1 + G2``: the orders of the finite-infinite decomposition are the number of
-    finite eigenvalues and of infinite ones of the construction in every unit; the poles
-    of ``G1`` are ``a`` times those of the unit 1; the stable-unstable orders are the
-    same as at the unit 1."""
+    finite eigenvalues and of infinite ones of the construction in every unit (with
+    ``fast``, one more finite pole ``-1e6``, :func:`_with_fast_state`); the poles of ``G1``
+    are ``a`` times those of the unit 1; the stable-unstable orders are the same as at the
+    unit 1."""
     G0, c = _build(spec)
     if G0 is None:
         return
+    if fast and max(c["inf_sizes"], default=0) <= 1:
+        # (next to a chain at infinity of size >= 2 the default threshold misjudges the
+        # fast pole at every time unit: test_a_fast_mode_next_to_an_index_two_chain)
+        G0 = _fast(G0, spec["seed"])
     n = G0.nstates
     ni = sum(c["inf_sizes"])
     G = _scaled(G0, a, 10.0**kb, 10.0**kc)
@@ -483,17 +516,30 @@ def test_minimal_and_irreducible_orders_do_not_depend_on_units(seed, a, kb, kc, 
 
 
 @FEW
-@given(st.integers(0, 10_000), st.integers(2, 4), st.integers(1, 2), st.sampled_from(TIME_UNITS))
-def test_stabilizing_place_does_not_depend_on_the_time_unit(seed, nc, m, a):
-    """``place(sys, sdeg=a s)`` in the time unit ``a``: the closed loop has the same number
-    of finite poles, all with real part below ``a s`` (the stability degree is a rate)."""
+@given(
+    st.integers(0, 10_000),
+    st.integers(2, 4),
+    st.integers(1, 2),
+    st.sampled_from(TIME_UNITS),
+    st.integers(-9, 9),
+    st.booleans(),
+)
+def test_stabilizing_place_does_not_depend_on_units(seed, nc, m, a, kb, fast):
+    """``place(sys, sdeg=a s)`` in the time unit ``a`` and the input unit ``b``
+    (hidden-structure systems of ``test_design_cases``, with ``fast`` one more stable
+    finite pole ``-1e6``): the closed loop has the same number of finite poles, all with
+    real part below ``a s`` (the stability degree is a rate)."""
     case = make_design_case(seed, nc, m, nc, min(m, nc))
+    A, E, B = case.A, case.E, case.B
+    C = np.ones((1, A.shape[0]))
+    if fast:
+        A, E, B, C = _with_fast_state(A, E, B, C, seed)
     sdeg = -0.5
     out = []
-    for t in (1.0, a):
-        G = ds.dss(t * case.A, case.B, np.ones((1, case.A.shape[0])), 0, case.E)
+    for t, b in ((1.0, 1.0), (a, 10.0**kb)):
+        G = ds.dss(t * A, b * B, C, 0, E)
         d = _quietly(ds.place, G, sdeg=t * sdeg)
-        w = sla_eigvals(t * case.A - case.B @ d.K, case.E)
+        w = sla_eigvals(t * A - b * B @ d.K, E)
         w = w[np.isfinite(w)]
         assert np.all(w.real < t * sdeg * (1 - 1e-6)), (t, w)
         out.append((d.n_finite, d.index, w.size))
@@ -649,17 +695,20 @@ def test_lqr_of_a_fast_mode_in_every_unit(a, b):
 
 @FEW
 @given(st.integers(0, 10_000), st.integers(2, 4), st.integers(1, 2), st.sampled_from(TIME_UNITS),
-       st.integers(-6, 6))  # fmt: skip
-def test_lqr_does_not_depend_on_units(seed, nc, m, a, kb):
+       st.integers(-6, 6), st.booleans())  # fmt: skip
+def test_lqr_does_not_depend_on_units(seed, nc, m, a, kb, fast):
     """Hidden-structure systems of ``test_design_cases`` (controllable, impulse
-    controllable, ``rank E < n``): the lqr problem in the time unit ``a`` and the input
-    unit ``b`` has the gain ``K / b`` and the closed-loop poles ``a`` times those of the
-    unit 1 (the same number: ``rank E``)."""
+    controllable, ``rank E < n``; with ``fast`` one more stable finite pole ``-1e6``): the
+    lqr problem in the time unit ``a`` and the input unit ``b`` has the gain ``K / b`` and
+    the closed-loop poles ``a`` times those of the unit 1 (the same number: ``rank E``)."""
     case = make_design_case(seed, nc, m, nc - 1, min(m, nc))
+    A, E, B = case.A, case.E, case.B
+    if fast:
+        A, E, B, _ = _with_fast_state(A, E, B, np.ones((1, A.shape[0])), seed)
     b = 10.0**kb
-    K0, _, w0 = _quietly(_lqr_in_units, case.A, case.E, case.B, 1.0, 1.0)
-    K, _, w = _quietly(_lqr_in_units, case.A, case.E, case.B, a, b)
-    assert w.size == w0.size == case.rank_E
+    K0, _, w0 = _quietly(_lqr_in_units, A, E, B, 1.0, 1.0)
+    K, _, w = _quietly(_lqr_in_units, A, E, B, a, b)
+    assert w.size == w0.size == case.rank_E + fast
     assert_scaled_values(w, w0, a, "closed-loop poles")
     assert np.allclose(K * b, K0, rtol=1e-5, atol=1e-5 * np.abs(K0).max())
 
@@ -688,3 +737,24 @@ def test_balanced_structure_does_not_depend_on_the_units_of_the_states(case, a, 
     # the eigenvalues of the construction, within the allowance of their Jordan blocks
     # (``match_eigenvalues``: ``(1e3 n eps ||(A, E)||)^(1/k)``, on the unscaled data)
     assert match_eigenvalues(s1.finite_eigenvalues / a, case, factor=1e5) <= 1.0
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="the staircase (descriptor/pencil/structure.py, _staircase.py, decisions.py: the "
+    "speed work) keeps rounding noise amplified by 1 / 1e-6 at the default threshold; "
+    "described in the report of issue 17",
+)
+def test_a_fast_mode_next_to_an_index_two_chain():
+    """``N_2 (+) (-1, 1e-6)`` hidden by random orthogonal transformations (constructed: one
+    finite eigenvalue ``-1e6``, one Jordan chain of size 2 at infinity), at the unit of
+    time 1: the default threshold ``100 n eps ||.||`` lies below the rounding noise of the
+    second staircase step (``eps ||A|| / 1e-6``), which is kept: index 1 and a spurious
+    finite eigenvalue near ``-2.5e10`` (``rtol=1e-10`` gives the constructed structure)."""
+    spec = {"nc": 0, "unc": [], "inf_sizes": [2], "m": 1, "p": 1, "mix": "orthogonal",
+            "seed": 0}  # fmt: skip
+    G = _fast(_build(spec)[0], 0)
+    A, E = np.asarray(G.A), np.asarray(G.E)
+    assert _quietly(ds.pencil_structure, A, E, rtol=1e-10).infinite_divisors == (2,)
+    st_ = _quietly(ds.pencil_structure, A, E)
+    assert st_.infinite_divisors == (2,) and st_.n_finite == 1
