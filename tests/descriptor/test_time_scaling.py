@@ -17,7 +17,7 @@ import warnings
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import descriptor as ds
@@ -410,7 +410,11 @@ def _klf_shape(klf):
     return (klf.rows, klf.cols, klf.right_staircase, klf.left_staircase)
 
 
-@FEW
+@settings(
+    max_examples=settings.default.max_examples if HEAVY else 25,
+    deadline=None,
+    suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow],
+)
 @given(pencil_cases(max_size=16), st.sampled_from(TIME_UNITS))
 def test_kronecker_like_form_does_not_depend_on_the_time_unit(case, a):
     """``kronecker_like_form(a A, E)``: the block sizes and staircase dimensions of
@@ -713,14 +717,19 @@ def test_lqr_does_not_depend_on_units(seed, nc, m, a, kb, fast):
     assert np.allclose(K * b, K0, rtol=1e-5, atol=1e-5 * np.abs(K0).max())
 
 
-@FEW
+@settings(
+    max_examples=settings.default.max_examples if HEAVY else 25,
+    deadline=None,
+    suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow],
+)
 @given(
     pencil_cases(max_size=14),
     st.sampled_from(WIDE_UNITS),
     st.lists(st.floats(-4.0, 4.0), min_size=28, max_size=28),
 )
 def test_balanced_structure_does_not_depend_on_the_units_of_the_states(case, a, exps):
-    """``pencil_structure(Dl (a A) Dr, Dl E Dr, balance=True)`` with diagonal ``Dl``, ``Dr``
+    """``pencil_structure(Dl (a A) Dr, Dl E Dr, balance=True)`` (and ``weierstrass`` of a
+    regular one) with diagonal ``Dl``, ``Dr``
     of entries ``10^-4..10^4`` (the units of the equations and of the states) and the time
     unit ``a``: the constructed structure (``_pencil_cases``: blocks hidden by a random
     equivalence) and the finite eigenvalues ``a`` times those of ``(A, E)``."""
@@ -737,6 +746,11 @@ def test_balanced_structure_does_not_depend_on_the_units_of_the_states(case, a, 
     # the eigenvalues of the construction, within the allowance of their Jordan blocks
     # (``match_eigenvalues``: ``(1e3 n eps ||(A, E)||)^(1/k)``, on the unscaled data)
     assert match_eigenvalues(s1.finite_eigenvalues / a, case, factor=1e5) <= 1.0
+    if s1.regular:
+        W = _quietly(ds.weierstrass, dl[:, None] * (a * A) * dr, dl[:, None] * E * dr,
+                     balance=True)  # fmt: skip
+        assert W.n_finite == case.eigenvalues.size
+        assert tuple(sorted(W.infinite_blocks)) == case.infinite
 
 
 @pytest.mark.xfail(
