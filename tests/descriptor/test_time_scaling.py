@@ -772,3 +772,24 @@ def test_a_fast_mode_next_to_an_index_two_chain():
     assert _quietly(ds.pencil_structure, A, E, rtol=1e-10).infinite_divisors == (2,)
     st_ = _quietly(ds.pencil_structure, A, E)
     assert st_.infinite_divisors == (2,) and st_.n_finite == 1
+
+
+@pytest.mark.parametrize("fn", ["place", "place_pd"])
+def test_discrete_stability_degree_is_honoured_whatever_the_scale_of_a(fn):
+    """Discrete time, ``E = diag(1, 1, 0)``, ``A`` upper triangular with the eigenvalues
+    0.5 and 2 (constructed; the mode 2 is reached by the input) and ``||A||_1 = 3.5``
+    ``||E||_1``: every closed-loop pole inside the radius ``sdeg = 0.9`` (before:
+    ``place_pd`` compared the scaled eigenvalues ``c lambda`` of the design's units,
+    ``c = 1/4``, with the unscaled radius and kept the pole 2)."""
+    E = np.diag([1.0, 1.0, 0.0])
+    A = np.array([[0.5, 1.0, 0.0], [0.0, 2.0, 1.0], [0.0, 0.0, 1.0]])
+    B = np.array([[0.0], [1.0], [0.0]])
+    G = ds.dss(A, B, np.ones((1, 3)), 0, E, dt=1)
+    d = _quietly(getattr(ds, fn), G, sdeg=0.9)
+    Kp = d.K if fn == "place" else d.Kp
+    Kd = np.zeros_like(Kp) if fn == "place" else d.Kd
+    w = sla_eigvals(A - B @ Kp, E + B @ Kd)
+    w = w[np.isfinite(w)]
+    assert w.size == 2 and np.all(np.abs(w) <= 0.9 * (1 + 1e-9))
+    # the kept pole 0.5 and the reflection 0.81 / 2 of the moved one
+    assert_scaled_values(w, [0.5, 0.405], 1.0, "closed-loop poles")
