@@ -152,8 +152,10 @@ def _power_of_two(ratio):
 class Scaling:
     """The units in which a design is computed: ``A_s = time * A``, ``B_s = input * B``.
 
-    Both factors are powers of two (exact scalings): ``||A_s||_1`` in ``(s/2, s]`` with
-    ``s = ||E||_1``, and ``||B_s||_1`` in ``(s/2, s]`` with ``s = max(||A_s||_1, ||E||_1)``.
+    Both factors are powers of two (exact scalings): ``time`` is the factor of the rule of
+    the pencil layer (:func:`~descriptor.pencil._scaling.time_normalization`,
+    ``||A_s||_1`` within a factor ``sqrt 2`` of ``s = ||E||_1``), and ``||B_s||_1`` in
+    ``(s/2, s]`` with ``s = max(||A_s||_1, ||E||_1)``.
     So the rank decisions of the design do not depend on the units of time and of the
     inputs: a large ``B`` does not raise the threshold of the decisions on ``sE - A``, and a
     fast time scale (large ``A``) does not raise the threshold of the decisions on ``E``-data
