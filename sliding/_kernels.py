@@ -30,6 +30,38 @@ def psi_jacobian(robot):
     return found
 
 
+def constraint_residuals(robot):
+    """``residuals(Q, dQ) -> (psi, J q')``, each ``(N, m)``, for the rows of ``Q, dQ``.
+
+    The position and velocity residuals of the constraint along a whole trajectory in one
+    call: the model's ``psi`` and ``J q'`` lambdified once per model (numpy, common
+    subexpressions eliminated) and evaluated on the columns of ``Q`` and ``dQ`` (what
+    :func:`sliding.simulate` reports as ``psi``, ``Jdq`` and the drift metrics).
+    """
+    key = (robot._key, None, "residuals")
+    found = _CACHE.get(key)
+    if found is None:
+        sym = robot.symbolic
+        m = robot.m
+        J, dq = sp.Matrix(sym.J), sp.Matrix(sym.dq)
+        exprs = list(sp.Matrix(sym.psi)) + list(J * dq)
+        fun = sp.lambdify(
+            [list(sym.q), list(sym.dq), list(sym.constants)], exprs, modules="numpy", cse=True
+        )
+        cl = robot._cl
+
+        def residuals(Q, dQ):
+            out = np.empty((Q.shape[0], 2 * m))
+            with np.errstate(all="ignore"):  # a diverged row gives NaN, reported as such
+                vals = fun(list(Q.T), list(dQ.T), cl)
+            for j, v in enumerate(vals):
+                out[:, j] = v  # a constant entry broadcasts
+            return out[:, :m], out[:, m:]
+
+        found = _CACHE[key] = residuals
+    return found
+
+
 def reference_kernels(robot):
     """``(psiJ(q, c), point(q, dq1, ddq1, lam, c))`` returning flat lists of floats.
 

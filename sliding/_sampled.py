@@ -44,35 +44,66 @@ def _evaluate_controller(controller, t, q, dq, lam_meas, z, acc_meas):
 
 
 def _record(rec, ref, t, q, dq, lam, lam_meas, u, diag):
-    # lists of floats are copies already (and cheaper to keep than small arrays)
+    """Append the signals of one sample to ``rec`` (:func:`_new_record`), flat.
+
+    Every signal is one flat list of floats (``extend``, not a list per sample: turning
+    one flat list into an array costs a tenth of a list of short lists);
+    :func:`_record_arrays` reshapes them once at the end of the run.
+    """
     rec["t"].append(t)
-    rec["q"].append(q if type(q) is list else q.tolist())
-    rec["dq"].append(dq if type(dq) is list else dq.tolist())
-    rec["lam"].append(lam)
+    rec["q"].extend(q if type(q) is list else q.tolist())
+    rec["dq"].extend(dq if type(dq) is list else dq.tolist())
+    rec["lam"].extend(lam if type(lam) is list else np.asarray(lam, dtype=float).tolist())
     if type(lam_meas) is not list:
         lam_meas = np.array(lam_meas, dtype=float).tolist()
-    rec["lam_meas"].append(lam_meas)
-    rec["u"].append(u)
+    rec["lam_meas"].extend(lam_meas)
+    rec["u"].extend(u if type(u) is list else np.asarray(u, dtype=float).tolist())
     lean = getattr(ref, "_lists", None)
     if lean is not None:  # a Reference: its lists, no ReferencePoint built
         vals = lean(t)
-        rec["q_d"].append(vals[0])
-        rec["lam_d"].append(vals[3])
+        rec["q_d"].extend(vals[0])
+        rec["lam_d"].extend(vals[3])
     elif ref is not None:
         p = ref(t)
-        rec["q_d"].append(p.q)
-        rec["lam_d"].append(p.lam)
+        rec["q_d"].extend(np.asarray(p.q, dtype=float).tolist())
+        rec["lam_d"].extend(np.asarray(p.lam, dtype=float).tolist())
     else:
-        rec["q_d"].append(np.full(np.shape(q), np.nan))
-        rec["lam_d"].append(np.full(np.shape(lam), np.nan))
+        rec["q_d"].extend([math.nan] * len(q))
+        rec["lam_d"].extend([math.nan] * len(lam))
     for key in ("s", "e_f"):
         if key in diag:
             v = diag[key]
-            rec[key].append(v if type(v) is list else np.array(v, dtype=float))
+            rec[key].extend(v if type(v) is list else np.asarray(v, dtype=float).ravel().tolist())
+            rec["rows"][key] += 1
+
+
+_RECORDED = ("t", "q", "dq", "lam", "lam_meas", "u", "q_d", "lam_d", "s", "e_f")
 
 
 def _new_record():
-    return {k: [] for k in ("t", "q", "dq", "lam", "lam_meas", "u", "q_d", "lam_d", "s", "e_f")}
+    """An empty record of :func:`_record`: a flat list per signal and the row counts of the
+    optional diagnostics ``s`` and ``e_f``."""
+    rec = {k: [] for k in _RECORDED}
+    rec["rows"] = {"s": 0, "e_f": 0}
+    return rec
+
+
+def _record_arrays(rec):
+    """``rec`` with its flat lists reshaped into arrays, one row per sample (in place).
+
+    ``s`` and ``e_f`` become ``None`` when the controller did not report them.
+    """
+    rows = rec.pop("rows")
+    rec["t"] = np.array(rec["t"], dtype=float)
+    N = rec["t"].size
+    for key in _RECORDED[1:]:
+        n_rows = rows.get(key, N)
+        flat = rec[key]
+        if key in rows and not n_rows:
+            rec[key] = None
+            continue
+        rec[key] = np.array(flat, dtype=float).reshape(n_rows, len(flat) // n_rows)
+    return rec
 
 
 def _run_sampled(
@@ -213,7 +244,7 @@ def _run_sampled(
     info = {"mode": "sampled", "n_controller": N + 1, "max_loop_gain": float("nan")}
     if rk4:
         info.update(_rk4_info(integrate, n))
-    return rec, info
+    return _record_arrays(rec), info
 
 
 def _rk4_info(integrate, n):
@@ -304,4 +335,4 @@ def _run_rk4_lists(robot, plant, controller, q0, dq0, z0, lam0, N, Ts, projectio
         zl = [a + Ts * b for a, b in zip(zl, dzl, strict=True)]
     info = {"mode": "sampled", "n_controller": N + 1, "max_loop_gain": float("nan")}
     info.update(_rk4_info(integrate, n))
-    return rec, info
+    return _record_arrays(rec), info

@@ -137,10 +137,17 @@ from ._integration import (
     _check_finite_limit,
     _reraise,
 )
-from ._kernels import psi_jacobian
+from ._kernels import constraint_residuals, psi_jacobian
 from ._numerics import as_positive, as_vector, solve_lists, solve_small
 from ._realistic import hardware_options, run_realistic
-from ._sampled import _evaluate_controller, _new_record, _record, _reference_of, _run_sampled
+from ._sampled import (
+    _evaluate_controller,
+    _new_record,
+    _record,
+    _record_arrays,
+    _reference_of,
+    _run_sampled,
+)
 from .exceptions import (
     AlgebraicLoopError,
     AlgebraicLoopWarning,
@@ -583,17 +590,9 @@ def _finish(robot, controller, rec, info):
     q, dq = np.asarray(rec["q"]), np.asarray(rec["dq"])
     lam, lam_meas, u = np.asarray(rec["lam"]), np.asarray(rec["lam_meas"]), np.asarray(rec["u"])
     q_d, lam_d = np.asarray(rec["q_d"]), np.asarray(rec["lam_d"])
-    n, m = robot.n, robot.m
-    psiJ, cl = psi_jacobian(robot), robot._cl
-    psi_rows, jdq_rows = [], []
-    for qk, dqk in zip(q.tolist(), dq.tolist(), strict=True):  # floats: the list kernel
-        flat = psiJ(qk, cl)
-        psi_rows.append(flat[:m])
-        jdq_rows.append([sum(map(mul, flat[m + i * n : m + (i + 1) * n], dqk)) for i in range(m)])
-    psi = np.array(psi_rows, dtype=float).reshape(t.size, m)
-    Jdq = np.array(jdq_rows, dtype=float).reshape(t.size, m)
-    s = np.asarray(rec["s"]) if rec["s"] else None
-    e_f = np.asarray(rec["e_f"]) if rec["e_f"] else None
+    n = robot.n
+    psi, Jdq = constraint_residuals(robot)(q.reshape(t.size, n), dq.reshape(t.size, n))
+    s, e_f = (None if v is None or not len(v) else np.asarray(v) for v in (rec["s"], rec["e_f"]))
     metrics = _metrics(t, q, dq, lam, u, q_d, lam_d, psi, Jdq)
     return SimulationResult(
         t=t,
@@ -909,4 +908,4 @@ def _run_continuous(
         "max_loop_gain": loop.max_loop_gain,
         "n_steps": int(sol.t.size),
     }
-    return rec, info
+    return _record_arrays(rec), info
