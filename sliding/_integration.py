@@ -207,6 +207,78 @@ class _RK4Integrator(_Guarded):
         return y
 
 
+class _RK4Mechanical:
+    """The steps of :class:`_RK4Integrator` for ``q'' = a(t, q, q', u)``, on Python lists.
+
+    ``solve(q, dq, u, t) -> [q''..., lambda...]`` (lists; the multipliers after the ``n``
+    accelerations are ignored here).  The same classical Runge-Kutta method and the same
+    arithmetic on the state ``(q, q')`` as :class:`_RK4Integrator` (its results are
+    identical), with the stages written out for the second-order form: no right-hand-side
+    wrapper and no concatenated state per stage (on these small states the Python calls
+    and lists cost more than the plant's kernel).  The first stage ``solve(q0, dq0, u,
+    t0)`` is given by the caller, who reads the multipliers ``lambda(t_k^+)`` from it.
+    The step-halving estimate of every :data:`RK4_CHECK_EVERY`-th interval and the
+    attributes :attr:`local_error` (``q`` entries, then ``q'``) and :attr:`n_checks` are
+    those of :class:`_RK4Integrator`.
+
+    References
+    ----------
+    E. Hairer, S. P. Norsett, G. Wanner, *Solving Ordinary Differential Equations I*, 2nd
+    ed., Springer, 1993, Sec. II.1 (the method) and II.4 (step halving).
+    """
+
+    method = "rk4"
+
+    def __init__(self, solve, n, check_every=RK4_CHECK_EVERY):
+        self.solve = solve
+        self.check_every = int(check_every)
+        self.local_error = [0.0] * (2 * n)
+        self.n_checks = 0
+        self._count = 0
+
+    def _step(self, t, q, dq, u, h, s1):
+        solve = self.solve
+        h2 = 0.5 * h
+        # the stages k_i = (v_i, a_i): v_1 = dq, a_i = solve(...)[:n] (zip stops at n)
+        q2 = [a + h2 * b for a, b in zip(q, dq, strict=True)]
+        v2 = [a + h2 * b for a, b in zip(dq, s1, strict=False)]
+        s2 = solve(q2, v2, u, t + h2)
+        q3 = [a + h2 * b for a, b in zip(q, v2, strict=True)]
+        v3 = [a + h2 * b for a, b in zip(dq, s2, strict=False)]
+        s3 = solve(q3, v3, u, t + h2)
+        q4 = [a + h * b for a, b in zip(q, v3, strict=True)]
+        v4 = [a + h * b for a, b in zip(dq, s3, strict=False)]
+        s4 = solve(q4, v4, u, t + h)
+        h6 = h / 6.0
+        q_new = [
+            a + h6 * (b1 + 2.0 * (b2 + b3) + b4)
+            for a, b1, b2, b3, b4 in zip(q, dq, v2, v3, v4, strict=True)
+        ]
+        dq_new = [
+            a + h6 * (b1 + 2.0 * (b2 + b3) + b4)
+            for a, b1, b2, b3, b4 in zip(dq, s1, s2, s3, s4, strict=False)
+        ]
+        return q_new, dq_new
+
+    def __call__(self, t0, t1, q0, dq0, u, s1):
+        """``(q(t1), q'(t1))`` from ``q(t0) = q0, q'(t0) = dq0`` with ``u`` held;
+        ``s1 = solve(q0, dq0, u, t0)``."""
+        h = t1 - t0
+        q, dq = self._step(t0, q0, dq0, u, h, s1)
+        if self._count % self.check_every == 0:
+            h2 = 0.5 * h
+            qf, dqf = self._step(t0, q0, dq0, u, h2, s1)
+            qf, dqf = self._step(t0 + h2, qf, dqf, u, h2, self.solve(qf, dqf, u, t0 + h2))
+            err = self.local_error
+            for i, (a, b) in enumerate(zip(q + dq, qf + dqf, strict=True)):
+                e = abs(a - b) * (16.0 / 15.0)
+                if not e <= err[i]:  # NaN propagates to the report
+                    err[i] = e
+            self.n_checks += 1
+        self._count += 1
+        return q, dq
+
+
 #: Meaning of the negative return codes of the ``scipy.integrate.ode`` integrators.
 _ODE_CODES = {
     -1: "too many steps (or, for vode, excess work)",

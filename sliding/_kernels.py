@@ -96,24 +96,12 @@ def reference_kernels(robot):
     return found
 
 
-def sliding_law(robot, joint):
-    """The law's smooth part as one function returning a flat list of Python floats.
-
-    ``law(q, dq, lam, z, lam_d, f_d, q1_d, q1_d', q1_d'', Lambda1, Lambda2, c)`` (the
-    gains row-major) returns, concatenated, ``J`` (row-major), ``L``, ``Y1`` (18),
-    ``sigma = Y1^T L s1``, ``-L s1 - J^T lambda_d``, ``e_f'`` (16), ``s1`` (19), ``e_m``
-    (15), ``e_m'``, ``qr1'`` and ``qr1''`` (17): everything of (17)-(20) but the switching
-    term, whose ``sat``/``sgn`` is applied to ``sigma`` outside (then ``u = Y1 (hat alpha +
-    phi) - L s1 - J^T lambda_d``).  The model's expressions with the reference velocity
-    substituted, lambdified once per model, partition and reading with :mod:`math`
-    scalars and common subexpressions eliminated: one call per evaluation of the law.
-    """
-    key = (robot._key, robot.independent, joint)
-    found = _CACHE.get(key)
-    if found is not None:
-        return found
+def _law_expressions(robot, joint):
+    """The symbolic pieces of the law (17)-(20) shared by :func:`sliding_law` and
+    :func:`sliding_law_sat`: ``(args, blocks)`` with the kernel arguments (lists of
+    symbols, the constants last) and a dict of the blocks as sympy matrices."""
     sym, red = robot.symbolic, robot.reduced_symbolic
-    n, m, r = robot.n, robot.m, robot.r
+    n, m = robot.n, robot.m
     k, cols = n - m, (robot.n if joint else robot.m)
 
     def syms(name, size):
@@ -140,21 +128,77 @@ def sliding_law(robot, joint):
     Y1 = sp.Matrix(red.Y1).xreplace(sub)
     L = sp.Matrix(red.L)
     Ls = L * s1
-    sigma = Y1.T * Ls
-    rest = -Ls - J.T * sp.Matrix(lam_d)
-    exprs = [
-        sp.Float(e) if e.is_Number else e
-        for M in (J, L, Y1, sigma, rest, de_f, s1, e_m, de_m, dqr, ddqr)
-        for e in M
-    ]
-    args = [q, dq, lam, z, lam_d, f_d, q1d, dq1d, ddq1d, l1, l2, c]
-    fun = sp.lambdify(args, exprs, modules="math", cse=True)
-    # offsets of the blocks in the flat output
-    sizes = (m * n, n * k, n * r, r, n, cols, k, k, k, k, k)
+    blocks = {
+        "J": J, "L": L, "Y1": Y1, "sigma": Y1.T * Ls, "rest": -Ls - J.T * sp.Matrix(lam_d),
+        "de_f": de_f, "s1": s1, "e_m": e_m, "de_m": de_m, "dqr": dqr, "ddqr": ddqr,
+    }  # fmt: skip
+    return [q, dq, lam, z, lam_d, f_d, q1d, dq1d, ddq1d, l1, l2, c], blocks
+
+
+def _flat(mats):
+    return [sp.Float(e) if e.is_Number else e for M in mats for e in M]
+
+
+def _offsets(mats):
     offsets = [0]
-    for size in sizes:
-        offsets.append(offsets[-1] + size)
-    found = _CACHE[key] = (fun, tuple(offsets))
+    for M in mats:
+        offsets.append(offsets[-1] + len(M))
+    return tuple(offsets)
+
+
+def sliding_law(robot, joint):
+    """The law's smooth part as one function returning a flat list of Python floats.
+
+    ``law(q, dq, lam, z, lam_d, f_d, q1_d, q1_d', q1_d'', Lambda1, Lambda2, c)`` (the
+    gains row-major) returns, concatenated, ``J`` (row-major), ``L``, ``Y1`` (18),
+    ``sigma = Y1^T L s1``, ``-L s1 - J^T lambda_d``, ``e_f'`` (16), ``s1`` (19), ``e_m``
+    (15), ``e_m'``, ``qr1'`` and ``qr1''`` (17): everything of (17)-(20) but the switching
+    term, whose ``sat``/``sgn`` is applied to ``sigma`` outside (then ``u = Y1 (hat alpha +
+    phi) - L s1 - J^T lambda_d``).  The model's expressions with the reference velocity
+    substituted, lambdified once per model, partition and reading with :mod:`math`
+    scalars and common subexpressions eliminated: one call per evaluation of the law.
+    """
+    key = (robot._key, robot.independent, joint)
+    found = _CACHE.get(key)
+    if found is not None:
+        return found
+    args, b = _law_expressions(robot, joint)
+    names = ("J", "L", "Y1", "sigma", "rest", "de_f", "s1", "e_m", "de_m", "dqr", "ddqr")
+    mats = [b[name] for name in names]
+    fun = sp.lambdify(args, _flat(mats), modules="math", cse=True)
+    found = _CACHE[key] = (fun, _offsets(mats))
+    return found
+
+
+def sliding_law_sat(robot, joint):
+    """The whole law with the saturation (24), torque included, in one function.
+
+    ``law(q, dq, lam, z, lam_d, f_d, q1_d, q1_d', q1_d'', Lambda1, Lambda2, -bar alpha,
+    1 / epsilon, hat alpha, c)`` returns, concatenated, ``u`` (20), ``e_f'`` (16), ``s1``
+    (19), ``e_m`` (15) and ``J`` (row-major): ``u = Y1 (hat alpha + phi) - L s1 - J^T
+    lambda_d`` with ``phi_i = -bar alpha_i sat(sigma_i / epsilon_i)``, where ``sat(x) =
+    x`` for ``|x| <= 1`` (NaN stays NaN) and ``sign(x)`` beyond.  What the simulator calls
+    at every sample (one kernel call instead of :func:`sliding_law` and the switching term
+    on lists); lambdified once per model, partition and reading as :func:`sliding_law`.
+    """
+    key = (robot._key, robot.independent, joint, "sat")
+    found = _CACHE.get(key)
+    if found is not None:
+        return found
+    args, b = _law_expressions(robot, joint)
+    r = robot.r
+    nb = [sp.Dummy(f"nb{i}") for i in range(r)]
+    ie = [sp.Dummy(f"ie{i}") for i in range(r)]
+    an = [sp.Dummy(f"an{i}") for i in range(r)]
+    sat = []
+    for sig, inv in zip(b["sigma"], ie, strict=True):
+        x = sig * inv
+        sat.append(sp.Piecewise((1.0, x > 1), (-1.0, x < -1), (x, True)))
+    w = sp.Matrix([a + nbi * si for a, nbi, si in zip(an, nb, sat, strict=True)])
+    u = b["Y1"] * w + b["rest"]
+    mats = [u, b["de_f"], b["s1"], b["e_m"], b["J"]]
+    fun = sp.lambdify([*args[:-1], nb, ie, an, args[-1]], _flat(mats), modules="math", cse=True)
+    found = _CACHE[key] = (fun, _offsets(mats))
     return found
 
 

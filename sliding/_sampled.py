@@ -17,6 +17,7 @@ from ._integration import (
     _IntervalIntegrator,
     _reraise,
     _RK4Integrator,
+    _RK4Mechanical,
     lag_substeps,
 )
 from ._kernels import plant_solution
@@ -268,11 +269,9 @@ def _run_rk4_lists(robot, plant, controller, q0, dq0, z0, lam0, N, Ts, projectio
     sample (on these small vectors their construction costs more than the arithmetic).
     """
     n = robot.n
-    n2 = 2 * n
     kkt, N_kkt = plant._kkt, plant._N
     pl, cl, w = plant.pl, plant._cl, plant.w
     solved = plant_solution(robot)  # None for a large robot: the KKT kernel and a solve
-    first = [None]
 
     def solve(ql, dql, ul, t):
         """``[q''..., lambda...]``: the solved kernel, or the pivoted KKT solve."""
@@ -286,14 +285,7 @@ def _run_rk4_lists(robot, plant, controller, q0, dq0, z0, lam0, N, Ts, projectio
         plant.n_rhs += 1
         return sol
 
-    def rhs(t, yl, ul):
-        dql = yl[n:]
-        sol = solve(yl[:n], dql, ul, t)
-        if first[0] is None:
-            first[0] = sol
-        return dql + sol[:n]
-
-    integrate = _RK4Integrator(rhs, n2)
+    integrate = _RK4Mechanical(solve, n)
     update = controller._update_lists
     ref = _reference_of(controller)
     ql, dql, zl = q0.tolist(), dq0.tolist(), z0.tolist()
@@ -316,22 +308,22 @@ def _run_rk4_lists(robot, plant, controller, q0, dq0, z0, lam0, N, Ts, projectio
             _reraise(exc, t, "the controller")
         if not (math.isfinite(sum(ul)) and math.isfinite(sum(dzl))):
             _check_finite_limit(t, None, u=ul, **{"z'": dzl})
-        if k == N:
-            lam_plus = solve(ql, dql, ul, t)[n:]
-            _record(rec, ref, t, ql, dql, lam_plus, lam_meas, ul, diag)
-            break
-        first[0] = None
         try:
-            yl = integrate(t, (k + 1) * Ts, ql + dql, ul)
+            s1 = solve(ql, dql, ul, t)  # the first stage; lambda(t_k^+)
+            lam_plus = s1[n:]
+            if k == N:
+                _record(rec, ref, t, ql, dql, lam_plus, lam_meas, ul, diag)
+                break
+            q1, dq1 = integrate(t, (k + 1) * Ts, ql, dql, ul, s1)
         except (ArithmeticError, ValueError) as exc:
             _reraise(exc, t, "the plant's equations")
-        lam_plus = first[0][n:]
         _record(rec, ref, t, ql, dql, lam_plus, lam_meas, ul, diag)
         if big_force is not None and max(map(abs, ul + lam_plus)) > big_force:
             _check_finite_limit(t, limit, u=ul, **{"lambda": lam_plus})
+        yl = q1 + dq1
         if not math.isfinite(sum(yl)) or (limit is not None and max(map(abs, yl)) > limit):
-            _check_finite_limit((k + 1) * Ts, limit, q=yl[:n], dq=yl[n:])
-        ql, dql = yl[:n], yl[n:]
+            _check_finite_limit((k + 1) * Ts, limit, q=q1, dq=dq1)
+        ql, dql = q1, dq1
         zl = [a + Ts * b for a, b in zip(zl, dzl, strict=True)]
     info = {"mode": "sampled", "n_controller": N + 1, "max_loop_gain": float("nan")}
     info.update(_rk4_info(integrate, n))

@@ -95,7 +95,7 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from ._kernels import check_J2_rows, sliding_law
+from ._kernels import check_J2_rows, sliding_law, sliding_law_sat
 from ._numerics import as_positive, as_square_or_scalar, as_vector
 from .exceptions import ArgumentError
 from .reference import check_reference
@@ -331,6 +331,7 @@ class SlidingModeController(_LastEvaluation):
         self._inv_eps_l = self._inv_eps.tolist() if self._sat else [1.0] * r
         self._alpha_nominal_l = self.alpha_nominal.tolist()
         self._kernel = sliding_law(robot, self._joint)
+        self._fused = None  # sliding_law_sat, built at the first update (sat only)
 
     # ------------------------------------------------------------------ interface
 
@@ -442,17 +443,40 @@ class SlidingModeController(_LastEvaluation):
 
     def update(self, t, q, dq, lam, z, ddq=None):
         """``(u, e_f', diagnostics)`` from one evaluation (what the simulator calls)."""
-        zl = z.tolist()
-        flat, o = self._law_flat(t, q.tolist(), dq.tolist(), np.asarray(lam).tolist(), zl)
-        u = self._switching(flat, o)[1]
-        diag = {"s": flat[o[6] : o[7]], "e_m": flat[o[7] : o[8]], "e_f": zl}
-        return np.array(u), np.array(flat[o[5] : o[6]]), diag
+        u, dz, diag = self._update_lists(
+            t, q.tolist(), dq.tolist(), np.asarray(lam).tolist(), z.tolist()
+        )
+        return np.array(u), np.array(dz), diag
 
     def _update_lists(self, t, ql, dql, laml, zl):
-        """:meth:`update` on lists of floats (the simulator's list interface)."""
-        flat, o = self._law_flat(t, ql, dql, laml, zl)
-        u = self._switching(flat, o)[1]
-        return u, flat[o[5] : o[6]], {"s": flat[o[6] : o[7]], "e_m": flat[o[7] : o[8]], "e_f": zl}
+        """:meth:`update` on lists of floats (the simulator's list interface).
+
+        With ``switching="sat"`` one kernel gives the torque
+        (:func:`~sliding._kernels.sliding_law_sat`); with ``"sgn"`` the switching term is
+        applied to the smooth part on lists (:meth:`_switching`).
+        """
+        if not self._sat:
+            flat, o = self._law_flat(t, ql, dql, laml, zl)
+            u = self._switching(flat, o)[1]
+            diag = {"s": flat[o[6] : o[7]], "e_m": flat[o[7] : o[8]], "e_f": zl}
+            return u, flat[o[5] : o[6]], diag
+        robot = self.robot
+        lam_d, f_d, rq1, rdq1, rddq1 = self._reference_lists(t)
+        if self._fused is None:
+            self._fused = sliding_law_sat(robot, self._joint)
+            self._fused_args = (self._L1f, self._L2f, self._neg_bound_l, self._inv_eps_l,
+                                self._alpha_nominal_l, robot._cl)  # fmt: skip
+        fun, o = self._fused
+        try:
+            flat = fun(ql, dql, laml, zl, lam_d, f_d, rq1, rdq1, rddq1, *self._fused_args)
+        except ZeroDivisionError:
+            robot._check_J2(robot._k_psiJ(np.array(ql))[1])
+            raise  # pragma: no cover - _check_J2 raises first
+        n = robot.n
+        J = flat[o[4] :]
+        check_J2_rows(robot, [J[i * n : (i + 1) * n] for i in range(robot.m)])
+        diag = {"s": flat[o[2] : o[3]], "e_m": flat[o[3] : o[4]], "e_f": zl}
+        return flat[: o[1]], flat[o[1] : o[2]], diag
 
     def diagnostics(self, t, q, dq, lam, z, ddq=None):
         """Signals recorded by the simulator: ``s`` (19), ``e_m`` (15), ``e_f`` (16)."""
