@@ -131,9 +131,9 @@ def _run_sampled(
     calls = {"first": None, "last": None}
 
     rk4 = opts["method"] == "rk4"
-    if rk4 and not nf and not use_acc and hasattr(controller, "_update_lists"):
-        return _run_rk4_lists(robot, plant, controller, q0, dq0, z0, lam0, N, Ts, projection,
-                              limit)  # fmt: skip
+    if not nf and not use_acc and hasattr(controller, "_update_lists"):
+        return _run_lists(robot, plant, controller, q0, dq0, z0, lam0, N, Ts, projection, opts,
+                          limit)  # fmt: skip
 
     def rhs(t, y, ul):
         # guarded (see _IntervalIntegrator): no exception may reach the Fortran integrators
@@ -259,16 +259,24 @@ def _rk4_info(integrate, n):
     }
 
 
-def _run_rk4_lists(robot, plant, controller, q0, dq0, z0, lam0, N, Ts, projection, limit):
-    """The sampled loop of :func:`_run_sampled` with ``"rk4"``, on Python lists.
+def _run_lists(robot, plant, controller, q0, dq0, z0, lam0, N, Ts, projection, opts, limit):
+    """The sampled loop of :func:`_run_sampled` on Python lists.
 
     For a controller with the list interface ``_update_lists(t, q, dq, lam, z) -> (u, z',
     diagnostics)`` (lists of floats in and out: :class:`~sliding.controller.
     SlidingModeController`), no sensor filter and no acceleration feedthrough: the same
     steps, checks and records as the general loop, without a numpy array per signal and
-    sample (on these small vectors their construction costs more than the arithmetic).
+    sample (on these small vectors their construction costs more than the arithmetic), and
+    the plant's solved kernel (:func:`~sliding._kernels.plant_solution`) for the
+    accelerations and multipliers.  ``"rk4"`` steps the second-order form directly
+    (:class:`~sliding._integration._RK4Mechanical`, whose first stage gives
+    ``lambda(t_k^+)``); the adaptive codes integrate ``(q, q')`` as the general loop does,
+    with ``lambda(t_k^+)`` from their first evaluation and ``lambda(t_k+1^-)`` from their
+    last one (the first-same-as-last stage of the Dormand-Prince pairs) when it is at the
+    end point and the projection left the state unchanged.
     """
     n = robot.n
+    n2 = 2 * n
     kkt, N_kkt = plant._kkt, plant._N
     pl, cl, w = plant.pl, plant._cl, plant.w
     solved = plant_solution(robot)  # None for a large robot: the KKT kernel and a solve
@@ -285,21 +293,49 @@ def _run_rk4_lists(robot, plant, controller, q0, dq0, z0, lam0, N, Ts, projectio
         plant.n_rhs += 1
         return sol
 
-    integrate = _RK4Mechanical(solve, n)
+    rk4 = opts["method"] == "rk4"
+    calls = [None, None]  # the first and the last evaluation of an interval (adaptive)
+    zeros = np.zeros(n2)
+
+    def rhs(t, y, ul):
+        # guarded (see _IntervalIntegrator): no exception may reach the Fortran integrators
+        if integrate.failure is not None:
+            return zeros
+        try:
+            yl = y.tolist()
+            dql = yl[n:]
+            sol = solve(yl[:n], dql, ul, t)
+            entry = (t, yl, sol)
+            if calls[0] is None:
+                calls[0] = entry
+            calls[1] = entry
+            return np.array(dql + sol[:n])
+        except BaseException as exc:  # noqa: BLE001 - re-raised when the integrator returns
+            integrate.failure = (float(t), exc)
+            return zeros
+
+    if rk4:
+        integrate = _RK4Mechanical(solve, n)
+    else:
+        integrate = _IntervalIntegrator(rhs, opts["method"], opts["rtol"], opts["atol"], Ts)
     update = controller._update_lists
     ref = _reference_of(controller)
     ql, dql, zl = q0.tolist(), dq0.tolist(), z0.tolist()
     lam_meas = lam0.tolist()
     big_force = None if limit is None else FORCE_LIMIT_FACTOR * limit
     rec = _new_record()
-    ul = None
+    ul = pending_minus = None
     for k in range(N + 1):
         t = k * Ts
         if k:
             try:
                 if projection:
-                    ql, dql = plant.project_lists(ql, dql)
-                lam_meas = solve(ql, dql, ul, t)[n:]
+                    qp, dqp = plant.project_lists(ql, dql)
+                    if qp is not ql or dqp is not dql:  # moved: lambda(t_k^-) there
+                        ql, dql, pending_minus = qp, dqp, None
+                if pending_minus is None:
+                    pending_minus = solve(ql, dql, ul, t)
+                lam_meas = pending_minus[n:]
             except (ArithmeticError, ValueError) as exc:
                 _reraise(exc, t, "the plant's equations")
         try:
@@ -308,23 +344,41 @@ def _run_rk4_lists(robot, plant, controller, q0, dq0, z0, lam0, N, Ts, projectio
             _reraise(exc, t, "the controller")
         if not (math.isfinite(sum(ul)) and math.isfinite(sum(dzl))):
             _check_finite_limit(t, None, u=ul, **{"z'": dzl})
+        t1 = (k + 1) * Ts
         try:
-            s1 = solve(ql, dql, ul, t)  # the first stage; lambda(t_k^+)
-            lam_plus = s1[n:]
+            if rk4 or k == N:
+                s1 = solve(ql, dql, ul, t)  # the first stage; lambda(t_k^+)
+                lam_plus = s1[n:]
             if k == N:
                 _record(rec, ref, t, ql, dql, lam_plus, lam_meas, ul, diag)
                 break
-            q1, dq1 = integrate(t, (k + 1) * Ts, ql, dql, ul, s1)
+            if rk4:
+                q1, dq1 = integrate(t, t1, ql, dql, ul, s1)
+                pending_minus = None
         except (ArithmeticError, ValueError) as exc:
             _reraise(exc, t, "the plant's equations")
+        if not rk4:
+            calls[0] = calls[1] = None
+            y0l = ql + dql
+            yl = integrate(t, t1, np.array(y0l), ul).tolist()
+            first, last = calls
+            if first is not None and first[0] == t and first[1] == y0l:
+                lam_plus = first[2][n:]
+            else:  # pragma: no cover - every scipy solver starts with f(t0, y0)
+                lam_plus = solve(ql, dql, ul, t)[n:]
+            pending_minus = (
+                last[2] if last is not None and last[0] == t1 and last[1] == yl else None
+            )
+            q1, dq1 = yl[:n], yl[n:]
         _record(rec, ref, t, ql, dql, lam_plus, lam_meas, ul, diag)
         if big_force is not None and max(map(abs, ul + lam_plus)) > big_force:
             _check_finite_limit(t, limit, u=ul, **{"lambda": lam_plus})
         yl = q1 + dq1
         if not math.isfinite(sum(yl)) or (limit is not None and max(map(abs, yl)) > limit):
-            _check_finite_limit((k + 1) * Ts, limit, q=q1, dq=dq1)
+            _check_finite_limit(t1, limit, q=q1, dq=dq1)
         ql, dql = q1, dq1
         zl = [a + Ts * b for a, b in zip(zl, dzl, strict=True)]
     info = {"mode": "sampled", "n_controller": N + 1, "max_loop_gain": float("nan")}
-    info.update(_rk4_info(integrate, n))
+    if rk4:
+        info.update(_rk4_info(integrate, n))
     return _record_arrays(rec), info
