@@ -69,6 +69,8 @@ def as_real(value, name):
     ArgumentError
         ``value`` is not a real number (strings included), or is NaN or infinite.
     """
+    if type(value) is float and math.isfinite(value):  # the common case, first
+        return value
     try:
         if isinstance(value, str | bytes):
             raise TypeError

@@ -205,7 +205,13 @@ def reference(robot_):
         raise DimensionError(
             f"the paper's reference is for a two-joint arm with one constraint, got {robot_!r}"
         )
-    return Reference(robot_, lambda t: tuple([v] for v in desired_q1(t)), lam=LAMBDA_D)
+    return Reference(robot_, _desired_motion, lam=LAMBDA_D)
+
+
+def _desired_motion(t):
+    """``desired_q1(t)`` as the three one-entry lists of a :class:`Reference`'s motion."""
+    q1, dq1, ddq1 = desired_q1(t)
+    return [q1], [dq1], [ddq1]
 
 
 def controller(robot_, *, force_error="multiplier", switching="sat", **kwargs):

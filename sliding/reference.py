@@ -184,18 +184,26 @@ class Reference:
         res = math.inf
         for _ in range(maxiter):
             flat = psiJ(q, cl)
+            scale = 1.0 + max(map(abs, q))
+            if m == 1:  # one constraint: scalars, no row lists
+                res = abs(flat[0])
+                if res <= tol * scale:
+                    return q
+                Jr = [flat[1:]]
+                check_J2_rows(robot, Jr)
+                d = flat[0] / Jr[0][i2[0]]
+                q[i2[0]] -= d
+                if abs(d) <= tol * scale:
+                    return q
+                continue
             psi = flat[:m]
             Jr = [flat[m + i * n : m + (i + 1) * n] for i in range(m)]
             res = max(map(abs, psi))
-            scale = 1.0 + max(map(abs, q))
             if res <= tol * scale:
                 return q
             check_J2_rows(robot, Jr)
-            if m == 1:
-                step = [psi[0] / Jr[0][i2[0]]]
-            else:
-                J2 = np.array([[row[j] for j in i2] for row in Jr])
-                step = solve_small(J2, np.array(psi)).tolist()
+            J2 = np.array([[row[j] for j in i2] for row in Jr])
+            step = solve_small(J2, np.array(psi)).tolist()
             for j, d in zip(i2, step, strict=True):
                 q[j] -= d
             if max(map(abs, step)) <= tol * scale:
