@@ -330,8 +330,9 @@ class SlidingModeController(_LastEvaluation):
         self._neg_bound_l = self._neg_bound.tolist()
         self._inv_eps_l = self._inv_eps.tolist() if self._sat else [1.0] * r
         self._alpha_nominal_l = self.alpha_nominal.tolist()
-        self._kernel = sliding_law(robot, self._joint)
-        self._fused = None  # sliding_law_sat, built at the first update (sat only)
+        # the kernels, compiled at first use (once per model): sliding_law_sat for the
+        # torque with "sat", sliding_law for "sgn" and for all signals (evaluate)
+        self._kernel = self._fused = None
 
     # ------------------------------------------------------------------ interface
 
@@ -353,6 +354,8 @@ class SlidingModeController(_LastEvaluation):
         """The kernel's flat output and its block offsets (``J2`` checked)."""
         robot = self.robot
         lam_d, f_d, rq1, rdq1, rddq1 = self._reference_lists(t)
+        if self._kernel is None:
+            self._kernel = sliding_law(robot, self._joint)
         fun, o = self._kernel
         try:
             flat = fun(ql, dql, laml, zl, lam_d, f_d, rq1, rdq1, rddq1, self._L1f, self._L2f,
@@ -375,6 +378,8 @@ class SlidingModeController(_LastEvaluation):
         n, k, r = robot.n, self._k, robot.r
         flat, o = self._law_flat(t, ql, dql, laml, zl)
         phi, u = self._switching(flat, o)
+        if self._sat:  # the torque of update, to the last bit (its kernel sums in its order)
+            u = self._update_lists(t, ql, dql, laml, zl)[0]
         Y1f, sigma = flat[o[2] : o[3]], flat[o[3] : o[4]]
         s1, e_m, de_m = flat[o[6] : o[7]], flat[o[7] : o[8]], flat[o[8] : o[9]]
         dqr, ddqr, de_f = flat[o[9] : o[10]], flat[o[10] : o[11]], flat[o[5] : o[6]]
@@ -410,13 +415,13 @@ class SlidingModeController(_LastEvaluation):
 
     def output(self, t, q, dq, lam, z, ddq=None):
         """Joint torques ``u`` (20) from the measured ``q, q', lambda`` and the state ``e_f``."""
-        return self._evaluate(t, q, dq, lam, z)[0]
+        return self.update(t, q, dq, lam, z)[0]
 
     __call__ = output
 
     def state_derivative(self, t, q, dq, lam, z, ddq=None):
         """``e_f' = f - f_d`` (joint reading) or ``lambda - lambda_d`` (multiplier reading)."""
-        return self._evaluate(t, q, dq, lam, z)[4]
+        return self.update(t, q, dq, lam, z)[1]
 
     def evaluate(self, t, q, dq, lam, z):
         """All intermediate signals as a :class:`ControlEvaluation` (validated inputs)."""
