@@ -89,20 +89,31 @@ more evaluations than ``LSODA``/``BDF``, so the default there is ``LSODA``.  The
 
 ``method="rk4"`` (sampled mode) takes instead one classical fourth-order Runge-Kutta step
 per sample interval, on Python floats: five plant evaluations per sample (four stages and
-the force ``lambda(t_k^-)`` read by the controller) instead of the seven to eight of
-``dopri5``, and no error control.  Its accuracy is checked by step halving: every 50th
-interval (the first included) is also integrated with two half steps, and the largest
-estimate ``16/15 |y_h - y_h/2|`` of the local error of one interval is reported in
-``result.info`` (``rk4_local_error_q`` in rad, ``rk4_local_error_dq`` in rad/s, and the
-number of checked intervals ``rk4_checks``).  On the paper's closed loops the estimate
-is about 1e-15 rad and the 5 s runs agree with ``dopri5`` to about 1e-14 rad (the batch
-engine :mod:`sliding.batch` steps the same way); a fast mode of the plant or of a sensor
-filter (``sensor_tau`` of the order of the sample time or less) makes the fixed step
-inaccurate or unstable, which the estimate shows.  The adaptive ``dopri5`` stays the
-default (the reference runs of :mod:`sliding.paper` use it); ``"rk4"`` is for speed (about
-twice as fast on the paper's run, see the benchmark).  The Fortran integrators of
-``scipy.integrate.ode`` keep global state: run concurrent simulations in processes, not
-threads (or pass a ``solve_ivp`` method such as ``"RK45"``).
+the force ``lambda(t_k^-)`` read by the controller) instead of the seven of ``dopri5``,
+and no error control.  Its accuracy is checked by step halving: every 50th interval (the
+first included) is also integrated with two half steps, and the largest estimate ``16/15
+|y_h - y_h/2|`` of the local error of one interval is reported in ``result.info``
+(``rk4_local_error_q`` in rad, ``rk4_local_error_dq`` in rad/s, and the number of
+checked intervals ``rk4_checks``).  On the paper's closed loops the estimate is about
+1e-15 rad and the 5 s runs agree with ``dopri5`` to about 1e-14 rad (the batch engine
+:mod:`sliding.batch` steps the same way); a fast mode of the plant or of a sensor filter
+(``sensor_tau`` of the order of the sample time or less) makes the fixed step inaccurate
+or unstable, which the estimate shows.  The adaptive ``dopri5`` stays the default (the
+reference runs of :mod:`sliding.paper` use it).
+
+``"rk4"`` is the fast path: a 5 s run of the paper's example takes about 0.16 s of one
+core (about 30 times faster than real time), the default ``dopri5`` about 0.23 s (about
+20 times; ``benchmarks/bench_sliding.py``, goal 2).  Both run the sliding-mode controller
+on Python floats (its ``_update_lists``: the law with its saturation and torque is one
+compiled kernel), solve the plant with one compiled block elimination per evaluation
+(robots of up to three joints) and record flat lists reshaped once at the end; ``"rk4"``
+also steps the second-order form ``q'' = a(q, q', u)`` directly, without a right-hand-side
+wrapper.  The force reading ``lambda(t_k^-)`` and the first stage at ``t_k`` are two
+plant solves at the same state (the reading fixes the new torque, so they cannot be one;
+``lambda`` is affine in ``u``, but for two joints forming that map costs as much as the
+solve).  The Fortran integrators of ``scipy.integrate.ode`` keep global state: run
+concurrent simulations in processes, not threads (or pass a ``solve_ivp`` method such as
+``"RK45"``).
 
 When a run fails
 ----------------
