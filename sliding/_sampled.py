@@ -309,7 +309,7 @@ def _run_lists(robot, plant, controller, q0, dq0, z0, lam0, N, Ts, projection, o
             if calls[0] is None:
                 calls[0] = entry
             calls[1] = entry
-            return np.array(dql + sol[:n])
+            return dql + sol[:n]  # a list: the integrators convert it (cheaper than an array)
         except BaseException as exc:  # noqa: BLE001 - re-raised when the integrator returns
             integrate.failure = (float(t), exc)
             return zeros

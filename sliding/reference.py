@@ -223,11 +223,6 @@ class Reference:
         robot = self.robot
         n, m = robot.n, robot.m
         q1, dq1, ddq1 = self._motion_lists(t)
-        q = self._last[:]
-        for i, v in zip(robot._i1l, q1, strict=True):
-            q[i] = v
-        q = self._newton(q)
-        self._last = q
         if self._lam_const is not None:
             lam = self._lam_list
         else:
@@ -237,6 +232,21 @@ class Reference:
                 raise DimensionError(
                     f"lam(t) must return {m} multipliers, got {self._lam(t)!r} at t = {t:g}"
                 ) from None
+        prev = self._lists_val
+        if (
+            prev is not None
+            and prev[5] == q1
+            and prev[6] == dq1
+            and prev[7] == ddq1
+            and prev[3] == lam
+        ):  # a held set point: the same point (Newton would start at its solution)
+            self._lists_t = t
+            return prev
+        q = self._last[:]
+        for i, v in zip(robot._i1l, q1, strict=True):
+            q[i] = v
+        q = self._newton(q)
+        self._last = q
         flat = self._kernels[1](q, dq1, ddq1, lam, robot._cl)
         o = m * n
         check_J2_rows(robot, [flat[i * n : (i + 1) * n] for i in range(m)])
