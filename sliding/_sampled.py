@@ -304,7 +304,14 @@ def _run_lists(robot, plant, controller, q0, dq0, z0, lam0, N, Ts, projection, o
         try:
             yl = y.tolist()
             dql = yl[n:]
-            sol = solve(yl[:n], dql, ul, t)
+            if solved is None:
+                sol = solve(yl[:n], dql, ul, t)
+            else:  # solve() inline: this is the innermost call of the run
+                try:
+                    sol = solved(yl[:n], dql, ul, pl, cl, w)
+                    plant.n_rhs += 1
+                except ZeroDivisionError:
+                    sol = plant.solve_lists(yl[:n], dql, ul, t)  # pivoted; or the typed error
             entry = (t, yl, sol)
             if calls[0] is None:
                 calls[0] = entry
