@@ -101,9 +101,9 @@ checked intervals ``rk4_checks``).  On the paper's closed loops the estimate is 
 or unstable, which the estimate shows.  The adaptive ``dopri5`` stays the default (the
 reference runs of :mod:`sliding.paper` use it).
 
-``"rk4"`` is the fast path: a 5 s run of the paper's example takes about 0.16 s of one
-core (about 30 times faster than real time), the default ``dopri5`` about 0.23 s (about
-20 times; ``benchmarks/bench_sliding.py``, goal 2).  Both run the sliding-mode controller
+``"rk4"`` is the fast path: a 5 s run of the paper's example takes about 0.12 s of one
+core (about 40 times faster than real time), the default ``dopri5`` about 0.16 s (about
+30 times; ``benchmarks/bench_sliding.py``, goal 2).  Both run the sliding-mode controller
 on Python floats (its ``_update_lists``: the law with its saturation and torque is one
 compiled kernel), solve the plant with one compiled block elimination per evaluation
 (robots of up to three joints) and record flat lists reshaped once at the end; ``"rk4"``
