@@ -21,6 +21,7 @@ from ._integration import (
     _SwitchedIntegrator,
     lag_substeps,
 )
+from ._kernels import plant_solution
 from ._numerics import solve_small
 from ._sampled import _evaluate_controller
 from .contact import Compliant
@@ -145,33 +146,46 @@ def run_realistic(
 
     # --- the plant: rigid (KKT with friction in the torque) or compliant (switched ODE)
     if contact is None:
+        solved = plant_solution(robot)  # None for a large robot: the pivoted KKT solve
+        cl, w = plant._cl, plant.w
+        zeros = [0.0] * (n2 + nf)
+
+        def solve(ql, dql, ul, t):
+            """``[q''..., lambda...]``: the solved kernel, or the pivoted KKT solve."""
+            if solved is not None:
+                try:
+                    sol = solved(ql, dql, ul, pl, cl, w)
+                    plant.n_rhs += 1
+                    return sol
+                except ZeroDivisionError:
+                    pass
+            return plant.solve_lists(ql, dql, ul, t)  # pivoted; or the typed error
 
         def rhs(t, y, ul):
+            # guarded (see _IntervalIntegrator); lists (RK4) or an array (scipy) in, a list out
             if integrate.failure is not None:
-                return np.zeros(n2 + nf)
+                return zeros
             try:
-                yl = y.tolist()
+                yl = y if type(y) is list else y.tolist()
                 dql = yl[n:n2]
-                sol = plant.solve_lists(yl[:n], dql, u_eff(ul, dql), t)
+                sol = solve(yl[:n], dql, u_eff(ul, dql), t)
                 out = dql + sol[:n]
                 if nf:
                     out += [(s - f) * inv_lag for s, f in zip(sol[n:], yl[n2:], strict=True)]
-                return np.array(out)
+                return out
             except BaseException as exc:  # noqa: BLE001 - re-raised by the integrator
                 integrate.failure = (float(t), exc)
-                return np.zeros(n2 + nf)
+                return zeros
 
         if opts["method"] == "rk4":
-            integrate = _RK4Integrator(
-                lambda t, yl, ul: rhs(t, np.array(yl), ul).tolist(), n2 + nf,
-                substeps=lag_substeps(Ts, lag),
-            )  # fmt: skip
+            integrate = _RK4Integrator(rhs, n2 + nf, substeps=lag_substeps(Ts, lag))
         else:
             integrate = _IntervalIntegrator(rhs, opts["method"], opts["rtol"], opts["atol"], Ts)
 
         def signals(q, dq, ul):
             """``(q'', lambda)`` at the state with the torque ``ul`` acting."""
-            sol = plant.solve_lists(q.tolist(), dq.tolist(), u_eff(ul, dq.tolist()), 0.0)
+            dql = dq.tolist()
+            sol = solve(q.tolist(), dql, u_eff(ul, dql), 0.0)
             return np.array(sol[:n]), np.array(sol[n:])
 
     else:
