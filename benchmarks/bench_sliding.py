@@ -8,7 +8,9 @@ The three goals, each against a baseline measured in the same run:
    differentiated and compiled, ``sliding.linearization._jacobian_functions``; skipped
    with ``--quick``, it takes minutes).
 2. a 5 s paper simulation (1 kHz SMC, ZOH) at least 30x faster than real time, with the
-   adaptive default integrator and with ``method="rk4"`` (one fixed step per sample).
+   adaptive default integrator and with ``method="rk4"`` (one fixed step per sample, the
+   fast path); beside real time, the ratio against the general sampled loop (numpy per
+   sample, the path of a controller without the list interface) measured in the same run.
 3. a 200-sample sweep of the study's designs at least 10x faster with the batched engine
    (``run_chunk(..., engine="batch")``) than with the per-sample path
    (``engine="per-sample"``), both in this process; the per-sample path is timed on a
@@ -184,39 +186,71 @@ def goal_design_pd(quick):
     return wall
 
 
+class _GeneralLoop:
+    """The paper's controller without its list interface (``_update_lists``): simulated by
+    the general sampled loop (numpy arrays per sample, the KKT kernel and a pivoted solve
+    per evaluation), the baseline of goal 2."""
+
+    def __init__(self, ctrl):
+        self._ctrl = ctrl
+
+    def __getattr__(self, name):
+        if name == "_update_lists":
+            raise AttributeError(name)
+        return getattr(self._ctrl, name)
+
+
 def goal_simulation(quick):
     """Goal 2: the 5 s paper simulation against real time, for both integrators.
 
     The adaptive ``dopri5`` (the default, the paper's reference runs) and the fixed-step
-    ``method="rk4"``, interleaved in the same run (best of N; wall and process time, the
-    latter less sensitive to other processes on the machine), with the agreement of the
-    two and the step-halving estimate of the fixed step.
+    ``method="rk4"`` (the fast path), interleaved in the same run with the baseline, the
+    general sampled loop with ``dopri5`` (:class:`_GeneralLoop`; best of N; wall and
+    process time, the latter less sensitive to other processes on the machine), with the
+    agreement of the runs and the step-halving estimate of the fixed step.
     """
-    from sliding import paper
+    from sliding import paper, simulate
+
+    def general():
+        rb = paper.robot()
+        ctrl = _GeneralLoop(paper.controller(rb))
+        return simulate(rb, ctrl, t_final=paper.T_FINAL, alpha=paper.ALPHA_TRUE, q0=paper.Q0,
+                        dq0=(0.0, 0.0))  # fmt: skip
 
     paper.run(t_final=0.2)  # warm-up (model cache, kernels)
     paper.run(t_final=0.2, method="rk4")
     reps = 3 if quick else 7
-    runs = {"dopri5": {}, "rk4": {}}
-    walls = {name: [] for name in runs}
-    cpus = {name: [] for name in runs}
+    cases = {
+        "general": general,
+        "dopri5": paper.run,
+        "rk4": lambda: paper.run(method="rk4"),
+    }
+    runs = {}
+    walls = {name: [] for name in cases}
+    cpus = {name: [] for name in cases}
     for _ in range(reps):
-        for name in runs:
-            kw = {} if name == "dopri5" else {"method": "rk4"}
+        for name, run in cases.items():
             c0 = time.process_time()
-            res = paper.run(**kw)
+            res = run()
             cpus[name].append(time.process_time() - c0)
             walls[name].append(res.info["wall_time"])
             runs[name] = res
     T = paper.T_FINAL
+    base_w, base_c = min(walls["general"]), min(cpus["general"])
     print("goal 2: 5 s paper simulation, 1 kHz SMC (goal: >= 30x faster than real time)")
-    for name, label in (("dopri5", "adaptive dopri5 (default)"), ("rk4", 'fixed-step "rk4"')):
+    for name, label in (
+        ("general", "baseline: general loop"),
+        ("dopri5", "adaptive dopri5 (default)"),
+        ("rk4", 'fixed-step "rk4" (fast)'),
+    ):
         w, c = min(walls[name]), min(cpus[name])
         print(f"  {label:26s} wall {w:6.3f} s: {T / w:5.1f}x real time   "
-              f"cpu {c:6.3f} s: {T / c:5.1f}x   (best of {reps})")  # fmt: skip
-    a, b = runs["dopri5"], runs["rk4"]
+              f"cpu {c:6.3f} s: {T / c:5.1f}x   vs baseline {base_w / w:4.2f}x wall, "
+              f"{base_c / c:4.2f}x cpu   (best of {reps})")  # fmt: skip
+    a, b, g = runs["dopri5"], runs["rk4"], runs["general"]
     print(f"  rk4 / dopri5 wall ratio {min(walls['rk4']) / min(walls['dopri5']):5.2f};  "
-          f"|q_rk4 - q_dopri5| {np.max(np.abs(a.q - b.q)):.1e} rad;  step-halving estimate "
+          f"|q_rk4 - q_dopri5| {np.max(np.abs(a.q - b.q)):.1e} rad;  |q_dopri5 - q_general| "
+          f"{np.max(np.abs(a.q - g.q)):.1e} rad;  step-halving estimate "
           f"{b.info['rk4_local_error_q']:.1e} rad per step")  # fmt: skip
     return min(walls["rk4"])
 
