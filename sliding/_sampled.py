@@ -17,6 +17,7 @@ from ._integration import (
     _IntervalIntegrator,
     _reraise,
     _RK4Integrator,
+    _RK4Mechanical,
     lag_substeps,
 )
 from ._kernels import plant_solution
@@ -44,35 +45,66 @@ def _evaluate_controller(controller, t, q, dq, lam_meas, z, acc_meas):
 
 
 def _record(rec, ref, t, q, dq, lam, lam_meas, u, diag):
-    # lists of floats are copies already (and cheaper to keep than small arrays)
+    """Append the signals of one sample to ``rec`` (:func:`_new_record`), flat.
+
+    Every signal is one flat list of floats (``extend``, not a list per sample: turning
+    one flat list into an array costs a tenth of a list of short lists);
+    :func:`_record_arrays` reshapes them once at the end of the run.
+    """
     rec["t"].append(t)
-    rec["q"].append(q if type(q) is list else q.tolist())
-    rec["dq"].append(dq if type(dq) is list else dq.tolist())
-    rec["lam"].append(lam)
+    rec["q"].extend(q if type(q) is list else q.tolist())
+    rec["dq"].extend(dq if type(dq) is list else dq.tolist())
+    rec["lam"].extend(lam if type(lam) is list else np.asarray(lam, dtype=float).tolist())
     if type(lam_meas) is not list:
         lam_meas = np.array(lam_meas, dtype=float).tolist()
-    rec["lam_meas"].append(lam_meas)
-    rec["u"].append(u)
+    rec["lam_meas"].extend(lam_meas)
+    rec["u"].extend(u if type(u) is list else np.asarray(u, dtype=float).tolist())
     lean = getattr(ref, "_lists", None)
     if lean is not None:  # a Reference: its lists, no ReferencePoint built
         vals = lean(t)
-        rec["q_d"].append(vals[0])
-        rec["lam_d"].append(vals[3])
+        rec["q_d"].extend(vals[0])
+        rec["lam_d"].extend(vals[3])
     elif ref is not None:
         p = ref(t)
-        rec["q_d"].append(p.q)
-        rec["lam_d"].append(p.lam)
+        rec["q_d"].extend(np.asarray(p.q, dtype=float).tolist())
+        rec["lam_d"].extend(np.asarray(p.lam, dtype=float).tolist())
     else:
-        rec["q_d"].append(np.full(np.shape(q), np.nan))
-        rec["lam_d"].append(np.full(np.shape(lam), np.nan))
+        rec["q_d"].extend([math.nan] * len(q))
+        rec["lam_d"].extend([math.nan] * len(lam))
     for key in ("s", "e_f"):
         if key in diag:
             v = diag[key]
-            rec[key].append(v if type(v) is list else np.array(v, dtype=float))
+            rec[key].extend(v if type(v) is list else np.asarray(v, dtype=float).ravel().tolist())
+            rec["rows"][key] += 1
+
+
+_RECORDED = ("t", "q", "dq", "lam", "lam_meas", "u", "q_d", "lam_d", "s", "e_f")
 
 
 def _new_record():
-    return {k: [] for k in ("t", "q", "dq", "lam", "lam_meas", "u", "q_d", "lam_d", "s", "e_f")}
+    """An empty record of :func:`_record`: a flat list per signal and the row counts of the
+    optional diagnostics ``s`` and ``e_f``."""
+    rec = {k: [] for k in _RECORDED}
+    rec["rows"] = {"s": 0, "e_f": 0}
+    return rec
+
+
+def _record_arrays(rec):
+    """``rec`` with its flat lists reshaped into arrays, one row per sample (in place).
+
+    ``s`` and ``e_f`` become ``None`` when the controller did not report them.
+    """
+    rows = rec.pop("rows")
+    rec["t"] = np.array(rec["t"], dtype=float)
+    N = rec["t"].size
+    for key in _RECORDED[1:]:
+        n_rows = rows.get(key, N)
+        flat = rec[key]
+        if key in rows and not n_rows:
+            rec[key] = None
+            continue
+        rec[key] = np.array(flat, dtype=float).reshape(n_rows, len(flat) // n_rows)
+    return rec
 
 
 def _run_sampled(
@@ -99,9 +131,9 @@ def _run_sampled(
     calls = {"first": None, "last": None}
 
     rk4 = opts["method"] == "rk4"
-    if rk4 and not nf and not use_acc and hasattr(controller, "_update_lists"):
-        return _run_rk4_lists(robot, plant, controller, q0, dq0, z0, lam0, N, Ts, projection,
-                              limit)  # fmt: skip
+    if not nf and not use_acc and hasattr(controller, "_update_lists"):
+        return _run_lists(robot, plant, controller, q0, dq0, z0, lam0, N, Ts, projection, opts,
+                          limit)  # fmt: skip
 
     def rhs(t, y, ul):
         # guarded (see _IntervalIntegrator): no exception may reach the Fortran integrators
@@ -213,7 +245,7 @@ def _run_sampled(
     info = {"mode": "sampled", "n_controller": N + 1, "max_loop_gain": float("nan")}
     if rk4:
         info.update(_rk4_info(integrate, n))
-    return rec, info
+    return _record_arrays(rec), info
 
 
 def _rk4_info(integrate, n):
@@ -227,21 +259,27 @@ def _rk4_info(integrate, n):
     }
 
 
-def _run_rk4_lists(robot, plant, controller, q0, dq0, z0, lam0, N, Ts, projection, limit):
-    """The sampled loop of :func:`_run_sampled` with ``"rk4"``, on Python lists.
+def _run_lists(robot, plant, controller, q0, dq0, z0, lam0, N, Ts, projection, opts, limit):
+    """The sampled loop of :func:`_run_sampled` on Python lists.
 
     For a controller with the list interface ``_update_lists(t, q, dq, lam, z) -> (u, z',
     diagnostics)`` (lists of floats in and out: :class:`~sliding.controller.
     SlidingModeController`), no sensor filter and no acceleration feedthrough: the same
     steps, checks and records as the general loop, without a numpy array per signal and
-    sample (on these small vectors their construction costs more than the arithmetic).
+    sample (on these small vectors their construction costs more than the arithmetic), and
+    the plant's solved kernel (:func:`~sliding._kernels.plant_solution`) for the
+    accelerations and multipliers.  ``"rk4"`` steps the second-order form directly
+    (:class:`~sliding._integration._RK4Mechanical`, whose first stage gives
+    ``lambda(t_k^+)``); the adaptive codes integrate ``(q, q')`` as the general loop does,
+    with ``lambda(t_k^+)`` from their first evaluation and ``lambda(t_k+1^-)`` from their
+    last one (the first-same-as-last stage of the Dormand-Prince pairs) when it is at the
+    end point and the projection left the state unchanged.
     """
     n = robot.n
     n2 = 2 * n
     kkt, N_kkt = plant._kkt, plant._N
     pl, cl, w = plant.pl, plant._cl, plant.w
     solved = plant_solution(robot)  # None for a large robot: the KKT kernel and a solve
-    first = [None]
 
     def solve(ql, dql, ul, t):
         """``[q''..., lambda...]``: the solved kernel, or the pivoted KKT solve."""
@@ -255,28 +293,56 @@ def _run_rk4_lists(robot, plant, controller, q0, dq0, z0, lam0, N, Ts, projectio
         plant.n_rhs += 1
         return sol
 
-    def rhs(t, yl, ul):
-        dql = yl[n:]
-        sol = solve(yl[:n], dql, ul, t)
-        if first[0] is None:
-            first[0] = sol
-        return dql + sol[:n]
+    rk4 = opts["method"] == "rk4"
+    calls = [None, None]  # the first and the last evaluation of an interval (adaptive)
+    zeros = np.zeros(n2)
 
-    integrate = _RK4Integrator(rhs, n2)
+    def rhs(t, y, ul):
+        # guarded (see _IntervalIntegrator): no exception may reach the Fortran integrators
+        if integrate.failure is not None:
+            return zeros
+        try:
+            yl = y.tolist()
+            dql = yl[n:]
+            if solved is None:
+                sol = solve(yl[:n], dql, ul, t)
+            else:  # solve() inline: this is the innermost call of the run
+                try:
+                    sol = solved(yl[:n], dql, ul, pl, cl, w)
+                    plant.n_rhs += 1
+                except ZeroDivisionError:
+                    sol = plant.solve_lists(yl[:n], dql, ul, t)  # pivoted; or the typed error
+            entry = (t, yl, sol)
+            if calls[0] is None:
+                calls[0] = entry
+            calls[1] = entry
+            return dql + sol[:n]  # a list: the integrators convert it (cheaper than an array)
+        except BaseException as exc:  # noqa: BLE001 - re-raised when the integrator returns
+            integrate.failure = (float(t), exc)
+            return zeros
+
+    if rk4:
+        integrate = _RK4Mechanical(solve, n)
+    else:
+        integrate = _IntervalIntegrator(rhs, opts["method"], opts["rtol"], opts["atol"], Ts)
     update = controller._update_lists
     ref = _reference_of(controller)
     ql, dql, zl = q0.tolist(), dq0.tolist(), z0.tolist()
     lam_meas = lam0.tolist()
     big_force = None if limit is None else FORCE_LIMIT_FACTOR * limit
     rec = _new_record()
-    ul = None
+    ul = pending_minus = None
     for k in range(N + 1):
         t = k * Ts
         if k:
             try:
                 if projection:
-                    ql, dql = plant.project_lists(ql, dql)
-                lam_meas = solve(ql, dql, ul, t)[n:]
+                    qp, dqp = plant.project_lists(ql, dql)
+                    if qp is not ql or dqp is not dql:  # moved: lambda(t_k^-) there
+                        ql, dql, pending_minus = qp, dqp, None
+                if pending_minus is None:
+                    pending_minus = solve(ql, dql, ul, t)
+                lam_meas = pending_minus[n:]
             except (ArithmeticError, ValueError) as exc:
                 _reraise(exc, t, "the plant's equations")
         try:
@@ -285,23 +351,41 @@ def _run_rk4_lists(robot, plant, controller, q0, dq0, z0, lam0, N, Ts, projectio
             _reraise(exc, t, "the controller")
         if not (math.isfinite(sum(ul)) and math.isfinite(sum(dzl))):
             _check_finite_limit(t, None, u=ul, **{"z'": dzl})
-        if k == N:
-            lam_plus = solve(ql, dql, ul, t)[n:]
-            _record(rec, ref, t, ql, dql, lam_plus, lam_meas, ul, diag)
-            break
-        first[0] = None
+        t1 = (k + 1) * Ts
         try:
-            yl = integrate(t, (k + 1) * Ts, ql + dql, ul)
+            if rk4 or k == N:
+                s1 = solve(ql, dql, ul, t)  # the first stage; lambda(t_k^+)
+                lam_plus = s1[n:]
+            if k == N:
+                _record(rec, ref, t, ql, dql, lam_plus, lam_meas, ul, diag)
+                break
+            if rk4:
+                q1, dq1 = integrate(t, t1, ql, dql, ul, s1)
+                pending_minus = None
         except (ArithmeticError, ValueError) as exc:
             _reraise(exc, t, "the plant's equations")
-        lam_plus = first[0][n:]
+        if not rk4:
+            calls[0] = calls[1] = None
+            y0l = ql + dql
+            yl = integrate(t, t1, np.array(y0l), ul).tolist()
+            first, last = calls
+            if first is not None and first[0] == t and first[1] == y0l:
+                lam_plus = first[2][n:]
+            else:  # pragma: no cover - every scipy solver starts with f(t0, y0)
+                lam_plus = solve(ql, dql, ul, t)[n:]
+            pending_minus = (
+                last[2] if last is not None and last[0] == t1 and last[1] == yl else None
+            )
+            q1, dq1 = yl[:n], yl[n:]
         _record(rec, ref, t, ql, dql, lam_plus, lam_meas, ul, diag)
         if big_force is not None and max(map(abs, ul + lam_plus)) > big_force:
             _check_finite_limit(t, limit, u=ul, **{"lambda": lam_plus})
+        yl = q1 + dq1
         if not math.isfinite(sum(yl)) or (limit is not None and max(map(abs, yl)) > limit):
-            _check_finite_limit((k + 1) * Ts, limit, q=yl[:n], dq=yl[n:])
-        ql, dql = yl[:n], yl[n:]
+            _check_finite_limit(t1, limit, q=q1, dq=dq1)
+        ql, dql = q1, dq1
         zl = [a + Ts * b for a, b in zip(zl, dzl, strict=True)]
     info = {"mode": "sampled", "n_controller": N + 1, "max_loop_gain": float("nan")}
-    info.update(_rk4_info(integrate, n))
-    return rec, info
+    if rk4:
+        info.update(_rk4_info(integrate, n))
+    return _record_arrays(rec), info

@@ -89,20 +89,31 @@ more evaluations than ``LSODA``/``BDF``, so the default there is ``LSODA``.  The
 
 ``method="rk4"`` (sampled mode) takes instead one classical fourth-order Runge-Kutta step
 per sample interval, on Python floats: five plant evaluations per sample (four stages and
-the force ``lambda(t_k^-)`` read by the controller) instead of the seven to eight of
-``dopri5``, and no error control.  Its accuracy is checked by step halving: every 50th
-interval (the first included) is also integrated with two half steps, and the largest
-estimate ``16/15 |y_h - y_h/2|`` of the local error of one interval is reported in
-``result.info`` (``rk4_local_error_q`` in rad, ``rk4_local_error_dq`` in rad/s, and the
-number of checked intervals ``rk4_checks``).  On the paper's closed loops the estimate
-is about 1e-15 rad and the 5 s runs agree with ``dopri5`` to about 1e-14 rad (the batch
-engine :mod:`sliding.batch` steps the same way); a fast mode of the plant or of a sensor
-filter (``sensor_tau`` of the order of the sample time or less) makes the fixed step
-inaccurate or unstable, which the estimate shows.  The adaptive ``dopri5`` stays the
-default (the reference runs of :mod:`sliding.paper` use it); ``"rk4"`` is for speed (about
-twice as fast on the paper's run, see the benchmark).  The Fortran integrators of
-``scipy.integrate.ode`` keep global state: run concurrent simulations in processes, not
-threads (or pass a ``solve_ivp`` method such as ``"RK45"``).
+the force ``lambda(t_k^-)`` read by the controller) instead of the seven of ``dopri5``,
+and no error control.  Its accuracy is checked by step halving: every 50th interval (the
+first included) is also integrated with two half steps, and the largest estimate ``16/15
+|y_h - y_h/2|`` of the local error of one interval is reported in ``result.info``
+(``rk4_local_error_q`` in rad, ``rk4_local_error_dq`` in rad/s, and the number of
+checked intervals ``rk4_checks``).  On the paper's closed loops the estimate is about
+1e-15 rad and the 5 s runs agree with ``dopri5`` to about 1e-14 rad (the batch engine
+:mod:`sliding.batch` steps the same way); a fast mode of the plant or of a sensor filter
+(``sensor_tau`` of the order of the sample time or less) makes the fixed step inaccurate
+or unstable, which the estimate shows.  The adaptive ``dopri5`` stays the default (the
+reference runs of :mod:`sliding.paper` use it).
+
+``"rk4"`` is the fast path: a 5 s run of the paper's example takes about 0.12 s of one
+core (about 40 times faster than real time), the default ``dopri5`` about 0.16 s (about
+30 times; ``benchmarks/bench_sliding.py``, goal 2).  Both run the sliding-mode controller
+on Python floats (its ``_update_lists``: the law with its saturation and torque is one
+compiled kernel), solve the plant with one compiled block elimination per evaluation
+(robots of up to three joints) and record flat lists reshaped once at the end; ``"rk4"``
+also steps the second-order form ``q'' = a(q, q', u)`` directly, without a right-hand-side
+wrapper.  The force reading ``lambda(t_k^-)`` and the first stage at ``t_k`` are two
+plant solves at the same state (the reading fixes the new torque, so they cannot be one;
+``lambda`` is affine in ``u``, but for two joints forming that map costs as much as the
+solve).  The Fortran integrators of ``scipy.integrate.ode`` keep global state: run
+concurrent simulations in processes, not threads (or pass a ``solve_ivp`` method such as
+``"RK45"``).
 
 When a run fails
 ----------------
@@ -137,10 +148,17 @@ from ._integration import (
     _check_finite_limit,
     _reraise,
 )
-from ._kernels import psi_jacobian
+from ._kernels import constraint_residuals, psi_jacobian
 from ._numerics import as_positive, as_vector, solve_lists, solve_small
 from ._realistic import hardware_options, run_realistic
-from ._sampled import _evaluate_controller, _new_record, _record, _reference_of, _run_sampled
+from ._sampled import (
+    _evaluate_controller,
+    _new_record,
+    _record,
+    _record_arrays,
+    _reference_of,
+    _run_sampled,
+)
 from .exceptions import (
     AlgebraicLoopError,
     AlgebraicLoopWarning,
@@ -583,17 +601,9 @@ def _finish(robot, controller, rec, info):
     q, dq = np.asarray(rec["q"]), np.asarray(rec["dq"])
     lam, lam_meas, u = np.asarray(rec["lam"]), np.asarray(rec["lam_meas"]), np.asarray(rec["u"])
     q_d, lam_d = np.asarray(rec["q_d"]), np.asarray(rec["lam_d"])
-    n, m = robot.n, robot.m
-    psiJ, cl = psi_jacobian(robot), robot._cl
-    psi_rows, jdq_rows = [], []
-    for qk, dqk in zip(q.tolist(), dq.tolist(), strict=True):  # floats: the list kernel
-        flat = psiJ(qk, cl)
-        psi_rows.append(flat[:m])
-        jdq_rows.append([sum(map(mul, flat[m + i * n : m + (i + 1) * n], dqk)) for i in range(m)])
-    psi = np.array(psi_rows, dtype=float).reshape(t.size, m)
-    Jdq = np.array(jdq_rows, dtype=float).reshape(t.size, m)
-    s = np.asarray(rec["s"]) if rec["s"] else None
-    e_f = np.asarray(rec["e_f"]) if rec["e_f"] else None
+    n = robot.n
+    psi, Jdq = constraint_residuals(robot)(q.reshape(t.size, n), dq.reshape(t.size, n))
+    s, e_f = (None if v is None or not len(v) else np.asarray(v) for v in (rec["s"], rec["e_f"]))
     metrics = _metrics(t, q, dq, lam, u, q_d, lam_d, psi, Jdq)
     return SimulationResult(
         t=t,
@@ -909,4 +919,4 @@ def _run_continuous(
         "max_loop_gain": loop.max_loop_gain,
         "n_steps": int(sol.t.size),
     }
-    return rec, info
+    return _record_arrays(rec), info

@@ -184,18 +184,26 @@ class Reference:
         res = math.inf
         for _ in range(maxiter):
             flat = psiJ(q, cl)
+            scale = 1.0 + max(map(abs, q))
+            if m == 1:  # one constraint: scalars, no row lists
+                res = abs(flat[0])
+                if res <= tol * scale:
+                    return q
+                Jr = [flat[1:]]
+                check_J2_rows(robot, Jr)
+                d = flat[0] / Jr[0][i2[0]]
+                q[i2[0]] -= d
+                if abs(d) <= tol * scale:
+                    return q
+                continue
             psi = flat[:m]
             Jr = [flat[m + i * n : m + (i + 1) * n] for i in range(m)]
             res = max(map(abs, psi))
-            scale = 1.0 + max(map(abs, q))
             if res <= tol * scale:
                 return q
             check_J2_rows(robot, Jr)
-            if m == 1:
-                step = [psi[0] / Jr[0][i2[0]]]
-            else:
-                J2 = np.array([[row[j] for j in i2] for row in Jr])
-                step = solve_small(J2, np.array(psi)).tolist()
+            J2 = np.array([[row[j] for j in i2] for row in Jr])
+            step = solve_small(J2, np.array(psi)).tolist()
             for j, d in zip(i2, step, strict=True):
                 q[j] -= d
             if max(map(abs, step)) <= tol * scale:
@@ -215,11 +223,6 @@ class Reference:
         robot = self.robot
         n, m = robot.n, robot.m
         q1, dq1, ddq1 = self._motion_lists(t)
-        q = self._last[:]
-        for i, v in zip(robot._i1l, q1, strict=True):
-            q[i] = v
-        q = self._newton(q)
-        self._last = q
         if self._lam_const is not None:
             lam = self._lam_list
         else:
@@ -229,6 +232,21 @@ class Reference:
                 raise DimensionError(
                     f"lam(t) must return {m} multipliers, got {self._lam(t)!r} at t = {t:g}"
                 ) from None
+        prev = self._lists_val
+        if (
+            prev is not None
+            and prev[5] == q1
+            and prev[6] == dq1
+            and prev[7] == ddq1
+            and prev[3] == lam
+        ):  # a held set point: the same point (Newton would start at its solution)
+            self._lists_t = t
+            return prev
+        q = self._last[:]
+        for i, v in zip(robot._i1l, q1, strict=True):
+            q[i] = v
+        q = self._newton(q)
+        self._last = q
         flat = self._kernels[1](q, dq1, ddq1, lam, robot._cl)
         o = m * n
         check_J2_rows(robot, [flat[i * n : (i + 1) * n] for i in range(m)])
