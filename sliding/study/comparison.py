@@ -11,19 +11,23 @@ The protocol (:data:`PROTOCOL`, written into ``metrics.json`` and the report)
    ``nominal_model``: every design gets ``alpha_nom``, the SMC as ``alpha_nominal``.
 2. **Same implementation**: the same plant, 1 kHz zero-order hold, first force reading
    ``lambda_d(0)`` and hardware for all designs: :func:`hardware_keywords` (the
-   :data:`sliding.hardware.REALISTIC` preset, the velocity of every design one estimate,
-   :class:`sliding.protocol.EstimatedVelocity` with :data:`VELOCITY_FILTER_TAU`) in the
-   headline tables, ideal sensors in the second set (``HARDWARE``), and one short run on
-   a compliant one-sided contact (:func:`compliant_contact`).
+   :data:`sliding.hardware.REALISTIC` preset; the velocity a design reads is
+   :class:`sliding.protocol.EstimatedVelocity` of the quantized angles, its time constant
+   chosen for each design by one rule, :func:`sliding.study.velocity_filter.velocity_filter_for`,
+   from the design's own fastest pole) in the headline tables, the same runs with one
+   shared filter :data:`VELOCITY_FILTER_TAU` (``shared_filter``) and a filter study
+   (``velocity_filter_study``) beside them, ideal sensors in the second set
+   (``HARDWARE``), and one short run on a compliant one-sided contact
+   (:func:`compliant_contact`).
 3. **Matched bandwidth, one tuning rule for the sampling rate**: every design's fastest
    closed-loop pole of its linearization at the final set point satisfies
    ``Ts |p| <= r`` with ``r`` the PD's own ``Ts max |p|`` (0.06 at 1 kHz, its poles
    ``-30, -60, -50``); the SMC's only free implementation parameter, the boundary layer
    ``epsilon``, is chosen per tier so that its fastest pole inside the layer meets the
    rule (the paper's ``epsilon = 0.05`` gives ``Ts |p| = 1.64``).  The dominant poles of every
-   design are reported; they are the design's own.  The realistic hardware adds the same
-   dynamics to every loop (:func:`hardware_poles`: the velocity filter's pole ``-1/tau``,
-   ``Ts |p| = 0.25``, the force-sensor lag's, one sample of delay), reported per run.
+   design are reported; they are the design's own.  The realistic hardware adds its
+   dynamics to every loop (:func:`hardware_poles`: the design's velocity filter's pole
+   ``-1/tau_v``, the force-sensor lag's, one sample of delay), reported per run.
    Force errors of the realistic runs: the RMS over the last :data:`FORCE_WINDOW_S`
    (``force_error_window_rms``), besides the final value; their floor is the force
    sensor's bias (an integral loop regulates the *measured* force).
@@ -43,6 +47,13 @@ import numpy as np
 
 from .. import paper
 from ..exceptions import SlidingError
+from .velocity_filter import (
+    FILTER_SEPARATION,
+    VELOCITY_FILTER_GRID,
+    VELOCITY_FILTER_RULE,
+    filter_points,
+    velocity_filter_for,
+)
 
 __all__ = [
     "PROTOCOL",
@@ -91,18 +102,18 @@ PROTOCOL = (
     "the same hardware for every design: realistic (sliding.hardware.REALISTIC: 30 N m "
     "torque limit, 1.5e4 N m/s rate limit, 2^16-count encoder, force-sensor noise, bias "
     "and 1 ms lag, one sample of computation delay, Coulomb and viscous joint friction; "
-    "the velocity every design reads is one estimate, the filtered derivative of the "
-    "quantized angles, tau = 4 ms) in the headline tables, ideal sensors (q, q' and the "
-    "last sampled multiplier lambda in N/m, no limits) in the second set; one short run "
+    "the velocity a design reads is the filtered derivative of the quantized angles, its "
+    "time constant by the velocity rule below) in the headline tables, ideal sensors (q, "
+    "q' and the last sampled multiplier lambda in N/m, no limits) in the second set; one short run "
     "with a compliant one-sided contact (1e5 N/m) for every design. "
     "Bandwidth: every design is tuned for the sampling rate by one rule, Ts |p_fast| <= r "
     "with p_fast the fastest pole of its closed loop linearized at the final set point "
     "and r the PD's own Ts max|p| (poles -30, -60, -50: r = 0.06); the SMC's boundary "
     "layer epsilon is chosen to meet it (the paper's epsilon = 0.05 gives 1.64), every "
     "design's dominant poles are reported. Ts |p_fast| refers to the design's own poles: "
-    "with realistic hardware the shared velocity filter (pole -1/tau = -250 1/s, "
-    "Ts |p| = 0.25), the force-sensor lag (pole -1000 1/s, Ts |p| = 1) and the one-sample "
-    "delay are in every design's loop equally (reported per design as hardware_poles). "
+    "with realistic hardware the design's velocity filter (pole -1/tau_v), the "
+    "force-sensor lag (pole -1000 1/s, Ts |p| = 1) and the one-sample delay are in its loop "
+    "(reported per design as hardware_poles). " + VELOCITY_FILTER_RULE + " "
     "A Pareto view (max tracking error against peak "
     "torque, chattering and peak force) accompanies the table. Chattering is the total "
     "variation of the torques, sum_i sum_k |u_i(t_k+1) - u_i(t_k)|, divided by the run "
@@ -133,11 +144,15 @@ class DesignEntry:
     poles : callable
         ``poles(context, tier, controller) -> ndarray`` of the linear closed loop at the
         final set point (without the plant's Baumgarte modes).
+    reads_velocity : bool
+        Whether the law reads ``q'`` (then, with realistic hardware, it gets the velocity
+        estimate of :func:`sliding.study.velocity_filter.velocity_filter_for`).
     """
 
     label: str
     build: object
     poles: object
+    reads_velocity: bool = True
 
 
 @dataclass(frozen=True, eq=False)
@@ -159,6 +174,9 @@ class ComparisonContext:
         The integral pole of the PD with integral force action (1/s).
     rate_rule : float or None
         ``r`` of the protocol (set by :func:`run_comparison` from the PD).
+    velocity_filter_grid : tuple of float
+        The time constants of the filter study (s; besides the rule's and the shared one;
+        empty: no study).
     cache : dict
         Designs computed once (PD gains per tier, the SMC's epsilon per design).
     """
@@ -176,6 +194,7 @@ class ComparisonContext:
     force_poles: tuple = (-50.0,)
     integral_pole: float = -10.0
     t_final: float = paper.T_FINAL
+    velocity_filter_grid: tuple = VELOCITY_FILTER_GRID
     cache: dict = field(default_factory=dict)
 
     def alpha_hat(self, tier):
@@ -533,7 +552,7 @@ REGISTRY = {
     "computed_torque_force_pi": DesignEntry("computed torque + force PI (McClamroch-Wang)",
                                             _ct_build, _ct_poles),
     "lqg": DesignEntry("sampled LQG (measures q1 and lambda, Kalman estimate)", _lqg_build,
-                       _lqg_poles),
+                       _lqg_poles, reads_velocity=False),
 }  # fmt: skip
 
 
@@ -623,7 +642,9 @@ def _poles_record(w, Ts):
 #: The hardware variants of the comparison: ``"realistic"`` (the headline tables,
 #: ``comparison.<tier>``) and ``"ideal"`` (``comparison.ideal.<tier>``).
 HARDWARE = ("realistic", "ideal")
-#: Time constant of the velocity estimate every design gets with realistic hardware (s).
+#: Time constant of the *shared* velocity estimate (s): every design reading ``q'`` with
+#: the same filter (the ``shared_filter`` tables); the headline tables give each design its
+#: own (:func:`sliding.study.velocity_filter.velocity_filter_for`).
 VELOCITY_FILTER_TAU = 4e-3
 #: The integrator of the ideal-hardware runs (rigid contact): one fixed RK4 step per
 #: sample interval (:func:`sliding.plant.simulate`, ``method="rk4"``); its step-halving
@@ -663,15 +684,18 @@ def hardware_keywords(variant):
     }
 
 
-def hardware_poles(variant, sample_time):
-    """The hardware's own dynamics in every design's loop (the same for all): the velocity
-    filter's pole ``-1/tau``, the force-sensor lag's ``-1/tau_f`` and the computation
-    delay in samples, each pole with its ``Ts |p|``; ``{}`` for ``"ideal"``."""
+def hardware_poles(variant, sample_time, velocity_filter=VELOCITY_FILTER_TAU):
+    """The hardware's own dynamics in a design's loop: the velocity filter's pole
+    ``-1/tau`` (``velocity_filter`` s; none when ``None``, a design that reads no
+    velocity), the force-sensor lag's ``-1/tau_f`` and the computation delay in samples
+    (the same for all), each pole with its ``Ts |p|``; ``{}`` for ``"ideal"``."""
     kw = hardware_keywords(variant)
     if not kw:
         return {}
     sensors = kw["sensors"]
-    poles = [{"what": "velocity filter", "pole": -1.0 / VELOCITY_FILTER_TAU}]
+    poles = []
+    if velocity_filter is not None:
+        poles.append({"what": "velocity filter", "pole": -1.0 / float(velocity_filter)})
     lag = getattr(sensors, "force_lag", None)
     if lag:
         poles.append({"what": "force-sensor lag", "pole": -1.0 / float(np.max(lag))})
@@ -686,12 +710,39 @@ def hardware_poles(variant, sample_time):
     }
 
 
-def _with_hardware(ctrl, variant):
-    if variant == "ideal":
+def _with_hardware(ctrl, tau):
+    if tau is None:  # ideal sensors, or a design that reads no velocity
         return ctrl
     from ..protocol import EstimatedVelocity
 
-    return EstimatedVelocity(ctrl, tau=VELOCITY_FILTER_TAU)
+    return EstimatedVelocity(ctrl, tau=tau)
+
+
+#: How the velocity filter of a realistic run was chosen (``velocity_filter`` of a record).
+_FILTER_HOW = {
+    "rule": f"rule: tau_v = max(Ts, 1/(k |p_fast|)), k = {FILTER_SEPARATION:g}",
+    "shared": "shared: one filter for every design",
+    "study": "filter study: a grid point",
+}
+
+
+def _velocity_filter(ctx, entry, rec, variant, how):
+    """``(tau or None, description)`` of a run: ``how`` is ``"rule"``, ``"shared"`` or a
+    time constant (the filter study)."""
+    if variant == "ideal":
+        return None, "ideal: exact q'"
+    if not entry.reads_velocity:
+        return None, "none: the design reads no velocity"
+    if how == "shared":
+        return VELOCITY_FILTER_TAU, _FILTER_HOW["shared"]
+    if how == "rule":
+        poles = [complex(*z) for z in rec.get("all_poles", [])]
+        if not poles:  # no linearization: the shared filter, said so
+            return VELOCITY_FILTER_TAU, "shared (no poles for the rule: " + rec.get(
+                "poles_error", "none"
+            ) + ")"
+        return velocity_filter_for(poles, ctx.sample_time), _FILTER_HOW["rule"]
+    return float(how), _FILTER_HOW["study"]
 
 
 def compliant_contact(ctx):
@@ -706,8 +757,12 @@ def compliant_contact(ctx):
                                        ratio=COMPLIANT_DAMPING_RATIO)  # fmt: skip
 
 
-def _run_one(ctx, tier, name, variant, *, contact=None, t_final=None):
-    """Build, linearize and simulate one design: its record and result (or None)."""
+def _run_one(ctx, tier, name, variant, *, contact=None, t_final=None, velocity_filter="rule"):
+    """Build, linearize and simulate one design: its record and result (or None).
+
+    ``velocity_filter`` (realistic hardware, a design that reads ``q'``): ``"rule"`` (the
+    protocol's, from the design's poles), ``"shared"`` (:data:`VELOCITY_FILTER_TAU`) or a
+    time constant (s)."""
     import warnings
 
     from ..plant import simulate
@@ -719,10 +774,17 @@ def _run_one(ctx, tier, name, variant, *, contact=None, t_final=None):
     except NotAvailable as exc:
         return {**rec, "available": False, "reason": str(exc)}, None
     rec.update({"available": True, **info})
-    try:
-        rec.update(_poles_record(entry.poles(ctx, tier, ctrl), ctx.sample_time))
-    except (SlidingError, ArithmeticError, np.linalg.LinAlgError) as exc:
-        rec["poles_error"] = f"{type(exc).__name__}: {exc}"
+    key = ("poles", tier, name)  # the design's own poles: the same for every run of it
+    if key not in ctx.cache:
+        try:
+            ctx.cache[key] = _poles_record(entry.poles(ctx, tier, ctrl), ctx.sample_time)
+        except (SlidingError, ArithmeticError, np.linalg.LinAlgError) as exc:
+            ctx.cache[key] = {"poles_error": f"{type(exc).__name__}: {exc}"}
+    rec.update(ctx.cache[key])
+    tau, how = _velocity_filter(ctx, entry, rec, variant, velocity_filter)
+    if variant != "ideal":
+        rec["velocity_filter_s"] = tau
+        rec["velocity_filter"] = how
     kw = {**kw, **hardware_keywords(variant)}
     if contact is not None:
         kw["contact"] = contact
@@ -732,7 +794,7 @@ def _run_one(ctx, tier, name, variant, *, contact=None, t_final=None):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             res = simulate(
-                ctx.robot, _with_hardware(ctrl, variant),
+                ctx.robot, _with_hardware(ctrl, tau),
                 t_final=ctx.t_final if t_final is None else t_final,
                 alpha=ctx.alpha_nominal, q0=paper.Q0, dq0=np.zeros(ctx.robot.n), **kw,
             )  # fmt: skip
@@ -742,7 +804,7 @@ def _run_one(ctx, tier, name, variant, *, contact=None, t_final=None):
         return rec, None
     rec["failed"] = False
     rec.update(comparison_metrics(res, robot=ctx.robot))
-    hw = hardware_poles(variant, ctx.sample_time)
+    hw = hardware_poles(variant, ctx.sample_time, tau)
     if hw:
         rec["hardware_poles"] = hw
         if rec.get("Ts_times_fastest") is not None:
@@ -770,6 +832,31 @@ def record_of(records, key, name):
     return records[variant][tier][name]
 
 
+def _filter_runs(ctx, tier, name, rec, records):
+    """The shared-filter run of a design (``records["shared_filter"][tier][name]``) and its
+    filter study (``records["velocity_filter_study"][tier][name]``: the points of
+    :func:`~sliding.study.velocity_filter.filter_points` over the grid, the rule's and the
+    shared time constant, with ``chosen_by_rule`` and ``shared`` flags)."""
+    shared_t = records.setdefault("shared_filter", {}).setdefault(tier, {})
+    if not rec.get("available") or rec.get("velocity_filter_s") is None:
+        shared_t[name] = dict(rec)  # no filter in its loop (or not run): the same record
+        return
+    shared, _ = _run_one(ctx, tier, name, "realistic", velocity_filter="shared")
+    shared_t[name] = shared
+    done = {float(rec["velocity_filter_s"]): rec, float(VELOCITY_FILTER_TAU): shared}
+
+    def run(tau):
+        if tau in done:
+            return done[tau]
+        return _run_one(ctx, tier, name, "realistic", velocity_filter=tau)[0]
+
+    pts = filter_points(run, (*ctx.velocity_filter_grid, *done))
+    for p in pts:
+        p["chosen_by_rule"] = p["tau_s"] == float(rec["velocity_filter_s"])
+        p["shared"] = p["tau_s"] == float(VELOCITY_FILTER_TAU)
+    records.setdefault("velocity_filter_study", {}).setdefault(tier, {})[name] = pts
+
+
 def run_comparison(ctx, designs=COMPARISON_DESIGNS, tiers=TIERS, progress=None,
                    hardware=HARDWARE, compliant=True):  # fmt: skip
     """Run every design of ``designs`` in every tier on the paper's trajectory, with every
@@ -785,6 +872,12 @@ def run_comparison(ctx, designs=COMPARISON_DESIGNS, tiers=TIERS, progress=None,
         ``records["compliant"]`` (``stiffness_N_per_m``, ``damping_ratio``, ``t_final``,
         ``designs``: per design, realistic hardware, tier ``nominal_model``, with
         ``contact_lost_fraction``); plus ``records["protocol"]`` and ``"hardware"``.
+        With realistic hardware the headline records have each design's own velocity
+        filter (``velocity_filter_s``, by the rule of
+        :func:`~sliding.study.velocity_filter.velocity_filter_for`); the same runs with the
+        shared :data:`VELOCITY_FILTER_TAU` are ``records["shared_filter"][tier][design]``,
+        the filter study ``records["velocity_filter_study"][tier][design]`` (a list of
+        points) and the rule ``records["velocity_filter"]``.
     results : dict
         ``results[key][design]``: the :class:`~sliding.results.SimulationResult`, ``key``
         ``tier`` (headline variant), ``"<variant>_<tier>"`` or ``"compliant"``.
@@ -797,14 +890,22 @@ def run_comparison(ctx, designs=COMPARISON_DESIGNS, tiers=TIERS, progress=None,
         "poles": rec.get("all_poles", []),
         "Ts_times_fastest": rec["Ts_times_fastest"],
     }
+    records["velocity_filter"] = {
+        "rule": VELOCITY_FILTER_RULE,
+        "separation": FILTER_SEPARATION,
+        "shared_tau_s": VELOCITY_FILTER_TAU,
+        "grid_s": [float(t) for t in ctx.velocity_filter_grid],
+        "lower_bound_s": ctx.sample_time,
+    }
     records["hardware"] = {
         "variants": list(hardware),
         "realistic": "sliding.hardware.REALISTIC for every design: actuator 30 N m, "
         "1.5e4 N m/s; 2^16-count encoder; force sensor noise 0.02, bias 0.05 (N/m), lag "
         "1 ms; one sample of computation delay; friction 0.3 N m Coulomb, 0.1 N m s/rad "
-        f"viscous. Velocity: every design reads the same estimate, the filtered "
-        f"derivative s/(tau s + 1) of the quantized angles, tau = {VELOCITY_FILTER_TAU} s "
-        "(sliding.protocol.EstimatedVelocity)",
+        "viscous. Velocity: the filtered derivative s/(tau s + 1) of the quantized angles "
+        "(sliding.protocol.EstimatedVelocity), tau per design by the protocol's rule "
+        f"(velocity_filter_s of each record); tau = {VELOCITY_FILTER_TAU} s for every design "
+        "in the shared-filter tables",
         "velocity_filter_tau_s": VELOCITY_FILTER_TAU,
         "ideal": "exact q, q', lambda(t_k^-); no limits, delay or friction",
     }
@@ -822,6 +923,8 @@ def run_comparison(ctx, designs=COMPARISON_DESIGNS, tiers=TIERS, progress=None,
                 target[name] = rec
                 if res is not None:
                     results[key][name] = res
+                if variant == "realistic":
+                    _filter_runs(ctx, tier, name, rec, records)
     if compliant:
         contact = compliant_contact(ctx)
         k, d = (float(v[0]) for v in contact.coefficients(ctx.robot.m))

@@ -12,6 +12,8 @@ import math
 from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 
+from .velocity_filter import VELOCITY_FILTER_GRID
+
 __all__ = [
     "StudyConfig",
     "DEFAULT_CONFIG",
@@ -51,6 +53,7 @@ QUICK_CHANGES = MappingProxyType(
         "disturbance_max_t_final": 1.25,
         "random_draws": 20,
         "figure_dpi": 60,
+        "velocity_filter_grid": (16e-3,),
     }
 )
 #: The designs and their names in the report.
@@ -139,6 +142,10 @@ class StudyConfig:
     comparison_t_final : float or None
         Length of the protocol comparison's runs (s; ``None``: the paper's 5 s; the
         compliant run is at most :data:`~sliding.study.comparison.COMPLIANT_T_FINAL`).
+    velocity_filter_grid : tuple of float
+        The velocity-filter time constants of the comparison's filter study (s), besides
+        the rule's and the shared one (:mod:`sliding.study.velocity_filter`; ``()``: only
+        those two).
     disturbance_max_t_final : float or None
         Upper bound on the length of the disturbance experiment's runs (s; ``None``: none,
         the SMC runs its five slow time constants).
@@ -171,6 +178,7 @@ class StudyConfig:
     filter_scan: tuple = (0.01, 0.015, 0.025, 0.04, 0.08)
     realization_window: float = 0.5
     comparison_t_final: float = None
+    velocity_filter_grid: tuple = VELOCITY_FILTER_GRID
     disturbance_max_t_final: float = None
     figure_dpi: int = 110
     analysis_trials: int = 20

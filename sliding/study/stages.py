@@ -249,6 +249,7 @@ def comparison_context(config, s):
         motion_poles=tuple(config.motion_poles),
         force_poles=tuple(config.force_poles),
         t_final=paper.T_FINAL if config.comparison_t_final is None else config.comparison_t_final,
+        velocity_filter_grid=tuple(config.velocity_filter_grid),
     )
 
 
@@ -295,7 +296,7 @@ def merge_comparison(parts):
     for rec, res in parts:
         for key, value in rec.items():
             if key in records and isinstance(value, dict) and isinstance(records[key], dict):
-                if key in ("hardware", "smc_paper_epsilon"):
+                if key in ("hardware", "smc_paper_epsilon", "velocity_filter"):
                     continue
                 records[key] = {**records[key], **value}  # "ideal": tiers side by side
             else:
