@@ -53,7 +53,7 @@ QUICK_CHANGES = MappingProxyType(
         "disturbance_max_t_final": 1.25,
         "random_draws": 20,
         "figure_dpi": 60,
-        "velocity_filter_grid": (16e-3,),
+        "velocity_filter_grid": (),
     }
 )
 #: The designs and their names in the report.

@@ -245,4 +245,45 @@ def _comparison_figures(out, records, results):
     axes[0].set_title("Pareto view (hollow: bounds only; filled: nominal model)", fontsize=8)
     axes[2].legend(fontsize=5)
     _save(fig, out / "comparison_pareto.png", files)
+    study = records.get("velocity_filter_study")
+    if study:
+        _filter_study_figure(out, study, records, files)
     return files
+
+
+def _filter_study_figure(out, study, records, files):
+    """Tracking error against chattering along each design's velocity-filter axis (one
+    panel per tier): a line per design through its grid, the rule's choice starred, the
+    shared filter squared, the LQG (no velocity) as a cross."""
+    from matplotlib.figure import Figure
+
+    tiers = [t for t in ("bounds_only", "nominal_model") if t in study]
+    fig = Figure(figsize=(5.0 * len(tiers), 3.6), layout="constrained")
+    axes = [fig.add_subplot(1, len(tiers), i + 1) for i in range(len(tiers))]
+    for ax, tier in zip(axes, tiers, strict=True):
+        for name, pts in study[tier].items():
+            ok = [p for p in pts if not p.get("failed")]
+            if not ok:
+                continue
+            c = _COLORS.get(name, _CMP_COLORS.get(name, "k"))
+            x = [p["chattering"] for p in ok]
+            y = [max(p["max_tracking_error_rad"], 1e-12) for p in ok]
+            ax.plot(x, y, "-", color=c, lw=0.9, marker=_MARKERS.get(name, "o"), ms=3,
+                    label=name)  # fmt: skip
+            for p, xi, yi in zip(ok, x, y, strict=True):
+                if p.get("chosen_by_rule"):
+                    ax.plot(xi, yi, "*", color=c, ms=12, mec="k", mew=0.5)
+                elif p.get("shared"):
+                    ax.plot(xi, yi, "s", mfc="none", mec=c, ms=8)
+        lqg = records.get(tier, {}).get("lqg", {})
+        if lqg.get("available") and not lqg.get("failed"):
+            ax.plot(lqg["chattering"], lqg["max_tracking_error_rad"], "X",
+                    color=_CMP_COLORS["lqg"], ms=9, label="lqg (no velocity)")  # fmt: skip
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("chattering TV(u)/T (N m/s)")
+        ax.set_title(f"velocity filter study, {tier} (star: rule; square: shared)", fontsize=8)
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].set_ylabel("max tracking error (rad)")
+    axes[-1].legend(fontsize=6)
+    _save(fig, out / "comparison_velocity_filter.png", files)

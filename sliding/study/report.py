@@ -22,6 +22,15 @@ _ALL = ("smc", "smc_force_loop", "pd", "pd_exact", "pd_toolbox", "pd_toolbox_exa
 # --------------------------------------------------------------------------- the two PD gains
 
 
+def _quick_filter_study(qc):
+    """What ``--quick`` keeps of the velocity-filter study (its header)."""
+    n = len(qc.get("velocity_filter_grid", ()))
+    if n == 0:
+        return ("the velocity-filter study reduced to two points per design (the rule's "
+                "filter and the shared one, no grid)")  # fmt: skip
+    return f"a velocity-filter study of {n} grid point(s) besides the rule's and the shared"
+
+
 def _by_key(rows):
     return {row["key"]: row for row in rows}
 
@@ -235,8 +244,9 @@ def _section_intro(m, figs, config):
             f"{qc['comparison_t_final']:g} s instead of 5 s (the motion ends at 2.49 s), "
             f"disturbance runs of at most {qc['disturbance_max_t_final']:g} s (the SMC's "
             f"12 s slow mode not settled), {qc['random_draws']} random parameter draws per "
-            f"error level, figures at {qc['figure_dpi']} dpi.  Run without `--quick` for "
-            "the numbers of the study.\n"
+            f"error level, figures at {qc['figure_dpi']} dpi, "
+            + _quick_filter_study(qc)
+            + ".  Run without `--quick` for the numbers of the study.\n"
         )
     a(f"Wall time of this run: {m['timing']['wall_time_s']:.1f} s "
       f"({m['robustness']['samples']} robustness samples, backend "

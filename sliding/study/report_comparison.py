@@ -8,6 +8,7 @@ import numpy as np
 from ._format import c as _c
 from ._format import g as _g
 from ._format import img as _img
+from .report_velocity import filter_fairness_text, filter_study_text, velocity_rule_text
 
 __all__ = ["section_protocol", "section_protocol_comparison"]
 
@@ -52,10 +53,20 @@ def _hardware_dynamics(recs):
     if not hw:
         return ""
     poles = ", ".join(f"the {p['what']} (pole {p['pole']:.0f} 1/s, Ts·|p| = "
-                      f"{_g(p['Ts_times_pole'])})" for p in hw["poles"])  # fmt: skip
+                      f"{_g(p['Ts_times_pole'])})" for p in hw["poles"]
+                      if p["what"] != "velocity filter")  # fmt: skip
+    taus = {f"{d['velocity_filter_s']:.6g}" for d in recs.values()
+            if d.get("velocity_filter_s") is not None}  # fmt: skip
+    if len(taus) == 1:
+        vel = (f"the velocity filter (pole {-1.0 / float(next(iter(taus))):.0f} 1/s, "
+               f"τ = {_g(1e3 * float(next(iter(taus))))} ms, the same for every design "
+               "that reads q'), ")  # fmt: skip
+    else:
+        vel = ("its own velocity filter (pole −1/τ_v, the τ_v column; the LQG reads no "
+               "velocity) and, ") if taus else ""  # fmt: skip
     return (
         "The poles and Ts·|p_fast| columns are each design's own closed loop.  Every "
-        f"realistic loop also contains, equally for every design, {poles} and "
+        f"realistic loop also contains {vel}equally for every design, {poles} and "
         f"{hw['delay_samples']} sample(s) of computation delay (`hardware_poles` of each "
         'record; `loop_Ts_times_fastest` is the larger of the two, column "with '
         "hardware\").  Force floor: the force sensor's bias is "
@@ -95,6 +106,7 @@ def section_protocol(m, figs, config):
         "(section 7) keeps the paper's gains: it measures the published design's robustness, "
         "not the protocol's.\n"
     )
+    L += velocity_rule_text(c)
     return L
 
 
@@ -113,7 +125,8 @@ def _fair_answer(m):
         text = (f"*{tier}*: {len(ran)} of {len(recs)} designs ran with the same information, "
                 "sampling, first force reading and hardware (" + ", ".join(
                     sorted(str(h) for h in hw)) + ": the same torque limits, encoder, force "
-                "sensor, delay, friction and velocity estimate for all)")  # fmt: skip
+                "sensor, delay and friction for all, the velocity estimate by one "
+                "rule)")  # fmt: skip
         if over:
             text += ("; bandwidth **not** matched for " + ", ".join(
                 f"{n} (Ts·|p| = {_g(v)} > r = {_g(r)})" for n, v in over.items()))  # fmt: skip
@@ -137,8 +150,8 @@ def _tier_table(a, recs, tier, what):
     hw = _hardware_dynamics(recs)
     if hw:
         a(hw)
-    extra = " | with hardware" if hw else ""
-    n_extra = 4 if hw else 3
+    extra = " | with hardware | τ_v (ms)" if hw else ""
+    n_extra = 5 if hw else 3
     a("| design | " + " | ".join(h for h, *_ in cols)
       + " | design's dominant poles (1/s) | Ts·\\|p_fast\\| (design)" + extra
       + " | ε |")  # fmt: skip
@@ -152,7 +165,9 @@ def _tier_table(a, recs, tier, what):
             a(f"| {d['label']} (`{name}`) | failed at t = {_g(d.get('failed_at_s'))} s: "
               f"{d['error']} |" + " |" * (len(cols) + n_extra - 1))  # fmt: skip
             continue
-        loop = f" | {_g(d.get('loop_Ts_times_fastest'))}" if hw else ""
+        tau = d.get("velocity_filter_s")
+        loop = (f" | {_g(d.get('loop_Ts_times_fastest'))} | "
+                f"{'none' if tau is None else _g(1e3 * tau)}") if hw else ""  # fmt: skip
         a(f"| {d['label']} (`{name}`) | " + " | ".join(_cell(d, k, kn) for _, k, kn in cols)
           + f" | {_poles_text(d)} | {_g(d.get('Ts_times_fastest'))}{loop} | "
           f"{_g(d.get('epsilon'))} |")  # fmt: skip
@@ -256,8 +271,8 @@ def _lqg_note(c):
     ratio = float(np.median(others)) / max(ok["lqg"]["chattering"], 1e-300)
     return (
         f": in `nominal_model` its TV(u)/T is {_g(ok['lqg']['chattering'])} N m/s, "
-        f"{_g(ratio)}× below the median of the others (no run here varies the velocity "
-        "filter, so what a slower filter would buy the others is not measured)"
+        f"{_g(ratio)}× below the median of the others with their filters by the rule (what "
+        "slower filters buy them is in the filter study)"
     )
 
 
@@ -272,7 +287,17 @@ def section_protocol_comparison(m, figs, config):
         a(f"Realistic hardware (the headline tables, `comparison.<tier>`): {hw['realistic']}.  "
           f"Ideal sensors (`comparison.ideal.<tier>`): {hw['ideal']}.\n")  # fmt: skip
     for tier in ("bounds_only", "nominal_model"):
-        _tier_table(a, c[tier], tier, "realistic hardware")
+        _tier_table(a, c[tier], tier, "realistic hardware, the velocity filter of each "
+                    "design by the rule")  # fmt: skip
+    for tier in ("bounds_only", "nominal_model"):
+        if tier in c.get("shared_filter", {}):
+            tau = c.get("velocity_filter", {}).get("shared_tau_s")
+            _tier_table(a, c["shared_filter"][tier], tier, "realistic hardware, one shared "
+                        f"velocity filter (τ = {_g(1e3 * tau)} ms) for every design")  # fmt: skip
+    for line in filter_study_text(c):
+        a(line)
+    if c.get("velocity_filter_study"):
+        a(_img("comparison_velocity_filter.png", figs, "velocity filter study") + "\n")
     for tier in ("bounds_only", "nominal_model"):
         if tier in c.get("ideal", {}):
             _tier_table(a, c["ideal"][tier], tier, "ideal sensors")
@@ -287,12 +312,9 @@ def section_protocol_comparison(m, figs, config):
       "by the builders of the registry (each receives only the tier's model); equal "
       "implementation by one simulate call with the same keywords for all; the remaining "
       "differences are the designs' own structure (which states they integrate, which "
-      "signals they filter), which is what is being compared.  What is *not* equalized: "
-      "the velocity estimate is one filter for all (τ = "
-      f"{_g(c.get('hardware', {}).get('velocity_filter_tau_s'))} s), not re-tuned per "
-      "design, and its noise is what the chattering column measures for every design "
-      "that reads a velocity; the LQG reads none (its Kalman estimate of q1' from q1 and "
-      f"λ){_lqg_note(c)}.\n")  # fmt: skip
+      "signals they filter), which is what is being compared.  "
+      + filter_fairness_text(c) + "  The LQG reads no velocity (its Kalman estimate of q1' "
+      f"from q1 and λ){_lqg_note(c)}.\n")  # fmt: skip
     pdm = m["pd_design"]
     pdi = c["nominal_model"].get("pd_integral", {})
     text = (
