@@ -124,12 +124,24 @@ def test_comparison_reports_window_force_error_normal_force_and_hardware_poles(m
                 assert "hardware_poles" not in rec
                 continue
             hw = rec["hardware_poles"]
-            filt = next(p for p in hw["poles"] if p["what"] == "velocity filter")
-            assert filt["pole"] == pytest.approx(-1.0 / VELOCITY_FILTER_TAU)
-            assert filt["Ts_times_pole"] == pytest.approx(Ts / VELOCITY_FILTER_TAU)
             assert hw["delay_samples"] == 1 and hw["force_bias"] == pytest.approx(0.05)
             assert rec["loop_Ts_times_fastest"] >= rec["Ts_times_fastest"]
-            assert rec["loop_Ts_times_fastest"] >= filt["Ts_times_pole"]
+            filt = [p for p in hw["poles"] if p["what"] == "velocity filter"]
+            if rec["velocity_filter_s"] is None:  # the LQG reads no velocity: no filter
+                assert not filt
+                continue
+            # the run's filter is the record's own (by the rule in the headline tables)
+            tau = rec["velocity_filter_s"]
+            assert filt[0]["pole"] == pytest.approx(-1.0 / tau)
+            assert filt[0]["Ts_times_pole"] == pytest.approx(Ts / tau)
+            assert rec["loop_Ts_times_fastest"] >= filt[0]["Ts_times_pole"]
+    for tier in ("bounds_only", "nominal_model"):  # the shared-filter tables: 4 ms for all
+        for rec in c["shared_filter"][tier].values():
+            if rec["available"] and rec["velocity_filter_s"] is not None:
+                filt = next(p for p in rec["hardware_poles"]["poles"]
+                            if p["what"] == "velocity filter")  # fmt: skip
+                assert rec["velocity_filter_s"] == VELOCITY_FILTER_TAU
+                assert filt["pole"] == pytest.approx(-1.0 / VELOCITY_FILTER_TAU)
     for name in ("smc", "pd"):  # the top-level (paper reproduction) runs: new keys
         d = metrics[name]
         assert d["final_normal_force_error_N"] == pytest.approx(
@@ -151,10 +163,58 @@ def test_report_labels_and_caveats_of_the_review(study_dir, metrics):
     assert "outside the protocol" in text and "**Not the protocol comparison.**" in text
     smc_rate = c["smc_paper_epsilon"]["Ts_times_fastest"]
     assert f"Ts·|p_fast| = {smc_rate:.3g} inside its boundary layer" in text
-    assert "velocity filter (pole -250 1/s, Ts·|p| = 0.25)" in text
+    assert "velocity filter (pole -250 1/s, τ = 4 ms, the same for every design" in text
     assert "RMS force error λ, last 0.5 s" in text and "[N]" in text
     assert "LQR and LQG" in c["protocol"]
     assert "could buy only with a slower velocity filter" not in text
+
+
+def test_velocity_filter_is_chosen_per_design_by_the_rule(study_dir, metrics):
+    """The protocol's velocity rule, checked on every record against its definition
+    (sliding.study.velocity_filter: tau_v = max(Ts, 1/(k |p_fast|)), the slowest filter
+    whose pole is at least k times the design's fastest pole; none for a design that
+    reads no velocity).  Not shared: designs whose fastest poles differ get filters in
+    the inverse ratio (this fails if every design had the same filter)."""
+    c = metrics["comparison"]
+    vf = c["velocity_filter"]
+    k, Ts = vf["separation"], vf["lower_bound_s"]
+    assert k > 1 and Ts == 1e-3 and vf["shared_tau_s"] == 4e-3
+    distinct = 0
+    for tier in ("bounds_only", "nominal_model"):
+        ran = {n: d for n, d in c[tier].items() if d["available"] and not d.get("failed")}
+        assert set(ran) == set(COMPARISON_DESIGNS)
+        assert ran["lqg"]["velocity_filter_s"] is None
+        assert "reads no velocity" in ran["lqg"]["velocity_filter"]
+        fast = {n: abs(complex(*d["fastest_pole"])) for n, d in ran.items()}
+        taus = {n: d["velocity_filter_s"] for n, d in ran.items() if n != "lqg"}
+        for n, tau in taus.items():
+            assert 1.0 / tau >= k * fast[n] * (1 - 1e-12) or tau == Ts  # k times faster
+            assert tau == pytest.approx(max(Ts, 1.0 / (k * fast[n])), rel=1e-12)  # slowest
+            assert ran[n]["velocity_filter"].startswith("rule")
+        for a in taus:
+            for b in taus:
+                if fast[a] > 1.01 * fast[b]:
+                    distinct += 1
+                    assert taus[a] / taus[b] == pytest.approx(fast[b] / fast[a], rel=1e-9)
+        # the filter study holds the headline run (the rule's point) and the shared one
+        for n, pts in c["velocity_filter_study"][tier].items():
+            rule = [p for p in pts if p["chosen_by_rule"]]
+            assert len(rule) == 1 and rule[0]["tau_s"] == taus[n]
+            assert rule[0]["chattering"] == ran[n]["chattering"]
+            assert any(p["shared"] and p["tau_s"] == vf["shared_tau_s"] for p in pts)
+            assert [p["tau_s"] for p in pts] == sorted(p["tau_s"] for p in pts)
+        for key in COMPARISON_KEYS:  # the shared-filter tables have the table's keys
+            for d in c["shared_filter"][tier].values():
+                assert math.isfinite(d[key])
+    assert distinct > 0  # LQR's slower loop (Bryson weights) gets a slower filter
+    for n, d in c["compliant"]["designs"].items():  # the compliant run: the rule's filter
+        assert d["velocity_filter_s"] == c["nominal_model"][n]["velocity_filter_s"]
+    text = (study_dir / "report.md").read_text(encoding="utf-8")
+    assert "**The velocity estimate is part of the protocol.**" in text
+    assert "tau_v = max(Ts, 1/(k |p_fast|))" in text and "one shared velocity filter" in text
+    assert "### The velocity filter: shared against per design, and the filter study" in text
+    assert "no run here varies the velocity filter" not in text
+    assert "the velocity-filter study reduced to two points" in text  # the --quick header
 
 
 def _get(d, dotted):
