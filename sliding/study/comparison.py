@@ -41,6 +41,7 @@ or in this build.
 """
 
 import math
+import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -910,6 +911,8 @@ def run_comparison(ctx, designs=COMPARISON_DESIGNS, tiers=TIERS, progress=None,
         "ideal": "exact q, q', lambda(t_k^-); no limits, delay or friction",
     }
     results = {}
+    t0 = time.perf_counter()
+    spent = dict.fromkeys(tiers, 0.0)  # wall time of the shared-filter runs and the study
     for vi, variant in enumerate(hardware):
         for tier in tiers:
             key = tier if vi == 0 else f"{variant}_{tier}"
@@ -924,7 +927,9 @@ def run_comparison(ctx, designs=COMPARISON_DESIGNS, tiers=TIERS, progress=None,
                 if res is not None:
                     results[key][name] = res
                 if variant == "realistic":
+                    t1 = time.perf_counter()
                     _filter_runs(ctx, tier, name, rec, records)
+                    spent[tier] += time.perf_counter() - t1
     if compliant:
         contact = compliant_contact(ctx)
         k, d = (float(v[0]) for v in contact.coefficients(ctx.robot.m))
@@ -944,4 +949,8 @@ def run_comparison(ctx, designs=COMPARISON_DESIGNS, tiers=TIERS, progress=None,
             if res is not None:
                 results["compliant"][name] = res
         records["compliant"] = comp
+    records["timing_s"] = {
+        tier: {"total": time.perf_counter() - t0, "shared_filter_and_filter_study": spent[tier]}
+        for tier in tiers
+    }  # per tier (each tier runs as its own task in the study)
     return records, results
