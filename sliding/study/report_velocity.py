@@ -68,6 +68,10 @@ def _cell(p):
     return f"{_g(p['max_tracking_error_rad'])} / {_g(p['chattering'])}"
 
 
+#: A change of the tracking error below this fraction is "no growth" in the conclusions.
+_GROWS = 0.05
+
+
 def _ratio(a, b):
     return float(a) / max(float(b), 1e-300)
 
@@ -146,8 +150,8 @@ def _study_conclusions(c, tier, study):
             grows.append((name, _ratio(hi["max_tracking_error_rad"],
                                        lo["max_tracking_error_rad"])))  # fmt: skip
     if falls:
-        up = [n for n, r in grows if r > 1.0]
-        down = [n for n, r in grows if r <= 1.0]
+        up = [n for n, r in grows if r > 1.0 + _GROWS]
+        down = [n for n, r in grows if r <= 1.0 + _GROWS]
         t0 = min(p["tau_s"] for pts in study.values() for p in pts)
         t1 = max(p["tau_s"] for pts in study.values() for p in pts)
         parts.append(
@@ -155,7 +159,7 @@ def _study_conclusions(c, tier, study):
             f"{_ms(t0)} and {_ms(t1)} ms) the chattering falls {_g(min(falls))}× to "
             f"{_g(max(falls))}×"
             + (
-                "; the max tracking error grows for "
+                f"; the max tracking error grows (by more than {_GROWS:.0%}) for "
                 + ", ".join(f"`{n}` ({_g(r)}×)" for n, r in grows if n in up)
                 if up
                 else ""
@@ -182,11 +186,11 @@ def _study_conclusions(c, tier, study):
             + ") the designs' chattering spans the factor given, "
             + (
                 f"quietest `{next(iter(quiet))}`" if len(quiet) == 1
-                else "quietest " + ", ".join(f"`{lo}`" for _, lo, _, _ in eq)
+                else "quietest at each τ_v in turn " + ", ".join(f"`{lo}`" for _, lo, _, _ in eq)
             )
             + (
                 f", loudest `{next(iter(loud))}`" if len(loud) == 1
-                else ", loudest " + ", ".join(f"`{hi}`" for _, _, hi, _ in eq)
+                else ", loudest in turn " + ", ".join(f"`{hi}`" for _, _, hi, _ in eq)
             )
             + (" at every one" if len(eq) > 1 and len(quiet) == len(loud) == 1 else "")
         )  # fmt: skip
@@ -267,4 +271,33 @@ def filter_fairness_text(c):
             f"; against one shared filter the chattering changes by a factor "
             f"{_g(float(np.min(chat)))} to {_g(float(np.max(chat)))}"
         )
-    return head + ".  " + ".  ".join(out) + "."
+    return head + ".  " + ".  ".join(out) + "." + _filter_against_design(c)
+
+
+def _filter_against_design(c):
+    """Which moves the chattering more in the filter study: the filter or the design."""
+    fs = c.get("velocity_filter_study", {})
+    spread, swing = [], []
+    for tier in _TIERS:
+        study = fs.get(tier, {})
+        spread += [r for _, _, _, r in _equal_filter(study)]
+        for pts in study.values():
+            ok = [p for p in pts if not p.get("failed")]
+            if len(ok) >= 2:
+                swing.append(_ratio(ok[0]["chattering"], ok[-1]["chattering"]))
+    if not spread or not swing:
+        return ""
+    lo, hi = min(swing), max(spread)
+    verdict = (
+        "the velocity filter moves the chattering more than the choice of design does: "
+        "the chattering column measures the velocity estimate at least as much as the law, "
+        "and the designs are compared at the filter the rule gives each"
+        if lo > hi
+        else "the choice of design moves the chattering at least as much as the filter does"
+    )
+    return (
+        f"  In the filter study one design's chattering changes {_g(lo)}× or more over the "
+        f"filters studied, while at an equal filter the designs differ by at most {_g(hi)}×: "
+        + verdict
+        + "."
+    )
