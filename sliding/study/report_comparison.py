@@ -62,8 +62,11 @@ def _hardware_dynamics(recs):
                f"τ = {_g(1e3 * float(next(iter(taus))))} ms, the same for every design "
                "that reads q'), ")  # fmt: skip
     else:
-        vel = ("its own velocity filter (pole −1/τ_v, the τ_v column; the LQG reads no "
-               "velocity) and, ") if taus else ""  # fmt: skip
+        none = [f"`{n}`" for n, d in recs.items()
+                if d.get("hardware_poles") and d.get("velocity_filter_s") is None]  # fmt: skip
+        vel = ("its own velocity filter (pole −1/τ_v, the τ_v column"
+               + (f"; {', '.join(none)} read(s) no velocity" if none else "")
+               + ") and, ") if taus else ""  # fmt: skip
     return (
         "The poles and Ts·|p_fast| columns are each design's own closed loop.  Every "
         f"realistic loop also contains {vel}equally for every design, {poles} and "
