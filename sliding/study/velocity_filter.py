@@ -60,8 +60,10 @@ __all__ = [
 #: ``k`` of the rule: the velocity filter's pole at least this many times faster than the
 #: design's fastest closed-loop pole.
 FILTER_SEPARATION = 5.0
-#: The time constants of the filter study (s), besides the rule's and the shared one.
-VELOCITY_FILTER_GRID = (2e-3, 8e-3, 16e-3)
+#: The time constants of the filter study (s), besides the rule's and the shared one
+#: (every point is a full realistic run per design and tier: about 1.2 s of CPU each, so
+#: the grid is kept short; ``StudyConfig.velocity_filter_grid`` extends it).
+VELOCITY_FILTER_GRID = (2e-3, 16e-3)
 #: The metrics of one point of the filter study.
 POINT_KEYS = (
     "max_tracking_error_rad",
