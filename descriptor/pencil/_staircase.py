@@ -48,9 +48,9 @@ from scipy.linalg.blas import drot
 from scipy.linalg.lapack import dgehrd, dgeqp3, dgeqrf, dlartg, dormqr, dormrz, dtzrzf
 
 from ..tolerance import svd, svd_values  # noqa: F401 - re-exported to the pencil modules
-from .decisions import decide
+from .decisions import decide, fragile_decisions
 
-__all__: list[str] = []
+__all__ = ["triangular_qz_eigenvalues"]
 
 
 def svd_full(M):
@@ -592,38 +592,34 @@ def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first"
             decisions=log,
         )
     # Left staircase: the right staircase of the pertransposed remainder, which is in
-    # standard form with mB = p columns where E vanishes and no E-null rows.  Its rank
-    # decisions are taken from the right staircase of the pertransposed *data* (a chain of
-    # left blocks is then decided before any other reduction has added its rounding errors,
-    # as the right chains are); they are used as given when that staircase agrees with
-    # this one on the infinite structure, and decided here otherwise.
-    ranks, left_log = _left_ranks(saved, r, tol, rblocks, p)
-    PA0 = pertranspose(A1[i0:, j0:])
-    PE0 = pertranspose(E1[i0:, j0:])
-    while True:
-        PA, PE = (PA0.copy(), PE0.copy()) if ranks is not None else (PA0, PE0)
+    # standard form with mB = p columns where E vanishes and no E-null rows.  It decides
+    # its ranks itself; when one of these decisions is fragile (a singular value near the
+    # threshold: the rounding errors of the right staircase may have moved it), the ranks
+    # are taken from the right staircase of the pertransposed *data* instead (a chain of
+    # left blocks is then decided before any other reduction has added its rounding
+    # errors, as the right chains are), provided that staircase agrees with this one on
+    # the infinite structure.
+
+    def left_run(ranks):
+        PA = pertranspose(A1[i0:, j0:])
+        PE = pertranspose(E1[i0:, j0:])
         Q2 = np.eye(nE, order="F") if accumulate else None
         Z2 = np.eye(nE + p) if accumulate else None
         own = []
-        try:
-            lblocks, i2, j2, nF = right_staircase(
-                PA,
-                PE,
-                0,
-                0,
-                p,
-                nE,
-                tol,
-                Q2,
-                Z2,
-                full=accumulate,
-                ranks=ranks,
-                log=own,
-                side="left",
-            )
-            break
-        except StaircaseMismatch:
-            ranks = None
+        dims = right_staircase(
+            PA, PE, 0, 0, p, nE, tol, Q2, Z2, full=accumulate, ranks=ranks, log=own, side="left"
+        )
+        return PA, PE, Q2, Z2, dims, own
+
+    PA, PE, Q2, Z2, (lblocks, i2, j2, nF), decided = left_run(None)
+    if saved is not None and fragile_decisions(decided):
+        ranks, left_log = _left_ranks(saved, r, tol, rblocks, p)
+        if ranks is not None:
+            try:
+                PA, PE, Q2, Z2, (lblocks, i2, j2, nF), _ = left_run(ranks)
+                decided = left_log
+            except StaircaseMismatch:
+                pass
     finite_A = PA[i2:, j2:]
     finite_E = PE[i2:, j2:]
     if accumulate:
@@ -640,7 +636,7 @@ def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first"
         finite_E = E1[i0 : i0 + nF, j0 : j0 + nF]
     rows = (i0, nF, m - i0 - nF)
     cols = (j0, nF, n - j0 - nF)
-    log.extend(left_log if ranks is not None else own)
+    log.extend(decided)
     return Reduction(A1, E1, Q, Z, rblocks, lblocks, rows, cols, finite_A, finite_E, decisions=log)
 
 
@@ -702,6 +698,63 @@ def _dgghrd(H, T):
     )
     if info.value != 0:  # pragma: no cover - dgghrd only fails on bad arguments
         raise np.linalg.LinAlgError(f"LAPACK dgghrd failed (info={info.value})")
+
+
+_DHGEQZ = []
+
+
+def triangular_qz_eigenvalues(A, E):
+    """``(alphar, alphai, beta)`` of the pencil ``sE - A`` with ``E`` upper triangular, or
+    None when the QZ iteration did not converge.
+
+    The QZ algorithm without its first step: ``dggev`` reduces ``E`` to triangular form by
+    a QR factorization applied to ``A`` (``O(n^3)`` flops), which the staircase has done
+    already; here one Hessenberg-triangular reduction (LAPACK ``dgghrd``) and the QZ
+    iteration (``dhgeqz``, eigenvalues only) on copies of the data.
+    """
+    import ctypes
+
+    n = A.shape[0]
+    H = np.array(A, dtype=float, order="F")
+    T = np.array(E, dtype=float, order="F")
+    _dgghrd(H, T)
+    if not _DHGEQZ:
+        c, i, d = ctypes.c_char_p, ctypes.POINTER(ctypes.c_int), ctypes.POINTER(ctypes.c_double)
+        _DHGEQZ.append(
+            _lapack("dhgeqz", c, c, c, i, i, i, d, i, d, i, d, d, d, d, i, d, i, d, i, i)
+        )
+    ci = ctypes.c_int
+    ptr = ctypes.POINTER(ctypes.c_double)
+    ar, ai, beta = np.zeros(n), np.zeros(n), np.zeros(n)
+    dummy = np.zeros(1)
+    work = np.zeros(max(n, 1))
+    info = ci(0)
+    ld = ctypes.byref(ci(max(n, 1)))
+    _DHGEQZ[0](
+        b"E",
+        b"N",
+        b"N",
+        ctypes.byref(ci(n)),
+        ctypes.byref(ci(1)),
+        ctypes.byref(ci(n)),
+        H.ctypes.data_as(ptr),
+        ld,
+        T.ctypes.data_as(ptr),
+        ld,
+        ar.ctypes.data_as(ptr),
+        ai.ctypes.data_as(ptr),
+        beta.ctypes.data_as(ptr),
+        dummy.ctypes.data_as(ptr),
+        ctypes.byref(ci(1)),
+        dummy.ctypes.data_as(ptr),
+        ctypes.byref(ci(1)),
+        work.ctypes.data_as(ptr),
+        ctypes.byref(ci(work.size)),
+        ctypes.byref(info),
+    )
+    if info.value != 0:
+        return None
+    return ar, ai, beta
 
 
 def _single_column_chain(A1, E1, tol, log):

@@ -34,6 +34,7 @@ from ._staircase import (
     reduce_pencil,
     right_indices_from,
     svd_values,
+    triangular_qz_eigenvalues,
 )
 from .decisions import decide, gap_text, narrowest, plateau, warn_fragile, widest_plateau
 
@@ -410,8 +411,16 @@ def _finite_eigenvalues(fA, fE):
     n = fA.shape[0]
     if n == 0:
         return np.zeros(0, dtype=complex)
-    lwork = max(8 * n, 1) + 64 * n
-    ar, ai, beta, _, _, _, info = sla.lapack.dggev(fA, fE, compute_vl=0, compute_vr=0, lwork=lwork)
+    # the staircase leaves fE upper triangular: QZ without its QR step (dgghrd + dhgeqz)
+    out = triangular_qz_eigenvalues(fA, fE) if not np.tril(fE, -1).any() else None
+    if out is not None:
+        ar, ai, beta = out
+        info = 0
+    else:
+        lwork = max(8 * n, 1) + 64 * n
+        ar, ai, beta, _, _, _, info = sla.lapack.dggev(
+            fA, fE, compute_vl=0, compute_vr=0, lwork=lwork
+        )
     if info != 0:
         # the QZ iteration can (rarely) fail to converge on highly structured input, e.g.
         # exact Jordan blocks; an orthogonal equivalence (same eigenvalues) breaks the

@@ -328,9 +328,14 @@ def test_single_input_controllability_pencil():
 def test_qz_convergence_failure_is_retried_then_reported(monkeypatch):
     # LAPACK's QZ iteration can fail to converge (info > 0) on very structured input; the
     # eigenvalues are then recomputed on an orthogonally equivalent pencil, and only a
-    # persistent failure is reported, as a LinAlgError naming the routine.
+    # persistent failure is reported, as a LinAlgError naming the routine.  (A triangular
+    # E first goes to the QZ iteration without its QR step, dgghrd + dhgeqz; its failure
+    # is simulated here, and the driver dggev takes over.)
     import scipy.linalg.lapack as lapack
 
+    import descriptor.pencil.structure as structure_module
+
+    monkeypatch.setattr(structure_module, "triangular_qz_eigenvalues", lambda A, E: None)
     real_dggev = lapack.dggev
     calls = []
 
