@@ -48,9 +48,10 @@ from scipy.linalg.blas import drot
 from scipy.linalg.lapack import dgehrd, dgeqp3, dgeqrf, dlartg, dormqr, dormrz, dtzrzf
 
 from ..tolerance import svd, svd_values  # noqa: F401 - re-exported to the pencil modules
+from ._qz import hessenberg_triangular, lapack_routine
 from .decisions import decide, fragile_decisions
 
-__all__ = ["triangular_qz_eigenvalues"]
+__all__: list[str] = []
 
 
 def svd_full(M):
@@ -253,7 +254,7 @@ def _dlasr_call(side, ptr, m, n, lda, c, s):
 
     if not _DLASR:
         ch, i, d = ctypes.c_char_p, ctypes.POINTER(ctypes.c_int), ctypes.POINTER(ctypes.c_double)
-        _DLASR.append(_lapack("dlasr", ch, ch, ch, i, i, d, d, ctypes.c_void_p, i))
+        _DLASR.append(lapack_routine("dlasr", ch, ch, ch, i, i, d, d, ctypes.c_void_p, i))
     ci = ctypes.c_int
     dp = ctypes.POINTER(ctypes.c_double)
     c = np.ascontiguousarray(c, dtype=float)
@@ -645,118 +646,6 @@ def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first"
 HESSENBERG_FROM = 24
 
 
-def _lapack(name, *argtypes):
-    """The LAPACK routine ``name`` of scipy's LAPACK (from ``scipy.linalg.cython_lapack``)
-    as a ctypes function with the given argument types."""
-    import ctypes
-
-    from scipy.linalg import cython_lapack
-
-    capsule = cython_lapack.__pyx_capi__[name]
-    get_name = ctypes.pythonapi.PyCapsule_GetName
-    get_name.restype, get_name.argtypes = ctypes.c_char_p, [ctypes.py_object]
-    get_pointer = ctypes.pythonapi.PyCapsule_GetPointer
-    get_pointer.restype = ctypes.c_void_p
-    get_pointer.argtypes = [ctypes.py_object, ctypes.c_char_p]
-    return ctypes.CFUNCTYPE(None, *argtypes)(get_pointer(capsule, get_name(capsule)))
-
-
-_DGGHRD = []
-
-
-def _dgghrd(H, T):
-    """Hessenberg-triangular reduction of ``(H, T)`` in place (``T`` upper triangular;
-    Fortran-ordered float arrays), no transformations accumulated (LAPACK ``dgghrd``).
-
-    Its left rotations act on rows ``2..n`` only, so the first row is kept.
-    """
-    import ctypes
-
-    if not _DGGHRD:
-        c, i, d = ctypes.c_char_p, ctypes.POINTER(ctypes.c_int), ctypes.POINTER(ctypes.c_double)
-        _DGGHRD.append(_lapack("dgghrd", c, c, i, i, i, d, i, d, i, d, i, d, i, i))
-    n = H.shape[0]
-    ci = ctypes.c_int
-    dummy = np.zeros(1)
-    info = ci(0)
-    ptr = ctypes.POINTER(ctypes.c_double)
-    _DGGHRD[0](
-        b"N",
-        b"N",
-        ctypes.byref(ci(n)),
-        ctypes.byref(ci(1)),
-        ctypes.byref(ci(n)),
-        H.ctypes.data_as(ptr),
-        ctypes.byref(ci(max(n, 1))),
-        T.ctypes.data_as(ptr),
-        ctypes.byref(ci(max(n, 1))),
-        dummy.ctypes.data_as(ptr),
-        ctypes.byref(ci(1)),
-        dummy.ctypes.data_as(ptr),
-        ctypes.byref(ci(1)),
-        ctypes.byref(info),
-    )
-    if info.value != 0:  # pragma: no cover - dgghrd only fails on bad arguments
-        raise np.linalg.LinAlgError(f"LAPACK dgghrd failed (info={info.value})")
-
-
-_DHGEQZ = []
-
-
-def triangular_qz_eigenvalues(A, E):
-    """``(alphar, alphai, beta)`` of the pencil ``sE - A`` with ``E`` upper triangular, or
-    None when the QZ iteration did not converge.
-
-    The QZ algorithm without its first step: ``dggev`` reduces ``E`` to triangular form by
-    a QR factorization applied to ``A`` (``O(n^3)`` flops), which the staircase has done
-    already; here one Hessenberg-triangular reduction (LAPACK ``dgghrd``) and the QZ
-    iteration (``dhgeqz``, eigenvalues only) on copies of the data.
-    """
-    import ctypes
-
-    n = A.shape[0]
-    H = np.array(A, dtype=float, order="F")
-    T = np.array(E, dtype=float, order="F")
-    _dgghrd(H, T)
-    if not _DHGEQZ:
-        c, i, d = ctypes.c_char_p, ctypes.POINTER(ctypes.c_int), ctypes.POINTER(ctypes.c_double)
-        _DHGEQZ.append(
-            _lapack("dhgeqz", c, c, c, i, i, i, d, i, d, i, d, d, d, d, i, d, i, d, i, i)
-        )
-    ci = ctypes.c_int
-    ptr = ctypes.POINTER(ctypes.c_double)
-    ar, ai, beta = np.zeros(n), np.zeros(n), np.zeros(n)
-    dummy = np.zeros(1)
-    work = np.zeros(max(n, 1))
-    info = ci(0)
-    ld = ctypes.byref(ci(max(n, 1)))
-    _DHGEQZ[0](
-        b"E",
-        b"N",
-        b"N",
-        ctypes.byref(ci(n)),
-        ctypes.byref(ci(1)),
-        ctypes.byref(ci(n)),
-        H.ctypes.data_as(ptr),
-        ld,
-        T.ctypes.data_as(ptr),
-        ld,
-        ar.ctypes.data_as(ptr),
-        ai.ctypes.data_as(ptr),
-        beta.ctypes.data_as(ptr),
-        dummy.ctypes.data_as(ptr),
-        ctypes.byref(ci(1)),
-        dummy.ctypes.data_as(ptr),
-        ctypes.byref(ci(1)),
-        work.ctypes.data_as(ptr),
-        ctypes.byref(ci(work.size)),
-        ctypes.byref(info),
-    )
-    if info.value != 0:
-        return None
-    return ar, ai, beta
-
-
 def _single_column_chain(A1, E1, tol, log):
     """The right staircase of a pencil in standard form with one ``E``-null column and no
     ``E``-null rows (a single-input controllability pencil ``[b, At - s Et]``).
@@ -802,7 +691,7 @@ def _single_column_chain(A1, E1, tol, log):
         Rt, Qr = sla.rq(Et, check_finite=False)
         H = np.asfortranarray(At @ Qr.T)
         T = np.asfortranarray(np.triu(Rt))
-        _dgghrd(H, T)
+        hessenberg_triangular(H, T)
     sub = np.abs(np.diagonal(H, -1))
     blocks = [(1, 1)]
     k = 1

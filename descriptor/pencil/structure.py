@@ -26,6 +26,7 @@ from numpy.linalg import LinAlgError
 from .._validation import as_pencil
 from ..exceptions import ArgumentError, NonFiniteError
 from ..tolerance import EPS, rank_tolerance
+from ._qz import qz_eigenvalues
 from ._scaling import check_scaling, time_normalization
 from ._slicot import ag08bd
 from ._staircase import (
@@ -34,7 +35,6 @@ from ._staircase import (
     reduce_pencil,
     right_indices_from,
     svd_values,
-    triangular_qz_eigenvalues,
 )
 from .decisions import decide, gap_text, narrowest, plateau, warn_fragile, widest_plateau
 
@@ -411,8 +411,9 @@ def _finite_eigenvalues(fA, fE):
     n = fA.shape[0]
     if n == 0:
         return np.zeros(0, dtype=complex)
-    # the staircase leaves fE upper triangular: QZ without its QR step (dgghrd + dhgeqz)
-    out = triangular_qz_eigenvalues(fA, fE) if not np.tril(fE, -1).any() else None
+    # the staircase leaves fE upper triangular: QZ without its QR step, or dggev3 for a
+    # large pencil (descriptor.pencil._qz); dggev otherwise
+    out = qz_eigenvalues(fA, fE)
     if out is not None:
         ar, ai, beta = out
         info = 0

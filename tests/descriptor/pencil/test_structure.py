@@ -325,17 +325,52 @@ def test_single_input_controllability_pencil():
     assert st.normal_rank == n
 
 
+def test_large_finite_part_takes_the_fast_qz_and_is_exact():
+    # 520 simple real eigenvalues 1..520 / 100 (+) N_2 (+) L_1 (+) L_0^T hidden by random
+    # orthogonal transformations: the finite part has order 520 >= QZ3_FROM, so its
+    # eigenvalues come from the fast route (dggev3 where scipy's OpenBLAS provides it).
+    from descriptor.pencil._qz import QZ3_FROM
+
+    eigs = np.arange(1, 521) / 100.0
+    assert eigs.size >= QZ3_FROM
+    rng = np.random.default_rng(520)
+    case = make_case(rng, right=(1,), left=(0,), infinite=(2,), finite=[(x, 1) for x in eigs])
+    st = pencil_structure(case.A, case.E)
+    assert st.infinite_divisors == (2,) and st.right_indices == (1,) and st.left_indices == (0,)
+    assert np.allclose(np.sort(st.finite_eigenvalues.real), eigs, atol=1e-8)
+    assert np.all(st.finite_eigenvalues.imag == 0)
+
+
+@pytest.mark.parametrize("n", [7, 530])
+def test_qz_routes_agree_with_dggev(n):
+    # the three QZ routes (dgghrd + dhgeqz for a triangular E, dggev3 for a large pencil,
+    # scipy's dggev) give the same eigenvalues of a random pencil with triangular E
+    # (reference: dggev; the pencil is well conditioned, E = I + strictly upper part / n)
+    import scipy.linalg as sla
+
+    from descriptor.pencil._qz import qz_eigenvalues
+
+    rng = np.random.default_rng(n)
+    A = rng.standard_normal((n, n))
+    E = np.eye(n) + np.triu(rng.standard_normal((n, n)), 1) / n
+    ar, ai, beta = qz_eigenvalues(A, E)
+    got = (ar + 1j * ai) / beta
+    want = sla.eigvals(A, E)
+    dist = np.abs(got[:, None] - want[None, :]).min(axis=1)
+    assert dist.max() <= 1e-9 * np.abs(want).max()
+
+
 def test_qz_convergence_failure_is_retried_then_reported(monkeypatch):
     # LAPACK's QZ iteration can fail to converge (info > 0) on very structured input; the
     # eigenvalues are then recomputed on an orthogonally equivalent pencil, and only a
     # persistent failure is reported, as a LinAlgError naming the routine.  (A triangular
-    # E first goes to the QZ iteration without its QR step, dgghrd + dhgeqz; its failure
-    # is simulated here, and the driver dggev takes over.)
+    # E first goes to the QZ iteration without its QR step, dgghrd + dhgeqz, a large
+    # pencil to dggev3; their failure is simulated here, and the driver dggev takes over.)
     import scipy.linalg.lapack as lapack
 
     import descriptor.pencil.structure as structure_module
 
-    monkeypatch.setattr(structure_module, "triangular_qz_eigenvalues", lambda A, E: None)
+    monkeypatch.setattr(structure_module, "qz_eigenvalues", lambda A, E: None)
     real_dggev = lapack.dggev
     calls = []
 
