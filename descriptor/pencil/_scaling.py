@@ -111,7 +111,9 @@ def own_thresholds(A, E, atol, rtol, n=None):
     return one(A), one(E)
 
 
-def check_scaling(A, E, tol, *, atol=None, rtol=None, n=None, svd_E=None, what=None):
+def check_scaling(
+    A, E, tol, *, atol=None, rtol=None, n=None, svd_E=None, null_values=None, what=None
+):
     """Warn when the threshold ``tol`` of ``(A, E)`` makes a scale-dependent decision.
 
     Parameters
@@ -126,6 +128,12 @@ def check_scaling(A, E, tol, *, atol=None, rtol=None, n=None, svd_E=None, what=N
         Largest dimension of the data of the problem (default that of ``A`` and ``E``).
     svd_E : ndarray or tuple, optional
         The singular values of ``E``, or its SVD ``(U, s, Vt)``, when the caller has them.
+    null_values : ndarray, optional
+        The singular values of ``A`` on the null spaces of ``E`` (``U2^T A V2`` below), when
+        the caller has them: the staircase has them from its standard form, whose trailing
+        rows and leading columns span the numerical null spaces of ``E`` (their singular
+        values are those of any orthonormal bases of the same spaces); no SVD of ``E`` with
+        vectors is then computed.
     what : str, optional
         Name of the calling function, put at the head of the message.
 
@@ -168,7 +176,12 @@ def check_scaling(A, E, tol, *, atol=None, rtol=None, n=None, svd_E=None, what=N
             s = np.zeros(0) if svd_E is None else np.asarray(svd_E)
             U = Vt = None
         r = int(np.count_nonzero(s > tol))
-        if r < min(A.shape):
+        if r < min(A.shape) and null_values is not None:
+            sa = np.asarray(null_values, dtype=float)
+            lost = sa[(sa > tol_A) & (sa <= tol)]
+            if lost.size:
+                messages.append(_lost_in_A(lost, A, E, tol, tol_A))
+        elif r < min(A.shape):
             if U is None:
                 U, s, Vt = (
                     svd(E) if E.size else (np.eye(E.shape[0]), np.zeros(0), np.eye(E.shape[1]))
@@ -177,14 +190,7 @@ def check_scaling(A, E, tol, *, atol=None, rtol=None, n=None, svd_E=None, what=N
             sa = svd_values(A22)
             lost = sa[(sa > tol_A) & (sa <= tol)]
             if lost.size:
-                messages.append(
-                    f"the rank threshold {tol:.3g} of the pencil treats as zero {lost.size} "
-                    f"singular value(s) of A on the null spaces of E (the largest "
-                    f"{lost.max():.3g}) that are significant for A alone (||A||_1 = "
-                    f"{np.linalg.norm(A, 1):.3g}, threshold {tol_A:.3g}): A is tiny compared "
-                    f"with E (||E||_1 = {np.linalg.norm(E, 1):.3g}), and the pencil may be "
-                    "judged singular or of a too high index"
-                )
+                messages.append(_lost_in_A(lost, A, E, tol, tol_A))
     if not messages:
         return False
     head = f"{what}: badly scaled data: " if what else "badly scaled data: "
@@ -196,3 +202,14 @@ def check_scaling(A, E, tol, *, atol=None, rtol=None, n=None, svd_E=None, what=N
         stacklevel=_user_stacklevel(),
     )
     return True
+
+
+def _lost_in_A(lost, A, E, tol, tol_A):
+    return (
+        f"the rank threshold {tol:.3g} of the pencil treats as zero {lost.size} "
+        f"singular value(s) of A on the null spaces of E (the largest "
+        f"{lost.max():.3g}) that are significant for A alone (||A||_1 = "
+        f"{np.linalg.norm(A, 1):.3g}, threshold {tol_A:.3g}): A is tiny compared "
+        f"with E (||E||_1 = {np.linalg.norm(E, 1):.3g}), and the pencil may be "
+        "judged singular or of a too high index"
+    )

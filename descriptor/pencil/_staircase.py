@@ -49,7 +49,7 @@ from scipy.linalg.lapack import dgehrd, dgeqp3, dgeqrf, dlartg, dormqr, dormrz, 
 
 from ..tolerance import svd, svd_values  # noqa: F401 - re-exported to the pencil modules
 from ._qz import hessenberg_triangular, lapack_routine
-from .decisions import decide, fragile_decisions
+from .decisions import DROP_MARGIN, FLIP_FACTOR, RankDecision, decide, fragile_decisions
 
 __all__: list[str] = []
 
@@ -94,6 +94,7 @@ class Reduction:
     finite_E: np.ndarray
     left_done: bool = True
     decisions: list = None
+    null_values: np.ndarray | None = None
 
 
 def standard_form(A, E, tol, accumulate, log=None, svals=None):
@@ -320,6 +321,30 @@ def _rank(s, tol, log, stage, step):
     r, dec = decide(s, tol, stage, step)
     log.append(dec)
     return r
+
+
+def _one_value_decisions(values, tol, stage, first_step):
+    """The :class:`RankDecision` of each value of ``values`` against ``tol`` (steps
+    ``first_step, first_step + 1, ...``): the decisions of one-column staircase steps,
+    as :func:`decide` makes them, without its per-call overhead."""
+    lo, hi = tol / DROP_MARGIN, FLIP_FACTOR * tol
+    out = []
+    for i, v in enumerate(values.tolist()):
+        kept = v > tol
+        states = 1 if lo < v <= hi else 0
+        out.append(
+            RankDecision(
+                stage,
+                first_step + i,
+                tol,
+                int(kept),
+                1,
+                v if kept else math.inf,
+                0.0 if kept else v,
+                states,
+            )
+        )
+    return out
 
 
 def _compress_rows_of(A, rows, cols, j0, tol, Q, log=None, stage="", step=0):
@@ -567,11 +592,14 @@ def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first"
             finite_E=pertranspose(red.finite_E),
             left_done=red.left_done,
             decisions=decisions,
+            null_values=red.null_values,
         )
 
     m, n = A.shape
     log = []
     A1, E1, Q, Z, r = standard_form(A, E, tol, accumulate, log, svals)
+    # singular values of A on the null spaces of E (the block D of the standard form)
+    null_values = svd_values(A1[r:, : n - r]) if m > r and n > r else np.zeros(0)
     # the standard form of the pertransposed pencil is the pertranspose of this one
     saved = (A1.copy(), E1.copy()) if left and m > r and n > r else None
     rblocks, i0, j0, nE, A1, E1 = _right_part(A1, E1, r, tol, Q, Z, accumulate, log)
@@ -591,6 +619,7 @@ def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first"
             E1[fin],
             left_done=(p == 0),
             decisions=log,
+            null_values=null_values,
         )
     # Left staircase: the right staircase of the pertransposed remainder, which is in
     # standard form with mB = p columns where E vanishes and no E-null rows.  It decides
@@ -638,7 +667,20 @@ def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first"
     rows = (i0, nF, m - i0 - nF)
     cols = (j0, nF, n - j0 - nF)
     log.extend(decided)
-    return Reduction(A1, E1, Q, Z, rblocks, lblocks, rows, cols, finite_A, finite_E, decisions=log)
+    return Reduction(
+        A1,
+        E1,
+        Q,
+        Z,
+        rblocks,
+        lblocks,
+        rows,
+        cols,
+        finite_A,
+        finite_E,
+        decisions=log,
+        null_values=null_values,
+    )
 
 
 #: A chain of one-column steps of at least this order is reduced by one Hessenberg-triangular
@@ -693,14 +735,12 @@ def _single_column_chain(A1, E1, tol, log):
         T = np.asfortranarray(np.triu(Rt))
         hessenberg_triangular(H, T)
     sub = np.abs(np.diagonal(H, -1))
-    blocks = [(1, 1)]
-    k = 1
-    while k < r:
-        if _rank(sub[k - 1 : k], tol, log, stage, k + 1) == 0:
-            break
-        blocks.append((1, 1))
-        k += 1
-    blocks.append((0, 1))
+    # step k + 1 keeps |h_{k+1,k}| when it exceeds tol; the chain stops at the first dropped
+    below = np.flatnonzero(sub <= tol)
+    k = 1 + (int(below[0]) if below.size else r - 1)
+    if log is not None:
+        log.extend(_one_value_decisions(sub[: min(k, r - 1)], tol, stage, 2))
+    blocks = [(1, 1)] * k + [(0, 1)]
     # working arrays in the layout of right_staircase: columns [b, H], rows of H
     A2 = np.zeros((r, r + 1))
     E2 = np.zeros((r, r + 1))

@@ -272,10 +272,14 @@ def _width(lo, hi, floor, cap):
 
 def relabel(decisions, tol):
     """The decisions with the threshold ``tol`` (same ranks: ``tol`` in their plateau)."""
+    tol = float(tol)
     out = []
     for d in decisions:
-        d = replace(d, threshold=float(tol))
-        out.append(d if d.fragile else replace(d, states=0))
+        if d.threshold != tol:
+            d = replace(d, threshold=tol)
+        if d.states and not d.fragile:
+            d = replace(d, states=0)
+        out.append(d)
     return tuple(out)
 
 

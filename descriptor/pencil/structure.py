@@ -631,11 +631,25 @@ def pencil_structure(A, E=None, *, atol=None, rtol=None, balance=False, method="
             A = c * A
             tol = rank_tolerance(A, E, rtol=rtol)
     s = _singular_values(E) if E.size else None
-    check_scaling(A, E, tol, atol=atol, rtol=rtol, svd_E=s, what="pencil_structure")
     if method == "ag08bd":
+        check_scaling(A, E, tol, atol=atol, rtol=rtol, svd_E=s, what="pencil_structure")
         return _structure_ag08bd(A, E, tol)
+    run = _staircase_run(A, E, s)
+    tol0 = tol
     red, decisions, tol, default_tol = decide_threshold(
-        _staircase_run(A, E, s), A, E, tol, atol, rtol, "pencil_structure"
+        run, A, E, tol, atol, rtol, "pencil_structure"
+    )
+    # the scaling diagnosis at the threshold of the data, with the singular values of A on
+    # the null spaces of E that the first reduction computed (no SVD of E with vectors)
+    check_scaling(
+        A,
+        E,
+        tol0,
+        atol=atol,
+        rtol=rtol,
+        svd_E=s,
+        null_values=run.null_values.get(tol0),
+        what="pencil_structure",
     )
     if red is None:
         # generic case: E nonsingular, the whole pencil is the regular finite part
@@ -658,18 +672,24 @@ def _staircase_run(A, E, svals=None, *, left=True, accumulate=False):
     """``run(t) -> (reduction, decisions)`` of the staircase at the threshold ``t``.
 
     With the singular values ``svals`` of a square ``E``, a nonsingular ``E`` gives
-    ``(None, [the decision on rank E])`` (the whole pencil is finite).
+    ``(None, [the decision on rank E])`` (the whole pencil is finite).  ``run.null_values``
+    maps each threshold run to the singular values of ``A`` on the null spaces of ``E``
+    (:attr:`Reduction.null_values`; for :func:`check_scaling`).
     """
     m, n = A.shape
+    null_values = {}
 
     def run(t):
         if svals is not None and m == n:
             r, dec = decide(svals, t, "rank E", 0)
             if r == n:
+                null_values[t] = np.zeros(0)
                 return None, [dec]
         red = reduce_pencil(A, E, t, accumulate=accumulate, left=left, svals=svals)
+        null_values[t] = red.null_values
         return red, red.decisions
 
+    run.null_values = null_values
     return run
 
 

@@ -295,6 +295,10 @@ def test_tiny_a_on_the_null_space_of_e_warns():
     A, E = 1e-14 * np.eye(2), np.diag([1.0, 0.0])
     with pytest.warns(IllConditionedWarning, match=r"singular value.*of A on the null spaces"):
         ds.kronecker_like_form(A, E)
+    # an explicit rtol decides on the data as given: pencil_structure diagnoses the block
+    # too (from the standard form of its staircase, whose null spaces are those of E)
+    with pytest.warns(IllConditionedWarning, match=r"singular value.*of A on the null spaces"):
+        ds.pencil_structure(A, E, rtol=1e-10)
     # the structure decides on the time-normalized pencil (1e14 A, E): right, no warning
     st = _quiet(ds.pencil_structure, A, E)
     assert st.regular and st.index == 1
