@@ -31,7 +31,10 @@ pencil ``[At - s Et; C]`` has ``Et`` upper triangular and nonsingular.
 
 *Left staircase.*  The same algorithm applied to the pertransposed remainder ``J M' J``
 (``J`` the reversal matrix) extracts the left Kronecker indices and leaves a square regular
-pencil with upper triangular nonsingular ``E``: the finite part.
+pencil with upper triangular nonsingular ``E``: the finite part.  It decides its ranks
+itself; only when one of these decisions is fragile are they taken from the right staircase
+of the pertransposed data (:func:`_left_ranks`), whose left chains have not seen the rounding
+errors of the right staircase.
 
 All rank decisions are singular-value counts against the same absolute threshold ``tol``;
 every block of ``A`` that a rank decision declares negligible is set to zero, so that the

@@ -556,12 +556,16 @@ def pencil_structure(A, E=None, *, atol=None, rtol=None, balance=False, method="
 
     The left staircase is the same algorithm on the pertransposed remainder ``J M^T J``, and
     what is left is a square pencil with triangular nonsingular ``E`` whose QZ eigenvalues
-    are the finite eigenvalues.  When there are left blocks, the ranks of the left
-    staircase are taken from the right staircase of the pertransposed pencil itself
-    (decided on the data, before any other reduction, exactly as the right chains are),
-    provided both staircases agree on the infinite structure; a chain of left blocks is then
-    as reliable as a chain of right blocks (observability pencils ``[sE - A; -C]`` are as
-    well treated as controllability pencils ``[sE - A, -B]``).
+    are the finite eigenvalues.  When there are left blocks and one of the decisions of the
+    left staircase is fragile (a singular value near the threshold, where the rounding
+    errors of the right staircase may have moved it), its ranks are taken from the right
+    staircase of the pertransposed pencil itself instead (decided on the data, before any
+    other reduction, exactly as the right chains are), provided both staircases agree on
+    the infinite structure; a chain of left blocks is then as reliable as a chain of right
+    blocks (observability pencils ``[sE - A; -C]`` are as well treated as controllability
+    pencils ``[sE - A, -B]``).  The QZ iteration runs on the finite part only, whose ``E``
+    is triangular already (LAPACK ``dgghrd`` and ``dhgeqz``; ``dggev3`` for a large
+    part where scipy's OpenBLAS provides it).
 
     A narrow step (few columns, many rows) is done by Givens rotations of adjacent rows
     that keep ``Et`` triangular up to a few subdiagonals, followed by one RZ factorization
