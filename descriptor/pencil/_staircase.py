@@ -115,13 +115,18 @@ def standard_form(A, E, tol, accumulate, log=None, svals=None):
     norm ``||R22||_2``.  When the pivoting does not reveal the rank (``||R22||_2`` above
     the threshold although the singular values are below it: rare, Kahan-like matrices),
     the transformation is the SVD of ``E`` instead (:func:`_svd_standard_form`), whose
-    dropped block has norm ``sigma_{r+1} <= tol``.
+    dropped block has norm ``sigma_{r+1} <= tol``.  An ``E`` with at most one nonzero in
+    every row and column (``[I, 0]``, say) is brought to the form by permutations
+    (:func:`_permutation_standard_form`).
     """
     m, n = A.shape
     if m == 0 or n == 0:
         Q = np.eye(m, order="F") if accumulate else None
         Z = np.eye(n) if accumulate else None
         return A.copy(), np.zeros((m, n)), Q, Z, 0
+    nz = E != 0
+    if nz.sum(axis=0).max() <= 1 and nz.sum(axis=1).max() <= 1:
+        return _permutation_standard_form(A, E, nz, tol, accumulate, log, svals)
     qr, jpvt, tau, _, _ = dgeqp3(E)
     k = min(m, n)
     R = np.triu(qr[:k])
@@ -154,6 +159,37 @@ def standard_form(A, E, tol, accumulate, log=None, svals=None):
         E1[:r] = R[:r]
     A1 = np.ascontiguousarray(A1)
     return A1, E1, (np.asfortranarray(Q) if accumulate else None), Z, r
+
+
+def _permutation_standard_form(A, E, nz, tol, accumulate, log, svals=None):
+    """:func:`standard_form` of an ``E`` with at most one nonzero in every row and column
+    (a scaled partial permutation, such as the ``[I, 0]`` of a controllability pencil).
+
+    Its singular values are the absolute values of its entries, so the rank decision is
+    exact, and the transformations are permutations (``O(mn)``, no rounding): the kept
+    entries, in the order of their columns, make a diagonal ``Et``; an entry at or below
+    the threshold is dropped (set to zero) like any other singular value.
+    """
+    m, n = A.shape
+    rows, cols = np.nonzero(nz)
+    vals = E[rows, cols]
+    order = np.argsort(cols, kind="stable")
+    rows, cols, vals = rows[order], cols[order], vals[order]
+    if svals is None:
+        svals = np.zeros(min(m, n))
+        svals[: vals.size] = np.sort(np.abs(vals))[::-1]
+    _rank(svals, tol, log, "rank E", 0)
+    keep = np.abs(vals) > tol
+    rows, cols, vals = rows[keep], cols[keep], vals[keep]
+    r = int(rows.size)
+    colperm = np.concatenate([np.setdiff1d(np.arange(n), cols), cols])
+    rowperm = np.concatenate([rows, np.setdiff1d(np.arange(m), rows)])
+    A1 = np.ascontiguousarray(A[np.ix_(rowperm, colperm)])
+    E1 = np.zeros((m, n))
+    E1[np.arange(r), n - r + np.arange(r)] = vals
+    if not accumulate:
+        return A1, E1, None, None, r
+    return A1, E1, np.asfortranarray(np.eye(m)[:, rowperm]), np.eye(n)[:, colperm], r
 
 
 def _svd_standard_form(A, E, r, accumulate):

@@ -76,3 +76,34 @@ def test_wide_rotation_steps(cost):
     case = make_case(rng, right=(2,) * 10, infinite=(2,) * 10, finite=[(-1.0, 1), (0.5, 2)])
     with givens_cost(cost):
         check_structure_and_form(case)
+
+
+@pytest.mark.parametrize("rectangular", [False, True], ids=["square", "with B"])
+def test_permutation_standard_form(rectangular):
+    # E with at most one nonzero in every row and column: the standard form is made of
+    # permutations.  Constructed pencil: A = I_4, E = diag(2, 0.5, 0, 3) with its rows and
+    # columns permuted (an orthogonal equivalence): finite eigenvalues 1/2, 2, 1/3 and one
+    # Jordan block of order 1 at infinity.  With B = e_1 appended ([sE - A, -B]) the first
+    # mode is controllable: L_1 instead of the eigenvalue 1/2, the others stay finite (the
+    # mode with the zero of E is not reached by B: still a nondynamic mode).
+    pr, pc = [2, 0, 3, 1], [1, 3, 0, 2]
+    E = np.diag([2.0, 0.5, 0.0, 3.0])[np.ix_(pr, pc)]
+    A = np.eye(4)[np.ix_(pr, pc)]
+    if rectangular:
+        b = np.zeros((4, 1))
+        b[pr.index(0), 0] = 1.0
+        A, E = np.hstack([A, -b]), np.hstack([E, np.zeros((4, 1))])
+    st = pencil_structure(A, E)
+    finite = [2.0, 1 / 3] if rectangular else [0.5, 2.0, 1 / 3]
+    assert np.allclose(np.sort(st.finite_eigenvalues.real), np.sort(finite), atol=1e-14)
+    assert st.infinite_divisors == (1,)
+    assert st.right_indices == ((1,) if rectangular else ())
+    klf = kronecker_like_form(A, E)
+    check_orthogonal_form(klf, A, E)
+    # the standard form itself is made of permutations: Q and Z are 0/1 matrices and the
+    # transformed pencil holds the entries of the data, exactly
+    A1, E1, Q, Z, r = _staircase.standard_form(A, E, klf.tol, True)
+    assert r == 3
+    for P in (Q, Z):
+        assert set(np.unique(P).tolist()) <= {0.0, 1.0}
+    assert np.array_equal(Q.T @ A @ Z, A1) and np.array_equal(Q.T @ E @ Z, E1)
