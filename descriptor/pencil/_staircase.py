@@ -293,10 +293,9 @@ def _dlasr_call(side, ptr, m, n, lda, c, s):
     import ctypes
 
     if not _DLASR:
-        ch, i, d = ctypes.c_char_p, ctypes.POINTER(ctypes.c_int), ctypes.POINTER(ctypes.c_double)
-        _DLASR.append(lapack_routine("dlasr", ch, ch, ch, i, i, d, d, ctypes.c_void_p, i))
+        ch, i, v = ctypes.c_char_p, ctypes.POINTER(ctypes.c_int), ctypes.c_void_p
+        _DLASR.append(lapack_routine("dlasr", ch, ch, ch, i, i, v, v, v, i))
     ci = ctypes.c_int
-    dp = ctypes.POINTER(ctypes.c_double)
     c = np.ascontiguousarray(c, dtype=float)
     s = np.ascontiguousarray(s, dtype=float)
     _DLASR[0](
@@ -305,9 +304,9 @@ def _dlasr_call(side, ptr, m, n, lda, c, s):
         b"B",
         ctypes.byref(ci(m)),
         ctypes.byref(ci(n)),
-        c.ctypes.data_as(dp),
-        s.ctypes.data_as(dp),
-        ctypes.c_void_p(ptr),
+        c.ctypes.data,
+        s.ctypes.data,
+        ptr,
         ctypes.byref(ci(max(lda, 1))),
     )
 
