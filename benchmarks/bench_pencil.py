@@ -16,8 +16,9 @@ performance goal: at most twice its time), a direct ``slycot.ag08bd`` call (stru
 the regular finite part, without its eigenvalues) and the same call followed by the QZ
 eigenvalues of its finite part (``scipy.linalg.eigvals``; the baseline named by the goal,
 without any validation or scaling check), and prints the ratios.
-Timings are the best of ``--repeat`` interleaved rounds in the same run (the machine may be
-shared: compare ratios, not seconds).
+Timings are the best of ``--repeat`` interleaved rounds (more for the fast sizes, until
+``MIN_SECONDS`` is spent) in the same run (the machine may be shared: compare ratios, not
+seconds).
 
 The rank decisions are recorded in every run (``PencilStructure.decisions``).  After the
 table, the scaling exponent of each case: the slope of ``log(time)`` against ``log(n)``
@@ -102,16 +103,28 @@ def single_input_pencil(n, rng):
     return M, N, dict(right=(n,), left=(), infinite=(), n_finite=0)
 
 
+#: Small sizes run more rounds (up to ``MAX_ROUNDS``) until the rounds have taken this long:
+#: a millisecond run is easily disturbed on a shared machine, and its best of three is not
+#: representative.
+MIN_SECONDS = 0.5
+MAX_ROUNDS = 50
+
+
 def best_times(funcs, args, repeat):
-    """Best time of each function over ``repeat`` rounds; the rounds interleave the
-    functions so that a change of machine load affects all of them alike."""
+    """Best time of each function over at least ``repeat`` rounds (more for fast calls, see
+    ``MIN_SECONDS``); the rounds interleave the functions so that a change of machine load
+    affects all of them alike."""
     best = [np.inf] * len(funcs)
     outs = [None] * len(funcs)
-    for _ in range(repeat):
+    rounds, spent = 0, 0.0
+    while rounds < repeat or (spent < MIN_SECONDS and rounds < MAX_ROUNDS):
         for k, (func, a) in enumerate(zip(funcs, args, strict=True)):
             t0 = time.perf_counter()
             outs[k] = func(*a)
-            best[k] = min(best[k], time.perf_counter() - t0)
+            dt = time.perf_counter() - t0
+            best[k] = min(best[k], dt)
+            spent += dt
+        rounds += 1
     return best, outs
 
 
