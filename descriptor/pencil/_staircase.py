@@ -365,6 +365,7 @@ def _one_value_decisions(values, tol, stage, first_step):
     """The :class:`RankDecision` of each value of ``values`` against ``tol`` (steps
     ``first_step, first_step + 1, ...``): the decisions of one-column staircase steps,
     as :func:`decide` makes them, without its per-call overhead."""
+    tol = float(tol)
     lo, hi = tol / DROP_MARGIN, FLIP_FACTOR * tol
     out = []
     for i, v in enumerate(values.tolist()):
