@@ -31,7 +31,10 @@ pencil ``[At - s Et; C]`` has ``Et`` upper triangular and nonsingular.
 
 *Left staircase.*  The same algorithm applied to the pertransposed remainder ``J M' J``
 (``J`` the reversal matrix) extracts the left Kronecker indices and leaves a square regular
-pencil with upper triangular nonsingular ``E``: the finite part.
+pencil with upper triangular nonsingular ``E``: the finite part.  It decides its ranks
+itself; only when one of these decisions is fragile are they taken from the right staircase
+of the pertransposed data (:func:`_left_ranks`), whose left chains have not seen the rounding
+errors of the right staircase.
 
 All rank decisions are singular-value counts against the same absolute threshold ``tol``;
 every block of ``A`` that a rank decision declares negligible is set to zero, so that the
@@ -48,7 +51,8 @@ from scipy.linalg.blas import drot
 from scipy.linalg.lapack import dgehrd, dgeqp3, dgeqrf, dlartg, dormqr, dormrz, dtzrzf
 
 from ..tolerance import svd, svd_values  # noqa: F401 - re-exported to the pencil modules
-from .decisions import decide
+from ._qz import hessenberg_triangular, lapack_routine
+from .decisions import DROP_MARGIN, FLIP_FACTOR, RankDecision, decide, fragile_decisions
 
 __all__: list[str] = []
 
@@ -93,6 +97,7 @@ class Reduction:
     finite_E: np.ndarray
     left_done: bool = True
     decisions: list = None
+    null_values: np.ndarray | None = None
 
 
 def standard_form(A, E, tol, accumulate, log=None, svals=None):
@@ -110,13 +115,18 @@ def standard_form(A, E, tol, accumulate, log=None, svals=None):
     norm ``||R22||_2``.  When the pivoting does not reveal the rank (``||R22||_2`` above
     the threshold although the singular values are below it: rare, Kahan-like matrices),
     the transformation is the SVD of ``E`` instead (:func:`_svd_standard_form`), whose
-    dropped block has norm ``sigma_{r+1} <= tol``.
+    dropped block has norm ``sigma_{r+1} <= tol``.  An ``E`` with at most one nonzero in
+    every row and column (``[I, 0]``, say) is brought to the form by permutations
+    (:func:`_permutation_standard_form`).
     """
     m, n = A.shape
     if m == 0 or n == 0:
         Q = np.eye(m, order="F") if accumulate else None
         Z = np.eye(n) if accumulate else None
         return A.copy(), np.zeros((m, n)), Q, Z, 0
+    nz = E != 0
+    if nz.sum(axis=0).max() <= 1 and nz.sum(axis=1).max() <= 1:
+        return _permutation_standard_form(A, E, nz, tol, accumulate, log, svals)
     qr, jpvt, tau, _, _ = dgeqp3(E)
     k = min(m, n)
     R = np.triu(qr[:k])
@@ -149,6 +159,37 @@ def standard_form(A, E, tol, accumulate, log=None, svals=None):
         E1[:r] = R[:r]
     A1 = np.ascontiguousarray(A1)
     return A1, E1, (np.asfortranarray(Q) if accumulate else None), Z, r
+
+
+def _permutation_standard_form(A, E, nz, tol, accumulate, log, svals=None):
+    """:func:`standard_form` of an ``E`` with at most one nonzero in every row and column
+    (a scaled partial permutation, such as the ``[I, 0]`` of a controllability pencil).
+
+    Its singular values are the absolute values of its entries, so the rank decision is
+    exact, and the transformations are permutations (``O(mn)``, no rounding): the kept
+    entries, in the order of their columns, make a diagonal ``Et``; an entry at or below
+    the threshold is dropped (set to zero) like any other singular value.
+    """
+    m, n = A.shape
+    rows, cols = np.nonzero(nz)
+    vals = E[rows, cols]
+    order = np.argsort(cols, kind="stable")
+    rows, cols, vals = rows[order], cols[order], vals[order]
+    if svals is None:
+        svals = np.zeros(min(m, n))
+        svals[: vals.size] = np.sort(np.abs(vals))[::-1]
+    _rank(svals, tol, log, "rank E", 0)
+    keep = np.abs(vals) > tol
+    rows, cols, vals = rows[keep], cols[keep], vals[keep]
+    r = int(rows.size)
+    colperm = np.concatenate([np.setdiff1d(np.arange(n), cols), cols])
+    rowperm = np.concatenate([rows, np.setdiff1d(np.arange(m), rows)])
+    A1 = np.ascontiguousarray(A[np.ix_(rowperm, colperm)])
+    E1 = np.zeros((m, n))
+    E1[np.arange(r), n - r + np.arange(r)] = vals
+    if not accumulate:
+        return A1, E1, None, None, r
+    return A1, E1, np.asfortranarray(np.eye(m)[:, rowperm]), np.eye(n)[:, colperm], r
 
 
 def _svd_standard_form(A, E, r, accumulate):
@@ -252,10 +293,9 @@ def _dlasr_call(side, ptr, m, n, lda, c, s):
     import ctypes
 
     if not _DLASR:
-        ch, i, d = ctypes.c_char_p, ctypes.POINTER(ctypes.c_int), ctypes.POINTER(ctypes.c_double)
-        _DLASR.append(_lapack("dlasr", ch, ch, ch, i, i, d, d, ctypes.c_void_p, i))
+        ch, i, v = ctypes.c_char_p, ctypes.POINTER(ctypes.c_int), ctypes.c_void_p
+        _DLASR.append(lapack_routine("dlasr", ch, ch, ch, i, i, v, v, v, i))
     ci = ctypes.c_int
-    dp = ctypes.POINTER(ctypes.c_double)
     c = np.ascontiguousarray(c, dtype=float)
     s = np.ascontiguousarray(s, dtype=float)
     _DLASR[0](
@@ -264,9 +304,9 @@ def _dlasr_call(side, ptr, m, n, lda, c, s):
         b"B",
         ctypes.byref(ci(m)),
         ctypes.byref(ci(n)),
-        c.ctypes.data_as(dp),
-        s.ctypes.data_as(dp),
-        ctypes.c_void_p(ptr),
+        c.ctypes.data,
+        s.ctypes.data,
+        ptr,
         ctypes.byref(ci(max(lda, 1))),
     )
 
@@ -319,6 +359,31 @@ def _rank(s, tol, log, stage, step):
     r, dec = decide(s, tol, stage, step)
     log.append(dec)
     return r
+
+
+def _one_value_decisions(values, tol, stage, first_step):
+    """The :class:`RankDecision` of each value of ``values`` against ``tol`` (steps
+    ``first_step, first_step + 1, ...``): the decisions of one-column staircase steps,
+    as :func:`decide` makes them, without its per-call overhead."""
+    tol = float(tol)
+    lo, hi = tol / DROP_MARGIN, FLIP_FACTOR * tol
+    out = []
+    for i, v in enumerate(values.tolist()):
+        kept = v > tol
+        states = 1 if lo < v <= hi else 0
+        out.append(
+            RankDecision(
+                stage,
+                first_step + i,
+                tol,
+                int(kept),
+                1,
+                v if kept else math.inf,
+                0.0 if kept else v,
+                states,
+            )
+        )
+    return out
 
 
 def _compress_rows_of(A, rows, cols, j0, tol, Q, log=None, stage="", step=0):
@@ -566,11 +631,14 @@ def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first"
             finite_E=pertranspose(red.finite_E),
             left_done=red.left_done,
             decisions=decisions,
+            null_values=red.null_values,
         )
 
     m, n = A.shape
     log = []
     A1, E1, Q, Z, r = standard_form(A, E, tol, accumulate, log, svals)
+    # singular values of A on the null spaces of E (the block D of the standard form)
+    null_values = svd_values(A1[r:, : n - r]) if m > r and n > r else np.zeros(0)
     # the standard form of the pertransposed pencil is the pertranspose of this one
     saved = (A1.copy(), E1.copy()) if left and m > r and n > r else None
     rblocks, i0, j0, nE, A1, E1 = _right_part(A1, E1, r, tol, Q, Z, accumulate, log)
@@ -590,40 +658,37 @@ def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first"
             E1[fin],
             left_done=(p == 0),
             decisions=log,
+            null_values=null_values,
         )
     # Left staircase: the right staircase of the pertransposed remainder, which is in
-    # standard form with mB = p columns where E vanishes and no E-null rows.  Its rank
-    # decisions are taken from the right staircase of the pertransposed *data* (a chain of
-    # left blocks is then decided before any other reduction has added its rounding errors,
-    # as the right chains are); they are used as given when that staircase agrees with
-    # this one on the infinite structure, and decided here otherwise.
-    ranks, left_log = _left_ranks(saved, r, tol, rblocks, p)
-    PA0 = pertranspose(A1[i0:, j0:])
-    PE0 = pertranspose(E1[i0:, j0:])
-    while True:
-        PA, PE = (PA0.copy(), PE0.copy()) if ranks is not None else (PA0, PE0)
+    # standard form with mB = p columns where E vanishes and no E-null rows.  It decides
+    # its ranks itself; when one of these decisions is fragile (a singular value near the
+    # threshold: the rounding errors of the right staircase may have moved it), the ranks
+    # are taken from the right staircase of the pertransposed *data* instead (a chain of
+    # left blocks is then decided before any other reduction has added its rounding
+    # errors, as the right chains are), provided that staircase agrees with this one on
+    # the infinite structure.
+
+    def left_run(ranks):
+        PA = pertranspose(A1[i0:, j0:])
+        PE = pertranspose(E1[i0:, j0:])
         Q2 = np.eye(nE, order="F") if accumulate else None
         Z2 = np.eye(nE + p) if accumulate else None
         own = []
-        try:
-            lblocks, i2, j2, nF = right_staircase(
-                PA,
-                PE,
-                0,
-                0,
-                p,
-                nE,
-                tol,
-                Q2,
-                Z2,
-                full=accumulate,
-                ranks=ranks,
-                log=own,
-                side="left",
-            )
-            break
-        except StaircaseMismatch:
-            ranks = None
+        dims = right_staircase(
+            PA, PE, 0, 0, p, nE, tol, Q2, Z2, full=accumulate, ranks=ranks, log=own, side="left"
+        )
+        return PA, PE, Q2, Z2, dims, own
+
+    PA, PE, Q2, Z2, (lblocks, i2, j2, nF), decided = left_run(None)
+    if saved is not None and fragile_decisions(decided):
+        ranks, left_log = _left_ranks(saved, r, tol, rblocks, p)
+        if ranks is not None:
+            try:
+                PA, PE, Q2, Z2, (lblocks, i2, j2, nF), _ = left_run(ranks)
+                decided = left_log
+            except StaircaseMismatch:
+                pass
     finite_A = PA[i2:, j2:]
     finite_E = PE[i2:, j2:]
     if accumulate:
@@ -640,68 +705,26 @@ def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first"
         finite_E = E1[i0 : i0 + nF, j0 : j0 + nF]
     rows = (i0, nF, m - i0 - nF)
     cols = (j0, nF, n - j0 - nF)
-    log.extend(left_log if ranks is not None else own)
-    return Reduction(A1, E1, Q, Z, rblocks, lblocks, rows, cols, finite_A, finite_E, decisions=log)
+    log.extend(decided)
+    return Reduction(
+        A1,
+        E1,
+        Q,
+        Z,
+        rblocks,
+        lblocks,
+        rows,
+        cols,
+        finite_A,
+        finite_E,
+        decisions=log,
+        null_values=null_values,
+    )
 
 
 #: A chain of one-column steps of at least this order is reduced by one Hessenberg-triangular
 #: reduction (LAPACK ``dgghrd``) instead of rotations driven from Python.
 HESSENBERG_FROM = 24
-
-
-def _lapack(name, *argtypes):
-    """The LAPACK routine ``name`` of scipy's LAPACK (from ``scipy.linalg.cython_lapack``)
-    as a ctypes function with the given argument types."""
-    import ctypes
-
-    from scipy.linalg import cython_lapack
-
-    capsule = cython_lapack.__pyx_capi__[name]
-    get_name = ctypes.pythonapi.PyCapsule_GetName
-    get_name.restype, get_name.argtypes = ctypes.c_char_p, [ctypes.py_object]
-    get_pointer = ctypes.pythonapi.PyCapsule_GetPointer
-    get_pointer.restype = ctypes.c_void_p
-    get_pointer.argtypes = [ctypes.py_object, ctypes.c_char_p]
-    return ctypes.CFUNCTYPE(None, *argtypes)(get_pointer(capsule, get_name(capsule)))
-
-
-_DGGHRD = []
-
-
-def _dgghrd(H, T):
-    """Hessenberg-triangular reduction of ``(H, T)`` in place (``T`` upper triangular;
-    Fortran-ordered float arrays), no transformations accumulated (LAPACK ``dgghrd``).
-
-    Its left rotations act on rows ``2..n`` only, so the first row is kept.
-    """
-    import ctypes
-
-    if not _DGGHRD:
-        c, i, d = ctypes.c_char_p, ctypes.POINTER(ctypes.c_int), ctypes.POINTER(ctypes.c_double)
-        _DGGHRD.append(_lapack("dgghrd", c, c, i, i, i, d, i, d, i, d, i, d, i, i))
-    n = H.shape[0]
-    ci = ctypes.c_int
-    dummy = np.zeros(1)
-    info = ci(0)
-    ptr = ctypes.POINTER(ctypes.c_double)
-    _DGGHRD[0](
-        b"N",
-        b"N",
-        ctypes.byref(ci(n)),
-        ctypes.byref(ci(1)),
-        ctypes.byref(ci(n)),
-        H.ctypes.data_as(ptr),
-        ctypes.byref(ci(max(n, 1))),
-        T.ctypes.data_as(ptr),
-        ctypes.byref(ci(max(n, 1))),
-        dummy.ctypes.data_as(ptr),
-        ctypes.byref(ci(1)),
-        dummy.ctypes.data_as(ptr),
-        ctypes.byref(ci(1)),
-        ctypes.byref(info),
-    )
-    if info.value != 0:  # pragma: no cover - dgghrd only fails on bad arguments
-        raise np.linalg.LinAlgError(f"LAPACK dgghrd failed (info={info.value})")
 
 
 def _single_column_chain(A1, E1, tol, log):
@@ -749,16 +772,14 @@ def _single_column_chain(A1, E1, tol, log):
         Rt, Qr = sla.rq(Et, check_finite=False)
         H = np.asfortranarray(At @ Qr.T)
         T = np.asfortranarray(np.triu(Rt))
-        _dgghrd(H, T)
+        hessenberg_triangular(H, T)
     sub = np.abs(np.diagonal(H, -1))
-    blocks = [(1, 1)]
-    k = 1
-    while k < r:
-        if _rank(sub[k - 1 : k], tol, log, stage, k + 1) == 0:
-            break
-        blocks.append((1, 1))
-        k += 1
-    blocks.append((0, 1))
+    # step k + 1 keeps |h_{k+1,k}| when it exceeds tol; the chain stops at the first dropped
+    below = np.flatnonzero(sub <= tol)
+    k = 1 + (int(below[0]) if below.size else r - 1)
+    if log is not None:
+        log.extend(_one_value_decisions(sub[: min(k, r - 1)], tol, stage, 2))
+    blocks = [(1, 1)] * k + [(0, 1)]
     # working arrays in the layout of right_staircase: columns [b, H], rows of H
     A2 = np.zeros((r, r + 1))
     E2 = np.zeros((r, r + 1))

@@ -26,6 +26,7 @@ from numpy.linalg import LinAlgError
 from .._validation import as_pencil
 from ..exceptions import ArgumentError, NonFiniteError
 from ..tolerance import EPS, rank_tolerance
+from ._qz import qz_eigenvalues
 from ._scaling import check_scaling, time_normalization
 from ._slicot import ag08bd
 from ._staircase import (
@@ -410,8 +411,17 @@ def _finite_eigenvalues(fA, fE):
     n = fA.shape[0]
     if n == 0:
         return np.zeros(0, dtype=complex)
-    lwork = max(8 * n, 1) + 64 * n
-    ar, ai, beta, _, _, _, info = sla.lapack.dggev(fA, fE, compute_vl=0, compute_vr=0, lwork=lwork)
+    # the staircase leaves fE upper triangular: QZ without its QR step, or dggev3 for a
+    # large pencil (descriptor.pencil._qz); dggev otherwise
+    out = qz_eigenvalues(fA, fE)
+    if out is not None:
+        ar, ai, beta = out
+        info = 0
+    else:
+        lwork = max(8 * n, 1) + 64 * n
+        ar, ai, beta, _, _, _, info = sla.lapack.dggev(
+            fA, fE, compute_vl=0, compute_vr=0, lwork=lwork
+        )
     if info != 0:
         # the QZ iteration can (rarely) fail to converge on highly structured input, e.g.
         # exact Jordan blocks; an orthogonal equivalence (same eigenvalues) breaks the
@@ -546,12 +556,16 @@ def pencil_structure(A, E=None, *, atol=None, rtol=None, balance=False, method="
 
     The left staircase is the same algorithm on the pertransposed remainder ``J M^T J``, and
     what is left is a square pencil with triangular nonsingular ``E`` whose QZ eigenvalues
-    are the finite eigenvalues.  When there are left blocks, the ranks of the left
-    staircase are taken from the right staircase of the pertransposed pencil itself
-    (decided on the data, before any other reduction, exactly as the right chains are),
-    provided both staircases agree on the infinite structure; a chain of left blocks is then
-    as reliable as a chain of right blocks (observability pencils ``[sE - A; -C]`` are as
-    well treated as controllability pencils ``[sE - A, -B]``).
+    are the finite eigenvalues.  When there are left blocks and one of the decisions of the
+    left staircase is fragile (a singular value near the threshold, where the rounding
+    errors of the right staircase may have moved it), its ranks are taken from the right
+    staircase of the pertransposed pencil itself instead (decided on the data, before any
+    other reduction, exactly as the right chains are), provided both staircases agree on
+    the infinite structure; a chain of left blocks is then as reliable as a chain of right
+    blocks (observability pencils ``[sE - A; -C]`` are as well treated as controllability
+    pencils ``[sE - A, -B]``).  The QZ iteration runs on the finite part only, whose ``E``
+    is triangular already (LAPACK ``dgghrd`` and ``dhgeqz``; ``dggev3`` for a large
+    part where scipy's OpenBLAS provides it).
 
     A narrow step (few columns, many rows) is done by Givens rotations of adjacent rows
     that keep ``Et`` triangular up to a few subdiagonals, followed by one RZ factorization
@@ -621,11 +635,25 @@ def pencil_structure(A, E=None, *, atol=None, rtol=None, balance=False, method="
             A = c * A
             tol = rank_tolerance(A, E, rtol=rtol)
     s = _singular_values(E) if E.size else None
-    check_scaling(A, E, tol, atol=atol, rtol=rtol, svd_E=s, what="pencil_structure")
     if method == "ag08bd":
+        check_scaling(A, E, tol, atol=atol, rtol=rtol, svd_E=s, what="pencil_structure")
         return _structure_ag08bd(A, E, tol)
+    run = _staircase_run(A, E, s)
+    tol0 = tol
     red, decisions, tol, default_tol = decide_threshold(
-        _staircase_run(A, E, s), A, E, tol, atol, rtol, "pencil_structure"
+        run, A, E, tol, atol, rtol, "pencil_structure"
+    )
+    # the scaling diagnosis at the threshold of the data, with the singular values of A on
+    # the null spaces of E that the first reduction computed (no SVD of E with vectors)
+    check_scaling(
+        A,
+        E,
+        tol0,
+        atol=atol,
+        rtol=rtol,
+        svd_E=s,
+        null_values=run.null_values.get(tol0),
+        what="pencil_structure",
     )
     if red is None:
         # generic case: E nonsingular, the whole pencil is the regular finite part
@@ -648,18 +676,24 @@ def _staircase_run(A, E, svals=None, *, left=True, accumulate=False):
     """``run(t) -> (reduction, decisions)`` of the staircase at the threshold ``t``.
 
     With the singular values ``svals`` of a square ``E``, a nonsingular ``E`` gives
-    ``(None, [the decision on rank E])`` (the whole pencil is finite).
+    ``(None, [the decision on rank E])`` (the whole pencil is finite).  ``run.null_values``
+    maps each threshold run to the singular values of ``A`` on the null spaces of ``E``
+    (:attr:`Reduction.null_values`; for :func:`check_scaling`).
     """
     m, n = A.shape
+    null_values = {}
 
     def run(t):
         if svals is not None and m == n:
             r, dec = decide(svals, t, "rank E", 0)
             if r == n:
+                null_values[t] = np.zeros(0)
                 return None, [dec]
         red = reduce_pencil(A, E, t, accumulate=accumulate, left=left, svals=svals)
+        null_values[t] = red.null_values
         return red, red.decisions
 
+    run.null_values = null_values
     return run
 
 
