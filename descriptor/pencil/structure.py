@@ -27,7 +27,7 @@ from .._validation import as_pencil
 from ..exceptions import ArgumentError, NonFiniteError
 from ..tolerance import EPS, rank_tolerance
 from ._qz import qz_eigenvalues
-from ._scaling import check_scaling, time_normalization
+from ._scaling import check_scaling, time_normalization, time_scale
 from ._slicot import ag08bd
 from ._staircase import (
     count_above,
@@ -275,7 +275,10 @@ class KroneckerLikeForm:
     left_staircase : tuple of (int, int)
         The pairs ``(nu_i, mu_i)`` of the staircase of the pertransposed left part.
     tol : float
-        The absolute rank threshold used for every decision.
+        The absolute rank threshold used for every decision, on the time-normalized
+        pencil ``(c A, E)`` when the tolerance is the default (``c`` of
+        the time normalization of the theory page, a power of two; ``c = 1``
+        for an explicit ``atol``/``rtol``).
     decisions : tuple of RankDecision
         The rank decisions of the reduction (see :attr:`PencilStructure.decisions`).
     """
@@ -809,11 +812,13 @@ def kronecker_like_form(A, E, *, atol=None, rtol=None):
     True
     """
     A, E = as_pencil(A, E)
-    tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
-    check_scaling(A, E, tol, atol=atol, rtol=rtol, what="kronecker_like_form")
-    red = reduce_pencil(A, E, tol, accumulate=True)
+    c = time_scale(A, E, atol, rtol)
+    An = c * A if c != 1.0 else A
+    tol = rank_tolerance(An, E, atol=atol, rtol=rtol)
+    check_scaling(An, E, tol, atol=atol, rtol=rtol, what="kronecker_like_form")
+    red = reduce_pencil(An, E, tol, accumulate=True)
     return KroneckerLikeForm(
-        A=red.A,
+        A=red.A / c if c != 1.0 else red.A,
         E=red.E,
         Q=red.Q,
         Z=red.Z,
@@ -873,6 +878,7 @@ def normal_rank(A, E, *, atol=None, rtol=None):
     1
     """
     A, E = as_pencil(A, E)
+    A = time_scale(A, E, atol, rtol) * A
     tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
     check_scaling(A, E, tol, atol=atol, rtol=rtol, what="normal_rank")
     return int(A.shape[1] - len(right_indices_from(_right_blocks_only(A, E, tol))))
@@ -925,6 +931,7 @@ def is_regular(A, E=None, *, atol=None, rtol=None):
     A, E = pencil_matrices(A, E, "is_regular")
     if A.shape[0] != A.shape[1]:
         return False
+    A = time_scale(A, E, atol, rtol) * A
     tol = rank_tolerance(A, E, atol=atol, rtol=rtol)
     check_scaling(A, E, tol, atol=atol, rtol=rtol, what="is_regular")
     return all(nu == mu for nu, mu in _right_blocks_only(A, E, tol))

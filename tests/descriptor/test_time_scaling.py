@@ -653,16 +653,7 @@ def test_a_fast_mode_next_to_a_slow_one_in_every_time_unit(a):
     assert w.size == 2 and np.all(w.real < -3.0 * a)
 
 
-_KLF_PENDING = pytest.mark.xfail(
-    strict=True,
-    reason="kronecker_like_form (descriptor/pencil/structure.py, owned by the speed work) "
-    "still decides on the raw (A, E): the change is described in the report of issue 17",
-)
-
-
-@pytest.mark.parametrize(
-    "a", [pytest.param(a, marks=_KLF_PENDING) if a >= 1e9 else a for a in TIME_UNITS]
-)
+@pytest.mark.parametrize("a", TIME_UNITS)
 def test_kronecker_like_form_of_a_fast_mode_in_every_time_unit(a):
     """``kronecker_like_form`` of the pencil above: one infinite eigenvalue (``rows[0]`` =
     ``cols[0]`` = 1: the block of the infinite structure) and two finite ones in every
