@@ -169,15 +169,18 @@ def test_explicit_rtol_on_the_unbalanced_rlc_still_warns(call):
             pass  # a wrong structure at that threshold may also be refused: the warning came
 
 
-@pytest.mark.parametrize("call", [lambda G: ds.kronecker_like_form(G.A, G.E)])
-def test_kernels_outside_the_time_normalization_still_warn(call):
-    """Not yet time-normalized (``kronecker_like_form`` of ``pencil/structure.py``): it still
-    decides on the combined threshold and warns.  When it is normalized this test must be
-    replaced by right answers without a warning (the time responses are:
-    ``test_time_scaling.test_rlc_step_and_initial_responses_in_every_time_unit``)."""
+def test_kronecker_like_form_of_the_unbalanced_rlc_is_right_without_warning():
+    """``kronecker_like_form`` decides on the time-normalized pencil too: the RLC's tiny
+    ``E`` gives one infinite eigenvalue (``rows[0] = cols[0] = 1``) and the two finite
+    ones, with the transformations exact in the units of the data, and no warning."""
     G = _rlc_quiet()
-    with pytest.warns(IllConditionedWarning, match=r"singular value.*of E.*descriptor\.balance"):
-        call(G)
+    A, E = np.asarray(G.A), np.asarray(G.E)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", IllConditionedWarning)
+        k = ds.kronecker_like_form(A, E)
+    assert (k.rows, k.cols) == ((1, 2, 0), (1, 2, 0))
+    assert np.linalg.norm(k.Q.T @ A @ k.Z - k.A) <= 1e-13 * np.linalg.norm(A)
+    assert np.linalg.norm(k.Q.T @ E @ k.Z - k.E) <= 1e-13 * np.linalg.norm(E)
 
 
 def test_warning_points_at_the_caller():
@@ -294,7 +297,11 @@ def test_tiny_a_on_the_null_space_of_e_warns():
     with index 1 and the finite eigenvalue 1e-14 (constructed pencil of known structure)."""
     A, E = 1e-14 * np.eye(2), np.diag([1.0, 0.0])
     with pytest.warns(IllConditionedWarning, match=r"singular value.*of A on the null spaces"):
-        ds.kronecker_like_form(A, E)
+        ds.kronecker_like_form(A, E, rtol=1e-10)
+    with warnings.catch_warnings():  # the default decides on (1e14 A, E): right, no warning
+        warnings.simplefilter("error", IllConditionedWarning)
+        k = ds.kronecker_like_form(A, E)
+    assert (k.rows, k.cols) == ((1, 1, 0), (1, 1, 0))
     # an explicit rtol decides on the data as given: pencil_structure diagnoses the block
     # too (from the standard form of its staircase, whose null spaces are those of E)
     with pytest.warns(IllConditionedWarning, match=r"singular value.*of A on the null spaces"):
