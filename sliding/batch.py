@@ -27,8 +27,10 @@ sample's numbers do not depend on the other samples of the batch, bit for bit.
 Optional joint friction per sample,
 ``tau_f = -b_v q' - b_c tanh(q' / v_c)`` (viscous and a smooth Coulomb term), and an
 optional first-order force sensor ``lambda_m' = (lambda - lambda_m) / tau`` (per-sample
-``tau``) are integrated with the plant.  The contact is the rigid, bilateral constraint
-(no compliant or one-sided contact in this engine).
+``tau``) are integrated with the plant.  The contact is the rigid, bilateral constraint,
+or, with ``contact_stiffness``, the compliant one-sided contact of :mod:`sliding.contact`
+with its own stiffness and damping per sample (:mod:`sliding.batch_contact`: the same
+force law, no projection, the substeps chosen from the batch's fastest contact mode).
 
 Time stepping
 -------------
@@ -162,6 +164,7 @@ def _kernels(robot):
     b0 = list(-h) + list(-jdq - 2 * w * sym.J * sp.Matrix(sym.dq) - w**2 * sym.psi)
     kern = {
         "kkt": _Kernel([q, dq, p, c, w], list(K) + b0),
+        "free": _Kernel([q, dq, p, c], list(sym.D) + list(h) + list(sym.psi) + list(sym.J)),
         "psiJ": _Kernel([q, c], list(sym.psi) + list(sym.J)),
         "D": _Kernel([q, p, c], list(sym.D)),
         "ctrl": _Kernel(
@@ -455,6 +458,9 @@ class _BatchPlant:
     def rhs(self, q, dq, u):
         return self.solve(self.factor(q, dq), u, dq)
 
+    def track(self, kkt):
+        """Contact modes (none: the rigid contact is bilateral)."""
+
     def project(self, q, dq, tol=1e-12):
         """``D``-weighted correction of ``(q, q')`` onto ``psi = 0``, ``J q' = 0`` (one
         Newton step, then the velocity), skipped while every sample's residuals are below
@@ -528,6 +534,27 @@ class _Stacked:
         return u, dz
 
 
+def _contact_params(stiffness, damping, kern, alpha, c, q0, dq0, n, m, S):
+    """``((k, d), rho)``: the contact's coefficients ``(m, S)`` (or ``(m, 1)``) and the
+    rates of its modes at the initial state (:func:`sliding.batch_contact.contact_rate`)."""
+    from .batch_contact import CompliantBatchPlant, contact_rate
+
+    k = _vector_param(stiffness, m, S, "contact_stiffness")
+    d = _vector_param(0.0 if damping is None else damping, m, S, "contact_damping")
+    if np.any(k <= 0) or np.any(d < 0):
+        raise ArgumentError("contact_stiffness must be positive and contact_damping >= 0")
+    probe = CompliantBatchPlant(kern["free"], alpha, c, k, d, None, n, m, S)
+    qs, vs = np.repeat(q0[:, None], S, axis=1), np.repeat(dq0[:, None], S, axis=1)
+    inv_m = probe.inverse_masses(probe.factor(qs, vs))
+    return (k, d), contact_rate(k, d, inv_m)
+
+
+def _contact_substeps(Ts, rate):
+    from .batch_contact import contact_substeps
+
+    return contact_substeps(Ts, rate)
+
+
 def _per_joint(value, n, S, name):
     if value is None:
         return None
@@ -538,10 +565,14 @@ def _per_joint(value, n, S, name):
 
 
 def _run(robot, ctrl, ref, kern, alpha, c, q0, dq0, lam0, N, Ts, substeps, w, fric, tau,
-         projection, limit, record):  # fmt: skip
+         projection, limit, contact, record):  # fmt: skip
     n, m, S = robot.n, robot.m, ctrl.samples
     cont = bool(getattr(ctrl, "continuous", False))
     plant = _BatchPlant(robot, alpha, c, w, *fric, kern, S)
+    if contact is not None:  # the compliant contact: same friction, no multiplier to solve
+        from .batch_contact import CompliantBatchPlant
+
+        plant = CompliantBatchPlant(kern["free"], alpha, c, *contact, plant.force, n, m, S)
     h = Ts / substeps
     q = np.broadcast_to(q0[:, None], (n, S)).copy()
     dq = np.broadcast_to(dq0[:, None], (n, S)).copy()
@@ -582,6 +613,7 @@ def _run(robot, ctrl, ref, kern, alpha, c, q0, dq0, lam0, N, Ts, substeps, w, fr
             a, lam_plus, dz, u = continuous_stage(q, dq, z, kr)
         else:
             kkt = plant.factor(q, dq)
+            plant.track(kkt)
             if k:
                 lam_meas = plant.solve(kkt, u_prev, dq)[1] if tau is None else filt
             u, dz = ctrl.update(ref, k, q, dq, lam_meas, z, kern, c)
@@ -618,7 +650,9 @@ def _run(robot, ctrl, ref, kern, alpha, c, q0, dq0, lam0, N, Ts, substeps, w, fr
                 if cont:
                     a, lam, dz, _ = continuous_stage(q, dq, z, i)
                 else:
-                    a, lam = plant.rhs(q, dq, u)
+                    kkt = plant.factor(q, dq)
+                    plant.track(kkt)
+                    a, lam = plant.solve(kkt, u, dq)
             else:
                 lam = lam_plus
             k1v, k1z = a, dz
@@ -673,6 +707,9 @@ def _run(robot, ctrl, ref, kern, alpha, c, q0, dq0, lam0, N, Ts, substeps, w, fr
         "chattering": _rows_sum(chat),
         "max_constraint_drift": drift,
     }
+    if contact is not None:
+        metrics["contact_switches"] = plant.switches
+        metrics["contact_losses"] = plant.losses
     for v in metrics.values():
         v[failed] = np.nan
     return metrics, failed, t_fail, series, plant.n_solves
@@ -696,6 +733,8 @@ def simulate_batch(
     friction_coulomb=None,
     coulomb_velocity=1e-2,
     sensor_tau=None,
+    contact_stiffness=None,
+    contact_damping=None,
     divergence_limit=1e6,
     record=False,
     error_estimate=False,
@@ -732,7 +771,9 @@ def simulate_batch(
         Runge-Kutta steps per sample period (default 1 for a sampled controller, 4 for a
         continuous one: its reference enters at every stage, and a reference whose
         acceleration jumps between two grid points, as the paper's at ``t = pi / 1.26``,
-        costs the fixed step its order there).
+        costs the fixed step its order there).  With the compliant contact at least the
+        steps of :func:`sliding.batch_contact.contact_substeps` for the batch's fastest
+        contact mode (``info["substeps"]`` has the number used).
     baumgarte : float
         Baumgarte frequency (rad/s).
     projection : bool
@@ -744,6 +785,12 @@ def simulate_batch(
     sensor_tau : scalar or (S,), optional
         Time constant of a first-order force sensor (s; default: an ideal reading of
         ``lambda(t_k^-)``).
+    contact_stiffness, contact_damping : scalar, (m,) or (S, m), optional
+        The compliant one-sided contact of :mod:`sliding.contact` instead of the rigid
+        constraint (:mod:`sliding.batch_contact`): ``k > 0`` and ``d >= 0`` per constraint
+        and sample, in the units of :class:`~sliding.contact.Compliant` (default: rigid;
+        damping 0).  Sampled controllers only; no projection.  The metrics then also have
+        ``contact_switches`` and ``contact_losses`` per sample.
     divergence_limit : float or None
         As :func:`sliding.plant.simulate`; a sample beyond it fails, the others go on.
     record : bool
@@ -760,7 +807,8 @@ def simulate_batch(
     ArgumentError
         Bad options (``t_final`` not a multiple of ``sample_time``, ``substeps < 1``, a
         controller without the batched interface, negative friction, nonpositive
-        ``sensor_tau``).
+        ``sensor_tau``, a nonpositive contact stiffness or negative damping, a contact
+        with a continuous-time controller).
     DimensionError, NonFiniteError
         Arrays of the wrong shape or with NaN or Inf.
     OffManifoldError
@@ -846,6 +894,17 @@ def simulate_batch(
     kern = _kernels(robot)
     ff = getattr(controller, "feedforward", False)
     cont = bool(getattr(controller, "continuous", False))
+    contact, rate = None, None
+    if contact_stiffness is not None:
+        contact, rate = _contact_params(
+            contact_stiffness, contact_damping, kern, alpha, c, q0, dq0, n, m, S
+        )
+        if cont:
+            raise ArgumentError("the compliant contact needs a sampled controller")
+        projection = False
+        substeps = max(int(substeps), _contact_substeps(Ts, rate))
+    elif contact_damping is not None:
+        raise ArgumentError("contact_damping needs contact_stiffness")
     if cont:
         if tau is not None:
             raise ArgumentError("a continuous-time controller reads no force sensor here")
@@ -869,7 +928,7 @@ def simulate_batch(
     ref = table(substeps)
     fric = (visc, coul, v_c)
     run = (robot, controller, ref, kern, alpha, c, q0, dq0, lam0, N, Ts)
-    opts = (w, fric, tau, bool(projection), limit)
+    opts = (w, fric, tau, bool(projection), limit, contact)
     with np.errstate(all="ignore"):
         metrics, failed, t_fail, series, n_solves = _run(*run, substeps, *opts, record)
         est = None
@@ -905,6 +964,7 @@ def simulate_batch(
             "n_solves": n_solves,
             "wall_time": time.perf_counter() - t0,
             "method": f"RK4, {int(substeps)} steps per sample period",
-            "contact": "rigid",
+            "contact": "rigid" if contact is None else "compliant",
+            "contact_rate_max": None if rate is None else float(np.max(rate)),
         },
     )

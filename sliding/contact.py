@@ -35,6 +35,11 @@ run unchanged: they read ``lambda(t_k)`` (a function of the state, no algebraic 
 their measured force.  As ``k`` grows the solution tends to the rigid one (the stiff
 limit; tests/sliding/test_contact.py measures the order).
 
+The law itself is the pure function :func:`compliant_multiplier` (and its switching
+function :func:`compliant_guard`), written for arrays of any shape: the per-sample
+simulation and the batched engine (:mod:`sliding.batch`, one stiffness and damping per
+sample) evaluate the same formulas.
+
 ``simulate(..., contact=Compliant(stiffness=k, damping=d))``, sampled controllers only;
 the contact makes the plant stiff (``sqrt(k / m_eff)`` up to 10^4 1/s), so the default
 integrator is then ``"LSODA"`` (any ``solve_ivp`` method may be given; ``"Radau"`` and
@@ -50,7 +55,7 @@ from ._numerics import as_positive, solve_small
 from .exceptions import ArgumentError, DimensionError
 from .model import require_robot
 
-__all__ = ["Compliant"]
+__all__ = ["Compliant", "compliant_multiplier", "compliant_guard"]
 
 
 def _rows(value, name, allow_zero):
@@ -178,7 +183,7 @@ class Compliant:
         psi = np.asarray(psi, dtype=float)
         dpsi = np.asarray(dpsi, dtype=float)
         k, d = self.coefficients(psi.size)
-        return np.where(psi < 0.0, np.maximum(0.0, -k * psi - d * dpsi), 0.0)
+        return compliant_multiplier(psi, dpsi, k, d)
 
     def guard(self, psi, dpsi):
         """The switching function ``h = min(delta, k delta + d delta')``: pushing iff ``h > 0``.
@@ -205,7 +210,7 @@ class Compliant:
         psi = np.asarray(psi, dtype=float)
         dpsi = np.asarray(dpsi, dtype=float)
         k, d = self.coefficients(psi.size)
-        return np.minimum(-psi, -k * psi - d * dpsi)
+        return compliant_guard(psi, dpsi, k, d)
 
     @classmethod
     def critically_damped(cls, robot, stiffness, *, q=None, alpha=None, ratio=1.0):
@@ -267,3 +272,66 @@ class Compliant:
         return cls(
             stiffness=stiff, damping=d[0] if np.ndim(stiffness) == 0 and robot.m == 1 else tuple(d)
         )
+
+
+def compliant_multiplier(psi, dpsi, stiffness, damping):
+    """The one-sided spring-damper law ``lambda = max(0, -k psi - d psi')`` for ``psi < 0``.
+
+    Parameters
+    ----------
+    psi, dpsi : array_like
+        Constraint residual ``psi(q)`` and its rate ``psi' = J(q) q'`` (any shape).
+    stiffness, damping : array_like
+        ``k > 0`` and ``d >= 0``, broadcastable to ``psi`` (one value per constraint, per
+        sample, or shared).
+
+    Returns
+    -------
+    ndarray
+        ``lambda``, the broadcast shape: ``max(0, k delta + d delta')`` where the
+        penetration ``delta = -psi`` is positive, 0 elsewhere (never negative).
+
+    Notes
+    -----
+    The formula of :class:`Compliant` (module notes), shared by
+    :meth:`Compliant.force` and the batched engine of :mod:`sliding.batch`; no validation
+    (the callers validate ``k`` and ``d`` once).
+
+    References
+    ----------
+    K. H. Hunt, F. R. E. Crossley, J. Appl. Mech. 42 (1975) 440-445.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sliding.contact import compliant_multiplier
+    >>> compliant_multiplier(np.array([-1e-3, -1e-3, 1e-3]), 0.0, 1e4, 0.0).tolist()
+    [10.0, 10.0, 0.0]
+    """
+    psi = np.asarray(psi, dtype=float)
+    return np.where(psi < 0.0, np.maximum(0.0, -stiffness * psi - damping * dpsi), 0.0)
+
+
+def compliant_guard(psi, dpsi, stiffness, damping):
+    """The switching function ``h = min(delta, k delta + d delta')``: pushing iff ``h > 0``.
+
+    Parameters
+    ----------
+    psi, dpsi, stiffness, damping : array_like
+        As :func:`compliant_multiplier`.
+
+    Returns
+    -------
+    ndarray
+        ``h`` (the broadcast shape); :func:`compliant_multiplier` is positive exactly
+        where ``h > 0``, and ``h`` is continuous in the state, so its sign changes are the
+        losses and re-establishments of contact.
+
+    Examples
+    --------
+    >>> from sliding.contact import compliant_guard
+    >>> compliant_guard(-0.1, 20.0, 100.0, 1.0).tolist()     # leaving faster than k/d
+    -10.0
+    """
+    psi = np.asarray(psi, dtype=float)
+    return np.minimum(-psi, -stiffness * psi - damping * dpsi)

@@ -1,0 +1,212 @@
+"""The compliant one-sided contact in the batched engine: its plant and its step rule.
+
+:func:`sliding.batch.simulate_batch` with ``contact_stiffness`` (and ``contact_damping``)
+replaces the rigid constraint of every sample by the contact of :mod:`sliding.contact`,
+each sample with its own ``k`` and ``d`` (in the units of :class:`sliding.contact.Compliant`:
+``lambda`` per unit of ``psi``):
+
+.. math::
+
+    D(q)\\,\\ddot q + B(q,\\dot q)\\,\\dot q + G(q) = u + \\tau_f + J(q)^T \\lambda, \\qquad
+    \\lambda = \\max(0,\\; -k \\psi - d\\, J \\dot q) \\ \\text{where}\\ \\psi < 0,
+    \\ 0 \\ \\text{elsewhere},
+
+the same formula, :func:`sliding.contact.compliant_multiplier`, as the per-sample
+``simulate(..., contact=Compliant(...))``.  There is no multiplier to solve for and no
+projection (the tip may leave the surface): per sample one elimination of the inertia
+matrix ``D`` (:class:`CompliantBatchPlant`).
+
+Contact modes
+-------------
+The per-sample integrator holds the mode (pushing or not) within a step and locates its
+switches as events; a fixed-step method over many samples cannot stop at every sample's
+events, so here the law ``max(0, .)`` is evaluated at every Runge-Kutta stage (the force
+is continuous in the state at a loss of contact, ``k delta + d delta' -> 0``, and jumps by
+``d delta'`` only at an impact with speed ``delta'``): a step across a switch loses the
+order of the method in that step, the others keep it.  The modes are read at every step
+point from the sign of :func:`sliding.contact.compliant_guard`, with the per-sample
+integrator's hysteresis (a pushing contact is lost when the guard becomes negative, a free
+one is established when it becomes positive), and counted per sample: ``contact_switches``
+(every change, as ``info["contact_switches"]`` of the per-sample run) and
+``contact_losses`` (pushing to free).  Two switches within one step are not seen.
+
+Step rule
+---------
+The contact adds a fast mode per constraint: ``m_i s^2 + d_i s + k_i = 0`` with the
+effective mass ``m_i = 1 / (J D^{-1} J^T)_{ii}`` along the normal (as in
+:meth:`sliding.contact.Compliant.critically_damped`), whose largest root has the modulus
+``rho_i = sqrt(k_i / m_i)`` when underdamped and ``d_i / (2 m_i) + sqrt(d_i^2 / (4 m_i^2)
+- k_i / m_i)`` when overdamped (:func:`contact_rate`).  The classical fourth-order
+Runge-Kutta method is stable for ``h s`` inside a region of the left half-plane whose
+boundary is at least 2.62 from the origin in every direction (2.83 on the imaginary axis,
+2.79 on the negative real axis, 2.62 near the direction of damping ratio 0.5); its local
+relative error on the mode is about ``(h rho)^5 / 120``.  The engine takes
+
+.. math::
+
+    \\text{substeps} = \\max\\Bigl(\\text{substeps}_0,\\;
+        \\Bigl\\lceil \\frac{T_s \\max_{s,i} \\rho_{s,i}}{\\theta} \\Bigr\\rceil\\Bigr),
+    \\qquad \\theta = 0.5 \\ (\\text{:data:`CONTACT_STEP_RATIO`}),
+
+over the samples ``s`` of the batch, ``rho`` evaluated at the initial configuration with
+each sample's own parameters (:func:`contact_substeps`): ``h rho <= 0.5``, five times
+inside the stability boundary (room for the configuration's change of ``m_i`` along the
+motion) and about 3e-4 relative error per step on the fast mode, whose amplitude (the
+penetration ``lambda / k``) is itself small.  Tests (tests/sliding/test_batch_contact.py)
+check the result against the adaptive per-sample runs (``LSODA``, ``rtol`` 1e-10) and the
+rigid limit.
+
+References
+----------
+E. Hairer, G. Wanner, *Solving Ordinary Differential Equations II*, 2nd ed., Springer,
+1996, Sec. IV.2 (stability regions of explicit Runge-Kutta methods).  G. Gilardi,
+I. Sharf, "Literature survey of contact dynamics modelling", Mech. Mach. Theory 37 (2002)
+1213-1239 (the spring-damper contact).
+"""
+
+import math
+
+import numpy as np
+
+from .batch import _Elimination, _mv, _tmv
+from .contact import compliant_guard, compliant_multiplier
+
+__all__ = [
+    "CONTACT_STEP_RATIO",
+    "contact_rate",
+    "contact_substeps",
+    "CompliantBatchPlant",
+]
+
+#: ``theta``: the largest ``h rho`` the step rule allows (module notes).
+CONTACT_STEP_RATIO = 0.5
+
+
+def contact_rate(stiffness, damping, inverse_mass):
+    """Modulus of the fastest root of ``m s^2 + d s + k = 0``, ``m = 1 / inverse_mass``.
+
+    Parameters
+    ----------
+    stiffness, damping, inverse_mass : array_like
+        ``k > 0``, ``d >= 0`` and ``1 / m = (J D^-1 J^T)_ii`` (broadcast together).
+
+    Returns
+    -------
+    ndarray
+        ``sqrt(k / m)`` (underdamped) or ``d / (2 m) + sqrt(d^2 / (4 m^2) - k / m)``
+        (overdamped), 1/s.
+
+    Examples
+    --------
+    >>> from sliding.batch_contact import contact_rate
+    >>> float(contact_rate(100.0, 0.0, 1.0)), float(contact_rate(100.0, 20.0, 1.0))
+    (10.0, 10.0)
+    >>> round(float(contact_rate(100.0, 101.0, 1.0)), 9)    # roots -1 and -100
+    100.0
+    """
+    k = np.asarray(stiffness, dtype=float)
+    a = 0.5 * np.asarray(damping, dtype=float) * np.asarray(inverse_mass, dtype=float)
+    b = k * np.asarray(inverse_mass, dtype=float)
+    disc = a * a - b
+    return np.where(disc > 0.0, a + np.sqrt(np.maximum(disc, 0.0)), np.sqrt(b))
+
+
+def contact_substeps(sample_time, rates, ratio=CONTACT_STEP_RATIO):
+    """Runge-Kutta steps per sample period for the contact rates ``rates``: the smallest
+    ``N`` with ``(sample_time / N) max(rates) <= ratio`` (module notes).
+
+    Examples
+    --------
+    >>> from sliding.batch_contact import contact_substeps
+    >>> contact_substeps(1e-3, [400.0, 4000.0])
+    8
+    """
+    worst = float(np.max(rates))
+    if not math.isfinite(worst):
+        return 1
+    return max(1, math.ceil(sample_time * worst / ratio - 1e-12))
+
+
+class _State:
+    """The plant's terms at one state (all samples): ``D`` factored, ``h``, ``psi``,
+    ``psi'``, ``J`` and the contact force."""
+
+    __slots__ = ("E", "h", "psi", "dpsi", "J", "lam")
+
+
+class CompliantBatchPlant:
+    """The plants of a batch with the compliant contact (the engine's interface).
+
+    Parameters
+    ----------
+    kernel : callable
+        ``kernel(S, q, dq, alpha, c)`` -> ``(n n + n + m + m n, S)``: the entries of
+        ``D``, ``h = B q' + G``, ``psi`` and ``J`` (the engine's ``"free"`` kernel).
+    alpha, constants
+        The plants' parameters and constants (as the engine holds them).
+    stiffness, damping : ndarray, (m, S) or (m, 1)
+        ``k`` and ``d`` per constraint and sample.
+    joint_force : callable
+        ``joint_force(u, dq)`` -> ``u + tau_f`` (the engine's friction).
+    n, m, S : int
+
+    Notes
+    -----
+    Methods as the rigid plant of :mod:`sliding.batch`: :meth:`factor` evaluates the
+    terms at a state, :meth:`solve` gives ``(q'', lambda)`` for a torque, :meth:`track`
+    reads the contact modes at a step point and counts their switches.
+    """
+
+    def __init__(self, kernel, alpha, constants, stiffness, damping, joint_force, n, m, S):
+        self.kernel, self.alpha, self.c = kernel, alpha, constants
+        self.k, self.d = stiffness, damping
+        self.joint_force = joint_force
+        self.n, self.m, self.S = n, m, S
+        self.n_solves = 0
+        self.mode = None
+        self.switches = np.zeros(S)
+        self.losses = np.zeros(S)
+
+    def factor(self, q, dq):
+        """The terms at ``(q, q')`` (a state object for :meth:`solve`)."""
+        n, m, S = self.n, self.m, self.S
+        out = self.kernel(S, q, dq, self.alpha, self.c)
+        st = _State()
+        st.E = _Elimination([[out[i * n + j] for j in range(n)] for i in range(n)])
+        nn = n * n
+        st.h = out[nn : nn + n]
+        st.psi = out[nn + n : nn + n + m]
+        st.J = out[nn + n + m :].reshape(m, n, S)
+        st.dpsi = _mv(st.J, dq)
+        st.lam = compliant_multiplier(st.psi, st.dpsi, self.k, self.d)
+        return st
+
+    def inverse_masses(self, st):
+        """``(J D^-1 J^T)_ii`` per constraint and sample, ``(m, S)``."""
+        out = []
+        for i in range(self.m):
+            x = st.E.solve(list(st.J[i]))
+            out.append(sum(st.J[i][j] * x[j] for j in range(self.n)))
+        return np.array(out)
+
+    def solve(self, st, u, dq):
+        """``(q'', lambda)`` with the torque ``u`` acting: ``D q'' = u + tau_f - h + J^T
+        lambda``."""
+        self.n_solves += 1
+        f = self.joint_force(u, dq) - st.h + _tmv(st.J, st.lam)
+        return np.array(st.E.solve(list(f))), st.lam
+
+    def rhs(self, q, dq, u):
+        """``(q'', lambda)`` at ``(q, q')``."""
+        return self.solve(self.factor(q, dq), u, dq)
+
+    def track(self, st):
+        """Read the modes at a step point; count the switches and losses since the last."""
+        g = compliant_guard(st.psi, st.dpsi, self.k, self.d)
+        if self.mode is None:
+            self.mode = g > 0.0
+            return
+        new = np.where(self.mode, g >= 0.0, g > 0.0)
+        self.switches += np.sum(new != self.mode, axis=0)
+        self.losses += np.sum(self.mode & ~new, axis=0)
+        self.mode = new
