@@ -46,6 +46,7 @@ from ..exceptions import ArgumentError, SlidingError
 from .physical import (
     DEFAULT_RANGES,
     IMPLEMENTATION_COLUMNS,
+    CONTACT_DAMPING_RATIO,
     PHYSICAL_COLUMNS,
     PhysicalRanges,
     bound_ratio,
@@ -79,6 +80,8 @@ SWEEP_METRICS = (
     "control_energy",
     "chattering",
     "max_constraint_drift",
+    "contact_switches",
+    "contact_losses",
     "failed",
 )
 _PARAM_COLUMNS = ("index", "within_bounds", "bound_ratio", "alpha", "beta", "eta")
@@ -383,11 +386,17 @@ def make_controller(
         sample's viscous and Coulomb joint friction, sampled designs only).  Every sampled
         design starts with the same force reading, ``lambda_d(0)`` (the force it is asked
         to hold), so that no design gets a first-sample torque kick the others do not.
+        With a finite ``contact_stiffness`` (N/m) the sampled designs also get the
+        compliant ``contact`` of :func:`sliding.study.physical.environment_contact` (the
+        sample's own arm and true parameters, damping ratio
+        :data:`~sliding.study.physical.CONTACT_DAMPING_RATIO`); the continuous exact PD
+        keeps the rigid contact (its law solves the rigid plant's algebraic loop).
     """
     from .. import paper
     from ..controller import SlidingModeController
     from ..force_loop import ForceLoopSlidingController
     from ..pd import PDController
+    from .physical import environment_contact
 
     if robot is None or reference is None:
         robot, reference = _setup()
@@ -413,6 +422,12 @@ def make_controller(
         from ..hardware import Friction
 
         sampled["friction"] = Friction(coulomb=fc, viscous=fv)
+    k_x = float(plant.get("contact_stiffness", math.inf))
+    if math.isfinite(k_x):  # the compliant contact on the sample's own arm
+        arm = _plant_setup(plant)[0] if "l1" in plant else robot
+        sampled["contact"] = environment_contact(
+            arm, k_x, alpha=alpha_true, ratio=CONTACT_DAMPING_RATIO
+        )
     if name == "smc":
         ctrl = SlidingModeController(robot, reference, Lambda2=paper.LAMBDA2, **smc_kw)
         return ctrl, dict(sampled)
@@ -466,8 +481,15 @@ def simulate_design(
 
 
 def scalar_metrics(result):
-    """The :data:`SWEEP_METRICS` of one :class:`~sliding.results.SimulationResult`."""
+    """The :data:`SWEEP_METRICS` of one :class:`~sliding.results.SimulationResult`.
+
+    ``contact_switches`` is the per-sample integrator's count of mode changes (0 with the
+    rigid contact); ``contact_losses`` the changes from pushing to free, ``(switches +
+    pushing at t = 0) // 2`` (modes alternate: exact for one contact, as the paper's).
+    """
     m = result.metrics
+    switches = int(result.info.get("contact_switches", 0))
+    pushing0 = int(np.sum(np.asarray(result.lam[0]) > 0.0)) if switches else 0
     return {
         "max_tracking_error_rad": float(np.max(m.max_tracking_error)),
         "rms_tracking_error_rad": float(np.sqrt(np.sum(m.rms_tracking_error**2))),
@@ -477,12 +499,14 @@ def scalar_metrics(result):
         "control_energy": float(m.control_energy),
         "chattering": float(np.sum(m.chattering)),
         "max_constraint_drift": float(m.constraint_drift),
+        "contact_switches": float(switches),
+        "contact_losses": float((switches + pushing0) // 2),
         "failed": 0.0,
     }
 
 
 #: Simulation keywords that the batched engine takes from :func:`make_controller`.
-_BATCH_KEYWORDS = frozenset({"sample_time", "lam0_measured", "sensor_tau", "friction"})
+_BATCH_KEYWORDS = frozenset({"sample_time", "lam0_measured", "sensor_tau", "friction", "contact"})
 
 
 def _sample_robots(config, values):
@@ -496,8 +520,9 @@ def _sample_robots(config, values):
 
 
 def _batch_group_key(kw):
-    """Samples simulated together: same period, same kind of force reading."""
-    return (kw.get("sample_time"), "sensor_tau" in kw)
+    """Samples simulated together: same period, same kind of force reading, same kind of
+    contact."""
+    return (kw.get("sample_time"), "sensor_tau" in kw, "contact" in kw)
 
 
 def _run_batched(config, draws):
@@ -567,6 +592,10 @@ def _run_batched(config, draws):
             taus = np.array([kw["sensor_tau"] for kw in kws])
             kw_batch["sensor_tau"] = taus
             kw_batch["substeps"] = max(1, math.ceil(2.0 * (Ts or 1e-3) / float(taus.min())))
+        if key[3]:  # the compliant contact: each sample's own stiffness and damping
+            kd = [kw["contact"].coefficients(m) for kw in kws]
+            kw_batch["contact_stiffness"] = np.array([v[0] for v in kd])
+            kw_batch["contact_damping"] = np.array([v[1] for v in kd])
         if consts is not None:
             kw_batch["constants"] = consts[idx]
         lam0 = np.array([kw.get("lam0_measured", np.zeros(m)) for kw in kws], dtype=float)
@@ -578,7 +607,10 @@ def _run_batched(config, draws):
         for name, gidx, *_ in group:
             sl = slice(a, a + len(gidx))
             a += len(gidx)
-            rows = np.column_stack([res.metrics[k][sl] for k in SWEEP_METRICS[:-1]])
+            zero = np.zeros(len(gidx))  # no contact counts with the rigid contact
+            rows = np.column_stack(
+                [res.metrics[k][sl] if k in res.metrics else zero for k in SWEEP_METRICS[:-1]]
+            )
             failed = res.failed[sl] | ~np.all(np.isfinite(rows), axis=1)
             rows[failed] = np.nan
             table = out.setdefault(name, np.full((S, len(SWEEP_METRICS)), np.nan))

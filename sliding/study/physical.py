@@ -25,6 +25,12 @@ Every such plant is a rigid two-link arm: ``alpha beta >= eta^2`` holds by const
 l2^2) <= alpha beta``), so the inertia matrix is positive definite at every
 configuration.  The tests check this and compare the derived ``D(q)`` and ``G(q)`` with
 an independent sympy Lagrangian of the rigid bodies.
+
+The environment: the contact stiffness is Cartesian (N/m, drawn log-uniformly: it spans
+decades) and acts in the sweep through the compliant one-sided contact of
+:mod:`sliding.contact` (:func:`environment_contact`: ``k = k_x / |grad_p phi|^2`` in the
+units of ``psi``, damping ratio :data:`CONTACT_DAMPING_RATIO` on each sample's own arm);
+``inf`` is the paper's rigid contact.
 """
 
 import math
@@ -38,6 +44,7 @@ from ..models import PAPER_PHYSICAL
 __all__ = [
     "PHYSICAL_COLUMNS",
     "IMPLEMENTATION_COLUMNS",
+    "CONTACT_DAMPING_RATIO",
     "PhysicalRanges",
     "DEFAULT_RANGES",
     "PhysicalSample",
@@ -45,14 +52,15 @@ __all__ = [
     "nominal_parameters",
     "draw_physical",
     "bound_ratio",
+    "environment_contact",
 ]
 
 #: The physical columns of the sweep table (SI units: m, kg, N m s/rad, N m, N/m, s).
 PHYSICAL_COLUMNS = ("l1", "l2", "m1", "m2", "lc1", "lc2", "k2", "payload")
-#: Implementation and environment columns: sampled and recorded; ``sample_time``,
-#: ``epsilon``, ``sensor_tau``, ``viscous_friction`` and ``coulomb_friction`` act on the
-#: sweep's runs (both engines); ``contact_stiffness`` is recorded only (the sweep's plants
-#: have the rigid contact; the compliant contact is the comparison's separate run).
+#: Implementation and environment columns: sampled and recorded; all act on the sweep's
+#: sampled runs (both engines): ``contact_stiffness`` (N/m) through the compliant contact
+#: of :func:`environment_contact` (the continuous exact PD, whose law solves the rigid
+#: plant's algebraic loop, keeps the rigid contact).
 IMPLEMENTATION_COLUMNS = (
     "viscous_friction",
     "coulomb_friction",
@@ -82,7 +90,10 @@ class PhysicalRanges:
     viscous_friction, coulomb_friction : tuple of float
         Joint friction (N m s/rad, N m).
     contact_stiffness : tuple of float
-        Environment stiffness (N/m); ``inf`` is the rigid contact of the paper.
+        Cartesian environment stiffness (N/m), drawn log-uniformly (the others are drawn
+        uniformly); ``inf`` is the rigid contact of the paper.  Default ``(1e5, 1e7)``: a
+        soft to a stiff environment seen through a light arm (contact frequencies of
+        about 400 to 4000 rad/s on the paper's arm).
     sample_time, epsilon, sensor_tau : tuple of float
         Controller period (s), boundary layer of the SMC and force-sensor lag (s); equal
         ends hold them at one value (the default: the paper's 1 kHz, 0.05 and no lag).
@@ -98,7 +109,7 @@ class PhysicalRanges:
     payload: tuple = (0.0, 0.3)
     viscous_friction: tuple = (0.0, 0.05)
     coulomb_friction: tuple = (0.0, 0.05)
-    contact_stiffness: tuple = (math.inf, math.inf)
+    contact_stiffness: tuple = (1e5, 1e7)
     sample_time: tuple = (1e-3, 1e-3)
     epsilon: tuple = (0.05, 0.05)
     sensor_tau: tuple = (0.0, 0.0)
@@ -116,6 +127,10 @@ class PhysicalRanges:
             if not (0 < lo and hi <= 1):
                 raise ArgumentError(f"{name} must lie in (0, 1], got {getattr(self, name)}")
 
+
+#: Damping ratio of the sweep's environments along the normal (as the comparison's
+#: compliant run), at each sample's own effective mass.
+CONTACT_DAMPING_RATIO = 0.5
 
 #: The ranges of the study's sweep (about +-20 % lengths, half to double masses).
 DEFAULT_RANGES = PhysicalRanges()
@@ -213,9 +228,13 @@ def nominal_parameters(l1, l2):
     return grouped_parameters(l1, l2, m1, m2, l1, l2)
 
 
-def _draw(rng, lo_hi):
+def _draw(rng, lo_hi, log=False):
     lo, hi = lo_hi
-    return float(lo) if lo == hi else float(rng.uniform(lo, hi))
+    if lo == hi:
+        return float(lo)
+    if log and 0.0 < lo and math.isfinite(hi):
+        return float(math.exp(rng.uniform(math.log(lo), math.log(hi))))
+    return float(rng.uniform(lo, hi))
 
 
 def draw_physical(rng, ranges=DEFAULT_RANGES):
@@ -243,7 +262,7 @@ def draw_physical(rng, ranges=DEFAULT_RANGES):
     v["k2"] = _draw(rng, ranges.k2_ratio) * v["l2"]
     v["payload"] = _draw(rng, ranges.payload)
     for name in IMPLEMENTATION_COLUMNS:
-        v[name] = _draw(rng, getattr(ranges, name))
+        v[name] = _draw(rng, getattr(ranges, name), log=name == "contact_stiffness")
     alpha = grouped_parameters(
         v["l1"], v["l2"], v["m1"], v["m2"], v["lc1"], v["lc2"], v["k2"], v["payload"]
     )
@@ -253,3 +272,55 @@ def draw_physical(rng, ranges=DEFAULT_RANGES):
 def bound_ratio(alpha, bound):
     """``max_i alpha_i / bar alpha_i`` (``< 1``: within the SMC's bounds)."""
     return float(np.max(np.asarray(alpha, dtype=float) / np.asarray(bound, dtype=float)))
+
+
+def environment_contact(robot, stiffness, *, alpha=None, q=None, ratio=CONTACT_DAMPING_RATIO):
+    """The compliant contact of a Cartesian stiffness, or ``None`` for ``inf`` (rigid).
+
+    Parameters
+    ----------
+    robot : ConstrainedRobot
+        With forward kinematics (the normal scale ``|grad_p phi|``).
+    stiffness : float
+        Cartesian stiffness ``k_x`` (N/m, positive; ``inf``: the rigid contact).
+    alpha : sequence of float, optional
+        The true plant's parameters (its effective mass along the normal; default
+        ``robot.nominal``).
+    q : sequence of float, optional
+        Configuration of the normal scale and the effective mass (default the operating
+        point).
+    ratio : float, optional
+        Damping ratio along the normal.
+
+    Returns
+    -------
+    sliding.contact.Compliant or None
+        ``k_i = k_x / |grad_p phi_i|^2`` (``psi = -|grad_p phi| delta_x`` for a
+        penetration ``delta_x`` m, :mod:`sliding.contact`) and
+        ``d_i = 2 ratio sqrt(k_i m_i)`` (:meth:`~sliding.contact.Compliant.critically_damped`).
+
+    Examples
+    --------
+    The paper's circle (``|grad phi| = 2 r``, ``r = 1.385`` m):
+
+    >>> from sliding import paper
+    >>> from sliding.study.physical import environment_contact
+    >>> c = environment_contact(paper.robot(), 1e5)
+    >>> round(c.stiffness, 3)
+    13035.518
+    >>> environment_contact(paper.robot(), float("inf")) is None
+    True
+    """
+    from ..contact import Compliant
+    from ..task_space import normal_force
+
+    stiffness = float(stiffness)
+    if math.isinf(stiffness) and stiffness > 0:
+        return None
+    if not (stiffness > 0 and math.isfinite(stiffness)):
+        raise ArgumentError(f"stiffness must be positive (N/m) or inf, got {stiffness!r}")
+    q = robot.operating_point if q is None else q
+    scale = normal_force(robot, q, np.ones(robot.m))
+    k = stiffness / scale**2
+    k = float(k[0]) if robot.m == 1 else tuple(k.tolist())
+    return Compliant.critically_damped(robot, k, q=q, alpha=alpha, ratio=ratio)
