@@ -544,7 +544,7 @@ def _contact_params(stiffness, damping, kern, alpha, c, q0, dq0, n, m, S):
     if np.any(k <= 0) or np.any(d < 0):
         raise ArgumentError("contact_stiffness must be positive and contact_damping >= 0")
     probe = CompliantBatchPlant(kern["free"], alpha, c, k, d, None, n, m, S)
-    qs, vs = np.repeat(q0[:, None], S, axis=1), np.repeat(dq0[:, None], S, axis=1)
+    qs, vs = q0, np.repeat(dq0[:, None], S, axis=1)
     inv_m = probe.inverse_masses(probe.factor(qs, vs))
     return (k, d), contact_rate(k, d, inv_m)
 
@@ -574,7 +574,7 @@ def _run(robot, ctrl, ref, kern, alpha, c, q0, dq0, lam0, N, Ts, substeps, w, fr
 
         plant = CompliantBatchPlant(kern["free"], alpha, c, *contact, plant.force, n, m, S)
     h = Ts / substeps
-    q = np.broadcast_to(q0[:, None], (n, S)).copy()
+    q = (q0 if q0.ndim == 2 else np.broadcast_to(q0[:, None], (n, S))).copy()
     dq = np.broadcast_to(dq0[:, None], (n, S)).copy()
     z = ctrl.initial_state(q0, dq0).astype(float)
     zq, zdq, zz = q.copy(), dq.copy(), z.copy()
@@ -761,7 +761,9 @@ def simulate_batch(
         joint reference must not depend on them (it does not for the paper's circle,
         ``q2_d = q2*`` for every length).
     q0, dq0 : (n,), optional
-        Initial state, shared (default the operating point at rest).
+        Initial state, shared (default the operating point at rest); with the compliant
+        contact ``q0`` may be off the surface and given per sample, ``(S, n)``
+        (:meth:`sliding.contact.Compliant.pressed_configuration`: a preloaded start).
     sample_time : float
         Controller period (s; zero-order hold).
     lam0_measured : (m,) or (S, m), optional
@@ -872,9 +874,12 @@ def simulate_batch(
         c = _vector_param(constants, len(robot._cl), S, "constants")
         c = [np.array(np.broadcast_to(v, (S,))) for v in c]  # per sample, even if shared
     q0 = robot.operating_point if q0 is None else q0
-    q0 = as_vector(q0, n, "q0")
     dq0 = np.zeros(n) if dq0 is None else as_vector(dq0, n, "dq0")
-    robot.check_on_manifold(q0, dq0)
+    if contact_stiffness is None:
+        q0 = as_vector(q0, n, "q0")
+        robot.check_on_manifold(q0, dq0)
+    else:  # off the surface allowed, one configuration per sample allowed
+        q0 = np.ascontiguousarray(np.broadcast_to(_vector_param(q0, n, S, "q0"), (n, S)))
     if lam0_measured is None:
         lam0 = controller.lam0_measured
         lam0 = np.zeros((m, S)) if lam0 is None else np.asarray(lam0, dtype=float)

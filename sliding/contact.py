@@ -212,6 +212,62 @@ class Compliant:
         k, d = self.coefficients(psi.size)
         return compliant_guard(psi, dpsi, k, d)
 
+    def pressed_configuration(self, robot, q, lam, *, alpha=None, maxiter=20):
+        """The configuration near ``q`` pressed into the surface with the force ``lam`` at rest.
+
+        Parameters
+        ----------
+        robot : ConstrainedRobot
+        q : sequence of float
+            A configuration on (or near) the surface.
+        lam : float or sequence of float
+            The contact force ``lambda >= 0`` per constraint.
+        alpha : sequence of float, optional
+            Parameters of ``D`` (the metric of the correction; default ``robot.nominal``).
+        maxiter : int, optional
+            Newton steps at most.
+
+        Returns
+        -------
+        ndarray, (n,)
+            ``q - D^-1 J^T mu`` with ``psi = -lam / k`` (Hooke's law at rest, ``delta' =
+            0``): the ``D``-weighted smallest move of ``q`` to that penetration (Newton's
+            method on ``psi``, to a residual of ``1e-12`` of ``lam / k``).
+
+        Raises
+        ------
+        ArgumentError
+            A negative ``lam`` (a surface does not pull).
+        DimensionError
+            Coefficients or ``lam`` of another length.
+
+        Examples
+        --------
+        >>> from sliding import paper
+        >>> from sliding.contact import Compliant
+        >>> robot = paper.robot()
+        >>> c = Compliant(stiffness=1e4)
+        >>> q = c.pressed_configuration(robot, robot.operating_point, 10.0)
+        >>> round(float(robot.constraint(q)[0]), 12), c.force(robot.constraint(q), [0.0]).tolist()
+        (-0.001, [10.0])
+        """
+        robot = require_robot(robot)
+        k, _ = self.coefficients(robot.m)
+        lam = np.broadcast_to(np.asarray(lam, dtype=float), (robot.m,))
+        if np.any(lam < 0):
+            raise ArgumentError(f"lam must be >= 0 (the surface only pushes), got {lam}")
+        target = -lam / k
+        q = robot._q(q).copy()
+        scale = float(np.max(np.abs(target))) or 1.0
+        for _ in range(int(maxiter)):
+            r = robot.constraint(q) - target
+            if np.max(np.abs(r)) <= 1e-12 * scale:
+                break
+            D, J = robot.inertia(q, alpha), robot.jacobian(q)
+            X = solve_small(D, J.T)
+            q = q - X @ solve_small(J @ X, r)
+        return q
+
     @classmethod
     def critically_damped(cls, robot, stiffness, *, q=None, alpha=None, ratio=1.0):
         """The contact with damping ratio ``ratio`` along each normal at the configuration ``q``.

@@ -389,8 +389,11 @@ def make_controller(
         With a finite ``contact_stiffness`` (N/m) the sampled designs also get the
         compliant ``contact`` of :func:`sliding.study.physical.environment_contact` (the
         sample's own arm and true parameters, damping ratio
-        :data:`~sliding.study.physical.CONTACT_DAMPING_RATIO`); the continuous exact PD
-        keeps the rigid contact (its law solves the rigid plant's algebraic loop).
+        :data:`~sliding.study.physical.CONTACT_DAMPING_RATIO`) and start preloaded, at
+        rest and pressed in with ``lambda_d(0)`` (``q0``: the paper's start moved along
+        the normal, :meth:`~sliding.contact.Compliant.pressed_configuration`), as the
+        rigid runs start with that force; the continuous exact PD keeps the rigid contact
+        (its law solves the rigid plant's algebraic loop).
     """
     from .. import paper
     from ..controller import SlidingModeController
@@ -425,9 +428,9 @@ def make_controller(
     k_x = float(plant.get("contact_stiffness", math.inf))
     if math.isfinite(k_x):  # the compliant contact on the sample's own arm
         arm = _plant_setup(plant)[0] if "l1" in plant else robot
-        sampled["contact"] = environment_contact(
-            arm, k_x, alpha=alpha_true, ratio=CONTACT_DAMPING_RATIO
-        )
+        contact = environment_contact(arm, k_x, alpha=alpha_true, ratio=CONTACT_DAMPING_RATIO)
+        sampled["contact"] = contact  # preloaded: pressed in with lambda_d(0), at rest
+        sampled["q0"] = contact.pressed_configuration(arm, paper.Q0, lam_d0, alpha=alpha_true)
     if name == "smc":
         ctrl = SlidingModeController(robot, reference, Lambda2=paper.LAMBDA2, **smc_kw)
         return ctrl, dict(sampled)
@@ -475,9 +478,8 @@ def simulate_design(
         plant=plant,
     )  # fmt: skip
     t_final = config.t_final if t_final is None else t_final
-    return simulate(
-        robot, ctrl, t_final=t_final, alpha=alpha_true, q0=paper.Q0, dq0=(0.0, 0.0), **kw
-    )
+    kw.setdefault("q0", paper.Q0)
+    return simulate(robot, ctrl, t_final=t_final, alpha=alpha_true, dq0=(0.0, 0.0), **kw)
 
 
 def scalar_metrics(result):
@@ -506,7 +508,9 @@ def scalar_metrics(result):
 
 
 #: Simulation keywords that the batched engine takes from :func:`make_controller`.
-_BATCH_KEYWORDS = frozenset({"sample_time", "lam0_measured", "sensor_tau", "friction", "contact"})
+_BATCH_KEYWORDS = frozenset(
+    {"sample_time", "lam0_measured", "sensor_tau", "friction", "contact", "q0"}
+)
 
 
 def _sample_robots(config, values):
@@ -570,7 +574,7 @@ def _run_batched(config, draws):
                 gk = (name, *key) if cont else (None, *key)
                 groups.setdefault(gk, []).append((name, idx, ctrl, kws))
     out = {}
-    common = dict(t_final=config.t_final, q0=paper.Q0, dq0=(0.0, 0.0))
+    common = dict(t_final=config.t_final, dq0=(0.0, 0.0))
     for key, group in groups.items():
         Ts, lag = key[1], key[2]
         idx = np.concatenate([np.asarray(g[1], dtype=int) for g in group])
@@ -596,6 +600,9 @@ def _run_batched(config, draws):
             kd = [kw["contact"].coefficients(m) for kw in kws]
             kw_batch["contact_stiffness"] = np.array([v[0] for v in kd])
             kw_batch["contact_damping"] = np.array([v[1] for v in kd])
+            kw_batch["q0"] = np.array([kw["q0"] for kw in kws])
+        else:
+            kw_batch["q0"] = paper.Q0
         if consts is not None:
             kw_batch["constants"] = consts[idx]
         lam0 = np.array([kw.get("lam0_measured", np.zeros(m)) for kw in kws], dtype=float)
