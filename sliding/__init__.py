@@ -27,7 +27,8 @@ Where things are:
   :data:`REALISTIC`: :mod:`sliding.hardware`) and a compliant contact (:class:`Compliant`:
   :mod:`sliding.contact`); many
   samples at once: :func:`simulate_batch` with the batched laws of
-  :mod:`sliding.batch_control` (:func:`batch_controller`);
+  :mod:`sliding.batch_control` (:func:`batch_controller`), rigid or with the compliant
+  contact (:mod:`sliding.batch_contact`);
 * the descriptor side: :func:`equilibrium`, :func:`linearize`, :func:`feedback_analysis`,
   :func:`design_pd`;
 * the paper's example: :mod:`sliding.paper`; the comparison study: :mod:`sliding.study`
@@ -49,6 +50,8 @@ from .bandwidth import *  # noqa: F403
 from .bandwidth import __all__ as _bandwidth_all
 from .batch import *  # noqa: F403
 from .batch import __all__ as _batch_all
+from .batch_contact import *  # noqa: F403
+from .batch_contact import __all__ as _batch_contact_all
 from .batch_control import *  # noqa: F403
 from .batch_control import __all__ as _batch_control_all
 from .contact import *  # noqa: F403
@@ -109,6 +112,7 @@ __all__ = [
     *_contact_all,
     *_batch_all,
     *_batch_control_all,
+    *_batch_contact_all,
 ]
 
 

@@ -32,7 +32,12 @@ adaptive simulation per sample (``engine="per-sample"`` for all).  The physical 
 batched too: every sample keeps its own link lengths (the constants of the plant, of the
 controllers' kernels and of the PD's feedforward; the joint reference is the same for
 every length, ``q2_d = q2*`` on the circle of radius ``r(l1, l2)``), its friction, its
-``epsilon`` and its sensor lag; samples are grouped by sampling period and by lag.
+``epsilon``, its sensor lag and its environment: the sampled contact stiffness acts
+through the compliant one-sided contact of :mod:`sliding.contact` (both engines: the
+batched one in :mod:`sliding.batch_contact`, substeps from the batch's fastest contact
+mode; every run starts preloaded with ``lambda_d(0)``, see :func:`make_controller`);
+samples are grouped by sampling period, by lag and by the kind of contact.  The table
+reports per sample ``contact_switches`` and ``contact_losses``.
 """
 
 import math
@@ -44,9 +49,9 @@ import numpy as np
 
 from ..exceptions import ArgumentError, SlidingError
 from .physical import (
+    CONTACT_DAMPING_RATIO,
     DEFAULT_RANGES,
     IMPLEMENTATION_COLUMNS,
-    CONTACT_DAMPING_RATIO,
     PHYSICAL_COLUMNS,
     PhysicalRanges,
     bound_ratio,
@@ -523,10 +528,30 @@ def _sample_robots(config, values):
     return consts, ahats
 
 
-def _batch_group_key(kw):
+def _batch_group_key(kw, steps=None):
     """Samples simulated together: same period, same kind of force reading, same kind of
-    contact."""
-    return (kw.get("sample_time"), "sensor_tau" in kw, "contact" in kw)
+    contact and, compliant, the same Runge-Kutta steps (:func:`_contact_steps`)."""
+    return (kw.get("sample_time"), "sensor_tau" in kw, "contact" in kw, steps)
+
+
+def _contact_steps(kw, arm, alpha):
+    """The Runge-Kutta steps per period of one compliant sample, from its own contact mode
+    (:func:`sliding.batch_contact.contact_substeps` at its start, its arm and true
+    parameters) and sensor lag (steps of at most half of it), rounded up to a power of
+    two: samples are batched by this number, so a sample's result depends on itself
+    only, never on the chunk it is simulated in (the engine's own rule takes the largest
+    mode of a batch)."""
+    from ..batch_contact import contact_rate, contact_substeps
+
+    Ts = float(kw["sample_time"])
+    q = kw["q0"]
+    D, J = arm.inertia(q, alpha), arm.jacobian(q)
+    inv_m = np.diag(J @ np.linalg.solve(D, J.T))
+    k, d = kw["contact"].coefficients(arm.m)
+    steps = contact_substeps(Ts, contact_rate(k, d, inv_m))
+    if "sensor_tau" in kw:
+        steps = max(steps, math.ceil(2.0 * Ts / float(kw["sensor_tau"])))
+    return 1 << (steps - 1).bit_length()
 
 
 def _run_batched(config, draws):
@@ -561,7 +586,11 @@ def _run_batched(config, draws):
             continue
         by_key = {}
         for s, (_, kw) in enumerate(made):
-            by_key.setdefault(_batch_group_key(kw), []).append(s)
+            steps = None
+            if "contact" in kw:
+                arm = _plant_setup(values[s])[0] if consts is not None else robot
+                steps = _contact_steps(kw, arm, alphas[s])
+            by_key.setdefault(_batch_group_key(kw, steps), []).append(s)
         parts = []
         for key, idx in by_key.items():
             ctrl = batch_controller([made[s][0] for s in idx])
@@ -596,6 +625,8 @@ def _run_batched(config, draws):
             taus = np.array([kw["sensor_tau"] for kw in kws])
             kw_batch["sensor_tau"] = taus
             kw_batch["substeps"] = max(1, math.ceil(2.0 * (Ts or 1e-3) / float(taus.min())))
+        if key[4] is not None:  # compliant: the group's own steps (lag included)
+            kw_batch["substeps"] = key[4]
         if key[3]:  # the compliant contact: each sample's own stiffness and damping
             kd = [kw["contact"].coefficients(m) for kw in kws]
             kw_batch["contact_stiffness"] = np.array([v[0] for v in kd])
@@ -844,6 +875,19 @@ def _stats(x):
     }
 
 
+def _contact_summary(config, table):
+    """The sweep's environment: compliant or rigid, the stiffness range (N/m)."""
+    k = table[:, config.columns().index("contact_stiffness")] if table.size else np.zeros(0)
+    finite = np.isfinite(k)
+    model = "compliant" if finite.all() else ("rigid" if not finite.any() else "mixed")
+    return {
+        "model": model if k.size else None,
+        "stiffness_N_per_m_range": [float(np.min(k)), float(np.max(k))] if k.size else None,
+        "damping_ratio": CONTACT_DAMPING_RATIO if finite.any() else None,
+        "start": "preloaded with lambda_d(0), at rest" if finite.any() else None,
+    }
+
+
 def summarize(config, table):
     """Summary statistics of a sweep table (see :class:`SweepResult`)."""
     cols = config.columns()
@@ -857,12 +901,15 @@ def summarize(config, table):
             float(np.min(table[:, 2])) if table.size else None,
             float(np.max(table[:, 2])) if table.size else None,
         ],
+        "contact": _contact_summary(config, table),
     }
     for d in config.designs:
         ds_ = {}
         failed = table[:, cols.index(f"{d}.failed")]
         ds_["failures"] = int(np.nansum(failed))
         ds_["failures_within_bounds"] = int(np.nansum(failed[within]))
+        losses = table[:, cols.index(f"{d}.contact_losses")]
+        ds_["contact_loss_samples"] = int(np.sum(losses > 0))
         for metric in SWEEP_METRICS[:-1]:
             x = table[:, cols.index(f"{d}.{metric}")]
             ds_[metric] = {"all": _stats(x), "within": _stats(x[within]),

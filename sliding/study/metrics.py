@@ -271,6 +271,7 @@ def robustness_metrics(config, sweep, designs_metrics):
         "bound_ratio_range": sw["bound_ratio_range"],
         "backend": sweep.sweep.backend,
         "wall_time_s": sweep.sweep.wall_time,
+        "contact": sw.get("contact"),
         **{d: sw[d] for d in cfg.designs},
         "boundary_layer": {
             "rate_S": sweep.boundary_layer_rate,

@@ -692,6 +692,23 @@ def _section_comparison(m, figs, config):
     return L
 
 
+def _sweep_contact(r, labels):
+    """The sweep's environment in one paragraph (compliant: stiffness, losses of contact)."""
+    c = r.get("contact") or {}
+    if c.get("model") != "compliant":
+        return "The contact of the sweep's plants is rigid.\n"
+    lo, hi = c["stiffness_N_per_m_range"]
+    lost = [f"{labels[d]} {r[d].get('contact_loss_samples', 0)}" for d in _ALL if d in r]
+    return (
+        "The contact is compliant and one-sided: each plant has its own environment "
+        f"stiffness (log-uniform, {_g(lo)} to {_g(hi)} N/m drawn) with damping ratio "
+        f"{_g(c['damping_ratio'])}, and every run starts at rest, pressed in with λ_d(0).  "
+        "Plants that lost contact at least once (per design, of "
+        f"{r['samples']}): {', '.join(lost)}; the counts per sample are the table's "
+        "`<design>.contact_losses` (`robustness_samples.npz`).\n"
+    )
+
+
 def _section_robustness(m, figs, config):
     """Section 7: the Monte Carlo sweep."""
     L = []
@@ -708,6 +725,7 @@ def _section_robustness(m, figs, config):
       f"{_g(r['bound_ratio_range'][1])}).  The PD keeps its nominal feedforward and gains, "
       "the SMC its bounds; each run is the full 5 s paper trajectory.  Backend: "
       f"{r['backend']}, {_g(r['wall_time_s'])} s.\n")  # fmt: skip
+    a(_sweep_contact(r, labels))
     a("| design | set | worst max tracking error (rad) | median | 95 % | worst final force "
       "error | median | 95 % | worst chattering | worst control energy | failures |")  # fmt: skip
     a("|---|---|---|---|---|---|---|---|---|---|---|")

@@ -9,6 +9,7 @@ for the friction; the batch's contract that a sample's numbers do not depend on 
 samples.
 """
 
+import dataclasses
 import math
 import warnings
 
@@ -30,7 +31,10 @@ from sliding.study._sweep import (
     sample_parameters,
     simulate_design,
 )
+from sliding.study.physical import PhysicalRanges
 
+#: The rigid engine's plants (the compliant contact: tests/sliding/test_batch_contact.py).
+RIGID = PhysicalRanges(contact_stiffness=(math.inf, math.inf))
 T = 1.0  # s: long enough for the boundary layer and the force transients
 T_ACROSS = 2.6  # s: past the jump of the reference acceleration at pi / 1.26 = 2.49 s
 
@@ -49,6 +53,7 @@ def setup():
         pd_Kp=tuple(map(tuple, pd.Kp)), pd_Kd=tuple(map(tuple, pd.Kd)),
         pd_filter_tau=0.04, k_f=50.0, t_final=T,
         pd_toolbox_Kp=tuple(map(tuple, pdt.Kp)), pd_toolbox_Kd=tuple(map(tuple, pdt.Kd)),
+        ranges=RIGID,
     )  # fmt: skip
     return robot, reference, config
 
@@ -188,7 +193,8 @@ def test_run_sweep_engines_agree(setup):
     assert [batch.column(c).tolist() for c in failed] == [per.column(c).tolist() for c in failed]
     with pytest.raises(ArgumentError):
         run_sweep(cfg, 1, executor="serial", engine="fast")
-    assert len(SWEEP_METRICS) == len(BATCH_METRICS) + 1
+    # the batch's metrics, the contact counts (0 with the rigid contact) and the failure
+    assert set(SWEEP_METRICS) == {*BATCH_METRICS, "contact_switches", "contact_losses", "failed"}
 
 
 def test_bad_input_is_refused(setup):
@@ -219,7 +225,8 @@ def test_physical_sweep_batched_per_sample_robots(setup):
     from sliding.study.physical import PhysicalRanges
 
     _, _, config = setup
-    ranges = PhysicalRanges(sensor_tau=(5e-4, 2e-3), epsilon=(0.03, 0.1))
+    ranges = PhysicalRanges(sensor_tau=(5e-4, 2e-3), epsilon=(0.03, 0.1),
+                            contact_stiffness=RIGID.contact_stiffness)  # fmt: skip
     cfg = SweepConfig(**{**config.__dict__, "designs": ("smc", "smc_force_loop", "pd",
                          "pd_exact"), "ranges": ranges})  # fmt: skip
     idx = [0, 1, 2]
@@ -236,8 +243,7 @@ def test_physical_sweep_batched_per_sample_robots(setup):
         k = cols.index(f"{d}.final_force_error")
         np.testing.assert_allclose(A[:, k], B[:, k], rtol=1e-4, atol=1e-6)
     # the friction acts: without it the tracking errors change
-    still = PhysicalRanges(sensor_tau=ranges.sensor_tau, epsilon=ranges.epsilon,
-                           viscous_friction=(0.0, 0.0), coulomb_friction=(0.0, 0.0))  # fmt: skip
+    still = dataclasses.replace(ranges, viscous_friction=(0.0, 0.0), coulomb_friction=(0.0, 0.0))
     _, C = run_chunk(SweepConfig(**{**cfg.__dict__, "ranges": still}), idx, "batch")
     j = cols.index("pd.max_tracking_error_rad")
     assert np.all(np.abs(C[:, j] - A[:, j]) > 1e-9)

@@ -178,8 +178,9 @@ def test_summary_and_progress(config):
 def test_failed_runs_are_recorded_not_raised(config):
     """A filter so fast that the sampled force loop has gain 4 > 1 diverges (a
     DivergenceError, gain from :func:`sliding.sampled_force_loop_gain`): failed = 1."""
+    rigid = PhysicalRanges(contact_stiffness=(math.inf, math.inf))  # the gain's contact
     bad = SweepConfig(**{**config.__dict__, "designs": ("pd",), "pd_filter_tau": 0.005,
-                         "t_final": 0.5})  # fmt: skip
+                         "t_final": 0.5, "ranges": rigid})  # fmt: skip
     with pytest.raises(DivergenceError, match="diverged"):  # typed, not scipy's ValueError
         simulate_design("pd", bad, np.asarray(paper.ALPHA_TRUE))
     idx, table = run_chunk(bad, [0])
