@@ -12,7 +12,9 @@ The three goals, each against a baseline measured in the same run:
 3. a 200-sample sweep of the study's designs at least 10x faster with the batched engine
    (``run_chunk(..., engine="batch")``) than with the per-sample path
    (``engine="per-sample"``), both in this process; the per-sample path is timed on a
-   subset of the samples and extrapolated linearly (its cost is per sample).
+   subset of the samples and extrapolated linearly (its cost is per sample).  The sweep's
+   contact is compliant (each sample its stiffness); the same plants with the rigid
+   contact are timed too (the cost of the compliant contact).
 
 Then: real time for the simulation, the 1 ms period of a 1 kHz loop for the controller
 (goal: a wide margin), the uncached construction for the cached one, numpy-only
@@ -246,6 +248,8 @@ def _sweep_config(t_final):
 
 def goal_sweep(quick):
     """Goal 3: a 200-sample sweep, batched against per sample (one process each)."""
+    import dataclasses
+
     from sliding.study._sweep import run_chunk
 
     samples = 50 if quick else 200  # --quick: a 50-sample sweep
@@ -255,6 +259,16 @@ def goal_sweep(quick):
     t0 = time.perf_counter()
     _, batched = run_chunk(cfg, list(range(samples)), engine="batch")
     t_batch = time.perf_counter() - t0
+    # the same plants with the rigid contact (the sweep before the compliant contact acted)
+    rigid = dataclasses.replace(cfg, ranges=dataclasses.replace(
+        cfg.ranges, contact_stiffness=(float("inf"), float("inf"))))  # fmt: skip
+    t0 = time.perf_counter()
+    run_chunk(rigid, list(range(samples)), engine="batch")
+    t_rigid = time.perf_counter() - t0
+    k = cfg.ranges.contact_stiffness
+    print(f"goal 3 (cost of the contact): batched sweep of {samples} samples, compliant "
+          f"{k[0]:.0e}..{k[1]:.0e} N/m {t_batch:7.1f} s, rigid {t_rigid:7.1f} s, "
+          f"ratio {t_batch / t_rigid:5.1f}x")  # fmt: skip
     t0 = time.perf_counter()
     _, per = run_chunk(cfg, list(range(subset)), engine="per-sample")
     t_per = (time.perf_counter() - t0) * samples / subset

@@ -207,6 +207,8 @@ class CompliantBatchPlant:
             self.mode = g > 0.0
             return
         new = np.where(self.mode, g >= 0.0, g > 0.0)
-        self.switches += np.sum(new != self.mode, axis=0)
-        self.losses += np.sum(self.mode & ~new, axis=0)
-        self.mode = new
+        changed = new != self.mode
+        if changed.any():
+            self.switches += np.sum(changed, axis=0)
+            self.losses += np.sum(self.mode & changed, axis=0)
+            self.mode = new

@@ -91,9 +91,12 @@ class PhysicalRanges:
         Joint friction (N m s/rad, N m).
     contact_stiffness : tuple of float
         Cartesian environment stiffness (N/m), drawn log-uniformly (the others are drawn
-        uniformly); ``inf`` is the rigid contact of the paper.  Default ``(1e5, 1e7)``: a
-        soft to a stiff environment seen through a light arm (contact frequencies of
-        about 400 to 4000 rad/s on the paper's arm).
+        uniformly); ``inf`` is the rigid contact of the paper.  Default ``(1e4, 1e6)``: a
+        soft (rubber, foam) to a stiff environment seen through a light arm and its force
+        sensor (contact frequencies of about 130 to 1300 rad/s on the paper's arm).  The
+        range stops at 1e6 N/m for the sweep's cost, not the engine's: the batched
+        fixed step needs about ``Ts sqrt(k / m) / 0.5`` steps per period
+        (:mod:`sliding.batch_contact`), up to 4 here and 10-16 at 1e7 N/m.
     sample_time, epsilon, sensor_tau : tuple of float
         Controller period (s), boundary layer of the SMC and force-sensor lag (s); equal
         ends hold them at one value (the default: the paper's 1 kHz, 0.05 and no lag).
@@ -109,7 +112,7 @@ class PhysicalRanges:
     payload: tuple = (0.0, 0.3)
     viscous_friction: tuple = (0.0, 0.05)
     coulomb_friction: tuple = (0.0, 0.05)
-    contact_stiffness: tuple = (1e5, 1e7)
+    contact_stiffness: tuple = (1e4, 1e6)
     sample_time: tuple = (1e-3, 1e-3)
     epsilon: tuple = (0.05, 0.05)
     sensor_tau: tuple = (0.0, 0.0)

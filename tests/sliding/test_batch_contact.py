@@ -286,7 +286,8 @@ def test_sweep_engines_agree_with_the_compliant_contact():
     _, P = run_chunk(cfg, idx, "per-sample")
     cols = cfg.columns()
     k = B[:, cols.index("contact_stiffness")]
-    assert np.all((k >= 1e5) & (k <= 1e7))
+    lo, hi = cfg.ranges.contact_stiffness
+    assert np.all((k >= lo) & (k <= hi)) and np.all(np.isfinite(k))
     for d in cfg.designs:
         j = cols.index(f"{d}.max_tracking_error_rad")
         assert np.all(np.abs(B[:, j] - P[:, j]) < 1e-6)
