@@ -96,6 +96,16 @@ def contact_rate(stiffness, damping, inverse_mass):
         ``sqrt(k / m)`` (underdamped) or ``d / (2 m) + sqrt(d^2 / (4 m^2) - k / m)``
         (overdamped), 1/s.
 
+    Raises
+    ------
+    ValueError
+        Arguments whose shapes do not broadcast (numpy's error; no other validation).
+
+    References
+    ----------
+    The roots of the damped oscillator ``m s^2 + d s + k``; Gilardi and Sharf, Mech. Mach.
+    Theory 37 (2002) 1213-1239 (the contact's damping ratio).
+
     Examples
     --------
     >>> from sliding.batch_contact import contact_rate
@@ -114,6 +124,30 @@ def contact_rate(stiffness, damping, inverse_mass):
 def contact_substeps(sample_time, rates, ratio=CONTACT_STEP_RATIO):
     """Runge-Kutta steps per sample period for the contact rates ``rates``: the smallest
     ``N`` with ``(sample_time / N) max(rates) <= ratio`` (module notes).
+
+    Parameters
+    ----------
+    sample_time : float
+        Controller period ``Ts`` (s).
+    rates : array_like
+        Moduli of the contact modes (1/s, :func:`contact_rate`).
+    ratio : float, optional
+        ``theta``, the largest ``h rho`` (default :data:`CONTACT_STEP_RATIO`).
+
+    Returns
+    -------
+    int
+        ``max(1, ceil(Ts max(rates) / theta))`` (1 if no rate is finite).
+
+    Raises
+    ------
+    ValueError
+        Empty ``rates`` (numpy's error of ``max``).
+
+    References
+    ----------
+    E. Hairer, G. Wanner, *Solving Ordinary Differential Equations II*, Springer, 1996,
+    Sec. IV.2 (the stability region of the classical Runge-Kutta method).
 
     Examples
     --------
@@ -150,11 +184,36 @@ class CompliantBatchPlant:
         ``joint_force(u, dq)`` -> ``u + tau_f`` (the engine's friction).
     n, m, S : int
 
+    Raises
+    ------
+    ValueError
+        Arrays of shapes that do not broadcast (numpy's, when called).
+
     Notes
     -----
     Methods as the rigid plant of :mod:`sliding.batch`: :meth:`factor` evaluates the
     terms at a state, :meth:`solve` gives ``(q'', lambda)`` for a torque, :meth:`track`
-    reads the contact modes at a step point and counts their switches.
+    reads the contact modes at a step point and counts their switches.  Built by
+    :func:`sliding.batch.simulate_batch` (``contact_stiffness``), not by hand.
+
+    References
+    ----------
+    K. H. Hunt, F. R. E. Crossley, J. Appl. Mech. 42 (1975) 440-445 (the spring-damper
+    contact); Hairer, Norsett and Wanner, *Solving Ordinary Differential Equations I*,
+    Springer, 1993, Sec. II.1.
+
+    Examples
+    --------
+    >>> from sliding import paper
+    >>> from sliding.batch import simulate_batch
+    >>> from sliding.batch_control import batch_controller
+    >>> robot = paper.robot()
+    >>> ctrl = paper.controller(robot)
+    >>> ctrl.reference = paper.reference(robot)
+    >>> res = simulate_batch(robot, batch_controller([ctrl]), t_final=0.01, q0=paper.Q0,
+    ...                      contact_stiffness=1e4, contact_damping=30.0)
+    >>> res.info["contact"], res.info["substeps"] >= 1
+    ('compliant', True)
     """
 
     def __init__(self, kernel, alpha, constants, stiffness, damping, joint_force, n, m, S):

@@ -347,6 +347,11 @@ def compliant_multiplier(psi, dpsi, stiffness, damping):
         ``lambda``, the broadcast shape: ``max(0, k delta + d delta')`` where the
         penetration ``delta = -psi`` is positive, 0 elsewhere (never negative).
 
+    Raises
+    ------
+    ValueError
+        Arguments whose shapes do not broadcast (numpy's error; no other validation).
+
     Notes
     -----
     The formula of :class:`Compliant` (module notes), shared by
@@ -382,6 +387,17 @@ def compliant_guard(psi, dpsi, stiffness, damping):
         ``h`` (the broadcast shape); :func:`compliant_multiplier` is positive exactly
         where ``h > 0``, and ``h`` is continuous in the state, so its sign changes are the
         losses and re-establishments of contact.
+
+    Raises
+    ------
+    ValueError
+        Arguments whose shapes do not broadcast (numpy's error; no other validation).
+
+    References
+    ----------
+    The switching function of the contact's events in the per-sample integrator
+    (:mod:`sliding.contact`, module notes); Gilardi and Sharf, Mech. Mach. Theory 37
+    (2002) 1213-1239.
 
     Examples
     --------
