@@ -30,7 +30,8 @@ optional first-order force sensor ``lambda_m' = (lambda - lambda_m) / tau`` (per
 ``tau``) are integrated with the plant.  The contact is the rigid, bilateral constraint,
 or, with ``contact_stiffness``, the compliant one-sided contact of :mod:`sliding.contact`
 with its own stiffness and damping per sample (:mod:`sliding.batch_contact`: the same
-force law, no projection, the substeps chosen from the batch's fastest contact mode).
+force law, no projection, each sample's Runge-Kutta steps chosen from its own contact
+mode).
 
 Time stepping
 -------------
@@ -549,6 +550,21 @@ def _contact_params(stiffness, damping, kern, alpha, c, q0, dq0, n, m, S):
     return (k, d), contact_rate(k, d, inv_m)
 
 
+def _substeps(value, S, continuous):
+    """``substeps`` validated: a positive int, or (sampled controllers) ``S`` of them."""
+    if value is None:
+        return 4 if continuous else 1
+    if np.ndim(value) == 1 and not continuous:
+        a = np.asarray(value)
+        if a.shape == (S,) and a.dtype.kind in "iu" and np.all(a >= 1):
+            return a.astype(int)
+    elif not isinstance(value, bool) and isinstance(value, int | np.integer) and value >= 1:
+        return int(value)
+    raise ArgumentError(
+        f"substeps must be a positive int (or, sampled, one per sample), got {value!r}"
+    )
+
+
 def _contact_substeps(Ts, rate):
     from .batch_contact import contact_substeps
 
@@ -573,7 +589,12 @@ def _run(robot, ctrl, ref, kern, alpha, c, q0, dq0, lam0, N, Ts, substeps, w, fr
         from .batch_contact import CompliantBatchPlant
 
         plant = CompliantBatchPlant(kern["free"], alpha, c, *contact, plant.force, n, m, S)
-    h = Ts / substeps
+    # substeps: an int, or one per sample (S,): sample s takes substeps[s] steps of
+    # Ts / substeps[s] and holds its state through the others' remaining steps
+    per = np.ndim(substeps) == 1
+    h = Ts / (np.asarray(substeps, dtype=float) if per else substeps)
+    steps = np.asarray(substeps) if per else None
+    substeps = int(np.max(substeps))
     q = (q0 if q0.ndim == 2 else np.broadcast_to(q0[:, None], (n, S))).copy()
     dq = np.broadcast_to(dq0[:, None], (n, S)).copy()
     z = ctrl.initial_state(q0, dq0).astype(float)
@@ -671,15 +692,19 @@ def _run(robot, ctrl, ref, kern, alpha, c, q0, dq0, lam0, N, Ts, substeps, w, fr
                 a3, l3 = plant.rhs(q3, v3, u)
                 q4, v4 = q + h * v3, dq + h * a3
                 a4, l4 = plant.rhs(q4, v4, u)
+            done = None if steps is None or j < steps.min() else j >= steps
             if tau is not None:
                 f2 = (l2 - (filt + 0.5 * h * k1f)) * inv_tau
                 f3 = (l3 - (filt + 0.5 * h * f2)) * inv_tau
                 f4 = (l4 - (filt + h * f3)) * inv_tau
-                filt = filt + (h / 6.0) * (k1f + 2.0 * f2 + 2.0 * f3 + f4)
-            q, dq = (
-                q + (h / 6.0) * (dq + 2.0 * v2 + 2.0 * v3 + v4),
-                dq + (h / 6.0) * (k1v + 2.0 * a2 + 2.0 * a3 + a4),
-            )
+                f_new = filt + (h / 6.0) * (k1f + 2.0 * f2 + 2.0 * f3 + f4)
+                filt = f_new if done is None else np.where(done, filt, f_new)
+            q_new = q + (h / 6.0) * (dq + 2.0 * v2 + 2.0 * v3 + v4)
+            dq_new = dq + (h / 6.0) * (k1v + 2.0 * a2 + 2.0 * a3 + a4)
+            if done is None:
+                q, dq = q_new, dq_new
+            else:
+                q, dq = np.where(done, q, q_new), np.where(done, dq, dq_new)
         if not cont:
             z = z + Ts * dz  # forward Euler of the sampled controller's states
         bad = ~(np.isfinite(q).all(0) & np.isfinite(dq).all(0) & np.isfinite(z).all(0))
@@ -769,13 +794,16 @@ def simulate_batch(
     lam0_measured : (m,) or (S, m), optional
         The first force reading (default: the controller's, zero for the sliding-mode laws,
         ``lambda_d(0)`` for the PD).
-    substeps : int, optional
+    substeps : int or (S,) ints, optional
         Runge-Kutta steps per sample period (default 1 for a sampled controller, 4 for a
         continuous one: its reference enters at every stage, and a reference whose
         acceleration jumps between two grid points, as the paper's at ``t = pi / 1.26``,
-        costs the fixed step its order there).  With the compliant contact at least the
-        steps of :func:`sliding.batch_contact.contact_substeps` for the batch's fastest
-        contact mode (``info["substeps"]`` has the number used).
+        costs the fixed step its order there); one per sample for sampled controllers
+        (sample ``s`` takes ``substeps[s]`` steps of ``Ts / substeps[s]``).  With the
+        compliant contact every sample takes at least the steps of
+        :func:`sliding.batch_contact.contact_substeps` for its own contact mode, so its
+        result does not depend on the other samples (``info["substeps_per_sample"]``;
+        ``info["substeps"]`` is the largest).
     baumgarte : float
         Baumgarte frequency (rad/s).
     projection : bool
@@ -863,10 +891,7 @@ def simulate_batch(
     N = int(round(t_final / Ts))
     if N < 1 or abs(N * Ts - t_final) > 1e-9 * t_final:
         raise ArgumentError("t_final must be a positive multiple of sample_time")
-    if substeps is None:
-        substeps = 4 if getattr(controller, "continuous", False) else 1
-    if isinstance(substeps, bool) or not isinstance(substeps, int | np.integer) or substeps < 1:
-        raise ArgumentError(f"substeps must be a positive int, got {substeps!r}")
+    substeps = _substeps(substeps, S, getattr(controller, "continuous", False))
     alpha = _vector_param(robot._alpha(None) if alpha is None else alpha, r, S, "alpha")
     if constants is None:
         c = robot._cl
@@ -907,7 +932,9 @@ def simulate_batch(
         if cont:
             raise ArgumentError("the compliant contact needs a sampled controller")
         projection = False
-        substeps = max(int(substeps), _contact_substeps(Ts, rate))
+        # per sample its own steps (its result never depends on the other samples)
+        own = np.array([_contact_substeps(Ts, rate[:, s]) for s in range(S)], dtype=int)
+        substeps = np.maximum(substeps, own)
     elif contact_damping is not None:
         raise ArgumentError("contact_damping needs contact_stiffness")
     if cont:
@@ -930,7 +957,7 @@ def simulate_batch(
             )
         return _ReferenceTable(controller.reference, robot, Ts, N, **tk)
 
-    ref = table(substeps)
+    ref = table(int(np.max(substeps)))
     fric = (visc, coul, v_c)
     run = (robot, controller, ref, kern, alpha, c, q0, dq0, lam0, N, Ts)
     opts = (w, fric, tau, bool(projection), limit, contact)
@@ -938,7 +965,7 @@ def simulate_batch(
         metrics, failed, t_fail, series, n_solves = _run(*run, substeps, *opts, record)
         est = None
         if error_estimate:
-            run2 = (robot, controller, table(2 * substeps) if cont else ref, *run[3:])
+            run2 = (robot, controller, table(2 * int(np.max(substeps))) if cont else ref, *run[3:])
             _, failed2, _, series2, _ = _run(*run2, 2 * substeps, *opts, False)
             if len(series["e"]) == len(series2["e"]):
                 diff = np.abs(np.array(series["e"]) - np.array(series2["e"]))
@@ -947,6 +974,7 @@ def simulate_batch(
                 est = np.full(S, np.nan)
             est[failed | failed2] = np.nan
     ts = np.arange(N + 1) * Ts
+    n_steps = int(np.max(substeps))
 
     def stack(name):
         return np.array(series[name]).transpose(2, 0, 1) if record else None
@@ -960,15 +988,17 @@ def simulate_batch(
         q=stack("q"),
         lam=stack("lam"),
         u=stack("u"),
-        q_d=ref.q[:, :: 2 * substeps].T.copy() if cont else ref.q.T.copy(),
-        lam_d=ref.lam[:, :: 2 * substeps].T.copy() if cont else ref.lam.T.copy(),
+        q_d=ref.q[:, :: 2 * n_steps].T.copy() if cont else ref.q.T.copy(),
+        lam_d=ref.lam[:, :: 2 * n_steps].T.copy() if cont else ref.lam.T.copy(),
         info={
             "samples": S,
-            "substeps": int(substeps),
+            "substeps": n_steps,
+            "substeps_per_sample": np.broadcast_to(substeps, (S,)).astype(int),
             "sample_time": Ts,
             "n_solves": n_solves,
             "wall_time": time.perf_counter() - t0,
-            "method": f"RK4, {int(substeps)} steps per sample period",
+            "method": f"RK4, {n_steps} steps per sample period"
+            + ("" if np.ndim(substeps) == 0 else " at most (per sample)"),
             "contact": "rigid" if contact is None else "compliant",
             "contact_rate_max": None if rate is None else float(np.max(rate)),
         },

@@ -44,12 +44,16 @@ relative error on the mode is about ``(h rho)^5 / 120``.  The engine takes
 
 .. math::
 
-    \\text{substeps} = \\max\\Bigl(\\text{substeps}_0,\\;
-        \\Bigl\\lceil \\frac{T_s \\max_{s,i} \\rho_{s,i}}{\\theta} \\Bigr\\rceil\\Bigr),
+    \\text{substeps}_s = \\max\\Bigl(\\text{substeps}_0,\\;
+        \\Bigl\\lceil \\frac{T_s \\max_i \\rho_{s,i}}{\\theta} \\Bigr\\rceil\\Bigr),
     \\qquad \\theta = 0.5 \\ (\\text{:data:`CONTACT_STEP_RATIO`}),
 
-over the samples ``s`` of the batch, ``rho`` evaluated at the initial configuration with
-each sample's own parameters (:func:`contact_substeps`): ``h rho <= 0.5``, five times
+for each sample ``s`` from its own modes, ``rho`` evaluated at its initial configuration
+with its own parameters (:func:`contact_substeps`): every sample takes its own number of
+steps of ``Ts / substeps_s`` in each period (the batch runs the largest number and a
+sample holds its state through the steps it does not take), so a sample's result never
+depends on the other samples of the batch; the cost of a period is that of the batch's
+largest number.  ``h rho <= 0.5``, five times
 inside the stability boundary (room for the configuration's change of ``m_i`` along the
 motion) and about 3e-4 relative error per step on the fast mode, whose amplitude (the
 penetration ``lambda / k``) is itself small.  Tests (tests/sliding/test_batch_contact.py)

@@ -34,8 +34,9 @@ controllers' kernels and of the PD's feedforward; the joint reference is the sam
 every length, ``q2_d = q2*`` on the circle of radius ``r(l1, l2)``), its friction, its
 ``epsilon``, its sensor lag and its environment: the sampled contact stiffness acts
 through the compliant one-sided contact of :mod:`sliding.contact` (both engines: the
-batched one in :mod:`sliding.batch_contact`, substeps from the batch's fastest contact
-mode; every run starts preloaded with ``lambda_d(0)``, see :func:`make_controller`);
+batched one in :mod:`sliding.batch_contact`, each sample's Runge-Kutta steps from its own
+contact mode and lag, so that its result does not depend on the chunk; every run starts
+preloaded with ``lambda_d(0)``, see :func:`make_controller`);
 samples are grouped by sampling period, by lag and by the kind of contact.  The table
 reports per sample ``contact_switches`` and ``contact_losses``.
 """
@@ -528,30 +529,10 @@ def _sample_robots(config, values):
     return consts, ahats
 
 
-def _batch_group_key(kw, steps=None):
+def _batch_group_key(kw):
     """Samples simulated together: same period, same kind of force reading, same kind of
-    contact and, compliant, the same Runge-Kutta steps (:func:`_contact_steps`)."""
-    return (kw.get("sample_time"), "sensor_tau" in kw, "contact" in kw, steps)
-
-
-def _contact_steps(kw, arm, alpha):
-    """The Runge-Kutta steps per period of one compliant sample, from its own contact mode
-    (:func:`sliding.batch_contact.contact_substeps` at its start, its arm and true
-    parameters) and sensor lag (steps of at most half of it), rounded up to a power of
-    two: samples are batched by this number, so a sample's result depends on itself
-    only, never on the chunk it is simulated in (the engine's own rule takes the largest
-    mode of a batch)."""
-    from ..batch_contact import contact_rate, contact_substeps
-
-    Ts = float(kw["sample_time"])
-    q = kw["q0"]
-    D, J = arm.inertia(q, alpha), arm.jacobian(q)
-    inv_m = np.diag(J @ np.linalg.solve(D, J.T))
-    k, d = kw["contact"].coefficients(arm.m)
-    steps = contact_substeps(Ts, contact_rate(k, d, inv_m))
-    if "sensor_tau" in kw:
-        steps = max(steps, math.ceil(2.0 * Ts / float(kw["sensor_tau"])))
-    return 1 << (steps - 1).bit_length()
+    contact."""
+    return (kw.get("sample_time"), "sensor_tau" in kw, "contact" in kw)
 
 
 def _run_batched(config, draws):
@@ -586,11 +567,7 @@ def _run_batched(config, draws):
             continue
         by_key = {}
         for s, (_, kw) in enumerate(made):
-            steps = None
-            if "contact" in kw:
-                arm = _plant_setup(values[s])[0] if consts is not None else robot
-                steps = _contact_steps(kw, arm, alphas[s])
-            by_key.setdefault(_batch_group_key(kw, steps), []).append(s)
+            by_key.setdefault(_batch_group_key(kw), []).append(s)
         parts = []
         for key, idx in by_key.items():
             ctrl = batch_controller([made[s][0] for s in idx])
@@ -625,8 +602,8 @@ def _run_batched(config, draws):
             taus = np.array([kw["sensor_tau"] for kw in kws])
             kw_batch["sensor_tau"] = taus
             kw_batch["substeps"] = max(1, math.ceil(2.0 * (Ts or 1e-3) / float(taus.min())))
-        if key[4] is not None:  # compliant: the group's own steps (lag included)
-            kw_batch["substeps"] = key[4]
+            if key[3]:  # compliant: per sample (the engine adds its contact steps)
+                kw_batch["substeps"] = np.ceil(2.0 * (Ts or 1e-3) / taus).astype(int)
         if key[3]:  # the compliant contact: each sample's own stiffness and damping
             kd = [kw["contact"].coefficients(m) for kw in kws]
             kw_batch["contact_stiffness"] = np.array([v[0] for v in kd])

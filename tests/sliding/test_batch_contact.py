@@ -110,6 +110,25 @@ def test_substeps_follow_the_fastest_contact_mode(robot, reference):
     assert math.isclose(res.info["contact_rate_max"], rho, rel_tol=1e-9)
     assert res.info["substeps"] == math.ceil(1e-3 * rho / CONTACT_STEP_RATIO)
     assert 1e-3 / res.info["substeps"] * rho <= CONTACT_STEP_RATIO
+    # each sample its own steps, from its own mode
+    own = [math.ceil(1e-3 * float(contact_rate(c.stiffness, c.damping, inv_m)) / 0.5)
+           for c in contacts]  # fmt: skip
+    assert res.info["substeps_per_sample"].tolist() == own
+
+
+def test_a_compliant_sample_does_not_depend_on_the_batch(robot, reference):
+    """The engine's contract (tests/sliding/test_batch.py for the rigid contact), bit for
+    bit, with samples of other stiffness (other numbers of steps) in the batch."""
+    contacts = [environment_contact(robot, kx, alpha=paper.ALPHA_TRUE) for kx in (1e4, 1e6)]
+    k, d = _coefficients(contacts)
+    kw = dict(t_final=0.1, q0=paper.Q0, alpha=paper.ALPHA_TRUE)
+    both = simulate_batch(robot, batch_controller(_smc(robot, reference, 2)),
+                          contact_stiffness=k, contact_damping=d, **kw)  # fmt: skip
+    alone = simulate_batch(robot, batch_controller(_smc(robot, reference, 1)),
+                           contact_stiffness=k[:1], contact_damping=d[:1], **kw)  # fmt: skip
+    assert both.info["substeps_per_sample"][0] < both.info["substeps_per_sample"][1]
+    for name, v in alone.metrics.items():
+        assert both.metrics[name][0] == v[0], name
 
 
 def test_batched_compliant_agrees_with_the_adaptive_per_sample_runs(robot, reference):
