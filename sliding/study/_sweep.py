@@ -332,6 +332,9 @@ class _Gains:
 
 
 _WORKER = {}
+#: The environments of the samples, keyed by lengths, stiffness and true parameters (the
+#: designs of a sample share one; bounded).
+_ENVIRONMENTS = {}
 
 
 def _setup():
@@ -360,6 +363,25 @@ def _plant_setup(values):
                 del _WORKER[k]
         _WORKER[key] = st
     return st
+
+
+def _environment(plant, robot, k_x, alpha_true, lam_d0):
+    """``(contact, q0)`` of a compliant sample: its environment on its own arm and its
+    preloaded start (memoized: every design of the sample gets the same)."""
+    from .. import paper
+    from .physical import environment_contact
+
+    lengths = (float(plant["l1"]), float(plant["l2"])) if "l1" in plant else None
+    key = (lengths or id(robot), k_x, tuple(map(float, alpha_true)))
+    out = _ENVIRONMENTS.get(key)
+    if out is None:
+        arm = _plant_setup(plant)[0] if lengths is not None else robot
+        contact = environment_contact(arm, k_x, alpha=alpha_true, ratio=CONTACT_DAMPING_RATIO)
+        q0 = contact.pressed_configuration(arm, paper.Q0, lam_d0, alpha=alpha_true)
+        if len(_ENVIRONMENTS) > 4096:
+            _ENVIRONMENTS.clear()
+        out = _ENVIRONMENTS[key] = (contact, q0)
+    return out[0], out[1].copy()
 
 
 def make_controller(
@@ -405,7 +427,6 @@ def make_controller(
     from ..controller import SlidingModeController
     from ..force_loop import ForceLoopSlidingController
     from ..pd import PDController
-    from .physical import environment_contact
 
     if robot is None or reference is None:
         robot, reference = _setup()
@@ -433,10 +454,8 @@ def make_controller(
         sampled["friction"] = Friction(coulomb=fc, viscous=fv)
     k_x = float(plant.get("contact_stiffness", math.inf))
     if math.isfinite(k_x):  # the compliant contact on the sample's own arm
-        arm = _plant_setup(plant)[0] if "l1" in plant else robot
-        contact = environment_contact(arm, k_x, alpha=alpha_true, ratio=CONTACT_DAMPING_RATIO)
-        sampled["contact"] = contact  # preloaded: pressed in with lambda_d(0), at rest
-        sampled["q0"] = contact.pressed_configuration(arm, paper.Q0, lam_d0, alpha=alpha_true)
+        # preloaded: pressed in with lambda_d(0), at rest
+        sampled["contact"], sampled["q0"] = _environment(plant, robot, k_x, alpha_true, lam_d0)
     if name == "smc":
         ctrl = SlidingModeController(robot, reference, Lambda2=paper.LAMBDA2, **smc_kw)
         return ctrl, dict(sampled)
