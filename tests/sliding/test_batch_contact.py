@@ -136,9 +136,10 @@ def test_batched_compliant_agrees_with_the_adaptive_per_sample_runs(robot, refer
 
     Observed (T = 0.5 s): at most about 1e-8 rad (1e-9 at 1e5 N/m); the assertion is 1e-6
     rad.  The force: within 4e-3 (the unloaded start's first milliseconds, each sample at
-    its own steps); asserted 1e-3 lambda_d.  (On the plants where the SMC's sampled boundary layer is a limit cycle no two
-    integrators agree that well: LSODA at rtol 1e-10 and 1e-12 and DOP853 differ there by
-    3e-5 .. 3e-4 rad, so those are not a test of the engine.)
+    its own steps); asserted 1e-3 lambda_d.  (On the plants where the SMC's sampled
+    boundary layer is a limit cycle no two integrators agree that well: LSODA at rtol
+    1e-10 and 1e-12 and DOP853 differ there by 3e-5 .. 3e-4 rad, so those are not a test
+    of the engine.)
     """
     T = 0.5
     alphas = np.array(paper.ALPHA_TRUE) * np.array([[1.0], [1.2], [1.0]])
