@@ -23,7 +23,7 @@ from ._integration import (
 )
 from ._numerics import solve_small
 from ._sampled import _evaluate_controller
-from .contact import Compliant
+from .contact import Compliant, compliant_guard
 from .exceptions import ArgumentError, DimensionError
 from .hardware import Actuator, Friction, Sensors
 
@@ -205,7 +205,7 @@ def run_realistic(
 
         def guard(y):
             psi, J = robot._k_psiJ(y[:n])
-            return np.minimum(-psi, -k_c * psi - d_c * J.dot(y[n:n2]))
+            return compliant_guard(psi, J.dot(y[n:n2]), k_c, d_c)
 
         integrate = _SwitchedIntegrator(rhs, guard, opts["method"], opts["rtol"], opts["atol"])
 
