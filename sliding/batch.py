@@ -535,21 +535,6 @@ class _Stacked:
         return u, dz
 
 
-def _contact_params(stiffness, damping, kern, alpha, c, q0, dq0, n, m, S):
-    """``((k, d), rho)``: the contact's coefficients ``(m, S)`` (or ``(m, 1)``) and the
-    rates of its modes at the initial state (:func:`sliding.batch_contact.contact_rate`)."""
-    from .batch_contact import CompliantBatchPlant, contact_rate
-
-    k = _vector_param(stiffness, m, S, "contact_stiffness")
-    d = _vector_param(0.0 if damping is None else damping, m, S, "contact_damping")
-    if np.any(k <= 0) or np.any(d < 0):
-        raise ArgumentError("contact_stiffness must be positive and contact_damping >= 0")
-    probe = CompliantBatchPlant(kern["free"], alpha, c, k, d, None, n, m, S)
-    qs, vs = q0, np.repeat(dq0[:, None], S, axis=1)
-    inv_m = probe.inverse_masses(probe.factor(qs, vs))
-    return (k, d), contact_rate(k, d, inv_m)
-
-
 def _substeps(value, S, continuous):
     """``substeps`` validated: a positive int, or (sampled controllers) ``S`` of them."""
     if value is None:
@@ -563,12 +548,6 @@ def _substeps(value, S, continuous):
     raise ArgumentError(
         f"substeps must be a positive int (or, sampled, one per sample), got {value!r}"
     )
-
-
-def _contact_substeps(Ts, rate):
-    from .batch_contact import contact_substeps
-
-    return contact_substeps(Ts, rate)
 
 
 def _per_joint(value, n, S, name):
@@ -926,15 +905,15 @@ def simulate_batch(
     cont = bool(getattr(controller, "continuous", False))
     contact, rate = None, None
     if contact_stiffness is not None:
-        contact, rate = _contact_params(
-            contact_stiffness, contact_damping, kern, alpha, c, q0, dq0, n, m, S
-        )
+        from .batch_contact import contact_setup
+
         if cont:
             raise ArgumentError("the compliant contact needs a sampled controller")
+        contact, rate, own = contact_setup(
+            contact_stiffness, contact_damping, kern["free"], alpha, c, q0, dq0, Ts, m, S
+        )
         projection = False
-        # per sample its own steps (its result never depends on the other samples)
-        own = np.array([_contact_substeps(Ts, rate[:, s]) for s in range(S)], dtype=int)
-        substeps = np.maximum(substeps, own)
+        substeps = np.maximum(substeps, own)  # per sample its own (see batch_contact)
     elif contact_damping is not None:
         raise ArgumentError("contact_damping needs contact_stiffness")
     if cont:

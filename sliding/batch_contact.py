@@ -72,13 +72,15 @@ import math
 
 import numpy as np
 
-from .batch import _Elimination, _mv, _tmv
+from .batch import _Elimination, _mv, _tmv, _vector_param
 from .contact import compliant_guard, compliant_multiplier
+from .exceptions import ArgumentError
 
 __all__ = [
     "CONTACT_STEP_RATIO",
     "contact_rate",
     "contact_substeps",
+    "contact_setup",
     "CompliantBatchPlant",
 ]
 
@@ -163,6 +165,70 @@ def contact_substeps(sample_time, rates, ratio=CONTACT_STEP_RATIO):
     if not math.isfinite(worst):
         return 1
     return max(1, math.ceil(sample_time * worst / ratio - 1e-12))
+
+
+def contact_setup(stiffness, damping, kernel, alpha, constants, q0, dq0, sample_time, m, S):
+    """The contact of a batch: its coefficients, the rates of its modes and each sample's
+    steps (what :func:`sliding.batch.simulate_batch` does with ``contact_stiffness``).
+
+    Parameters
+    ----------
+    stiffness, damping : scalar, (m,) or (S, m)
+        ``k > 0`` and ``d >= 0`` (``None``: 0) per constraint, shared or per sample.
+    kernel, alpha, constants
+        As :class:`CompliantBatchPlant`.
+    q0 : ndarray, (n, S)
+        The initial configurations.
+    dq0 : ndarray, (n,)
+        The initial velocity.
+    sample_time : float
+    m, S : int
+        Constraints and samples.
+
+    Returns
+    -------
+    (k, d) : tuple of ndarray, (m, S) or (m, 1)
+    rates : ndarray, (m, S)
+        :func:`contact_rate` at the initial state, with each sample's parameters.
+    steps : ndarray of int, (S,)
+        :func:`contact_substeps` of each sample's own rates.
+
+    Raises
+    ------
+    ArgumentError
+        A nonpositive stiffness or a negative damping.
+    DimensionError, NonFiniteError
+        Coefficients of the wrong shape or not finite.
+
+    References
+    ----------
+    Hairer and Wanner, *Solving Ordinary Differential Equations II*, Springer, 1996,
+    Sec. IV.2 (the step rule, module notes).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sliding import paper
+    >>> from sliding.batch import _kernels
+    >>> from sliding.batch_contact import contact_setup
+    >>> robot = paper.robot()
+    >>> q0 = np.repeat(np.array(paper.Q0)[:, None], 2, axis=1)
+    >>> alpha = np.array(paper.ALPHA_TRUE)[:, None]
+    >>> _, rates, steps = contact_setup([[1e4], [1e6]], None, _kernels(robot)["free"],
+    ...                                 alpha, robot._cl, q0, np.zeros(2), 1e-3, 1, 2)
+    >>> steps.tolist()
+    [1, 8]
+    """
+    n = q0.shape[0]
+    k = _vector_param(stiffness, m, S, "contact_stiffness")
+    d = _vector_param(0.0 if damping is None else damping, m, S, "contact_damping")
+    if np.any(k <= 0) or np.any(d < 0):
+        raise ArgumentError("contact_stiffness must be positive and contact_damping >= 0")
+    probe = CompliantBatchPlant(kernel, alpha, constants, k, d, None, n, m, S)
+    st = probe.factor(q0, np.repeat(np.asarray(dq0, dtype=float)[:, None], S, axis=1))
+    rates = contact_rate(k, d, probe.inverse_masses(st))
+    steps = np.array([contact_substeps(sample_time, rates[:, s]) for s in range(S)], dtype=int)
+    return (k, d), rates, steps
 
 
 class _State:
