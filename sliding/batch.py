@@ -27,8 +27,11 @@ sample's numbers do not depend on the other samples of the batch, bit for bit.
 Optional joint friction per sample,
 ``tau_f = -b_v q' - b_c tanh(q' / v_c)`` (viscous and a smooth Coulomb term), and an
 optional first-order force sensor ``lambda_m' = (lambda - lambda_m) / tau`` (per-sample
-``tau``) are integrated with the plant.  The contact is the rigid, bilateral constraint
-(no compliant or one-sided contact in this engine).
+``tau``) are integrated with the plant.  The contact is the rigid, bilateral constraint,
+or, with ``contact_stiffness``, the compliant one-sided contact of :mod:`sliding.contact`
+with its own stiffness and damping per sample (:mod:`sliding.batch_contact`: the same
+force law, no projection, each sample's Runge-Kutta steps chosen from its own contact
+mode).
 
 Time stepping
 -------------
@@ -162,6 +165,7 @@ def _kernels(robot):
     b0 = list(-h) + list(-jdq - 2 * w * sym.J * sp.Matrix(sym.dq) - w**2 * sym.psi)
     kern = {
         "kkt": _Kernel([q, dq, p, c, w], list(K) + b0),
+        "free": _Kernel([q, dq, p, c], list(sym.D) + list(h) + list(sym.psi) + list(sym.J)),
         "psiJ": _Kernel([q, c], list(sym.psi) + list(sym.J)),
         "D": _Kernel([q, p, c], list(sym.D)),
         "ctrl": _Kernel(
@@ -455,6 +459,9 @@ class _BatchPlant:
     def rhs(self, q, dq, u):
         return self.solve(self.factor(q, dq), u, dq)
 
+    def track(self, kkt):
+        """Contact modes (none: the rigid contact is bilateral)."""
+
     def project(self, q, dq, tol=1e-12):
         """``D``-weighted correction of ``(q, q')`` onto ``psi = 0``, ``J q' = 0`` (one
         Newton step, then the velocity), skipped while every sample's residuals are below
@@ -528,6 +535,21 @@ class _Stacked:
         return u, dz
 
 
+def _substeps(value, S, continuous):
+    """``substeps`` validated: a positive int, or (sampled controllers) ``S`` of them."""
+    if value is None:
+        return 4 if continuous else 1
+    if np.ndim(value) == 1 and not continuous:
+        a = np.asarray(value)
+        if a.shape == (S,) and a.dtype.kind in "iu" and np.all(a >= 1):
+            return a.astype(int)
+    elif not isinstance(value, bool) and isinstance(value, int | np.integer) and value >= 1:
+        return int(value)
+    raise ArgumentError(
+        f"substeps must be a positive int (or, sampled, one per sample), got {value!r}"
+    )
+
+
 def _per_joint(value, n, S, name):
     if value is None:
         return None
@@ -538,12 +560,21 @@ def _per_joint(value, n, S, name):
 
 
 def _run(robot, ctrl, ref, kern, alpha, c, q0, dq0, lam0, N, Ts, substeps, w, fric, tau,
-         projection, limit, record):  # fmt: skip
+         projection, limit, contact, record):  # fmt: skip
     n, m, S = robot.n, robot.m, ctrl.samples
     cont = bool(getattr(ctrl, "continuous", False))
     plant = _BatchPlant(robot, alpha, c, w, *fric, kern, S)
-    h = Ts / substeps
-    q = np.broadcast_to(q0[:, None], (n, S)).copy()
+    if contact is not None:  # the compliant contact: same friction, no multiplier to solve
+        from .batch_contact import CompliantBatchPlant
+
+        plant = CompliantBatchPlant(kern["free"], alpha, c, *contact, plant.force, n, m, S)
+    # substeps: an int, or one per sample (S,): sample s takes substeps[s] steps of
+    # Ts / substeps[s] and holds its state through the others' remaining steps
+    per = np.ndim(substeps) == 1
+    h = Ts / (np.asarray(substeps, dtype=float) if per else substeps)
+    steps = np.asarray(substeps) if per else None
+    substeps = int(np.max(substeps))
+    q = (q0 if q0.ndim == 2 else np.broadcast_to(q0[:, None], (n, S))).copy()
     dq = np.broadcast_to(dq0[:, None], (n, S)).copy()
     z = ctrl.initial_state(q0, dq0).astype(float)
     zq, zdq, zz = q.copy(), dq.copy(), z.copy()
@@ -582,6 +613,7 @@ def _run(robot, ctrl, ref, kern, alpha, c, q0, dq0, lam0, N, Ts, substeps, w, fr
             a, lam_plus, dz, u = continuous_stage(q, dq, z, kr)
         else:
             kkt = plant.factor(q, dq)
+            plant.track(kkt)
             if k:
                 lam_meas = plant.solve(kkt, u_prev, dq)[1] if tau is None else filt
             u, dz = ctrl.update(ref, k, q, dq, lam_meas, z, kern, c)
@@ -618,7 +650,9 @@ def _run(robot, ctrl, ref, kern, alpha, c, q0, dq0, lam0, N, Ts, substeps, w, fr
                 if cont:
                     a, lam, dz, _ = continuous_stage(q, dq, z, i)
                 else:
-                    a, lam = plant.rhs(q, dq, u)
+                    kkt = plant.factor(q, dq)
+                    plant.track(kkt)
+                    a, lam = plant.solve(kkt, u, dq)
             else:
                 lam = lam_plus
             k1v, k1z = a, dz
@@ -637,15 +671,19 @@ def _run(robot, ctrl, ref, kern, alpha, c, q0, dq0, lam0, N, Ts, substeps, w, fr
                 a3, l3 = plant.rhs(q3, v3, u)
                 q4, v4 = q + h * v3, dq + h * a3
                 a4, l4 = plant.rhs(q4, v4, u)
+            done = None if steps is None or j < steps.min() else j >= steps
             if tau is not None:
                 f2 = (l2 - (filt + 0.5 * h * k1f)) * inv_tau
                 f3 = (l3 - (filt + 0.5 * h * f2)) * inv_tau
                 f4 = (l4 - (filt + h * f3)) * inv_tau
-                filt = filt + (h / 6.0) * (k1f + 2.0 * f2 + 2.0 * f3 + f4)
-            q, dq = (
-                q + (h / 6.0) * (dq + 2.0 * v2 + 2.0 * v3 + v4),
-                dq + (h / 6.0) * (k1v + 2.0 * a2 + 2.0 * a3 + a4),
-            )
+                f_new = filt + (h / 6.0) * (k1f + 2.0 * f2 + 2.0 * f3 + f4)
+                filt = f_new if done is None else np.where(done, filt, f_new)
+            q_new = q + (h / 6.0) * (dq + 2.0 * v2 + 2.0 * v3 + v4)
+            dq_new = dq + (h / 6.0) * (k1v + 2.0 * a2 + 2.0 * a3 + a4)
+            if done is None:
+                q, dq = q_new, dq_new
+            else:
+                q, dq = np.where(done, q, q_new), np.where(done, dq, dq_new)
         if not cont:
             z = z + Ts * dz  # forward Euler of the sampled controller's states
         bad = ~(np.isfinite(q).all(0) & np.isfinite(dq).all(0) & np.isfinite(z).all(0))
@@ -673,6 +711,9 @@ def _run(robot, ctrl, ref, kern, alpha, c, q0, dq0, lam0, N, Ts, substeps, w, fr
         "chattering": _rows_sum(chat),
         "max_constraint_drift": drift,
     }
+    if contact is not None:
+        metrics["contact_switches"] = plant.switches
+        metrics["contact_losses"] = plant.losses
     for v in metrics.values():
         v[failed] = np.nan
     return metrics, failed, t_fail, series, plant.n_solves
@@ -696,6 +737,8 @@ def simulate_batch(
     friction_coulomb=None,
     coulomb_velocity=1e-2,
     sensor_tau=None,
+    contact_stiffness=None,
+    contact_damping=None,
     divergence_limit=1e6,
     record=False,
     error_estimate=False,
@@ -722,17 +765,24 @@ def simulate_batch(
         joint reference must not depend on them (it does not for the paper's circle,
         ``q2_d = q2*`` for every length).
     q0, dq0 : (n,), optional
-        Initial state, shared (default the operating point at rest).
+        Initial state, shared (default the operating point at rest); with the compliant
+        contact ``q0`` may be off the surface and given per sample, ``(S, n)``
+        (:meth:`sliding.contact.Compliant.pressed_configuration`: a preloaded start).
     sample_time : float
         Controller period (s; zero-order hold).
     lam0_measured : (m,) or (S, m), optional
         The first force reading (default: the controller's, zero for the sliding-mode laws,
         ``lambda_d(0)`` for the PD).
-    substeps : int, optional
+    substeps : int or (S,) ints, optional
         Runge-Kutta steps per sample period (default 1 for a sampled controller, 4 for a
         continuous one: its reference enters at every stage, and a reference whose
         acceleration jumps between two grid points, as the paper's at ``t = pi / 1.26``,
-        costs the fixed step its order there).
+        costs the fixed step its order there); one per sample for sampled controllers
+        (sample ``s`` takes ``substeps[s]`` steps of ``Ts / substeps[s]``).  With the
+        compliant contact every sample takes at least the steps of
+        :func:`sliding.batch_contact.contact_substeps` for its own contact mode, so its
+        result does not depend on the other samples (``info["substeps_per_sample"]``;
+        ``info["substeps"]`` is the largest).
     baumgarte : float
         Baumgarte frequency (rad/s).
     projection : bool
@@ -744,6 +794,12 @@ def simulate_batch(
     sensor_tau : scalar or (S,), optional
         Time constant of a first-order force sensor (s; default: an ideal reading of
         ``lambda(t_k^-)``).
+    contact_stiffness, contact_damping : scalar, (m,) or (S, m), optional
+        The compliant one-sided contact of :mod:`sliding.contact` instead of the rigid
+        constraint (:mod:`sliding.batch_contact`): ``k > 0`` and ``d >= 0`` per constraint
+        and sample, in the units of :class:`~sliding.contact.Compliant` (default: rigid;
+        damping 0).  Sampled controllers only; no projection.  The metrics then also have
+        ``contact_switches`` and ``contact_losses`` per sample.
     divergence_limit : float or None
         As :func:`sliding.plant.simulate`; a sample beyond it fails, the others go on.
     record : bool
@@ -760,7 +816,8 @@ def simulate_batch(
     ArgumentError
         Bad options (``t_final`` not a multiple of ``sample_time``, ``substeps < 1``, a
         controller without the batched interface, negative friction, nonpositive
-        ``sensor_tau``).
+        ``sensor_tau``, a nonpositive contact stiffness or negative damping, a contact
+        with a continuous-time controller).
     DimensionError, NonFiniteError
         Arrays of the wrong shape or with NaN or Inf.
     OffManifoldError
@@ -813,10 +870,7 @@ def simulate_batch(
     N = int(round(t_final / Ts))
     if N < 1 or abs(N * Ts - t_final) > 1e-9 * t_final:
         raise ArgumentError("t_final must be a positive multiple of sample_time")
-    if substeps is None:
-        substeps = 4 if getattr(controller, "continuous", False) else 1
-    if isinstance(substeps, bool) or not isinstance(substeps, int | np.integer) or substeps < 1:
-        raise ArgumentError(f"substeps must be a positive int, got {substeps!r}")
+    substeps = _substeps(substeps, S, getattr(controller, "continuous", False))
     alpha = _vector_param(robot._alpha(None) if alpha is None else alpha, r, S, "alpha")
     if constants is None:
         c = robot._cl
@@ -824,9 +878,12 @@ def simulate_batch(
         c = _vector_param(constants, len(robot._cl), S, "constants")
         c = [np.array(np.broadcast_to(v, (S,))) for v in c]  # per sample, even if shared
     q0 = robot.operating_point if q0 is None else q0
-    q0 = as_vector(q0, n, "q0")
     dq0 = np.zeros(n) if dq0 is None else as_vector(dq0, n, "dq0")
-    robot.check_on_manifold(q0, dq0)
+    if contact_stiffness is None:
+        q0 = as_vector(q0, n, "q0")
+        robot.check_on_manifold(q0, dq0)
+    else:  # off the surface allowed, one configuration per sample allowed
+        q0 = np.ascontiguousarray(np.broadcast_to(_vector_param(q0, n, S, "q0"), (n, S)))
     if lam0_measured is None:
         lam0 = controller.lam0_measured
         lam0 = np.zeros((m, S)) if lam0 is None else np.asarray(lam0, dtype=float)
@@ -846,6 +903,19 @@ def simulate_batch(
     kern = _kernels(robot)
     ff = getattr(controller, "feedforward", False)
     cont = bool(getattr(controller, "continuous", False))
+    contact, rate = None, None
+    if contact_stiffness is not None:
+        from .batch_contact import contact_setup
+
+        if cont:
+            raise ArgumentError("the compliant contact needs a sampled controller")
+        contact, rate, own = contact_setup(
+            contact_stiffness, contact_damping, kern["free"], alpha, c, q0, dq0, Ts, m, S
+        )
+        projection = False
+        substeps = np.maximum(substeps, own)  # per sample its own (see batch_contact)
+    elif contact_damping is not None:
+        raise ArgumentError("contact_damping needs contact_stiffness")
     if cont:
         if tau is not None:
             raise ArgumentError("a continuous-time controller reads no force sensor here")
@@ -866,15 +936,15 @@ def simulate_batch(
             )
         return _ReferenceTable(controller.reference, robot, Ts, N, **tk)
 
-    ref = table(substeps)
+    ref = table(int(np.max(substeps)))
     fric = (visc, coul, v_c)
     run = (robot, controller, ref, kern, alpha, c, q0, dq0, lam0, N, Ts)
-    opts = (w, fric, tau, bool(projection), limit)
+    opts = (w, fric, tau, bool(projection), limit, contact)
     with np.errstate(all="ignore"):
         metrics, failed, t_fail, series, n_solves = _run(*run, substeps, *opts, record)
         est = None
         if error_estimate:
-            run2 = (robot, controller, table(2 * substeps) if cont else ref, *run[3:])
+            run2 = (robot, controller, table(2 * int(np.max(substeps))) if cont else ref, *run[3:])
             _, failed2, _, series2, _ = _run(*run2, 2 * substeps, *opts, False)
             if len(series["e"]) == len(series2["e"]):
                 diff = np.abs(np.array(series["e"]) - np.array(series2["e"]))
@@ -883,6 +953,7 @@ def simulate_batch(
                 est = np.full(S, np.nan)
             est[failed | failed2] = np.nan
     ts = np.arange(N + 1) * Ts
+    n_steps = int(np.max(substeps))
 
     def stack(name):
         return np.array(series[name]).transpose(2, 0, 1) if record else None
@@ -896,15 +967,18 @@ def simulate_batch(
         q=stack("q"),
         lam=stack("lam"),
         u=stack("u"),
-        q_d=ref.q[:, :: 2 * substeps].T.copy() if cont else ref.q.T.copy(),
-        lam_d=ref.lam[:, :: 2 * substeps].T.copy() if cont else ref.lam.T.copy(),
+        q_d=ref.q[:, :: 2 * n_steps].T.copy() if cont else ref.q.T.copy(),
+        lam_d=ref.lam[:, :: 2 * n_steps].T.copy() if cont else ref.lam.T.copy(),
         info={
             "samples": S,
-            "substeps": int(substeps),
+            "substeps": n_steps,
+            "substeps_per_sample": np.broadcast_to(substeps, (S,)).astype(int),
             "sample_time": Ts,
             "n_solves": n_solves,
             "wall_time": time.perf_counter() - t0,
-            "method": f"RK4, {int(substeps)} steps per sample period",
-            "contact": "rigid",
+            "method": f"RK4, {n_steps} steps per sample period"
+            + ("" if np.ndim(substeps) == 0 else " at most (per sample)"),
+            "contact": "rigid" if contact is None else "compliant",
+            "contact_rate_max": None if rate is None else float(np.max(rate)),
         },
     )

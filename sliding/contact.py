@@ -35,6 +35,11 @@ run unchanged: they read ``lambda(t_k)`` (a function of the state, no algebraic 
 their measured force.  As ``k`` grows the solution tends to the rigid one (the stiff
 limit; tests/sliding/test_contact.py measures the order).
 
+The law itself is the pure function :func:`compliant_multiplier` (and its switching
+function :func:`compliant_guard`), written for arrays of any shape: the per-sample
+simulation and the batched engine (:mod:`sliding.batch`, one stiffness and damping per
+sample) evaluate the same formulas.
+
 ``simulate(..., contact=Compliant(stiffness=k, damping=d))``, sampled controllers only;
 the contact makes the plant stiff (``sqrt(k / m_eff)`` up to 10^4 1/s), so the default
 integrator is then ``"LSODA"`` (any ``solve_ivp`` method may be given; ``"Radau"`` and
@@ -50,7 +55,7 @@ from ._numerics import as_positive, solve_small
 from .exceptions import ArgumentError, DimensionError
 from .model import require_robot
 
-__all__ = ["Compliant"]
+__all__ = ["Compliant", "compliant_multiplier", "compliant_guard"]
 
 
 def _rows(value, name, allow_zero):
@@ -178,7 +183,7 @@ class Compliant:
         psi = np.asarray(psi, dtype=float)
         dpsi = np.asarray(dpsi, dtype=float)
         k, d = self.coefficients(psi.size)
-        return np.where(psi < 0.0, np.maximum(0.0, -k * psi - d * dpsi), 0.0)
+        return compliant_multiplier(psi, dpsi, k, d)
 
     def guard(self, psi, dpsi):
         """The switching function ``h = min(delta, k delta + d delta')``: pushing iff ``h > 0``.
@@ -205,7 +210,63 @@ class Compliant:
         psi = np.asarray(psi, dtype=float)
         dpsi = np.asarray(dpsi, dtype=float)
         k, d = self.coefficients(psi.size)
-        return np.minimum(-psi, -k * psi - d * dpsi)
+        return compliant_guard(psi, dpsi, k, d)
+
+    def pressed_configuration(self, robot, q, lam, *, alpha=None, maxiter=20):
+        """The configuration near ``q`` pressed into the surface with the force ``lam`` at rest.
+
+        Parameters
+        ----------
+        robot : ConstrainedRobot
+        q : sequence of float
+            A configuration on (or near) the surface.
+        lam : float or sequence of float
+            The contact force ``lambda >= 0`` per constraint.
+        alpha : sequence of float, optional
+            Parameters of ``D`` (the metric of the correction; default ``robot.nominal``).
+        maxiter : int, optional
+            Newton steps at most.
+
+        Returns
+        -------
+        ndarray, (n,)
+            ``q - D^-1 J^T mu`` with ``psi = -lam / k`` (Hooke's law at rest, ``delta' =
+            0``): the ``D``-weighted smallest move of ``q`` to that penetration (Newton's
+            method on ``psi``, to a residual of ``1e-12`` of ``lam / k``).
+
+        Raises
+        ------
+        ArgumentError
+            A negative ``lam`` (a surface does not pull).
+        DimensionError
+            Coefficients or ``lam`` of another length.
+
+        Examples
+        --------
+        >>> from sliding import paper
+        >>> from sliding.contact import Compliant
+        >>> robot = paper.robot()
+        >>> c = Compliant(stiffness=1e4)
+        >>> q = c.pressed_configuration(robot, robot.operating_point, 10.0)
+        >>> round(float(robot.constraint(q)[0]), 12), c.force(robot.constraint(q), [0.0]).tolist()
+        (-0.001, [10.0])
+        """
+        robot = require_robot(robot)
+        k, _ = self.coefficients(robot.m)
+        lam = np.broadcast_to(np.asarray(lam, dtype=float), (robot.m,))
+        if np.any(lam < 0):
+            raise ArgumentError(f"lam must be >= 0 (the surface only pushes), got {lam}")
+        target = -lam / k
+        q = robot._q(q).copy()
+        scale = float(np.max(np.abs(target))) or 1.0
+        for _ in range(int(maxiter)):
+            r = robot.constraint(q) - target
+            if np.max(np.abs(r)) <= 1e-12 * scale:
+                break
+            D, J = robot.inertia(q, alpha), robot.jacobian(q)
+            X = solve_small(D, J.T)
+            q = q - X @ solve_small(J @ X, r)
+        return q
 
     @classmethod
     def critically_damped(cls, robot, stiffness, *, q=None, alpha=None, ratio=1.0):
@@ -267,3 +328,82 @@ class Compliant:
         return cls(
             stiffness=stiff, damping=d[0] if np.ndim(stiffness) == 0 and robot.m == 1 else tuple(d)
         )
+
+
+def compliant_multiplier(psi, dpsi, stiffness, damping):
+    """The one-sided spring-damper law ``lambda = max(0, -k psi - d psi')`` for ``psi < 0``.
+
+    Parameters
+    ----------
+    psi, dpsi : array_like
+        Constraint residual ``psi(q)`` and its rate ``psi' = J(q) q'`` (any shape).
+    stiffness, damping : array_like
+        ``k > 0`` and ``d >= 0``, broadcastable to ``psi`` (one value per constraint, per
+        sample, or shared).
+
+    Returns
+    -------
+    ndarray
+        ``lambda``, the broadcast shape: ``max(0, k delta + d delta')`` where the
+        penetration ``delta = -psi`` is positive, 0 elsewhere (never negative).
+
+    Raises
+    ------
+    ValueError
+        Arguments whose shapes do not broadcast (numpy's error; no other validation).
+
+    Notes
+    -----
+    The formula of :class:`Compliant` (module notes), shared by
+    :meth:`Compliant.force` and the batched engine of :mod:`sliding.batch`; no validation
+    (the callers validate ``k`` and ``d`` once).
+
+    References
+    ----------
+    K. H. Hunt, F. R. E. Crossley, J. Appl. Mech. 42 (1975) 440-445.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sliding.contact import compliant_multiplier
+    >>> compliant_multiplier(np.array([-1e-3, -1e-3, 1e-3]), 0.0, 1e4, 0.0).tolist()
+    [10.0, 10.0, 0.0]
+    """
+    psi = np.asarray(psi, dtype=float)
+    return np.where(psi < 0.0, np.maximum(0.0, -stiffness * psi - damping * dpsi), 0.0)
+
+
+def compliant_guard(psi, dpsi, stiffness, damping):
+    """The switching function ``h = min(delta, k delta + d delta')``: pushing iff ``h > 0``.
+
+    Parameters
+    ----------
+    psi, dpsi, stiffness, damping : array_like
+        As :func:`compliant_multiplier`.
+
+    Returns
+    -------
+    ndarray
+        ``h`` (the broadcast shape); :func:`compliant_multiplier` is positive exactly
+        where ``h > 0``, and ``h`` is continuous in the state, so its sign changes are the
+        losses and re-establishments of contact.
+
+    Raises
+    ------
+    ValueError
+        Arguments whose shapes do not broadcast (numpy's error; no other validation).
+
+    References
+    ----------
+    The switching function of the contact's events in the per-sample integrator
+    (:mod:`sliding.contact`, module notes); Gilardi and Sharf, Mech. Mach. Theory 37
+    (2002) 1213-1239.
+
+    Examples
+    --------
+    >>> from sliding.contact import compliant_guard
+    >>> compliant_guard(-0.1, 20.0, 100.0, 1.0).tolist()     # leaving faster than k/d
+    -10.0
+    """
+    psi = np.asarray(psi, dtype=float)
+    return np.minimum(-psi, -stiffness * psi - damping * dpsi)

@@ -32,7 +32,13 @@ adaptive simulation per sample (``engine="per-sample"`` for all).  The physical 
 batched too: every sample keeps its own link lengths (the constants of the plant, of the
 controllers' kernels and of the PD's feedforward; the joint reference is the same for
 every length, ``q2_d = q2*`` on the circle of radius ``r(l1, l2)``), its friction, its
-``epsilon`` and its sensor lag; samples are grouped by sampling period and by lag.
+``epsilon``, its sensor lag and its environment: the sampled contact stiffness acts
+through the compliant one-sided contact of :mod:`sliding.contact` (both engines: the
+batched one in :mod:`sliding.batch_contact`, each sample's Runge-Kutta steps from its own
+contact mode and lag, so that its result does not depend on the chunk; every run starts
+preloaded with ``lambda_d(0)``, see :func:`make_controller`);
+samples are grouped by sampling period, by lag and by the kind of contact.  The table
+reports per sample ``contact_switches`` and ``contact_losses``.
 """
 
 import math
@@ -44,6 +50,7 @@ import numpy as np
 
 from ..exceptions import ArgumentError, SlidingError
 from .physical import (
+    CONTACT_DAMPING_RATIO,
     DEFAULT_RANGES,
     IMPLEMENTATION_COLUMNS,
     PHYSICAL_COLUMNS,
@@ -79,6 +86,8 @@ SWEEP_METRICS = (
     "control_energy",
     "chattering",
     "max_constraint_drift",
+    "contact_switches",
+    "contact_losses",
     "failed",
 )
 _PARAM_COLUMNS = ("index", "within_bounds", "bound_ratio", "alpha", "beta", "eta")
@@ -323,6 +332,9 @@ class _Gains:
 
 
 _WORKER = {}
+#: The environments of the samples, keyed by lengths, stiffness and true parameters (the
+#: designs of a sample share one; bounded).
+_ENVIRONMENTS = {}
 
 
 def _setup():
@@ -351,6 +363,25 @@ def _plant_setup(values):
                 del _WORKER[k]
         _WORKER[key] = st
     return st
+
+
+def _environment(plant, robot, k_x, alpha_true, lam_d0):
+    """``(contact, q0)`` of a compliant sample: its environment on its own arm and its
+    preloaded start (memoized: every design of the sample gets the same)."""
+    from .. import paper
+    from .physical import environment_contact
+
+    lengths = (float(plant["l1"]), float(plant["l2"])) if "l1" in plant else None
+    key = (lengths or id(robot), k_x, tuple(map(float, alpha_true)))
+    out = _ENVIRONMENTS.get(key)
+    if out is None:
+        arm = _plant_setup(plant)[0] if lengths is not None else robot
+        contact = environment_contact(arm, k_x, alpha=alpha_true, ratio=CONTACT_DAMPING_RATIO)
+        q0 = contact.pressed_configuration(arm, paper.Q0, lam_d0, alpha=alpha_true)
+        if len(_ENVIRONMENTS) > 4096:
+            _ENVIRONMENTS.clear()
+        out = _ENVIRONMENTS[key] = (contact, q0)
+    return out[0], out[1].copy()
 
 
 def make_controller(
@@ -383,6 +414,14 @@ def make_controller(
         sample's viscous and Coulomb joint friction, sampled designs only).  Every sampled
         design starts with the same force reading, ``lambda_d(0)`` (the force it is asked
         to hold), so that no design gets a first-sample torque kick the others do not.
+        With a finite ``contact_stiffness`` (N/m) the sampled designs also get the
+        compliant ``contact`` of :func:`sliding.study.physical.environment_contact` (the
+        sample's own arm and true parameters, damping ratio
+        :data:`~sliding.study.physical.CONTACT_DAMPING_RATIO`) and start preloaded, at
+        rest and pressed in with ``lambda_d(0)`` (``q0``: the paper's start moved along
+        the normal, :meth:`~sliding.contact.Compliant.pressed_configuration`), as the
+        rigid runs start with that force; the continuous exact PD keeps the rigid contact
+        (its law solves the rigid plant's algebraic loop).
     """
     from .. import paper
     from ..controller import SlidingModeController
@@ -413,6 +452,10 @@ def make_controller(
         from ..hardware import Friction
 
         sampled["friction"] = Friction(coulomb=fc, viscous=fv)
+    k_x = float(plant.get("contact_stiffness", math.inf))
+    if math.isfinite(k_x):  # the compliant contact on the sample's own arm
+        # preloaded: pressed in with lambda_d(0), at rest
+        sampled["contact"], sampled["q0"] = _environment(plant, robot, k_x, alpha_true, lam_d0)
     if name == "smc":
         ctrl = SlidingModeController(robot, reference, Lambda2=paper.LAMBDA2, **smc_kw)
         return ctrl, dict(sampled)
@@ -460,14 +503,20 @@ def simulate_design(
         plant=plant,
     )  # fmt: skip
     t_final = config.t_final if t_final is None else t_final
-    return simulate(
-        robot, ctrl, t_final=t_final, alpha=alpha_true, q0=paper.Q0, dq0=(0.0, 0.0), **kw
-    )
+    kw.setdefault("q0", paper.Q0)
+    return simulate(robot, ctrl, t_final=t_final, alpha=alpha_true, dq0=(0.0, 0.0), **kw)
 
 
 def scalar_metrics(result):
-    """The :data:`SWEEP_METRICS` of one :class:`~sliding.results.SimulationResult`."""
+    """The :data:`SWEEP_METRICS` of one :class:`~sliding.results.SimulationResult`.
+
+    ``contact_switches`` is the per-sample integrator's count of mode changes (0 with the
+    rigid contact); ``contact_losses`` the changes from pushing to free, ``(switches +
+    pushing at t = 0) // 2`` (modes alternate: exact for one contact, as the paper's).
+    """
     m = result.metrics
+    switches = int(result.info.get("contact_switches", 0))
+    pushing0 = int(np.sum(np.asarray(result.lam[0]) > 0.0)) if switches else 0
     return {
         "max_tracking_error_rad": float(np.max(m.max_tracking_error)),
         "rms_tracking_error_rad": float(np.sqrt(np.sum(m.rms_tracking_error**2))),
@@ -477,12 +526,16 @@ def scalar_metrics(result):
         "control_energy": float(m.control_energy),
         "chattering": float(np.sum(m.chattering)),
         "max_constraint_drift": float(m.constraint_drift),
+        "contact_switches": float(switches),
+        "contact_losses": float((switches + pushing0) // 2),
         "failed": 0.0,
     }
 
 
 #: Simulation keywords that the batched engine takes from :func:`make_controller`.
-_BATCH_KEYWORDS = frozenset({"sample_time", "lam0_measured", "sensor_tau", "friction"})
+_BATCH_KEYWORDS = frozenset(
+    {"sample_time", "lam0_measured", "sensor_tau", "friction", "contact", "q0"}
+)
 
 
 def _sample_robots(config, values):
@@ -496,8 +549,9 @@ def _sample_robots(config, values):
 
 
 def _batch_group_key(kw):
-    """Samples simulated together: same period, same kind of force reading."""
-    return (kw.get("sample_time"), "sensor_tau" in kw)
+    """Samples simulated together: same period, same kind of force reading, same kind of
+    contact."""
+    return (kw.get("sample_time"), "sensor_tau" in kw, "contact" in kw)
 
 
 def _run_batched(config, draws):
@@ -545,7 +599,7 @@ def _run_batched(config, draws):
                 gk = (name, *key) if cont else (None, *key)
                 groups.setdefault(gk, []).append((name, idx, ctrl, kws))
     out = {}
-    common = dict(t_final=config.t_final, q0=paper.Q0, dq0=(0.0, 0.0))
+    common = dict(t_final=config.t_final, dq0=(0.0, 0.0))
     for key, group in groups.items():
         Ts, lag = key[1], key[2]
         idx = np.concatenate([np.asarray(g[1], dtype=int) for g in group])
@@ -567,6 +621,15 @@ def _run_batched(config, draws):
             taus = np.array([kw["sensor_tau"] for kw in kws])
             kw_batch["sensor_tau"] = taus
             kw_batch["substeps"] = max(1, math.ceil(2.0 * (Ts or 1e-3) / float(taus.min())))
+            if key[3]:  # compliant: per sample (the engine adds its contact steps)
+                kw_batch["substeps"] = np.ceil(2.0 * (Ts or 1e-3) / taus).astype(int)
+        if key[3]:  # the compliant contact: each sample's own stiffness and damping
+            kd = [kw["contact"].coefficients(m) for kw in kws]
+            kw_batch["contact_stiffness"] = np.array([v[0] for v in kd])
+            kw_batch["contact_damping"] = np.array([v[1] for v in kd])
+            kw_batch["q0"] = np.array([kw["q0"] for kw in kws])
+        else:
+            kw_batch["q0"] = paper.Q0
         if consts is not None:
             kw_batch["constants"] = consts[idx]
         lam0 = np.array([kw.get("lam0_measured", np.zeros(m)) for kw in kws], dtype=float)
@@ -578,7 +641,10 @@ def _run_batched(config, draws):
         for name, gidx, *_ in group:
             sl = slice(a, a + len(gidx))
             a += len(gidx)
-            rows = np.column_stack([res.metrics[k][sl] for k in SWEEP_METRICS[:-1]])
+            zero = np.zeros(len(gidx))  # no contact counts with the rigid contact
+            rows = np.column_stack(
+                [res.metrics[k][sl] if k in res.metrics else zero for k in SWEEP_METRICS[:-1]]
+            )
             failed = res.failed[sl] | ~np.all(np.isfinite(rows), axis=1)
             rows[failed] = np.nan
             table = out.setdefault(name, np.full((S, len(SWEEP_METRICS)), np.nan))
@@ -805,6 +871,19 @@ def _stats(x):
     }
 
 
+def _contact_summary(config, table):
+    """The sweep's environment: compliant or rigid, the stiffness range (N/m)."""
+    k = table[:, config.columns().index("contact_stiffness")] if table.size else np.zeros(0)
+    finite = np.isfinite(k)
+    model = "compliant" if finite.all() else ("rigid" if not finite.any() else "mixed")
+    return {
+        "model": model if k.size else None,
+        "stiffness_N_per_m_range": [float(np.min(k)), float(np.max(k))] if k.size else None,
+        "damping_ratio": CONTACT_DAMPING_RATIO if finite.any() else None,
+        "start": "preloaded with lambda_d(0), at rest" if finite.any() else None,
+    }
+
+
 def summarize(config, table):
     """Summary statistics of a sweep table (see :class:`SweepResult`)."""
     cols = config.columns()
@@ -818,12 +897,15 @@ def summarize(config, table):
             float(np.min(table[:, 2])) if table.size else None,
             float(np.max(table[:, 2])) if table.size else None,
         ],
+        "contact": _contact_summary(config, table),
     }
     for d in config.designs:
         ds_ = {}
         failed = table[:, cols.index(f"{d}.failed")]
         ds_["failures"] = int(np.nansum(failed))
         ds_["failures_within_bounds"] = int(np.nansum(failed[within]))
+        losses = table[:, cols.index(f"{d}.contact_losses")]
+        ds_["contact_loss_samples"] = int(np.sum(losses > 0))
         for metric in SWEEP_METRICS[:-1]:
             x = table[:, cols.index(f"{d}.{metric}")]
             ds_[metric] = {"all": _stats(x), "within": _stats(x[within]),
