@@ -89,6 +89,8 @@ COMPARISON_DESIGNS = (
     "lqg",
 )
 TIERS = ("bounds_only", "nominal_model")
+#: Default length of the compliant-contact runs (s).
+COMPLIANT_T_FINAL = 1.5
 
 PROTOCOL = (
     "Information: two tiers. bounds_only - every design knows only the box "
@@ -178,6 +180,8 @@ class ComparisonContext:
     velocity_filter_grid : tuple of float
         The time constants of the filter study (s; besides the rule's and the shared one;
         empty: no study).
+    compliant_t_final : float
+        Length of the compliant-contact runs (s; at most ``t_final``).
     cache : dict
         Designs computed once (PD gains per tier, the SMC's epsilon per design).
     """
@@ -196,6 +200,7 @@ class ComparisonContext:
     integral_pole: float = -10.0
     t_final: float = paper.T_FINAL
     velocity_filter_grid: tuple = VELOCITY_FILTER_GRID
+    compliant_t_final: float = COMPLIANT_T_FINAL
     cache: dict = field(default_factory=dict)
 
     def alpha_hat(self, tier):
@@ -657,10 +662,9 @@ VELOCITY_FILTER_TAU = 4e-3
 #: (the contact's fast mode).
 INTEGRATOR = "rk4"
 #: The compliant-contact run: Cartesian stiffness of the environment (N/m), damping ratio
-#: and length (s).
+#: (its length, :data:`COMPLIANT_T_FINAL`, is with :class:`ComparisonContext`).
 COMPLIANT_STIFFNESS_N_PER_M = 1e5
 COMPLIANT_DAMPING_RATIO = 0.5
-COMPLIANT_T_FINAL = 1.5
 
 
 def hardware_keywords(variant):
@@ -936,7 +940,7 @@ def run_comparison(ctx, designs=COMPARISON_DESIGNS, tiers=TIERS, progress=None,
         variant = hardware[0] if hardware else "ideal"
         comp = {"stiffness_N_per_m": COMPLIANT_STIFFNESS_N_PER_M, "stiffness_psi": k,
                 "damping_psi": d, "damping_ratio": COMPLIANT_DAMPING_RATIO,
-                "t_final": min(COMPLIANT_T_FINAL, ctx.t_final), "tier": "nominal_model",
+                "t_final": min(ctx.compliant_t_final, ctx.t_final), "tier": "nominal_model",
                 "hardware": variant,
                 "designs": {}}  # fmt: skip
         results["compliant"] = {}
@@ -944,7 +948,7 @@ def run_comparison(ctx, designs=COMPARISON_DESIGNS, tiers=TIERS, progress=None,
             if progress is not None:
                 progress(f"comparison: compliant contact, {REGISTRY[name].label}")
             rec, res = _run_one(ctx, "nominal_model", name, variant, contact=contact,
-                                t_final=min(COMPLIANT_T_FINAL, ctx.t_final))  # fmt: skip
+                                t_final=min(ctx.compliant_t_final, ctx.t_final))  # fmt: skip
             comp["designs"][name] = rec
             if res is not None:
                 results["compliant"][name] = res

@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 
+from .comparison import COMPLIANT_T_FINAL
 from .velocity_filter import VELOCITY_FILTER_GRID
 
 __all__ = [
@@ -54,6 +55,7 @@ QUICK_CHANGES = MappingProxyType(
         "random_draws": 20,
         "figure_dpi": 60,
         "velocity_filter_grid": (),
+        "comparison_compliant_t_final": 0.25,
     }
 )
 #: The designs and their names in the report.
@@ -140,8 +142,10 @@ class StudyConfig:
     realization_window : float
         Length of the realization check on the paper's trajectory (s).
     comparison_t_final : float or None
-        Length of the protocol comparison's runs (s; ``None``: the paper's 5 s; the
-        compliant run is at most :data:`~sliding.study.comparison.COMPLIANT_T_FINAL`).
+        Length of the protocol comparison's runs (s; ``None``: the paper's 5 s).
+    comparison_compliant_t_final : float
+        Length of the comparison's compliant-contact runs (s; at most the length of its
+        runs; default :data:`~sliding.study.comparison.COMPLIANT_T_FINAL`).
     velocity_filter_grid : tuple of float
         The velocity-filter time constants of the comparison's filter study (s), besides
         the rule's and the shared one (:mod:`sliding.study.velocity_filter`; ``()``: only
@@ -178,6 +182,7 @@ class StudyConfig:
     filter_scan: tuple = (0.01, 0.015, 0.025, 0.04, 0.08)
     realization_window: float = 0.5
     comparison_t_final: float = None
+    comparison_compliant_t_final: float = COMPLIANT_T_FINAL
     velocity_filter_grid: tuple = VELOCITY_FILTER_GRID
     disturbance_max_t_final: float = None
     figure_dpi: int = 110

@@ -242,6 +242,8 @@ def _section_intro(m, figs, config):
             "numbers.**  Every stage ran and every section below is present, but shortened: "
             f"{m['robustness']['samples']} robustness samples, protocol-comparison runs of "
             f"{qc['comparison_t_final']:g} s instead of 5 s (the motion ends at 2.49 s), "
+            f"compliant-contact runs of {qc.get('comparison_compliant_t_final', 1.5):g} s "
+            "instead of 1.5 s, "
             f"disturbance runs of at most {qc['disturbance_max_t_final']:g} s (the SMC's "
             f"12 s slow mode not settled), {qc['random_draws']} random parameter draws per "
             f"error level, figures at {qc['figure_dpi']} dpi, "

@@ -250,6 +250,7 @@ def comparison_context(config, s):
         force_poles=tuple(config.force_poles),
         t_final=paper.T_FINAL if config.comparison_t_final is None else config.comparison_t_final,
         velocity_filter_grid=tuple(config.velocity_filter_grid),
+        compliant_t_final=config.comparison_compliant_t_final,
     )
 
 
