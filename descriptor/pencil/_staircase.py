@@ -52,6 +52,7 @@ from scipy.linalg.lapack import dgehrd, dgeqp3, dgeqrf, dlartg, dormqr, dormrz, 
 
 from ..tolerance import svd, svd_values  # noqa: F401 - re-exported to the pencil modules
 from ._qz import hessenberg_triangular, lapack_routine
+from ._tilt import tilt_null_spaces
 from .decisions import DROP_MARGIN, FLIP_FACTOR, RankDecision, decide, fragile_decisions
 
 __all__: list[str] = []
@@ -637,6 +638,9 @@ def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first"
     m, n = A.shape
     log = []
     A1, E1, Q, Z, r = standard_form(A, E, tol, accumulate, log, svals)
+    # the null spaces of E tilted within the threshold when the rounding of the data, seen
+    # through a small singular value of E, is all that makes D = A1[r:, :n-r] nonzero
+    A1, E1, Q, Z = tilt_null_spaces(A1, E1, Q, Z, r, tol, svals, log)
     # singular values of A on the null spaces of E (the block D of the standard form)
     null_values = svd_values(A1[r:, : n - r]) if m > r and n > r else np.zeros(0)
     # the standard form of the pertransposed pencil is the pertranspose of this one

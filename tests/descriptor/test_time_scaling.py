@@ -23,6 +23,7 @@ from hypothesis import strategies as st
 import descriptor as ds
 from descriptor.exceptions import IllConditionedWarning
 from descriptor.pencil._scaling import normalizes_time, time_normalization, time_scale
+from descriptor.pencil.decisions import DROP_MARGIN
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from test_analysis import _build, assert_same_eigenvalues, exact_control_verdicts  # noqa: E402
@@ -744,25 +745,28 @@ def test_balanced_structure_does_not_depend_on_the_units_of_the_states(case, a, 
         assert tuple(sorted(W.infinite_blocks)) == case.infinite
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="the staircase (descriptor/pencil/structure.py, _staircase.py, decisions.py: the "
-    "speed work) keeps rounding noise amplified by 1 / 1e-6 at the default threshold; "
-    "described in the report of issue 17",
-)
 def test_a_fast_mode_next_to_an_index_two_chain():
     """``N_2 (+) (-1, 1e-6)`` hidden by random orthogonal transformations (constructed: one
     finite eigenvalue ``-1e6``, one Jordan chain of size 2 at infinity), at the unit of
-    time 1: the default threshold ``100 n eps ||.||`` lies below the rounding noise of the
-    second staircase step (``eps ||A|| / 1e-6``), which is kept: index 1 and a spurious
-    finite eigenvalue near ``-2.5e10`` (``rtol=1e-10`` gives the constructed structure)."""
+    time 1: the constructed structure at the default threshold and at ``rtol = 1e-10``.
+    Before: the null spaces of ``E``, moved by the rounding ``eps / 1e-6`` through the small
+    singular value of ``E``, made the first staircase block ``D`` (zero in the exact
+    pencil) ``2e-11``, above the default threshold ``8e-14``: index 1 and a spurious finite
+    eigenvalue near ``-2.5e10`` (SLICOT AG08BD gives the same); now a tilt of these null
+    spaces by a perturbation of ``E`` of norm ``5e-17`` (``descriptor/pencil/_tilt.py``)
+    removes that noise, and the tilt is one of the recorded decisions."""
     spec = {"nc": 0, "unc": [], "inf_sizes": [2], "m": 1, "p": 1, "mix": "orthogonal",
             "seed": 0}  # fmt: skip
     G = _fast(_build(spec)[0], 0)
     A, E = np.asarray(G.A), np.asarray(G.E)
     assert _quietly(ds.pencil_structure, A, E, rtol=1e-10).infinite_divisors == (2,)
-    st_ = _quietly(ds.pencil_structure, A, E)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", IllConditionedWarning)
+        st_ = ds.pencil_structure(A, E)
     assert st_.infinite_divisors == (2,) and st_.n_finite == 1
+    assert_scaled_values(st_.finite_eigenvalues, [-1e6], 1.0, "the fast eigenvalue")
+    tilt = [d for d in st_.decisions if d.stage == "tilt of the null spaces of E"]
+    assert len(tilt) == 1 and tilt[0].largest_dropped <= st_.tol / DROP_MARGIN
 
 
 @pytest.mark.parametrize("fn", ["place", "place_pd"])
