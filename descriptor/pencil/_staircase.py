@@ -451,6 +451,11 @@ def right_staircase(
         step = len(blocks) + 1
         r0 = 0 if full else i0
         p = m - i0 - nE
+        if step > 1 and p > 0 and ranks is None:
+            # the null spaces of the remaining E, tilted within the threshold (as those of
+            # the standard form by reduce_pencil): the rounding of the steps before, seen
+            # through a small singular value of Et, must not decide the next block D
+            tilt_null_spaces(A, E, Q, Z, i0, j0, mB, nE, tol, full=full, log=log, step=step)
         cB = slice(j0, j0 + mB)
         cE = slice(j0 + mB, n)
         # Step 1: compress D (rows where E vanishes) by an SVD; free w.r.t. E.
@@ -640,7 +645,9 @@ def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first"
     A1, E1, Q, Z, r = standard_form(A, E, tol, accumulate, log, svals)
     # the null spaces of E tilted within the threshold when the rounding of the data, seen
     # through a small singular value of E, is all that makes D = A1[r:, :n-r] nonzero
-    A1, E1, Q, Z = tilt_null_spaces(A1, E1, Q, Z, r, tol, svals, log)
+    tilt_null_spaces(
+        A1, E1, Q, Z, 0, 0, n - r, r, tol, svals=None if svals is None else svals[:r], log=log
+    )
     # singular values of A on the null spaces of E (the block D of the standard form)
     null_values = svd_values(A1[r:, : n - r]) if m > r and n > r else np.zeros(0)
     # the standard form of the pertransposed pencil is the pertranspose of this one
