@@ -54,7 +54,7 @@ import scipy.linalg as sla
 from scipy.linalg.lapack import dtrcon
 
 from ..tolerance import svd, svd_values
-from .decisions import decide
+from .decisions import FLIP_FACTOR, decide
 
 __all__ = ["tilt_null_spaces"]
 
@@ -114,13 +114,18 @@ def _weighted(D, G, side):
     return Dh, (U, Vt), gg
 
 
-def _try_side(T, F, Et, D, G, side, k, r, tol, above):
+def _try_side(T, F, Et, D, G, side, k, r, tol, sD):
     """The tilt on ``side`` that drops the weighted singular values ``<= tol``: ``(ranks,
-    weighted values, result or None)`` with ``result = (T1, F1, M, cost)``."""
+    weighted values, result or None)`` with ``result = (T1, F1, M, cost)``.  A tilt that
+    keeps the rank of ``D`` is tried only to remove dropped values near the threshold
+    (above ``tol / FLIP_FACTOR``: their zeroing is a perturbation of ``A`` of that size,
+    which the next steps would see), and taken only when it makes them smaller."""
+    above = int(np.count_nonzero(sD > tol))
+    dropped = float(sD[above]) if above < sD.size else 0.0
     Dh, (U, Vt), g = _weighted(D, G, side)
     Us, sh, Vs = svd(Dh, full_matrices=False)
     rho = int(np.count_nonzero(sh > tol))
-    if rho >= above:
+    if rho > above or (rho == above and dropped <= tol / FLIP_FACTOR):
         return rho, sh, None
     low = Dh - (Us[:, :rho] * sh[:rho]) @ Vs[:rho]
     big = g >= 1.0
@@ -140,8 +145,9 @@ def _try_side(T, F, Et, D, G, side, k, r, tol, above):
         out = _row_tilt(T, F.copy(), k, r, Y)
     if not np.all(np.isfinite(out[0])):
         return rho, sh, None
-    left = int(np.count_nonzero(svd_values(out[0][r:, :k]) > tol))
-    if left != rho:
+    s1 = svd_values(out[0][r:, :k])
+    left = int(np.count_nonzero(s1 > tol))
+    if left != rho or (rho == above and (s1[rho] if rho < s1.size else 0.0) >= dropped):
         return rho, sh, None
     return rho, sh, out
 
@@ -167,8 +173,7 @@ def tilt_null_spaces(A, E, Q, Z, i0, j0, mB, nE, tol, *, full=True, svals=None, 
         T = A[i0:, j0:]
         D = T[r:, :k]
         sD = svd_values(D)
-        above = int(np.count_nonzero(sD > tol))
-        if above == 0:
+        if not np.any(sD > tol / FLIP_FACTOR):
             return taken
         B, C, Et = T[:r, :k], T[r:, k:], E[i0 : i0 + r, j0 + k :]
         if svals is not None and not taken and svals.size >= r and svals[r - 1] > 0:
@@ -180,14 +185,14 @@ def tilt_null_spaces(A, E, Q, Z, i0, j0, mB, nE, tol, *, full=True, svals=None, 
             smin = smin if info == 0 and smin > 0 else 0.0
         if smin > 0:
             bound = (np.linalg.norm(C) + np.linalg.norm(B)) / smin
-            if not np.any((sD > tol) & (sD <= tol * (1.0 + bound))):
+            if not np.any((sD > tol / FLIP_FACTOR) & (sD <= tol * (1.0 + bound))):
                 return taken
         Gc = sla.solve_triangular(Et, C.T, trans="T", check_finite=False).T  # C Et^-1
         Gb = sla.solve_triangular(Et, B, check_finite=False)  # Et^-1 B
         if not (np.all(np.isfinite(Gc)) and np.all(np.isfinite(Gb))):
             return taken
         F = E[i0:, j0:]
-        tries = [(side, *_try_side(T, F, Et, D, G, side, k, r, tol, above))
+        tries = [(side, *_try_side(T, F, Et, D, G, side, k, r, tol, sD))
                  for side, G in (("columns", Gc), ("rows", Gb))]  # fmt: skip
         ok = [t for t in tries if t[3] is not None and t[3][3] <= tol]
         if not ok:
