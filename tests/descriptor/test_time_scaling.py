@@ -473,9 +473,10 @@ def test_additive_decomposition_does_not_depend_on_units(spec, a, kb, kc, fast):
     G0, c = _build(spec)
     if G0 is None:
         return
-    if fast and max(c["inf_sizes"], default=0) <= 1:
-        # (next to a chain at infinity of size >= 2 the default threshold misjudges the
-        # fast pole at every time unit: test_a_fast_mode_next_to_an_index_two_chain)
+    if fast and max(c["inf_sizes"], default=0) <= 2:
+        # (next to a chain at infinity of order k >= 3 the two parts are separated by
+        # Dif ~ (1e-6)^k only, below the threshold: additive_decomposition refuses with
+        # IllPosedError; chains of order 2: test_a_fast_mode_next_to_an_index_two_chain)
         G0 = _fast(G0, spec["seed"])
     n = G0.nstates
     ni = sum(c["inf_sizes"])
@@ -767,6 +768,40 @@ def test_a_fast_mode_next_to_an_index_two_chain():
     assert_scaled_values(st_.finite_eigenvalues, [-1e6], 1.0, "the fast eigenvalue")
     tilt = [d for d in st_.decisions if d.stage == "tilt of the null spaces of E"]
     assert len(tilt) == 1 and tilt[0].largest_dropped <= st_.tol / DROP_MARGIN
+
+
+@pytest.mark.parametrize("inf", [[3], [1, 3], [2, 3], [2, 2]])
+@pytest.mark.parametrize("seed", [0, 1])
+def test_a_fast_mode_next_to_longer_chains(inf, seed):
+    """The constructed systems of ``_build`` (one finite mode, the chains at infinity
+    ``inf``, hidden by orthogonal transformations) with the fast state of
+    :func:`_with_fast_state`: ``pencil_structure`` and both orders of
+    ``finite_infinite_split`` give the constructed infinite structure, the finite
+    eigenvalues are those of the construction and ``-1e6``, without a fragile decision, and
+    the split is an orthogonal equivalence to rounding (``Q' A Z = A_split``).  Before: the
+    noise of the null spaces of ``E`` (``eps / 1e-6``) cut every chain of order >= 2 in the
+    first step or, for order 3, in the second step (the tilt at every staircase step,
+    ``descriptor/pencil/_tilt.py``)."""
+    from descriptor.pencil import finite_infinite_split
+
+    spec = {"nc": 1, "unc": [], "inf_sizes": inf, "m": 1, "p": 1, "mix": "orthogonal",
+            "seed": seed}  # fmt: skip
+    G0, c = _build(spec)
+    G = _fast(G0, seed)
+    A, E = np.asarray(G.A), np.asarray(G.E)
+    want = tuple(sorted(inf))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", IllConditionedWarning)
+        st_ = ds.pencil_structure(A, E)
+        splits = [finite_infinite_split(A, E, order=o) for o in ("infinite_first", "finite_first")]
+    assert st_.infinite_divisors == want and st_.n_finite == 2
+    assert_scaled_values(st_.finite_eigenvalues, [*np.linalg.eigvals(c["J"]), -1e6], 1.0,
+                         "finite eigenvalues")  # fmt: skip
+    scale = max(np.linalg.norm(A, 2), np.linalg.norm(E, 2))
+    for sp in splits:
+        assert sp.infinite_divisors == want and sp.n_finite == 2
+        assert np.linalg.norm(sp.Q.T @ A @ sp.Z - sp.A, 2) <= 1e3 * np.finfo(float).eps * scale
+        assert np.linalg.norm(sp.Q.T @ E @ sp.Z - sp.E, 2) <= 1e3 * np.finfo(float).eps * scale
 
 
 @pytest.mark.parametrize("fn", ["place", "place_pd"])
