@@ -29,6 +29,11 @@ number of blocks ``L_{i-1}`` and ``nu_i - mu_{i+1}`` the number of Jordan blocks
 ``i`` at infinity.  The reduction stops when no ``E``-null column is left; the remaining
 pencil ``[At - s Et; C]`` has ``Et`` upper triangular and nonsingular.
 
+Before the decision on ``D`` of every step the null spaces of ``E`` are tilted within the
+threshold (:func:`descriptor.pencil._tilt.tilt_null_spaces`): a small singular value of
+``Et`` (a fast finite mode) amplifies the rounding of these null spaces into ``D``, and the
+tilt removes what a perturbation of ``E`` of norm at most ``tol`` removes.
+
 *Left staircase.*  The same algorithm applied to the pertransposed remainder ``J M' J``
 (``J`` the reversal matrix) extracts the left Kronecker indices and leaves a square regular
 pencil with upper triangular nonsingular ``E``: the finite part.  It decides its ranks
