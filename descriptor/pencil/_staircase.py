@@ -29,6 +29,11 @@ number of blocks ``L_{i-1}`` and ``nu_i - mu_{i+1}`` the number of Jordan blocks
 ``i`` at infinity.  The reduction stops when no ``E``-null column is left; the remaining
 pencil ``[At - s Et; C]`` has ``Et`` upper triangular and nonsingular.
 
+Before the decision on ``D`` of every step the null spaces of ``E`` are tilted within the
+threshold (:func:`descriptor.pencil._tilt.tilt_null_spaces`): a small singular value of
+``Et`` (a fast finite mode) amplifies the rounding of these null spaces into ``D``, and the
+tilt removes what a perturbation of ``E`` of norm at most ``tol`` removes.
+
 *Left staircase.*  The same algorithm applied to the pertransposed remainder ``J M' J``
 (``J`` the reversal matrix) extracts the left Kronecker indices and leaves a square regular
 pencil with upper triangular nonsingular ``E``: the finite part.  It decides its ranks
@@ -52,6 +57,7 @@ from scipy.linalg.lapack import dgehrd, dgeqp3, dgeqrf, dlartg, dormqr, dormrz, 
 
 from ..tolerance import svd, svd_values  # noqa: F401 - re-exported to the pencil modules
 from ._qz import hessenberg_triangular, lapack_routine
+from ._tilt import tilt_null_spaces
 from .decisions import DROP_MARGIN, FLIP_FACTOR, RankDecision, decide, fragile_decisions
 
 __all__: list[str] = []
@@ -450,6 +456,11 @@ def right_staircase(
         step = len(blocks) + 1
         r0 = 0 if full else i0
         p = m - i0 - nE
+        if step > 1 and p > 0 and ranks is None:
+            # the null spaces of the remaining E, tilted within the threshold (as those of
+            # the standard form by reduce_pencil): the rounding of the steps before, seen
+            # through a small singular value of Et, must not decide the next block D
+            tilt_null_spaces(A, E, Q, Z, i0, j0, mB, nE, tol, full=full, log=log, step=step)
         cB = slice(j0, j0 + mB)
         cE = slice(j0 + mB, n)
         # Step 1: compress D (rows where E vanishes) by an SVD; free w.r.t. E.
@@ -637,6 +648,11 @@ def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first"
     m, n = A.shape
     log = []
     A1, E1, Q, Z, r = standard_form(A, E, tol, accumulate, log, svals)
+    # the null spaces of E tilted within the threshold when the rounding of the data, seen
+    # through a small singular value of E, is all that makes D = A1[r:, :n-r] nonzero
+    tilt_null_spaces(
+        A1, E1, Q, Z, 0, 0, n - r, r, tol, svals=None if svals is None else svals[:r], log=log
+    )
     # singular values of A on the null spaces of E (the block D of the standard form)
     null_values = svd_values(A1[r:, : n - r]) if m > r and n > r else np.zeros(0)
     # the standard form of the pertransposed pencil is the pertranspose of this one

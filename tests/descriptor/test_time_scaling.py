@@ -23,6 +23,7 @@ from hypothesis import strategies as st
 import descriptor as ds
 from descriptor.exceptions import IllConditionedWarning
 from descriptor.pencil._scaling import normalizes_time, time_normalization, time_scale
+from descriptor.pencil.decisions import DROP_MARGIN
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from test_analysis import _build, assert_same_eigenvalues, exact_control_verdicts  # noqa: E402
@@ -472,9 +473,10 @@ def test_additive_decomposition_does_not_depend_on_units(spec, a, kb, kc, fast):
     G0, c = _build(spec)
     if G0 is None:
         return
-    if fast and max(c["inf_sizes"], default=0) <= 1:
-        # (next to a chain at infinity of size >= 2 the default threshold misjudges the
-        # fast pole at every time unit: test_a_fast_mode_next_to_an_index_two_chain)
+    if fast and max(c["inf_sizes"], default=0) <= 2:
+        # (next to a chain at infinity of order k >= 3 the two parts are separated by
+        # Dif ~ (1e-6)^k only, below the threshold: additive_decomposition refuses with
+        # IllPosedError; chains of order 2: test_a_fast_mode_next_to_an_index_two_chain)
         G0 = _fast(G0, spec["seed"])
     n = G0.nstates
     ni = sum(c["inf_sizes"])
@@ -744,25 +746,62 @@ def test_balanced_structure_does_not_depend_on_the_units_of_the_states(case, a, 
         assert tuple(sorted(W.infinite_blocks)) == case.infinite
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="the staircase (descriptor/pencil/structure.py, _staircase.py, decisions.py: the "
-    "speed work) keeps rounding noise amplified by 1 / 1e-6 at the default threshold; "
-    "described in the report of issue 17",
-)
 def test_a_fast_mode_next_to_an_index_two_chain():
     """``N_2 (+) (-1, 1e-6)`` hidden by random orthogonal transformations (constructed: one
     finite eigenvalue ``-1e6``, one Jordan chain of size 2 at infinity), at the unit of
-    time 1: the default threshold ``100 n eps ||.||`` lies below the rounding noise of the
-    second staircase step (``eps ||A|| / 1e-6``), which is kept: index 1 and a spurious
-    finite eigenvalue near ``-2.5e10`` (``rtol=1e-10`` gives the constructed structure)."""
+    time 1: the constructed structure at the default threshold and at ``rtol = 1e-10``.
+    Before: the null spaces of ``E``, moved by the rounding ``eps / 1e-6`` through the small
+    singular value of ``E``, made the first staircase block ``D`` (zero in the exact
+    pencil) ``2e-11``, above the default threshold ``8e-14``: index 1 and a spurious finite
+    eigenvalue near ``-2.5e10`` (SLICOT AG08BD gives the same); now a tilt of these null
+    spaces by a perturbation of ``E`` of norm ``5e-17`` (``descriptor/pencil/_tilt.py``)
+    removes that noise, and the tilt is one of the recorded decisions."""
     spec = {"nc": 0, "unc": [], "inf_sizes": [2], "m": 1, "p": 1, "mix": "orthogonal",
             "seed": 0}  # fmt: skip
     G = _fast(_build(spec)[0], 0)
     A, E = np.asarray(G.A), np.asarray(G.E)
     assert _quietly(ds.pencil_structure, A, E, rtol=1e-10).infinite_divisors == (2,)
-    st_ = _quietly(ds.pencil_structure, A, E)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", IllConditionedWarning)
+        st_ = ds.pencil_structure(A, E)
     assert st_.infinite_divisors == (2,) and st_.n_finite == 1
+    assert_scaled_values(st_.finite_eigenvalues, [-1e6], 1.0, "the fast eigenvalue")
+    tilt = [d for d in st_.decisions if d.stage == "tilt of the null spaces of E"]
+    assert len(tilt) == 1 and tilt[0].largest_dropped <= st_.tol / DROP_MARGIN
+
+
+@pytest.mark.parametrize("inf", [[3], [1, 3], [2, 3], [2, 2]])
+@pytest.mark.parametrize("seed", [0, 1])
+def test_a_fast_mode_next_to_longer_chains(inf, seed):
+    """The constructed systems of ``_build`` (one finite mode, the chains at infinity
+    ``inf``, hidden by orthogonal transformations) with the fast state of
+    :func:`_with_fast_state`: ``pencil_structure`` and both orders of
+    ``finite_infinite_split`` give the constructed infinite structure, the finite
+    eigenvalues are those of the construction and ``-1e6``, without a fragile decision, and
+    the split is an orthogonal equivalence to rounding (``Q' A Z = A_split``).  Before: the
+    noise of the null spaces of ``E`` (``eps / 1e-6``) cut every chain of order >= 2 in the
+    first step or, for order 3, in the second step (the tilt at every staircase step,
+    ``descriptor/pencil/_tilt.py``)."""
+    from descriptor.pencil import finite_infinite_split
+
+    spec = {"nc": 1, "unc": [], "inf_sizes": inf, "m": 1, "p": 1, "mix": "orthogonal",
+            "seed": seed}  # fmt: skip
+    G0, c = _build(spec)
+    G = _fast(G0, seed)
+    A, E = np.asarray(G.A), np.asarray(G.E)
+    want = tuple(sorted(inf))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", IllConditionedWarning)
+        st_ = ds.pencil_structure(A, E)
+        splits = [finite_infinite_split(A, E, order=o) for o in ("infinite_first", "finite_first")]
+    assert st_.infinite_divisors == want and st_.n_finite == 2
+    assert_scaled_values(st_.finite_eigenvalues, [*np.linalg.eigvals(c["J"]), -1e6], 1.0,
+                         "finite eigenvalues")  # fmt: skip
+    scale = max(np.linalg.norm(A, 2), np.linalg.norm(E, 2))
+    for sp in splits:
+        assert sp.infinite_divisors == want and sp.n_finite == 2
+        assert np.linalg.norm(sp.Q.T @ A @ sp.Z - sp.A, 2) <= 1e3 * np.finfo(float).eps * scale
+        assert np.linalg.norm(sp.Q.T @ E @ sp.Z - sp.E, 2) <= 1e3 * np.finfo(float).eps * scale
 
 
 @pytest.mark.parametrize("fn", ["place", "place_pd"])
