@@ -26,6 +26,7 @@ from sliding.study import (
     run_study,
     run_study_cli,
 )
+from sliding.study.config import QUICK_CHANGES
 from sliding.study.report import SECTIONS, markdown
 
 DESIGNS = ("smc", "smc_force_loop", "pd", "pd_exact", "pd_toolbox_exact")
@@ -73,7 +74,8 @@ def test_comparison_section_has_every_design_in_both_tiers(metrics):
         # LQR and LQG are registered and run in both tiers
         assert c[tier]["lqr"]["available"] and c[tier]["lqg"]["available"]
     # --quick shortens the comparison's runs (a smoke test; the report says so)
-    assert c["t_final_s"] == 1.0 and c["compliant"]["t_final"] == 1.0
+    assert c["t_final_s"] == 1.0
+    assert c["compliant"]["t_final"] == QUICK_CHANGES["comparison_compliant_t_final"] == 0.25
     # ideal sensors, the full 5 s runs (not in the quick fixture): below
     # the rk4 runs of the ideal variant carry their step-halving estimate
     for tier in ("bounds_only", "nominal_model"):
