@@ -307,12 +307,21 @@ def goal_sweep(quick):
     _, per = run_chunk(cfg, list(range(subset)), engine="per-sample")
     t_per = (time.perf_counter() - t0) * samples / subset
     diff = np.nanmax(np.abs(batched[:subset] - per) / (1e-9 + np.abs(per)))
+    cols = cfg.columns()
+    track = [j for j, c in enumerate(cols) if c.endswith(".max_tracking_error_rad")]
+    d_track = np.nanmax(np.abs(batched[:subset, track] - per[:, track]))
+    worst = cols[int(np.nanargmax(np.nanmax(np.abs(batched[:subset] - per)
+                                            / (1e-9 + np.abs(per)), axis=0)))]  # fmt: skip
     print(f"goal 3: sweep of {samples} samples x {len(cfg.designs)} designs, 5 s each "
           f"(goal: >= 10x; {', '.join(cfg.designs)})")  # fmt: skip
     print(f"  batched engine (one process)       {t_batch:7.1f} s")
     print(f"  per-sample path (one process)      {t_per:7.1f} s   (timed on {subset} samples, "
           f"x {samples // subset})   ratio {t_per / t_batch:5.1f}x")  # fmt: skip
-    print(f"  largest relative difference of the metrics on those samples: {diff:.1e}")
+    print(
+        f"  on those samples: max tracking error agrees to {d_track:.1e} rad; largest "
+        f"relative difference of any metric {diff:.1e} ({worst}; the force errors of a "
+        "plant in the SMC's sampled limit cycle depend on the integrator, see docs/study.rst)"
+    )
     return t_batch, t_per
 
 
