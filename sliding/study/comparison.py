@@ -69,6 +69,7 @@ __all__ = [
     "HARDWARE",
     "VELOCITY_FILTER_TAU",
     "hardware_keywords",
+    "limit_fractions",
     "hardware_poles",
     "FORCE_WINDOW_S",
     "compliant_contact",
@@ -707,12 +708,38 @@ def hardware_poles(variant, sample_time, velocity_filter=VELOCITY_FILTER_TAU):
     for p in poles:
         p["Ts_times_pole"] = float(sample_time * abs(p["pole"]))
     bias = getattr(sensors, "force_bias", 0.0)
+    step = sensors.encoder_step(2) if sensors.encoder_counts is not None else None
     return {
         "poles": poles,
+        "encoder_step_rad": float(np.max(step)) if step is not None else None,
         "delay_samples": int(sensors.delay_split(sample_time)[0]),
         "force_bias": float(np.max(np.abs(bias))) if bias is not None else 0.0,
         "Ts_times_fastest": max(p["Ts_times_pole"] for p in poles),
     }
+
+
+def limit_fractions(u, actuator, sample_time):
+    """How often the actuator's limits bind in a run: ``torque_limit_fraction`` (the
+    fraction of samples ``k`` and joints ``i`` with ``|u_i(t_k)|`` at the saturation,
+    within 1e-9 relative), ``rate_limit_fraction`` (the fraction of steps with
+    ``|u_i(t_(k+1)) - u_i(t_k)|`` at ``rate_limit Ts``, within 1e-6 relative), the limits
+    themselves and the peak ``|u|`` as a fraction of the torque limit."""
+    u = np.asarray(u, dtype=float)
+    out = {}
+    lim = getattr(actuator, "torque_limit", None)
+    if lim is not None:
+        lim = np.broadcast_to(np.asarray(lim, dtype=float), u.shape[1:])
+        out["torque_limit_Nm"] = float(np.min(lim))
+        out["torque_limit_fraction"] = float(np.mean(np.abs(u) >= (1.0 - 1e-9) * lim))
+        out["peak_torque_over_limit"] = float(np.max(np.abs(u) / lim))
+    rate = getattr(actuator, "rate_limit", None)
+    if rate is not None and u.shape[0] > 1:
+        step = np.broadcast_to(np.asarray(rate, dtype=float), u.shape[1:]) * sample_time
+        out["rate_limit_Nm_per_s"] = float(np.min(step) / sample_time)
+        out["rate_limit_fraction"] = float(
+            np.mean(np.abs(np.diff(u, axis=0)) >= (1.0 - 1e-6) * step)
+        )
+    return out
 
 
 def _with_hardware(ctrl, tau):
@@ -814,6 +841,8 @@ def _run_one(ctx, tier, name, variant, *, contact=None, t_final=None, velocity_f
         rec["hardware_poles"] = hw
         if rec.get("Ts_times_fastest") is not None:
             rec["loop_Ts_times_fastest"] = max(rec["Ts_times_fastest"], hw["Ts_times_fastest"])
+    if kw.get("actuator") is not None:
+        rec.update(limit_fractions(res.u, kw["actuator"], ctx.sample_time))
     rec["integrator"] = kw.get("method", "dopri5" if kw.get("sample_time") else "LSODA")
     for key in ("rk4_local_error_q", "rk4_local_error_dq", "rk4_checks"):
         if key in res.info:
@@ -887,7 +916,8 @@ def run_comparison(ctx, designs=COMPARISON_DESIGNS, tiers=TIERS, progress=None,
         ``results[key][design]``: the :class:`~sliding.results.SimulationResult`, ``key``
         ``tier`` (headline variant), ``"<variant>_<tier>"`` or ``"compliant"``.
     """
-    records = {"protocol": PROTOCOL, "rate_rule": ctx.rate_rule, "t_final_s": ctx.t_final}
+    records = {"protocol": PROTOCOL, "rate_rule": ctx.rate_rule, "t_final_s": ctx.t_final,
+               "plant_alpha": [float(v) for v in ctx.alpha_nominal]}  # fmt: skip
     paper_smc = _smc_make(ctx, "bounds_only", paper.LAMBDA2, False)(paper.EPSILON)
     rec = _poles_record(_smc_poles(ctx, paper_smc), ctx.sample_time)
     records["smc_paper_epsilon"] = {

@@ -40,6 +40,43 @@ def _cols(recs):
     return _CMP_COLS
 
 
+#: Relative tie of the generated rankings: values within this fraction of the best (or
+#: within one encoder count, for the tracking error with realistic hardware) are reported
+#: as tied, not ranked.
+TIE_RELATIVE = 0.05
+
+
+def plural(n, one, many=None):
+    """``"1 sample"``, ``"2 samples"``: the count and the word in its number."""
+    return f"{n} {one if n == 1 else (many or one + 's')}"
+
+
+def span_text(lo, hi, unit):
+    """``"lie between lo and hi unit"``, or ``"are all lo unit"`` when the two agree at the
+    printed precision."""
+    if _g(lo) == _g(hi):
+        return f"are all {_g(lo)} {unit}"
+    return f"lie between {_g(lo)} and {_g(hi)} {unit}"
+
+
+def ranked_text(ran, key, what, unit, extreme="smallest", count=None):
+    """The best design by ``key`` and the designs tied with it (within
+    :data:`TIE_RELATIVE` or within ``count``, one encoder count), generated."""
+    pick = min if extreme == "smallest" else max
+    best = pick(ran, key=lambda n: ran[n][key])
+    v0 = ran[best][key]
+    tol = max(TIE_RELATIVE * abs(v0), count or 0.0)
+    ties = [n for n in ran if n != best and abs(ran[n][key] - v0) <= tol]
+    text = f"the {extreme} {what} is `{best}`'s ({_g(v0)} {unit})"
+    if ties:
+        why = f"{TIE_RELATIVE:.0%}" + (f" or one encoder count ({_g(count)} {unit})"
+                                        if count else "")  # fmt: skip
+        text += (f", tied within {why} with " + ", ".join(
+            f"`{n}` ({_g(ran[n][key])})" for n in ties)
+            + ": no ranking among them at this resolution")  # fmt: skip
+    return text
+
+
 def _cell(d, key, key_n):
     text = _g(d.get(key))
     if key_n and d.get(key_n) is not None:
@@ -65,12 +102,13 @@ def _hardware_dynamics(recs):
         none = [f"`{n}`" for n, d in recs.items()
                 if d.get("hardware_poles") and d.get("velocity_filter_s") is None]  # fmt: skip
         vel = ("its own velocity filter (pole −1/τ_v, the τ_v column"
-               + (f"; {', '.join(none)} read(s) no velocity" if none else "")
+               + (f"; {', '.join(none)} {'reads' if len(none) == 1 else 'read'} no velocity"
+                  if none else "")
                + ") and, ") if taus else ""  # fmt: skip
     return (
         "The poles and Ts·|p_fast| columns are each design's own closed loop.  Every "
         f"realistic loop also contains {vel}equally for every design, {poles} and "
-        f"{hw['delay_samples']} sample(s) of computation delay (`hardware_poles` of each "
+        f"{plural(hw['delay_samples'], 'sample')} of computation delay (`hardware_poles` of each "
         'record; `loop_Ts_times_fastest` is the larger of the two, column "with '
         "hardware\").  Force floor: the force sensor's bias is "
         f"{_g(hw['force_bias'])} N/m; a design with integral force action drives the "
@@ -138,12 +176,75 @@ def _fair_answer(m):
         hwp = next((d["hardware_poles"] for d in ran.values() if d.get("hardware_poles")), None)
         if hwp:
             text += (" (the designs' own poles; the hardware adds Ts·|p| up to "
-                     f"{_g(hwp['Ts_times_fastest'])} and {hwp['delay_samples']} sample(s) of "
-                     "delay to every loop alike)")  # fmt: skip
+                     f"{_g(hwp['Ts_times_fastest'])} and {plural(hwp['delay_samples'], 'sample')}"
+                     " of delay to every loop alike)")  # fmt: skip
         if missing:
             text += "; not run: " + "; ".join(f"{n} ({why})" for n, why in missing.items())
+        text += _information_text(c, ran) + _bandwidth_text(ran, r)
         out.append(text + ".")
     return out
+
+
+def _information_text(c, ran):
+    """What each design knew against the true plant (from the records)."""
+    plant = c.get("plant_alpha")
+    if not plant:
+        return ""
+    plant = np.asarray(plant, dtype=float)
+    models = {n: np.asarray(d["alpha_hat"], dtype=float) for n, d in ran.items()
+              if d.get("alpha_hat") is not None}  # fmt: skip
+    if not models:
+        return ""
+    err = {n: float(np.max(np.abs(v - plant) / np.abs(plant))) for n, v in models.items()}
+    groups = {}
+    for n, v in models.items():
+        groups.setdefault(tuple(np.round(v, 12)), []).append(n)
+    text = "; the true plant is α = (" + ", ".join(_g(v) for v in plant) + ")"
+    if len(groups) == 1:
+        e = next(iter(err.values()))
+        text += (", every design's model is (" + ", ".join(_g(v) for v in models[next(iter(
+            models))]) + ")" + (": **no parameter error** in this tier (an exact model), so "
+                                "it measures the implementation, not robustness" if e == 0.0
+                                else f", largest relative parameter error {_g(e)}"))  # fmt: skip
+        return text
+    parts = []
+    for v, names in groups.items():
+        bound = [ran[n].get("alpha_bound") for n in names if ran[n].get("alpha_bound")]
+        who = ", ".join(f"`{n}`" for n in names)
+        parts.append(f"{who} use α̂ = (" + ", ".join(_g(x) for x in v) + ")"
+                     + (f" with the bounds ᾱ = ({', '.join(_g(x) for x in bound[0])})"
+                        if bound else "")
+                     + f" (largest relative error {_g(err[names[0]])})")  # fmt: skip
+    return (
+        text
+        + "; the information is **not symmetric**: "
+        + "; ".join(parts)
+        + " (an SMC given the box centre as α̂ with half-width bounds was not run)"
+    )
+
+
+def _bandwidth_text(ran, r):
+    """The rule caps the fastest pole; the dominant poles it leaves (from the records)."""
+    rates = [d["Ts_times_fastest"] for d in ran.values() if d.get("Ts_times_fastest")]
+    slow = {n: min(abs(complex(*z)) for z in d["dominant_poles"]) for n, d in ran.items()
+            if d.get("dominant_poles")}  # fmt: skip
+    if not rates or not slow:
+        return ""
+    lo_n, hi_n = min(slow, key=slow.get), max(slow, key=slow.get)
+    loops = {round(float(d["loop_Ts_times_fastest"]), 3) for d in ran.values()
+             if d.get("loop_Ts_times_fastest") is not None}  # fmt: skip
+    text = (
+        f"; the rule is a cap, not a match: Ts·|p_fast| runs from {_g(min(rates))} to "
+        f"{_g(max(rates))} (≤ r = {_g(r)}) and the slowest dominant pole from "
+        f"{_g(-slow[lo_n])} 1/s (`{lo_n}`) to {_g(-slow[hi_n])} 1/s (`{hi_n}`), so the "
+        "designs' bandwidths differ (the Pareto figure puts accuracy against effort)"
+    )
+    if len(loops) == 1:
+        text += (
+            f'; the "with hardware" column is {_g(next(iter(loops)))} for every design '
+            "(the force-sensor lag dominates it), so it does not separate them"
+        )
+    return text
 
 
 def _tier_table(a, recs, tier, what):
@@ -181,6 +282,7 @@ def _tier_table(a, recs, tier, what):
     elif ran:
         best = min(ran, key=lambda n: ran[n]["max_tracking_error_rad"])
         worst = max(ran, key=lambda n: ran[n]["max_tracking_error_rad"])
+        rank = ranked_text(ran, "max_tracking_error_rad", "tracking error", "rad")
         scale = max(1.0, max(abs(d["final_force_error"]) for d in ran.values()))
         regulated = [n for n, d in ran.items() if d["final_force_error"] <= 1e-6 * scale
                      * 10]  # fmt: skip
@@ -192,8 +294,7 @@ def _tier_table(a, recs, tier, what):
         hi = max(d["max_torque"] for d in ran.values())
         quiet = min(ran, key=lambda n: ran[n]["chattering"])
         loud = max(ran, key=lambda n: ran[n]["chattering"])
-        a(f"Conclusions for `{tier}`, {what} (generated from the table): the smallest "
-          f"tracking error is `{best}`'s ({_g(ran[best]['max_tracking_error_rad'])} rad), the "
+        a(f"Conclusions for `{tier}`, {what} (generated from the table): {rank}; the "
           f"largest `{worst}`'s ({_g(ran[worst]['max_tracking_error_rad'])} rad, "
           f"{_g(ratio)}"
           "× more); the force error vanishes at the end of the run for "
@@ -201,7 +302,7 @@ def _tier_table(a, recs, tier, what):
           + (" and stays for " + ", ".join(
               f"`{n}` ({_g(ran[n]['final_force_error'])} N/m)" for n in not_reg)
              if not_reg else "")
-          + f"; the peak torques lie between {_g(lo)} and {_g(hi)} N m; the chattering "
+          + f"; the peak torques {span_text(lo, hi, 'N m')}; the chattering "
           f"TV(u)/T ranges from `{quiet}`'s {_g(ran[quiet]['chattering'])} to `{loud}`'s "
           f"{_g(ran[loud]['chattering'])} N m/s.\n")  # fmt: skip
 
@@ -209,9 +310,11 @@ def _tier_table(a, recs, tier, what):
 def _realistic_conclusions(a, ran, tier, what):
     """The generated conclusions of a realistic tier: force errors by the window RMS,
     measured against the sensor bias."""
-    best = min(ran, key=lambda n: ran[n]["max_tracking_error_rad"])
     worst = max(ran, key=lambda n: ran[n]["max_tracking_error_rad"])
-    bias = next(d["hardware_poles"]["force_bias"] for d in ran.values())
+    hwp = next(d["hardware_poles"] for d in ran.values())
+    bias = hwp["force_bias"]
+    rank = ranked_text(ran, "max_tracking_error_rad", "tracking error", "rad",
+                       count=hwp.get("encoder_step_rad"))  # fmt: skip
     w = _g(next(iter(ran.values()))["force_window_s"])
     floor = [n for n, d in ran.items() if d["force_error_window_rms"] <= 2.0 * bias]
     above = [n for n in ran if n not in floor]
@@ -219,8 +322,7 @@ def _realistic_conclusions(a, ran, tier, what):
     hi = max(d["max_torque"] for d in ran.values())
     quiet = min(ran, key=lambda n: ran[n]["chattering"])
     loud = max(ran, key=lambda n: ran[n]["chattering"])
-    a(f"Conclusions for `{tier}`, {what} (generated from the table): the smallest "
-      f"tracking error is `{best}`'s ({_g(ran[best]['max_tracking_error_rad'])} rad), the "
+    a(f"Conclusions for `{tier}`, {what} (generated from the table): {rank}; the "
       f"largest `{worst}`'s ({_g(ran[worst]['max_tracking_error_rad'])} rad); the RMS force "
       f"error over the last {w} s is at most twice the sensor bias ({_g(bias)} N/m, the "
       "floor of a regulated measured force) for "
@@ -230,9 +332,27 @@ def _realistic_conclusions(a, ran, tier, what):
           f"`{n}` ({_g(ran[n]['force_error_window_rms'])} N/m, "
           f"{_g(ran[n].get('force_error_window_rms_N'))} N)" for n in above)
          if above else "")
-      + f"; the peak torques lie between {_g(lo)} and {_g(hi)} N m; the chattering "
+      + f"; the peak torques {span_text(lo, hi, 'N m')}{_limits_text(ran)}; the chattering "
       f"TV(u)/T ranges from `{quiet}`'s {_g(ran[quiet]['chattering'])} to `{loud}`'s "
       f"{_g(ran[loud]['chattering'])} N m/s.\n")  # fmt: skip
+
+
+def _limits_text(ran):
+    """Whether the actuator's torque and rate limits bind (from the records)."""
+    recs = [d for d in ran.values() if "torque_limit_fraction" in d]
+    if not recs:
+        return ""
+    tl = recs[0]["torque_limit_Nm"]
+    ft = max(d["torque_limit_fraction"] for d in recs)
+    fr = max(d.get("rate_limit_fraction", 0.0) for d in recs)
+    peak = max(d["peak_torque_over_limit"] for d in recs)
+    if ft == 0.0 and fr == 0.0:
+        return (f" (at most {_g(100 * peak)} % of the {_g(tl)} N m limit: neither the torque "
+                "nor the rate limit binds in any sample)")  # fmt: skip
+    return (
+        f" (the largest fraction of samples at the {_g(tl)} N m limit is {_g(ft)}, at "
+        f"the rate limit {_g(fr)}; `torque_limit_fraction`, `rate_limit_fraction`)"
+    )
 
 
 def _compliant_table(a, comp):
@@ -242,6 +362,17 @@ def _compliant_table(a, comp):
       f"{_g(comp['stiffness_psi'])} per unit of ψ, ψ = x² + y² − r², |∇ψ| = 2r), damping "
       f"ratio {_g(comp['damping_ratio'])} at the final set point (d = {_g(comp['damping_psi'])}); "
       "one-sided: λ ≥ 0, loss of contact counted (samples with λ = 0).\n")  # fmt: skip
+    ok = [d for d in comp["designs"].values() if _ok(d)]
+    if ok:
+        mfe = [d["max_force_error"] for d in ok]
+        pk = [d["peak_force"] for d in ok]
+        a("Initial condition: every run starts at rest at the paper's q(0) on the "
+          "*undeformed* surface (ψ(0) = 0), so the true contact force is 0 at t = 0 while "
+          "each controller's first force reading is λ_d(0) (the protocol's common reading): "
+          "the runs begin with a loading transient, not pressed in.  Over the whole run the "
+          f"largest force error {span_text(min(mfe), max(mfe), 'N/m')} (the initial "
+          f"unloading) and the peak force {span_text(min(pk), max(pk), 'N/m')} (the "
+          "loading overshoot); the window columns below are after it.\n")  # fmt: skip
     w = next((d["force_window_s"] for d in comp["designs"].values() if "force_window_s" in d),
              None)  # fmt: skip
     a(f"| design | max\\|e\\| (rad) | RMS λ − λ_d, last {_g(w)} s (N/m) [N] | \\|λ(T) − λ_d\\| "
@@ -262,6 +393,39 @@ def _compliant_table(a, comp):
     a("")
     a("Loss of contact: " + (", ".join(f"`{n}`" for n in lost) if lost else
       "no design lost contact") + " (generated from the table).\n")  # fmt: skip
+
+
+def _integral_within_tiers(c):
+    """The force error of the designs with and without integral force action, compared
+    within each tier (the same experiment), generated from the records."""
+    parts = []
+    for tier in ("bounds_only", "nominal_model"):
+        recs = c.get(tier, {})
+        pd, pdi = recs.get("pd", {}), recs.get("pd_integral", {})
+        if not (_ok(pd) and _ok(pdi)):
+            continue
+        bias = (pdi.get("hardware_poles") or {}).get("force_bias")
+        key = "force_error_window_rms" if "force_error_window_rms" in pdi else "final_force_error"
+        a_, b_ = pdi[key], pd[key]
+        if a_ < b_:
+            verdict = f"the integral action lowers it {_g(b_ / max(a_, 1e-300))}×"
+        else:
+            verdict = (f"the PD without integral action is {_g(a_ / max(b_, 1e-300))}× better"
+                       + (f": the integral loop drives the *measured* force to λ_d, so the "
+                          f"true force keeps the sensor's bias ({_g(bias)} N/m), whereas a "
+                          "design without integral action has no such floor when its "
+                          "feedforward is right" if bias else ""))  # fmt: skip
+        how = ("RMS over the last " + _g(pdi.get("force_window_s")) + " s"
+               if key != "final_force_error" else "final")  # fmt: skip
+        parts.append(f"in `{tier}` `pd_integral` {_g(a_)} N/m against `pd` {_g(b_)} N/m "
+                     f"({how}, realistic hardware): {verdict}")  # fmt: skip
+    if not parts:
+        return ""
+    return "; on the paper's trajectory, within one tier (the same experiment), " + "; ".join(parts)
+
+
+def _ok(d):
+    return bool(d.get("available")) and not d.get("failed")
 
 
 def _lqg_note(c):
@@ -319,7 +483,6 @@ def section_protocol_comparison(m, figs, config):
       + filter_fairness_text(c) + "  The LQG reads no velocity (its Kalman estimate of q1' "
       f"from q1 and λ){_lqg_note(c)}.\n")  # fmt: skip
     pdm = m["pd_design"]
-    pdi = c["nominal_model"].get("pd_integral", {})
     text = (
         '**The "force/motion PD" has no force feedback at DC.**  Its force-rate design has '
         "Kp on λ = 0 (only Kd on λ'), so at DC the force is not fed back: the steady force "
@@ -329,14 +492,12 @@ def section_protocol_comparison(m, figs, config):
         "the force is `pd_integral` (`sliding.design_pd_integral`, integral force action: "
         "λ = λ_d at any rest point)"
     )
-    if pdi.get("available") and not pdi.get("failed"):
-        dist = m["disturbance"]["designs"]
-        text += (f"; here (realistic hardware) its force error on the paper's trajectory is "
-                 f"{_g(pdi.get('force_error_window_rms'))} N/m RMS over the last "
-                 f"{_g(pdi.get('force_window_s'))} s (final {_g(pdi['final_force_error'])} "
-                 "N/m), the force sensor's bias: it regulates the measured force")  # fmt: skip
-        if "pd" in dist:
-            text += (f", against the PD's {_g(dist['pd']['final_force_error'])} N/m after the "
-                     "input-disturbance step of section 5")  # fmt: skip
+    text += _integral_within_tiers(c)
+    dist = m["disturbance"]["designs"]
+    if "pd" in dist:
+        d_nm = m["disturbance"].get("disturbance_Nm")
+        text += (f".  (Section 5 measures the PD's force error after a step input disturbance "
+                 f"{_g(d_nm)} N m: {_g(dist['pd']['final_force_error'])} N/m; the gain above is "
+                 "the induced 2-norm, the worst direction per N m of ‖d‖₂)")  # fmt: skip
     a(text + ".\n")
     return L

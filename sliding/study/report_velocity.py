@@ -186,11 +186,11 @@ def _study_conclusions(c, tier, study):
             + ") the designs' chattering spans the factor given, "
             + (
                 f"quietest `{next(iter(quiet))}`" if len(quiet) == 1
-                else "quietest at each τ_v in turn " + ", ".join(f"`{lo}`" for _, lo, _, _ in eq)
+                else "quietest " + ", ".join(f"`{lo}` at τ_v = {_ms(t)} ms" for t, lo, _, _ in eq)
             )
             + (
                 f", loudest `{next(iter(loud))}`" if len(loud) == 1
-                else ", loudest in turn " + ", ".join(f"`{hi}`" for _, _, hi, _ in eq)
+                else ", loudest " + ", ".join(f"`{hi}` at τ_v = {_ms(t)} ms" for t, _, hi, _ in eq)
             )
             + (" at every one" if len(eq) > 1 and len(quiet) == len(loud) == 1 else "")
         )  # fmt: skip
@@ -240,14 +240,16 @@ def filter_fairness_text(c):
                 f"filter (max tracking error {_g(d['max_tracking_error_rad'])} against "
                 f"{_g(s['max_tracking_error_rad'])} rad)"
             )
-        taus = {round(float(d["velocity_filter_s"]), 12) for d in recs.values()
+        taus = {_ms(d["velocity_filter_s"]) for d in recs.values()
                 if _ran(d) and d.get("velocity_filter_s") is not None}  # fmt: skip
         if rows:
             out.append(
                 f"*{tier}*: "
                 + "; ".join(rows)
                 + (
-                    f" ({len(taus)} different filters)"
+                    f" ({len(taus)} different filters at the printed precision: "
+                    + ", ".join(f"{t} ms" for t in sorted(taus, key=float))
+                    + ")"
                     if len(taus) > 1
                     else " (one filter: equal bandwidths give equal filters)"
                 )
@@ -297,7 +299,6 @@ def _filter_against_design(c):
     )
     return (
         f"  In the filter study one design's chattering changes {_g(lo)}× or more over the "
-        f"filters studied, while at an equal filter the designs differ by at most {_g(hi)}×: "
-        + verdict
-        + "."
+        f"filters studied, while at an equal filter the designs that read q' differ by at most "
+        f"{_g(hi)}× (the LQG, which reads none, is outside this span: below): " + verdict + "."
     )
