@@ -19,7 +19,14 @@ from ..linearization import FORMS
 from ..models import PAPER_PHYSICAL
 from .experiments import _chattering_blowups, _finite, _inertia_left
 
-__all__ = ["design_metrics", "study_metrics", "write_metrics", "save_timeseries"]
+__all__ = [
+    "design_metrics",
+    "study_metrics",
+    "write_metrics",
+    "save_timeseries",
+    "sweep_sampling_metrics",
+    "RANGE_UNITS",
+]
 
 SCHEMA = (
     "nested dicts: a dotted name such as smc.max_tracking_error_rad means "
@@ -258,8 +265,61 @@ def pd_design_metrics(config, design, sweep):
     }
 
 
+#: Units of the sweep's ranges (:class:`sliding.study.physical.PhysicalRanges`), for the
+#: report; a range not listed here is reported without a unit.
+RANGE_UNITS = {
+    "l1": "m", "l2": "m", "m1": "kg", "m2": "kg",
+    "lc1_ratio": "of l1 (centre of mass of link 1)",
+    "lc2_ratio": "of l2 (centre of mass of link 2)",
+    "k2_ratio": "of l2 (radius of gyration of link 2 about its centre of mass)",
+    "payload": "kg (point mass at the tip)",
+    "viscous_friction": "N m s/rad", "coulomb_friction": "N m",
+    "contact_stiffness": "N/m (Cartesian, log-uniform)",
+    "sample_time": "s", "epsilon": "(boundary layer of the SMC, units of s1)",
+    "sensor_tau": "s (force-sensor lag)",
+}  # fmt: skip
+
+
+def sweep_sampling_metrics(sweep_config, table=None, columns=None):
+    """How the sweep drew its plants: ``sampler``; with the ``"physical"`` sampler its
+    ``ranges`` (``{name: [low, high]}``, equal ends: held fixed) and ``range_units``;
+    with the ``"scale"`` sampler its ``scale_range``; and from the table, the spread of
+    the derived ``alpha, beta, eta`` relative to the nominal (``grouped_over_nominal``)."""
+    import dataclasses
+
+    out = {"sampler": getattr(sweep_config, "sampler", "scale")}
+    ranges = getattr(sweep_config, "ranges", None)
+    if out["sampler"] == "physical" and ranges is not None:
+        out["ranges"] = {f.name: [float(v) for v in getattr(ranges, f.name)]
+                         for f in dataclasses.fields(ranges)}  # fmt: skip
+        out["range_units"] = {k: RANGE_UNITS.get(k, "") for k in out["ranges"]}
+    else:
+        out["scale_range"] = [float(sweep_config.scale_low), float(sweep_config.scale_high)]
+    if table is not None and columns is not None:
+        nom = np.asarray(sweep_config.alpha_nominal, dtype=float)
+        out["grouped_over_nominal"] = {
+            k: [float(np.min(table[:, columns.index(k)]) / nom[i]),
+                float(np.max(table[:, columns.index(k)]) / nom[i])]
+            for i, k in enumerate(("alpha", "beta", "eta")) if k in columns
+        }  # fmt: skip
+    return out
+
+
+def _blowups_against_limit(sweep, name, nominal, gains, limit=2.0):
+    """How many chattering blow-ups of design ``name`` the sampled-layer analysis
+    (``Ts S / A >= limit``) predicts: ``count_gain_at_or_above_limit`` and
+    ``count_gain_below_limit`` (the blow-ups it does not explain)."""
+    cols = sweep.config.columns()
+    ch = sweep.table[:, cols.index(f"{name}.chattering")]
+    bad = ch > 10.0 * nominal
+    g = np.asarray(gains, dtype=float)
+    return {"count_gain_at_or_above_limit": int(np.sum(bad & (g >= limit))),
+            "count_gain_below_limit": int(np.sum(bad & (g < limit)))}  # fmt: skip
+
+
 def robustness_metrics(config, sweep, designs_metrics):
-    """The ``robustness`` section: the sweep's summary and the sampled boundary layer."""
+    """The ``robustness`` section: the sweep's summary, how it drew its plants
+    (:func:`sweep_sampling_metrics`) and the sampled boundary layer."""
     sw = sweep.sweep.summary
     cfg = sweep.sweep.config
     return {
@@ -267,7 +327,7 @@ def robustness_metrics(config, sweep, designs_metrics):
         "seed": int(config.seed),
         "within_bounds": sw["within_bounds"],
         "beyond_bounds": sw["beyond_bounds"],
-        "scale_range": list(config.scale_range),
+        **sweep_sampling_metrics(cfg, sweep.sweep.table, list(cfg.columns())),
         "bound_ratio_range": sw["bound_ratio_range"],
         "backend": sweep.sweep.backend,
         "wall_time_s": sweep.sweep.wall_time,
@@ -280,12 +340,20 @@ def robustness_metrics(config, sweep, designs_metrics):
             "inertia_critical": config.sample_time * sweep.boundary_layer_rate / 2.0,
             "stability_limit": 2.0,
             "chattering_blowups": {
-                d: _chattering_blowups(
-                    sweep.sweep,
-                    d,
-                    designs_metrics[d]["chattering_total"],
-                    sweep.boundary_layer_gains,
-                )
+                d: {
+                    **_chattering_blowups(
+                        sweep.sweep,
+                        d,
+                        designs_metrics[d]["chattering_total"],
+                        sweep.boundary_layer_gains,
+                    ),
+                    **_blowups_against_limit(
+                        sweep.sweep,
+                        d,
+                        designs_metrics[d]["chattering_total"],
+                        sweep.boundary_layer_gains,
+                    ),
+                }
                 for d in cfg.designs
                 if "chattering_total" in designs_metrics.get(d, {})
             },
@@ -312,10 +380,12 @@ def write_metrics(path, metrics):
     return path
 
 
-def save_timeseries(path, result, name, labels):
-    """Write the time series of one run (``<design>_timeseries.npz``)."""
+def save_timeseries(path, result, name, labels, extra=None):
+    """Write the time series of one run (``<design>_timeseries.npz``); ``extra`` (a dict of
+    numbers and strings, e.g. the velocity estimate of a protocol run) joins its ``info``."""
     info = {"design": name, "label": labels.get(name, name)}
     info.update({k: v for k, v in result.info.items() if isinstance(v, (int, float, str))})
+    info.update(extra or {})
     np.savez_compressed(
         path,
         t=result.t,

@@ -230,10 +230,15 @@ def _section_intro(m, figs, config):
         "example) with the `descriptor` toolbox: reproduction of the sliding-mode controller "
         "(SMC), linearization of the constrained robot into descriptor systems and their "
         "analysis, a PD design by descriptor pole placement, its implementation on the "
-        "nonlinear plant, a sliding-mode variant that fixes the force regulation, and a "
-        "Monte Carlo robustness sweep.  Every number below is in `metrics.json` (nested: "
+        "nonlinear plant, a sliding-mode variant that fixes the force regulation, a "
+        "comparison protocol (equal information in two tiers, realistic hardware, one "
+        "sampling-rate rule) under which "
+        + _design_list(m)
+        + " are compared, and a Monte Carlo robustness sweep over physical plants.  "
+        "Every number below is in `metrics.json` (nested: "
         '`smc.max_tracking_error_rad` means `metrics["smc"]["max_tracking_error_rad"]`); '
-        "the time series of each design are in `<design>_timeseries.npz`.\n"
+        "the time series of each design are in `<design>_timeseries.npz` and, for the "
+        "protocol's runs, `comparison_<tier>_<design>_timeseries.npz`.\n"
     )
     qc = m["timing"].get("quick_changes")
     if m["timing"].get("quick") and qc:
@@ -254,6 +259,15 @@ def _section_intro(m, figs, config):
       f"({m['robustness']['samples']} robustness samples, backend "
       f"{m['robustness']['backend']}).\n")  # fmt: skip
     return L
+
+
+def _design_list(m):
+    """The protocol's designs, from the records (their labels)."""
+    recs = m.get("comparison", {}).get("nominal_model", {})
+    names = [f"{d['label']} (`{n}`)" for n, d in recs.items()]
+    if not names:
+        return "the designs"
+    return ", ".join(names[:-1]) + " and " + names[-1] if len(names) > 1 else names[0]
 
 
 def _headline_pointer(m):
@@ -438,10 +452,11 @@ def _section_erratum9(m, figs, config):
     a(f"At t = 5 s the SMC is on its surface (s1 = {_g(e9['final_sliding_surface'])}, "
       f"max |s1| over the last second {_g(e9['max_abs_sliding_surface_last_second'])}) yet "
       f"e_m = {_g(e9['final_motion_error_rad'])} rad and λ − λ_d = "
-      f"{_g(e9['final_force_error'])}: on s1 = 0 the relation e_m' + Λ1 e_m + Λ2 e_f = 0 "
+      f"{_g(e9['final_force_error'])} N/m: on s1 = 0 the relation e_m' + Λ1 e_m + Λ2 e_f = 0 "
       f"only trades one error for the other (here −Λ2 e_f / Λ1 = "
-      f"{_g(e9['minus_lambda2_e_f_over_lambda1_rad'])} rad with e_f = "
-      f"{_g(e9['final_accumulated_force_error'])}).  The closed loop linearized at the final "
+      f"{_g(e9['minus_lambda2_e_f_over_lambda1_rad'])} rad with the accumulated force error "
+      f"e_f = ∫(λ − λ_d) dt = {_g(e9['final_accumulated_force_error'])} N s/m of (16), not "
+      "the force error λ − λ_d itself).  The closed loop linearized at the final "
       f"set point has the slow real eigenvalue {_g(e9['slow_mode_eigenvalue'])} 1/s (time "
       f"constant {_g(e9['slow_mode_time_constant_s'])} s) and its equilibrium is at q1 = "
       f"{_g(e9['equilibrium_q1_deg'])}° instead of {e9['desired_q1_deg']}°: λ reaches λ_d only "
@@ -547,8 +562,12 @@ def _section_pd_design(m, figs, config):
     a("## 4. PD design (`sliding.design_pd`, `descriptor.place_pd`)\n")
     a(f"Poles: motion {list(config.motion_poles)}, force {list(config.force_poles)} (1/s).  "
       "The dominant "
-      f"motion pole −30 equals the SMC's surface gain Λ1 = {paper.LAMBDA1}, so both designs "
-      "ask for the same tracking bandwidth; −60 keeps the second motion mode well separated "
+      f"motion pole −30 equals the SMC's surface gain Λ1 = {paper.LAMBDA1}, but that does not "
+      "give the two designs the same bandwidth: inside its boundary layer the paper's SMC "
+      "(ε = 0.05) has the poles "
+      + ", ".join(_c(z) for z in m.get("comparison", {}).get("smc_paper_epsilon", {})
+                  .get("poles", []))
+      + " 1/s (the protocol section); −60 keeps the second motion mode well separated "
       "and the gains moderate.  The force pole −50 (time constant 20 ms) lies between them, "
       "far below the 1 kHz sampling and far above the trajectory's 1.26 rad/s.  Which mode "
       "takes which pole is decided by the eigenvectors; the design checks it: achieved "
@@ -693,7 +712,9 @@ def _section_comparison(m, figs, config):
           f"{_g(m['pd_toolbox']['failed_at_s'])} s, `{m['pd_toolbox']['error']}`.)\n")  # fmt: skip
     a(
         "On the nominal plant the PD's feedforward is exact, so its errors are those of "
-        "the integration and the sampling; the comparison that matters is the sweep below.  "
+        "the integration and the sampling.  This table is outside the protocol (the paper's "
+        "ε, ideal sensors); the comparison of the methods is the protocol's tables, and the "
+        "sweep below measures the published designs' robustness.  "
         "The SMC's largest tracking error is reached at the end of the run, not during the "
         "motion: the slow mode of erratum 9.\n"
     )
@@ -702,6 +723,44 @@ def _section_comparison(m, figs, config):
         a(_img(f, figs, alt))
     a("")
     return L
+
+
+def sweep_sampling_text(r):
+    """How the sweep drew its plants, generated from ``metrics['robustness']`` (its
+    ranges with their units, the quantities held fixed, the derived parameters)."""
+    n_in, n_out = r["within_bounds"], r["beyond_bounds"]
+    split = (f"even samples are redrawn until α_i < ᾱ_i for every i (within the SMC "
+             f"bounds, the theorem's hypothesis: {n_in}), odd samples until at least one "
+             f"bound is violated ({n_out}; bound ratio max_i α_i/ᾱ_i up to "
+             f"{_g(r['bound_ratio_range'][1])})")  # fmt: skip
+    if "ranges" not in r:
+        return (f"Sampler `{r.get('sampler', 'scale')}` (abstract): α_i = s_i α_nom,i with s_i "
+                f"uniform in {_g(r.get('scale_range'))}; {split}.")  # fmt: skip
+    units = r.get("range_units", {})
+    drawn, fixed = [], []
+    for name, (lo, hi) in r["ranges"].items():
+        unit = units.get(name, "")
+        if lo == hi:
+            fixed.append(f"{name} = {_g(lo)} {unit}".rstrip())
+        else:
+            drawn.append(f"{name} in [{_g(lo)}, {_g(hi)}] {unit}".rstrip())
+    text = ("Each plant is drawn in physical quantities (sampler "
+            f"`{r.get('sampler')}`, `sliding.study.physical.PhysicalRanges`, uniform unless "
+            "said otherwise): " + "; ".join(drawn) + "; α, β, η are derived from them "
+            "(`grouped_parameters`)")  # fmt: skip
+    g = r.get("grouped_over_nominal")
+    if g:
+        text += (" and span " + ", ".join(f"{k}/{k}_nom {_g(v[0])} to {_g(v[1])}"
+                                          for k, v in g.items()))  # fmt: skip
+    text += f"; {split}."
+    if fixed:
+        text += ("  Held fixed (equal ends of their ranges, not sampled in this sweep): "
+                 + "; ".join(fixed) + ".")  # fmt: skip
+    text += (
+        "  The sweep's runs have no encoder quantization, force-sensor noise, bias or "
+        "computation delay (those are the protocol's realistic hardware)."
+    )
+    return text
 
 
 def _sweep_contact(r, labels):
@@ -730,13 +789,11 @@ def _section_robustness(m, figs, config):
     labels = config.labels
     a("## 7. Robustness: Monte Carlo over the true parameters\n")
     a(f"{r['samples']} plants (seed {r['seed']}; sample i from SeedSequence(seed, "
-      "spawn_key=(i,)), so the numbers do not depend on the number of workers).  Even "
-      "samples: α_i = s_i α_nom,i with s_i uniform in [0.5, ᾱ_i/α_nom,i) (within the SMC "
-      "bounds, |α_i| < ᾱ_i, the theorem's hypothesis); odd samples: s_i uniform in "
-      f"{r['scale_range']} with at least one bound violated (bound ratio max_i α_i/ᾱ_i up to "
-      f"{_g(r['bound_ratio_range'][1])}).  The PD keeps its nominal feedforward and gains, "
-      "the SMC its bounds; each run is the full 5 s paper trajectory.  Backend: "
-      f"{r['backend']}, {_g(r['wall_time_s'])} s.\n")  # fmt: skip
+      "spawn_key=(i,)), so the numbers do not depend on the number of workers).  "
+      + sweep_sampling_text(r)
+      + "  The PD keeps its nominal feedforward and gains, the SMC its bounds; each run is "
+      "the full 5 s paper trajectory.  "
+      f"Backend: {r['backend']}, {_g(r['wall_time_s'])} s.\n")  # fmt: skip
     a(_sweep_contact(r, labels))
     a("| design | set | worst max tracking error (rad) | median | 95 % | worst final force "
       "error | median | 95 % | worst chattering | worst control energy | failures |")  # fmt: skip
@@ -762,28 +819,39 @@ def _section_robustness(m, figs, config):
         "**Where the SMC breaks first: the sampled boundary layer.**  Inside the layer the "
         "law gives Lᵀ du/ds1 = −(Σ ᾱ_i (LᵀY1)_i²/ε + LᵀL) =: −S, so the surface obeys "
         "A s1' ≈ −S s1 with A = LᵀDL the *true* reduced inertia (A = α + β + 2η cos q2* "
-        "here); a zero-order hold at Ts = 1 ms keeps this loop stable only while "
-        f"Ts S / A < 2.  Along the paper's trajectory S = {_g(bl['rate_S'])} N m/(rad/s), so "
-        f"the nominal plant sits at Ts S / A = {_g(bl['sampled_gain_nominal'])} and any plant "
-        f"with A < {_g(bl['inertia_critical'])} (for instance α < {_g(bl['alpha_critical'])} "
-        "with β, η nominal) crosses the limit, although it may be well inside the theorem's "
-        "bounds.  "
+        "here); for this scalar rigid model a zero-order hold at Ts = 1 ms keeps the loop "
+        f"stable while Ts S / A < {_g(bl['stability_limit'])}.  Along the paper's trajectory "
+        f"S = {_g(bl['rate_S'])} N m/(rad/s), so the nominal plant sits at Ts S / A = "
+        f"{_g(bl['sampled_gain_nominal'])} and that analysis puts the limit at A < "
+        f"{_g(bl['inertia_critical'])} kg m² (for instance α < {_g(bl['alpha_critical'])} "
+        "with β, η nominal).  "
     )
     if bu["smc"]["count"]:
+        s_ = bu["smc"]
+        above = s_.get("count_gain_at_or_above_limit")
         text += (
-            "There the boundary layer becomes a limit cycle at the sampling rate: chattering "
-            f"up to {_g(worst_ch / m['smc']['chattering_total'])} times the nominal, force "
-            "errors of order one, the tracking still fine.  Plants with chattering above 10× "
-            f"the nominal: SMC {bu['smc']['count']} ({bu['smc']['count_within_bounds']} "
-            "within the bounds; smallest gain Ts S / A among them "
-            f"{_g(bu['smc']['min_gain_of_blowups'])}, largest gain of a plant without "
-            f"{_g(bu['smc']['max_gain_without_blowup'])}), SMC + force loop "
-            f"{bu['smc_force_loop']['count']}, PD {bu['pd']['count']}.  The continuous-time "
-            "guarantee does not survive sampling without a margin on ε/Ts.\n"
+            "The sweep's chattering blow-ups (TV(u) above 10× the nominal, N m): SMC "
+            f"{s_['count']} ({s_['count_within_bounds']} within the bounds), SMC + force loop "
+            f"{bu['smc_force_loop']['count']}, PD {bu['pd']['count']}; chattering up to "
+            f"{_g(worst_ch / m['smc']['chattering_total'])} times the nominal.  Empirically "
+            f"the SMC's blow-ups begin at Ts S / A = {_g(s_['min_gain_of_blowups'])} (the "
+            "smallest gain among them) and the largest gain of a plant without one is "
+            f"{_g(s_['max_gain_without_blowup'])}"
         )
+        if above is not None:
+            text += (f"; {above} of the {s_['count']} have Ts S / A ≥ "
+                     f"{_g(bl['stability_limit'])} as the scalar analysis predicts, "
+                     f"{s_['count_gain_below_limit']} lie below it")  # fmt: skip
+        lo, lim = s_["min_gain_of_blowups"], bl["stability_limit"]
+        if lo is not None and lo < lim:
+            text += (".  The onset is therefore earlier than the rigid scalar analysis says "
+                     "(this sweep's plants have a compliant contact, friction and the full "
+                     "two-link dynamics, which the analysis leaves out)")  # fmt: skip
+        text += (".  The sweep runs the paper's ε only, so it does not test whether a "
+                 "boundary layer chosen by the rate rule removes the blow-ups.\n")  # fmt: skip
     else:
         text += (
-            "None of these plants crossed it (largest gain "
+            "None of these plants blew up (largest gain "
             f"{_g(bu['smc']['max_gain_without_blowup'])}).\n"
         )
     a(text)

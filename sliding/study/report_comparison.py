@@ -59,6 +59,14 @@ def span_text(lo, hi, unit):
     return f"lie between {_g(lo)} and {_g(hi)} {unit}"
 
 
+def span_value(lo, hi, unit):
+    """``"from lo to hi unit"``, or ``"lo unit for every design"`` when the two agree at
+    the printed precision."""
+    if _g(lo) == _g(hi):
+        return f"{_g(lo)} {unit} for every design"
+    return f"from {_g(lo)} to {_g(hi)} {unit}"
+
+
 def ranked_text(ran, key, what, unit, extreme="smallest", count=None):
     """The best design by ``key`` and the designs tied with it (within
     :data:`TIE_RELATIVE` or within ``count``, one encoder count), generated."""
@@ -141,8 +149,10 @@ def section_protocol(m, figs, config):
         "the poles "
         f"{', '.join(_c(z) for z in c['smc_paper_epsilon']['poles'])} 1/s "
         f"(Ts·|p| = {_g(c['smc_paper_epsilon']['Ts_times_fastest'])}), so the paper's "
-        "ε was not tuned for 1 kHz; that, not the law, causes the chattering blow-ups of the "
-        "sweep (section 7).  In the protocol tables the SMC is *SMC (eps by the rate rule)*, "
+        "ε was not tuned for 1 kHz, and the sweep's chattering blow-ups (section 7) happen "
+        "with this ε (the sweep does not run the SMC with ε by the rate rule, so whether "
+        "that ε removes them is not tested there).  In the protocol tables the SMC is "
+        "*SMC (eps by the rate rule)*, "
         "its ε given per tier.  The sweep "
         "(section 7) keeps the paper's gains: it measures the published design's robustness, "
         "not the protocol's.\n"
@@ -370,8 +380,8 @@ def _compliant_table(a, comp):
           "*undeformed* surface (ψ(0) = 0), so the true contact force is 0 at t = 0 while "
           "each controller's first force reading is λ_d(0) (the protocol's common reading): "
           "the runs begin with a loading transient, not pressed in.  Over the whole run the "
-          f"largest force error {span_text(min(mfe), max(mfe), 'N/m')} (the initial "
-          f"unloading) and the peak force {span_text(min(pk), max(pk), 'N/m')} (the "
+          f"largest force error runs {span_value(min(mfe), max(mfe), 'N/m')} (the "
+          f"unloaded start) and the peak force {span_value(min(pk), max(pk), 'N/m')} (the "
           "loading overshoot); the window columns below are after it.\n")  # fmt: skip
     w = next((d["force_window_s"] for d in comp["designs"].values() if "force_window_s" in d),
              None)  # fmt: skip

@@ -314,7 +314,16 @@ def _run(config, out, prog, pool, executor, client, scheduler, quick, t_start, c
     for tier, by_design in cmp.results.items():
         for name, res in by_design.items():
             p = out / f"comparison_{tier}_{name}_timeseries.npz"
-            save_timeseries(p, res, name, {name: record_of(cmp.records, tier, name)["label"]})
+            rec = record_of(cmp.records, tier, name)
+            extra = {k: rec[k] for k in ("velocity_filter_s", "velocity_filter", "hardware")
+                     if k in rec}  # fmt: skip
+            if rec.get("velocity_filter_s") is not None:
+                extra["velocity_estimate"] = (
+                    "sliding.protocol.EstimatedVelocity(tau="
+                    f"{rec['velocity_filter_s']:.6g}) of the quantized angles (the sensors "
+                    "record's velocity='exact' is the channel it replaces)"
+                )
+            save_timeseries(p, res, name, {name: rec["label"]}, extra=extra)
             files.append(p)
     p = out / "robustness_samples.npz"
     np.savez_compressed(p, table=sweep.sweep.table, columns=np.array(sweep.sweep.config.columns()))
