@@ -583,11 +583,12 @@ def comparison_metrics(result, robot=None, window=FORCE_WINDOW_S):
     ``rms_tracking_error_rad``, ``control_energy`` (``int u^T u dt``, N^2 m^2 s);
     over the last ``window`` seconds (:data:`FORCE_WINDOW_S`): ``force_error_window_rms``
     (``sqrt(mean |lambda - lambda_d|^2)``, N/m) and ``force_error_window_mean_abs``
-    (``mean |lambda - lambda_d|``).  With ``robot`` (forward kinematics), the Cartesian
-    normal force ``f = |grad psi| lambda`` (N, :func:`sliding.normal_force`) of the same
-    quantities: ``final_normal_force_error_N``, ``force_error_window_rms_N``,
-    ``peak_normal_force_N`` and the factor ``normal_force_per_lambda_m`` at the end
-    (``2r`` on the paper's circle).
+    (``mean |lambda - lambda_d|``), ``window_torque_peak_to_peak`` (per joint, N m) and
+    ``window_chattering_share`` (the window's share of ``sum_i TV(u_i)``).  With ``robot``
+    (forward kinematics), the Cartesian normal force ``f = |grad psi| lambda`` (N,
+    :func:`sliding.normal_force`) of the same quantities: ``final_normal_force_error_N``,
+    ``force_error_window_rms_N``, ``peak_normal_force_N`` and the factor
+    ``normal_force_per_lambda_m`` at the end (``2r`` on the paper's circle).
     """
     t, u = result.t, result.u
     T = float(t[-1] - t[0]) if t.size > 1 else float("nan")
@@ -614,6 +615,8 @@ def comparison_metrics(result, robot=None, window=FORCE_WINDOW_S):
         "force_window_s": float(window),
         "force_error_window_rms": float(np.sqrt(np.mean(efw**2))),
         "force_error_window_mean_abs": float(np.mean(efw)),
+        "window_torque_peak_to_peak": [float(v) for v in np.ptp(u[last], axis=0)],
+        "window_chattering_share": _window_share(u, last),
     }
     if robot is not None:
         from ..task_space import normal_force
@@ -631,6 +634,13 @@ def comparison_metrics(result, robot=None, window=FORCE_WINDOW_S):
             "normal_force_per_lambda_m": fn(-1, np.ones(result.lam.shape[1])),
         })  # fmt: skip
     return out
+
+
+def _window_share(u, last):
+    """The share of the total variation of ``u`` that falls in the window ``last``."""
+    tv = np.abs(np.diff(u, axis=0))
+    total = float(np.sum(tv))
+    return float(np.sum(tv[last[1:]]) / total) if total > 0 else 0.0
 
 
 def _poles_record(w, Ts):

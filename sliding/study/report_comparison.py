@@ -344,7 +344,46 @@ def _realistic_conclusions(a, ran, tier, what):
          if above else "")
       + f"; the peak torques {span_text(lo, hi, 'N m')}{_limits_text(ran)}; the chattering "
       f"TV(u)/T ranges from `{quiet}`'s {_g(ran[quiet]['chattering'])} to `{loud}`'s "
-      f"{_g(ran[loud]['chattering'])} N m/s.\n")  # fmt: skip
+      f"{_g(ran[loud]['chattering'])} N m/s.{_rest_text(ran, hwp)}\n")  # fmt: skip
+
+
+def _rest_text(ran, hwp):
+    """The torque at rest over the last window (the limit cycle of the quantized loop),
+    from the records."""
+    recs = {n: d for n, d in ran.items() if "window_torque_peak_to_peak" in d}
+    if not recs:
+        return ""
+    w = _g(next(iter(recs.values()))["force_window_s"])
+    reads = {n: d for n, d in recs.items() if d.get("velocity_filter_s") is not None}
+    other = {n: d for n, d in recs.items() if n not in reads}
+
+    def pp(group):
+        return [max(d["window_torque_peak_to_peak"]) for d in group.values()]
+
+    def share(group):
+        return [d["window_chattering_share"] for d in group.values()]
+
+    if not reads:
+        return ""
+    p_, s_ = pp(reads), share(reads)
+    text = (f"  At rest on the final set point (the last {w} s) the torques of the designs "
+            f"that read q' still move: peak-to-peak {span_value(min(p_), max(p_), 'N m')} "
+            f"(largest joint), {span_value(100 * min(s_), 100 * max(s_), '%')} of their "
+            "TV(u) falls in that window")  # fmt: skip
+    if other:
+        text += (", against " + ", ".join(
+            f"`{n}` {_g(max(d['window_torque_peak_to_peak']))} N m, "
+            f"{_g(100 * d['window_chattering_share'])} %" for n, d in other.items())
+            + " (no velocity read)")  # fmt: skip
+    step = hwp.get("encoder_step_rad")
+    text += (
+        ": a limit cycle of the quantized loop (angles read in steps of one encoder "
+        f"count, {_g(step)} rad, differentiated by the velocity filter and multiplied "
+        "by the gains), which the chattering column includes"
+        if step
+        else ""
+    )
+    return text + "."
 
 
 def _limits_text(ran):
