@@ -104,8 +104,9 @@ PROTOCOL = (
     "Implementation: the same plant (true alpha = alpha_nom on the paper's trajectory), "
     "the same 1 kHz zero-order hold, the same first force reading lambda_d(0) = 10 N/m and "
     "the same hardware for every design: realistic (sliding.hardware.REALISTIC: 30 N m "
-    "torque limit, 1.5e4 N m/s rate limit, 2^16-count encoder, force-sensor noise, bias "
-    "and 1 ms lag, one sample of computation delay, Coulomb and viscous joint friction; "
+    "torque limit, 1.5e4 N m/s rate limit, encoder of 2^16 counts per revolution, "
+    "force-sensor noise, bias and 1 ms lag, one sample of computation delay, Coulomb and "
+    "viscous joint friction; "
     "the velocity a design reads is the filtered derivative of the quantized angles, its "
     "time constant by the velocity rule below) in the headline tables, ideal sensors (q, "
     "q' and the last sampled multiplier lambda in N/m, no limits) in the second set; one short run "
@@ -945,7 +946,8 @@ def run_comparison(ctx, designs=COMPARISON_DESIGNS, tiers=TIERS, progress=None,
     records["hardware"] = {
         "variants": list(hardware),
         "realistic": "sliding.hardware.REALISTIC for every design: actuator 30 N m, "
-        "1.5e4 N m/s; 2^16-count encoder; force sensor noise 0.02, bias 0.05 (N/m), lag "
+        "1.5e4 N m/s; encoder of 2^16 counts per revolution (one count 9.6e-5 rad); force "
+        "sensor: white noise of standard deviation 0.02 N/m per sample, bias 0.05 N/m, lag "
         "1 ms; one sample of computation delay; friction 0.3 N m Coulomb, 0.1 N m s/rad "
         "viscous. Velocity: the filtered derivative s/(tau s + 1) of the quantized angles "
         "(sliding.protocol.EstimatedVelocity), tau per design by the protocol's rule "

@@ -328,6 +328,15 @@ def robustness_metrics(config, sweep, designs_metrics):
         "within_bounds": sw["within_bounds"],
         "beyond_bounds": sw["beyond_bounds"],
         **sweep_sampling_metrics(cfg, sweep.sweep.table, list(cfg.columns())),
+        "exact_zero_final_force_error": {
+            d: int(
+                np.sum(
+                    sweep.sweep.table[:, list(cfg.columns()).index(f"{d}.final_force_error")] == 0.0
+                )
+            )
+            for d in cfg.designs
+        },
+        "force_loop_gain": float(cfg.k_f),
         "bound_ratio_range": sw["bound_ratio_range"],
         "backend": sweep.sweep.backend,
         "wall_time_s": sweep.sweep.wall_time,

@@ -314,8 +314,9 @@ def _section_headline(m, figs, config):
     a("## The paper's designs as published (ideal sensors, paper's trajectory, nominal "
       "plant; outside the protocol)\n")  # fmt: skip
     a(_headline_pointer(m))
-    a("| design | max tracking error (rad) | final force error | RMS force error | "
-      "control energy | chattering TV(u) | max constraint drift |")  # fmt: skip
+    a("| design | max tracking error (rad) | final force error λ (N/m) | RMS force error λ "
+      "(N/m) | control energy ∫uᵀu dt (N² m² s) | total variation TV(u) (N m) | max "
+      "constraint drift \\|ψ\\| (m²) |")  # fmt: skip
     a("|---|---|---|---|---|---|---|")
     for name in ("smc", "smc_force_loop", "pd", "pd_exact"):
         d = m[name]
@@ -332,7 +333,7 @@ def _section_headline(m, figs, config):
       f"{_g(r['pd']['worst_tracking_error_rad'])} rad; worst final force error SMC "
       f"{_g(r['smc']['worst_final_force_error'])}, SMC + force loop "
       f"{_g(r['smc_force_loop']['worst_final_force_error'])}, PD "
-      f"{_g(r['pd']['worst_final_force_error'])}.\n")  # fmt: skip
+      f"{_g(r['pd']['worst_final_force_error'])} N/m.\n")  # fmt: skip
 
     bu = r["boundary_layer"]["chattering_blowups"]
     e9 = m["erratum9"]["smc"]
@@ -344,22 +345,23 @@ def _section_headline(m, figs, config):
         f"- The paper's SMC tracks within {_g(r['smc']['worst_tracking_error_rad_within_bounds'])} "
         "rad on every plant inside its bounds, but it does not regulate the force: on its "
         f"surface the force error is traded against the position (erratum 9; final "
-        f"λ − λ_d = {_g(e9['final_force_error'])}, slow mode {_g(e9['slow_mode_eigenvalue'])} "
+        f"λ − λ_d = {_g(e9['final_force_error'])} N/m, slow mode {_g(e9['slow_mode_eigenvalue'])} "
         "1/s), and at 1 kHz its boundary layer turns into a limit cycle on light plants "
-        f"(the sampled surface loop is unstable below the reduced inertia "
-        f"{_g(r['boundary_layer']['inertia_critical'])}; chattering above 10× the nominal on "
+        f"(the scalar sampled-layer analysis puts the limit at the reduced inertia "
+        f"{_g(r['boundary_layer']['inertia_critical'])} kg m², the sweep's blow-ups begin "
+        f"at Ts S / A = {_g(bu['smc']['min_gain_of_blowups'])}; TV(u) above 10× the nominal on "
         f"{bu['smc']['count']} of {r['samples']} plants here, "
         f"{bu['smc']['count_within_bounds']} of them inside the bounds, section 7)."
     )
     a(
         "- A separate integral force loop through the constraint-force channel Jᵀ fixes the "
-        f"force (final error {_g(m['smc_force_loop']['final_force_error'])} nominal, median "
-        f"{_g(r['smc_force_loop']['final_force_error']['all']['median'])} over the sweep) and, "
+        f"force (final error {_g(m['smc_force_loop']['final_force_error'])} N/m nominal, median "
+        f"{_g(r['smc_force_loop']['final_force_error']['all']['median'])} N/m over the sweep) and, "
         "with the force removed from the surface, the motion too "
         f"({_g(m['smc_force_loop']['max_tracking_error_rad'])} rad nominal).  It keeps the "
         "sampled boundary layer of the paper's law, so on the light plants where that layer "
         f"chatters ({bu['smc_force_loop']['count']} of {r['samples']}) the force error stays "
-        f"large: worst final force error {_g(r['smc_force_loop']['worst_final_force_error'])}."
+        f"large: worst final force error {_g(r['smc_force_loop']['worst_final_force_error'])} N/m."
     )
     a(
         "- The linearized constrained robot is an index-3 descriptor system on which no P or "
@@ -382,12 +384,12 @@ def _section_headline(m, figs, config):
         f"over the sweep of {_g(r['pd']['worst_tracking_error_rad'])} rad (SMC "
         f"{_g(r['smc']['worst_tracking_error_rad'])}, SMC + force loop "
         f"{_g(r['smc_force_loop']['worst_tracking_error_rad'])}"
-        f"{within_note}) and a worst-case chattering of "
-        f"{_g(r['pd']['chattering']['all']['worst'])} "
+        f"{within_note}) and a worst-case total variation TV(u) of "
+        f"{_g(r['pd']['chattering']['all']['worst'])} N m "
         f"(SMC {_g(r['smc']['chattering']['all']['worst'])}, force loop "
         f"{_g(r['smc_force_loop']['chattering']['all']['worst'])}), but has no "
         "integral action on the force: its force error is the feedforward's "
-        f"(worst {_g(r['pd']['worst_final_force_error'])}).  Measuring λ' at 1 kHz requires a "
+        f"(worst {_g(r['pd']['worst_final_force_error'])} N/m).  Measuring λ' at 1 kHz requires a "
         f"filter slower than the force pole (sampled loop gain "
         f"{_g(pdm['sampled_force_loop_gain'])}), which slows the force mode to about "
         "−1/(τ + 1/|p_f|)."
@@ -691,14 +693,17 @@ def _section_comparison(m, figs, config):
         ("max tracking error (rad)", "max_tracking_error_rad"),
         ("RMS tracking error (rad)", "rms_tracking_error_rad"),
         ("final tracking error (rad)", "final_tracking_error_rad"),
-        ("final force error", "final_force_error"),
-        ("max force error (all)", "max_force_error"),
-        ("max force error after 0.1 s", "max_force_error_after"),
-        ("RMS force error", "rms_force_error"),
-        ("control energy ∫uᵀu dt", "control_energy"),
+        ("final force error λ (N/m)", "final_force_error"),
+        ("max force error λ, whole run (N/m)", "max_force_error"),
+        ("max force error λ after 0.1 s (N/m)", "max_force_error_after"),
+        ("RMS force error λ (N/m)", "rms_force_error"),
+        ("control energy ∫uᵀu dt (N² m² s)", "control_energy"),
         ("RMS torque (N m)", "rms_torque"),
-        ("chattering TV(u1), TV(u2)", "chattering"),
-        ("max constraint drift |ψ|", "max_constraint_drift"),
+        (
+            "total variation TV(u1), TV(u2) over the run (N m; not the protocol's TV(u)/T)",
+            "chattering",
+        ),
+        ("max constraint drift \\|ψ\\| (m²)", "max_constraint_drift"),
         ("wall time (s)", "wall_time_s"),
     )
     names = tuple(n for n in _ALL if "max_tracking_error_rad" in m.get(n, {}))
@@ -796,7 +801,8 @@ def _section_robustness(m, figs, config):
       f"Backend: {r['backend']}, {_g(r['wall_time_s'])} s.\n")  # fmt: skip
     a(_sweep_contact(r, labels))
     a("| design | set | worst max tracking error (rad) | median | 95 % | worst final force "
-      "error | median | 95 % | worst chattering | worst control energy | failures |")  # fmt: skip
+      "error λ (N/m) | median | 95 % | worst TV(u) (N m) | worst control energy "
+      "(N² m² s) | failures |")  # fmt: skip
     a("|---|---|---|---|---|---|---|---|---|---|---|")
     for name in (n for n in _ALL if n in r):
         d = r[name]
@@ -812,6 +818,21 @@ def _section_robustness(m, figs, config):
               f"{_g(te['p95'])} | {_g(fe['worst'])} | {_g(fe['median'])} | {_g(fe['p95'])} | "
               f"{_g(ch['worst'])} | {_g(ce['worst'])} | {fails} |")  # fmt: skip
     a("")
+    zeros = {d: k for d, k in r.get("exact_zero_final_force_error", {}).items() if k}
+    if zeros:
+        other = [d for d in zeros if d != "smc_force_loop"]
+        a("Exact zeros: the final force error is exactly 0 on " + ", ".join(
+            f"{k} plants for {labels.get(d, d)}" for d, k in zeros.items())
+          + ".  The metric reads the plant's true multiplier λ(T) (the compliant contact's "
+          "force, not a sensor reading); the sweep's sensors are ideal (no noise, bias or "
+          "quantization) and the arm rests on the final set point for the last part of the "
+          "run, so the integral force loop of the force-loop SMC (k_f = "
+          f"{_g(r.get('force_loop_gain'))} 1/s) converges there to the rounding of λ_d: "
+          "its zeros are converged runs, not a missing signal"
+          + (" (the zeros of " + ", ".join(labels.get(d, d) for d in other)
+             + ", which have no integral force loop, are not explained by this)" if other
+             else "")
+          + ".\n")  # fmt: skip
     bl = r["boundary_layer"]
     bu = bl["chattering_blowups"]
     worst_ch = r["smc"]["chattering"]["all"]["worst"]

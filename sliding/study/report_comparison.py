@@ -408,8 +408,9 @@ def _compliant_table(a, comp):
     a(f"### Compliant contact (tier `{comp['tier']}`, {comp['hardware']} hardware, "
       f"{_g(comp['t_final'])} s)\n")  # fmt: skip
     a(f"Environment: Cartesian stiffness {_g(comp['stiffness_N_per_m'])} N/m (k = "
-      f"{_g(comp['stiffness_psi'])} per unit of ψ, ψ = x² + y² − r², |∇ψ| = 2r), damping "
-      f"ratio {_g(comp['damping_ratio'])} at the final set point (d = {_g(comp['damping_psi'])}); "
+      f"{_g(comp['stiffness_psi'])} N/m³, λ in N/m per m² of ψ, ψ = x² + y² − r², |∇ψ| = "
+      f"2r), damping ratio {_g(comp['damping_ratio'])} at the final set point (d = "
+      f"{_g(comp['damping_psi'])} N s/m³); "
       "one-sided: λ ≥ 0, loss of contact counted (samples with λ = 0).\n")  # fmt: skip
     ok = [d for d in comp["designs"].values() if _ok(d)]
     if ok:
