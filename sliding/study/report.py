@@ -822,7 +822,8 @@ def _section_robustness(m, figs, config):
     if zeros:
         other = [d for d in zeros if d != "smc_force_loop"]
         a("Exact zeros: the final force error is exactly 0 on " + ", ".join(
-            f"{k} plants for {labels.get(d, d)}" for d, k in zeros.items())
+            f"{k} {'plant' if k == 1 else 'plants'} for {labels.get(d, d)}"
+            for d, k in zeros.items())
           + ".  The metric reads the plant's true multiplier λ(T) (the compliant contact's "
           "force, not a sensor reading); the sweep's sensors are ideal (no noise, bias or "
           "quantization) and the arm rests on the final set point for the last part of the "

@@ -377,7 +377,8 @@ def _rest_text(ran, hwp):
             + " (no velocity read)")  # fmt: skip
     step = hwp.get("encoder_step_rad")
     text += (
-        ": a limit cycle of the quantized loop (angles read in steps of one encoder "
+        ": consistent with a limit cycle of the quantized loop (angles read in steps of "
+        "one encoder "
         f"count, {_g(step)} rad, differentiated by the velocity filter and multiplied "
         "by the gains), which the chattering column includes"
         if step

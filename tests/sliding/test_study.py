@@ -439,3 +439,90 @@ def test_comparison_settled_properties_of_the_smc_over_the_paper_run():
     assert nominal["final_force_error"] < 1e-6
     assert bounds["final_force_error"] > 1e-3
     assert nominal["max_torque"] / pd_nominal["max_torque"] < 1.01
+
+
+def test_report_has_no_template_artefacts(study_dir):
+    """Review of the generated report (item 9): no unresolved plurals, no span whose two
+    ends print alike, no repeated design in a "loudest" list.  Reference: the review's
+    list of artefacts ("read(s)", "1 sample(s)", "between 20.3 and 20.3 N m")."""
+    text = (study_dir / "report.md").read_text(encoding="utf-8")
+    assert not re.findall(r"\w\(s\)", text)  # "read(s)", "sample(s)"; "time (s)" is a unit
+    for lo, hi in re.findall(r"between (\S+) and (\S+)", text):
+        assert lo != hi, f"between {lo} and {hi}"
+    assert "loudest in turn" not in text
+    for line in text.splitlines():
+        m = re.search(r"\((\d+) different filters at the printed precision: ([^)]*)\)", line)
+        if m:  # the count equals the distinct values listed
+            assert int(m.group(1)) == len(set(m.group(2).split(", ")))
+
+
+def test_span_and_ranking_helpers():
+    """The generated conclusions' helpers: equal ends at the printed precision give one
+    value; designs within 5 % (or one encoder count) of the best are reported as tied.
+    Reference: constructed records whose order is known."""
+    from sliding.study.report_comparison import plural, ranked_text, span_text, span_value
+
+    assert span_text(20.31, 20.312, "N m") == "are all 20.3 N m"
+    assert span_text(19.8, 22.2, "N m") == "lie between 19.8 and 22.2 N m"
+    assert span_value(10.0, 10.0, "N/m") == "10 N/m for every design"
+    assert plural(1, "sample") == "1 sample" and plural(2, "sample") == "2 samples"
+    ran = {"a": {"e": 1.00e-3}, "b": {"e": 1.04e-3}, "c": {"e": 2.0e-3}}
+    text = ranked_text(ran, "e", "tracking error", "rad")
+    assert "`a`'s" in text and "`b` (" in text and "`c` (" not in text
+    text = ranked_text(ran, "e", "tracking error", "rad", count=1.5e-3)  # one count
+    assert "`c` (" in text and "one encoder count" in text
+    assert "tied" not in ranked_text({"a": {"e": 1.0}, "c": {"e": 2.0}}, "e", "x", "rad")
+
+
+def test_force_regulation_is_compared_within_one_tier(study_dir, metrics):
+    """Review item 2: the integral-force design is compared with the PD in the same tier
+    (same experiment), and the verdict follows the numbers of that tier's records."""
+    from sliding.study._format import g
+
+    text = (study_dir / "report.md").read_text(encoding="utf-8")
+    para = next(p for p in text.split("\n\n") if "no force feedback at DC" in p)
+    assert "after the input-disturbance step of section 5" not in para
+    for tier in ("bounds_only", "nominal_model"):
+        pdi = metrics["comparison"][tier]["pd_integral"]["force_error_window_rms"]
+        pd = metrics["comparison"][tier]["pd"]["force_error_window_rms"]
+        piece = para.split(f"in `{tier}` ", 1)[1].split(";")[0]
+        assert f"`pd_integral` {g(pdi)} N/m against `pd` {g(pd)} N/m" in piece
+        assert ("lowers it" in piece) == (pdi < pd)
+        assert ("without integral action is" in piece) == (pdi >= pd)
+
+
+def test_sweep_sampling_is_generated_from_its_ranges(study_dir, metrics):
+    """Review item 1: the sweep's sampling paragraph lists every physical range of the
+    sweep's configuration with its unit and names the quantities held fixed; the stale
+    alpha-scaling text is gone.  Reference: sliding.study.physical.DEFAULT_RANGES."""
+    import dataclasses
+
+    from sliding.study._format import g
+    from sliding.study.physical import DEFAULT_RANGES
+
+    r = metrics["robustness"]
+    text = (study_dir / "report.md").read_text(encoding="utf-8")
+    assert "s_i uniform" not in text
+    if r["sampler"] != "physical":
+        pytest.skip("the sweep uses the abstract sampler")
+    assert "scale_range" not in r
+    assert set(r["ranges"]) == {f.name for f in dataclasses.fields(DEFAULT_RANGES)}
+    for name, (lo, hi) in r["ranges"].items():
+        if lo == hi:
+            assert f"{name} = {g(lo)}" in text.split("Held fixed", 1)[1]
+        else:
+            assert f"{name} in [{g(lo)}, {g(hi)}] {r['range_units'][name]}" in text
+
+
+def test_actuator_limit_fractions_are_reported(study_dir, metrics):
+    """Review item 5d: the fractions of samples at the torque and rate limits are in the
+    records (between 0 and 1) and the conclusions say whether the limits bind."""
+    text = (study_dir / "report.md").read_text(encoding="utf-8")
+    recs = [d for d in metrics["comparison"]["nominal_model"].values()
+            if d["available"] and not d.get("failed")]  # fmt: skip
+    for d in recs:
+        assert 0.0 <= d["torque_limit_fraction"] <= 1.0
+        assert 0.0 <= d["rate_limit_fraction"] <= 1.0
+        assert d["peak_torque_over_limit"] == pytest.approx(d["max_torque"] / 30.0, rel=1e-9)
+    binds = any(d["torque_limit_fraction"] or d["rate_limit_fraction"] for d in recs)
+    assert ("neither the torque nor the rate limit binds" in text) != binds
