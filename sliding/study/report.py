@@ -9,7 +9,7 @@ from .. import paper
 from ._format import c as _c
 from ._format import g as _g
 from ._format import img as _img
-from .report_comparison import section_protocol, section_protocol_comparison
+from .report_comparison import ranked_text, section_protocol, section_protocol_comparison
 
 __all__ = ["markdown", "SECTIONS"]
 
@@ -282,10 +282,11 @@ def _headline_pointer(m):
         "`pd_exact` of `metrics.json`); the SMC here is the paper's ε = 0.05"
     )
     if ran:
-        best = min(ran, key=lambda n: ran[n]["max_tracking_error_rad"])
-        text += (f".  For comparison, in the protocol's `nominal_model` tier with realistic "
-                 f"hardware the smallest tracking error is `{best}`'s "
-                 f"({_g(ran[best]['max_tracking_error_rad'])} rad)")  # fmt: skip
+        step = next((d["hardware_poles"].get("encoder_step_rad") for d in ran.values()
+                     if d.get("hardware_poles")), None)  # fmt: skip
+        text += (".  For comparison, in the protocol's `nominal_model` tier with realistic "
+                 "hardware " + ranked_text(ran, "max_tracking_error_rad", "tracking error",
+                                           "rad", count=step))  # fmt: skip
     return text + ".\n"
 
 

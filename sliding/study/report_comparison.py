@@ -10,7 +10,15 @@ from ._format import g as _g
 from ._format import img as _img
 from .report_velocity import filter_fairness_text, filter_study_text, velocity_rule_text
 
-__all__ = ["section_protocol", "section_protocol_comparison"]
+__all__ = [
+    "section_protocol",
+    "section_protocol_comparison",
+    "plural",
+    "span_text",
+    "span_value",
+    "ranked_text",
+    "TIE_RELATIVE",
+]
 
 # --------------------------------------------------------------------------- the protocol
 
