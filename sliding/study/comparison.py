@@ -800,6 +800,17 @@ def compliant_contact(ctx):
                                        ratio=COMPLIANT_DAMPING_RATIO)  # fmt: skip
 
 
+def _start(ctx, contact):
+    """The initial configuration: the paper's ``q(0)``; with a compliant contact, at rest
+    pressed into the surface with ``lambda_d(0)``
+    (:meth:`sliding.contact.Compliant.pressed_configuration`), so that the true force
+    starts at the common first reading."""
+    if contact is None:
+        return paper.Q0
+    lam0 = np.asarray(ctx.reference(0.0).lam, dtype=float)
+    return contact.pressed_configuration(ctx.robot, paper.Q0, lam0, alpha=ctx.alpha_nominal)
+
+
 def _run_one(ctx, tier, name, variant, *, contact=None, t_final=None, velocity_filter="rule"):
     """Build, linearize and simulate one design: its record and result (or None).
 
@@ -839,7 +850,8 @@ def _run_one(ctx, tier, name, variant, *, contact=None, t_final=None, velocity_f
             res = simulate(
                 ctx.robot, _with_hardware(ctrl, tau),
                 t_final=ctx.t_final if t_final is None else t_final,
-                alpha=ctx.alpha_nominal, q0=paper.Q0, dq0=np.zeros(ctx.robot.n), **kw,
+                alpha=ctx.alpha_nominal, q0=_start(ctx, contact), dq0=np.zeros(ctx.robot.n),
+                **kw,
             )  # fmt: skip
     except (SlidingError, ArithmeticError, np.linalg.LinAlgError) as exc:
         rec.update({"failed": True, "failed_at_s": getattr(exc, "t", None),
@@ -863,6 +875,8 @@ def _run_one(ctx, tier, name, variant, *, contact=None, t_final=None, velocity_f
         rec["contact_lost_fraction"] = float(np.mean(lost))
         rec["contact_lost_samples"] = int(np.sum(lost))
         rec["contact_switches"] = int(res.info.get("contact_switches", 0))
+        rec["initial_force"] = float(np.max(np.abs(res.lam[0])))
+        rec["initial_force_desired"] = float(np.max(np.abs(res.lam_d[0])))
     return rec, res
 
 

@@ -866,6 +866,10 @@ def _section_robustness(m, figs, config):
                      f"{_g(bl['stability_limit'])} as the scalar analysis predicts, "
                      f"{s_['count_gain_below_limit']} lie below it")  # fmt: skip
         lo, lim = s_["min_gain_of_blowups"], bl["stability_limit"]
+        nom = bl["sampled_gain_nominal"]
+        if lo is not None and nom >= lo:
+            text += (f"; the nominal plant's own gain ({_g(nom)}) lies above the smallest "
+                     "gain of a blow-up")  # fmt: skip
         if lo is not None and lo < lim:
             text += (".  The onset is therefore earlier than the rigid scalar analysis says "
                      "(this sweep's plants have a compliant contact, friction and the full "

@@ -425,13 +425,23 @@ def _compliant_table(a, comp):
     if ok:
         mfe = [d["max_force_error"] for d in ok]
         pk = [d["peak_force"] for d in ok]
-        a("Initial condition: every run starts at rest at the paper's q(0) on the "
-          "*undeformed* surface (ψ(0) = 0), so the true contact force is 0 at t = 0 while "
-          "each controller's first force reading is λ_d(0) (the protocol's common reading): "
-          "the runs begin with a loading transient, not pressed in.  Over the whole run the "
-          f"largest force error runs {span_value(min(mfe), max(mfe), 'N/m')} (the "
-          f"unloaded start) and the peak force {span_value(min(pk), max(pk), 'N/m')} (the "
-          "loading overshoot); the window columns below are after it.\n")  # fmt: skip
+        f0 = [d["initial_force"] for d in ok if "initial_force" in d]
+        fd = next((d["initial_force_desired"] for d in ok if "initial_force_desired" in d), None)
+        pressed = bool(f0) and fd is not None and max(abs(v - fd) for v in f0) <= 1e-6 * fd
+        if pressed:
+            start = ("every run starts at rest pressed into the surface with λ_d(0) = "
+                     f"{_g(fd)} N/m (`sliding.contact.Compliant.pressed_configuration`; true "
+                     f"force at t = 0 {span_value(min(f0), max(f0), 'N/m')}), the same as "
+                     "the controllers' first reading")  # fmt: skip
+        else:
+            start = ("every run starts at rest at the paper's q(0) on the *undeformed* "
+                     "surface (ψ(0) = 0), so the true contact force is "
+                     + (span_value(min(f0), max(f0), "N/m") if f0 else "0")
+                     + " at t = 0 while each controller's first force reading is λ_d(0): "
+                     "the runs begin with a loading transient, not pressed in")  # fmt: skip
+        a(f"Initial condition: {start}.  Over the whole run the largest force error runs "
+          f"{span_value(min(mfe), max(mfe), 'N/m')} and the peak force "
+          f"{span_value(min(pk), max(pk), 'N/m')}.\n")  # fmt: skip
     w = next((d["force_window_s"] for d in comp["designs"].values() if "force_window_s" in d),
              None)  # fmt: skip
     a(f"| design | max\\|e\\| (rad) | RMS λ − λ_d, last {_g(w)} s (N/m) [N] | \\|λ(T) − λ_d\\| "
