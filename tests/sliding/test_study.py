@@ -526,3 +526,14 @@ def test_actuator_limit_fractions_are_reported(study_dir, metrics):
         assert d["peak_torque_over_limit"] == pytest.approx(d["max_torque"] / 30.0, rel=1e-9)
     binds = any(d["torque_limit_fraction"] or d["rate_limit_fraction"] for d in recs)
     assert ("neither the torque nor the rate limit binds" in text) != binds
+
+
+def test_compliant_comparison_starts_pressed_in(study_dir, metrics):
+    """Review item 7: the compliant-contact runs start at rest pressed in with
+    lambda_d(0), so the true force at t = 0 is the common first reading.  Reference:
+    Hooke's law at rest, psi = -lambda / k (sliding.contact.Compliant.pressed_configuration)."""
+    text = (study_dir / "report.md").read_text(encoding="utf-8")
+    for d in metrics["comparison"]["compliant"]["designs"].values():
+        if d["available"] and not d.get("failed"):
+            assert d["initial_force"] == pytest.approx(d["initial_force_desired"], rel=1e-6)
+    assert "pressed into the surface with λ_d(0)" in text and "*undeformed*" not in text
