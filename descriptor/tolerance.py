@@ -64,6 +64,7 @@ G. H. Golub and C. F. Van Loan, *Matrix Computations*, 4th ed., Sec. 5.4 (numeri
 
 import numpy as np
 import scipy.linalg as sla
+from scipy.linalg import lapack
 
 from .exceptions import ArgumentError
 
@@ -152,6 +153,37 @@ def rank_tolerance(*matrices, atol=None, rtol=None):
 GESVD_BELOW = 64
 
 
+#: Optimal workspace of the direct LAPACK SVD calls, by (driver, shape, vectors, full).
+_LWORK = {}
+
+
+def _direct(driver, M, compute_uv, full_matrices):
+    """``scipy.linalg.svd`` (``compute_uv`` False: ``svdvals``) of a nonempty float64 matrix
+    by a direct call of LAPACK ``d<driver>`` with the same arguments and the same optimal
+    workspace, cached by shape (the per-call overhead of the wrapper is most of the cost of
+    the small SVDs of the staircase steps).  Returns None for any other input (the caller
+    then uses scipy) and raises :class:`numpy.linalg.LinAlgError` when LAPACK does not
+    converge, as scipy does."""
+    if M.dtype != np.float64 or M.ndim != 2 or M.size == 0:
+        return None
+    m, n = M.shape
+    key = (driver, m, n, compute_uv, full_matrices)
+    lwork = _LWORK.get(key)
+    if lwork is None:
+        query = getattr(lapack, f"d{driver}_lwork")
+        work, info = query(m, n, compute_uv=compute_uv, full_matrices=full_matrices)
+        if info != 0:
+            return None
+        lwork = _LWORK[key] = max(1, int(work))
+    routine = getattr(lapack, f"d{driver}")
+    u, s, vt, info = routine(M, compute_uv=compute_uv, full_matrices=full_matrices, lwork=lwork)
+    if info > 0:
+        raise np.linalg.LinAlgError("SVD did not converge")
+    if info < 0:  # pragma: no cover - arguments are checked above
+        return None
+    return (u, s, vt) if compute_uv else s
+
+
 def svd(M, full_matrices=True):
     """SVD ``M = U diag(s) Vt`` (``gesvd`` for small, ``gesdd`` for large matrices).
 
@@ -162,6 +194,9 @@ def svd(M, full_matrices=True):
     """
     M = np.asarray(M)
     if min(M.shape) <= GESVD_BELOW:
+        out = _direct("gesvd", M, True, full_matrices)
+        if out is not None:
+            return out
         return sla.svd(M, full_matrices=full_matrices, lapack_driver="gesvd", check_finite=False)
     try:
         out = sla.svd(M, full_matrices=full_matrices, lapack_driver="gesdd", check_finite=False)
@@ -178,7 +213,9 @@ def svd_values(M):
     if M.size == 0:
         return np.zeros(0)
     try:
-        s = sla.svdvals(M, check_finite=False)
+        s = _direct("gesdd", M, False, False)
+        if s is None:
+            s = sla.svdvals(M, check_finite=False)
         if np.isfinite(s).all():
             return s
     except np.linalg.LinAlgError:  # pragma: no cover - gesdd convergence failure
