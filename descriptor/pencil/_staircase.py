@@ -47,6 +47,7 @@ returned pencil has exact zero blocks and is orthogonally equivalent to a pertur
 data of norm at most about ``tol``.
 """
 
+import ctypes
 import math
 from dataclasses import dataclass, replace
 
@@ -270,11 +271,15 @@ def _sweep_rotations(x):
     r = np.sqrt(cum[:-1])
     g = np.sqrt(cum[1:])
     g[-1] = y[-1]
-    with np.errstate(invalid="ignore", divide="ignore"):
-        c = y[:-1] / r
-        s = g / r
-    zero = r == 0.0
-    c[zero], s[zero] = 1.0, 0.0
+    # r is nonincreasing: its zeros (a zero tail of y) are a suffix, where the rotations
+    # are the identity
+    k = int(np.count_nonzero(r))
+    if k < r.size:
+        r[k:] = 1.0
+    c = y[:-1] / r
+    s = g / r
+    if k < r.size:
+        c[k:], s[k:] = 1.0, 0.0
     return c, s, scale * math.sqrt(cum[0])
 
 
@@ -296,25 +301,18 @@ def _dlasr_cols(Q, top, bottom, c, s):
 
 
 def _dlasr_call(side, ptr, m, n, lda, c, s):
-    import ctypes
-
     if not _DLASR:
         ch, i, v = ctypes.c_char_p, ctypes.POINTER(ctypes.c_int), ctypes.c_void_p
         _DLASR.append(lapack_routine("dlasr", ch, ch, ch, i, i, v, v, v, i))
-    ci = ctypes.c_int
-    c = np.ascontiguousarray(c, dtype=float)
-    s = np.ascontiguousarray(s, dtype=float)
+    if not (c.dtype == np.float64 and c.flags.c_contiguous):
+        c = np.ascontiguousarray(c, dtype=float)
+    if not (s.dtype == np.float64 and s.flags.c_contiguous):
+        s = np.ascontiguousarray(s, dtype=float)
+    ci, byref = ctypes.c_int, ctypes.byref
     _DLASR[0](
-        side,
-        b"V",
-        b"B",
-        ctypes.byref(ci(m)),
-        ctypes.byref(ci(n)),
-        c.ctypes.data,
-        s.ctypes.data,
-        ptr,
-        ctypes.byref(ci(max(lda, 1))),
-    )
+        side, b"V", b"B", byref(ci(m)), byref(ci(n)), c.ctypes.data, s.ctypes.data, ptr,
+        byref(ci(max(lda, 1))),
+    )  # fmt: skip
 
 
 #: A sweep over at least this many rows is done by one LAPACK ``dlasr`` call per matrix
@@ -578,16 +576,15 @@ def _rz_restore(A, E, Z, g0, g1, cE, rho, r0):
         rz, tau_rz, _ = dtzrzf(G)
         kw = {}
     R = np.triu(rz[:, :k])
-    A[r0:, cE] = dormrz(rz, tau_rz, A[r0:, cE], side="R", trans="T", **kw)[0]
-    E[r0:, cE] = dormrz(rz, tau_rz, E[r0:, cE], side="R", trans="T", **kw)[0]
-    if Z is not None:
-        Z[:, cE] = dormrz(rz, tau_rz, Z[:, cE], side="R", trans="T", **kw)[0]
-    nEc = cE.stop - cE.start
-    perm = np.concatenate([np.arange(nEc - rho, nEc), np.arange(nEc - rho)])
-    A[r0:, cE] = A[r0:, cE][:, perm]
-    E[r0:, cE] = E[r0:, cE][:, perm]
-    if Z is not None:
-        Z[:, cE] = Z[:, cE][:, perm]
+    # each product is written back with its last rho columns first (the cyclic permutation)
+    c0, c1 = cE.start, cE.stop
+    split = c1 - c0 - rho
+    for X, rows in ((A, slice(r0, None)), (E, slice(r0, None)), (Z, slice(None))):
+        if X is None:
+            continue
+        P = dormrz(rz, tau_rz, X[rows, cE], side="R", trans="T", **kw)[0]
+        X[rows, c0 : c0 + rho] = P[:, split:]
+        X[rows, c0 + rho : c1] = P[:, :split]
     E[g0:g1, cE] = 0.0
     E[g0:g1, cE.start + rho : cE.stop] = R
 
