@@ -174,6 +174,8 @@ def _direct(driver, M, compute_uv, full_matrices):
         work, info = query(m, n, compute_uv=compute_uv, full_matrices=full_matrices)
         if info != 0:
             return None
+        if len(_LWORK) > 4096:  # many distinct shapes: start the cache afresh
+            _LWORK.clear()
         lwork = _LWORK[key] = max(1, int(work))
     routine = getattr(lapack, f"d{driver}")
     u, s, vt, info = routine(M, compute_uv=compute_uv, full_matrices=full_matrices, lwork=lwork)
