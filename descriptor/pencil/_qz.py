@@ -227,6 +227,7 @@ def qz_eigenvalues(A, E):
             out = _ggev3(fn, A, E)
             if out is not None:
                 return out
-    if not np.tril(E, -1).any():
+    # a generic E shows a nonzero corner entry at once (no n x n temporary)
+    if (n < 2 or E[n - 1, 0] == 0.0) and not np.tril(E, -1).any():
         return _triangular(A, E)
     return None

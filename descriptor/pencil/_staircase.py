@@ -156,12 +156,14 @@ def standard_form(A, E, tol, accumulate, log=None, svals=None):
         # [R11, R12] = [T, 0] Zr (RZ), then the n - r columns it no longer touches first
         rz, tau_rz, _ = dtzrzf(R[:r], lwork=lw)
         A1 = dormrz(rz, tau_rz, A1, side="R", trans="T", lwork=lw)[0]
-        cyc = np.concatenate([np.arange(r, n), np.arange(r)])
-        A1 = A1[:, cyc]
+        # the n - r columns first: written into the C-ordered result in one copy
+        P = A1
+        A1 = np.empty((m, n))
+        A1[:, : n - r], A1[:, n - r :] = P[:, r:], P[:, :r]
         E1[:r, n - r :] = np.triu(rz[:, :r])
         if accumulate:
             Z = dormrz(rz, tau_rz, np.asfortranarray(Z), side="R", trans="T", lwork=lw)[0]
-            Z = Z[:, cyc]
+            Z = np.concatenate([Z[:, r:], Z[:, :r]], axis=1)
     elif r == n:
         E1[:r] = R[:r]
     A1 = np.ascontiguousarray(A1)
