@@ -77,6 +77,7 @@ integrals of motion in dynamical systems", Comput. Methods Appl. Mech. Eng. 1 (1
 Section IV (the plant and the sampled controller).
 """
 
+import math
 import time
 from dataclasses import dataclass
 
@@ -559,6 +560,41 @@ def _per_joint(value, n, S, name):
     return a
 
 
+def _lag_weights(h, tau):
+    """Weights ``(e, w0, wm, w1)`` of one step ``h`` of the force sensor ``tau f' = lambda - f``.
+
+    ``f(t + h) = e f(t) + w0 lambda(t) + wm lambda(t + h/2) + w1 lambda(t + h)``: the exact
+    solution for ``lambda`` quadratic through its three Runge-Kutta nodes (an exponential
+    integrator: stable and accurate for every ``h / tau``, so a short lag needs no
+    shorter step).  With ``a = h / tau``, ``e = exp(-a)`` and the moments ``mu_k = int_0^1
+    a exp(-a (1 - s)) s^k ds`` (a series for ``a <= 1``; ``mu_k = 1 - k mu_(k-1) / a``
+    above), the weights are the moments of the Lagrange polynomials of the nodes ``0, 1/2,
+    1``: ``w0 = mu0 - 3 mu1 + 2 mu2``, ``wm = 4 mu1 - 4 mu2``, ``w1 = 2 mu2 - mu1``
+    (``e + w0 + wm + w1 = 1``: a constant force is read exactly).
+
+    References
+    ----------
+    M. Hochbruck, A. Ostermann, "Exponential integrators", Acta Numerica 19 (2010)
+    209-286, Sec. 2 (exponential quadrature).
+    """
+    a = np.asarray(h, dtype=float).reshape(1, -1) / tau
+    e = np.exp(-a)
+    small = a <= 1.0
+    mu = []
+    for k in range(3):
+        # series: mu_k = a sum_j (-a)^j k! / (k + j + 1)!
+        term = a * math.factorial(k) / math.factorial(k + 1)
+        ser = term.copy()
+        for j in range(1, 24):
+            term = term * (-a) / (k + j + 1)
+            ser = ser + term
+        with np.errstate(divide="ignore", invalid="ignore"):
+            rec = 1.0 - e if k == 0 else 1.0 - k * mu[-1] / a
+        mu.append(np.where(small, ser, rec))
+    m0, m1, m2 = mu
+    return e, m0 - 3.0 * m1 + 2.0 * m2, 4.0 * m1 - 4.0 * m2, 2.0 * m2 - m1
+
+
 def _run(robot, ctrl, ref, kern, alpha, c, q0, dq0, lam0, N, Ts, substeps, w, fric, tau,
          projection, limit, contact, record):  # fmt: skip
     n, m, S = robot.n, robot.m, ctrl.samples
@@ -580,7 +616,7 @@ def _run(robot, ctrl, ref, kern, alpha, c, q0, dq0, lam0, N, Ts, substeps, w, fr
     zq, zdq, zz = q.copy(), dq.copy(), z.copy()
     lam_meas = lam0.copy()
     filt = lam0.copy() if tau is not None else None
-    inv_tau = None if tau is None else 1.0 / tau
+    lag_w = None if tau is None else _lag_weights(h, tau)
     failed = np.zeros(S, dtype=bool)
     t_fail = np.full(S, np.nan)
     i1 = robot._i1
@@ -656,7 +692,6 @@ def _run(robot, ctrl, ref, kern, alpha, c, q0, dq0, lam0, N, Ts, substeps, w, fr
             else:
                 lam = lam_plus
             k1v, k1z = a, dz
-            k1f = None if tau is None else (lam - filt) * inv_tau
             q2, v2 = q + 0.5 * h * dq, dq + 0.5 * h * k1v
             if cont:
                 a2, l2, d2, _ = continuous_stage(q2, v2, z + 0.5 * h * k1z, i + 1)
@@ -672,11 +707,9 @@ def _run(robot, ctrl, ref, kern, alpha, c, q0, dq0, lam0, N, Ts, substeps, w, fr
                 q4, v4 = q + h * v3, dq + h * a3
                 a4, l4 = plant.rhs(q4, v4, u)
             done = None if steps is None or j < steps.min() else j >= steps
-            if tau is not None:
-                f2 = (l2 - (filt + 0.5 * h * k1f)) * inv_tau
-                f3 = (l3 - (filt + 0.5 * h * f2)) * inv_tau
-                f4 = (l4 - (filt + h * f3)) * inv_tau
-                f_new = filt + (h / 6.0) * (k1f + 2.0 * f2 + 2.0 * f3 + f4)
+            if tau is not None:  # exact for lambda quadratic through the RK4 stages
+                f_new = lag_w[0] * filt + lag_w[1] * lam + lag_w[2] * (0.5 * (l2 + l3))
+                f_new = f_new + lag_w[3] * l4
                 filt = f_new if done is None else np.where(done, filt, f_new)
             q_new = q + (h / 6.0) * (dq + 2.0 * v2 + 2.0 * v3 + v4)
             dq_new = dq + (h / 6.0) * (k1v + 2.0 * a2 + 2.0 * a3 + a4)

@@ -617,12 +617,8 @@ def _run_batched(config, draws):
                 friction_viscous=np.array([c_[1] for c_ in co]),
                 coulomb_velocity=widths.pop(),
             )  # fmt: skip
-        if lag:  # RK4 steps of at most half the shortest lag (the filter is stiff)
-            taus = np.array([kw["sensor_tau"] for kw in kws])
-            kw_batch["sensor_tau"] = taus
-            kw_batch["substeps"] = max(1, math.ceil(2.0 * (Ts or 1e-3) / float(taus.min())))
-            if key[3]:  # compliant: per sample (the engine adds its contact steps)
-                kw_batch["substeps"] = np.ceil(2.0 * (Ts or 1e-3) / taus).astype(int)
+        if lag:  # integrated exactly by the engine: no shorter steps for a short lag
+            kw_batch["sensor_tau"] = np.array([kw["sensor_tau"] for kw in kws])
         if key[3]:  # the compliant contact: each sample's own stiffness and damping
             kd = [kw["contact"].coefficients(m) for kw in kws]
             kw_batch["contact_stiffness"] = np.array([v[0] for v in kd])

@@ -97,9 +97,18 @@ class PhysicalRanges:
         range stops at 1e6 N/m for the sweep's cost, not the engine's: the batched
         fixed step needs about ``Ts sqrt(k / m) / 0.5`` steps per period
         (:mod:`sliding.batch_contact`), up to 4 here and 10-16 at 1e7 N/m.
-    sample_time, epsilon, sensor_tau : tuple of float
-        Controller period (s), boundary layer of the SMC and force-sensor lag (s); equal
-        ends hold them at one value (the default: the paper's 1 kHz, 0.05 and no lag).
+    sample_time : tuple of float
+        Controller period (s), drawn from the octaves ``low 2^k <= high`` (``k = 0, 1,
+        ...``, equally likely): a few periods, so the batched engine runs a few groups.
+        Default ``(5e-4, 2e-3)``: 2 kHz, the paper's 1 kHz and 500 Hz.
+    epsilon : tuple of float
+        Boundary layer of the SMC, drawn log-uniformly.  Default ``(0.025, 0.1)``: half
+        to twice the paper's 0.05.
+    sensor_tau : tuple of float
+        Time constant of the first-order force sensor (s), uniform.  Default ``(0,
+        2e-3)``: up to a 2 ms lag (a strain-gauge sensor's anti-alias filter of a few
+        hundred Hz to an ideal reading).  Equal ends hold any of them at one value (the
+        paper's reproduction: 1 kHz, 0.05 and no lag).
     """
 
     l1: tuple = (0.8, 1.2)
@@ -113,9 +122,9 @@ class PhysicalRanges:
     viscous_friction: tuple = (0.0, 0.05)
     coulomb_friction: tuple = (0.0, 0.05)
     contact_stiffness: tuple = (1e4, 1e6)
-    sample_time: tuple = (1e-3, 1e-3)
-    epsilon: tuple = (0.05, 0.05)
-    sensor_tau: tuple = (0.0, 0.0)
+    sample_time: tuple = (5e-4, 2e-3)
+    epsilon: tuple = (0.025, 0.1)
+    sensor_tau: tuple = (1e-4, 2e-3)
 
     def __post_init__(self):
         for name in self.__dataclass_fields__:
@@ -135,7 +144,8 @@ class PhysicalRanges:
 #: compliant run), at each sample's own effective mass.
 CONTACT_DAMPING_RATIO = 0.5
 
-#: The ranges of the study's sweep (about +-20 % lengths, half to double masses).
+#: The ranges of the study's sweep (about +-20 % lengths, half to double masses, 0.5 to
+#: 2 ms periods, half to twice the paper's epsilon, up to 2 ms of force-sensor lag).
 DEFAULT_RANGES = PhysicalRanges()
 
 
@@ -231,10 +241,13 @@ def nominal_parameters(l1, l2):
     return grouped_parameters(l1, l2, m1, m2, l1, l2)
 
 
-def _draw(rng, lo_hi, log=False):
+def _draw(rng, lo_hi, log=False, octaves=False):
     lo, hi = lo_hi
     if lo == hi:
         return float(lo)
+    if octaves:  # lo 2^k <= hi, equally likely
+        top = int(math.floor(math.log2(hi / lo) + 1e-9))
+        return float(lo * 2.0 ** int(rng.integers(0, top + 1)))
     if log and 0.0 < lo and math.isfinite(hi):
         return float(math.exp(rng.uniform(math.log(lo), math.log(hi))))
     return float(rng.uniform(lo, hi))
@@ -265,7 +278,8 @@ def draw_physical(rng, ranges=DEFAULT_RANGES):
     v["k2"] = _draw(rng, ranges.k2_ratio) * v["l2"]
     v["payload"] = _draw(rng, ranges.payload)
     for name in IMPLEMENTATION_COLUMNS:
-        v[name] = _draw(rng, getattr(ranges, name), log=name == "contact_stiffness")
+        log = name in ("contact_stiffness", "epsilon")
+        v[name] = _draw(rng, getattr(ranges, name), log=log, octaves=name == "sample_time")
     alpha = grouped_parameters(
         v["l1"], v["l2"], v["m1"], v["m2"], v["lc1"], v["lc2"], v["k2"], v["payload"]
     )

@@ -134,6 +134,57 @@ def test_sensor_lag_agrees_with_the_simulator(setup):
         assert np.max(np.abs(run.q - res.q[s])) < 1e-6
 
 
+@pytest.mark.parametrize("name", ["smc", "pd"])
+def test_short_sensor_lag_at_a_slow_rate_agrees_with_the_simulator(setup, name):
+    """500 Hz and lags of 0.1 and 1.5 ms (``Ts / tau`` = 20 and 1.3): one batched step
+    per period (the lag integrated exactly, :func:`sliding.batch._lag_weights`) against
+    the per-sample simulator's RK4 at ``h <= tau / 4`` (:func:`sliding.plant.simulate`),
+    to 1e-6 rad; the lag acts (an ideal reading gives other errors)."""
+    robot, reference, config = setup
+    alphas = np.array([sample_parameters(config, i)[0] for i in range(2)])
+    taus = np.array([1e-4, 1.5e-3])
+    plant = {"sample_time": 2e-3}
+    made = [make_controller(name, config, a, robot=robot, reference=reference, plant=plant)
+            for a in alphas]  # fmt: skip
+    lam0 = np.array([k["lam0_measured"] for _, k in made])
+    kw = dict(t_final=T, alpha=alphas, q0=paper.Q0, lam0_measured=lam0, sample_time=2e-3)
+    ctrl = batch_controller([c for c, _ in made])
+    res = simulate_batch(robot, ctrl, sensor_tau=taus, record=True, **kw)
+    assert res.info["substeps"] == 1
+    ideal = simulate_batch(robot, batch_controller([c for c, _ in made]), **kw)
+    for s in range(2):
+        ctrl_s, kw_s = make_controller(name, config, alphas[s], robot=robot,
+                                       reference=reference, plant=plant)  # fmt: skip
+        run = simulate(robot, ctrl_s, t_final=T, alpha=alphas[s], q0=paper.Q0,
+                       dq0=(0.0, 0.0), sensor_tau=taus[s], **kw_s)  # fmt: skip
+        assert np.max(np.abs(run.q - res.q[s])) < 1e-6
+        assert res.metrics["max_tracking_error_rad"][s] == pytest.approx(
+            float(np.max(run.metrics.max_tracking_error)), abs=1e-6
+        )
+        assert abs(res.metrics["chattering"][s] - ideal.metrics["chattering"][s]) > 1e-9
+
+
+def test_lag_weights_are_exact_for_a_quadratic_force():
+    """Reference: the closed-form response of ``tau f' = lambda - f`` to ``lambda(s) = 1 +
+    2 s - 3 s^2`` (integrated by sympy), for ``h / tau`` from 1e-3 to 50 (both branches of
+    the moments)."""
+    import sympy as sp
+
+    from sliding.batch import _lag_weights
+
+    s_, a_ = sp.symbols("s a", positive=True)
+    lam = 1 + 2 * s_ - 3 * s_**2
+    f = sp.Rational(7, 10) * sp.exp(-a_) + sp.integrate(
+        a_ * sp.exp(-a_ * (1 - s_)) * lam, (s_, 0, 1)
+    )
+    a = np.array([1e-3, 0.5, 1.0, 1.0 + 1e-9, 3.0, 50.0])
+    exact = [float(sp.N(f.subs(a_, sp.Float(x, 40)), 30)) for x in a]  # no cancellation
+    e, w0, wm, w1 = (np.ravel(w) for w in _lag_weights(a, np.ones((1, 1))))
+    got = 0.7 * e + w0 * 1.0 + wm * 1.25 + w1 * 0.0
+    np.testing.assert_allclose(got, exact, rtol=1e-13, atol=1e-15)
+    np.testing.assert_allclose(e + w0 + wm + w1, 1.0, rtol=0, atol=1e-15)
+
+
 def test_friction_matches_an_independent_integration(setup):
     """Viscous and smooth Coulomb friction: the batch's trajectory is the plant's response
     to the batch's own (held) torques, integrated independently."""

@@ -4,6 +4,7 @@ Reference: the sweep's contract (results depend only on the seed and the sample 
 and the sliding-mode bounds of the paper (|alpha_i| < bar alpha_i, Section IV).
 """
 
+import dataclasses
 import math
 from concurrent.futures import ProcessPoolExecutor
 
@@ -153,6 +154,25 @@ def test_results_do_not_depend_on_chunking_or_executor(config):
     assert own.backend.startswith("processes")
     # rows are in sample order
     np.testing.assert_array_equal(serial.column("index"), np.arange(5))
+
+
+def test_default_sweep_samples_rate_epsilon_and_lag_chunk_independently(config):
+    """The default ranges draw several periods, epsilons and lags (all acting), and a
+    sample's result is the same in any chunk, with the compliant and with the rigid
+    contact (the rigid engine's lag steps no longer come from the chunk's shortest lag)."""
+    idx = list(range(8))
+    _, whole = run_chunk(config, idx)
+    cols = config.columns()
+    ts = whole[:, cols.index("sample_time")]
+    assert len(set(ts.tolist())) >= 2 and set(ts.tolist()) <= {5e-4, 1e-3, 2e-3}
+    assert np.all(whole[:, cols.index("sensor_tau")] > 0)
+    assert len(set(whole[:, cols.index("epsilon")].tolist())) == len(idx)
+    for cfg in (config, dataclasses.replace(config, ranges=dataclasses.replace(
+            config.ranges, contact_stiffness=(math.inf, math.inf)))):  # fmt: skip
+        _, whole = run_chunk(cfg, idx)
+        parts = np.vstack([run_chunk(cfg, c)[1] for c in ([0, 5], [1, 2, 7], [3], [4, 6])])
+        order = np.argsort(parts[:, 0])
+        np.testing.assert_array_equal(parts[order], whole)
 
 
 def test_summary_and_progress(config):
