@@ -27,11 +27,12 @@ sample's numbers do not depend on the other samples of the batch, bit for bit.
 Optional joint friction per sample,
 ``tau_f = -b_v q' - b_c tanh(q' / v_c)`` (viscous and a smooth Coulomb term), and an
 optional first-order force sensor ``lambda_m' = (lambda - lambda_m) / tau`` (per-sample
-``tau``) are integrated with the plant.  The contact is the rigid, bilateral constraint,
-or, with ``contact_stiffness``, the compliant one-sided contact of :mod:`sliding.contact`
-with its own stiffness and damping per sample (:mod:`sliding.batch_contact`: the same
-force law, no projection, each sample's Runge-Kutta steps chosen from its own contact
-mode).
+``tau``) are integrated with the plant (the filter by exponential quadrature, exact
+for a force quadratic over each step, stable for every ``h / tau``).  The contact is the
+rigid, bilateral constraint, or, with ``contact_stiffness``, the compliant one-sided
+contact of :mod:`sliding.contact` with its own stiffness and damping per sample
+(:mod:`sliding.batch_contact`: the same force law, no projection, each sample's
+Runge-Kutta steps chosen from its own contact mode).
 
 Time stepping
 -------------
@@ -826,7 +827,9 @@ def simulate_batch(
         ``v_c`` of the smooth Coulomb term (rad/s).
     sensor_tau : scalar or (S,), optional
         Time constant of a first-order force sensor (s; default: an ideal reading of
-        ``lambda(t_k^-)``).
+        ``lambda(t_k^-)``).  Its filter is integrated exactly for the force quadratic
+        through each step's Runge-Kutta nodes (exponential quadrature), so a lag shorter
+        than the step needs no extra steps.
     contact_stiffness, contact_damping : scalar, (m,) or (S, m), optional
         The compliant one-sided contact of :mod:`sliding.contact` instead of the rigid
         constraint (:mod:`sliding.batch_contact`): ``k > 0`` and ``d >= 0`` per constraint

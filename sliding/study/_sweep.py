@@ -27,7 +27,8 @@ about 30 MB.  Within a chunk the designs that have a batched realization
 continuous exact PD) are simulated for all the chunk's samples together
 (``engine="batch"``, the default; fixed-step RK4, agreeing with the adaptive per-sample
 runs to about 1e-13 rad for the sampled designs and 5e-7 rad for the exact PD, below 1e-6
-rad with a lagging force sensor, stepped at half its time constant); the others run one
+rad with a lagging force sensor, whose filter the engine integrates exactly, so a short
+lag needs no shorter steps); the others run one
 adaptive simulation per sample (``engine="per-sample"`` for all).  The physical sampler is
 batched too: every sample keeps its own link lengths (the constants of the plant, of the
 controllers' kernels and of the PD's feedforward; the joint reference is the same for
@@ -37,7 +38,11 @@ through the compliant one-sided contact of :mod:`sliding.contact` (both engines:
 batched one in :mod:`sliding.batch_contact`, each sample's Runge-Kutta steps from its own
 contact mode and lag, so that its result does not depend on the chunk; every run starts
 preloaded with ``lambda_d(0)``, see :func:`make_controller`);
-samples are grouped by sampling period, by lag and by the kind of contact.  The table
+samples are grouped by sampling period, by lag and by the kind of contact, and
+:func:`run_sweep` gives each task the samples of one group (a batch costs about its
+number of steps, whatever its width).  The default ranges
+(:data:`~sliding.study.physical.DEFAULT_RANGES`) draw the period from 0.5, 1 and 2 ms,
+``epsilon`` log-uniformly in 0.025 .. 0.1 and the lag uniformly in 0.1 .. 2 ms.  The table
 reports per sample ``contact_switches`` and ``contact_losses``.
 """
 
@@ -716,6 +721,28 @@ def _chunks(n, size):
     return [list(range(a, min(n, a + size))) for a in range(0, n, size)]
 
 
+def _group_chunks(config, n, size):
+    """Chunks of at most ``size`` samples of one batch group each (the batched engine
+    runs one batch per sampling period, kind of force reading and kind of contact, and a
+    batch costs about its number of steps whatever its width, so a chunk holding one
+    group costs one batch); the shortest periods (the most steps) first."""
+    groups = {}
+    for i in range(n):
+        v = sample_plant(config, i)[0]
+        key = (
+            float(v.get("sample_time", 1e-3)),
+            float(v.get("sensor_tau", 0.0)) > 0,
+            math.isfinite(float(v.get("contact_stiffness", math.inf))),
+        )
+        groups.setdefault(key, []).append(i)
+    out = []
+    for key in sorted(groups):
+        idx = groups[key]
+        pieces = math.ceil(len(idx) / size)
+        out += [p.tolist() for p in np.array_split(np.asarray(idx, dtype=int), pieces)]
+    return out
+
+
 def _default_chunk_size(n, workers, engine="per-sample"):
     if engine == "batch":  # few large batches: the per-step cost is shared by the samples
         return int(max(1, min(500, math.ceil(n / max(1, workers)))))
@@ -767,7 +794,10 @@ def run_sweep(
     scheduler : str, optional
         Address of a Dask scheduler to connect to (a client is created and closed here).
     chunk_size : int, optional
-        Samples per task (default: about sixteen tasks per worker, at most 50 samples).
+        Samples per task (default: about sixteen tasks per worker, at most 50 samples; with
+        the batched engine about ``samples / workers``, at most 500, and every task holds
+        the samples of one batch group, :func:`run_chunk`: one sampling period, kind of
+        force reading and kind of contact, the shortest periods first).
     progress : callable, optional
         ``progress(done, total)`` after every chunk.
     engine : {"batch", "per-sample"}, optional
@@ -805,7 +835,7 @@ def run_sweep(
     size = int(chunk_size) if chunk_size else _default_chunk_size(samples, workers, engine)
     if size < 1:
         raise ArgumentError(f"chunk_size must be positive, got {chunk_size}")
-    chunks = _chunks(samples, size)
+    chunks = _group_chunks(config, samples, size) if engine == "batch" else _chunks(samples, size)
     done = 0
 
     def collect(idx, rows):

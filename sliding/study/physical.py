@@ -105,10 +105,12 @@ class PhysicalRanges:
         Boundary layer of the SMC, drawn log-uniformly.  Default ``(0.025, 0.1)``: half
         to twice the paper's 0.05.
     sensor_tau : tuple of float
-        Time constant of the first-order force sensor (s), uniform.  Default ``(0,
-        2e-3)``: up to a 2 ms lag (a strain-gauge sensor's anti-alias filter of a few
-        hundred Hz to an ideal reading).  Equal ends hold any of them at one value (the
-        paper's reproduction: 1 kHz, 0.05 and no lag).
+        Time constant of the first-order force sensor (s), uniform.  Default ``(1e-4,
+        2e-3)``: a force sensor's filter of about 1.6 kHz down to 80 Hz.  The floor is
+        for the per-sample reference path (:func:`sliding.plant.simulate` steps the lag
+        with ``h <= tau / 4``: ``4 Ts / tau`` steps a period); the batched engine
+        integrates the lag exactly at any ``tau``.  Equal ends hold any of them at one
+        value (the paper's reproduction: 1 kHz, 0.05 and no lag, ``(0, 0)``).
     """
 
     l1: tuple = (0.8, 1.2)

@@ -33,8 +33,15 @@ from sliding.study._sweep import (
 )
 from sliding.study.physical import PhysicalRanges
 
-#: The rigid engine's plants (the compliant contact: tests/sliding/test_batch_contact.py).
-RIGID = PhysicalRanges(contact_stiffness=(math.inf, math.inf))
+#: The rigid engine's plants (the compliant contact: tests/sliding/test_batch_contact.py)
+#: at the paper's 1 kHz, epsilon and ideal force reading (the sampled period, epsilon and
+#: lag of the default ranges: the tests that say so).
+RIGID = PhysicalRanges(
+    contact_stiffness=(math.inf, math.inf),
+    sample_time=(1e-3, 1e-3),
+    epsilon=(0.05, 0.05),
+    sensor_tau=(0.0, 0.0),
+)
 T = 1.0  # s: long enough for the boundary layer and the force transients
 T_ACROSS = 2.6  # s: past the jump of the reference acceleration at pi / 1.26 = 2.49 s
 
@@ -269,18 +276,20 @@ def test_bad_input_is_refused(setup):
 
 def test_physical_sweep_batched_per_sample_robots(setup):
     """The physical sampler batched: every sample its own link lengths (plant, controller
-    kernels, PD feedforward), friction, epsilon and force-sensor lag, against the adaptive
-    per-sample runs on each sample's own robot (reference: ``engine="per-sample"``, which
-    builds ``paper.robot(l1=..., l2=...)`` per sample) to 1e-6 rad."""
+    kernels, PD feedforward), friction, epsilon, sampling period (0.5 .. 2 ms) and
+    force-sensor lag (0.1 .. 2 ms), against the adaptive per-sample runs on each sample's
+    own robot (reference: ``engine="per-sample"``, which builds ``paper.robot(l1=...,
+    l2=...)`` per sample) to 1e-6 rad (the SMCs' limit cycle: 5e-5 rad)."""
     from sliding.study._sweep import run_chunk
     from sliding.study.physical import PhysicalRanges
 
     _, _, config = setup
-    ranges = PhysicalRanges(sensor_tau=(5e-4, 2e-3), epsilon=(0.03, 0.1),
+    ranges = PhysicalRanges(sensor_tau=(1e-4, 2e-3), epsilon=(0.03, 0.1),
+                            sample_time=(5e-4, 2e-3),
                             contact_stiffness=RIGID.contact_stiffness)  # fmt: skip
     cfg = SweepConfig(**{**config.__dict__, "designs": ("smc", "smc_force_loop", "pd",
                          "pd_exact"), "ranges": ranges})  # fmt: skip
-    idx = [0, 1, 2]
+    idx = [0, 2, 3]  # periods 0.5 and 1 ms (2 ms: the slow-rate lag test above)
     _, A = run_chunk(cfg, idx, "batch")
     _, B = run_chunk(cfg, idx, "per-sample")
     cols = cfg.columns()
@@ -290,9 +299,17 @@ def test_physical_sweep_batched_per_sample_robots(setup):
     for d in cfg.designs:
         j = cols.index(f"{d}.max_tracking_error_rad")
         assert np.all(A[:, cols.index(f"{d}.failed")] == 0)
-        np.testing.assert_allclose(A[:, j], B[:, j], rtol=0, atol=1e-6)
-        k = cols.index(f"{d}.final_force_error")
-        np.testing.assert_allclose(A[:, k], B[:, k], rtol=1e-4, atol=1e-6)
+        # the SMCs: sample 2 (2 kHz, eps 0.031, a 1.3 ms lag) is in the sampled limit cycle
+        # (max error 0.03 rad; the batched value itself moves 4e-6 rad between 1 and 16
+        # steps per period; observed 1.5e-5 rad against the per-sample run)
+        tol = 1e-6 if d.startswith("pd") else 5e-5
+        np.testing.assert_allclose(A[:, j], B[:, j], rtol=0, atol=tol)
+        if d.startswith("pd"):  # the SMCs' sampled limit cycles: see docs/study.rst
+            k = cols.index(f"{d}.final_force_error")
+            np.testing.assert_allclose(A[:, k], B[:, k], rtol=1e-4, atol=1e-6)
+    # periods other than 1 ms and lags act in the runs
+    assert len(set(A[:, cols.index("sample_time")].tolist())) >= 2
+    assert np.all(A[:, cols.index("sensor_tau")] > 0)
     # the friction acts: without it the tracking errors change
     still = dataclasses.replace(ranges, viscous_friction=(0.0, 0.0), coulomb_friction=(0.0, 0.0))
     _, C = run_chunk(SweepConfig(**{**cfg.__dict__, "ranges": still}), idx, "batch")

@@ -278,6 +278,11 @@ def test_environment_contact_is_the_cartesian_stiffness(robot):
 # ----------------------------------------------------------------------------- the sweep
 
 
+#: The paper's 1 kHz, epsilon and ideal force reading (the default ranges sample them;
+#: these tests are about the contact).
+PAPER_RATE = dict(sample_time=(1e-3, 1e-3), epsilon=(0.05, 0.05), sensor_tau=(0.0, 0.0))
+
+
 def _config(**ranges):
     from sliding import design_pd
     from sliding.study._sweep import SweepConfig
@@ -290,7 +295,8 @@ def _config(**ranges):
         seed=0, designs=("smc_force_loop", "pd"), alpha_nominal=paper.ALPHA_TRUE,
         alpha_bound=paper.ALPHA_BOUND, scale_low=0.5, scale_high=2.0,
         pd_Kp=tuple(map(tuple, pd.Kp)), pd_Kd=tuple(map(tuple, pd.Kd)), pd_filter_tau=0.04,
-        k_f=50.0, t_final=0.3, ranges=PhysicalRanges(**ranges),
+        k_f=50.0, t_final=0.3,
+        ranges=PhysicalRanges(**{**PAPER_RATE, **ranges}),
     )  # fmt: skip
 
 
