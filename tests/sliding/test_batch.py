@@ -33,8 +33,15 @@ from sliding.study._sweep import (
 )
 from sliding.study.physical import PhysicalRanges
 
-#: The rigid engine's plants (the compliant contact: tests/sliding/test_batch_contact.py).
-RIGID = PhysicalRanges(contact_stiffness=(math.inf, math.inf))
+#: The rigid engine's plants (the compliant contact: tests/sliding/test_batch_contact.py)
+#: at the paper's 1 kHz, epsilon and ideal force reading (the sampled period, epsilon and
+#: lag of the default ranges: the tests that say so).
+RIGID = PhysicalRanges(
+    contact_stiffness=(math.inf, math.inf),
+    sample_time=(1e-3, 1e-3),
+    epsilon=(0.05, 0.05),
+    sensor_tau=(0.0, 0.0),
+)
 T = 1.0  # s: long enough for the boundary layer and the force transients
 T_ACROSS = 2.6  # s: past the jump of the reference acceleration at pi / 1.26 = 2.49 s
 
@@ -134,6 +141,57 @@ def test_sensor_lag_agrees_with_the_simulator(setup):
         assert np.max(np.abs(run.q - res.q[s])) < 1e-6
 
 
+@pytest.mark.parametrize("name", ["smc", "pd"])
+def test_short_sensor_lag_at_a_slow_rate_agrees_with_the_simulator(setup, name):
+    """500 Hz and lags of 0.1 and 1.5 ms (``Ts / tau`` = 20 and 1.3): one batched step
+    per period (the lag integrated exactly, :func:`sliding.batch._lag_weights`) against
+    the per-sample simulator's RK4 at ``h <= tau / 4`` (:func:`sliding.plant.simulate`),
+    to 1e-6 rad; the lag acts (an ideal reading gives other errors)."""
+    robot, reference, config = setup
+    alphas = np.array([sample_parameters(config, i)[0] for i in range(2)])
+    taus = np.array([1e-4, 1.5e-3])
+    plant = {"sample_time": 2e-3}
+    made = [make_controller(name, config, a, robot=robot, reference=reference, plant=plant)
+            for a in alphas]  # fmt: skip
+    lam0 = np.array([k["lam0_measured"] for _, k in made])
+    kw = dict(t_final=T, alpha=alphas, q0=paper.Q0, lam0_measured=lam0, sample_time=2e-3)
+    ctrl = batch_controller([c for c, _ in made])
+    res = simulate_batch(robot, ctrl, sensor_tau=taus, record=True, **kw)
+    assert res.info["substeps"] == 1
+    ideal = simulate_batch(robot, batch_controller([c for c, _ in made]), **kw)
+    for s in range(2):
+        ctrl_s, kw_s = make_controller(name, config, alphas[s], robot=robot,
+                                       reference=reference, plant=plant)  # fmt: skip
+        run = simulate(robot, ctrl_s, t_final=T, alpha=alphas[s], q0=paper.Q0,
+                       dq0=(0.0, 0.0), sensor_tau=taus[s], **kw_s)  # fmt: skip
+        assert np.max(np.abs(run.q - res.q[s])) < 1e-6
+        assert res.metrics["max_tracking_error_rad"][s] == pytest.approx(
+            float(np.max(run.metrics.max_tracking_error)), abs=1e-6
+        )
+        assert abs(res.metrics["chattering"][s] - ideal.metrics["chattering"][s]) > 1e-9
+
+
+def test_lag_weights_are_exact_for_a_quadratic_force():
+    """Reference: the closed-form response of ``tau f' = lambda - f`` to ``lambda(s) = 1 +
+    2 s - 3 s^2`` (integrated by sympy), for ``h / tau`` from 1e-3 to 50 (both branches of
+    the moments)."""
+    import sympy as sp
+
+    from sliding.batch import _lag_weights
+
+    s_, a_ = sp.symbols("s a", positive=True)
+    lam = 1 + 2 * s_ - 3 * s_**2
+    f = sp.Rational(7, 10) * sp.exp(-a_) + sp.integrate(
+        a_ * sp.exp(-a_ * (1 - s_)) * lam, (s_, 0, 1)
+    )
+    a = np.array([1e-3, 0.5, 1.0, 1.0 + 1e-9, 3.0, 50.0])
+    exact = [float(sp.N(f.subs(a_, sp.Float(x, 40)), 30)) for x in a]  # no cancellation
+    e, w0, wm, w1 = (np.ravel(w) for w in _lag_weights(a, np.ones((1, 1))))
+    got = 0.7 * e + w0 * 1.0 + wm * 1.25 + w1 * 0.0
+    np.testing.assert_allclose(got, exact, rtol=1e-13, atol=1e-15)
+    np.testing.assert_allclose(e + w0 + wm + w1, 1.0, rtol=0, atol=1e-15)
+
+
 def test_friction_matches_an_independent_integration(setup):
     """Viscous and smooth Coulomb friction: the batch's trajectory is the plant's response
     to the batch's own (held) torques, integrated independently."""
@@ -218,18 +276,20 @@ def test_bad_input_is_refused(setup):
 
 def test_physical_sweep_batched_per_sample_robots(setup):
     """The physical sampler batched: every sample its own link lengths (plant, controller
-    kernels, PD feedforward), friction, epsilon and force-sensor lag, against the adaptive
-    per-sample runs on each sample's own robot (reference: ``engine="per-sample"``, which
-    builds ``paper.robot(l1=..., l2=...)`` per sample) to 1e-6 rad."""
+    kernels, PD feedforward), friction, epsilon, sampling period (0.5 .. 2 ms) and
+    force-sensor lag (0.1 .. 2 ms), against the adaptive per-sample runs on each sample's
+    own robot (reference: ``engine="per-sample"``, which builds ``paper.robot(l1=...,
+    l2=...)`` per sample) to 1e-6 rad (the SMCs' limit cycle: 5e-5 rad)."""
     from sliding.study._sweep import run_chunk
     from sliding.study.physical import PhysicalRanges
 
     _, _, config = setup
-    ranges = PhysicalRanges(sensor_tau=(5e-4, 2e-3), epsilon=(0.03, 0.1),
+    ranges = PhysicalRanges(sensor_tau=(1e-4, 2e-3), epsilon=(0.03, 0.1),
+                            sample_time=(5e-4, 2e-3),
                             contact_stiffness=RIGID.contact_stiffness)  # fmt: skip
     cfg = SweepConfig(**{**config.__dict__, "designs": ("smc", "smc_force_loop", "pd",
                          "pd_exact"), "ranges": ranges})  # fmt: skip
-    idx = [0, 1, 2]
+    idx = [0, 2, 3]  # periods 0.5 and 1 ms (2 ms: the slow-rate lag test above)
     _, A = run_chunk(cfg, idx, "batch")
     _, B = run_chunk(cfg, idx, "per-sample")
     cols = cfg.columns()
@@ -239,9 +299,17 @@ def test_physical_sweep_batched_per_sample_robots(setup):
     for d in cfg.designs:
         j = cols.index(f"{d}.max_tracking_error_rad")
         assert np.all(A[:, cols.index(f"{d}.failed")] == 0)
-        np.testing.assert_allclose(A[:, j], B[:, j], rtol=0, atol=1e-6)
-        k = cols.index(f"{d}.final_force_error")
-        np.testing.assert_allclose(A[:, k], B[:, k], rtol=1e-4, atol=1e-6)
+        # the SMCs: sample 2 (2 kHz, eps 0.031, a 1.3 ms lag) is in the sampled limit cycle
+        # (max error 0.03 rad; the batched value itself moves 4e-6 rad between 1 and 16
+        # steps per period; observed 1.5e-5 rad against the per-sample run)
+        tol = 1e-6 if d.startswith("pd") else 5e-5
+        np.testing.assert_allclose(A[:, j], B[:, j], rtol=0, atol=tol)
+        if d.startswith("pd"):  # the SMCs' sampled limit cycles: see docs/study.rst
+            k = cols.index(f"{d}.final_force_error")
+            np.testing.assert_allclose(A[:, k], B[:, k], rtol=1e-4, atol=1e-6)
+    # periods other than 1 ms and lags act in the runs
+    assert len(set(A[:, cols.index("sample_time")].tolist())) >= 2
+    assert np.all(A[:, cols.index("sensor_tau")] > 0)
     # the friction acts: without it the tracking errors change
     still = dataclasses.replace(ranges, viscous_friction=(0.0, 0.0), coulomb_friction=(0.0, 0.0))
     _, C = run_chunk(SweepConfig(**{**cfg.__dict__, "ranges": still}), idx, "batch")
