@@ -874,8 +874,12 @@ def _section_robustness(m, figs, config):
             text += (".  The onset is therefore earlier than the rigid scalar analysis says "
                      "(this sweep's plants have a compliant contact, friction and the full "
                      "two-link dynamics, which the analysis leaves out)")  # fmt: skip
-        text += (".  The sweep runs the paper's ε only, so it does not test whether a "
-                 "boundary layer chosen by the rate rule removes the blow-ups.\n")  # fmt: skip
+        eps = m["robustness"].get("ranges", {}).get("epsilon")
+        drawn = (f"draws ε in [{_g(eps[0])}, {_g(eps[1])}] (each plant's gain uses its own ε "
+                 "and Ts), not by the rate rule" if eps and eps[0] != eps[1]
+                 else "runs the paper's ε only")  # fmt: skip
+        text += (f".  The sweep {drawn}, so it does not test whether a boundary layer "
+                 "chosen by the rate rule removes the blow-ups.\n")  # fmt: skip
     else:
         text += (
             "None of these plants blew up (largest gain "
