@@ -10,7 +10,7 @@ LAMBDA_UNIT = "N/m"
 _ZERO_LABEL = "exactly 0 (drawn at the floor)"
 _FAILED_LABEL = "diverged / failed (drawn at the top)"
 
-__all__ = ["write_figures"]
+__all__ = ["write_figures", "write_comparison_figures"]
 
 _COLORS = {
     "smc": "tab:red",
@@ -192,6 +192,16 @@ _MARKERS = {"smc": "o", "smc_force_loop": "s", "pd": "^", "pd_integral": "v", "l
             "lqg": "X", "computed_torque_force_pi": "P"}  # fmt: skip
 _CMP_COLORS = {"pd_integral": "tab:cyan", "lqr": "tab:olive", "lqg": "tab:brown",
                "computed_torque_force_pi": "tab:gray"}  # fmt: skip
+
+
+def write_comparison_figures(out, records, results, dpi=110):
+    """Write the protocol comparison's figures (the time series of every tier, the Pareto
+    view, the velocity-filter study) into ``out`` at ``dpi``; return their paths.  The
+    figures that :func:`write_figures` writes with ``comparison=(records, results)``, as a
+    task of its own (the study runs it in a worker process while this one writes the
+    others)."""
+    _DPI[0] = int(dpi)
+    return _comparison_figures(out, records, results)
 
 
 def _comparison_figures(out, records, results):

@@ -328,6 +328,12 @@ def _run(config, out, prog, pool, executor, client, scheduler, quick, t_start, c
     p = out / "robustness_samples.npz"
     np.savez_compressed(p, table=sweep.sweep.table, columns=np.array(sweep.sweep.config.columns()))
     files.append(p)
+    cmp_figs = None
+    if pool is not None:  # the comparison's figures in a worker, the others here
+        from .figures import write_comparison_figures
+
+        cmp_figs = pool.submit(write_comparison_figures, out, cmp.records, cmp.results,
+                               config.figure_dpi)  # fmt: skip
     figs = write_figures(
         out,
         labels=config.labels,
@@ -339,9 +345,11 @@ def _run(config, out, prog, pool, executor, client, scheduler, quick, t_start, c
         mre=design.max_real_pole,
         t_step=dist.t_step,
         bl_gains=sweep.boundary_layer_gains,
-        comparison=(cmp.records, cmp.results),
+        comparison=None if cmp_figs is not None else (cmp.records, cmp.results),
         dpi=config.figure_dpi,
     )
+    if cmp_figs is not None:
+        figs += cmp_figs.result()
     files += figs
     lap("writing")
     wall = time.perf_counter() - t_start
