@@ -308,10 +308,6 @@ def _tier_table(a, recs, tier, what):
         ratio = ran[worst]["max_tracking_error_rad"] / max(
             ran[best]["max_tracking_error_rad"], 1e-300
         )
-        lo = min(d["max_torque"] for d in ran.values())
-        hi = max(d["max_torque"] for d in ran.values())
-        quiet = min(ran, key=lambda n: ran[n]["chattering"])
-        loud = max(ran, key=lambda n: ran[n]["chattering"])
         a(f"Conclusions for `{tier}`, {what} (generated from the table): {rank}; the "
           f"largest `{worst}`'s ({_g(ran[worst]['max_tracking_error_rad'])} rad, "
           f"{_g(ratio)}"
@@ -320,9 +316,19 @@ def _tier_table(a, recs, tier, what):
           + (" and stays for " + ", ".join(
               f"`{n}` ({_g(ran[n]['final_force_error'])} N/m)" for n in not_reg)
              if not_reg else "")
-          + f"; the peak torques {span_text(lo, hi, 'N m')}; the chattering "
-          f"TV(u)/T ranges from `{quiet}`'s {_g(ran[quiet]['chattering'])} to `{loud}`'s "
-          f"{_g(ran[loud]['chattering'])} N m/s.\n")  # fmt: skip
+          + f"; {_torque_and_chattering(ran)}.\n")  # fmt: skip
+
+
+def _torque_and_chattering(ran, limits=""):
+    """The span of the peak torques (with ``limits`` after it) and the quietest and the
+    loudest design by TV(u)/T, as one clause of the generated conclusions."""
+    lo = min(d["max_torque"] for d in ran.values())
+    hi = max(d["max_torque"] for d in ran.values())
+    quiet = min(ran, key=lambda n: ran[n]["chattering"])
+    loud = max(ran, key=lambda n: ran[n]["chattering"])
+    return (f"the peak torques {span_text(lo, hi, 'N m')}{limits}; the chattering TV(u)/T "
+            f"ranges from `{quiet}`'s {_g(ran[quiet]['chattering'])} to `{loud}`'s "
+            f"{_g(ran[loud]['chattering'])} N m/s")  # fmt: skip
 
 
 def _realistic_conclusions(a, ran, tier, what):
@@ -336,23 +342,27 @@ def _realistic_conclusions(a, ran, tier, what):
     w = _g(next(iter(ran.values()))["force_window_s"])
     floor = [n for n, d in ran.items() if d["force_error_window_rms"] <= 2.0 * bias]
     above = [n for n in ran if n not in floor]
-    lo = min(d["max_torque"] for d in ran.values())
-    hi = max(d["max_torque"] for d in ran.values())
-    quiet = min(ran, key=lambda n: ran[n]["chattering"])
-    loud = max(ran, key=lambda n: ran[n]["chattering"])
-    a(f"Conclusions for `{tier}`, {what} (generated from the table): {rank}; the "
-      f"largest `{worst}`'s ({_g(ran[worst]['max_tracking_error_rad'])} rad); the RMS force "
-      f"error over the last {w} s is at most twice the sensor bias ({_g(bias)} N/m, the "
-      "floor of a regulated measured force) for "
-      + (", ".join(f"`{n}` ({_g(ran[n]['force_error_window_rms'])})" for n in floor)
-         or "no design")
-      + ("; above it for " + ", ".join(
-          f"`{n}` ({_g(ran[n]['force_error_window_rms'])} N/m, "
-          f"{_g(ran[n].get('force_error_window_rms_N'))} N)" for n in above)
-         if above else "")
-      + f"; the peak torques {span_text(lo, hi, 'N m')}{_limits_text(ran)}; the chattering "
-      f"TV(u)/T ranges from `{quiet}`'s {_g(ran[quiet]['chattering'])} to `{loud}`'s "
-      f"{_g(ran[loud]['chattering'])} N m/s.{_rest_text(ran, hwp)}\n")  # fmt: skip
+    a(
+        f"Conclusions for `{tier}`, {what} (generated from the table): {rank}; the "
+        f"largest `{worst}`'s ({_g(ran[worst]['max_tracking_error_rad'])} rad); the RMS force "
+        f"error over the last {w} s is at most twice the sensor bias ({_g(bias)} N/m, the "
+        "floor of a regulated measured force) for "
+        + (
+            ", ".join(f"`{n}` ({_g(ran[n]['force_error_window_rms'])})" for n in floor)
+            or "no design"
+        )
+        + (
+            "; above it for "
+            + ", ".join(
+                f"`{n}` ({_g(ran[n]['force_error_window_rms'])} N/m, "
+                f"{_g(ran[n].get('force_error_window_rms_N'))} N)"
+                for n in above
+            )
+            if above
+            else ""
+        )
+        + f"; {_torque_and_chattering(ran, _limits_text(ran))}.{_rest_text(ran, hwp)}\n"
+    )
 
 
 def _rest_text(ran, hwp):
