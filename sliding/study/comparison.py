@@ -48,6 +48,7 @@ import numpy as np
 
 from .. import paper
 from ..exceptions import SlidingError
+from .config import COMPLIANT_T_FINAL
 from .velocity_filter import (
     FILTER_SEPARATION,
     VELOCITY_FILTER_GRID,
@@ -90,8 +91,6 @@ COMPARISON_DESIGNS = (
     "lqg",
 )
 TIERS = ("bounds_only", "nominal_model")
-#: Default length of the compliant-contact runs (s).
-COMPLIANT_T_FINAL = 1.5
 
 PROTOCOL = (
     "Information: two tiers. bounds_only - every design knows only the box "
@@ -674,7 +673,8 @@ VELOCITY_FILTER_TAU = 4e-3
 #: (the contact's fast mode).
 INTEGRATOR = "rk4"
 #: The compliant-contact run: Cartesian stiffness of the environment (N/m), damping ratio
-#: (its length, :data:`COMPLIANT_T_FINAL`, is with :class:`ComparisonContext`).
+#: (its length: ``ComparisonContext.compliant_t_final``, default
+#: :data:`~sliding.study.config.COMPLIANT_T_FINAL`).
 COMPLIANT_STIFFNESS_N_PER_M = 1e5
 COMPLIANT_DAMPING_RATIO = 0.5
 

@@ -12,11 +12,11 @@ import math
 from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 
-from .comparison import COMPLIANT_T_FINAL
 from .velocity_filter import VELOCITY_FILTER_GRID
 
 __all__ = [
     "StudyConfig",
+    "COMPLIANT_T_FINAL",
     "DEFAULT_CONFIG",
     "DESIGN_LABELS",
     "REALIZATIONS",
@@ -45,6 +45,8 @@ FORCE_LOOP_GAIN = 50.0
 #: Range of the scale factors of the true parameters in the sweep.
 SCALE_RANGE = (0.5, 2.0)
 DEFAULT_SAMPLES = 200
+#: Default length of the protocol comparison's compliant-contact runs (s).
+COMPLIANT_T_FINAL = 1.5
 QUICK_SAMPLES = 8
 #: What ``--quick`` changes (a smoke test of the whole pipeline, not the study's numbers):
 #: the fields of :class:`StudyConfig` it replaces, besides ``samples = QUICK_SAMPLES``.
@@ -145,7 +147,7 @@ class StudyConfig:
         Length of the protocol comparison's runs (s; ``None``: the paper's 5 s).
     comparison_compliant_t_final : float
         Length of the comparison's compliant-contact runs (s; at most the length of its
-        runs; default :data:`~sliding.study.comparison.COMPLIANT_T_FINAL`).
+        runs; default :data:`COMPLIANT_T_FINAL`).
     velocity_filter_grid : tuple of float
         The velocity-filter time constants of the comparison's filter study (s), besides
         the rule's and the shared one (:mod:`sliding.study.velocity_filter`; ``()``: only
