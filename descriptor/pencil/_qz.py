@@ -2,18 +2,18 @@
 
 The finite eigenvalues of the pencil layer are the QZ eigenvalues of the regular finite part
 that the staircase leaves (``E`` upper triangular and nonsingular), or of the whole pencil
-when ``E`` is nonsingular.  ``scipy.linalg.lapack.dggev`` reduces ``E`` to triangular form
-(QR), ``(A, E)`` to Hessenberg-triangular form (``dgghrd``, rotations) and runs the
-single/double-shift QZ iteration (``dhgeqz``).  Two faster routes are taken here when they
-apply:
+when ``E`` is nonsingular.  ``scipy.linalg.lapack.dggev`` (and ``dggev3``) reduce ``E`` to
+triangular form by a QR factorization applied to ``A`` (about ``2 n^3`` flops wasted on a
+triangular ``E``), ``(A, E)`` to Hessenberg-triangular form and run the QZ iteration.  Here:
 
-* ``E`` already upper triangular: ``dgghrd`` and ``dhgeqz`` directly (the QR step and its
-  application to ``A``, about a tenth of the flops, are skipped);
-* a large pencil (order ``>= QZ3_FROM``): LAPACK's ``dggev3`` (blocked
-  Hessenberg-triangular reduction ``dgghd3``, multishift QZ with aggressive early
-  deflation, ``dlaqz0``; LAPACK 3.10 and later), from the OpenBLAS that scipy bundles,
-  when it is there (scipy does not wrap ``dggev3``); otherwise the first route or
-  ``dggev``.
+* an ``E`` that is not upper triangular is factored first (``geqrf``, ``ormqr``);
+* the Hessenberg-triangular reduction is ``dgghrd`` (Givens rotations; without ``Q`` and
+  ``Z`` it is faster than the blocked ``dgghd3``: 1.3 to 1.4 times less time from order 50
+  to 800, one BLAS thread);
+* the QZ iteration is ``dhgeqz`` (single/double shift) below order ``AED_FROM`` and, from
+  it, ``dlaqz0`` (multishift with aggressive early deflation, LAPACK 3.10 and later, the
+  iteration inside ``dggev3``), taken from the OpenBLAS that scipy bundles since scipy
+  does not wrap it; without that library ``dhgeqz`` is used at every order.
 
 All of them are backward stable QZ algorithms; the eigenvalues are ``(alphar + i alphai) /
 beta``.  No eigenvalue is ever classified here: ``E`` is nonsingular by the rank decisions
@@ -23,11 +23,8 @@ References
 ----------
 C. B. Moler and G. W. Stewart, "An algorithm for generalized matrix eigenvalue problems",
 SIAM J. Numer. Anal. 10 (1973) 241-256 (QZ).
-B. Kågström, D. Kressner, E. S. Quintana-Ortí and G. Quintana-Ortí, "Blocked algorithms
-for the reduction to Hessenberg-triangular form revisited", BIT 48 (2008) 563-584
-(``dgghd3``).
 T. Steel and R. Vandebril, "Small-bulge multishift QZ algorithm with aggressive early
-deflation", SIAM J. Matrix Anal. Appl. (2023) (``dlaqz0``, behind ``dggev3``).
+deflation", SIAM J. Matrix Anal. Appl. (2023) (``dlaqz0``).
 """
 
 import ctypes
@@ -35,13 +32,15 @@ import glob
 import os
 
 import numpy as np
+from scipy.linalg.lapack import dgeqrf, dormqr
 
-__all__ = ["lapack_routine", "hessenberg_triangular", "qz_eigenvalues", "QZ3_FROM"]
+__all__ = ["lapack_routine", "hessenberg_triangular", "qz_eigenvalues", "AED_FROM"]
 
-#: From this order on, the eigenvalues are computed by LAPACK ``dggev3`` when scipy's
-#: bundled OpenBLAS provides it (measured, CPU time, one BLAS thread, on the finite parts
-#: of ``benchmarks/bench_pencil.py``: 1.1 times ``dggev`` at order 353, 0.72 at 713).
-QZ3_FROM = 500
+#: From this order on, the QZ iteration is ``dlaqz0`` when scipy's bundled OpenBLAS
+#: provides it (measured after ``dgghrd``, one BLAS thread, on the finite parts of the
+#: structured pencils of ``benchmarks/bench_pencil.py``: 1.36 times the time of ``dhgeqz``
+#: at order 173, 0.92 at 353, 0.79 at 713).
+AED_FROM = 300
 
 _INT = ctypes.POINTER(ctypes.c_int)
 _DBL = ctypes.POINTER(ctypes.c_double)
@@ -110,12 +109,9 @@ def hessenberg_triangular(H, T):
         raise np.linalg.LinAlgError(f"LAPACK dgghrd failed (info={info.value})")
 
 
-def _triangular(A, E):
-    """``dgghrd`` + ``dhgeqz`` on copies of ``(A, E)``, ``E`` upper triangular."""
-    n = A.shape[0]
-    H = np.array(A, dtype=float, order="F")
-    T = np.array(E, dtype=float, order="F")
-    hessenberg_triangular(H, T)
+def _hessenberg_qz(H, T):
+    """``dhgeqz`` (eigenvalues only) on the Hessenberg-triangular ``(H, T)`` in place."""
+    n = H.shape[0]
     ar, ai, beta = np.zeros(n), np.zeros(n), np.zeros(n)
     dummy = np.zeros(1)
     work = np.zeros(max(n, 1))
@@ -146,13 +142,15 @@ def _triangular(A, E):
     return (ar, ai, beta) if info.value == 0 else None
 
 
-_GGEV3 = []
+_AED = []
 
 
-def _dggev3():
-    """``dggev3`` of scipy's bundled OpenBLAS (symbol ``scipy_dggev3_``, 32-bit integers)
-    as a ctypes function, or None (another LAPACK, or one without it)."""
-    if not _GGEV3:
+def _dlaqz0():
+    """LAPACK ``dlaqz0`` (the multishift QZ iteration with aggressive early deflation
+    behind ``dggev3``) of scipy's bundled OpenBLAS, as a ctypes function, or None (another
+    LAPACK, or one older than 3.10).  scipy does not wrap it; OpenBLAS exports it under its
+    plain Fortran name."""
+    if not _AED:
         fn = None
         try:
             import scipy
@@ -160,25 +158,22 @@ def _dggev3():
             root = os.path.dirname(os.path.dirname(os.path.abspath(scipy.__file__)))
             pattern = os.path.join(root, "scipy.libs", "libscipy_openblas-*.so")
             for path in sorted(glob.glob(pattern)):
-                lib = ctypes.CDLL(path)
-                fn = getattr(lib, "scipy_dggev3_", None)
+                fn = getattr(ctypes.CDLL(path), "dlaqz0_", None)
                 if fn is not None:
                     fn.restype = None
-                    fn.argtypes = [_CHR, _CHR, _INT, _DBL, _INT, _DBL, _INT, _DBL, _DBL, _DBL]
-                    fn.argtypes += [_DBL, _INT, _DBL, _INT, _DBL, _INT, _INT, ctypes.c_size_t]
-                    fn.argtypes += [ctypes.c_size_t]
+                    fn.argtypes = [_CHR, _CHR, _CHR, _INT, _INT, _INT, _DBL, _INT, _DBL, _INT]
+                    fn.argtypes += [_DBL, _DBL, _DBL, _DBL, _INT, _DBL, _INT, _DBL, _INT, _INT]
+                    fn.argtypes += [_INT, ctypes.c_size_t, ctypes.c_size_t, ctypes.c_size_t]
                     break
         except (OSError, ImportError):  # pragma: no cover - no bundled OpenBLAS
             fn = None
-        _GGEV3.append(fn)
-    return _GGEV3[0]
+        _AED.append(fn)
+    return _AED[0]
 
 
-def _ggev3(fn, A, E):
-    """``dggev3`` on copies of ``(A, E)`` (eigenvalues only)."""
-    n = A.shape[0]
-    a = np.array(A, dtype=float, order="F")
-    b = np.array(E, dtype=float, order="F")
+def _aed(fn, H, T):
+    """``dlaqz0`` (eigenvalues only) on the Hessenberg-triangular ``(H, T)`` in place."""
+    n = H.shape[0]
     ar, ai, beta = np.zeros(n), np.zeros(n), np.zeros(n)
     dummy = np.zeros(1)
     info = ctypes.c_int(0)
@@ -186,12 +181,15 @@ def _ggev3(fn, A, E):
 
     def call(work, lwork):
         fn(
+            b"E",
             b"N",
             b"N",
             _ref(n),
-            a.ctypes.data_as(_DBL),
+            _ref(1),
+            _ref(n),
+            H.ctypes.data_as(_DBL),
             ld,
-            b.ctypes.data_as(_DBL),
+            T.ctypes.data_as(_DBL),
             ld,
             ar.ctypes.data_as(_DBL),
             ai.ctypes.data_as(_DBL),
@@ -202,7 +200,9 @@ def _ggev3(fn, A, E):
             _ref(1),
             work.ctypes.data_as(_DBL),
             _ref(lwork),
+            _ref(0),
             ctypes.byref(info),
+            1,
             1,
             1,
         )
@@ -211,23 +211,44 @@ def _ggev3(fn, A, E):
     call(query, -1)
     if info.value != 0:  # pragma: no cover - a bad workspace query
         return None
-    lwork = max(int(query[0]), 8 * n, 1)
+    lwork = max(int(query[0]), n, 1)
     call(np.zeros(lwork), lwork)
     return (ar, ai, beta) if info.value == 0 else None
 
 
-def qz_eigenvalues(A, E):
-    """``(alphar, alphai, beta)`` of the regular pencil ``sE - A`` by the fastest route
-    available (see the module notes), or None when none of them applies or converged
-    (the caller then uses ``scipy.linalg.lapack.dggev``)."""
+def _triangularize(A, E):
+    """``(Q' A, R)`` with ``E = Q R`` (LAPACK ``geqrf``, ``ormqr``): the same pencil up to
+    an orthogonal equivalence, with ``R`` upper triangular (Fortran-ordered copies)."""
     n = A.shape[0]
-    if n >= QZ3_FROM:
-        fn = _dggev3()
-        if fn is not None:
-            out = _ggev3(fn, A, E)
-            if out is not None:
-                return out
+    qr, tau, _, info = dgeqrf(E)
+    if info != 0:  # pragma: no cover - geqrf only fails on bad arguments
+        return None
+    H = dormqr("L", "T", qr, tau, np.array(A, dtype=float, order="F"), max(1, 64 * n))[0]
+    return np.asfortranarray(H), np.asfortranarray(np.triu(qr))
+
+
+def qz_eigenvalues(A, E):
+    """``(alphar, alphai, beta)`` of the regular pencil ``sE - A`` (``E`` upper triangular
+    or not), or None when the QZ iteration did not converge (the caller then uses
+    ``scipy.linalg.lapack.dggev``).
+
+    ``E`` not upper triangular is first triangularized (QR); then ``dgghrd`` and, from
+    order ``AED_FROM`` when scipy's OpenBLAS provides it, ``dlaqz0``, otherwise
+    ``dhgeqz``.
+    """
+    n = A.shape[0]
     # a generic E shows a nonzero corner entry at once (no n x n temporary)
     if (n < 2 or E[n - 1, 0] == 0.0) and not np.tril(E, -1).any():
-        return _triangular(A, E)
-    return None
+        H = np.array(A, dtype=float, order="F")
+        T = np.array(E, dtype=float, order="F")
+    else:
+        out = _triangularize(A, E)
+        if out is None:  # pragma: no cover
+            return None
+        H, T = out
+    hessenberg_triangular(H, T)
+    if n >= AED_FROM:
+        fn = _dlaqz0()
+        if fn is not None:
+            return _aed(fn, H, T)
+    return _hessenberg_qz(H, T)

@@ -134,8 +134,9 @@ def own_thresholds(A, E, atol, rtol, n=None):
 
 
 def check_scaling(
-    A, E, tol, *, atol=None, rtol=None, n=None, svd_E=None, null_values=None, what=None
-):
+    A, E, tol, *, atol=None, rtol=None, n=None, svd_E=None, rank_E=None, null_values=None,
+    what=None,
+):  # fmt: skip
     """Warn when the threshold ``tol`` of ``(A, E)`` makes a scale-dependent decision.
 
     Parameters
@@ -150,6 +151,11 @@ def check_scaling(
         Largest dimension of the data of the problem (default that of ``A`` and ``E``).
     svd_E : ndarray or tuple, optional
         The singular values of ``E``, or its SVD ``(U, s, Vt)``, when the caller has them.
+    rank_E : tuple, optional
+        ``(r, dropped)``: the rank of ``E`` at ``tol`` and its largest dropped singular value
+        or an upper bound of it, when the caller has decided it (a decision certified by
+        the QR factor of ``E``, :mod:`descriptor.pencil._rank_e`); no SVD of ``E`` is then
+        computed unless ``dropped`` exceeds the threshold of ``E`` alone.
     null_values : ndarray, optional
         The singular values of ``A`` on the null spaces of ``E`` (``U2^T A V2`` below), when
         the caller has them: the staircase has them from its standard form, whose trailing
@@ -177,9 +183,10 @@ def check_scaling(
         return False
     tol_A, tol_E = own_thresholds(A, E, atol, rtol, n)
     messages = []
-    if svd_E is None and E.size and (tol_E < tol or tol_A < tol):
+    certified = rank_E is not None and (tol_E >= tol or rank_E[1] <= tol_E)
+    if svd_E is None and E.size and (tol_E < tol or tol_A < tol) and not certified:
         svd_E = svd_values(E)  # once, for both checks
-    if tol_E < tol and E.size:
+    if tol_E < tol and E.size and svd_E is not None:
         s = np.asarray(svd_E[1] if isinstance(svd_E, tuple) else svd_E)
         lost = s[(s > tol_E) & (s <= tol)]
         if lost.size:
@@ -197,7 +204,10 @@ def check_scaling(
             # the rank first (from the values, when given): the vectors only when needed
             s = np.zeros(0) if svd_E is None else np.asarray(svd_E)
             U = Vt = None
-        r = int(np.count_nonzero(s > tol))
+        if svd_E is None and rank_E is not None:
+            r = int(rank_E[0])
+        else:
+            r = int(np.count_nonzero(s > tol))
         if r < min(A.shape) and null_values is not None:
             sa = np.asarray(null_values, dtype=float)
             lost = sa[(sa > tol_A) & (sa <= tol)]

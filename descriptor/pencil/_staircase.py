@@ -54,10 +54,11 @@ from dataclasses import dataclass, replace
 import numpy as np
 import scipy.linalg as sla
 from scipy.linalg.blas import drot
-from scipy.linalg.lapack import dgehrd, dgeqp3, dgeqrf, dlartg, dormqr, dormrz, dtzrzf
+from scipy.linalg.lapack import dgehrd, dgeqrf, dlartg, dormqr, dormrz, dtzrzf
 
 from ..tolerance import svd, svd_values  # noqa: F401 - re-exported to the pencil modules
 from ._qz import hessenberg_triangular, lapack_routine
+from ._rank_e import decide_rank_E, rank_of_E
 from ._tilt import tilt_null_spaces
 from .decisions import DROP_MARGIN, FLIP_FACTOR, RankDecision, decide, fragile_decisions
 
@@ -107,46 +108,47 @@ class Reduction:
     null_values: np.ndarray | None = None
 
 
-def standard_form(A, E, tol, accumulate, log=None, svals=None):
+def standard_form(A, E, tol, accumulate, log=None, rank_E=None):
     """Orthogonal reduction of ``E`` to ``[[0, Et], [0, 0]]`` with ``Et`` upper triangular.
 
-    Returns ``(A1, E1, Q, Z, r)`` with ``A1 = Q' A Z``, ``E1 = Q' E Z`` and ``r`` the
-    numerical rank of ``E``.  The first ``n - r`` columns of ``E1`` and its last ``m - r``
-    rows are exactly zero; ``E1[:r, n-r:]`` is upper triangular and nonsingular.
+    Returns ``(A1, E1, Q, Z, r, smin)`` with ``A1 = Q' A Z``, ``E1 = Q' E Z``, ``r`` the
+    numerical rank of ``E`` and ``smin`` a lower bound of ``sigma_r(E)`` (the value itself
+    when the decision was made on the singular values).  The first ``n - r`` columns of
+    ``E1`` and its last ``m - r`` rows are exactly zero; ``E1[:r, n-r:]`` is upper
+    triangular and nonsingular.
 
-    The rank is decided on the singular values of ``E`` (``svals`` when the caller has
-    them, otherwise those of the triangular factor ``R`` below, which are the same).  The
-    transformation is a QR factorization with column pivoting ``E P = Q R`` (LAPACK
-    ``geqp3``) followed by an RZ factorization of the leading ``r`` rows of ``R``; the
-    trailing block ``R22 = R[r:, r:]`` is set to zero, which is a perturbation of ``E`` of
-    norm ``||R22||_2``.  When the pivoting does not reveal the rank (``||R22||_2`` above
-    the threshold although the singular values are below it: rare, Kahan-like matrices),
-    the transformation is the SVD of ``E`` instead (:func:`_svd_standard_form`), whose
-    dropped block has norm ``sigma_{r+1} <= tol``.  An ``E`` with at most one nonzero in
-    every row and column (``[I, 0]``, say) is brought to the form by permutations
+    The transformation is a QR factorization with column pivoting ``E P = Q R`` (LAPACK
+    ``geqp3``; ``rank_E``, a :class:`~descriptor.pencil._rank_e.RankOfE`, when the caller
+    has it) followed by an RZ factorization of the leading ``r`` rows of ``R``; the
+    rank is decided by :func:`~descriptor.pencil._rank_e.decide_rank_E` (certified by the
+    factor, or on the singular values of ``E``).  The trailing block ``R22 = R[r:, r:]``
+    is set to zero, which is a perturbation of ``E`` of norm ``||R22||_2``.  When the
+    pivoting does not reveal the rank (``||R22||_2`` above the threshold although the
+    singular values are below it: rare, Kahan-like matrices), the transformation is the
+    SVD of ``E`` instead (:func:`_svd_standard_form`), whose dropped block has norm
+    ``sigma_{r+1} <= tol``.  An ``E`` with at most one nonzero in every row and column
+    (``[I, 0]``, say) is brought to the form by permutations
     (:func:`_permutation_standard_form`).
     """
     m, n = A.shape
     if m == 0 or n == 0:
         Q = np.eye(m, order="F") if accumulate else None
         Z = np.eye(n) if accumulate else None
-        return A.copy(), np.zeros((m, n)), Q, Z, 0
-    nz = E != 0
-    if nz.sum(axis=0).max() <= 1 and nz.sum(axis=1).max() <= 1:
-        return _permutation_standard_form(A, E, nz, tol, accumulate, log, svals)
-    qr, jpvt, tau, _, _ = dgeqp3(E)
+        return A.copy(), np.zeros((m, n)), Q, Z, 0, math.inf
+    if rank_E is None:
+        rank_E = rank_of_E(E)
+    if rank_E.qr is None:
+        return _permutation_standard_form(A, E, E != 0, tol, accumulate, log, rank_E.values())
+    qr, tau = rank_E.qr, rank_E.tau
     k = min(m, n)
-    R = np.triu(qr[:k])
-    if svals is not None:
-        s = svals
-    elif np.count_nonzero(R) == np.count_nonzero(np.diagonal(R)):
-        s = np.sort(np.abs(np.diagonal(R)))[::-1]  # a diagonal R: its exact singular values
-    else:
-        s = svd_values(R)
-    r = _rank(s, tol, log, "rank E", 0)
-    if r < k and svd_values(R[r:, r:])[0] > tol:
-        return _svd_standard_form(A, E, r, accumulate)
-    perm = jpvt - 1
+    R = rank_E.R
+    r, dec = decide_rank_E(rank_E, tol)
+    if log is not None:
+        log.append(dec)
+    smin = dec.smallest_kept
+    if not dec.bounds and r < k and svd_values(R[r:, r:])[0] > tol:
+        return (*_svd_standard_form(A, E, r, accumulate), smin)
+    perm = rank_E.perm
     lw = max(1, 64 * max(m, n))
     A1 = dormqr("L", "T", qr[:, :k], tau, np.asfortranarray(A[:, perm]), lw)[0]
     E1 = np.zeros((m, n))
@@ -167,7 +169,7 @@ def standard_form(A, E, tol, accumulate, log=None, svals=None):
     elif r == n:
         E1[:r] = R[:r]
     A1 = np.ascontiguousarray(A1)
-    return A1, E1, (np.asfortranarray(Q) if accumulate else None), Z, r
+    return A1, E1, (np.asfortranarray(Q) if accumulate else None), Z, r, smin
 
 
 def _permutation_standard_form(A, E, nz, tol, accumulate, log, svals=None):
@@ -191,14 +193,15 @@ def _permutation_standard_form(A, E, nz, tol, accumulate, log, svals=None):
     keep = np.abs(vals) > tol
     rows, cols, vals = rows[keep], cols[keep], vals[keep]
     r = int(rows.size)
+    smin = float(svals[r - 1]) if r else math.inf
     colperm = np.concatenate([np.setdiff1d(np.arange(n), cols), cols])
     rowperm = np.concatenate([rows, np.setdiff1d(np.arange(m), rows)])
     A1 = np.ascontiguousarray(A[np.ix_(rowperm, colperm)])
     E1 = np.zeros((m, n))
     E1[np.arange(r), n - r + np.arange(r)] = vals
     if not accumulate:
-        return A1, E1, None, None, r
-    return A1, E1, np.asfortranarray(np.eye(m)[:, rowperm]), np.eye(n)[:, colperm], r
+        return A1, E1, None, None, r, smin
+    return A1, E1, np.asfortranarray(np.eye(m)[:, rowperm]), np.eye(n)[:, colperm], r, smin
 
 
 def _svd_standard_form(A, E, r, accumulate):
@@ -591,7 +594,7 @@ def _rz_restore(A, E, Z, g0, g1, cE, rho, r0):
     E[g0:g1, cE.start + rho : cE.stop] = R
 
 
-def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first", svals=None):
+def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first", rank_E=None):
     """Kronecker-like reduction of ``sE - A`` (validated float arrays, ``m x n``).
 
     Parameters
@@ -611,9 +614,9 @@ def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first"
         staircase dimensions describe the pertransposed pencil: ``right_blocks`` carry the
         infinite and the *left* structure of ``sE - A``, ``left_blocks`` its right structure,
         and the layout is (right part, finite part, infinite and left part).
-    svals : ndarray, optional
-        The singular values of ``E`` when the caller has them (the rank of ``E`` is then
-        decided on them).
+    rank_E : RankOfE, optional
+        What the rank of ``E`` is decided from (:func:`~descriptor.pencil._rank_e.rank_of_E`
+        of this ``E``) when the caller has it.
 
     Returns
     -------
@@ -646,12 +649,10 @@ def reduce_pencil(A, E, tol, *, accumulate=False, left=True, order="right_first"
 
     m, n = A.shape
     log = []
-    A1, E1, Q, Z, r = standard_form(A, E, tol, accumulate, log, svals)
+    A1, E1, Q, Z, r, smin = standard_form(A, E, tol, accumulate, log, rank_E)
     # the null spaces of E tilted within the threshold when the rounding of the data, seen
     # through a small singular value of E, is all that makes D = A1[r:, :n-r] nonzero
-    tilt_null_spaces(
-        A1, E1, Q, Z, 0, 0, n - r, r, tol, svals=None if svals is None else svals[:r], log=log
-    )
+    tilt_null_spaces(A1, E1, Q, Z, 0, 0, n - r, r, tol, smin=smin, log=log)
     # singular values of A on the null spaces of E (the block D of the standard form)
     null_values = svd_values(A1[r:, : n - r]) if m > r and n > r else np.zeros(0)
     # the standard form of the pertransposed pencil is the pertranspose of this one

@@ -152,7 +152,7 @@ def _try_side(T, F, Et, D, G, side, k, r, tol, sD):
     return rho, sh, out
 
 
-def tilt_null_spaces(A, E, Q, Z, i0, j0, mB, nE, tol, *, full=True, svals=None, log=None, step=0):
+def tilt_null_spaces(A, E, Q, Z, i0, j0, mB, nE, tol, *, full=True, smin=None, log=None, step=0):
     """Tilt the null spaces of ``E`` of the trailing pencil ``(A[i0:, j0:], E[i0:, j0:])``
     in standard form (``mB`` ``E``-null columns first, ``nE`` ``E``-rows with ``Et``
     upper triangular) to remove the directions of ``D = A[i0+nE:, j0:j0+mB]`` that a
@@ -160,8 +160,9 @@ def tilt_null_spaces(A, E, Q, Z, i0, j0, mB, nE, tol, *, full=True, svals=None, 
 
     ``A``, ``E`` are overwritten (with ``full``, also the rows above ``i0``; ``Q``, ``Z``
     accumulate the transformations when given).  The weighted decision is recorded in
-    ``log`` with the step ``step``.  ``svals`` (the singular values of ``Et``, when known)
-    give a cheap test of whether a tilt can matter.  Returns True when a tilt was taken.
+    ``log`` with the step ``step``.  ``smin`` (a lower bound of the smallest singular value
+    of ``Et``, when known) gives a cheap test of whether a tilt can matter.  Returns True
+    when a tilt was taken.
     """
     m, n = A.shape
     k, r = mB, nE
@@ -176,15 +177,15 @@ def tilt_null_spaces(A, E, Q, Z, i0, j0, mB, nE, tol, *, full=True, svals=None, 
         if not np.any(sD > tol / FLIP_FACTOR):
             return taken
         B, C, Et = T[:r, :k], T[r:, k:], E[i0 : i0 + r, j0 + k :]
-        if svals is not None and not taken and svals.size >= r and svals[r - 1] > 0:
-            smin = svals[r - 1]
+        if smin is not None and not taken and 0 < smin < math.inf:
+            low = smin
         else:
             # a lower bound of sigma_min(Et) from the 1-norm estimate of ||Et^-1|| (dtrcon)
             rcond, info = dtrcon(Et, norm="1", uplo="U", diag="N")
-            smin = rcond * np.abs(Et).sum(axis=0).max() / (10.0 * math.sqrt(r))
-            smin = smin if info == 0 and smin > 0 else 0.0
-        if smin > 0:
-            bound = (np.linalg.norm(C) + np.linalg.norm(B)) / smin
+            low = rcond * np.abs(Et).sum(axis=0).max() / (10.0 * math.sqrt(r))
+            low = low if info == 0 and low > 0 else 0.0
+        if low > 0:
+            bound = (np.linalg.norm(C) + np.linalg.norm(B)) / low
             if not np.any((sD > tol / FLIP_FACTOR) & (sD <= tol * (1.0 + bound))):
                 return taken
         Gc = sla.solve_triangular(Et, C.T, trans="T", check_finite=False).T  # C Et^-1

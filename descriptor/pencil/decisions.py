@@ -87,6 +87,13 @@ class RankDecision:
     states : int
         Number of states (rows or columns of the reduction) whose fate hinges on this
         decision: those that a fragile decision would move from one part to another.
+    bounds : bool
+        ``smallest_kept`` and ``largest_dropped`` are certified bounds (a lower bound of the
+        smallest kept and an upper bound of the largest dropped singular value), not the
+        values themselves: the rank of ``E`` certified by its pivoted QR factor, which is
+        taken only when the bounds show the decision to be far from fragile
+        (:mod:`descriptor.pencil._rank_e`).  The plateau of such a decision contains the
+        interval of its bounds.
     """
 
     stage: str
@@ -97,10 +104,12 @@ class RankDecision:
     smallest_kept: float
     largest_dropped: float
     states: int = 0
+    bounds: bool = False
 
     @property
     def gap(self):
-        """``smallest_kept / largest_dropped`` (``inf`` when one side is empty)."""
+        """``smallest_kept / largest_dropped`` (``inf`` when one side is empty; a lower
+        bound of the gap when :attr:`bounds`)."""
         if self.largest_dropped == 0.0 or not np.isfinite(self.smallest_kept):
             return float("inf")
         return float(self.smallest_kept / self.largest_dropped)
@@ -127,7 +136,7 @@ class RankDecision:
             side.append(f"kept sigma {self.smallest_kept:.3g}")
         if self.fragile_dropped:
             side.append(f"dropped sigma {self.largest_dropped:.3g}")
-        what = " and ".join(side) if side else f"gap {self.gap:.3g}"
+        what = " and ".join(side) if side else f"gap {'>= ' if self.bounds else ''}{self.gap:.3g}"
         return (
             f"{self.stage}, step {self.step}: rank {self.rank} of {self.size}, {what} "
             f"against the threshold {self.threshold:.3g} ({self.states} states concerned)"
@@ -187,9 +196,10 @@ def gap_text(decisions):
     if d is None:
         return ""
     kept = "none" if not math.isfinite(d.smallest_kept) else f"{d.smallest_kept:.3g}"
+    ge, le = (">= ", "<= ") if d.bounds else ("", "")
     return (
-        f"narrowest rank decision: {d.stage}, step {d.step}: smallest kept sigma {kept}, "
-        f"largest dropped {d.largest_dropped:.3g}, threshold {d.threshold:.3g}"
+        f"narrowest rank decision: {d.stage}, step {d.step}: smallest kept sigma {ge}{kept}, "
+        f"largest dropped {le}{d.largest_dropped:.3g}, threshold {d.threshold:.3g}"
         + (" (fragile)" if d.fragile else "")
     )
 

@@ -27,6 +27,7 @@ from .._validation import as_pencil
 from ..exceptions import ArgumentError, NonFiniteError
 from ..tolerance import EPS, rank_tolerance
 from ._qz import qz_eigenvalues
+from ._rank_e import decide_rank_E, rank_of_E, triangular_pencil
 from ._scaling import check_scaling, time_normalization, time_scale
 from ._slicot import ag08bd
 from ._staircase import (
@@ -36,7 +37,7 @@ from ._staircase import (
     right_indices_from,
     svd_values,
 )
-from .decisions import decide, gap_text, narrowest, plateau, warn_fragile, widest_plateau
+from .decisions import gap_text, narrowest, plateau, warn_fragile, widest_plateau
 
 __all__ = [
     "PencilStructure",
@@ -414,8 +415,8 @@ def _finite_eigenvalues(fA, fE):
     n = fA.shape[0]
     if n == 0:
         return np.zeros(0, dtype=complex)
-    # the staircase leaves fE upper triangular: QZ without its QR step, or dggev3 for a
-    # large pencil (descriptor.pencil._qz); dggev otherwise
+    # the staircase leaves fE upper triangular: QZ without its QR step, with the multishift
+    # iteration for a large pencil (descriptor.pencil._qz); dggev if that fails
     out = qz_eigenvalues(fA, fE)
     if out is not None:
         ar, ai, beta = out
@@ -469,20 +470,6 @@ def _make_structure(eigs, inf_div, right, left, shape, tol, decisions=(), defaul
         decisions=tuple(decisions),
         default_tol=None if default_tol is None else float(default_tol),
     )
-
-
-def _singular_values(E):
-    """Singular values of ``E`` (decreasing, ``min(m, n)`` of them); exact and in
-    ``O(mn)`` when ``E`` has at most one nonzero in every row and column (a scaled partial
-    permutation such as ``[I, 0]``: the absolute values of its entries), otherwise by an
-    SVD (:func:`descriptor.tolerance.svd_values`)."""
-    nz = E != 0
-    if nz.sum(axis=0).max(initial=0) <= 1 and nz.sum(axis=1).max(initial=0) <= 1:
-        s = np.zeros(min(E.shape))
-        vals = np.sort(np.abs(E[nz]))[::-1]
-        s[: vals.size] = vals
-        return s
-    return svd_values(E)
 
 
 def _prepare(A, E, atol, rtol, balance):
@@ -567,8 +554,8 @@ def pencil_structure(A, E=None, *, atol=None, rtol=None, balance=False, method="
     the infinite structure; a chain of left blocks is then as reliable as a chain of right
     blocks (observability pencils ``[sE - A; -C]`` are as well treated as controllability
     pencils ``[sE - A, -B]``).  The QZ iteration runs on the finite part only, whose ``E``
-    is triangular already (LAPACK ``dgghrd`` and ``dhgeqz``; ``dggev3`` for a large
-    part where scipy's OpenBLAS provides it).
+    is triangular already (LAPACK ``dgghrd`` and ``dhgeqz``; the multishift ``dlaqz0`` of
+    ``dggev3`` for a large part where scipy's OpenBLAS provides it).
 
     A narrow step (few columns, many rows) is done by Givens rotations of adjacent rows
     that keep ``Et`` triangular up to a few subdiagonals, followed by one RZ factorization
@@ -637,11 +624,11 @@ def pencil_structure(A, E=None, *, atol=None, rtol=None, balance=False, method="
         if c != 1.0:
             A = c * A
             tol = rank_tolerance(A, E, rtol=rtol)
-    s = _singular_values(E) if E.size else None
     if method == "ag08bd":
-        check_scaling(A, E, tol, atol=atol, rtol=rtol, svd_E=s, what="pencil_structure")
+        check_scaling(A, E, tol, atol=atol, rtol=rtol, what="pencil_structure")
         return _structure_ag08bd(A, E, tol)
-    run = _staircase_run(A, E, s)
+    info = rank_of_E(E)
+    run = _staircase_run(A, E, info)
     tol0 = tol
     red, decisions, tol, default_tol = decide_threshold(
         run, A, E, tol, atol, rtol, "pencil_structure"
@@ -654,14 +641,15 @@ def pencil_structure(A, E=None, *, atol=None, rtol=None, balance=False, method="
         tol0,
         atol=atol,
         rtol=rtol,
-        svd_E=s,
+        svd_E=info.svals,
+        rank_E=run.rank_E.get(tol0),
         null_values=run.null_values.get(tol0),
         what="pencil_structure",
     )
     if red is None:
         # generic case: E nonsingular, the whole pencil is the regular finite part
         return _make_structure(
-            _finite_eigenvalues(A, E) / c, (), (), (), (m, n), tol, decisions, default_tol
+            _generic_eigenvalues(A, E, info) / c, (), (), (), (m, n), tol, decisions, default_tol
         )
     return _make_structure(
         _finite_eigenvalues(red.finite_A, red.finite_E) / c,
@@ -675,29 +663,46 @@ def pencil_structure(A, E=None, *, atol=None, rtol=None, balance=False, method="
     )
 
 
-def _staircase_run(A, E, svals=None, *, left=True, accumulate=False):
+def _staircase_run(A, E, rank_E=None, *, left=True, accumulate=False):
     """``run(t) -> (reduction, decisions)`` of the staircase at the threshold ``t``.
 
-    With the singular values ``svals`` of a square ``E``, a nonsingular ``E`` gives
-    ``(None, [the decision on rank E])`` (the whole pencil is finite).  ``run.null_values``
-    maps each threshold run to the singular values of ``A`` on the null spaces of ``E``
-    (:attr:`Reduction.null_values`; for :func:`check_scaling`).
+    ``rank_E`` (:func:`~descriptor.pencil._rank_e.rank_of_E` of ``E``) decides the rank of
+    ``E`` at every threshold tried; a square nonsingular ``E`` gives ``(None, [the decision
+    on rank E])`` (the whole pencil is finite).  ``run.null_values`` maps each threshold run
+    to the singular values of ``A`` on the null spaces of ``E``
+    (:attr:`Reduction.null_values`), ``run.rank_E`` to the rank of ``E`` and the largest
+    dropped singular value (or its bound) of that decision (both for :func:`check_scaling`).
     """
     m, n = A.shape
+    if rank_E is None:
+        rank_E = rank_of_E(E)
     null_values = {}
+    ranks = {}
 
     def run(t):
-        if svals is not None and m == n:
-            r, dec = decide(svals, t, "rank E", 0)
+        if m == n and n:
+            r, dec = decide_rank_E(rank_E, t)
+            ranks[t] = (r, dec.largest_dropped)
             if r == n:
                 null_values[t] = np.zeros(0)
                 return None, [dec]
-        red = reduce_pencil(A, E, t, accumulate=accumulate, left=left, svals=svals)
+        red = reduce_pencil(A, E, t, accumulate=accumulate, left=left, rank_E=rank_E)
         null_values[t] = red.null_values
+        dec = next((d for d in red.decisions if d.stage == "rank E"), None)
+        if dec is not None:
+            ranks[t] = (dec.rank, dec.largest_dropped)
         return red, red.decisions
 
     run.null_values = null_values
+    run.rank_E = ranks
     return run
+
+
+def _generic_eigenvalues(A, E, rank_E):
+    """Eigenvalues of ``sE - A`` with ``E`` square and nonsingular: the QZ of the pencil
+    with ``E`` triangularized by the factor that decided its rank."""
+    tri = triangular_pencil(rank_E, A)
+    return _finite_eigenvalues(*tri) if tri is not None else _finite_eigenvalues(A, E)
 
 
 def decide_threshold(run, A, E, tol, atol, rtol, what):
@@ -724,10 +729,10 @@ def structure_at(A, E, tol):
     ``tol``, with its decisions and without warnings (kernel of the analysis functions,
     which report the decisions themselves)."""
     m, n = A.shape
-    s = _singular_values(E) if E.size else None
-    red, decisions = _staircase_run(A, E, s)(tol)
+    info = rank_of_E(E)
+    red, decisions = _staircase_run(A, E, info)(tol)
     if red is None:
-        return _make_structure(_finite_eigenvalues(A, E), (), (), (), (m, n), tol, decisions)
+        return _make_structure(_generic_eigenvalues(A, E, info), (), (), (), (m, n), tol, decisions)
     return _make_structure(
         _finite_eigenvalues(red.finite_A, red.finite_E),
         infinite_divisors_from(red.right_blocks),

@@ -102,7 +102,7 @@ def test_permutation_standard_form(rectangular):
     check_orthogonal_form(klf, A, E)
     # the standard form itself is made of permutations: Q and Z are 0/1 matrices and the
     # transformed pencil holds the entries of the data, exactly
-    A1, E1, Q, Z, r = _staircase.standard_form(A, E, klf.tol, True)
+    A1, E1, Q, Z, r, _ = _staircase.standard_form(A, E, klf.tol, True)
     assert r == 3
     for P in (Q, Z):
         assert set(np.unique(P).tolist()) <= {0.0, 1.0}

@@ -327,12 +327,12 @@ def test_single_input_controllability_pencil():
 
 def test_large_finite_part_takes_the_fast_qz_and_is_exact():
     # 520 simple real eigenvalues 1..520 / 100 (+) N_2 (+) L_1 (+) L_0^T hidden by random
-    # orthogonal transformations: the finite part has order 520 >= QZ3_FROM, so its
-    # eigenvalues come from the fast route (dggev3 where scipy's OpenBLAS provides it).
-    from descriptor.pencil._qz import QZ3_FROM
+    # orthogonal transformations: the finite part has order 520 >= AED_FROM, so its
+    # eigenvalues come from the multishift QZ (dlaqz0 where scipy's OpenBLAS provides it).
+    from descriptor.pencil._qz import AED_FROM
 
     eigs = np.arange(1, 521) / 100.0
-    assert eigs.size >= QZ3_FROM
+    assert eigs.size >= AED_FROM
     rng = np.random.default_rng(520)
     case = make_case(rng, right=(1,), left=(0,), infinite=(2,), finite=[(x, 1) for x in eigs])
     st = pencil_structure(case.A, case.E)
@@ -341,18 +341,24 @@ def test_large_finite_part_takes_the_fast_qz_and_is_exact():
     assert np.all(st.finite_eigenvalues.imag == 0)
 
 
-@pytest.mark.parametrize("n", [7, 530])
-def test_qz_routes_agree_with_dggev(n):
-    # the three QZ routes (dgghrd + dhgeqz for a triangular E, dggev3 for a large pencil,
-    # scipy's dggev) give the same eigenvalues of a random pencil with triangular E
-    # (reference: dggev; the pencil is well conditioned, E = I + strictly upper part / n)
+@pytest.mark.parametrize("triangular", [True, False])
+@pytest.mark.parametrize("n", [7, 330])
+def test_qz_routes_agree_with_dggev(n, triangular):
+    # the QZ routes (dgghrd + dhgeqz, dgghrd + dlaqz0 from order AED_FROM, either after a
+    # QR of a non-triangular E) give the eigenvalues of scipy's dggev on a random pencil
+    # (reference: dggev; the pencil is well conditioned, E = I + strictly upper part / n,
+    # hidden by an orthogonal factor when not triangular)
     import scipy.linalg as sla
 
-    from descriptor.pencil._qz import qz_eigenvalues
+    from descriptor.pencil._qz import AED_FROM, qz_eigenvalues
 
+    assert 7 < AED_FROM <= 330  # the two orders lie on either side of the switch
     rng = np.random.default_rng(n)
     A = rng.standard_normal((n, n))
     E = np.eye(n) + np.triu(rng.standard_normal((n, n)), 1) / n
+    if not triangular:
+        U = np.linalg.qr(rng.standard_normal((n, n)))[0]
+        A, E = U @ A, U @ E
     ar, ai, beta = qz_eigenvalues(A, E)
     got = (ar + 1j * ai) / beta
     want = sla.eigvals(A, E)

@@ -1,0 +1,142 @@
+"""The rank decision on ``E``, certified by its QR factorization with column pivoting (private).
+
+The tolerance policy decides the rank of ``E`` on its singular values.  A staircase needs the
+QR factorization with column pivoting ``E P = Q R`` anyway (its standard form), and with
+``R = [[R11, R12], [0, R22]]`` (``R11`` of order ``r``, ``r`` the number of diagonal entries
+of ``R`` above the threshold ``t``) the factor brackets the two singular values that the
+decision is about:
+
+.. math::
+
+    \\sigma_r(E) \\ge \\sigma_{\\min}(R_{11}) \\ge 1 / \\min(\\lVert R_{11}^{-1} \\rVert_F,
+    \\sqrt{\\lVert R_{11}^{-1} \\rVert_1 \\lVert R_{11}^{-1} \\rVert_\\infty}),
+    \\qquad
+    \\sigma_{r+1}(E) \\le \\lVert R_{22} \\rVert_2 \\le \\lVert R_{22} \\rVert_F
+
+(the singular values of a submatrix interlace with those of the matrix; ``R`` minus its
+block ``R22`` has rank ``r``).  When the lower bound exceeds ``FLIP_FACTOR t`` and the
+upper bound is at most ``t / DROP_MARGIN``, every threshold between the two bounds, ``t``
+included, gives the rank ``r``, and no threshold in the fragile window around ``t`` changes
+it: the decision is the one the singular values would make, and it is recorded with the two
+bounds (:attr:`~descriptor.pencil.decisions.RankDecision.bounds`) instead of the values.
+Otherwise (a singular value near the threshold, or a factor that does not reveal the rank)
+the singular values are computed (an SVD of ``R``, whose singular values are those of
+``E``) and the decision is made on them.  The bound costs one triangular inverse
+(``r^3 / 3`` flops) where the SVD costs about ``4 n^3`` (values only): 0.4 ms against
+0.03 ms at order 100, 84 ms against about 15 ms at order 800.
+
+An ``E`` with at most one nonzero entry in every row and column (a scaled partial
+permutation, such as the ``[I, 0]`` of a controllability pencil) has its singular values
+read off its entries, exactly and in ``O(mn)``; it needs no factorization.
+
+References
+----------
+G. H. Golub and C. F. Van Loan, *Matrix Computations*, 4th ed., Sec. 5.4 (rank-revealing
+QR factorizations) and Sec. 8.6 (interlacing of singular values).
+N. J. Higham, *Accuracy and Stability of Numerical Algorithms*, 2nd ed., Sec. 15.6
+(norms of triangular inverses).
+"""
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.linalg.lapack import dgeqp3, dormqr, dtrtri
+
+from ..tolerance import svd_values
+from .decisions import DROP_MARGIN, FLIP_FACTOR, RankDecision, decide
+
+__all__ = ["RankOfE", "rank_of_E", "decide_rank_E", "triangular_pencil", "is_partial_permutation"]
+
+
+def is_partial_permutation(E):
+    """True when ``E`` has at most one nonzero entry in every row and column."""
+    nz = E != 0
+    return bool(nz.sum(axis=0).max(initial=0) <= 1 and nz.sum(axis=1).max(initial=0) <= 1)
+
+
+@dataclass
+class RankOfE:
+    """What the rank decisions on ``E`` are made from (mutable cache, private).
+
+    ``svals`` are the singular values of ``E`` when known (exact for a partial permutation;
+    otherwise computed on the first decision that needs them); ``qr``, ``tau``, ``perm``
+    are LAPACK ``geqp3``'s factorization ``E[:, perm] = Q R`` (None for a partial
+    permutation).  ``_kept`` caches the lower bound of ``sigma_r`` for each ``r`` tried.
+    """
+
+    shape: tuple
+    svals: np.ndarray | None = None
+    qr: np.ndarray | None = None
+    tau: np.ndarray | None = None
+    perm: np.ndarray | None = None
+    _kept: dict = field(default_factory=dict)
+
+    @property
+    def R(self):
+        """The triangular factor ``R`` (``min(m, n) x n``)."""
+        k = min(self.shape)
+        return np.triu(self.qr[:k])
+
+    def values(self):
+        """The singular values of ``E`` (computed once, from ``R``)."""
+        if self.svals is None:
+            self.svals = svd_values(self.R)
+        return self.svals
+
+
+def rank_of_E(E):
+    """The :class:`RankOfE` of a validated float matrix ``E`` (its QR factorization with
+    column pivoting, or its exact singular values for a partial permutation)."""
+    m, n = E.shape
+    if E.size == 0:
+        return RankOfE((m, n), svals=np.zeros(0))
+    if is_partial_permutation(E):
+        s = np.zeros(min(m, n))
+        vals = np.sort(np.abs(E[E != 0]))[::-1]
+        s[: vals.size] = vals
+        return RankOfE((m, n), svals=s)
+    qr, jpvt, tau, _, _ = dgeqp3(E)
+    return RankOfE((m, n), qr=qr, tau=tau, perm=jpvt - 1)
+
+
+def _kept_bound(info, r):
+    """A lower bound of ``sigma_min(R11)`` (0 when ``R11`` is numerically singular)."""
+    if r not in info._kept:
+        X, status = dtrtri(info.qr[:r, :r], lower=0)
+        bound = 0.0
+        if status == 0 and np.all(np.isfinite(X)):
+            X = np.triu(X)
+            a = np.abs(X)
+            one, inf = float(a.sum(axis=0).max()), float(a.sum(axis=1).max())
+            inv_norm = min(float(np.linalg.norm(X)), math.sqrt(one * inf))
+            bound = 1.0 / inv_norm if inv_norm > 0 and math.isfinite(inv_norm) else 0.0
+        info._kept[r] = bound
+    return info._kept[r]
+
+
+def decide_rank_E(info, t, stage="rank E", step=0):
+    """``(r, RankDecision)``: the rank of ``E`` at the threshold ``t``, certified by the
+    factor when it can be (a decision with ``bounds=True``), otherwise decided on the
+    singular values (see the module notes)."""
+    if info.svals is None and info.qr is not None:
+        k = min(info.shape)
+        d = np.abs(np.diagonal(info.qr[:k]))
+        r = int(np.count_nonzero(d > t))
+        dropped = float(np.linalg.norm(np.triu(info.qr[r:k, r:]))) if r < k else 0.0
+        if dropped <= t / DROP_MARGIN:
+            kept = _kept_bound(info, r) if r else math.inf
+            if kept > FLIP_FACTOR * t:
+                dec = RankDecision(stage, int(step), float(t), r, k, kept, dropped, 0, True)
+                return r, dec
+    return decide(info.values(), t, stage, step)
+
+
+def triangular_pencil(info, A):
+    """``(Q' A P, R)``: the square pencil ``(A, E)`` with ``E P = Q R``, orthogonally
+    equivalent and with ``R`` upper triangular (None for a partial permutation)."""
+    if info.qr is None:
+        return None
+    n = A.shape[0]
+    H = dormqr("L", "T", info.qr, info.tau, np.asfortranarray(A[:, info.perm]), max(1, 64 * n))
+    return H[0], info.R
