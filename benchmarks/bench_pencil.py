@@ -109,16 +109,38 @@ def single_input_pencil(n, rng):
 MIN_SECONDS = 0.5
 MAX_ROUNDS = 50
 
+#: Calls faster than this are timed warm (see :func:`best_times`); slower ones, whose
+#: caches are refilled many times over within the call, are not worth a second call.
+WARM_BELOW = 0.25
+
 
 def best_times(funcs, args, repeat):
     """Best time of each function over at least ``repeat`` rounds (more for fast calls, see
     ``MIN_SECONDS``); the rounds interleave the functions so that a change of machine load
-    affects all of them alike."""
-    best = [np.inf] * len(funcs)
-    outs = [None] * len(funcs)
-    rounds, spent = 0, 0.0
+    affects all of them alike.
+
+    A first untimed call of every function tells whether they are fast (under
+    ``WARM_BELOW`` seconds); then, within a round, every timed call follows an untimed call
+    of the same function on the same data, so that every function is timed warm: without
+    it the baseline
+    ``ag08bd + eigenvalues`` ran right after ``ag08bd`` on the same data (its code and data
+    in the caches) and ``pencil_structure`` right after other code, so that at order 100
+    the ratios depended on the order of the functions within a round.
+    """
+    # round 0: every function once (cold); fast ones are then timed warm and round 0 is
+    # only their warm-up, slow ones keep it as their first round
+    first, outs = [], [None] * len(funcs)
+    for k, (func, a) in enumerate(zip(funcs, args, strict=True)):
+        t0 = time.perf_counter()
+        outs[k] = func(*a)
+        first.append(time.perf_counter() - t0)
+    warm = max(first) < WARM_BELOW
+    best = [np.inf] * len(funcs) if warm else list(first)
+    rounds, spent = (0, 0.0) if warm else (1, sum(first))
     while rounds < repeat or (spent < MIN_SECONDS and rounds < MAX_ROUNDS):
         for k, (func, a) in enumerate(zip(funcs, args, strict=True)):
+            if warm:
+                func(*a)
             t0 = time.perf_counter()
             outs[k] = func(*a)
             dt = time.perf_counter() - t0

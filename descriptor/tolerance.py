@@ -13,7 +13,12 @@ controllability, zeros, conversions, pole placement) takes the keywords ``atol``
 
 where the :math:`M_k` are the data matrices of the problem (``A`` and ``E`` for a pencil;
 ``A, E, B, C`` and ``D`` for a system-level test).  A singular value (or the diagonal of a
-rank-revealing factorization) counts as nonzero when it is larger than ``tol``.
+rank-revealing factorization) counts as nonzero when it is larger than ``tol``.  The rank
+of ``E`` in the pencil layer is decided from its QR factorization with column pivoting when
+the factor certifies the decision (a lower bound of the smallest kept and an upper bound of
+the largest dropped singular value, both far from ``tol``: the rank the singular values
+would give, recorded with the bounds); otherwise on the singular values
+(``descriptor/pencil/_rank_e.py``).
 
 Defaults follow the convention of MatrixPencils.jl: ``atol = 0`` and
 ``rtol = RTOL_FACTOR * n * eps`` with ``n`` the largest dimension of the problem and

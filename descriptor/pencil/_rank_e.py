@@ -14,16 +14,20 @@ decision is about:
     \\sigma_{r+1}(E) \\le \\lVert R_{22} \\rVert_2 \\le \\lVert R_{22} \\rVert_F
 
 (the singular values of a submatrix interlace with those of the matrix; ``R`` minus its
-block ``R22`` has rank ``r``).  When the lower bound exceeds ``FLIP_FACTOR t`` and the
-upper bound is at most ``t / DROP_MARGIN``, every threshold between the two bounds, ``t``
-included, gives the rank ``r``, and no threshold in the fragile window around ``t`` changes
-it: the decision is the one the singular values would make, and it is recorded with the two
-bounds (:attr:`~descriptor.pencil.decisions.RankDecision.bounds`) instead of the values.
+block ``R22`` has rank ``r``), up to the rounding errors of the factorization (``R`` is the
+exact factor of ``E + dE`` with ``||dE||`` of the order of ``n eps ||E||``, which the
+margins below absorb: the default threshold is ``t = 100 n eps ||E||``).  When the lower
+bound exceeds ``FLIP_FACTOR t`` and the upper bound is at most ``t / DROP_MARGIN``, every
+threshold between the two bounds, ``t`` included, gives the rank ``r``, and no threshold in
+the fragile window around ``t`` changes it: the decision is the one the singular values
+would make, and it is recorded with the two bounds
+(:attr:`~descriptor.pencil.decisions.RankDecision.bounds`) instead of the values.
 Otherwise (a singular value near the threshold, or a factor that does not reveal the rank)
 the singular values are computed (an SVD of ``R``, whose singular values are those of
 ``E``) and the decision is made on them.  The bound costs one triangular inverse
-(``r^3 / 3`` flops) where the SVD costs about ``4 n^3`` (values only): 0.4 ms against
-0.03 ms at order 100, 84 ms against about 15 ms at order 800.
+(``r^3 / 3`` flops), the SVD about ``8 n^3 / 3`` (values only); measured with one BLAS
+thread on a random ``E``: 0.1 ms against 0.6 ms at order 100, 11 ms against 84 ms at order
+800.
 
 An ``E`` with at most one nonzero entry in every row and column (a scaled partial
 permutation, such as the ``[I, 0]`` of a controllability pencil) has its singular values
@@ -71,12 +75,14 @@ class RankOfE:
     tau: np.ndarray | None = None
     perm: np.ndarray | None = None
     _kept: dict = field(default_factory=dict)
+    _R: np.ndarray | None = None
 
     @property
     def R(self):
-        """The triangular factor ``R`` (``min(m, n) x n``)."""
-        k = min(self.shape)
-        return np.triu(self.qr[:k])
+        """The triangular factor ``R`` (``min(m, n) x n``; computed once, do not modify)."""
+        if self._R is None:
+            self._R = np.triu(self.qr[: min(self.shape)])
+        return self._R
 
     def values(self):
         """The singular values of ``E`` (computed once, from ``R``)."""
@@ -103,10 +109,10 @@ def rank_of_E(E):
 def _kept_bound(info, r):
     """A lower bound of ``sigma_min(R11)`` (0 when ``R11`` is numerically singular)."""
     if r not in info._kept:
-        X, status = dtrtri(info.qr[:r, :r], lower=0)
+        # the inverse of the triangular R11 (zero below its diagonal, as its input)
+        X, status = dtrtri(info.R[:r, :r], lower=0)
         bound = 0.0
         if status == 0 and np.all(np.isfinite(X)):
-            X = np.triu(X)
             a = np.abs(X)
             one, inf = float(a.sum(axis=0).max()), float(a.sum(axis=1).max())
             inv_norm = min(float(np.linalg.norm(X)), math.sqrt(one * inf))
@@ -123,7 +129,7 @@ def decide_rank_E(info, t, stage="rank E", step=0):
         k = min(info.shape)
         d = np.abs(np.diagonal(info.qr[:k]))
         r = int(np.count_nonzero(d > t))
-        dropped = float(np.linalg.norm(np.triu(info.qr[r:k, r:]))) if r < k else 0.0
+        dropped = float(np.linalg.norm(info.R[r:, r:])) if r < k else 0.0
         if dropped <= t / DROP_MARGIN:
             kept = _kept_bound(info, r) if r else math.inf
             if kept > FLIP_FACTOR * t:

@@ -300,6 +300,33 @@ def _dlasr_rows(X, top, bottom, c0, c1, c, s):
     _dlasr_call(b"R", X[top:, c0:].ctypes.data, c1 - c0, bottom - top + 1, X.shape[1], c, s)
 
 
+#: Column chunk of :func:`_dlasr_band`, and the fewest rows of a sweep for which it is used
+#: (below, one ``dlasr`` call over all the columns costs less than the calls it saves).
+BAND_CHUNK = 96
+BAND_FROM = 160
+
+
+def _dlasr_band(E, top, bottom, c0, c1, c, s):
+    """:func:`_dlasr_rows` on the columns ``c0:c1`` of an ``E`` whose rows ``top..bottom``
+    vanish to the left of a staircase: ``E[i, c0 + j] == 0`` for ``j < i - top``.
+
+    The rotation of the rows ``(i, i + 1)`` then acts on zeros in the columns
+    ``c0 + j`` with ``j < i - top``, so each chunk of ``BAND_CHUNK`` columns gets only the
+    rotations of the rows that are nonzero in it (the last ones of the backward sequence,
+    in the same order): about half of the flops of a sweep over a triangular ``E``.
+    """
+    L = bottom - top + 1
+    if L < BAND_FROM or c1 - c0 < 2 * BAND_CHUNK:
+        _dlasr_rows(E, top, bottom, c0, c1, c, s)
+        return
+    for a in range(c0, c1, BAND_CHUNK):
+        b = min(c1, a + BAND_CHUNK)
+        k = min(L - 1, b - c0)  # rotations of the planes top .. top + k - 1
+        if k > 0:
+            ptr = E[top:, a:].ctypes.data
+            _dlasr_call(b"R", ptr, b - a, k + 1, E.shape[1], c[:k], s[:k])
+
+
 def _dlasr_cols(Q, top, bottom, c, s):
     """Rotate the columns ``top..bottom`` of the Fortran-ordered ``Q`` the same way."""
     _dlasr_call(b"R", Q[:, top:].ctypes.data, Q.shape[0], bottom - top + 1, Q.shape[0], c, s)
@@ -342,7 +369,7 @@ def _givens_sweep(A, E, Q, col, top, bottom, j0, cE):
     ):
         c, s, r = _sweep_rotations(A[top : bottom + 1, col].copy())
         _dlasr_rows(A, top, bottom, j0, A.shape[1], c, s)
-        _dlasr_rows(E, top, bottom, cE.start, cE.stop, c, s)
+        _dlasr_band(E, top, bottom, cE.start, cE.stop, c, s)
         if Q is not None:
             _dlasr_cols(Q, top, bottom, c, s)
         A[top, col] = r
