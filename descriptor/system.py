@@ -48,6 +48,7 @@ returns ``NotImplemented``, the reflected method runs).
 """
 
 import numbers
+import warnings
 
 import numpy as np
 import scipy.linalg as sla
@@ -60,12 +61,14 @@ from ._validation import system_data
 from .exceptions import (
     ArgumentError,
     DimensionError,
+    IllConditionedWarning,
     NonFiniteError,
     UnsupportedAttributeError,
 )
 from .pencil._slicot import ag08bd
+from .pencil.decisions import user_stacklevel
 from .pencil.evaluation import diagonal_blocks, shifted_schur_solve
-from .pencil.regularity import is_regular_pencil, singular_pencil_error
+from .pencil.regularity import is_regular_pencil, regular_after_balancing, singular_pencil_error
 from .tolerance import default_rtol, rank_tolerance
 
 __all__ = ["DescriptorStateSpace", "dss"]
@@ -236,7 +239,16 @@ class DescriptorStateSpace(_compat.EntryPointGuards, LTI):
     ):
         n, m, p = A.shape[0], B.shape[1], C.shape[0]
         if check_regular and not is_regular_pencil(A, E, atol=atol, rtol=rtol):
-            raise singular_pencil_error(A, E, "dss", atol, rtol)
+            if atol is not None or rtol is not None or not regular_after_balancing(A, E):
+                raise singular_pencil_error(A, E, "dss", atol, rtol)
+            warnings.warn(
+                "dss: the pencil sE - A is regular only once its rows and columns are "
+                "balanced (a diagonal equivalence, SLICOT TG01AD): the units of the states "
+                "or of the equations make the data badly scaled; balance the system "
+                "(descriptor.balance(sys)) before analysing it",
+                IllConditionedWarning,
+                stacklevel=user_stacklevel(),
+            )
         self._A, self._B, self._C, self._D, self._E = (_readonly(M) for M in (A, B, C, D, E))
         self._cache = {}
         names = {} if names is None else names

@@ -1,4 +1,6 @@
-"""Diagonal balancing of a pencil or a descriptor triple by SLICOT TG01AD."""
+"""Diagonal balancing of a pencil or a descriptor triple by SLICOT TG01AD (checked)."""
+
+import math
 
 import numpy as np
 
@@ -50,10 +52,22 @@ def balance_pencil(A, E, B=None, C=None, *, thresh=0.0):
     the Kronecker structure and the finite eigenvalues are unchanged, and the transfer
     function ``C (sE - A)^{-1} B`` as well.
 
+    TG01AD's scaling is checked before it is used: every nonzero entry must stay a normal
+    floating-point number and the spread of the magnitudes of the entries (largest over
+    smallest nonzero) must not grow by more than a factor ``SPREAD_SLACK``.  It failed that
+    check on ``A = 0``, ``E = -d``, ``B = -2 d_l``, ``C = 2 d_r`` (``1 x 1``, scaled over
+    five decades), where it returned factors near ``1e-303`` and an ``E`` flushed to zero;
+    then the rows and columns are equilibrated instead by powers of two (Ruiz's
+    iteration, ``_equilibrate``: each row of ``[A, E, B]`` and column of ``[A; E; C]``
+    divided by the square root of its largest entry, until every such norm is within a
+    factor 2 of 1).
+
     References
     ----------
     R. C. Ward, "Balancing the generalized eigenvalue problem", SIAM J. Sci. Stat. Comput.
-    2 (1981) 141-152.  SLICOT Library, routine TG01AD.
+    2 (1981) 141-152.  SLICOT Library, routine TG01AD.  D. Ruiz, "A scaling algorithm to
+    equilibrate both rows and columns norms in matrices", Rutherford Appleton Laboratory
+    report RAL-TR-2001-034 (2001).
 
     Examples
     --------
@@ -74,6 +88,65 @@ def balance_pencil(A, E, B=None, C=None, *, thresh=0.0):
     if C is not None and Cm.shape[1] != n:
         raise DimensionError(f"C must have {n} columns (as A), got shape {Cm.shape}")
     Ab, Eb, Bb, Cb, lscale, rscale = tg01ad(A, E, Bm, Cm, thresh=thresh)
+    if not _acceptable((A, E, Bm, Cm), (Ab, Eb, Bb, Cb), lscale, rscale):
+        lscale, rscale = _equilibrate(A, E, Bm, Cm)
+        Ab, Eb = lscale[:, None] * A * rscale, lscale[:, None] * E * rscale
+        Bb, Cb = lscale[:, None] * Bm, Cm * rscale
     if B is None and C is None:
         return (Ab, Eb), lscale, rscale
     return (Ab, Eb, None if B is None else Bb, None if C is None else Cb), lscale, rscale
+
+
+#: TG01AD's balancing is rejected when it makes the spread of the entries (largest over
+#: smallest nonzero magnitude) more than this many times larger (its factors are powers of
+#: 10, so a balancing that helps cannot lose more than one such factor).
+SPREAD_SLACK = 2.0
+
+
+def _spread(mats):
+    """``log2(max |x| / min |x|)`` over the nonzero entries of ``mats`` (0 for none)."""
+    vals = np.concatenate([np.abs(M[M != 0]) for M in mats if M.size])
+    if vals.size == 0:
+        return 0.0
+    return float(np.log2(vals.max()) - np.log2(vals.min()))
+
+
+def _acceptable(data, scaled, lscale, rscale):
+    """The checks of TG01AD's balancing (see :func:`balance_pencil`)."""
+    factors = np.concatenate([lscale, rscale])
+    if not (np.all(np.isfinite(factors)) and np.all(factors > 0)):
+        return False
+    tiny = np.finfo(float).tiny
+    for M, S in zip(data, scaled, strict=True):
+        nz = M != 0
+        if not np.all(np.isfinite(S)) or np.any(np.abs(S[nz]) < tiny):
+            return False
+    return _spread(scaled) <= _spread(data) + math.log2(SPREAD_SLACK)
+
+
+def _equilibrate(A, E, B, C, sweeps=60):
+    """Ruiz's equilibration by powers of two: ``(lscale, rscale)`` such that every nonzero
+    row of ``[A, E, B]`` and column of ``[A; E; C]`` of the scaled data has a largest entry
+    within a factor 2 of 1 (or ``sweeps`` sweeps were done)."""
+    l, n = A.shape
+    dl, dr = np.ones(l), np.ones(n)
+    absA, absE, absB, absC = (np.abs(M) for M in (A, E, B, C))
+    for _ in range(sweeps):
+        S = np.maximum(absA, absE) * dl[:, None] * dr
+        rows = S.max(axis=1, initial=0.0)
+        if B.size:
+            rows = np.maximum(rows, (absB * dl[:, None]).max(axis=1, initial=0.0))
+        cols = S.max(axis=0, initial=0.0)
+        if C.size:
+            cols = np.maximum(cols, (absC * dr).max(axis=0, initial=0.0))
+        fr = np.where(
+            rows > 0, np.exp2(-np.round(0.5 * np.log2(np.where(rows > 0, rows, 1.0)))), 1.0
+        )
+        fc = np.where(
+            cols > 0, np.exp2(-np.round(0.5 * np.log2(np.where(cols > 0, cols, 1.0)))), 1.0
+        )
+        if np.all(fr == 1.0) and np.all(fc == 1.0):
+            break
+        dl *= fr
+        dr *= fc
+    return dl, dr

@@ -106,6 +106,22 @@ def is_regular_pencil(A, E, *, atol=None, rtol=None):
     return bool(is_regular(A, E, atol=tol, rtol=0.0))  # same threshold; no scaling warning
 
 
+def regular_after_balancing(A, E):
+    """True when the square pencil ``sE - A``, judged singular at the default tolerance,
+    is regular once its rows and columns are balanced (SLICOT TG01AD,
+    :func:`~descriptor.pencil.balance.balance_pencil`; a diagonal equivalence by powers of
+    two, so the exact structure is the same): badly scaled units of the states or of the
+    equations, not a singular pencil."""
+    from .balance import balance_pencil
+
+    if A.shape[0] == 0:
+        return True
+    (Ab, Eb), _, _ = balance_pencil(A, E)
+    if np.array_equal(Ab, A) and np.array_equal(Eb, E):
+        return False
+    return is_regular_pencil(Ab, Eb)
+
+
 def singular_pencil_error(A, E, what, atol=None, rtol=None):
     """A SingularPencilError for the square pencil ``sE - A``, with its normal rank (decided
     as :func:`is_regular_pencil` decides)."""

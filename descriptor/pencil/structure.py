@@ -154,7 +154,9 @@ class PencilStructure:
     @property
     def plateau(self):
         """``(lo, hi)``: every threshold in this interval gives the same structure (the
-        largest dropped and the smallest kept singular value of all the decisions)."""
+        largest dropped and the smallest kept singular value of all the decisions, or their
+        certified bounds, see :attr:`~descriptor.pencil.decisions.RankDecision.bounds`:
+        then the interval is a part of the plateau)."""
         return plateau(self.decisions)
 
     @property

@@ -315,3 +315,28 @@ def test_tiny_a_on_the_null_space_of_e_warns():
     # small A alone, with E nonsingular, decides nothing by rank: QZ, no warning
     st = _quiet(ds.pencil_structure, 1e-14 * np.eye(2), np.eye(2))
     assert st.n_finite == 2
+
+
+def test_tg01ad_result_is_checked_and_replaced_when_it_breaks_the_data():
+    """SLICOT TG01AD on ``A = 0``, ``E = -d``, ``B = -2 dl``, ``C = 2 dr`` (the 1 x 1
+    case found by the state-scaling property test, dl = 1446.8, dr = 4.146e-5) returns
+    factors near 1e-303 that flush E to zero; the result is rejected and the rows and
+    columns are equilibrated by powers of two instead: E stays nonzero, the scaling is
+    exact (powers of two) and the entries are within a factor 8 of each other."""
+    from descriptor.pencil import balance_pencil
+
+    dl, dr = 1446.83826523, 4.14601188e-05
+    A, E, B, C = (
+        np.zeros((1, 1)),
+        np.array([[-dl * dr]]),
+        np.array([[-2 * dl]]),
+        np.array([[2 * dr]]),
+    )
+    (Ab, Eb, Bb, Cb), ls, rs = balance_pencil(A, E, B, C)
+    assert Eb[0, 0] != 0 and np.all(np.isfinite([ls, rs]))
+    assert np.all(np.log2(np.concatenate([ls, rs])) % 1 == 0)  # powers of two: exact
+    assert np.array_equal(Eb, ls[:, None] * E * rs) and np.array_equal(Bb, ls[:, None] * B)
+    vals = np.abs([Eb[0, 0], Bb[0, 0], Cb[0, 0]])
+    assert vals.max() / vals.min() <= 8.0
+    G = ds.balance(ds.dss(A, B, C, 0, E))
+    assert ds.structure(G).regular and ds.index(G) == 0

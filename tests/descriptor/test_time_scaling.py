@@ -823,3 +823,79 @@ def test_discrete_stability_degree_is_honoured_whatever_the_scale_of_a(fn):
     assert w.size == 2 and np.all(np.abs(w) <= 0.9 * (1 + 1e-9))
     # the kept pole 0.5 and the reflection 0.81 / 2 of the moved one
     assert_scaled_values(w, [0.5, 0.405], 1.0, "closed-loop poles")
+
+
+@FEW
+@given(structures(), st.integers(0, 2**31 - 1), st.floats(0.0, 6.0))
+def test_verdicts_do_not_depend_on_the_units_of_the_states_after_balancing(spec, seed, decades):
+    """State and equation units: ``(D1 E D2, D1 A D2, D1 B, C D2)`` with diagonal
+    ``D1``, ``D2`` of entries ``10^u``, ``u`` uniform in ``[-decades, decades]`` (up to
+    1e+-6), balanced by :func:`descriptor.balance` (SLICOT TG01AD): every structure and
+    controllability verdict is the exact one of the construction, and the poles and
+    uncontrollable modes are those of the unscaled system (the scaling is an exact
+    equivalence)."""
+    G0, c = _build(spec)
+    if G0 is None:
+        return
+    want = _exact(c)
+    rng = np.random.default_rng(seed)
+    n = G0.nstates
+    d1, d2 = 10.0 ** rng.uniform(-decades, decades, (2, n))
+    G = _quietly(
+        ds.dss,
+        d1[:, None] * G0.A * d2,
+        d1[:, None] * G0.B,
+        G0.C * d2,
+        G0.D,
+        d1[:, None] * G0.E * d2,
+    )
+    Gb = _quietly(ds.balance, G)
+    v = _quietly(_structure_verdicts, Gb)
+    assert v["regular"] and v["index"] == want["index"]
+    assert v["divisors"] == tuple(sorted(h for h in c["inf_sizes"]))
+    got = _quietly(
+        lambda: (
+            ds.is_r_controllable(Gb),
+            ds.is_impulse_controllable(Gb),
+            ds.is_c_controllable(Gb),
+            ds.is_stabilizable(Gb),
+        )
+    )
+    assert got == (want["r"], want["impulse"], want["c"], want["stab"])
+    rep = _quietly(ds.controllability_report, Gb)
+    assert rep.rank_EB == want["rank_EB"]
+    assert_same_eigenvalues(rep.uncontrollable_eigenvalues, want["unc"], "modes")
+    # poles: those of the unscaled system, to the accuracy of their largest cluster (a
+    # multiple uncontrollable mode equal to a pole makes a defective eigenvalue of order k,
+    # accurate to about eps^(1/k))
+    poles = _quietly(ds.structure, Gb).finite_eigenvalues
+    ref = _quietly(ds.structure, G0).finite_eigenvalues
+    k = max((int(np.sum(np.abs(ref - z) <= 1e-2 * (1 + abs(z)))) for z in ref), default=1)
+    rel = max(1e-4, 10 * 1e-15 ** (1.0 / k))
+    from scipy.optimize import linear_sum_assignment
+
+    assert poles.shape == ref.shape
+    if ref.size:
+        cost = np.abs(poles[:, None] - ref[None, :])
+        r, j = linear_sum_assignment(cost)
+        assert np.all(cost[r, j] <= rel * np.maximum(1.0, np.abs(ref[j]))), (poles, ref)
+
+
+def test_dss_accepts_a_regular_pencil_in_bad_units_with_a_warning():
+    """The first case the state-scaling property test found (``_build`` of two Jordan
+    blocks at infinity of orders 2 and 1, one input and output, hidden orthogonally;
+    rows and columns scaled by ``10^u``, ``u`` uniform in ``[-5, 5]``): singular at the
+    default threshold on the data as given, regular once balanced.  dss warns and builds
+    it, and the balanced system has the constructed structure; an explicit tolerance keeps
+    its exact meaning (no balancing behind the user's back)."""
+    spec = {"nc": 0, "unc": [], "inf_sizes": [2, 1], "m": 1, "p": 1}
+    G0, c = _build({**spec, "mix": "orthogonal", "seed": 0})
+    rng = np.random.default_rng(0)
+    d1, d2 = 10.0 ** rng.uniform(-5.0, 5.0, (2, G0.nstates))
+    data = (d1[:, None] * G0.A * d2, d1[:, None] * G0.B, G0.C * d2, G0.D, d1[:, None] * G0.E * d2)
+    with pytest.warns(IllConditionedWarning, match="regular only once its rows and columns"):
+        G = ds.dss(*data)
+    Gb = _quietly(ds.balance, G)
+    assert _quietly(ds.structure, Gb).infinite_divisors == (1, 2)
+    with pytest.raises(ds.SingularPencilError):
+        _quietly(ds.dss, *data, rtol=1e-12)

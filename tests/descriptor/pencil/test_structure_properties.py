@@ -11,6 +11,7 @@ transformations; sizes up to 40.  The default profile runs 100 cases per test,
 import numpy as np
 from _pencil_cases import match_eigenvalues
 from hypothesis import given
+from hypothesis import strategies as hst
 from strategies import pencil_cases
 
 from descriptor.pencil import is_regular, normal_rank, pencil_structure
@@ -88,3 +89,25 @@ def test_transposed_pencil_swaps_left_and_right(case):
     assert st.left_indices == case.right
     assert st.infinite_divisors == case.infinite
     assert st.n_finite == case.eigenvalues.size
+
+
+@given(
+    pencil_cases(max_size=30, mixes=("orthogonal",)),
+    hst.integers(0, 2**31 - 1),
+    hst.floats(0.0, 6.0),
+)
+def test_state_scaling_with_balance_gives_the_same_structure(case, seed, decades):
+    """Diagonal equivalence ``D1 (sE - A) D2`` (row and column scalings, each entry
+    ``10^u`` with ``u`` uniform in ``[-decades, decades]``, up to 1e+-6: a change of the
+    units of the states and of the equations): with ``balance=True`` the structure is the
+    constructed one and the finite eigenvalues are those of the unscaled pencil (the
+    scaling is an exact equivalence)."""
+    rng = np.random.default_rng(seed)
+    m, n = case.shape
+    d1 = 10.0 ** rng.uniform(-decades, decades, m)
+    d2 = 10.0 ** rng.uniform(-decades, decades, n)
+    A, E = d1[:, None] * case.A * d2, d1[:, None] * case.E * d2
+    s = pencil_structure(A, E, balance=True)
+    check_structure(s, case)
+    ratio = match_eigenvalues(s.finite_eigenvalues, case, factor=EIG_FACTOR)
+    assert ratio <= 1.0, f"{case.name}: eigenvalue error {ratio:.3g} x allowed"
