@@ -54,12 +54,15 @@ def balance(sys, *, thresh=0.0, scaling=False):
     ``tol = max(atol, rtol * max(||A||_1, ||E||_1))`` treats as zero.  The state is
     rescaled, ``x = Dr x_b`` (each state keeps its identity, so the state names are
     kept); an initial state ``x0`` of ``sys`` is ``x0_b = x0 / rscale`` for the balanced
-    system.  The balancing is never applied automatically.
+    system.  The balancing is never applied automatically to the data
+    (:func:`descriptor.dss` uses it only to tell a badly scaled regular pencil from a
+    singular one).
 
     References
     ----------
     R. C. Ward, "Balancing the generalized eigenvalue problem", SIAM J. Sci. Stat. Comput.
-    2 (1981) 141-152.  SLICOT Library, routine TG01AD.  MATLAB ``prescale``;
+    2 (1981) 141-152.  SLICOT Library, routine TG01AD (its result is checked, see
+    :func:`descriptor.pencil.balance_pencil`).  MATLAB ``prescale``;
     DescriptorSystems.jl ``gbalance``.
 
     Examples

@@ -48,7 +48,6 @@ returns ``NotImplemented``, the reflected method runs).
 """
 
 import numbers
-import warnings
 
 import numpy as np
 import scipy.linalg as sla
@@ -61,14 +60,12 @@ from ._validation import system_data
 from .exceptions import (
     ArgumentError,
     DimensionError,
-    IllConditionedWarning,
     NonFiniteError,
     UnsupportedAttributeError,
 )
 from .pencil._slicot import ag08bd
-from .pencil.decisions import user_stacklevel
 from .pencil.evaluation import diagonal_blocks, shifted_schur_solve
-from .pencil.regularity import is_regular_pencil, regular_after_balancing, singular_pencil_error
+from .pencil.regularity import is_regular_pencil, singular_pencil_error
 from .tolerance import default_rtol, rank_tolerance
 
 __all__ = ["DescriptorStateSpace", "dss"]
@@ -239,16 +236,7 @@ class DescriptorStateSpace(_compat.EntryPointGuards, LTI):
     ):
         n, m, p = A.shape[0], B.shape[1], C.shape[0]
         if check_regular and not is_regular_pencil(A, E, atol=atol, rtol=rtol):
-            if atol is not None or rtol is not None or not regular_after_balancing(A, E):
-                raise singular_pencil_error(A, E, "dss", atol, rtol)
-            warnings.warn(
-                "dss: the pencil sE - A is regular only once its rows and columns are "
-                "balanced (a diagonal equivalence, SLICOT TG01AD): the units of the states "
-                "or of the equations make the data badly scaled; balance the system "
-                "(descriptor.balance(sys)) before analysing it",
-                IllConditionedWarning,
-                stacklevel=user_stacklevel(),
-            )
+            raise singular_pencil_error(A, E, "dss", atol, rtol)
         self._A, self._B, self._C, self._D, self._E = (_readonly(M) for M in (A, B, C, D, E))
         self._cache = {}
         names = {} if names is None else names
@@ -910,7 +898,12 @@ def dss(
     Regularity is decided once, at the threshold ``max(atol, rtol * max(||A||_1,
     ||E||_1))`` of the tolerance policy (:mod:`descriptor.tolerance`), as described in
     :class:`DescriptorStateSpace`; conversions of ``StateSpace`` and ``TransferFunction``
-    objects are regular by construction and are not tested.
+    objects are regular by construction and are not tested.  A pencil judged singular is
+    not balanced behind the user's back (a diagonal scaling cannot tell a small entry that
+    is data from one that is rounding noise), but the error says when it would be regular
+    once its rows and columns are balanced (:func:`descriptor.pencil.balance_pencil`, an
+    exact diagonal equivalence): then the units of the data may be the problem, and the
+    system can be built from the balanced matrices.
 
     References
     ----------

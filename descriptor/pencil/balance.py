@@ -105,7 +105,8 @@ SPREAD_SLACK = 2.0
 
 def _spread(mats):
     """``log2(max |x| / min |x|)`` over the nonzero entries of ``mats`` (0 for none)."""
-    vals = np.concatenate([np.abs(M[M != 0]) for M in mats if M.size])
+    parts = [np.abs(M[M != 0]) for M in mats if M.size]
+    vals = np.concatenate(parts) if parts else np.zeros(0)
     if vals.size == 0:
         return 0.0
     return float(np.log2(vals.max()) - np.log2(vals.min()))

@@ -107,11 +107,11 @@ def is_regular_pencil(A, E, *, atol=None, rtol=None):
 
 
 def regular_after_balancing(A, E):
-    """True when the square pencil ``sE - A``, judged singular at the default tolerance,
-    is regular once its rows and columns are balanced (SLICOT TG01AD,
-    :func:`~descriptor.pencil.balance.balance_pencil`; a diagonal equivalence by powers of
-    two, so the exact structure is the same): badly scaled units of the states or of the
-    equations, not a singular pencil."""
+    """True when the square pencil ``sE - A`` is regular at the default tolerance once its
+    rows and columns are balanced (:func:`~descriptor.pencil.balance.balance_pencil`, a
+    diagonal equivalence: the exact structure is the same), although the balancing changed
+    it.  For the message of :func:`singular_pencil_error`: badly scaled units of the states
+    or of the equations may be what made the pencil singular at the threshold."""
     from .balance import balance_pencil
 
     if A.shape[0] == 0:
@@ -133,9 +133,16 @@ def singular_pencil_error(A, E, what, atol=None, rtol=None):
     nrank = int(normal_rank(A, E, atol=tol, rtol=0.0))
     n = A.shape[0]
     rank_text = f" (normal rank {nrank} < {n})"
+    hint = ""
+    if atol is None and rtol is None and regular_after_balancing(A, E):
+        hint = (
+            "; it is regular once its rows and columns are balanced: if its small entries "
+            "are data and not rounding errors, the units of the states or equations are the "
+            "problem, and the system can be built from descriptor.balance_pencil(A, E, B, C)"
+        )
     return SingularPencilError(
         f"{what}: the pencil sE - A is singular{rank_text}, det(sE - A) vanishes "
-        "identically and the transfer matrix does not exist",
+        f"identically and the transfer matrix does not exist{hint}",
         normal_rank=nrank,
         size=n,
     )

@@ -830,7 +830,8 @@ def test_discrete_stability_degree_is_honoured_whatever_the_scale_of_a(fn):
 def test_verdicts_do_not_depend_on_the_units_of_the_states_after_balancing(spec, seed, decades):
     """State and equation units: ``(D1 E D2, D1 A D2, D1 B, C D2)`` with diagonal
     ``D1``, ``D2`` of entries ``10^u``, ``u`` uniform in ``[-decades, decades]`` (up to
-    1e+-6), balanced by :func:`descriptor.balance` (SLICOT TG01AD): every structure and
+    1e+-6), balanced by :func:`descriptor.balance_pencil` (SLICOT TG01AD, checked): every
+    structure and
     controllability verdict is the exact one of the construction, and the poles and
     uncontrollable modes are those of the unscaled system (the scaling is an exact
     equivalence)."""
@@ -841,15 +842,10 @@ def test_verdicts_do_not_depend_on_the_units_of_the_states_after_balancing(spec,
     rng = np.random.default_rng(seed)
     n = G0.nstates
     d1, d2 = 10.0 ** rng.uniform(-decades, decades, (2, n))
-    G = _quietly(
-        ds.dss,
-        d1[:, None] * G0.A * d2,
-        d1[:, None] * G0.B,
-        G0.C * d2,
-        G0.D,
-        d1[:, None] * G0.E * d2,
+    (A, E, B, C), _, _ = ds.balance_pencil(
+        d1[:, None] * G0.A * d2, d1[:, None] * G0.E * d2, d1[:, None] * G0.B, G0.C * d2
     )
-    Gb = _quietly(ds.balance, G)
+    Gb = _quietly(ds.dss, A, B, C, G0.D, E)
     v = _quietly(_structure_verdicts, Gb)
     assert v["regular"] and v["index"] == want["index"]
     assert v["divisors"] == tuple(sorted(h for h in c["inf_sizes"]))
@@ -881,21 +877,25 @@ def test_verdicts_do_not_depend_on_the_units_of_the_states_after_balancing(spec,
         assert np.all(cost[r, j] <= rel * np.maximum(1.0, np.abs(ref[j]))), (poles, ref)
 
 
-def test_dss_accepts_a_regular_pencil_in_bad_units_with_a_warning():
+def test_dss_names_the_balancing_for_a_pencil_singular_only_in_bad_units():
     """The first case the state-scaling property test found (``_build`` of two Jordan
     blocks at infinity of orders 2 and 1, one input and output, hidden orthogonally;
     rows and columns scaled by ``10^u``, ``u`` uniform in ``[-5, 5]``): singular at the
-    default threshold on the data as given, regular once balanced.  dss warns and builds
-    it, and the balanced system has the constructed structure; an explicit tolerance keeps
-    its exact meaning (no balancing behind the user's back)."""
+    default threshold on the data as given, regular once balanced.  dss does not balance
+    behind the user's back (a small entry may be rounding noise) but its error says so; the
+    system built from the balanced matrices has the constructed structure, and with an
+    explicit tolerance the error has no such hint."""
     spec = {"nc": 0, "unc": [], "inf_sizes": [2, 1], "m": 1, "p": 1}
     G0, c = _build({**spec, "mix": "orthogonal", "seed": 0})
     rng = np.random.default_rng(0)
     d1, d2 = 10.0 ** rng.uniform(-5.0, 5.0, (2, G0.nstates))
-    data = (d1[:, None] * G0.A * d2, d1[:, None] * G0.B, G0.C * d2, G0.D, d1[:, None] * G0.E * d2)
-    with pytest.warns(IllConditionedWarning, match="regular only once its rows and columns"):
-        G = ds.dss(*data)
-    Gb = _quietly(ds.balance, G)
+    A, E = d1[:, None] * G0.A * d2, d1[:, None] * G0.E * d2
+    B, C = d1[:, None] * G0.B, G0.C * d2
+    with pytest.raises(ds.SingularPencilError, match="regular once its rows and columns"):
+        _quietly(ds.dss, A, B, C, G0.D, E)
+    (Ab, Eb, Bb, Cb), _, _ = ds.balance_pencil(A, E, B, C)
+    Gb = _quietly(ds.dss, Ab, Bb, Cb, G0.D, Eb)
     assert _quietly(ds.structure, Gb).infinite_divisors == (1, 2)
-    with pytest.raises(ds.SingularPencilError):
-        _quietly(ds.dss, *data, rtol=1e-12)
+    with pytest.raises(ds.SingularPencilError) as err:
+        _quietly(ds.dss, A, B, C, G0.D, E, rtol=1e-12)
+    assert "balanced" not in str(err.value)
