@@ -8,8 +8,8 @@ triangular ``E``), ``(A, E)`` to Hessenberg-triangular form and run the QZ itera
 
 * an ``E`` that is not upper triangular is factored first (``geqrf``, ``ormqr``);
 * the Hessenberg-triangular reduction is ``dgghrd`` (Givens rotations; without ``Q`` and
-  ``Z`` it is faster than the blocked ``dgghd3``: 1.3 to 1.4 times less time from order 50
-  to 800, one BLAS thread);
+  ``Z`` it is faster than the blocked ``dgghd3`` up to order ``HD3_FROM``), and the
+  blocked ``dgghd3`` from it;
 * the QZ iteration is ``dhgeqz`` (single/double shift) below order ``AED_FROM`` and, from
   it, ``dlaqz0`` (multishift with aggressive early deflation, LAPACK 3.10 and later, the
   iteration inside ``dggev3``), taken from the OpenBLAS that scipy bundles since scipy
@@ -34,13 +34,21 @@ import os
 import numpy as np
 from scipy.linalg.lapack import dgeqrf, dormqr
 
-__all__ = ["lapack_routine", "hessenberg_triangular", "qz_eigenvalues", "AED_FROM"]
+__all__ = ["lapack_routine", "hessenberg_triangular", "qz_eigenvalues", "AED_FROM", "HD3_FROM"]
 
 #: From this order on, the QZ iteration is ``dlaqz0`` when scipy's bundled OpenBLAS
 #: provides it (measured after ``dgghrd``, one BLAS thread, on the finite parts of the
 #: structured pencils of ``benchmarks/bench_pencil.py``: 1.36 times the time of ``dhgeqz``
 #: at order 173, 0.92 at 353, 0.79 at 713).
 AED_FROM = 300
+
+#: From this order on, the Hessenberg-triangular reduction is the blocked ``dgghd3`` when
+#: scipy's bundled OpenBLAS provides it: below, ``dgghrd`` (Givens rotations) is faster
+#: without ``Q`` and ``Z`` (measured, one BLAS thread, ``E`` triangular: ``dgghd3`` takes
+#: 1.09 times the time of ``dgghrd`` at order 700, 1.22 at 850, 0.60 at 1000 and 0.62 at
+#: 1600, where the two matrices no longer fit in the cache and the rotations become
+#: memory-bound).
+HD3_FROM = 925
 
 _INT = ctypes.POINTER(ctypes.c_int)
 _DBL = ctypes.POINTER(ctypes.c_double)
@@ -142,15 +150,13 @@ def _hessenberg_qz(H, T):
     return (ar, ai, beta) if info.value == 0 else None
 
 
-_AED = []
+_OPENBLAS = {}
 
 
-def _dlaqz0():
-    """LAPACK ``dlaqz0`` (the multishift QZ iteration with aggressive early deflation
-    behind ``dggev3``) of scipy's bundled OpenBLAS, as a ctypes function, or None (another
-    LAPACK, or one older than 3.10).  scipy does not wrap it; OpenBLAS exports it under its
-    plain Fortran name."""
-    if not _AED:
+def _openblas(symbol, argtypes):
+    """The routine ``symbol`` of the OpenBLAS that scipy bundles, as a ctypes function
+    with the given argument types, or None (another LAPACK, or one without it)."""
+    if symbol not in _OPENBLAS:
         fn = None
         try:
             import scipy
@@ -158,17 +164,71 @@ def _dlaqz0():
             root = os.path.dirname(os.path.dirname(os.path.abspath(scipy.__file__)))
             pattern = os.path.join(root, "scipy.libs", "libscipy_openblas-*.so")
             for path in sorted(glob.glob(pattern)):
-                fn = getattr(ctypes.CDLL(path), "dlaqz0_", None)
+                fn = getattr(ctypes.CDLL(path), symbol, None)
                 if fn is not None:
                     fn.restype = None
-                    fn.argtypes = [_CHR, _CHR, _CHR, _INT, _INT, _INT, _DBL, _INT, _DBL, _INT]
-                    fn.argtypes += [_DBL, _DBL, _DBL, _DBL, _INT, _DBL, _INT, _DBL, _INT, _INT]
-                    fn.argtypes += [_INT, ctypes.c_size_t, ctypes.c_size_t, ctypes.c_size_t]
+                    fn.argtypes = list(argtypes)
                     break
         except (OSError, ImportError):  # pragma: no cover - no bundled OpenBLAS
             fn = None
-        _AED.append(fn)
-    return _AED[0]
+        _OPENBLAS[symbol] = fn
+    return _OPENBLAS[symbol]
+
+
+def _dlaqz0():
+    """LAPACK ``dlaqz0`` (the multishift QZ iteration with aggressive early deflation
+    behind ``dggev3``; LAPACK 3.10 and later), exported by OpenBLAS under its plain
+    Fortran name, or None."""
+    args = [_CHR, _CHR, _CHR, _INT, _INT, _INT, _DBL, _INT, _DBL, _INT, _DBL, _DBL, _DBL]
+    args += [_DBL, _INT, _DBL, _INT, _DBL, _INT, _INT, _INT]
+    return _openblas("dlaqz0_", args + [ctypes.c_size_t] * 3)
+
+
+def _dgghd3():
+    """LAPACK ``dgghd3`` (blocked Hessenberg-triangular reduction), exported by scipy's
+    OpenBLAS as ``scipy_dgghd3_``, or None."""
+    args = [_CHR, _CHR, _INT, _INT, _INT, _DBL, _INT, _DBL, _INT, _DBL, _INT, _DBL, _INT]
+    args += [_DBL, _INT, _INT]
+    return _openblas("scipy_dgghd3_", args + [ctypes.c_size_t] * 2)
+
+
+def _blocked_hessenberg_triangular(fn, H, T):
+    """``dgghd3`` on ``(H, T)`` in place (no transformations accumulated); False when it
+    fails (the caller then uses :func:`hessenberg_triangular` on fresh copies)."""
+    n = H.shape[0]
+    dummy = np.zeros(1)
+    info = ctypes.c_int(0)
+    ld = _ref(max(n, 1))
+
+    def call(work, lwork):
+        fn(
+            b"N",
+            b"N",
+            _ref(n),
+            _ref(1),
+            _ref(n),
+            H.ctypes.data_as(_DBL),
+            ld,
+            T.ctypes.data_as(_DBL),
+            ld,
+            dummy.ctypes.data_as(_DBL),
+            _ref(1),
+            dummy.ctypes.data_as(_DBL),
+            _ref(1),
+            work.ctypes.data_as(_DBL),
+            _ref(lwork),
+            ctypes.byref(info),
+            1,
+            1,
+        )
+
+    query = np.zeros(1)
+    call(query, -1)
+    if info.value != 0:  # pragma: no cover - a bad workspace query
+        return False
+    lwork = max(int(query[0]), 1)
+    call(np.zeros(lwork), lwork)
+    return info.value == 0
 
 
 def _aed(fn, H, T):
@@ -232,9 +292,9 @@ def qz_eigenvalues(A, E):
     or not), or None when the QZ iteration did not converge (the caller then uses
     ``scipy.linalg.lapack.dggev``).
 
-    ``E`` not upper triangular is first triangularized (QR); then ``dgghrd`` and, from
-    order ``AED_FROM`` when scipy's OpenBLAS provides it, ``dlaqz0``, otherwise
-    ``dhgeqz``.
+    ``E`` not upper triangular is first triangularized (QR); then ``dgghrd`` (``dgghd3``
+    from order ``HD3_FROM``) and, from order ``AED_FROM``, ``dlaqz0``, otherwise
+    ``dhgeqz`` (the blocked routines when scipy's OpenBLAS provides them).
     """
     n = A.shape[0]
     # a generic E shows a nonzero corner entry at once (no n x n temporary)
@@ -246,7 +306,11 @@ def qz_eigenvalues(A, E):
         if out is None:  # pragma: no cover
             return None
         H, T = out
-    hessenberg_triangular(H, T)
+    fn = _dgghd3() if n >= HD3_FROM else None
+    if fn is None:
+        hessenberg_triangular(H, T)
+    elif not _blocked_hessenberg_triangular(fn, H, T):  # pragma: no cover - bad arguments
+        return None
     if n >= AED_FROM:
         fn = _dlaqz0()
         if fn is not None:

@@ -81,6 +81,24 @@ def assert_scaled_values(computed, reference, a, what):
         assert np.all(cost[r, k] <= 1e-4 * np.maximum(1.0, np.abs(y[k]))), f"{what}: {x} vs {y}"
 
 
+def assert_control_verdicts(G, want, a, dual=False):
+    """The four controllability verdicts, ``rank [E, B]`` and the uncontrollable modes
+    (divided by the time unit ``a``) of ``G`` are the exact ones ``want``; with ``dual``,
+    the observability verdicts, ``rank [E; C]`` and the unobservable modes."""
+    if dual:
+        fns = (ds.is_r_observable, ds.is_impulse_observable, ds.is_c_observable)
+        fns += (ds.is_detectable,)
+    else:
+        fns = (ds.is_r_controllable, ds.is_impulse_controllable, ds.is_c_controllable)
+        fns += (ds.is_stabilizable,)
+    got = _quietly(lambda: tuple(f(G) for f in fns))
+    assert got == (want["r"], want["impulse"], want["c"], want["stab"])
+    rep = _quietly(ds.observability_report if dual else ds.controllability_report, G)
+    assert (rep.rank_EC if dual else rep.rank_EB) == want["rank_EB"]
+    modes = rep.unobservable_eigenvalues if dual else rep.uncontrollable_eigenvalues
+    assert_same_eigenvalues(modes / a, want["unc"], "modes")
+
+
 def structures():
     # no defective finite eigenvalue (they move like eps^(1/k) and make the pole
     # comparison a matter of the cluster tolerance, not of the units)
@@ -102,18 +120,7 @@ def test_controllability_and_structure_do_not_depend_on_units(spec, a, kb, kc):
     assert v == _quietly(_structure_verdicts, G0)
     if want["index"] <= 1:
         assert v["proper"]
-    got = _quietly(
-        lambda: (
-            ds.is_r_controllable(G),
-            ds.is_impulse_controllable(G),
-            ds.is_c_controllable(G),
-            ds.is_stabilizable(G),
-        )
-    )
-    assert got == (want["r"], want["impulse"], want["c"], want["stab"])
-    rep = _quietly(ds.controllability_report, G)
-    assert rep.rank_EB == want["rank_EB"]
-    assert_same_eigenvalues(rep.uncontrollable_eigenvalues / a, want["unc"], "modes")
+    assert_control_verdicts(G, want, a)
     # poles scale with the time unit
     poles = _quietly(ds.structure, G).finite_eigenvalues
     assert_scaled_values(poles, _quietly(ds.structure, G0).finite_eigenvalues, a, "poles")
@@ -127,18 +134,7 @@ def test_observability_does_not_depend_on_units(spec, a, kb, kc):
         return
     want = _exact(c)
     G = _scaled(G0, a, 10.0**kb, 10.0**kc)
-    got = _quietly(
-        lambda: (
-            ds.is_r_observable(G),
-            ds.is_impulse_observable(G),
-            ds.is_c_observable(G),
-            ds.is_detectable(G),
-        )
-    )
-    assert got == (want["r"], want["impulse"], want["c"], want["stab"])
-    rep = _quietly(ds.observability_report, G)
-    assert rep.rank_EC == want["rank_EB"]
-    assert_same_eigenvalues(rep.unobservable_eigenvalues / a, want["unc"], "modes")
+    assert_control_verdicts(G, want, a, dual=True)
 
 
 @FEW
@@ -849,18 +845,7 @@ def test_verdicts_do_not_depend_on_the_units_of_the_states_after_balancing(spec,
     v = _quietly(_structure_verdicts, Gb)
     assert v["regular"] and v["index"] == want["index"]
     assert v["divisors"] == tuple(sorted(h for h in c["inf_sizes"]))
-    got = _quietly(
-        lambda: (
-            ds.is_r_controllable(Gb),
-            ds.is_impulse_controllable(Gb),
-            ds.is_c_controllable(Gb),
-            ds.is_stabilizable(Gb),
-        )
-    )
-    assert got == (want["r"], want["impulse"], want["c"], want["stab"])
-    rep = _quietly(ds.controllability_report, Gb)
-    assert rep.rank_EB == want["rank_EB"]
-    assert_same_eigenvalues(rep.uncontrollable_eigenvalues, want["unc"], "modes")
+    assert_control_verdicts(Gb, want, 1.0)
     # poles: those of the unscaled system, to the accuracy of their largest cluster (a
     # multiple uncontrollable mode equal to a pole makes a defective eigenvalue of order k,
     # accurate to about eps^(1/k))

@@ -366,6 +366,26 @@ def test_qz_routes_agree_with_dggev(n, triangular):
     assert dist.max() <= 1e-9 * np.abs(want).max()
 
 
+def test_blocked_hessenberg_route_agrees_with_dggev():
+    # from order HD3_FROM the Hessenberg-triangular reduction is the blocked dgghd3 (where
+    # scipy's OpenBLAS provides it): the same eigenvalues as scipy's dggev (reference) on
+    # the well-conditioned random pencil of the test above, order 960
+    import scipy.linalg as sla
+
+    from descriptor.pencil._qz import HD3_FROM, qz_eigenvalues
+
+    n = 960
+    assert n >= HD3_FROM
+    rng = np.random.default_rng(n)
+    A = rng.standard_normal((n, n))
+    E = np.eye(n) + np.triu(rng.standard_normal((n, n)), 1) / n
+    ar, ai, beta = qz_eigenvalues(A, E)
+    got = np.sort_complex((ar + 1j * ai) / beta)
+    want = np.sort_complex(sla.eigvals(A, E))
+    dist = np.abs(got[:, None] - want[None, :]).min(axis=1)
+    assert dist.max() <= 1e-9 * np.abs(want).max()
+
+
 def test_qz_convergence_failure_is_retried_then_reported(monkeypatch):
     # LAPACK's QZ iteration can fail to converge (info > 0) on very structured input; the
     # eigenvalues are then recomputed on an orthogonally equivalent pencil, and only a
