@@ -508,7 +508,8 @@ def pencil_structure(A, E=None, *, atol=None, rtol=None, balance=False, method="
         pencil.  Default False.
     method : {"staircase", "ag08bd"}, optional
         ``"staircase"`` (default): the orthogonal staircase reduction of this package, whose
-        rank decisions are SVD-based and follow the tolerance policy exactly, and which is
+        rank decisions are SVD-based (the rank of ``E`` possibly certified by QR bounds
+        instead) and follow the tolerance policy exactly, and which is
         the same reduction that :func:`is_regular` and :func:`finite_infinite_split` use.
         ``"ag08bd"``: SLICOT AG08BD (rank decisions by QR with column pivoting and
         incremental condition estimation; the threshold is passed as the relative tolerance
@@ -532,8 +533,10 @@ def pencil_structure(A, E=None, *, atol=None, rtol=None, balance=False, method="
 
     Notes
     -----
-    With ``r = rank E`` (decided on the singular values of ``E``), a QR factorization with
-    column pivoting and an RZ factorization bring the pencil to the form
+    With ``r = rank E`` (certified by bounds from the QR factorization with column pivoting
+    of ``E`` when they decide it far from the threshold, otherwise decided on its singular
+    values; :attr:`~descriptor.pencil.decisions.RankDecision.bounds`), that factorization
+    and an RZ factorization bring the pencil to the form
     ``[[B, At - s Et], [D, C]]`` with ``Et`` upper triangular and nonsingular.  The right
     staircase (Van Dooren 1979, the "reversed-pencil" algorithm for the eigenvalue at
     infinity of ``E - mu A``, in the structure-preserving form of Beelen and Van Dooren
@@ -563,8 +566,9 @@ def pencil_structure(A, E=None, *, atol=None, rtol=None, balance=False, method="
     that keep ``Et`` triangular up to a few subdiagonals, followed by one RZ factorization
     of an upper trapezoidal block (LAPACK ``tzrzf``), so that a long chain of steps (a
     single-input controllability pencil, say) costs ``O(n^3)`` in all; a wide step uses
-    dense QR and RQ factorizations.  A pencil with nonsingular ``E`` costs one SVD of ``E``
-    plus one QZ (eigenvalues only).
+    dense QR and RQ factorizations.  A pencil with nonsingular ``E`` costs one QR
+    factorization of ``E`` (with a triangular inverse for the certificate, or an SVD when
+    the bounds do not decide) plus one QZ (eigenvalues only).
 
     For a regular pencil the number of finite eigenvalues is ``deg det(sE - A)`` and
     ``n_impulsive = rank E - n_finite``, ``n_nondynamic = n - rank E``.
