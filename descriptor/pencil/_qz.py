@@ -29,6 +29,7 @@ deflation", SIAM J. Matrix Anal. Appl. (2023) (``dlaqz0``).
 
 import ctypes
 import glob
+import math
 import os
 
 import numpy as np
@@ -41,6 +42,11 @@ __all__ = ["lapack_routine", "hessenberg_triangular", "qz_eigenvalues", "AED_FRO
 #: structured pencils of ``benchmarks/bench_pencil.py``: 1.36 times the time of ``dhgeqz``
 #: at order 173, 0.92 at 353, 0.79 at 713).
 AED_FROM = 300
+
+#: The range of magnitudes of the largest entry of ``A`` and of ``E`` that the unscaled
+#: routes accept (LAPACK ``dggev``'s: ``sqrt(safe minimum) / eps`` and its inverse).
+SMLNUM = math.sqrt(np.finfo(float).tiny) / np.finfo(float).eps
+BIGNUM = 1.0 / SMLNUM
 
 #: From this order on, the Hessenberg-triangular reduction is the blocked ``dgghd3`` when
 #: scipy's bundled OpenBLAS provides it: below, ``dgghrd`` (Givens rotations) is faster
@@ -177,11 +183,13 @@ def _openblas(symbol, argtypes):
 
 def _dlaqz0():
     """LAPACK ``dlaqz0`` (the multishift QZ iteration with aggressive early deflation
-    behind ``dggev3``; LAPACK 3.10 and later), exported by OpenBLAS under its plain
-    Fortran name, or None."""
+    behind ``dggev3``; LAPACK 3.10 and later) of scipy's OpenBLAS, under its prefixed or
+    (as in the builds seen, where the prefixing missed it) its plain Fortran name, or
+    None."""
     args = [_CHR, _CHR, _CHR, _INT, _INT, _INT, _DBL, _INT, _DBL, _INT, _DBL, _DBL, _DBL]
     args += [_DBL, _INT, _DBL, _INT, _DBL, _INT, _INT, _INT]
-    return _openblas("dlaqz0_", args + [ctypes.c_size_t] * 3)
+    args += [ctypes.c_size_t] * 3
+    return _openblas("scipy_dlaqz0_", args) or _openblas("dlaqz0_", args)
 
 
 def _dgghd3():
@@ -194,7 +202,7 @@ def _dgghd3():
 
 def _blocked_hessenberg_triangular(fn, H, T):
     """``dgghd3`` on ``(H, T)`` in place (no transformations accumulated); False when it
-    fails (the caller then uses :func:`hessenberg_triangular` on fresh copies)."""
+    fails (the caller then returns None, and ``dggev`` is used)."""
     n = H.shape[0]
     dummy = np.zeros(1)
     info = ctypes.c_int(0)
@@ -297,6 +305,13 @@ def qz_eigenvalues(A, E):
     ``dhgeqz`` (the blocked routines when scipy's OpenBLAS provides them).
     """
     n = A.shape[0]
+    # dgghrd, dhgeqz and dlaqz0 do not scale their data, as dggev does: entries of
+    # magnitude outside [SMLNUM, BIGNUM] go to dggev (measured: relative errors 1e-3 for
+    # data of 1e-305 on this route, 4e-15 through dggev)
+    for M in (A, E):
+        big = float(np.max(np.abs(M))) if M.size else 1.0
+        if not SMLNUM <= big <= BIGNUM:
+            return None
     # a generic E shows a nonzero corner entry at once (no n x n temporary)
     if (n < 2 or E[n - 1, 0] == 0.0) and not np.tril(E, -1).any():
         H = np.array(A, dtype=float, order="F")

@@ -16,15 +16,18 @@ decision is about:
 (the singular values of a submatrix interlace with those of the matrix; ``R`` minus its
 block ``R22`` has rank ``r``), up to the rounding errors of the factorization (``R`` is the
 exact factor of ``E + dE`` with ``||dE||`` of the order of ``n eps ||E||``, which the
-margins below absorb: the default threshold is ``t = 100 n eps ||E||``).  When the lower
+margins below absorb as long as ``t`` is well above that level: the certificate is used
+only for ``t >= ROUNDING_FACTOR max(m, n) eps |r_11|``, which the default threshold
+``100 n eps max(||c A||_1, ||E||_1)`` always is).  The norms are computed scaled, so that
+no square underflows or overflows.  When the lower
 bound exceeds ``FLIP_FACTOR t`` and the upper bound is at most ``t / DROP_MARGIN``, every
 threshold between the two bounds, ``t`` included, gives the rank ``r``, and no threshold in
 the fragile window around ``t`` changes it: the decision is the one the singular values
 would make, and it is recorded with the two bounds
 (:attr:`~descriptor.pencil.decisions.RankDecision.bounds`) instead of the values.
 Otherwise (a singular value near the threshold, or a factor that does not reveal the rank)
-the singular values are computed (an SVD of ``R``, whose singular values are those of
-``E``) and the decision is made on them.  The bound costs one triangular inverse
+the singular values of ``E`` are computed and the decision is made on them, as without
+the certificate.  The bound costs one triangular inverse
 (``r^3 / 3`` flops), the SVD about ``8 n^3 / 3`` (values only); measured with one BLAS
 thread on a random ``E``: 0.1 ms against 0.6 ms at order 100, 11 ms against 84 ms at order
 800.
@@ -47,7 +50,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg.lapack import dgeqp3, dormqr, dtrtri
 
-from ..tolerance import svd_values
+from ..tolerance import EPS, svd_values
 from .decisions import DROP_MARGIN, FLIP_FACTOR, RankDecision, decide
 
 __all__ = ["RankOfE", "rank_of_E", "decide_rank_E", "triangular_pencil", "is_partial_permutation"]
@@ -63,13 +66,15 @@ def is_partial_permutation(E):
 class RankOfE:
     """What the rank decisions on ``E`` are made from (mutable cache, private).
 
-    ``svals`` are the singular values of ``E`` when known (exact for a partial permutation;
-    otherwise computed on the first decision that needs them); ``qr``, ``tau``, ``perm``
-    are LAPACK ``geqp3``'s factorization ``E[:, perm] = Q R`` (None for a partial
-    permutation).  ``_kept`` caches the lower bound of ``sigma_r`` for each ``r`` tried.
+    ``E`` is the matrix; ``svals`` are its singular values when known (exact for a
+    partial permutation; otherwise computed on the first decision that needs them);
+    ``qr``, ``tau``, ``perm`` are LAPACK ``geqp3``'s factorization ``E[:, perm] = Q R``
+    (None for a partial permutation).  ``_kept`` caches the lower bound of ``sigma_r`` for
+    each ``r`` tried.
     """
 
     shape: tuple
+    E: np.ndarray | None = None
     svals: np.ndarray | None = None
     qr: np.ndarray | None = None
     tau: np.ndarray | None = None
@@ -85,9 +90,9 @@ class RankOfE:
         return self._R
 
     def values(self):
-        """The singular values of ``E`` (computed once, from ``R``)."""
+        """The singular values of ``E`` (computed once)."""
         if self.svals is None:
-            self.svals = svd_values(self.R)
+            self.svals = svd_values(self.E)
         return self.svals
 
 
@@ -103,7 +108,26 @@ def rank_of_E(E):
         s[: vals.size] = vals
         return RankOfE((m, n), svals=s)
     qr, jpvt, tau, _, _ = dgeqp3(E)
-    return RankOfE((m, n), qr=qr, tau=tau, perm=jpvt - 1)
+    return RankOfE((m, n), E=E, qr=qr, tau=tau, perm=jpvt - 1)
+
+
+#: The certificate is used only for thresholds at least this many times ``max(m, n) eps
+#: |r_11|`` (``|r_11|``, the largest column norm of ``E``, is within ``sqrt(n)`` of
+#: ``||E||_2``): below, the rounding of the factor itself (``R`` is the exact factor of
+#: ``E + dE``, ``||dE||`` about ``n eps ||E||``) could decide, e.g. an exactly zero
+#: computed ``R22`` next to a diagonal of rounding noise at ``atol = rtol = 0``.  The
+#: default threshold, ``100 n eps max(||c A||_1, ||E||_1)``, is always above it.
+ROUNDING_FACTOR = 10.0
+
+
+def _frobenius(M):
+    """``||M||_F`` without underflow or overflow of the squares (scaled by ``max |m_ij|``)."""
+    if M.size == 0:
+        return 0.0
+    big = float(np.max(np.abs(M)))
+    if big == 0.0 or not math.isfinite(big):
+        return big
+    return big * float(np.linalg.norm(M / big))
 
 
 def _kept_bound(info, r):
@@ -115,8 +139,8 @@ def _kept_bound(info, r):
         if status == 0 and np.all(np.isfinite(X)):
             a = np.abs(X)
             one, inf = float(a.sum(axis=0).max()), float(a.sum(axis=1).max())
-            inv_norm = min(float(np.linalg.norm(X)), math.sqrt(one * inf))
-            bound = 1.0 / inv_norm if inv_norm > 0 and math.isfinite(inv_norm) else 0.0
+            inv_norm = min(_frobenius(X), math.sqrt(one) * math.sqrt(inf))
+            bound = 1.0 / inv_norm if 0 < inv_norm < math.inf else 0.0
         info._kept[r] = bound
     return info._kept[r]
 
@@ -126,15 +150,17 @@ def decide_rank_E(info, t, stage="rank E", step=0):
     factor when it can be (a decision with ``bounds=True``), otherwise decided on the
     singular values (see the module notes)."""
     if info.svals is None and info.qr is not None:
-        k = min(info.shape)
+        m, n = info.shape
+        k = min(m, n)
         d = np.abs(np.diagonal(info.qr[:k]))
-        r = int(np.count_nonzero(d > t))
-        dropped = float(np.linalg.norm(info.R[r:, r:])) if r < k else 0.0
-        if dropped <= t / DROP_MARGIN:
-            kept = _kept_bound(info, r) if r else math.inf
-            if kept > FLIP_FACTOR * t:
-                dec = RankDecision(stage, int(step), float(t), r, k, kept, dropped, 0, True)
-                return r, dec
+        if t >= ROUNDING_FACTOR * max(m, n) * EPS * float(d[0]):
+            r = int(np.count_nonzero(d > t))
+            dropped = _frobenius(info.R[r:, r:]) if r < k else 0.0
+            if dropped <= t / DROP_MARGIN:
+                kept = _kept_bound(info, r) if r else math.inf
+                if kept > FLIP_FACTOR * t:
+                    dec = RankDecision(stage, int(step), float(t), r, k, kept, dropped, 0, True)
+                    return r, dec
     return decide(info.values(), t, stage, step)
 
 

@@ -6,9 +6,10 @@ absolute rank threshold ``tol`` computed once for the whole problem by
 
 The reduction (Van Dooren 1979; Beelen and Van Dooren 1988) has three stages.
 
-*Standard form.*  The rank ``r`` of ``E`` is decided on its singular values; a QR
-factorization with column pivoting and an RZ factorization (an SVD when the pivoting does
-not reveal the rank) give orthogonal ``Q0, Z0`` with::
+*Standard form.*  The rank ``r`` of ``E`` is decided on its singular values, or certified
+by bounds from its QR factorization with column pivoting (:mod:`descriptor.pencil._rank_e`);
+that factorization and an RZ factorization (an SVD when the pivoting does not reveal the
+rank) give orthogonal ``Q0, Z0`` with::
 
     Q0' E Z0 = [[0, Et], [0, 0]],      Q0' A Z0 = [[B, At], [D, C]]
 

@@ -1,7 +1,5 @@
 """Diagonal balancing of a pencil or a descriptor triple by SLICOT TG01AD (checked)."""
 
-import math
-
 import numpy as np
 
 from .._validation import as_matrix, as_pencil, nonnegative_number
@@ -53,14 +51,15 @@ def balance_pencil(A, E, B=None, C=None, *, thresh=0.0):
     function ``C (sE - A)^{-1} B`` as well.
 
     TG01AD's scaling is checked before it is used: every nonzero entry must stay a normal
-    floating-point number and the spread of the magnitudes of the entries (largest over
-    smallest nonzero) must not grow by more than a factor ``SPREAD_SLACK``.  It failed that
-    check on ``A = 0``, ``E = -d``, ``B = -2 d_l``, ``C = 2 d_r`` (``1 x 1``, scaled over
-    five decades), where it returned factors near ``1e-303`` and an ``E`` flushed to zero;
-    then the rows and columns are equilibrated instead by powers of two (Ruiz's
-    iteration, ``_equilibrate``: each row of ``[A, E, B]`` and column of ``[A; E; C]``
-    divided by the square root of its largest entry, until every such norm is within a
-    factor 2 of 1).
+    floating-point number, and Ward's objective (the sum of the squared ``log10``
+    magnitudes of the nonzero entries of ``A, E, B, C``) must not grow.  It failed on
+    ``A = 0``, ``E = -d``, ``B = -2 d_l``, ``C = 2 d_r`` (``1 x 1``, scaled over five
+    decades: factors near ``1e-303``, ``E`` flushed to zero), and on 3 of 2,000 random
+    pencils scaled over ``1e+-6`` the objective grew (once from 18 to 6.5e4 per entry).
+    Then the rows and columns are equilibrated by powers of two instead (Ruiz's iteration,
+    ``_equilibrate``: each row of ``[A, E, B]`` and column of ``[A; E; C]`` divided by the
+    square root of its largest entry, until every such norm is within a factor 2 of 1),
+    or, if that does not lower the objective either, not scaled.
 
     References
     ----------
@@ -89,31 +88,32 @@ def balance_pencil(A, E, B=None, C=None, *, thresh=0.0):
         raise DimensionError(f"C must have {n} columns (as A), got shape {Cm.shape}")
     Ab, Eb, Bb, Cb, lscale, rscale = tg01ad(A, E, Bm, Cm, thresh=thresh)
     if not _acceptable((A, E, Bm, Cm), (Ab, Eb, Bb, Cb), lscale, rscale):
+        # Ruiz's equilibration when it improves on the data as given, else no scaling
         lscale, rscale = _equilibrate(A, E, Bm, Cm)
-        Ab, Eb = lscale[:, None] * A * rscale, lscale[:, None] * E * rscale
-        Bb, Cb = lscale[:, None] * Bm, Cm * rscale
+        scaled = (lscale[:, None] * A * rscale, lscale[:, None] * E * rscale)
+        scaled += (lscale[:, None] * Bm, Cm * rscale)
+        if _log_objective(scaled) < _log_objective((A, E, Bm, Cm)):
+            Ab, Eb, Bb, Cb = scaled
+        else:
+            lscale, rscale = np.ones(l), np.ones(n)
+            Ab, Eb, Bb, Cb = A.copy(), E.copy(), Bm.copy(), Cm.copy()
     if B is None and C is None:
         return (Ab, Eb), lscale, rscale
     return (Ab, Eb, None if B is None else Bb, None if C is None else Cb), lscale, rscale
 
 
-#: TG01AD's balancing is rejected when it makes the spread of the entries (largest over
-#: smallest nonzero magnitude) more than this many times larger (its factors are powers of
-#: 10, so a balancing that helps cannot lose more than one such factor).
-SPREAD_SLACK = 2.0
-
-
-def _spread(mats):
-    """``log2(max |x| / min |x|)`` over the nonzero entries of ``mats`` (0 for none)."""
-    parts = [np.abs(M[M != 0]) for M in mats if M.size]
+def _log_objective(mats):
+    """Ward's objective: the sum of the squared ``log10`` magnitudes of the nonzero
+    entries of ``mats`` (the quantity the balancing is meant to reduce)."""
+    parts = [np.log10(np.abs(M[M != 0])) for M in mats if M.size]
     vals = np.concatenate(parts) if parts else np.zeros(0)
-    if vals.size == 0:
-        return 0.0
-    return float(np.log2(vals.max()) - np.log2(vals.min()))
+    return float(np.sum(vals * vals))
 
 
 def _acceptable(data, scaled, lscale, rscale):
-    """The checks of TG01AD's balancing (see :func:`balance_pencil`)."""
+    """The checks of TG01AD's balancing (see :func:`balance_pencil`): finite positive
+    factors, no nonzero entry flushed below the normal range, and Ward's objective not
+    larger than that of the data as given."""
     factors = np.concatenate([lscale, rscale])
     if not (np.all(np.isfinite(factors)) and np.all(factors > 0)):
         return False
@@ -122,7 +122,8 @@ def _acceptable(data, scaled, lscale, rscale):
         nz = M != 0
         if not np.all(np.isfinite(S)) or np.any(np.abs(S[nz]) < tiny):
             return False
-    return _spread(scaled) <= _spread(data) + math.log2(SPREAD_SLACK)
+    before = _log_objective(data)
+    return _log_objective(scaled) <= before + 1e-12 * max(before, 1.0)
 
 
 def _equilibrate(A, E, B, C, sweeps=60):

@@ -81,9 +81,11 @@ class RankDecision:
     size : int
         Number of singular values decided on.
     smallest_kept : float
-        Smallest singular value kept (``inf`` when none was kept).
+        Smallest singular value kept (``inf`` when none was kept), or a lower bound of it
+        when :attr:`bounds`.
     largest_dropped : float
-        Largest singular value dropped (0 when none was dropped).
+        Largest singular value dropped (0 when none was dropped), or an upper bound of it
+        when :attr:`bounds`.
     states : int
         Number of states (rows or columns of the reduction) whose fate hinges on this
         decision: those that a fragile decision would move from one part to another.

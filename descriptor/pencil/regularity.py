@@ -17,7 +17,7 @@ These functions take matrices; they are shared with the system layer (listed in
 import numpy as np
 import scipy.linalg as sla
 
-from ..exceptions import SingularPencilError
+from ..exceptions import SingularPencilError, SlycotError
 from ..tolerance import rank_tolerance
 from ._scaling import check_scaling, time_scale
 from .structure import is_regular, normal_rank
@@ -134,7 +134,11 @@ def singular_pencil_error(A, E, what, atol=None, rtol=None):
     n = A.shape[0]
     rank_text = f" (normal rank {nrank} < {n})"
     hint = ""
-    if atol is None and rtol is None and regular_after_balancing(A, E):
+    try:
+        balanced_regular = atol is None and rtol is None and regular_after_balancing(A, E)
+    except SlycotError:  # the hint is optional: never hide the error behind another one
+        balanced_regular = False
+    if balanced_regular:
         hint = (
             "; it is regular once its rows and columns are balanced: if its small entries "
             "are data and not rounding errors, the units of the states or equations are the "

@@ -417,8 +417,9 @@ def _finite_eigenvalues(fA, fE):
     n = fA.shape[0]
     if n == 0:
         return np.zeros(0, dtype=complex)
-    # the staircase leaves fE upper triangular: QZ without its QR step, with the multishift
-    # iteration for a large pencil (descriptor.pencil._qz); dggev if that fails
+    # QZ without a QR step on a triangular fE (the staircase leaves it so), the blocked
+    # reduction and the multishift iteration for a large pencil (descriptor.pencil._qz);
+    # dggev if that route does not apply or fails
     out = qz_eigenvalues(fA, fE)
     if out is not None:
         ar, ai, beta = out
@@ -559,8 +560,9 @@ def pencil_structure(A, E=None, *, atol=None, rtol=None, balance=False, method="
     the infinite structure; a chain of left blocks is then as reliable as a chain of right
     blocks (observability pencils ``[sE - A; -C]`` are as well treated as controllability
     pencils ``[sE - A, -B]``).  The QZ iteration runs on the finite part only, whose ``E``
-    is triangular already (LAPACK ``dgghrd`` and ``dhgeqz``; the multishift ``dlaqz0`` of
-    ``dggev3`` for a large part where scipy's OpenBLAS provides it).
+    is triangular already (LAPACK ``dgghrd`` and ``dhgeqz``; the blocked ``dgghd3`` and the
+    multishift ``dlaqz0`` of ``dggev3`` for a large part where scipy's OpenBLAS provides
+    them; ``dggev`` for data outside its safe range).
 
     A narrow step (few columns, many rows) is done by Givens rotations of adjacent rows
     that keep ``Et`` triangular up to a few subdiagonals, followed by one RZ factorization
