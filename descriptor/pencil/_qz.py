@@ -200,88 +200,56 @@ def _dgghd3():
     return _openblas("scipy_dgghd3_", args + [ctypes.c_size_t] * 2)
 
 
-def _blocked_hessenberg_triangular(fn, H, T):
-    """``dgghd3`` on ``(H, T)`` in place (no transformations accumulated); False when it
-    fails (the caller then returns None, and ``dggev`` is used)."""
+def _pencil_arguments(H, T):
+    """``n, ilo = 1, ihi = n, H, ldh, T, ldt`` of a LAPACK call on the whole pencil."""
     n = H.shape[0]
-    dummy = np.zeros(1)
-    info = ctypes.c_int(0)
     ld = _ref(max(n, 1))
+    return (_ref(n), _ref(1), _ref(n), H.ctypes.data_as(_DBL), ld, T.ctypes.data_as(_DBL), ld)
 
-    def call(work, lwork):
-        fn(
-            b"N",
-            b"N",
-            _ref(n),
-            _ref(1),
-            _ref(n),
-            H.ctypes.data_as(_DBL),
-            ld,
-            T.ctypes.data_as(_DBL),
-            ld,
-            dummy.ctypes.data_as(_DBL),
-            _ref(1),
-            dummy.ctypes.data_as(_DBL),
-            _ref(1),
-            work.ctypes.data_as(_DBL),
-            _ref(lwork),
-            ctypes.byref(info),
-            1,
-            1,
-        )
 
+def _no_vectors():
+    """``Q, ldq, Z, ldz`` of a LAPACK call that accumulates no transformations."""
+    dummy = np.zeros(1)
+    return (dummy.ctypes.data_as(_DBL), _ref(1), dummy.ctypes.data_as(_DBL), _ref(1))
+
+
+def _with_workspace(call, info, minimum=1):
+    """``call(work, lwork)`` after its workspace query; True when LAPACK succeeded."""
     query = np.zeros(1)
     call(query, -1)
     if info.value != 0:  # pragma: no cover - a bad workspace query
         return False
-    lwork = max(int(query[0]), 1)
+    lwork = max(int(query[0]), minimum, 1)
     call(np.zeros(lwork), lwork)
     return info.value == 0
+
+
+def _blocked_hessenberg_triangular(fn, H, T):
+    """``dgghd3`` on ``(H, T)`` in place (no transformations accumulated); False when it
+    fails (the caller then returns None, and ``dggev`` is used)."""
+    info = ctypes.c_int(0)
+    pencil, vectors = _pencil_arguments(H, T), _no_vectors()
+
+    def call(work, lwork):
+        args = (work.ctypes.data_as(_DBL), _ref(lwork), ctypes.byref(info))
+        fn(b"N", b"N", *pencil, *vectors, *args, 1, 1)
+
+    return _with_workspace(call, info)
 
 
 def _aed(fn, H, T):
     """``dlaqz0`` (eigenvalues only) on the Hessenberg-triangular ``(H, T)`` in place."""
     n = H.shape[0]
     ar, ai, beta = np.zeros(n), np.zeros(n), np.zeros(n)
-    dummy = np.zeros(1)
     info = ctypes.c_int(0)
-    ld = _ref(max(n, 1))
+    pencil, vectors = _pencil_arguments(H, T), _no_vectors()
+    values = (ar.ctypes.data_as(_DBL), ai.ctypes.data_as(_DBL), beta.ctypes.data_as(_DBL))
 
     def call(work, lwork):
-        fn(
-            b"E",
-            b"N",
-            b"N",
-            _ref(n),
-            _ref(1),
-            _ref(n),
-            H.ctypes.data_as(_DBL),
-            ld,
-            T.ctypes.data_as(_DBL),
-            ld,
-            ar.ctypes.data_as(_DBL),
-            ai.ctypes.data_as(_DBL),
-            beta.ctypes.data_as(_DBL),
-            dummy.ctypes.data_as(_DBL),
-            _ref(1),
-            dummy.ctypes.data_as(_DBL),
-            _ref(1),
-            work.ctypes.data_as(_DBL),
-            _ref(lwork),
-            _ref(0),
-            ctypes.byref(info),
-            1,
-            1,
-            1,
-        )
+        args = (work.ctypes.data_as(_DBL), _ref(lwork), _ref(0), ctypes.byref(info))
+        fn(b"E", b"N", b"N", *pencil, *values, *vectors, *args, 1, 1, 1)
 
-    query = np.zeros(1)
-    call(query, -1)
-    if info.value != 0:  # pragma: no cover - a bad workspace query
-        return None
-    lwork = max(int(query[0]), n, 1)
-    call(np.zeros(lwork), lwork)
-    return (ar, ai, beta) if info.value == 0 else None
+    return (ar, ai, beta) if _with_workspace(call, info, n) else None
 
 
 def _triangularize(A, E):
