@@ -196,15 +196,20 @@ class _RK4Integrator(_Guarded):
             y_fine, _ = self._step(t0, y0, u, 0.5 * h, k1)  # k1 = f(t0, y0) is shared
             for j in range(1, 2 * m):
                 y_fine, _ = self._step(t0 + 0.5 * j * h, y_fine, u, 0.5 * h)
-            err = self.local_error
-            for i, (a, b) in enumerate(zip(y, y_fine, strict=True)):
-                e = abs(a - b) * (16.0 / 15.0)
-                if not e <= err[i]:  # NaN propagates to the report
-                    err[i] = e
+            _record_halving_error(self.local_error, y, y_fine)
             self.n_checks += 1
         self._count += 1
         self._raise_failure()
         return y
+
+
+def _record_halving_error(err, coarse, fine):
+    """Raise ``err[i]`` to the step-halving estimate ``16/15 |coarse_i - fine_i|`` of the
+    local error of RK4 (order 4) where it is larger; a NaN propagates to the report."""
+    for i, (a, b) in enumerate(zip(coarse, fine, strict=True)):
+        e = abs(a - b) * (16.0 / 15.0)
+        if not e <= err[i]:
+            err[i] = e
 
 
 class _RK4Mechanical:
@@ -269,11 +274,7 @@ class _RK4Mechanical:
             h2 = 0.5 * h
             qf, dqf = self._step(t0, q0, dq0, u, h2, s1)
             qf, dqf = self._step(t0 + h2, qf, dqf, u, h2, self.solve(qf, dqf, u, t0 + h2))
-            err = self.local_error
-            for i, (a, b) in enumerate(zip(q + dq, qf + dqf, strict=True)):
-                e = abs(a - b) * (16.0 / 15.0)
-                if not e <= err[i]:  # NaN propagates to the report
-                    err[i] = e
+            _record_halving_error(self.local_error, q + dq, qf + dqf)
             self.n_checks += 1
         self._count += 1
         return q, dq

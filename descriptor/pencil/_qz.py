@@ -75,16 +75,24 @@ def lapack_routine(name, *argtypes):
     return ctypes.CFUNCTYPE(None, *argtypes)(get_pointer(capsule, get_name(capsule)))
 
 
+#: ctypes argument types of the blocks the QZ routines share: ``N, ILO, IHI, H, LDH, T,
+#: LDT`` (the whole pencil), ``ALPHAR, ALPHAI, BETA``, ``Q, LDQ, Z, LDZ`` (no vectors
+#: accumulated here) and ``WORK, LWORK``.
+_PENCIL = (_INT, _INT, _INT, _DBL, _INT, _DBL, _INT)
+_VALUES = (_DBL, _DBL, _DBL)
+_VECTORS = (_DBL, _INT, _DBL, _INT)
+_WORK = (_DBL, _INT)
+
 _ROUTINES = {}
 
 
 def _routine(name):
+    """``dgghrd`` or ``dhgeqz`` of scipy's LAPACK as a ctypes function."""
     if name not in _ROUTINES:
         if name == "dgghrd":
-            args = (_CHR, _CHR, _INT, _INT, _INT, _DBL, _INT, _DBL, _INT, _DBL, _INT, _DBL, _INT)
+            args = (_CHR, _CHR, *_PENCIL, *_VECTORS)
         else:  # dhgeqz
-            args = (_CHR, _CHR, _CHR, _INT, _INT, _INT, _DBL, _INT, _DBL, _INT, _DBL, _DBL)
-            args += (_DBL, _DBL, _INT, _DBL, _INT, _DBL, _INT)
+            args = (_CHR, _CHR, _CHR, *_PENCIL, *_VALUES, *_VECTORS, *_WORK)
         _ROUTINES[name] = lapack_routine(name, *args, _INT)
     return _ROUTINES[name]
 
@@ -93,32 +101,33 @@ def _ref(k):
     return ctypes.byref(ctypes.c_int(k))
 
 
+def _pencil_arguments(H, T):
+    """``n, ilo = 1, ihi = n, H, ldh, T, ldt`` of a LAPACK call on the whole pencil."""
+    n = H.shape[0]
+    ld = _ref(max(n, 1))
+    return (_ref(n), _ref(1), _ref(n), H.ctypes.data_as(_DBL), ld, T.ctypes.data_as(_DBL), ld)
+
+
+def _no_vectors():
+    """``Q, ldq, Z, ldz`` of a LAPACK call that accumulates no transformations."""
+    dummy = np.zeros(1)
+    return (dummy.ctypes.data_as(_DBL), _ref(1), dummy.ctypes.data_as(_DBL), _ref(1))
+
+
+def _value_arguments(n):
+    """``(alphar, alphai, beta)`` arrays of order ``n`` and their ctypes pointers."""
+    values = (np.zeros(n), np.zeros(n), np.zeros(n))
+    return values, tuple(v.ctypes.data_as(_DBL) for v in values)
+
+
 def hessenberg_triangular(H, T):
     """Hessenberg-triangular reduction of ``(H, T)`` in place (``T`` upper triangular;
     Fortran-ordered float arrays), no transformations accumulated (LAPACK ``dgghrd``).
 
     Its left rotations act on rows ``2..n`` only, so the first row is kept.
     """
-    n = H.shape[0]
-    dummy = np.zeros(1)
     info = ctypes.c_int(0)
-    ld = _ref(max(n, 1))
-    _routine("dgghrd")(
-        b"N",
-        b"N",
-        _ref(n),
-        _ref(1),
-        _ref(n),
-        H.ctypes.data_as(_DBL),
-        ld,
-        T.ctypes.data_as(_DBL),
-        ld,
-        dummy.ctypes.data_as(_DBL),
-        _ref(1),
-        dummy.ctypes.data_as(_DBL),
-        _ref(1),
-        ctypes.byref(info),
-    )
+    _routine("dgghrd")(b"N", b"N", *_pencil_arguments(H, T), *_no_vectors(), ctypes.byref(info))
     if info.value != 0:  # pragma: no cover - dgghrd only fails on bad arguments
         raise np.linalg.LinAlgError(f"LAPACK dgghrd failed (info={info.value})")
 
@@ -126,34 +135,15 @@ def hessenberg_triangular(H, T):
 def _hessenberg_qz(H, T):
     """``dhgeqz`` (eigenvalues only) on the Hessenberg-triangular ``(H, T)`` in place."""
     n = H.shape[0]
-    ar, ai, beta = np.zeros(n), np.zeros(n), np.zeros(n)
-    dummy = np.zeros(1)
+    values, pointers = _value_arguments(n)
     work = np.zeros(max(n, 1))
     info = ctypes.c_int(0)
-    ld = _ref(max(n, 1))
+    pencil, vectors = _pencil_arguments(H, T), _no_vectors()
+    workspace = (work.ctypes.data_as(_DBL), _ref(work.size))
     _routine("dhgeqz")(
-        b"E",
-        b"N",
-        b"N",
-        _ref(n),
-        _ref(1),
-        _ref(n),
-        H.ctypes.data_as(_DBL),
-        ld,
-        T.ctypes.data_as(_DBL),
-        ld,
-        ar.ctypes.data_as(_DBL),
-        ai.ctypes.data_as(_DBL),
-        beta.ctypes.data_as(_DBL),
-        dummy.ctypes.data_as(_DBL),
-        _ref(1),
-        dummy.ctypes.data_as(_DBL),
-        _ref(1),
-        work.ctypes.data_as(_DBL),
-        _ref(work.size),
-        ctypes.byref(info),
+        b"E", b"N", b"N", *pencil, *pointers, *vectors, *workspace, ctypes.byref(info)
     )
-    return (ar, ai, beta) if info.value == 0 else None
+    return values if info.value == 0 else None
 
 
 _OPENBLAS = {}
@@ -186,8 +176,7 @@ def _dlaqz0():
     behind ``dggev3``; LAPACK 3.10 and later) of scipy's OpenBLAS, under its prefixed or
     (as in the builds seen, where the prefixing missed it) its plain Fortran name, or
     None."""
-    args = [_CHR, _CHR, _CHR, _INT, _INT, _INT, _DBL, _INT, _DBL, _INT, _DBL, _DBL, _DBL]
-    args += [_DBL, _INT, _DBL, _INT, _DBL, _INT, _INT, _INT]
+    args = [_CHR, _CHR, _CHR, *_PENCIL, *_VALUES, *_VECTORS, *_WORK, _INT, _INT]
     args += [ctypes.c_size_t] * 3
     return _openblas("scipy_dlaqz0_", args) or _openblas("dlaqz0_", args)
 
@@ -195,22 +184,8 @@ def _dlaqz0():
 def _dgghd3():
     """LAPACK ``dgghd3`` (blocked Hessenberg-triangular reduction), exported by scipy's
     OpenBLAS as ``scipy_dgghd3_``, or None."""
-    args = [_CHR, _CHR, _INT, _INT, _INT, _DBL, _INT, _DBL, _INT, _DBL, _INT, _DBL, _INT]
-    args += [_DBL, _INT, _INT]
+    args = [_CHR, _CHR, *_PENCIL, *_VECTORS, *_WORK, _INT]
     return _openblas("scipy_dgghd3_", args + [ctypes.c_size_t] * 2)
-
-
-def _pencil_arguments(H, T):
-    """``n, ilo = 1, ihi = n, H, ldh, T, ldt`` of a LAPACK call on the whole pencil."""
-    n = H.shape[0]
-    ld = _ref(max(n, 1))
-    return (_ref(n), _ref(1), _ref(n), H.ctypes.data_as(_DBL), ld, T.ctypes.data_as(_DBL), ld)
-
-
-def _no_vectors():
-    """``Q, ldq, Z, ldz`` of a LAPACK call that accumulates no transformations."""
-    dummy = np.zeros(1)
-    return (dummy.ctypes.data_as(_DBL), _ref(1), dummy.ctypes.data_as(_DBL), _ref(1))
 
 
 def _with_workspace(call, info, minimum=1):
@@ -240,16 +215,15 @@ def _blocked_hessenberg_triangular(fn, H, T):
 def _aed(fn, H, T):
     """``dlaqz0`` (eigenvalues only) on the Hessenberg-triangular ``(H, T)`` in place."""
     n = H.shape[0]
-    ar, ai, beta = np.zeros(n), np.zeros(n), np.zeros(n)
+    values, pointers = _value_arguments(n)
     info = ctypes.c_int(0)
     pencil, vectors = _pencil_arguments(H, T), _no_vectors()
-    values = (ar.ctypes.data_as(_DBL), ai.ctypes.data_as(_DBL), beta.ctypes.data_as(_DBL))
 
     def call(work, lwork):
         args = (work.ctypes.data_as(_DBL), _ref(lwork), _ref(0), ctypes.byref(info))
-        fn(b"E", b"N", b"N", *pencil, *values, *vectors, *args, 1, 1, 1)
+        fn(b"E", b"N", b"N", *pencil, *pointers, *vectors, *args, 1, 1, 1)
 
-    return (ar, ai, beta) if _with_workspace(call, info, n) else None
+    return values if _with_workspace(call, info, n) else None
 
 
 def _triangularize(A, E):

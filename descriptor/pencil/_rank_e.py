@@ -73,14 +73,17 @@ class RankOfE:
     each ``r`` tried.
     """
 
-    shape: tuple
-    E: np.ndarray | None = None
+    E: np.ndarray
     svals: np.ndarray | None = None
     qr: np.ndarray | None = None
     tau: np.ndarray | None = None
     perm: np.ndarray | None = None
     _kept: dict = field(default_factory=dict)
     _R: np.ndarray | None = None
+
+    @property
+    def shape(self):
+        return self.E.shape
 
     @property
     def R(self):
@@ -95,20 +98,27 @@ class RankOfE:
             self.svals = svd_values(self.E)
         return self.svals
 
+    def qt_times(self, A):
+        """``Q' A P`` (Fortran-ordered): ``A`` transformed as ``E`` is to ``R``."""
+        k = min(self.shape)
+        m, n = A.shape
+        lwork = max(1, 64 * max(m, n))
+        A = np.asfortranarray(A[:, self.perm])
+        return dormqr("L", "T", self.qr[:, :k], self.tau, A, lwork)[0]
+
 
 def rank_of_E(E):
     """The :class:`RankOfE` of a validated float matrix ``E`` (its QR factorization with
     column pivoting, or its exact singular values for a partial permutation)."""
-    m, n = E.shape
     if E.size == 0:
-        return RankOfE((m, n), svals=np.zeros(0))
+        return RankOfE(E, svals=np.zeros(0))
     if is_partial_permutation(E):
-        s = np.zeros(min(m, n))
+        s = np.zeros(min(E.shape))
         vals = np.sort(np.abs(E[E != 0]))[::-1]
         s[: vals.size] = vals
-        return RankOfE((m, n), svals=s)
+        return RankOfE(E, svals=s)
     qr, jpvt, tau, _, _ = dgeqp3(E)
-    return RankOfE((m, n), E=E, qr=qr, tau=tau, perm=jpvt - 1)
+    return RankOfE(E, qr=qr, tau=tau, perm=jpvt - 1)
 
 
 #: The certificate is used only for thresholds at least this many times ``max(m, n) eps
@@ -145,23 +155,33 @@ def _kept_bound(info, r):
     return info._kept[r]
 
 
+def _certificate(info, t):
+    """``(r, kept, dropped)`` when the factor certifies the rank at ``t``, else None."""
+    if info.svals is not None or info.qr is None:
+        return None
+    m, n = info.shape
+    k = min(m, n)
+    d = np.abs(np.diagonal(info.qr[:k]))
+    if t < ROUNDING_FACTOR * max(m, n) * EPS * float(d[0]):
+        return None
+    r = int(np.count_nonzero(d > t))
+    dropped = _frobenius(info.R[r:, r:]) if r < k else 0.0
+    if dropped > t / DROP_MARGIN:
+        return None
+    kept = _kept_bound(info, r) if r else math.inf
+    return (r, kept, dropped) if kept > FLIP_FACTOR * t else None
+
+
 def decide_rank_E(info, t, stage="rank E", step=0):
     """``(r, RankDecision)``: the rank of ``E`` at the threshold ``t``, certified by the
     factor when it can be (a decision with ``bounds=True``), otherwise decided on the
     singular values (see the module notes)."""
-    if info.svals is None and info.qr is not None:
-        m, n = info.shape
-        k = min(m, n)
-        d = np.abs(np.diagonal(info.qr[:k]))
-        if t >= ROUNDING_FACTOR * max(m, n) * EPS * float(d[0]):
-            r = int(np.count_nonzero(d > t))
-            dropped = _frobenius(info.R[r:, r:]) if r < k else 0.0
-            if dropped <= t / DROP_MARGIN:
-                kept = _kept_bound(info, r) if r else math.inf
-                if kept > FLIP_FACTOR * t:
-                    dec = RankDecision(stage, int(step), float(t), r, k, kept, dropped, 0, True)
-                    return r, dec
-    return decide(info.values(), t, stage, step)
+    found = _certificate(info, t)
+    if found is None:
+        return decide(info.values(), t, stage, step)
+    r, kept, dropped = found
+    k = min(info.shape)
+    return r, RankDecision(stage, int(step), float(t), r, k, kept, dropped, 0, True)
 
 
 def triangular_pencil(info, A):
@@ -169,6 +189,4 @@ def triangular_pencil(info, A):
     equivalent and with ``R`` upper triangular (None for a partial permutation)."""
     if info.qr is None:
         return None
-    n = A.shape[0]
-    H = dormqr("L", "T", info.qr, info.tau, np.asfortranarray(A[:, info.perm]), max(1, 64 * n))
-    return H[0], info.R
+    return info.qt_times(A), info.R

@@ -151,7 +151,7 @@ def standard_form(A, E, tol, accumulate, log=None, rank_E=None):
         return (*_svd_standard_form(A, E, r, accumulate), smin)
     perm = rank_E.perm
     lw = max(1, 64 * max(m, n))
-    A1 = dormqr("L", "T", qr[:, :k], tau, np.asfortranarray(A[:, perm]), lw)[0]
+    A1 = rank_E.qt_times(A)
     E1 = np.zeros((m, n))
     Q = dormqr("L", "N", qr[:, :k], tau, np.eye(m, order="F"), lw)[0] if accumulate else None
     Z = np.eye(n)[:, perm] if accumulate else None
@@ -173,23 +173,21 @@ def standard_form(A, E, tol, accumulate, log=None, rank_E=None):
     return A1, E1, (np.asfortranarray(Q) if accumulate else None), Z, r, smin
 
 
-def _permutation_standard_form(A, E, nz, tol, accumulate, log, svals=None):
+def _permutation_standard_form(A, E, nz, tol, accumulate, log, svals):
     """:func:`standard_form` of an ``E`` with at most one nonzero in every row and column
     (a scaled partial permutation, such as the ``[I, 0]`` of a controllability pencil).
 
     Its singular values are the absolute values of its entries, so the rank decision is
     exact, and the transformations are permutations (``O(mn)``, no rounding): the kept
     entries, in the order of their columns, make a diagonal ``Et``; an entry at or below
-    the threshold is dropped (set to zero) like any other singular value.
+    the threshold is dropped (set to zero) like any other singular value.  ``svals`` are
+    its singular values (:func:`~descriptor.pencil._rank_e.rank_of_E`).
     """
     m, n = A.shape
     rows, cols = np.nonzero(nz)
     vals = E[rows, cols]
     order = np.argsort(cols, kind="stable")
     rows, cols, vals = rows[order], cols[order], vals[order]
-    if svals is None:
-        svals = np.zeros(min(m, n))
-        svals[: vals.size] = np.sort(np.abs(vals))[::-1]
     _rank(svals, tol, log, "rank E", 0)
     keep = np.abs(vals) > tol
     rows, cols, vals = rows[keep], cols[keep], vals[keep]

@@ -87,19 +87,22 @@ def balance_pencil(A, E, B=None, C=None, *, thresh=0.0):
     if C is not None and Cm.shape[1] != n:
         raise DimensionError(f"C must have {n} columns (as A), got shape {Cm.shape}")
     Ab, Eb, Bb, Cb, lscale, rscale = tg01ad(A, E, Bm, Cm, thresh=thresh)
-    if not _acceptable((A, E, Bm, Cm), (Ab, Eb, Bb, Cb), lscale, rscale):
+    data = (A, E, Bm, Cm)
+    if not _acceptable(data, (Ab, Eb, Bb, Cb), lscale, rscale):
         # Ruiz's equilibration when it improves on the data as given, else no scaling
-        lscale, rscale = _equilibrate(A, E, Bm, Cm)
-        scaled = (lscale[:, None] * A * rscale, lscale[:, None] * E * rscale)
-        scaled += (lscale[:, None] * Bm, Cm * rscale)
-        if _log_objective(scaled) < _log_objective((A, E, Bm, Cm)):
-            Ab, Eb, Bb, Cb = scaled
-        else:
+        lscale, rscale = _equilibrate(*data)
+        if _log_objective(_scaled(data, lscale, rscale)) >= _log_objective(data):
             lscale, rscale = np.ones(l), np.ones(n)
-            Ab, Eb, Bb, Cb = A.copy(), E.copy(), Bm.copy(), Cm.copy()
+        Ab, Eb, Bb, Cb = _scaled(data, lscale, rscale)
     if B is None and C is None:
         return (Ab, Eb), lscale, rscale
     return (Ab, Eb, None if B is None else Bb, None if C is None else Cb), lscale, rscale
+
+
+def _scaled(data, dl, dr):
+    """``(Dl A Dr, Dl E Dr, Dl B, C Dr)`` of ``data = (A, E, B, C)`` (new arrays)."""
+    A, E, B, C = data
+    return dl[:, None] * A * dr, dl[:, None] * E * dr, dl[:, None] * B, C * dr
 
 
 def _log_objective(mats):
@@ -141,14 +144,15 @@ def _equilibrate(A, E, B, C, sweeps=60):
         cols = S.max(axis=0, initial=0.0)
         if C.size:
             cols = np.maximum(cols, (absC * dr).max(axis=0, initial=0.0))
-        fr = np.where(
-            rows > 0, np.exp2(-np.round(0.5 * np.log2(np.where(rows > 0, rows, 1.0)))), 1.0
-        )
-        fc = np.where(
-            cols > 0, np.exp2(-np.round(0.5 * np.log2(np.where(cols > 0, cols, 1.0)))), 1.0
-        )
+        fr, fc = _inverse_sqrt_power_of_two(rows), _inverse_sqrt_power_of_two(cols)
         if np.all(fr == 1.0) and np.all(fc == 1.0):
             break
         dl *= fr
         dr *= fc
     return dl, dr
+
+
+def _inverse_sqrt_power_of_two(x):
+    """``2^-round(log2(x) / 2)`` for the positive entries of ``x``, 1 for the zeros."""
+    positive = x > 0
+    return np.where(positive, np.exp2(-np.round(0.5 * np.log2(np.where(positive, x, 1.0)))), 1.0)

@@ -641,8 +641,10 @@ def pencil_structure(A, E=None, *, atol=None, rtol=None, balance=False, method="
     red, decisions, tol, default_tol = decide_threshold(
         run, A, E, tol, atol, rtol, "pencil_structure"
     )
-    # the scaling diagnosis at the threshold of the data, with the singular values of A on
-    # the null spaces of E that the first reduction computed (no SVD of E with vectors)
+    # the scaling diagnosis at the threshold of the data, with the decision on E and the
+    # singular values of A on the null spaces of E that the first reduction made (no SVD of
+    # E with vectors)
+    dec_E, null_values = run.seen.get(tol0, (None, None))
     check_scaling(
         A,
         E,
@@ -650,8 +652,8 @@ def pencil_structure(A, E=None, *, atol=None, rtol=None, balance=False, method="
         atol=atol,
         rtol=rtol,
         svd_E=info.svals,
-        rank_E=run.rank_E.get(tol0),
-        null_values=run.null_values.get(tol0),
+        rank_E=None if dec_E is None else (dec_E.rank, dec_E.largest_dropped),
+        null_values=null_values,
         what="pencil_structure",
     )
     if red is None:
@@ -676,33 +678,27 @@ def _staircase_run(A, E, rank_E=None, *, left=True, accumulate=False):
 
     ``rank_E`` (:func:`~descriptor.pencil._rank_e.rank_of_E` of ``E``) decides the rank of
     ``E`` at every threshold tried; a square nonsingular ``E`` gives ``(None, [the decision
-    on rank E])`` (the whole pencil is finite).  ``run.null_values`` maps each threshold run
-    to the singular values of ``A`` on the null spaces of ``E``
-    (:attr:`Reduction.null_values`), ``run.rank_E`` to the rank of ``E`` and the largest
-    dropped singular value (or its bound) of that decision (both for :func:`check_scaling`).
+    on rank E])`` (the whole pencil is finite).  ``run.seen`` maps each threshold run to the
+    decision on the rank of ``E`` and the singular values of ``A`` on the null spaces of
+    ``E`` (:attr:`Reduction.null_values`), for :func:`check_scaling`.
     """
     m, n = A.shape
     if rank_E is None:
         rank_E = rank_of_E(E)
-    null_values = {}
-    ranks = {}
+    seen = {}
 
     def run(t):
         if m == n and n:
             r, dec = decide_rank_E(rank_E, t)
-            ranks[t] = (r, dec.largest_dropped)
             if r == n:
-                null_values[t] = np.zeros(0)
+                seen[t] = (dec, np.zeros(0))
                 return None, [dec]
         red = reduce_pencil(A, E, t, accumulate=accumulate, left=left, rank_E=rank_E)
-        null_values[t] = red.null_values
         dec = next((d for d in red.decisions if d.stage == "rank E"), None)
-        if dec is not None:
-            ranks[t] = (dec.rank, dec.largest_dropped)
+        seen[t] = (dec, red.null_values)
         return red, red.decisions
 
-    run.null_values = null_values
-    run.rank_E = ranks
+    run.seen = seen
     return run
 
 

@@ -30,6 +30,15 @@ from test_analysis import _build, assert_same_eigenvalues, exact_control_verdict
 from test_analysis import structures as _structures  # noqa: E402
 
 TIME_UNITS = (1e-9, 1e-6, 1e-3, 1e3, 1e6, 1e9)
+
+#: ``seed, nc, m, a`` of the design tests: a case of ``test_design_cases.make_case`` (seed,
+#: controllable order, inputs) and the time unit.
+DESIGN_CASE = (
+    st.integers(0, 10_000),
+    st.integers(2, 4),
+    st.integers(1, 2),
+    st.sampled_from(TIME_UNITS),
+)
 HEAVY = settings.default.max_examples > 100
 FEW = settings(max_examples=settings.default.max_examples if HEAVY else 25, deadline=None)
 
@@ -518,14 +527,7 @@ def test_minimal_and_irreducible_orders_do_not_depend_on_units(seed, a, kb, kc, 
 
 
 @FEW
-@given(
-    st.integers(0, 10_000),
-    st.integers(2, 4),
-    st.integers(1, 2),
-    st.sampled_from(TIME_UNITS),
-    st.integers(-9, 9),
-    st.booleans(),
-)
+@given(*DESIGN_CASE, st.integers(-9, 9), st.booleans())
 def test_stabilizing_place_does_not_depend_on_units(seed, nc, m, a, kb, fast):
     """``place(sys, sdeg=a s)`` in the time unit ``a`` and the input unit ``b``
     (hidden-structure systems of ``test_design_cases``, with ``fast`` one more stable
@@ -549,13 +551,7 @@ def test_stabilizing_place_does_not_depend_on_units(seed, nc, m, a, kb, fast):
 
 
 @FEW
-@given(
-    st.integers(0, 10_000),
-    st.integers(2, 4),
-    st.integers(1, 2),
-    st.sampled_from(TIME_UNITS),
-    st.integers(-9, 9),
-)
+@given(*DESIGN_CASE, st.integers(-9, 9))
 def test_given_pd_gains_are_judged_the_same_in_every_unit(seed, nc, m, a, kb):
     """``pd_design_from_gains`` of the gains of ``place_pd`` mapped to the units
     ``(a A, b B)`` (``Kp -> a Kp / b``, ``Kd -> Kd / b``, an identical closed loop in the
@@ -687,8 +683,7 @@ def test_lqr_of_a_fast_mode_in_every_unit(a, b):
 
 
 @FEW
-@given(st.integers(0, 10_000), st.integers(2, 4), st.integers(1, 2), st.sampled_from(TIME_UNITS),
-       st.integers(-6, 6), st.booleans())  # fmt: skip
+@given(*DESIGN_CASE, st.integers(-6, 6), st.booleans())
 def test_lqr_does_not_depend_on_units(seed, nc, m, a, kb, fast):
     """Hidden-structure systems of ``test_design_cases`` (controllable, impulse
     controllable, ``rank E < n``; with ``fast`` one more stable finite pole ``-1e6``): the
