@@ -125,24 +125,41 @@ def _canonical_basis(X):
     return Q[:, :k] * signs
 
 
+#: Largest dimension of the null space of ``C`` in :func:`_polar_factor` for which every
+#: choice of signs of its completion is returned (``2^k`` candidates).
+SIGN_CHOICES_UP_TO = 3
+
+
 def _polar_factor(C, tol):
-    """The orthonormal ``p x d`` matrix nearest to ``C`` (``p >= d``) and the singular values.
+    """The orthonormal ``p x d`` matrices nearest to ``C`` (``p >= d``) and the singular
+    values.
 
     ``U_r V_r'`` on the singular values above ``tol``; on the null space of ``C``, where
     any completion is equally near, the canonical bases of its right null space and of its
     left null space (:func:`_canonical_basis`), so that the choice does not depend on
     rounding errors (an SVD returns arbitrary signs and rotations of singular vectors of a
     zero singular value, and with them the completion would change with the units of
-    the data)."""
+    the data).  The canonical bases are unique up to the sign of each vector, and the
+    pairing of a left with a right vector changes the completion with that sign: all
+    ``2^k`` sign choices are returned (``k`` the dimension of the null space, up to
+    ``SIGN_CHOICES_UP_TO``; beyond, one), for the search to choose among them, so that
+    the design does not depend on the signs either."""
     p, d = C.shape
     U, sv, Vh = sla.svd(C, full_matrices=True)
     r = int(np.count_nonzero(sv > tol))
     Om = U[:, :r] @ Vh[:r]
-    if r < d:
-        left = _canonical_basis(U[:, r:])[:, : d - r]
-        right = _canonical_basis(Vh[r:].T)
-        Om = Om + left @ right.T
-    return Om, sv
+    if r == d:
+        return [Om], sv
+    left = _canonical_basis(U[:, r:])[:, : d - r]
+    right = _canonical_basis(Vh[r:].T)
+    k = d - r
+    if k > SIGN_CHOICES_UP_TO:
+        return [Om + left @ right.T], sv
+    out = []
+    for code in range(2**k):
+        signs = np.array([-1.0 if code >> i & 1 else 1.0 for i in range(k)])
+        out.append(Om + (left * signs) @ right.T)
+    return out, sv
 
 
 def orth_completion(F0, Gfix, tol, ref):
@@ -152,7 +169,8 @@ def orth_completion(F0, Gfix, tol, ref):
     matrix ``[F; Gfix]`` nonsingular (null space of ``Gfix`` larger than the number of free
     rows).  ``[lo, hi]`` is the range of the nonzero singular values of ``Gfix`` (or
     ``ref`` when there are none), ``sigma_star`` the scale closest to ``F0`` (0 when
-    ``F0 N`` is negligible, below ``tol``).
+    ``F0 N`` is negligible, below ``tol``).  ``data[5]`` lists every ``Omega`` of
+    :func:`_polar_factor` (the first is ``Omega``).
     """
     p, c = F0.shape
     if Gfix.shape[0] == 0:
@@ -165,16 +183,16 @@ def orth_completion(F0, Gfix, tol, ref):
         return None
     C = F0 @ N
     if d == 0:
-        Om = np.zeros((p, 0))
+        Oms = [np.zeros((p, 0))]
         sv = np.zeros(0)
     else:
-        Om, sv = _polar_factor(C, tol)
+        Oms, sv = _polar_factor(C, tol)
     sigma_star = float(sv.sum() / d) if d and sv.sum() / d > tol else 0.0
     if gs.size:
         lo, hi = float(gs.min()), float(gs.max())
     else:
         lo, hi = ref
-    return N, Om, lo, hi, sigma_star
+    return N, Oms[0], lo, hi, sigma_star, Oms
 
 
 def default_scale(data):
@@ -195,8 +213,10 @@ def _default_derivative_rows(A, E, X, B, tol):
     return Vb1 @ ((F - F0) / s1[:, None])
 
 
-def free_rows(data, F0, sigma, t):
-    N, Om = data[0], data[1]
+def free_rows(data, F0, sigma, t, Om=None):
+    """``sigma Omega N' + t F0 (I - N N')`` (``Omega = data[1]`` unless given)."""
+    N = data[0]
+    Om = data[1] if Om is None else Om
     F = sigma * (Om @ N.T)
     if t:
         F = F + t * (F0 - (F0 @ N) @ N.T)
@@ -204,7 +224,8 @@ def free_rows(data, F0, sigma, t):
 
 
 def _search(objective, lo, hi, sigma_star, ts=(0.0, 1.0)):
-    """Minimise ``objective(sigma, t)`` over ``log sigma`` for each ``t``; best (sigma, t)."""
+    """Minimise ``objective(sigma, t)`` over ``log sigma`` for each ``t``; the best
+    ``(sigma, t, value)``."""
     a = np.log(lo) - SEARCH_DECADES * np.log(10.0)
     b = np.log(hi) + SEARCH_DECADES * np.log(10.0)
     best = (np.inf, None, None)
@@ -219,11 +240,42 @@ def _search(objective, lo, hi, sigma_star, ts=(0.0, 1.0)):
             lambda x, t=t: objective(float(np.exp(x)), t),
             bounds=(a, b),
             method="bounded",
-            options={"xatol": 0.02, "maxiter": 40},
+            options={"xatol": 1e-6, "maxiter": 100},
         )
         if res.fun < best[0]:
             best = (float(res.fun), float(np.exp(res.x)), t)
-    return best[1], best[2]
+    return best[1], best[2], best[0]
+
+
+#: Relative difference of objective values below which two completions are equally good
+#: (then the secondary criterion of :func:`_search_completions` decides).
+TIE = 1e-8
+
+
+def _search_completions(objective, data, secondary):
+    """:func:`_search` of ``objective(sigma, t, Omega)`` for every ``Omega`` of ``data``;
+    the best ``(sigma, t, Omega)`` (``sigma`` None when no candidate is finite).
+
+    Values within a relative :data:`TIE` are equally good (a symmetry of the problem can
+    make two sign choices exactly equivalent); among them the smallest
+    ``secondary(sigma, t, Omega)`` is taken, a quantity that does not depend on the signs
+    of the bases (a gain norm), so that the choice does not either.
+    """
+    lo, hi, sigma_star = data[2], data[3], data[4]
+    found = []
+    for Om in data[5]:
+        sigma, t, val = _search(lambda sg, tt, Om=Om: objective(sg, tt, Om), lo, hi, sigma_star)
+        if sigma is not None and np.isfinite(val):
+            found.append((val, sigma, t, Om))
+    if not found:
+        return None, None, data[1]
+    best = min(v for v, *_ in found)
+    ties = [f for f in found if f[0] <= best + TIE * abs(best)]
+    if len(ties) > 1:
+        _, sigma, t, Om = min(ties, key=lambda f: secondary(*f[1:]))
+    else:
+        _, sigma, t, Om = ties[0]
+    return sigma, t, Om
 
 
 def _row_norms_real(Yinv_rows, blocks):
@@ -337,15 +389,15 @@ def pd_gains(A, E, B, Vr, blocks, poles, tol, *, kd="search", weight=1.0, singul
     if data is None:
         return None
 
-    def gains(sigma, t):
-        F = free_rows(data, F0, sigma, t)
+    def gains(sigma, t, Om=None):
+        F = free_rows(data, F0, sigma, t, Om)
         Z = Vb1 @ ((F - F0) / s1[:, None])
         Kd = np.linalg.solve(Vr.T, Z.T).T
         Kp = np.linalg.solve(Vr.T, (W - Z @ L).T).T
         return Kp, Kd, EV + B @ Z
 
-    def objective(sigma, t):
-        Kp, Kd, Y = gains(sigma, t)
+    def objective(sigma, t, Om=None):
+        Kp, Kd, Y = gains(sigma, t, Om)
         gain = _safe_log(tau * _norm2(Kp) + _norm2(Kd))
         if kd == "min_norm":
             return gain
@@ -357,14 +409,19 @@ def pd_gains(A, E, B, Vr, blocks, poles, tol, *, kd="search", weight=1.0, singul
         val = _safe_log(kap.max() if kap.size else 1.0) + weight * gain
         return val + singularity_weight * _safe_log(rho) if singularity_weight else val
 
-    lo, hi, sigma_star = data[2], data[3], data[4]
+    Om = data[1]
     if data[0].shape[1] == 0:  # no free rows: the scale plays no role
-        sigma, t = hi, 0.0
+        sigma, t = data[3], 0.0
     else:
-        sigma, t = _search(objective, lo, hi, sigma_star)
+
+        def secondary(sigma, t, Om):
+            Kp, Kd, _ = gains(sigma, t, Om)
+            return tau * np.linalg.norm(Kp) + np.linalg.norm(Kd)
+
+        sigma, t, Om = _search_completions(objective, data, secondary)
         if sigma is None:
             return None
-    Kp, Kd, _ = gains(sigma, t)
+    Kp, Kd, _ = gains(sigma, t, Om)
     return Kp, Kd
 
 
@@ -439,8 +496,8 @@ class AlgebraicPart:
         """True when some ``G`` makes ``A22 - B2 G`` nonsingular (impulse controllability)."""
         return self.data is not None
 
-    def G(self, sigma, t):
-        F = free_rows(self.data, self.F0, sigma, t)
+    def G(self, sigma, t, Om=None):
+        F = free_rows(self.data, self.F0, sigma, t, Om)
         return self.Vbb1 @ ((self.F0 - F) / self.sb1[:, None])
 
     def default_G(self):
@@ -468,8 +525,8 @@ def p_gains(A, E, B, Vr, blocks, poles, alg, tol, *, weight=1.0, search=True):
     def gain(G):
         return np.linalg.solve(X.T, np.hstack([W, G]).T).T
 
-    def objective(sigma, t):
-        G = alg.G(sigma, t)
+    def objective(sigma, t, Om=None):
+        G = alg.G(sigma, t, Om)
         K = gain(G)
         Y = np.hstack([EV, AS - B @ G])
         try:
@@ -489,8 +546,9 @@ def p_gains(A, E, B, Vr, blocks, poles, alg, tol, *, weight=1.0, search=True):
 
     if not search or alg.data[0].shape[1] == 0:
         return gain(alg.default_G())
-    lo, hi, sigma_star = alg.data[2], alg.data[3], alg.data[4]
-    sigma, t = _search(objective, lo, hi, sigma_star)
+    sigma, t, Om = _search_completions(
+        objective, alg.data, lambda sigma, t, Om: np.linalg.norm(gain(alg.G(sigma, t, Om)))
+    )
     if sigma is None:
         return gain(alg.default_G())
-    return gain(alg.G(sigma, t))
+    return gain(alg.G(sigma, t, Om))

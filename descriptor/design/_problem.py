@@ -18,7 +18,12 @@ from .._placement._completion import singularity_ratio
 from .._placement._diagnostics import analyse
 from .._placement._poles import CONJ_TOL, fmt_poles, pole_floor, split_kept, validate_poles
 from .._validation import nonnegative_number
-from ..exceptions import ArgumentError, IllConditionedWarning, InfeasiblePlacementError
+from ..exceptions import (
+    ArgumentError,
+    DescriptorError,
+    IllConditionedWarning,
+    InfeasiblePlacementError,
+)
 from ..pencil._scaling import time_normalization
 from ..pencil.controllability import separate_uncontrollable
 from ..pencil.infinity import infinite_structure
@@ -28,6 +33,8 @@ from .results import PDDesign, PlacementDesign
 __all__ = [
     "DesignProblem",
     "Scaling",
+    "balancing_scaling",
+    "design_units",
     "check_options",
     "feasibility",
     "poles_to_place",
@@ -76,6 +83,10 @@ class DesignProblem:
     time : float
         The time scaling of the design's units (:class:`Scaling`), also used for the rank
         decisions of the verification of the closed loop.
+    scaling : Scaling or None
+        The balanced units the gains were computed in (:func:`design_units`), in which the
+        verification then makes its rank decisions (time included); None when the gains
+        were computed in the data's own units.
     """
 
     sys: object = field(repr=False)
@@ -90,6 +101,7 @@ class DesignProblem:
     atol: object = None
     rtol: object = None
     time: float = 1.0
+    scaling: object = None
 
     def __post_init__(self):
         if self.feedback not in _FEEDBACKS:
@@ -148,26 +160,41 @@ def _power_of_two(ratio):
     return float(2.0 ** np.floor(np.log2(ratio)))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Scaling:
-    """The units in which a design is computed: ``A_s = time * A``, ``B_s = input * B``.
+    """The units in which a design is computed.
 
-    Both factors are powers of two (exact scalings): ``time`` is the factor of the rule of
-    the pencil layer (:func:`~descriptor.pencil._scaling.time_normalization`,
+    ``A_s = time * Dl A Dr``, ``E_s = Dl E Dr``, ``B_s = input * Dl B`` with the diagonal
+    scalings ``Dl = diag(rows)`` of the equations and ``Dr = diag(states)`` of the states
+    (the identity when ``rows``/``states`` are None).
+
+    From :meth:`of`, both factors are powers of two
+    (exact scalings) and there is no diagonal scaling: ``time`` is the factor of the rule
+    of the pencil layer (:func:`~descriptor.pencil._scaling.time_normalization`,
     ``||A_s||_1`` within a factor ``sqrt 2`` of ``s = ||E||_1``), and ``||B_s||_1`` in
-    ``(s/2, s]`` with ``s = max(||A_s||_1, ||E||_1)``.
-    So the rank decisions of the design do not depend on the units of time and of the
-    inputs: a large ``B`` does not raise the threshold of the decisions on ``sE - A``, and a
-    fast time scale (large ``A``) does not raise the threshold of the decisions on ``E``-data
-    (``E V`` in the derivative completion).  Poles scale with ``time``; the gains of the
-    scaled problem map back by :meth:`gains`; the one criterion that depended on the units,
-    the gain term ``||Kp|| tau + ||Kd||`` of the PD search, is made invariant by its own
-    time scale ``tau = ||E|| / ||A||``.  With a user
-    ``atol`` (an absolute threshold in the units of the data) both factors are 1.
+    ``(s/2, s]`` with ``s = max(||A_s||_1, ||E||_1)``.  So the rank decisions of the design
+    do not depend on the units of time and of the inputs: a large ``B`` does not raise the
+    threshold of the decisions on ``sE - A``, and a fast time scale (large ``A``) does not
+    raise the threshold of the decisions on ``E``-data (``E V`` in the derivative
+    completion).  The one criterion that depended on these units, the gain term
+    ``||Kp|| tau + ||Kd||`` of the PD search, is made invariant by its own time scale
+    ``tau = ||E|| / ||A||``.  The design then depends on the units of the states and of the
+    equations, since the robust eigenvectors, the completion of ``E + B Kd`` and the gain
+    norms are Euclidean.
+
+    The gains of :func:`~descriptor.place` and :func:`~descriptor.place_pd` are computed
+    by default in the units of :func:`balancing_scaling` instead (see
+    :func:`design_units`), which is exactly equivariant under every change of units: the
+    balanced data, hence the design computed from them, are the same (up to rounding)
+    whatever the units of time, inputs, states and equations; the gains map back by
+    :meth:`gains`.  With a user ``atol`` (an absolute threshold in the units of the data)
+    there is no scaling at all.
     """
 
     time: float = 1.0
     input: float = 1.0
+    rows: np.ndarray | None = None
+    states: np.ndarray | None = None
 
     @classmethod
     def of(cls, A, E, B, atol):
@@ -181,32 +208,188 @@ class Scaling:
         b = _power_of_two(s / nB) if nB > 0 and s > 0 else 1.0
         return cls(time=t, input=b)
 
+    def equations_states(self, M):
+        """``Dl M Dr`` (``M`` itself without a diagonal scaling)."""
+        M = np.asarray(M)
+        if self.rows is None:
+            return M
+        return (self.rows[:, None] * M) * self.states[None, :]
+
     def data(self, A, E, B):
-        """``(A_s, E, B_s)``."""
-        return self.time * np.asarray(A), np.asarray(E), self.input * np.asarray(B)
+        """``(A_s, E_s, B_s)``."""
+        B = np.asarray(B)
+        if self.rows is not None:
+            B = self.rows[:, None] * B
+        return self.time * self.equations_states(A), self.equations_states(E), self.input * B
 
     def gains(self, Kp, Kd):
         """Gains of the original data from those of the scaled data:
-        ``A_s - B_s Kp_s = time (A - B Kp)`` with ``Kp = input Kp_s / time``, and
-        ``E + B_s Kd_s = E + B Kd`` with ``Kd = input Kd_s``."""
-        return Kp * (self.input / self.time), Kd * self.input
+        ``A_s - B_s Kp_s = time Dl (A - B Kp) Dr`` with ``Kp = input Kp_s Dr^-1 / time``,
+        and ``E_s + B_s Kd_s = Dl (E + B Kd) Dr`` with ``Kd = input Kd_s Dr^-1``."""
+        Kp, Kd = Kp * (self.input / self.time), Kd * self.input
+        if self.states is not None:
+            Kp = Kp / self.states[None, :] if np.ndim(Kp) == 2 else Kp
+            Kd = Kd / self.states[None, :] if np.ndim(Kd) == 2 else Kd
+        return Kp, Kd
 
 
-def feasibility(A, E, B, atol, rtol, what=None):
+#: Entries of ``A``, ``E`` or ``B`` at most this many times the largest of their matrix are
+#: left out of the balancing (rounding noise next to the data's own entries).
+BALANCE_NOISE = EPS
+
+
+def _time_is_determined(N, g):
+    """Whether the normal equations ``N`` fix the time unknown ``g``: no vector of their
+    null space (which leaves every scaled entry unchanged) moves it."""
+    w, V = np.linalg.eigh(N)
+    null = V[:, w <= 1e-10 * max(float(w[-1]), 1.0)]
+    return not np.any(np.abs(null[g]) > 1e-6)
+
+
+def balancing_scaling(A, E, B, pole_scale=None):
+    """The :class:`Scaling` that makes the magnitudes of the entries of the design data
+    as close to 1 as possible, in the least-squares sense of their logarithms.
+
+    With ``r_i``, ``c_j``, ``g``, ``b`` the base-2 logarithms of the row and column scalings
+    and of the time and input factors, it minimises
+
+    .. math::
+
+        \\sum_{e_{ij} \\ne 0} (\\log_2|e_{ij}| + r_i + c_j)^2
+        + \\sum_{a_{ij} \\ne 0} (\\log_2|a_{ij}| + r_i + c_j + g)^2
+        + \\sum_{b_{ik} \\ne 0} (\\log_2|b_{ik}| + r_i + b)^2
+
+    (the minimum-norm solution of the normal equations; entries below
+    ``BALANCE_NOISE`` times the largest of their matrix are left out).  A change of the
+    units of the equations, states, time and inputs (``Dl E Dr``, ``a Dl A Dr``,
+    ``beta Dl B``) adds to every logarithm a term that the unknowns absorb exactly, so the
+    scaled data are the same in every unit (this is Ward's balancing objective for
+    ``A - lambda E`` (Ward 1981, SLICOT TG01AD) with the two free factors and without its
+    rounding to powers of two, which would leave a factor up to 2 of the units in the
+    scaled data).  The null space of the normal equations (a uniform scaling of the rows
+    against the columns and the input, and disconnected blocks) leaves the scaled data
+    unchanged, except for one that moves ``g`` when no entry of ``E`` ties the magnitude
+    of ``A`` to a time unit (``E = 0``, or a block of ``A`` without ``E``): then the time
+    factor is ``1 / pole_scale`` (the largest requested pole modulus, which scales with
+    the time unit; 1 without it) and the others are solved with it fixed.
+
+    References
+    ----------
+    R. C. Ward, "Balancing the generalized eigenvalue problem", SIAM J. Sci. Stat.
+    Comput. 2 (1981) 141-152.
+    """
+    A, E, B = (np.asarray(M, dtype=float) for M in (A, E, B))
+    m, n = A.shape
+    k = B.shape[1]
+    if m == 0 or n == 0:
+        return Scaling(rows=np.ones(m), states=np.ones(n))
+
+    def pattern(M):
+        a = np.abs(M)
+        big = float(a.max()) if a.size else 0.0
+        nz = a > BALANCE_NOISE * big if big > 0 else np.zeros(a.shape, dtype=bool)
+        logs = np.zeros(a.shape)
+        logs[nz] = np.log2(a[nz])
+        return nz.astype(float), logs
+
+    ze, le = pattern(E)
+    za, la = pattern(A)
+    zb, lb = pattern(B)
+    # unknowns [r (m), c (n), g, b]
+    N = np.zeros((m + n + 2, m + n + 2))
+    rhs = np.zeros(m + n + 2)
+    ra, ca = za.sum(axis=1), za.sum(axis=0)
+    rb = zb.sum(axis=1)
+    N[:m, :m] = np.diag(ze.sum(axis=1) + ra + rb)
+    N[:m, m : m + n] = ze + za
+    N[m : m + n, :m] = (ze + za).T
+    N[m : m + n, m : m + n] = np.diag(ze.sum(axis=0) + ca)
+    g, b = m + n, m + n + 1
+    N[:m, g] = N[g, :m] = ra
+    N[m : m + n, g] = N[g, m : m + n] = ca
+    N[:m, b] = N[b, :m] = rb
+    N[g, g], N[b, b] = za.sum(), zb.sum()
+    rhs[:m] = -(le.sum(axis=1) + la.sum(axis=1) + lb.sum(axis=1))
+    rhs[m : m + n] = -(le.sum(axis=0) + la.sum(axis=0))
+    rhs[g], rhs[b] = -la.sum(), -lb.sum()
+    fixed_time = not _time_is_determined(N, g)
+    if fixed_time:
+        # no entry of E ties the magnitude of A to a time unit (E = 0, say): the time
+        # factor is set by the requested poles instead, the rest solved with it fixed
+        x_g = -np.log2(pole_scale) if pole_scale and np.isfinite(pole_scale) else 0.0
+        keep = np.r_[0:g, b]
+        x = np.zeros(m + n + 2)
+        x[g] = x_g
+        x[keep] = sla.lstsq(
+            N[np.ix_(keep, keep)], rhs[keep] - N[keep, g] * x_g, lapack_driver="gelsd",
+            check_finite=False,
+        )[0]  # fmt: skip
+    else:
+        x = sla.lstsq(N, rhs, lapack_driver="gelsd", check_finite=False)[0]
+    if not np.all(np.isfinite(x)):  # pragma: no cover - the normal equations are finite
+        return Scaling(rows=np.ones(m), states=np.ones(n))
+    return Scaling(
+        time=float(2.0 ** x[g]),
+        input=float(2.0 ** x[b]) if zb.any() or k == 0 else 1.0,
+        rows=2.0 ** x[:m],
+        states=2.0 ** x[m : m + n],
+    )
+
+
+def feasibility(A, E, B, atol, rtol, what=None, scaling=None):
     """``(tol, separation, infinite structure, scaling)`` of ``(A, E, B)``: the computations of
     :func:`descriptor.controllability_report` (one threshold for the whole problem), on the
     data in the units of :class:`Scaling` (the separation's ``uncontrollable`` in these
     units too; divide by ``scaling.time``).  The regularity of ``sE - A`` is decided at the
     pencil's own threshold ``rank_tolerance(A, E, atol=atol, rtol=rtol)`` (the user's
     ``atol`` included); with ``what`` (the caller's name) a singular pencil raises
-    :class:`~descriptor.exceptions.SingularPencilError`."""
-    sc = Scaling.of(A, E, B, atol)
+    :class:`~descriptor.exceptions.SingularPencilError`.  ``scaling`` is the
+    :class:`Scaling` to use (by default that of :meth:`Scaling.of`, without balancing)."""
+    sc = Scaling.of(A, E, B, atol) if scaling is None else scaling
     As, Es, Bs = sc.data(A, E, B)
     tol = rank_tolerance(As, Es, Bs, atol=atol, rtol=rtol)
     sep = separate_uncontrollable(
         As, Es, Bs, tol, what, pencil_tol=rank_tolerance(As, Es, atol=atol, rtol=rtol)
     )
     return tol, sep, infinite_structure(As, Es, Bs, tol), sc
+
+
+def design_units(A, E, B, atol, rtol, verdicts, balance, poles=(), keys=("rank_E", "rank_EB")):
+    """The output of :func:`feasibility` that a design computes its gains from.
+
+    ``verdicts`` is :func:`feasibility` of the data in their own units: its rank decisions
+    are the verdicts of the design (feasibility, number of poles, uncontrollable modes; a
+    tiny entry of the data may be rounding noise, so they are never taken on rescaled
+    data).  With ``balance``, the same computations on the data balanced by
+    :func:`balancing_scaling` are returned when they reach the same verdicts (ranks of
+    ``E`` and ``[E, B]``, impulse controllability, the PD index-one condition and the
+    number of uncontrollable modes): the gains computed from them do not depend on the
+    units of the states, equations, time and inputs (``poles``, the requested ones, set
+    the time unit when the data do not).  Otherwise (or with a user ``atol``,
+    an absolute threshold in the units of the data), ``verdicts`` itself.
+    """
+    if not balance or (atol is not None and float(atol) > 0):
+        return verdicts
+    try:
+        size = float(np.max(np.abs(poles))) if np.size(poles) else 0.0
+        scaling = balancing_scaling(A, E, B, pole_scale=size)
+        out = feasibility(A, E, B, atol, rtol, scaling=scaling)
+    except (DescriptorError, np.linalg.LinAlgError):
+        return verdicts
+    return out if _same_verdicts(out, verdicts, keys) else verdicts
+
+
+def _same_verdicts(a, b, keys):
+    """Whether two outputs of :func:`feasibility` agree on the ranks ``keys`` of their
+    :class:`~descriptor.pencil.infinity.InfiniteStructure` and on the dimensions of the
+    controllable part and of the uncontrollable modes."""
+    (_, sep_a, inf_a, _), (_, sep_b, inf_b, _) = a, b
+    same = all(getattr(inf_a, k) == getattr(inf_b, k) for k in keys)
+    return (
+        same
+        and sep_a.A.shape == sep_b.A.shape
+        and sep_a.uncontrollable.size == sep_b.uncontrollable.size
+    )
 
 
 def mode_name(n_finite, n, rank_E):
@@ -258,7 +441,10 @@ def finish(problem, Kp, Kd, method):
     A_K = A - B @ Kp
     E_K = E + B @ Kd
     target = problem.target
-    rep = analyse(A_K, E_K, target, atol=atol, rtol=rtol, time=problem.time)
+    sc = problem.scaling if problem.scaling is not None else Scaling(time=problem.time)
+    rep = analyse(
+        A_K, E_K, target, atol=atol, rtol=rtol, time=sc.time, rows=sc.rows, states=sc.states
+    )
     if rep.n_finite != problem.n_finite or rep.index > problem.max_index:
         if method == "given":
             # the user's gains: say what they do, not that the problem is ill-conditioned
@@ -294,9 +480,11 @@ def finish(problem, Kp, Kd, method):
             stacklevel=3,
         )
     n = A.shape[0]
+    # the rank of E + B Kd decided in the units of the design, its condition in the data's
+    A_Ks, E_Ks, _ = sc.data(A_K, E_K, B)
+    sv_s = sla.svdvals(E_Ks) if n else np.zeros(0)
+    rank_cl = int(np.count_nonzero(sv_s > rank_tolerance(A_Ks, E_Ks, atol=atol, rtol=rtol)))
     sv = sla.svdvals(E_K) if n else np.zeros(0)
-    tolE = rank_tolerance(problem.time * A_K, E_K, atol=atol, rtol=rtol)
-    rank_cl = int(np.count_nonzero(sv > tolE))
     cond_cl = float(sv[0] / sv[-1]) if n and rank_cl == n else (np.inf if n else 1.0)
     common = dict(
         closed_loop=closed_loop(sys, Kp, Kd),

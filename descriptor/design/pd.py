@@ -16,6 +16,7 @@ from ._problem import (
     DesignProblem,
     Scaling,
     check_options,
+    design_units,
     feasibility,
     finish,
     mode_name,
@@ -36,6 +37,7 @@ def place_pd(
     maxiter=30,
     weight=1.0,
     singularity_weight=1.0,
+    balance=True,
     atol=None,
     rtol=None,
 ):
@@ -78,8 +80,10 @@ def place_pd(
         ``Kd`` is used, and ``Kp`` assigns the ``rank(E + B Kd)`` finite poles of
         ``(E + B Kd, A, B)`` by :func:`place`'s algorithm.  The Schur method uses the
         structural choice described in the Notes whatever the value.
-    eigenvectors, maxiter, weight, atol, rtol
-        As in :func:`place`.
+    eigenvectors, maxiter, weight, balance, atol, rtol
+        As in :func:`place` (``balance``: the gains computed in balanced units, so that
+        they do not depend on the units of the states and of the equations; not used with
+        ``sdeg``).
     singularity_weight : float, optional
         Weight (default 1, ``>= 0``) of ``log rho``, the reciprocal componentwise distance of
         ``E + B Kd`` to singularity, in ``kd="search"``.  0 drops the term; then, with the
@@ -228,7 +232,8 @@ def place_pd(
     if not isinstance(kd, str):
         Kd_user = as_matrix(kd, "kd", shape=(m, n))
         E_K = E + B @ Kd_user
-        tol, ctrl, inf, sc = feasibility(A, E_K, B, atol, rtol)
+        verdicts = feasibility(A, E_K, B, atol, rtol)
+        tol, ctrl, inf, sc = verdicts
         unc = ctrl.uncontrollable / sc.time
         if not inf.impulse_controllable:
             raise InfeasiblePlacementError(
@@ -238,10 +243,14 @@ def place_pd(
                 uncontrollable=unc,
             )
         to_place, auto_kept = poles_to_place(p, inf.rank_E, unc, "PD feedback with this kd", floor)
-        K1, used = p_core(
-            ctrl.A, ctrl.E, ctrl.B, sc.time * to_place, tol, method, eigenvectors, maxiter, weight
+        dtol, dctrl, _, dsc = design_units(
+            A, E_K, B, atol, rtol, verdicts, balance, to_place, ("rank_EB",)
         )
-        Kp = sc.gains(K1 @ ctrl.Z1.T, 0.0)[0]
+        K1, used = p_core(
+            dctrl.A, dctrl.E, dctrl.B, dsc.time * to_place, dtol, method, eigenvectors, maxiter,
+            weight,
+        )  # fmt: skip
+        Kp = dsc.gains(K1 @ dctrl.Z1.T, 0.0)[0]
         mode = mode_name(inf.rank_E, n, numerical_rank(E, tol))
         problem = DesignProblem(
             sys=sys,
@@ -256,11 +265,13 @@ def place_pd(
             atol=atol,
             rtol=rtol,
             time=sc.time,
+            scaling=None if dsc is sc else dsc,
         )
         return finish(problem, Kp, Kd_user, used)
     if kd not in ("search", "min_norm"):
         raise ArgumentError(f"kd must be 'search', 'min_norm' or an m x n array, got {kd!r}")
-    tol, ctrl, inf, sc = feasibility(A, E, B, atol, rtol, "place_pd")
+    verdicts = feasibility(A, E, B, atol, rtol, "place_pd")
+    tol, ctrl, inf, sc = verdicts
     unc = ctrl.uncontrollable / sc.time
     q = inf.rank_EB
     if q < n and p.size == n:
@@ -284,14 +295,18 @@ def place_pd(
             uncontrollable=unc,
         )
     to_place, auto_kept = poles_to_place(p, q, unc, "PD feedback", floor)
-    to_place = sc.time * to_place
+    # the gains in the balanced units (same verdicts), the verification in the data's own
+    dtol, dctrl, _, dsc = design_units(
+        A, E, B, atol, rtol, verdicts, balance, to_place, ("rank_EB",)
+    )
+    to_place = dsc.time * to_place
     if q == n:
         Kp1, Kd1, used = pd_core(
-            ctrl.A,
-            ctrl.E,
-            ctrl.B,
+            dctrl.A,
+            dctrl.E,
+            dctrl.B,
             to_place,
-            tol,
+            dtol,
             method,
             kd,
             eigenvectors,
@@ -300,7 +315,7 @@ def place_pd(
             singularity_weight,
         )
     else:
-        out = derivative_gain_index_one(ctrl.A, ctrl.E, ctrl.B, tol)
+        out = derivative_gain_index_one(dctrl.A, dctrl.E, dctrl.B, dtol)
         if out is None:
             raise InfeasiblePlacementError(
                 "internal rank decisions are inconsistent on the controllable part "
@@ -309,17 +324,17 @@ def place_pd(
             )
         Kd1 = out[0]
         Kp1, used = p_core(
-            ctrl.A,
-            ctrl.E + ctrl.B @ Kd1,
-            ctrl.B,
+            dctrl.A,
+            dctrl.E + dctrl.B @ Kd1,
+            dctrl.B,
             to_place,
-            tol,
+            dtol,
             method,
             eigenvectors,
             maxiter,
             weight,
         )
-    Kp, Kd = sc.gains(Kp1 @ ctrl.Z1.T, Kd1 @ ctrl.Z1.T)
+    Kp, Kd = dsc.gains(Kp1 @ dctrl.Z1.T, Kd1 @ dctrl.Z1.T)
     mode = mode_name(q, n, inf.rank_E)
     problem = DesignProblem(
         sys=sys,
@@ -334,6 +349,7 @@ def place_pd(
         atol=atol,
         rtol=rtol,
         time=sc.time,
+        scaling=None if dsc is sc else dsc,
     )
     return finish(problem, Kp, Kd, used)
 

@@ -12,6 +12,7 @@ from ._problem import (
     DesignProblem,
     Scaling,
     check_options,
+    design_units,
     feasibility,
     finish,
     mode_name,
@@ -47,6 +48,7 @@ def place(
     eigenvectors="robust",
     maxiter=30,
     weight=1.0,
+    balance=True,
     atol=None,
     rtol=None,
 ):
@@ -87,6 +89,19 @@ def place(
     weight : float, optional
         Weight of ``log ||K||`` against the log of the largest eigenvalue condition number
         in the choice of the algebraic gain (default 1; 0 ignores the gain size).
+    balance : bool, optional
+        Compute the gain in balanced units (default True): the data are scaled by the
+        diagonal scalings of the equations and states and the factors of time and input
+        that bring the magnitudes of their entries closest to 1 (least squares on their
+        logarithms, exactly equivariant under a change of units), and the gain is mapped
+        back.  The robust eigenvectors and the gain norms are Euclidean, so without it the
+        gain depends on the units of the states and of the equations (a model in
+        millimetres gets another, often much worse, design than in metres); with it the
+        gain is the same in every unit, up to rounding.  The verdicts (feasibility,
+        uncontrollable modes) are always decided on the data in their own units, and the
+        balanced units are used only when they reach the same verdicts (a tiny entry may
+        be rounding noise that balancing would magnify).  Not used with ``sdeg`` or with
+        an ``atol``.
     atol, rtol : float, optional
         Tolerances of all rank decisions (see :mod:`descriptor.tolerance`); the data of
         the problem are ``A``, ``E`` and ``B``.  The closed loop is verified with the same
@@ -204,7 +219,8 @@ def place(
     floor = pole_floor(A, E)
     p = validate_poles(poles, floor)
     n, m = B.shape
-    tol, ctrl, inf, sc = feasibility(A, E, B, atol, rtol, "place")
+    verdicts = feasibility(A, E, B, atol, rtol, "place")
+    tol, ctrl, inf, sc = verdicts
     unc = ctrl.uncontrollable / sc.time
     if not inf.impulse_controllable:
         raise InfeasiblePlacementError(
@@ -216,10 +232,14 @@ def place(
             uncontrollable=unc,
         )
     to_place, auto_kept = poles_to_place(p, inf.rank_E, unc, "proportional feedback", floor)
-    K1, used = p_core(
-        ctrl.A, ctrl.E, ctrl.B, sc.time * to_place, tol, method, eigenvectors, maxiter, weight
+    # the gains in the balanced units (same verdicts), the verification in the data's own
+    dtol, dctrl, _, dsc = design_units(
+        A, E, B, atol, rtol, verdicts, balance, to_place, ("rank_E", "impulse_controllable")
     )
-    K = sc.gains(K1 @ ctrl.Z1.T, 0.0)[0]
+    K1, used = p_core(
+        dctrl.A, dctrl.E, dctrl.B, dsc.time * to_place, dtol, method, eigenvectors, maxiter, weight
+    )
+    K = dsc.gains(K1 @ dctrl.Z1.T, 0.0)[0]
     problem = DesignProblem(
         sys=sys,
         feedback="proportional",
@@ -233,6 +253,7 @@ def place(
         atol=atol,
         rtol=rtol,
         time=sc.time,
+        scaling=None if dsc is sc else dsc,
     )
     return finish(problem, K, np.zeros((m, n)), used)
 

@@ -325,3 +325,135 @@ def test_place_decides_regularity_with_its_own_atol():
         ds.place(G, [-2.0])
     with pytest.raises(SingularPencilError, match="place_pd needs a regular system"):
         ds.place_pd(G, [-2.0, -3.0])
+
+
+# --------------------------------------------------------------------------------------------
+# designs in the units of the states and of the equations (balanced design units)
+# --------------------------------------------------------------------------------------------
+
+# The reduced linearization of the two-link arm of the robot paper (Section IV) at
+# q1 = 15 deg, lambda = 10 N: sliding.linearize(paper.robot(), q, 10.0, form="reduced"),
+# rounded to 8 digits; states (q1, q1', lambda), inputs the two joint torques.
+ROBOT_E = np.array([[1.0, 0, 0], [0, 1.25891854, 0], [0, 0.38945927, 0]])
+ROBOT_A = np.array([[0, 1.0, 0], [5.94027986, 0, 0], [3.909068, 0, -1.5756924]])
+ROBOT_B = np.array([[0, 0], [1.0, 0], [0, 1.0]])
+ROBOT_POLES = [-30.0, -60.0, -50.0]
+
+
+def _robot_design(rows, states, balance=True):
+    P, T = np.diag(rows), np.diag(states)
+    G = ds.dss(P @ ROBOT_A @ T, P @ ROBOT_B, np.eye(3) @ T, 0, P @ ROBOT_E @ T)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IllConditionedWarning)
+        d = ds.place_pd(G, ROBOT_POLES, balance=balance)
+    # the gains of the original states (x = T x_new)
+    return d, d.Kp @ np.linalg.inv(T), d.Kd @ np.linalg.inv(T)
+
+
+@pytest.mark.parametrize(
+    "rows, states",
+    [((1, 1e3, 1e3), (1, 1, 1)), ((1, 1e6, 1e6), (1, 1, 1)), ((1, 1, 1), (1, 1e-3, 3)),
+     ((1e-4, 1, 1), (1e6, 1, 1e-6))],
+)  # fmt: skip
+def test_place_pd_on_the_robot_does_not_depend_on_the_units(rows, states):
+    """The same equations multiplied by 1e3 or 1e6, or the states in other units, give the
+    same closed loop: before, ``Kp[0]`` went from 2260 to 20 to 6 and the componentwise
+    distance of ``E + B Kd`` to singularity from 0.64 to 3e-3 to 3e-6 (reported by a
+    review of the robot study).  Reference: the design in the units as given."""
+    d0, Kp0, Kd0 = _robot_design((1, 1, 1), (1, 1, 1))
+    d1, Kp1, Kd1 = _robot_design(rows, states)
+    assert _rel_pole_error(d1.poles, ROBOT_POLES) < 1e-6
+    assert d1.singularity_distance == pytest.approx(d0.singularity_distance, rel=1e-4)
+    # the same gains, up to the sign of the completion of E + B Kd, which two exactly
+    # equivalent designs of this system differ by (the Kp, Kd of the force state)
+    assert np.abs(np.abs(Kp1) - np.abs(Kp0)).max() <= 0.02 * np.abs(Kp0).max()
+    assert np.abs(np.abs(Kd1) - np.abs(Kd0)).max() <= 0.02 * np.abs(Kd0).max()
+
+
+def test_place_pd_on_the_robot_in_bad_units_without_balancing_is_another_design():
+    """The contrast that shows the test above can fail: computed in the units of the
+    data (``balance=False``), the design with the equations scaled by 1e6 is close to
+    singular (its distance to singularity falls by orders of magnitude)."""
+    d0 = _robot_design((1, 1, 1), (1, 1, 1), balance=False)[0]
+    d1 = _robot_design((1, 1e6, 1e6), (1, 1, 1), balance=False)[0]
+    assert d1.singularity_distance < 1e-3 * d0.singularity_distance
+
+
+@FEW
+@given(
+    st.integers(0, 2**31 - 1),
+    st.integers(1, 8),
+    st.integers(0, 8),
+    st.floats(-6, 6),
+    st.floats(-6, 6),
+    st.lists(st.floats(-6, 6), min_size=16, max_size=16),
+)
+def test_balancing_scaling_is_equivariant(seed, n, m, ea, eb, exps):
+    """:func:`balancing_scaling` of ``(a Dl A Dr, Dl E Dr, b Dl B)`` gives the same scaled
+    data as that of ``(A, E, B)``, for every change of units (the least-squares problem
+    absorbs the units exactly; reference: the data in their own units).  Drawn changes
+    that put an entry within a factor 1e3 of ``BALANCE_NOISE`` times the largest of its
+    matrix are left out: below that spread an entry cannot be told from rounding noise
+    (it is left out of the balancing, by design)."""
+    from hypothesis import assume
+
+    from descriptor.design._problem import BALANCE_NOISE, balancing_scaling
+
+    rng = np.random.default_rng(seed)
+    A = rng.standard_normal((n, n)) * (rng.random((n, n)) < 0.7)
+    E = rng.standard_normal((n, n)) * (rng.random((n, n)) < 0.5)
+    B = rng.standard_normal((n, m))
+    a, b = 10.0**ea, 10.0**eb
+    dl, dr = 10.0 ** np.array(exps[:n]), 10.0 ** np.array(exps[8 : 8 + n])
+    scaled = (a * dl[:, None] * A * dr, dl[:, None] * E * dr, b * dl[:, None] * B)
+    for M in (A, E, B, *scaled):
+        nz = np.abs(M[M != 0])
+        assume(nz.size == 0 or nz.min() > 1e3 * BALANCE_NOISE * nz.max())
+    s0 = balancing_scaling(A, E, B, pole_scale=1.0)
+    s1 = balancing_scaling(*scaled, pole_scale=a)
+    for M0, M1 in zip(s0.data(A, E, B), s1.data(*scaled), strict=True):
+        assert np.allclose(M1, M0, rtol=1e-8, atol=0.0)
+
+
+@FEW
+@given(
+    st.integers(0, 2**31 - 1),
+    st.integers(1, 8),
+    st.integers(1, 2),
+    st.floats(-3, 3),
+    st.lists(st.floats(-3, 3), min_size=16, max_size=16),
+)
+def test_pd_designs_are_as_good_in_every_unit_of_states_and_equations(seed, nc, rho, ea, exps):
+    """``place_pd`` on ``(a Dl A Dr, Dl E Dr, Dl B)`` (units of time, equations and states
+    changed by up to 1e3) assigns the poles ``a p`` with gains that are equivalent to the
+    design in the original units: the distance of ``E + B Kd`` to singularity (a
+    componentwise measure, the same for equivalent gains) agrees within a factor 10.
+    Reference: the hidden-structure systems of ``test_design_cases`` with a nonsingular
+    ``E`` (C-controllable).  Measured on 150 such draws (units up to 1e+-3): the same
+    distance to 1e-6 in 106, within a factor 3.5 in all (the robust eigenvectors are a
+    local optimum, which the coordinates of the separation can change); without balancing
+    60 differed by more than 2 times, 27 by more than 10 times and one design was
+    singular."""
+    from hypothesis import assume
+
+    from descriptor.exceptions import SingularPencilError
+
+    case = make_case(seed, nc, rho + 1, nc, rho)
+    n = case.n
+    assume(case.rank_EB == n)
+    a = 10.0**ea
+    dl, dr = 10.0 ** np.array(exps[:n]), 10.0 ** np.array(exps[8 : 8 + n])
+    poles = random_poles(seed, n)
+    C = np.ones((1, n))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IllConditionedWarning)
+        try:
+            d0 = ds.place_pd(ds.dss(case.A, case.B, C, 0, case.E), poles)
+            G1 = ds.dss(a * dl[:, None] * case.A * dr, dl[:, None] * case.B, C / dr, 0,
+                        dl[:, None] * case.E * dr)  # fmt: skip
+            d1 = ds.place_pd(G1, a * np.asarray(poles))
+        except (InfeasiblePlacementError, SingularPencilError):
+            assume(False)  # verdicts taken in bad units (not what is tested here)
+    assert _rel_pole_error(d1.poles, a * np.asarray(poles)) < 1e-6
+    ratio = d1.singularity_distance / d0.singularity_distance
+    assert 0.1 <= ratio <= 10.0, ratio
