@@ -33,9 +33,13 @@ unobservable modes never make a norm infinite.
   ``(1 + tol)`` times it has no imaginary eigenvalue.
 * L-infinity, discrete time: the Cayley transform ``z = (1 + s) / (1 - s)`` maps the unit
   circle onto the imaginary axis and the whole descriptor system (causal and anti-causal
-  parts) onto a state-space system with ``E = A + E`` nonsingular (no pole at ``z = -1``):
-  ``G(z) = 2 C (A+E)^{-1} E (s(A+E) - (A-E))^{-1} B + D - C (A+E)^{-1} B``; the peak
-  frequency is ``theta = 2 arctan(w)``, reported as ``theta / dt``.
+  parts, ``E`` singular or not) onto a state-space system; with ``M = A + E`` nonsingular
+  (no pole at ``z = -1``):
+  ``G(z) = 2 C M^{-1} E (sI - M^{-1}(A-E))^{-1} M^{-1} B + D - C M^{-1} B``; the peak
+  frequency is ``theta = 2 arctan(w)``, reported as ``theta / dt``.  The transform is
+  checked against ``G(e^{j theta})`` evaluated by a solve with ``zE - A``, at the peak and at
+  one more point of the circle, to first-order rounding bounds (an
+  :class:`~descriptor.exceptions.IllPosedError` otherwise).
 * H2: ``||Gp - D0||_2^2 = trace(B^T Q B)`` with the observability Gramian ``Q = L L^T``
   from Hammarling's method (SLICOT SG03BD); in discrete time
   ``||G||_2^2 = ||Gp - D0||_2^2 + ||D0||_F^2 + sum_k ||P_k||_F^2`` (the causal and
@@ -74,11 +78,17 @@ from ._parts import (
     proper_reduction,
     unstable,
 )
-from .exceptions import ArgumentError, IllConditionedWarning, InfiniteNormWarning
+from .exceptions import (
+    ArgumentError,
+    IllConditionedWarning,
+    IllPosedError,
+    InfiniteNormWarning,
+)
 from .pencil import pencil_structure
 from .pencil.lyapunov import lyapunov_cholesky
 from .pencil.norms import linf_norm
-from .tolerance import default_rtol, rank_tolerance, svd_values
+from .pencil.realization import transfer_values
+from .tolerance import EPS, default_rtol, rank_tolerance, svd_values
 
 __all__ = ["linfnorm", "h2norm", "system_norm", "norm"]
 
@@ -208,7 +218,9 @@ def linfnorm(sys, tol=1e-10, *, atol=None, rtol=None):
     Raises
     ------
     SingularPencilError, IllPosedError
-        As :func:`descriptor.is_proper`.
+        As :func:`descriptor.is_proper`.  Discrete time: also ``IllPosedError`` when the
+        Cayley transform disagrees with ``G`` on the unit circle beyond its rounding bound
+        (``A + E`` too ill-conditioned).
     ArgumentError
         Not a system, or a bad ``tol``.
 
@@ -267,16 +279,97 @@ def linfnorm(sys, tol=1e-10, *, atol=None, rtol=None):
     return float(g), float(w)
 
 
+def _cayley(A, B, C, D, E, lu):
+    """The state-space system ``(Ac, Bc, Cc, Dc)`` of ``G(z)`` at ``z = (1 + s) / (1 - s)``.
+
+    With ``M = A + E`` (factored in ``lu``), ``zE - A = (sM - (A - E)) / (1 - s)``, so
+    ``(zE - A)^{-1} = (1 - s)(sI - Ac)^{-1} M^{-1}`` with ``Ac = M^{-1}(A - E)``; and
+    ``(1 - s)(sI - Ac)^{-1} = -I - (Ac - I)(sI - Ac)^{-1}``, ``Ac - I = -2 M^{-1} E``:
+
+    .. math::
+
+        G(z) = C (zE - A)^{-1} B + D
+             = 2 C M^{-1} E (sI - Ac)^{-1} M^{-1} B + D - C M^{-1} B .
+
+    Valid for singular ``E`` and for non-causal (improper) ``G(z)``: the infinite
+    eigenvalues of ``(A, E)`` become eigenvalues ``s = 1`` of ``Ac``, a pole ``z = -1``
+    would be one at ``s = inf`` (``M`` singular, excluded by the caller).
+    """
+    Ac = sla.lu_solve(lu, A - E, check_finite=False)
+    Bc = sla.lu_solve(lu, B, check_finite=False)
+    Cc = 2.0 * sla.lu_solve(lu, C.T, trans=1, check_finite=False).T @ E
+    Dc = D - C @ Bc
+    return Ac, Bc, Cc, Dc
+
+
+#: Factor of the first-order rounding bound of :func:`_check_cayley` (as the checks of
+#: :mod:`descriptor.discretization`).
+CHECK_FACTOR = 1e3
+
+#: A point of the unit circle away from ``z = +-1`` where the Cayley transform is checked
+#: in addition to the peak (a wrong transform can agree with ``G`` at one frequency).
+CHECK_THETA = 1.0
+
+
+def _norm1(M):
+    return float(np.linalg.norm(M, 1)) if M.size else 0.0
+
+
+def _check_cayley(desc, cayley, cond_m, thetas):
+    """Raise :class:`IllPosedError` unless ``G(e^{j theta})`` of the descriptor system
+    ``desc = (A, B, C, D, E)`` and ``Gc(j tan(theta / 2))`` of its Cayley transform agree
+    to their first-order rounding bounds.
+
+    For the descriptor evaluation (one LU solve of ``zE - A``, ``|z| = 1``) the bound is
+    ``eps [(||A|| + ||E||) ||X|| ||Y|| + ||C|| ||X|| + ||D||]`` with ``X = (zE - A)^{-1} B``,
+    ``Y = C (zE - A)^{-1}``; for the transform the same terms of ``(Ac, Bc, Cc, Dc)`` at
+    ``s`` (``|s| + ||Ac||`` for the matrix), times ``cond_1(A + E)`` (the transform is
+    formed by solves with ``A + E``).  Both scale with the data, so the verdict does not
+    depend on their units.
+    """
+    A, B, C, D, E = desc
+    Ac, Bc, Cc, Dc = cayley
+    n = A.shape[0]
+    z = np.exp(1j * np.asarray(thetas, dtype=float))
+    ref, xn, yn = transfer_values(A, E, B, C, D, z)
+    nA, nE, nC, nD = _norm1(A), _norm1(E), _norm1(C), _norm1(D)
+    nAc, nCc, nDc = _norm1(Ac), _norm1(Cc), _norm1(Dc) + nC * _norm1(Bc)
+    for k, theta in enumerate(np.asarray(thetas, dtype=float)):
+        if abs(abs(theta) - np.pi) <= EPS * np.pi:  # z = -1 is s = inf
+            got, xc, yc, s_abs = Dc, 0.0, 0.0, 0.0
+        else:
+            s = 1j * np.tan(theta / 2.0)
+            vals, xcs, ycs = transfer_values(Ac, np.eye(n), Bc, Cc, Dc, [s])
+            got, xc, yc, s_abs = vals[0], xcs[0], ycs[0], abs(s)
+        err = float(np.linalg.norm(got - ref[k]))
+        scale = (nA + nE) * xn[k] * yn[k] + nC * xn[k] + nD
+        scale += cond_m * ((s_abs + nAc) * xc * yc + nCc * xc + nDc)
+        bound = CHECK_FACTOR * max(n, 1) * EPS * scale
+        if not err <= bound:
+            raise IllPosedError(
+                f"linfnorm: the Cayley transform of the discrete system differs from G "
+                f"by {err:.3g} at z = {_fmt(z[k])} (rounding bound {bound:.3g}; "
+                f"cond_1(A + E) = {cond_m:.3g}): the transformed problem is too "
+                "ill-conditioned for these data"
+            )
+
+
 def _linf_discrete(sys, A, B, C, D, E, tol, atol, rtol):
-    """Discrete time: the Cayley transform of the whole descriptor system."""
+    """Discrete time: the Cayley transform of the whole descriptor system.
+
+    The peak of the transform is checked against an evaluation of ``G`` on the unit circle
+    by a solve with ``zE - A`` (:func:`_check_cayley`), at the peak and at ``CHECK_THETA``.
+    """
     dt = _dt(sys)
     n = A.shape[0]
     tol_r = rank_tolerance(A, E, B, C, atol=atol, rtol=rtol)
     poles = np.asarray(sys.poles(atol=atol, rtol=rtol), dtype=complex)
     bad = poles[np.abs(np.abs(poles) - 1.0) <= on_circle_tol(n)]
+    reduced = False
     if bad.size:
         # the controllable and observable part only
         A, E, B, C = minimal_descriptor_part(A, E, B, C, tol_r, "linfnorm")
+        reduced = True
 
         fin = np.asarray(
             pencil_structure(A, E, atol=tol_r, rtol=0.0).finite_eigenvalues, dtype=complex
@@ -290,6 +383,8 @@ def _linf_discrete(sys, A, B, C, D, E, tol, atol, rtol):
                 "linfnorm",
             )
             return np.inf, float(abs(np.angle(z)) / dt)
+    if A.shape[0] == 0:
+        return _sigma_max(D), 0.0
     Ep = A + E
     try:
         lu = sla.lu_factor(Ep, check_finite=False)
@@ -299,16 +394,16 @@ def _linf_discrete(sys, A, B, C, D, E, tol, atol, rtol):
         raise ArgumentError(  # pragma: no cover - a pole at z = -1 was excluded above
             "linfnorm: the pencil has an eigenvalue at z = -1 that the boundary check missed"
         )
-    Ac = sla.lu_solve(lu, A - E, check_finite=False)
-    Bc = sla.lu_solve(lu, B, check_finite=False)
-    Cc = 2.0 * sla.lu_solve(lu, E.T @ C.T, trans=1, check_finite=False).T
-    Dc = D - C @ Bc
-    res = linf_norm(Ac, Bc, Cc, Dc, tol=tol)
+    cayley = _cayley(A, B, C, D, E, lu)
+    res = linf_norm(*cayley, tol=tol)
     theta = 2.0 * np.arctan(res.fpeak) if np.isfinite(res.fpeak) else np.pi
-    orig = _sigma_at(sys, np.exp(1j * theta))
-    _verify(res.gpeak, orig, "linfnorm")
-    g = max(orig, res.gpeak) if np.isfinite(orig) else res.gpeak
-    return float(g), float(theta / dt)
+    cond_m = float(np.linalg.cond(Ep, 1))
+    _check_cayley((A, B, C, D, E), cayley, cond_m, [theta, CHECK_THETA])
+    g = _sigma_max(transfer_values(A, E, B, C, D, [np.exp(1j * theta)])[0][0])
+    if reduced:
+        orig = _sigma_at(sys, np.exp(1j * theta))
+        _verify(g, orig, "linfnorm")
+    return float(max(g, res.gpeak)), float(theta / dt)
 
 
 def on_circle_tol(n):

@@ -399,3 +399,141 @@ def test_discrete_unit_circle_poles():
     with pytest.warns(InfiniteNormWarning, match="unit circle"):
         g, w = ds.linfnorm(H)
     assert g == np.inf and w == pytest.approx(np.pi / 0.5)
+
+
+# ------------------------------------------------------------------ discrete time, E != I
+# Reference values below do not use the Cayley transform of descriptor.norms: closed forms,
+# the E = I equivalent system (python-control / slycot ab13dd), and a dense unit-circle grid
+# of C (zE - A)^{-1} B + D by dense solves, refined by a bounded scalar maximization.
+
+
+def _circle_peak(sys, npts=4001):
+    """``(peak, theta)`` of ``sigma_max(G(e^{j theta}))`` by solves on a grid of
+    ``[0, pi]`` and a bounded Brent refinement around the best grid point."""
+    from scipy.optimize import minimize_scalar
+
+    A, B, C, D, E = (np.asarray(M, dtype=float) for M in (sys.A, sys.B, sys.C, sys.D, sys.E))
+
+    def sigma(theta):
+        z = np.exp(1j * theta)
+        G = C @ np.linalg.solve(z * E - A, B.astype(complex)) + D
+        return np.linalg.svd(G, compute_uv=False)[0]
+
+    grid = np.linspace(0.0, np.pi, npts)
+    vals = np.array([sigma(t) for t in grid])
+    k = int(np.argmax(vals))
+    lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, npts - 1)]
+    res = minimize_scalar(
+        lambda t: -sigma(t), bounds=(lo, hi), method="bounded", options={"xatol": 1e-12}
+    )
+    if -res.fun > vals[k]:
+        return -res.fun, res.x
+    return vals[k], grid[k]
+
+
+def _singular_e_first_order():
+    # E = diag(1, 0): 0 = 0.3 x1 + x2, so z x1 = 0.5 x1 + x2 + u = 0.2 x1 + u:
+    # G(z) = 1 / (z - 0.2), peak 1 / 0.8 = 1.25 at z = 1 (theta = 0)
+    return ds.dss(
+        [[0.5, 1.0], [0.3, 1.0]], [[1.0], [0.0]], [[1.0, 0.0]], 0, np.diag([1.0, 0.0]), dt=1
+    )
+
+
+def test_discrete_singular_e_closed_form():
+    G = _singular_e_first_order()
+    g, w = ds.linfnorm(G)
+    assert g == pytest.approx(1.25, rel=1e-12) and w == pytest.approx(0.0, abs=1e-6)
+    assert ds.system_norm(G, np.inf) == pytest.approx(1.25, rel=1e-12)
+    assert g == pytest.approx(_circle_peak(G)[0], rel=1e-10)
+    # the same transfer function behind random transformations of condition 100
+    H = _hide(G, np.random.default_rng(7), cond=100.0)
+    assert ds.linfnorm(H)[0] == pytest.approx(1.25, rel=1e-10)
+
+
+def test_discrete_nonsingular_e_equals_state_space_equivalent():
+    E = np.array([[2.0, 1], [0, 1]])
+    A = np.array([[0.5, 0.2], [0.1, 0.3]])
+    B = np.array([[1.0], [0.5]])
+    C = np.array([[1.0, 0]])
+    G = ds.dss(A, B, C, 0, E, dt=1)
+    P = ct.ss(np.linalg.solve(E, A), np.linalg.solve(E, B), C, 0, dt=1)
+    gref, wref = ct.linfnorm(P, 1e-13)
+    g, w = ds.linfnorm(G)
+    assert g == pytest.approx(gref, rel=1e-9)
+    assert g == pytest.approx(_circle_peak(G)[0], rel=1e-10)
+    assert g == pytest.approx(ds.linfnorm(ds.dss(P))[0], rel=1e-12)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_discrete_random_descriptor_against_grid(seed):
+    rng = np.random.default_rng(300 + seed)
+    P = _stable_ss(6, 2, 2, rng, dt=0.2)
+    G = _hide(ds.dss(P), rng, cond=30.0)  # E = L R, nonsingular and far from I
+    gref, _ = ct.linfnorm(P, 1e-13)
+    g, w = ds.linfnorm(G)
+    assert g == pytest.approx(gref, rel=1e-9)
+    grid, _ = _circle_peak(G)
+    assert grid <= g * (1 + 1e-10) and g == pytest.approx(grid, rel=1e-7)
+    z = np.exp(1j * w * 0.2)
+    assert g == pytest.approx(np.linalg.svd(P(z), compute_uv=False)[0], rel=1e-10)
+
+
+def test_discrete_noncausal_singular_e():
+    # G(z) = z + z^2 / 4 + 1 / (z - 0.2): a nilpotent block of index 3 (the anti-causal
+    # part z + z^2 / 4) and the singular-E first-order system, hidden by transformations
+    N = np.diag([1.0, 1.0], 1)  # (zN - I)^{-1} = -(I + zN + z^2 N^2)
+    Gp = ds.dss(np.eye(3), [[0], [0], [-1]], [[0.25, 1, 0]], 0, N, dt=1)
+    G = _hide(Gp + _singular_e_first_order(), np.random.default_rng(11), cond=10.0)
+    z = np.exp(0.4j)
+    assert complex(G(z)) == pytest.approx(z + z**2 / 4 + 1 / (z - 0.2), rel=1e-10)
+    g, w = ds.linfnorm(G)
+    ref, theta = _circle_peak(G)
+    # at z = 1: 1 + 1/4 + 1.25 = 2.5, the maximum of the three moduli (triangle inequality)
+    assert ref == pytest.approx(2.5, rel=1e-12)
+    assert g == pytest.approx(2.5, rel=1e-10) and w == pytest.approx(0.0, abs=1e-5)
+
+
+@pytest.mark.parametrize("Ts", [0.05, 1.0, 20.0])
+def test_tustin_preserves_linf_norm(Ts):
+    # Tustin maps the imaginary axis onto the unit circle: the L-infinity norm is invariant,
+    # and the peak frequencies correspond by w_c = (2 / Ts) tan(theta / 2)
+    rlc = ds.load_example("rlc")
+    gc, wc = ds.linfnorm(rlc)
+    Gd = ds.sample_system(rlc, Ts, "tustin")
+    gd, wd = ds.linfnorm(Gd)
+    assert gd == pytest.approx(gc, rel=1e-9)
+    assert (2 / Ts) * np.tan(wd * Ts / 2) == pytest.approx(wc, rel=1e-4)
+    # an index-1 random system with feedthrough
+    G, P = _random_index1(9, 2, 2, np.random.default_rng(int(Ts * 100)))
+    gref, _ = ct.linfnorm(P, 1e-13)
+    assert ds.linfnorm(ds.sample_system(G, Ts, "tustin"))[0] == pytest.approx(gref, rel=1e-9)
+
+
+def test_discrete_linf_invariant_under_pencil_scaling():
+    # (aA, aE, aB, C, D) has the same transfer matrix: same value and the same check verdict
+    G = _hide(ds.dss(_stable_ss(5, 1, 2, np.random.default_rng(5), dt=1)), np.random.default_rng(6))
+    g0 = ds.linfnorm(G)[0]
+    for a in (1e-8, 1e8):
+        Ga = ds.dss(a * G.A, a * G.B, G.C, G.D, a * G.E, dt=1)
+        assert ds.linfnorm(Ga)[0] == pytest.approx(g0, rel=1e-9)
+
+
+def test_discrete_transform_check_catches_a_wrong_transform(monkeypatch):
+    # the output matrix C E (A + E)^{-1} (the defect of the first version) in place of
+    # 2 C (A + E)^{-1} E must be detected by the check against G on the unit circle
+    import scipy.linalg as sla
+
+    import descriptor.norms as norms
+    from descriptor.exceptions import IllPosedError
+
+    right = norms._cayley
+
+    def wrong(A, B, C, D, E, lu):
+        Ac, Bc, _, Dc = right(A, B, C, D, E, lu)
+        return Ac, Bc, 2.0 * sla.lu_solve(lu, E.T @ C.T, trans=1).T, Dc
+
+    monkeypatch.setattr(norms, "_cayley", wrong)
+    with pytest.raises(IllPosedError, match="Cayley transform"):
+        ds.linfnorm(_singular_e_first_order())
+    with pytest.raises(IllPosedError, match="Cayley transform"):
+        ds.linfnorm(ds.sample_system(ds.load_example("rlc"), 1.0, "tustin"))
