@@ -72,7 +72,7 @@ import scipy.linalg as sla
 from ._coerce import as_descriptor
 from ._elimination import index1_state_space
 from ._parts import normalized_elimination, on_boundary
-from .exceptions import ArgumentError, DimensionError, IllConditionedWarning
+from .exceptions import ArgumentError, DimensionError, IllConditionedWarning, IllPosedError
 from .pencil._scaling import time_constant, time_scale
 from .pencil.decouple import (
     decouple_finite_infinite,
@@ -114,7 +114,12 @@ def lyap(A, Q, C=None, E=None, *, atol=None, rtol=None):
     Raises
     ------
     IllPosedError
-        The equation is singular (``lambda_i + lambda_j = 0`` for finite eigenvalues).
+        The equation is singular or nearly so: finite eigenvalues of ``(A, E)`` with
+        ``lambda_i + conj(lambda_j) = 0`` (Sylvester form: ``lambda_i(A) + lambda_j(Q) = 0``)
+        to the relative tolerance ``100 n eps`` of the normalized operator
+        (:func:`descriptor.pencil.lyapunov.lyapunov_gap`; the units of ``A`` and ``E`` do
+        not change the verdict), or the residual of the computed solution exceeds half of
+        ``||Q||_F`` (``||C||_F``), so that it has no correct digit.
     ArgumentError
         Bad shapes or a Sylvester form with ``E``.
 
@@ -142,13 +147,11 @@ def lyap(A, Q, C=None, E=None, *, atol=None, rtol=None):
     if C is not None:
         if E is not None:
             raise ArgumentError("lyap: the Sylvester form (C given) takes no E")
-        C = np.atleast_2d(np.asarray(C, dtype=float))
-        X = sla.solve_sylvester(A, Q, -C)
-        return X
+        return _sylvester(A, Q, np.atleast_2d(np.asarray(C, dtype=float)))
     if Q.shape != (n, n):
         raise DimensionError(f"lyap: Q must have the shape {(n, n)} of A, got {Q.shape}")
     if E is None:
-        return generalized_lyapunov(A, Q, np.eye(n))
+        return _named(generalized_lyapunov, A, Q, np.eye(n))
     E = np.atleast_2d(np.asarray(E, dtype=float))
     if E.shape != (n, n):
         raise DimensionError(f"lyap: E must have the shape {(n, n)} of A, got {E.shape}")
@@ -157,8 +160,52 @@ def lyap(A, Q, C=None, E=None, *, atol=None, rtol=None):
     c = time_scale(A, E, atol, rtol)
     tol = rank_tolerance(c * A, E, atol=atol, rtol=rtol)
     if numerical_rank(E, tol) == n:
-        return generalized_lyapunov(A, Q, E)
-    return projected_lyapunov(A, E, Q, atol=atol, rtol=rtol)
+        return _named(generalized_lyapunov, A, Q, E)
+    return _named(projected_lyapunov, A, E, Q, atol=atol, rtol=rtol)
+
+
+def _named(solver, *args, **kwargs):
+    """``solver(*args, **kwargs)`` with its :class:`IllPosedError` prefixed by ``lyap``."""
+    try:
+        return solver(*args, **kwargs)
+    except IllPosedError as exc:
+        raise IllPosedError(f"lyap: {exc}") from None
+
+
+def _sylvester(A, Q, C):
+    """``X`` with ``A X + X Q + C = 0``, or :class:`IllPosedError` when the operator
+    ``X -> A X + X Q`` (eigenvalues ``lambda_i(A) + lambda_j(Q)``) is singular relative to
+    its norm bound ``||A||_F + ||Q||_F`` (tolerance ``100 max(n, m) eps``: ``(A, Q, C) ->
+    a (A, Q, C)`` gives the same verdict), or when the residual of the solution exceeds half
+    of ``||C||_F`` (no correct digit)."""
+    n, m = A.shape[0], Q.shape[0]
+    if Q.shape != (m, m) or C.shape != (n, m):
+        raise DimensionError(
+            f"lyap: the Sylvester form needs a square Q and C of shape (n, m) = {(n, m)}, "
+            f"got Q {Q.shape} and C {C.shape}"
+        )
+    if n == 0 or m == 0:
+        return np.zeros((n, m))
+    scale = float(np.linalg.norm(A) + np.linalg.norm(Q))
+    lam_a, lam_q = sla.eigvals(A), sla.eigvals(Q)
+    mu = np.add.outer(lam_a, lam_q)
+    gap = float(np.abs(mu).min()) / scale if scale > 0 else 0.0
+    tol = default_rtol(max(n, m))
+    if gap <= tol:
+        i, j = np.unravel_index(np.argmin(np.abs(mu)), mu.shape)
+        raise IllPosedError(
+            "lyap: the Sylvester equation A X + X Q + C = 0 is singular (eigenvalues "
+            f"{complex(lam_a[i]):.6g} of A and {complex(lam_q[j]):.6g} of Q "
+            f"add up to {abs(mu[i, j]):.3g} <= {tol:.3g} (||A||_F + ||Q||_F))"
+        )
+    X = sla.solve_sylvester(A, Q, -C)
+    res = float(np.linalg.norm(A @ X + X @ Q + C))
+    if not (np.isfinite(X).all() and res <= 0.5 * np.linalg.norm(C)):
+        raise IllPosedError(
+            f"lyap: the solution of the Sylvester equation leaves a residual {res:.3g} for "
+            f"||C||_F = {np.linalg.norm(C):.3g}: the equation is (numerically) singular"
+        )
+    return X
 
 
 def _decoupled(sys, atol, rtol, what):

@@ -16,7 +16,24 @@ function                                  solves
 
 Every solution is checked by its residual before it is returned (SLICOT included: trust no
 routine unverified); a residual larger than a modest multiple of the rounding level of the
-equation gives an :class:`~descriptor.exceptions.IllConditionedWarning`.
+equation gives an :class:`~descriptor.exceptions.IllConditionedWarning`, one larger than
+half of ``||Q||`` (no correct digit) an :class:`~descriptor.exceptions.IllPosedError`.
+
+Singular equations
+------------------
+In a (complex) generalized Schur form ``A = Q S Z^H``, ``E = Q T Z^H`` with diagonals
+``alpha``, ``beta`` (``lambda_i = alpha_i / beta_i``), the operator ``X -> A X E^T + E X A^T``
+is triangular with the eigenvalues ``alpha_i conj(beta_j) + beta_i conj(alpha_j)``
+(``lambda_i + conj(lambda_j)``, times ``beta_i beta_j``), and ``X -> A X A^T - E X E^T``
+with ``alpha_i conj(alpha_j) - beta_i conj(beta_j)`` (``lambda_i conj(lambda_j) - 1``).
+:func:`lyapunov_gap` computes the smallest modulus of these eigenvalues for the normalized
+pencil: ``A / ||A||_F`` and ``E / ||E||_F`` in continuous time (the operator is linear in
+each, so the units of ``A`` and ``E`` do not change the verdict), both divided by
+``max(||A||_F, ||E||_F)`` in discrete time (``lambda`` is dimensionless there).  The
+normalized operator has a norm of at most 2; :func:`generalized_lyapunov` raises
+:class:`~descriptor.exceptions.IllPosedError` when the gap is at most
+``default_rtol(n) = 100 n eps``, the relative rank tolerance of the package (SLICOT SG03AD
+itself reports only exactly singular cases and otherwise returns huge entries).
 
 References
 ----------
@@ -34,7 +51,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from ..exceptions import ArgumentError, IllConditionedWarning, IllPosedError, SlycotError
-from ..tolerance import EPS
+from ..tolerance import EPS, default_rtol
 from . import _slicot
 from .decouple import decouple_finite_infinite
 
@@ -43,6 +60,7 @@ __all__ = [
     "lyapunov_cholesky",
     "projected_lyapunov",
     "lyapunov_residual",
+    "lyapunov_gap",
 ]
 
 #: A solution whose relative residual exceeds ``RESIDUAL_FACTOR * n * eps`` is reported.
@@ -70,11 +88,105 @@ def lyapunov_residual(A, E, X, Q, *, discrete=False):
     return float(np.linalg.norm(res) / scale) if scale > 0 else 0.0
 
 
+#: A solution whose residual exceeds ``NO_DIGIT_FRACTION * ||Q||_F`` has no correct digit.
+NO_DIGIT_FRACTION = 0.5
+
+
+def _operator_eigenvalues(alpha, beta, norm_a, norm_e, discrete):
+    """The ``n x n`` eigenvalues ``mu_ij`` of the normalized operator (None when the
+    normalization is undefined: the operator vanishes)."""
+    alpha = np.asarray(alpha, dtype=complex).ravel()
+    beta = np.asarray(beta, dtype=complex).ravel()
+    if discrete:
+        s = max(norm_a, norm_e)
+        if s == 0:
+            return None
+        a, b = alpha / s, beta / s
+        return np.outer(a, a.conj()) - np.outer(b, b.conj())
+    if norm_a == 0 or norm_e == 0:
+        return None
+    a, b = alpha / norm_a, beta / norm_e
+    return np.outer(a, b.conj()) + np.outer(b, a.conj())
+
+
+def lyapunov_gap(alpha, beta, norm_a, norm_e, *, discrete=False):
+    """Smallest modulus of an eigenvalue of the normalized Lyapunov operator.
+
+    Parameters
+    ----------
+    alpha : (n,) array_like
+        Complex ``alpha`` of the generalized Schur form of ``(A, E)`` (LAPACK ``dgges``:
+        ``alphar + 1j * alphai``, the diagonal of the complex Schur form).
+    beta : (n,) array_like
+        The ``beta`` of the same form (real, ``>= 0``).
+    norm_a, norm_e : float
+        ``||A||_F`` and ``||E||_F``.
+    discrete : bool, optional
+
+    Returns
+    -------
+    float
+        ``min |a_i conj(b_j) + b_i conj(a_j)|`` with ``a = alpha / ||A||``,
+        ``b = beta / ||E||`` (continuous time), or ``min |a_i conj(a_j) - b_i conj(b_j)|``
+        with ``a, b = alpha, beta / max(||A||, ||E||)`` (discrete time): 0 for a singular
+        equation, at most 2 (the bound on the normalized operator); ``2.0`` for ``n = 0``,
+        ``0.0`` when ``A`` or ``E`` (continuous) or both (discrete) vanish.
+
+    Examples
+    --------
+    >>> lyapunov_gap([0.0, -1.0], [1.0, 1.0], 1.0, 2 ** 0.5)   # 0 + 0 = 0: singular
+    0.0
+    >>> round(lyapunov_gap([-1.0], [1.0], 1.0, 1.0), 12)        # -1 - 1 = -2
+    2.0
+    """
+    if np.size(alpha) == 0:
+        return 2.0
+    mu = _operator_eigenvalues(alpha, beta, norm_a, norm_e, discrete)
+    return 0.0 if mu is None else float(np.abs(mu).min())
+
+
+def _check_gap(alpha, beta, A, E, discrete, what):
+    """:class:`IllPosedError` when the Lyapunov operator is singular to the rank tolerance."""
+    n = A.shape[0]
+    norm_a, norm_e = float(np.linalg.norm(A)), float(np.linalg.norm(E))
+    gap = lyapunov_gap(alpha, beta, norm_a, norm_e, discrete=discrete)
+    tol = default_rtol(n)
+    if gap > tol:
+        return gap
+    mu = _operator_eigenvalues(alpha, beta, norm_a, norm_e, discrete)
+    if mu is None:
+        raise IllPosedError(f"{what}: the Lyapunov operator vanishes (A or E is zero)")
+    i, j = np.unravel_index(np.argmin(np.abs(mu)), mu.shape)
+    alpha = np.asarray(alpha, dtype=complex).ravel()
+    beta = np.asarray(beta, dtype=float).ravel()
+    lam = [alpha[k] / beta[k] if beta[k] else complex(np.inf) for k in (i, j)]
+    cond = "lambda_i conj(lambda_j) = 1" if discrete else "lambda_i + conj(lambda_j) = 0"
+    raise IllPosedError(
+        f"{what}: the Lyapunov equation is singular ({cond} for the eigenvalues "
+        f"{_fmt(lam[0])} and {_fmt(lam[1])} of the pencil: the normalized operator has the "
+        f"eigenvalue {abs(mu[i, j]):.3g} <= {tol:.3g} = 100 n eps); it has no solution or "
+        "infinitely many"
+    )
+
+
+def _fmt(z):
+    z = complex(z)
+    return f"{z.real:.6g}{z.imag:+.6g}j" if z.imag else f"{z.real:.6g}"
+
+
 def _check(A, E, X, Q, discrete, what):
     n = A.shape[0]
-    r = lyapunov_residual(A, E, X, Q, discrete=discrete)
+    with np.errstate(over="ignore", invalid="ignore"):  # huge X: an infinite scale
+        r = lyapunov_residual(A, E, X, Q, discrete=discrete)
+        res = (A @ X @ A.T - E @ X @ E.T) if discrete else (A @ X @ E.T + E @ X @ A.T)
+        res_norm, q_norm = float(np.linalg.norm(res + Q)), float(np.linalg.norm(Q))
     if not np.isfinite(r):
         raise IllPosedError(f"{what}: the Lyapunov equation has no finite solution")
+    if res_norm > NO_DIGIT_FRACTION * q_norm:
+        raise IllPosedError(
+            f"{what}: the computed solution leaves a residual {res_norm:.3g} for "
+            f"||Q||_F = {q_norm:.3g}: the Lyapunov equation is (numerically) singular"
+        )
     if r > RESIDUAL_FACTOR * max(n, 1) * EPS:
         warnings.warn(
             f"{what}: the relative residual of the Lyapunov equation is {r:.3g} "
@@ -120,15 +232,18 @@ def generalized_lyapunov(A, Q, E=None, *, discrete=False):
     Raises
     ------
     IllPosedError
-        The equation is singular (eigenvalues ``lambda_i + lambda_j = 0``, resp.
-        ``lambda_i lambda_j = 1``) or ``E`` is singular.
+        The equation is singular or nearly so (eigenvalues ``lambda_i + lambda_j = 0``,
+        resp. ``lambda_i lambda_j = 1``, to the relative tolerance ``100 n eps`` of
+        :func:`lyapunov_gap`), ``E`` is singular, or the residual of the solution exceeds
+        half of ``||Q||_F``.
     ArgumentError
         Bad shapes, a non-symmetric ``Q`` or non-finite entries.
 
     Notes
     -----
     SLICOT SG03AD (Bartels-Stewart method on the real generalized Schur form, Penzl 1998),
-    through ``slycot.sg03ad``, with its residual checked.
+    through ``slycot.sg03ad``; the eigenvalues of its Schur form decide singularity
+    (:func:`lyapunov_gap`, see the module documentation) and its residual is checked.
 
     Examples
     --------
@@ -159,6 +274,7 @@ def generalized_lyapunov(A, Q, E=None, *, discrete=False):
             f"{exc})"
         ) from None
     X, scale = out[4], out[5]
+    _check_gap(out[8] + 1j * out[9], out[10], A, E, discrete, "generalized_lyapunov")
     X = X / scale
     X = (X + X.T) / 2
     _check(A, E, X, Qs, discrete, "generalized_lyapunov")

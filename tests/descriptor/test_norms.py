@@ -325,6 +325,67 @@ def test_lyap_forms():
     assert np.allclose(X, projected_lyapunov(A, Es, Q))
 
 
+# Singular Lyapunov operators.  For diagonal A (and E) the operator X -> A X E^T + E X A^T
+# acts entrywise: X_ij (a_i e_j + e_i a_j) = -Q_ij, singular exactly when
+# lambda_i + lambda_j = 0 (discrete: lambda_i lambda_j = 1); the closed forms below are
+# X_ij = -Q_ij / (a_i e_j + e_i a_j).
+
+
+@pytest.mark.parametrize("a", [1e-8, 1.0, 1e8])
+def test_lyap_singular_operator_raises(a):
+    from descriptor.exceptions import IllPosedError
+    from descriptor.pencil.lyapunov import generalized_lyapunov
+
+    cases = [
+        dict(A=np.diag([0.0, -1.0])),  # 0 + 0 = 0 (the new-user trial: X_00 = -1e292)
+        dict(A=np.array([[0.0, 1.0], [-1.0, 0.0]])),  # +-i: i + conj(i) = 0
+        dict(A=np.diag([1.0, -2.0]), E=np.diag([1.0, 2.0])),  # eigenvalues 1, -1
+        dict(A=np.diag([1.0, -1.0, 1.0]), E=np.diag([1.0, 1.0, 0.0])),  # projected
+        dict(A=np.diag([-1e-15, -1.0])),  # 2e-15 / ||A||: below 100 n eps
+    ]
+    for case in cases:
+        A = a * case["A"]
+        E = case.get("E")
+        with pytest.raises(IllPosedError, match="singular"):
+            ds.lyap(A, np.eye(A.shape[0]), E=E)
+    # discrete time: 2 * 0.5 = 1 and (-1)(-1) = 1; A and E scaled together
+    for A in (np.diag([2.0, 0.5]), np.diag([-1.0, 0.3])):
+        with pytest.raises(IllPosedError, match="conj"):
+            generalized_lyapunov(a * A, np.eye(2), a * np.eye(2), discrete=True)
+    # Sylvester form A X + X Q + C = 0: 1 + (-1) = 0
+    with pytest.raises(IllPosedError, match="Sylvester"):
+        ds.lyap(a * np.diag([1.0, 2.0]), a * np.diag([-1.0, 3.0]), np.ones((2, 2)))
+
+
+@pytest.mark.parametrize("a", [1e-8, 1.0, 1e8])
+def test_lyap_ill_conditioned_but_regular_is_solved(a):
+    from descriptor.pencil.lyapunov import generalized_lyapunov
+
+    # lambda = -1e-10, -1: the operator's smallest eigenvalue 2e-10 (relative 1.4e-10) is
+    # far above 100 n eps; closed form X = diag(1 / 2e-10, 1 / 2) / a
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        X = ds.lyap(a * np.diag([-1e-10, -1.0]), np.eye(2))
+    assert np.allclose(X * a, np.diag([0.5e10, 0.5]), rtol=1e-12, atol=0)
+    # discrete: X_ij = Q_ij / (1 - l_i l_j) / a^2 with l = 0.9, 0.5 (A X A^T - X + Q = 0
+    # for a = 1)
+    X = generalized_lyapunov(a * np.diag([0.9, 0.5]), np.eye(2), a * np.eye(2), discrete=True)
+    assert np.allclose(X * a**2, np.diag([1 / (1 - 0.81), 1 / (1 - 0.25)]), rtol=1e-12)
+    X = ds.lyap(a * np.diag([1.0, 2.0]), a * np.diag([-1.5, 3.0]), a * np.ones((2, 2)))
+    assert np.allclose(X, -1 / np.add.outer([1.0, 2.0], [-1.5, 3.0]), rtol=1e-12)
+
+
+def test_lyap_residual_check_is_a_second_guard(monkeypatch):
+    # with the eigenvalue test disabled, the residual of SG03AD's answer on the singular
+    # equation (||R|| = 1 against ||Q||_F = sqrt(2)) still rejects it
+    import descriptor.pencil.lyapunov as lyapunov
+    from descriptor.exceptions import IllPosedError
+
+    monkeypatch.setattr(lyapunov, "lyapunov_gap", lambda *args, **kwargs: 2.0)
+    with pytest.raises(IllPosedError, match="residual"):
+        ds.lyap(np.diag([0.0, -1.0]), np.eye(2))
+
+
 # ------------------------------------------------------------------ balanced reduction
 
 
