@@ -145,7 +145,9 @@ class RiccatiSolution:
         the original data (0 for nonsingular ``E``).
     discrete : bool
     method : str
-        Solver of the nonsingular problem: ``"slycot"`` or ``"scipy"``.
+        Solver of the nonsingular problem: ``"slycot"`` or ``"scipy"`` (``"none"`` for a
+        system without states, ``n = 0``: ``X`` is ``0 x 0``, ``K`` is ``m x 0`` and there
+        are no poles).
     tol : float
         Rank threshold used.
     """
@@ -598,10 +600,32 @@ def _units(discrete, A, E, B, atol, rtol):
     return c, float(2.0 ** round(np.log2(scale / (c * nB))))
 
 
+def _empty_solution(discrete, m):
+    """The problem without states (``n = 0``): nothing to solve, ``K`` is ``m x 0``.
+
+    The Riccati equation is empty, so its (stabilizing) solution is the empty ``X`` and
+    the closed loop has no poles; ``R`` has been checked as for any ``n``."""
+    return RiccatiSolution(
+        X=np.zeros((0, 0)),
+        K=np.zeros((m, 0)),
+        poles=np.zeros(0, dtype=complex),
+        rank_E=0,
+        index=0,
+        preliminary_gain=np.zeros((m, 0)),
+        riccati_residual=0.0,
+        closed_loop_residual=0.0,
+        discrete=discrete,
+        method="none",
+        tol=0.0,
+    )
+
+
 def _solve(discrete, A, E, B, Q, R, N, atol, rtol, method):
     if method not in _METHODS:
         raise ArgumentError(f"method must be one of {_METHODS}, got {method!r}")
     A, E, B, Q, R, N = _validate(A, E, B, Q, R, N)
+    if A.shape[0] == 0:
+        return _empty_solution(discrete, B.shape[1])
     c, beta = _units(discrete, A, E, B, atol, rtol)
     if c == 1.0 and beta == 1.0:
         return _solve_in_units(discrete, A, E, B, Q, R, N, atol, rtol, method)

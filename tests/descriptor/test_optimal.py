@@ -309,3 +309,29 @@ def test_call_forms():
         ds.care(P.A, P.B, np.eye(5), stabilizing=False)
     with pytest.raises(ArgumentError):
         ds.lqr(P, np.eye(5), np.eye(2), method="magic")
+
+
+@pytest.mark.parametrize("dt", [0, 1])
+def test_no_states_gives_the_empty_solution(dt, capfd):
+    # n = 0: the Riccati equation is empty; the gain is m x 0, X is 0 x 0, no poles (python-
+    # control 0.10 raises an IndexError here).  Before the fix: a RiccatiError that blamed
+    # imaginary-axis eigenvalues, and LAPACK's "On entry to DGGES parameter number 7" on stderr.
+    sys = ds.dss(
+        np.zeros((0, 0)),
+        np.zeros((0, 2)),
+        np.zeros((3, 0)),
+        np.zeros((3, 2)),
+        np.zeros((0, 0)),
+        dt=dt,
+    )
+    K, S, E = ds.lqr(sys, np.zeros((0, 0)), np.eye(2))
+    assert K.shape == (2, 0) and S.shape == (0, 0) and E.shape == (0,)
+    L, P, F = ds.lqe(sys, np.eye(2), np.eye(3))
+    assert L.shape == (0, 3) and P.shape == (0, 0) and F.shape == (0,)
+    riccati = ds.dare if dt else ds.care
+    X, poles, G = riccati(np.zeros((0, 0)), np.zeros((0, 2)), np.zeros((0, 0)), np.eye(2))
+    assert X.shape == (0, 0) and poles.shape == (0,) and G.shape == (2, 0)
+    assert "DGGES" not in capfd.readouterr().err
+    # the weights are still checked
+    with pytest.raises(ds.RiccatiError, match="positive definite"):
+        ds.lqr(sys, np.zeros((0, 0)), -np.eye(2))
