@@ -73,6 +73,8 @@ _EPS = np.finfo(float).eps
 #: Largest distance (relative to the arm's length scale) of a path point from the
 #: constraint surface: rounding is ~1e-15, a path off the surface is far above.
 _ON_SURFACE_RTOL = math.sqrt(_EPS)
+#: Most continuation steps of length ``l / 20`` between two calls of a PathReference.
+_MAX_CONTINUATION_STEPS = 10_000
 
 
 # --------------------------------------------------------------------------- kinematics
@@ -645,18 +647,30 @@ class _TipSolver:
             )
 
     def position(self, p, q, maxiter=50):
-        """Solve ``H(q) = p`` for ``q[free]`` from ``q`` (changed in place and returned)."""
-        tol = 8.0 * _EPS * max(self.ell, float(np.max(np.abs(p))))
+        """Solve ``H(q) = p`` for ``q[free]`` from ``q`` (changed in place and returned).
+
+        Newton stops when ``|H(q) - p|_inf <= 8 eps max(l, |p|_inf)`` (the rounding of the
+        tip position), or when the residual no longer halves and is below ``8 eps
+        (max(l, |p|_inf) + sum_i |J_H[:, i]|_inf |q_i|)``: the rounding of the joint values
+        fed to ``sin`` and ``cos`` (a relative error ``eps`` in ``q_i`` moves the tip by
+        ``eps |q_i|`` times that joint's column of ``J_H``) grows with the number of
+        turns a revolute joint has made, and no Newton step gets below it.
+        """
+        tol_p = 8.0 * _EPS * max(self.ell, float(np.max(np.abs(p))))
         res = np.inf
         for _ in range(maxiter):
             h, JH, _ = self.kin(q.tolist(), self._zeros, self.c)
             r = h - p
-            res = float(np.max(np.abs(r)))
-            if res <= tol:
+            res, prev = float(np.max(np.abs(r))), res
+            if res <= tol_p:
                 return q
+            if 2.0 * res > prev:  # stalled: at the rounding level of the angles?
+                floor = 8.0 * _EPS * float(np.abs(JH).max(axis=0) @ np.abs(q))
+                if res <= tol_p + floor:
+                    return q
             step = np.linalg.solve(JH[:, self.free], r)
             q[self.free] -= step
-            if float(np.max(np.abs(step))) * self.ell <= tol:
+            if float(np.max(np.abs(step))) * self.ell <= tol_p:
                 return q
         raise OffManifoldError(
             f"no joint configuration reaches the path point {p.tolist()} near {q.tolist()} "
@@ -763,7 +777,9 @@ class PathReference:
     ------
     ArgumentError
         Bad ``robot`` (no kinematics), ``path`` or ``s`` not callable, both or neither of
-        ``force`` and ``lam``, bad ``independent`` or ``held``.
+        ``force`` and ``lam``, bad ``independent`` or ``held``.  When called: a jump
+        along the path since the previous call longer than 10 000 continuation steps of
+        ``l / 20`` (evaluate intermediate times first).
     DimensionError, NonFiniteError
         Constants of the wrong length or not finite.  When called: ``s(t)``, ``force(t)``
         or ``lam(t)`` of the wrong shape.
@@ -888,7 +904,10 @@ class PathReference:
 
         A jump of more than ``l / 20`` along the path (``l = ||J_H||_2``) is split into
         steps of at most that length, so that Newton's method stays on the branch of the
-        previous instant (no jump to another elbow posture or a turn by ``2 pi``).
+        previous instant (no jump to another elbow posture or a turn by ``2 pi``).  A jump
+        that would need more than ``_MAX_CONTINUATION_STEPS`` such steps raises
+        :class:`~sliding.exceptions.ArgumentError` (longer steps could land on the other
+        branch without notice).
         """
         q = self._last.copy()
         s_last = self._last_s
@@ -896,7 +915,14 @@ class PathReference:
             float(np.linalg.norm(p - self._last_p)),
             abs(s - s_last) * float(np.linalg.norm(ps)),
         )
-        steps = min(int(math.ceil(span / (0.05 * self._solver.ell))), 10_000)
+        steps = int(math.ceil(span / (0.05 * self._solver.ell)))
+        if steps > _MAX_CONTINUATION_STEPS:
+            raise ArgumentError(
+                f"the path parameter jumped from s = {s_last:g} to s = {s:g} since the "
+                f"previous call ({steps} continuation steps of l / 20 = "
+                f"{0.05 * self._solver.ell:.3g}, more than {_MAX_CONTINUATION_STEPS}): "
+                "evaluate the reference at intermediate times first"
+            )
         for k in range(1, steps):
             s_k = s_last + (s - s_last) * k / steps
             q = self._solver.position(np.asarray(self.path(s_k)[0], dtype=float), q)

@@ -385,6 +385,35 @@ def test_errors(paper_robot):
         PathReference(paper_robot, path, lambda t: (0.0, 0.0), lam=1.0)
 
 
+def test_the_circle_can_be_followed_for_many_turns(paper_robot):
+    # Regression (review of the task-space interface): the inverse kinematics stopped at
+    # 8 eps max(l, |p|), below the rounding eps |q1| l of sin/cos at q1 ~ 15 rad, and
+    # raised OffManifoldError after ~2.6 turns.  On the circle q2 = q2* stays fixed and
+    # the tip angle is q1 + const, so q1(s) = q1(0) + s / r exactly, with r from (29).
+    path = arc_length_path(paper_robot)
+    speed = 1.0  # m/s: 200 s are 200 / (2 pi r) ~ 23 turns, q1 up to ~ 146 rad
+    ref = PathReference(paper_robot, path, lambda t: (speed * t, speed, 0.0), force=20.0)
+    for t in np.arange(0.0, 200.0, 0.05):
+        p = ref(t)
+    q1_exact = paper.Q0[0] + speed * t / R_PAPER
+    assert q1_exact > 140.0
+    # the angles carry a rounding error of a few eps |q1| per step of the continuation
+    assert abs(p.q[0] - q1_exact) <= 1e-12 * q1_exact
+    assert abs(p.q[1] - paper.Q0[1]) <= 64 * EPS * q1_exact
+    assert abs(paper_robot.constraint(p.q)[0]) <= 64 * EPS * q1_exact * R_PAPER**2
+    assert np.allclose(p.force, 20.0, rtol=1e-12, atol=0)
+
+
+def test_a_jump_along_the_path_longer_than_the_continuation_is_refused(paper_robot):
+    # 10 000 steps of l / 20 cover ~ 360 turns of the paper's circle (l = |J_H| ~ 1.6 m):
+    # a longer jump from one call to the next could land on the mirror elbow branch.
+    path = arc_length_path(paper_robot)
+    ref = PathReference(paper_robot, path, lambda t: (t, 1.0, 0.0), force=20.0)
+    with pytest.raises(ArgumentError, match="intermediate times"):
+        ref(5e4)
+    assert ref(500.0).q[1] == pytest.approx(paper.Q0[1], rel=1e-9)  # ~ 57 turns: fine
+
+
 def test_kinematic_singularity_is_refused():
     robot = three_link_tip_fixed()
     stretched = [0.0, 0.0, 0.0]
