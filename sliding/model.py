@@ -38,13 +38,15 @@ with ``lambda`` the Lagrange multipliers (``f = J^T lambda`` is the joint-space 
 force, (7) of the paper).
 """
 
+import math
+
 import numpy as np
 import scipy.linalg as sla
 import sympy as sp
 
 from descriptor.tolerance import default_rtol
 
-from ._numerics import as_positive, as_vector, rank_threshold, solve_small
+from ._numerics import as_positive, as_vector, solve_small
 from .derivation import (
     _as_column,
     _as_symbols,
@@ -117,7 +119,10 @@ class ConstrainedRobot:
     atol, rtol : float, optional
         Tolerances of the rank decisions on ``J`` and ``J2`` (the toolbox policy of
         :mod:`descriptor.tolerance`: ``max(atol, rtol * ||J||_1)``, by default
-        ``rtol = descriptor.tolerance.default_rtol(n)``, ``100 n eps``).
+        ``rtol = descriptor.tolerance.default_rtol(n)``, ``100 n eps``).  ``||J||_1`` is
+        the geometry's own scale: the largest 1-norm of ``J`` at the operating point and at
+        four fixed configurations within one unit of it, so that a Jacobian that vanishes
+        at a singular operating point is not judged relative to itself.
 
     Raises
     ------
@@ -283,8 +288,31 @@ class ConstrainedRobot:
             self.check_on_manifold(q0)
             self.operating_point = q0
             # the scale of the rank decisions on J and J2 (one threshold per problem)
-            self._J_scale = float(np.max(np.sum(np.abs(self.jacobian(q0)), axis=0)))
+            self._J_scale = self._jacobian_scale(q0)
         self._set_partition(independent)
+
+    def _jacobian_scale(self, q0):
+        """The size of ``J`` for this geometry: ``max ||J(q)||_1`` over ``q0`` and four
+        fixed configurations ``q0 + d`` (``d`` with entries in ``[-1, 1]``).
+
+        The rank decisions on ``J`` and ``J2`` are relative to this number.  Taken at
+        ``q0`` alone it would vanish with ``J(q0)`` at a singular operating point (the
+        paper's arm folded, ``q2* = pi``: ``||J(q0)|| ~ 1e-16``, rank "full" relative to
+        itself); at generic configurations nearby it is the size the geometry gives ``J``
+        (``2 l1 l2`` for the paper's circle).  Samples where ``psi`` is undefined or not
+        finite are skipped.
+        """
+        scale = float(np.max(np.sum(np.abs(self.jacobian(q0)), axis=0)))
+        # fixed offsets (the same for every robot with n joints): a reproducible scale
+        for d in np.random.default_rng(0).uniform(-1.0, 1.0, (4, self.n)):
+            try:
+                J = self._k_psiJ(q0 + d)[1]
+            except (ArithmeticError, ValueError, TypeError):
+                continue
+            norm1 = float(np.max(np.sum(np.abs(np.asarray(J, dtype=float)), axis=0)))
+            if math.isfinite(norm1):
+                scale = max(scale, norm1)
+        return scale
 
     # ---------------------------------------------------------------- partition
 
@@ -297,7 +325,7 @@ class ConstrainedRobot:
                 )
             J0 = self.jacobian(self.operating_point)
             _, R, piv = sla.qr(J0, pivoting=True)
-            tol = rank_threshold(J0, self._atol, self._rtol)
+            tol = max(self._tol_abs, self._tol_rel * self._J_scale)
             rank = int(np.sum(np.abs(np.diag(R)) > tol))
             if rank < m:
                 raise SingularPartitionError(

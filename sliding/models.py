@@ -24,7 +24,7 @@ import numpy as np
 import sympy as sp
 
 from ._numerics import as_positive, as_real, as_vector
-from .exceptions import ArgumentError
+from .exceptions import ArgumentError, SingularPartitionError
 from .model import ConstrainedRobot
 
 __all__ = [
@@ -38,6 +38,7 @@ __all__ = [
 ]
 
 _DEG = math.pi / 180.0
+_EPS = float(np.finfo(float).eps)
 
 #: A physical parameter set consistent with the paper's alpha = 0.8, beta = 0.32,
 #: eta = 0.4 (erratum 10): ``(m1 + m2) l1^2 = 0.8``, ``m2 l2^2 = 0.32``, ``m2 l1 l2 = 0.4``.
@@ -128,9 +129,11 @@ def two_link_on_circle(
     ArgumentError
         ``l1`` or ``l2`` not positive, ``g`` not a finite number.
     SingularPartitionError
-        ``q2_star`` = 0 or pi (the arm stretched or folded: ``J = 0``, the tip cannot push
-        on the circle), or ``independent=[1]`` (``q1`` cannot be the dependent coordinate:
-        ``d psi / d q1 = 0`` everywhere).
+        ``q2_star`` = 0 or pi modulo 2 pi, to rounding (the arm stretched or folded: ``J =
+        0``, the tip cannot push on the circle): ``1 - |cos q2*| <= 4 eps``, where ``r``
+        of (29) is the reach ``l1 + l2`` or ``|l1 - l2|`` to rounding (``|sin q2*|``
+        below about ``4e-8``); or ``independent=[1]`` (``q1`` cannot be the dependent
+        coordinate: ``d psi / d q1 = 0`` everywhere).
     DimensionError, NonFiniteError
         ``nominal`` not three finite numbers.
 
@@ -163,7 +166,18 @@ def two_link_on_circle(
     l1, l2 = as_positive(l1, "l1"), as_positive(l2, "l2")
     g = as_real(g, "g")
     q2_star, q1_0 = as_real(q2_star, "q2_star"), as_real(q1_0, "q1_0")
-    r = math.sqrt(l1**2 + l2**2 + 2 * l1 * l2 * math.cos(q2_star))
+    cos2 = math.cos(q2_star)
+    if 1.0 - abs(cos2) <= 4.0 * _EPS:
+        # cos q2* is +-1 to rounding: r is the reach of the stretched (folded) arm, where
+        # J = [0, -2 l1 l2 sin q2] vanishes on the whole circle
+        raise SingularPartitionError(
+            f"q2_star = {q2_star!r} rad is the {'stretched' if cos2 > 0 else 'folded'} arm "
+            f"(cos q2* = {cos2!r}, |sin q2*| = {abs(math.sin(q2_star)):.3g}): the circle "
+            "of radius r = |l1 + l2 e^(i q2*)| is the edge of the workspace, J = 0 there "
+            "and the tip cannot push on it; choose q2_star away from 0 and pi (mod 2 pi)",
+            dependent=(1,),
+        )
+    r = math.sqrt(l1**2 + l2**2 + 2 * l1 * l2 * cos2)
     if nominal is None:
         nominal = paper_parameters(l1, l2, PAPER_PHYSICAL["m1"], PAPER_PHYSICAL["m2"])
     return ConstrainedRobot(

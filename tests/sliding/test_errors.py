@@ -1,5 +1,7 @@
 """Bad input gets a clear, typed error from sliding.exceptions."""
 
+import math
+
 import numpy as np
 import pytest
 import sympy as sp
@@ -107,6 +109,35 @@ def test_rank_deficient_constraints_at_the_operating_point():
             constraint=[x - y, 2 * x - 2 * y],
             operating_point=[0.0, 0.0, 0.0],
         )
+
+
+@pytest.mark.parametrize("q2_star", [0.0, 1e-12, math.pi, math.pi - 1e-9, 2 * math.pi, -math.pi])
+def test_the_paper_arm_stretched_or_folded_has_no_contact(q2_star):
+    """(29): r^2 = l1^2 + l2^2 + 2 l1 l2 cos q2*; J = [0, -2 l1 l2 sin q2] (Sec. IV, (28)).
+
+    With cos q2* = +-1 to rounding, r is the reach l1 + l2 (|l1 - l2|) of the stretched
+    (folded) arm and J = 0 on the circle.  Regression: only q2* = 0.0 raised before; at
+    pi the rank test was relative to ||J(q0)|| ~ 1e-16 itself.
+    """
+    with pytest.raises(SingularPartitionError, match="stretched|folded"):
+        paper.robot(q2_star=q2_star)
+
+
+def test_a_nearly_stretched_paper_arm_is_still_a_model():
+    # |sin q2*| = 1e-6 is far above rounding: J = 1.6e-6 is a (badly scaled) full rank
+    robot = paper.robot(q2_star=1e-6)
+    J = robot.jacobian(robot.operating_point)
+    assert J[0, 1] == pytest.approx(-2 * 1.0 * 0.8 * math.sin(1e-6), rel=1e-9)
+
+
+def test_rank_of_J_is_relative_to_the_geometry_not_to_J_at_the_operating_point():
+    # psi = 1 + cos y vanishes at y = pi with J = [0, -sin pi] ~ 1.2e-16: rank 0 relative
+    # to the size |J| ~ 1 that the same constraint has a radian away
+    with pytest.raises(SingularPartitionError, match="rank 0 < m = 1"):
+        _robot(constraint=[1 + sp.cos(y)], operating_point=[0.0, math.pi])
+    # the same constraint at a regular point is accepted (J = [0, -1] at y = pi / 2 of
+    # psi = cos y)
+    assert _robot(constraint=[sp.cos(y)], operating_point=[0.0, math.pi / 2]).dependent == (1,)
 
 
 def test_dynamics_not_linear_in_the_parameters():
@@ -296,3 +327,32 @@ def test_every_entry_point_gives_a_typed_error(objects, case):
     assert issubclass(error, (SlidingError, ds.DescriptorError))
     with pytest.raises(error, match=fragment):
         call(objects)
+
+
+def test_the_controller_call_accepts_lists_and_checks_lengths():
+    """Regression (review): lists raised AttributeError ('list' has no 'tolist'), a z or
+    lambda of the wrong length 'too many values to unpack', a string time a bare
+    ValueError."""
+    ctrl = paper.controller(paper.robot())
+    q0 = ctrl.robot.operating_point
+    u_arrays = ctrl(0.0, q0, np.zeros(2), np.zeros(1), np.zeros(1))
+    # the same numbers as lists, scalars for the length-1 vectors, an integer time
+    assert ctrl(0, list(q0), [0, 0], [0.0], [0.0]).tolist() == u_arrays.tolist()
+    assert ctrl(0.0, q0, (0.0, 0.0), 0.0, 0.0).tolist() == u_arrays.tolist()
+    assert ctrl.state_derivative(0.0, list(q0), [0, 0], [0.0], [0.0]).shape == (1,)
+    for bad, name in (
+        ((q0, np.zeros(2), np.zeros(3), np.zeros(1)), "lam"),
+        ((q0, np.zeros(2), np.zeros(1), np.zeros(3)), "z"),
+        ((q0[:1], np.zeros(2), np.zeros(1), np.zeros(1)), "q"),
+        ((q0, np.zeros((2, 1)), np.zeros(1), np.zeros(1)), "dq"),
+    ):
+        with pytest.raises(DimensionError, match=f"^{name} must be a vector of length"):
+            ctrl(0.0, *bad)
+        with pytest.raises(DimensionError, match=f"^{name} must be a vector of length"):
+            ctrl.evaluate(0.0, *bad)
+    with pytest.raises(ArgumentError, match="t must be a real number"):
+        ctrl("a", q0, np.zeros(2), [0.0], [0.0])
+    with pytest.raises(ArgumentError, match="t must be a real number"):
+        ctrl.evaluate("a", q0, np.zeros(2), [0.0], [0.0])
+    with pytest.raises(ArgumentError, match="dq must be a real vector"):
+        ctrl.update(0.0, q0, ["x", 1.0], [0.0], [0.0])
