@@ -96,8 +96,8 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from ._kernels import check_J2_rows, sliding_law, sliding_law_sat
-from ._numerics import as_positive, as_square_or_scalar, as_vector
-from .exceptions import ArgumentError
+from ._numerics import as_positive, as_real, as_square_or_scalar, as_vector
+from .exceptions import ArgumentError, DimensionError
 from .reference import check_reference
 
 __all__ = ["Controller", "SlidingModeController", "ControlEvaluation"]
@@ -413,8 +413,47 @@ class SlidingModeController(_LastEvaluation):
         out = self._compute_lists(t, q.tolist(), dq.tolist(), lam.tolist(), z.tolist())
         return tuple(np.array(v, dtype=float) for v in out)
 
+    def _signals(self, t, q, dq, lam, z):
+        """``(t, q, dq, lam, z)`` checked: ``t`` a real number, the others array_like of
+        lengths ``n, n, m, n_states`` (float arrays; NaN passes, as in numpy, so that the
+        simulator's divergence checks see it)."""
+        n, m = self.robot.n, self.robot.m
+        if type(t) is not float:
+            try:
+                if isinstance(t, str | bytes):
+                    raise TypeError
+                t = float(t)
+            except (TypeError, ValueError):
+                raise ArgumentError(f"t must be a real number (time in s), got {t!r}") from None
+        out = [t]
+        for value, size, name in ((q, n, "q"), (dq, n, "dq"), (lam, m, "lam"),
+                                  (z, self.n_states, "z")):  # fmt: skip
+            if type(value) is not np.ndarray or value.shape != (size,) or value.dtype != float:
+                try:
+                    value = np.asarray(value, dtype=float)
+                except (TypeError, ValueError):
+                    raise ArgumentError(
+                        f"{name} must be a real vector of length {size}, got {value!r}"
+                    ) from None
+                if value.ndim == 0 and size == 1:
+                    value = value.reshape(1)
+                if value.shape != (size,):
+                    raise DimensionError(
+                        f"{name} must be a vector of length {size} for {self.robot.name} "
+                        f"(n = {n}, m = {m}, n_states = {self.n_states}), got shape "
+                        f"{value.shape}"
+                    )
+            out.append(value)
+        return out
+
     def output(self, t, q, dq, lam, z, ddq=None):
-        """Joint torques ``u`` (20) from the measured ``q, q', lambda`` and the state ``e_f``."""
+        """Joint torques ``u`` (20) from the measured ``q, q', lambda`` and the state ``e_f``.
+
+        ``q, dq`` of length ``n``, ``lam`` of length ``m``, ``z`` of length
+        :attr:`n_states` (array_like); :class:`~sliding.exceptions.DimensionError` for
+        other lengths, :class:`~sliding.exceptions.ArgumentError` for a ``t`` or data that
+        are not real numbers.
+        """
         return self.update(t, q, dq, lam, z)[0]
 
     __call__ = output
@@ -426,6 +465,7 @@ class SlidingModeController(_LastEvaluation):
     def evaluate(self, t, q, dq, lam, z):
         """All intermediate signals as a :class:`ControlEvaluation` (validated inputs)."""
         n, m = self.robot.n, self.robot.m
+        t = as_real(t, "t")
         q = as_vector(q, n, "q")
         dq = as_vector(dq, n, "dq")
         lam = as_vector(lam, m, "lam")
@@ -447,10 +487,12 @@ class SlidingModeController(_LastEvaluation):
         )
 
     def update(self, t, q, dq, lam, z, ddq=None):
-        """``(u, e_f', diagnostics)`` from one evaluation (what the simulator calls)."""
-        u, dz, diag = self._update_lists(
-            t, q.tolist(), dq.tolist(), np.asarray(lam).tolist(), z.tolist()
-        )
+        """``(u, e_f', diagnostics)`` from one evaluation (what the simulator calls).
+
+        Inputs as :meth:`output` (array_like, lengths checked).
+        """
+        t, q, dq, lam, z = self._signals(t, q, dq, lam, z)
+        u, dz, diag = self._update_lists(t, q.tolist(), dq.tolist(), lam.tolist(), z.tolist())
         return np.array(u), np.array(dz), diag
 
     def _update_lists(self, t, ql, dql, laml, zl):
