@@ -231,12 +231,22 @@ def _boundary_layer_rate(robot, reference, t_final, n=501, epsilon=None):
     return best
 
 
-def _boundary_layer_gains(robot, S, alphas, Ts=1e-3):
-    """``Ts S / A(alpha)`` per plant (``A = L^T D L`` at the operating point: on the circle
-    it depends on ``q2*`` only)."""
-    q = robot.operating_point
+def _layer_inertia(robot, q, alpha, contact="rigid"):
+    """The inertia the sampled boundary layer drives: ``L^T D L`` on a rigid contact, and
+    ``1 / (L^T D^-1 L)`` on a compliant one (the dependent joints are not held at the
+    sampling rate; ``D11 - D12^2 / D22`` for the paper's ``L = [1, 0]^T``)."""
     L = robot.L(q)
-    return np.array([Ts * S / float((L.T @ robot.inertia(q, a) @ L)[0, 0]) for a in alphas])
+    D = robot.inertia(q, alpha)
+    if contact == "compliant":
+        return 1.0 / float((L.T @ np.linalg.solve(D, L))[0, 0])
+    return float((L.T @ D @ L)[0, 0])
+
+
+def _boundary_layer_gains(robot, S, alphas, Ts=1e-3, contact="rigid"):
+    """``Ts S / A(alpha)`` per plant (``A`` of :func:`_layer_inertia` at the operating
+    point: on the circle it depends on ``q2*`` only)."""
+    q = robot.operating_point
+    return np.array([Ts * S / _layer_inertia(robot, q, a, contact) for a in alphas])
 
 
 def _alpha_critical(robot, S, alpha_nom, Ts=1e-3):
@@ -262,12 +272,22 @@ def _sample_robots(sweep):
         yield robot, ref, row[3:6], values
 
 
+def _sweep_contact_model(sweep):
+    """``"compliant"`` or ``"rigid"``: the contact of the sweep's plants."""
+    c = (getattr(sweep, "summary", None) or {}).get("contact") or {}
+    return "compliant" if c.get("model") == "compliant" else "rigid"
+
+
 def _sweep_boundary_layer_gains(sweep, t_final):
-    """``Ts S / A(alpha_true)`` per sweep plant, each with its own robot, epsilon and Ts."""
+    """``Ts S / A(alpha_true)`` per sweep plant, each with its own robot, epsilon and Ts
+    (``A`` for the sweep's contact model, :func:`_layer_inertia`)."""
+    contact = _sweep_contact_model(sweep)
     out = []
     for robot, ref, alpha, v in _sample_robots(sweep):
         S = _boundary_layer_rate(robot, ref, t_final, n=101, epsilon=v["epsilon"])
-        out.append(_boundary_layer_gains(robot, S, [alpha], Ts=v["sample_time"])[0])
+        out.append(
+            _boundary_layer_gains(robot, S, [alpha], Ts=v["sample_time"], contact=contact)[0]
+        )
     return np.array(out)
 
 

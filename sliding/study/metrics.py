@@ -345,6 +345,11 @@ def robustness_metrics(config, sweep, designs_metrics):
         "boundary_layer": {
             "rate_S": sweep.boundary_layer_rate,
             "sampled_gain_nominal": sweep.boundary_layer_nominal,
+            "contact_model": getattr(sweep, "boundary_layer_contact", "rigid"),
+            "sampled_gain_nominal_contact": getattr(
+                sweep, "boundary_layer_nominal_contact", sweep.boundary_layer_nominal
+            ),
+            "inertia_nominal_contact": getattr(sweep, "layer_inertia_nominal", None),
             "alpha_critical": sweep.alpha_critical,
             "inertia_critical": config.sample_time * sweep.boundary_layer_rate / 2.0,
             "stability_limit": 2.0,

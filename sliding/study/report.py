@@ -296,12 +296,59 @@ def _sweep_caveat(m):
     smc = c.get("smc_paper_epsilon", {}).get("Ts_times_fastest")
     r = c.get("rate_rule")
     return (
-        "**Not the protocol comparison.**  The sweep runs the paper's SMC as published, "
-        f"ε = 0.05 with Ts·|p_fast| = {_g(smc)} inside its boundary layer, against the PD "
-        f"at Ts·|p_fast| = {_g(r)}: the bandwidth mismatch the protocol rules out.  Its "
-        "chattering and robustness findings below are about the published gains, not "
-        "about the methods; the comparison at matched bandwidth is the protocol's tables."
+        "**Not the protocol comparison.**  The sweep runs the paper's SMC with its published "
+        f"gains and {_sweep_draws(m.get('robustness', {}))}; with the paper's ε = 0.05 at "
+        f"1 kHz its boundary layer has Ts·|p_fast| = {_g(smc)} (it scales as Ts/ε over the "
+        f"sweep's draws), against the PD at Ts·|p_fast| = {_g(r)} at 1 kHz: the "
+        "bandwidth mismatch the protocol rules out.  Its chattering and robustness findings "
+        "below are about the published gains, not about the methods; the comparison at "
+        "matched bandwidth is the protocol's tables."
     )
+
+
+def _layer_limit_text(bl):
+    """The sampled-layer limit in words, with the inertia the sweep's contact gives."""
+    gain = _g(bl["sampled_gain_nominal"])
+    text = (f"(the scalar analysis puts the limit at an inertia A < "
+            f"{_g(bl['inertia_critical'])} kg m² at 1 kHz, ε = 0.05: the rigid contact's "
+            f"LᵀDL gives the nominal plant Ts S / A = {gain}")  # fmt: skip
+    if bl.get("contact_model") == "compliant":
+        text += (f", the sweep's compliant contact 1/(Lᵀ D⁻¹ L) = "
+                 f"{_g(bl['inertia_nominal_contact'])} kg m², Ts S / A = "
+                 f"{_g(bl['sampled_gain_nominal_contact'])}: the nominal plant itself is past "
+                 "the limit there")  # fmt: skip
+    return text
+
+
+def _sweep_draws(r):
+    """What the sweep draws for ε and Ts, in words (from ``robustness.ranges``)."""
+    rng = r.get("ranges") or {}
+    eps, ts = rng.get("epsilon"), rng.get("sample_time")
+    parts = []
+    if eps:
+        parts.append(f"ε = {_g(eps[0])}" if eps[0] == eps[1]
+                     else f"ε drawn in {_g(eps[0])}–{_g(eps[1])}")  # fmt: skip
+    else:
+        parts.append("the paper's ε = 0.05")
+    if ts:
+        parts.append(f"Ts = {_g(1e3 * ts[0])} ms" if ts[0] == ts[1]
+                     else f"Ts between {_g(1e3 * ts[0])} and {_g(1e3 * ts[1])} ms")  # fmt: skip
+    else:
+        parts.append("Ts = 1 ms")
+    return ", ".join(parts)
+
+
+def _sweep_labels(r, labels):
+    """The report's design labels, with what the sweep draws in place of "eps = 0.05, 1
+    kHz" (the sweep runs every design at the sample's ε and period)."""
+    draws = _sweep_draws(r)
+    out = dict(labels)
+    out["smc"] = f"SMC (paper gains; {draws})"
+    out["smc_force_loop"] = f"SMC + J^T force loop (paper gains; {draws})"
+    ts = draws.split(", ")[-1]
+    out["pd"] = f"PD (filtered derivative; {ts})"
+    out["pd_toolbox"] = f"PD, toolbox-default Kd (filtered derivative; {ts})"
+    return out
 
 
 def _section_headline(m, figs, config):
@@ -347,11 +394,10 @@ def _section_headline(m, figs, config):
         "rad on every plant inside its bounds, but it does not regulate the force: on its "
         f"surface the force error is traded against the position (erratum 9; final "
         f"λ − λ_d = {_g(e9['final_force_error'])} N/m, slow mode {_g(e9['slow_mode_eigenvalue'])} "
-        "1/s), and at 1 kHz its boundary layer turns into a limit cycle on light plants "
-        f"(the scalar sampled-layer analysis puts the limit at the reduced inertia "
-        f"{_g(r['boundary_layer']['inertia_critical'])} kg m², the sweep's blow-ups begin "
-        f"at Ts S / A = {_g(bu['smc']['min_gain_of_blowups'])}; TV(u) above 10× the nominal on "
-        f"{bu['smc']['count']} of {r['samples']} plants here, "
+        "1/s), and its sampled boundary layer turns into a limit cycle where Ts S / A ≥ 2 "
+        + _layer_limit_text(r["boundary_layer"])
+        + f"; the sweep's blow-ups begin at Ts S / A = {_g(bu['smc']['min_gain_of_blowups'])}; "
+        f"TV(u) above 10× the nominal on {bu['smc']['count']} of {r['samples']} plants here, "
         f"{bu['smc']['count_within_bounds']} of them inside the bounds, section 7)."
     )
     a(
@@ -360,7 +406,7 @@ def _section_headline(m, figs, config):
         f"{_g(r['smc_force_loop']['final_force_error']['all']['median'])} N/m over the sweep) and, "
         "with the force removed from the surface, the motion too "
         f"({_g(m['smc_force_loop']['max_tracking_error_rad'])} rad nominal).  It keeps the "
-        "sampled boundary layer of the paper's law, so on the light plants where that layer "
+        "sampled boundary layer of the paper's law, so on the plants where that layer "
         f"chatters ({bu['smc_force_loop']['count']} of {r['samples']}) the force error stays "
         f"large: worst final force error {_g(r['smc_force_loop']['worst_final_force_error'])} N/m."
     )
@@ -388,7 +434,9 @@ def _section_headline(m, figs, config):
         f"{within_note}) and a worst-case total variation TV(u) of "
         f"{_g(r['pd']['chattering']['all']['worst'])} N m "
         f"(SMC {_g(r['smc']['chattering']['all']['worst'])}, force loop "
-        f"{_g(r['smc_force_loop']['chattering']['all']['worst'])}), but has no "
+        f"{_g(r['smc_force_loop']['chattering']['all']['worst'])}; the information is not "
+        "the same: the PD has the nominal model α_nom as feedforward, the SMC α̂ = 0 with "
+        "the bounds ᾱ), but has no "
         "integral action on the force: its force error is the feedforward's "
         f"(worst {_g(r['pd']['worst_final_force_error'])} N/m).  Measuring λ' at 1 kHz requires a "
         f"filter slower than the force pole (sampled loop gain "
@@ -438,7 +486,11 @@ def _section_reproduction(m, figs, config):
       f"force error |λ(5) − λ_d|: paper {pc['final_force_error']['paper']}, ours "
       f"{_g(pc['final_force_error']['ours'])} (joint reading "
       f"{_g(pc['final_force_error']['ours_joint_reading'])}).  The physical parameter set is "
-      "not given in the paper (erratum 10), so the match can only be in magnitude.\n")  # fmt: skip
+      "not given in the paper (erratum 10), so the match can only be in magnitude.  The "
+      "controller's first force reading here is λ_d = "
+      f"{_g(m['model']['lambda_d'])} (the study's runs start pressed with the desired "
+      "force), not the 0 of erratum 11 that `sliding.paper.run()` and notebook 03 use; "
+      "the early force transient differs accordingly.\n")  # fmt: skip
     for k in range(2, 8):
         a(_img(f"paper_fig{k}.png", figs, f"paper Fig. {k}"))
     a("")
@@ -792,7 +844,7 @@ def _section_robustness(m, figs, config):
     a = L.append
     r = m["robustness"]
     bu = r["boundary_layer"]["chattering_blowups"]
-    labels = config.labels
+    labels = _sweep_labels(r, config.labels)
     a("## 7. Robustness: Monte Carlo over the true parameters\n")
     a(f"{r['samples']} plants (seed {r['seed']}; sample i from SeedSequence(seed, "
       "spawn_key=(i,)), so the numbers do not depend on the number of workers).  "
@@ -849,6 +901,16 @@ def _section_robustness(m, figs, config):
         f"{_g(bl['inertia_critical'])} kg m² (for instance α < {_g(bl['alpha_critical'])} "
         "with β, η nominal).  "
     )
+    if bl.get("contact_model") == "compliant":
+        text += (
+            "The sweep's contact is compliant: at the sampling rate the elbow is not held "
+            "by the surface, so the inertia the layer drives is the free arm's 1/(Lᵀ D⁻¹ L) "
+            f"(D11 − D12²/D22 here), {_g(bl['inertia_nominal_contact'])} kg m² for the "
+            "nominal plant, below the limit: the nominal plant itself sits at Ts S / A = "
+            f"{_g(bl['sampled_gain_nominal_contact'])} with a compliant contact (at 1 kHz, "
+            "ε = 0.05), and the gains of the sweep's plants below use this inertia, each "
+            "with its own ε and Ts.  "
+        )
     if bu["smc"]["count"]:
         s_ = bu["smc"]
         above = s_.get("count_gain_at_or_above_limit")
@@ -866,14 +928,14 @@ def _section_robustness(m, figs, config):
                      f"{_g(bl['stability_limit'])} as the scalar analysis predicts, "
                      f"{s_['count_gain_below_limit']} lie below it")  # fmt: skip
         lo, lim = s_["min_gain_of_blowups"], bl["stability_limit"]
-        nom = bl["sampled_gain_nominal"]
+        nom = bl.get("sampled_gain_nominal_contact", bl["sampled_gain_nominal"])
         if lo is not None and nom >= lo:
             text += (f"; the nominal plant's own gain ({_g(nom)}) lies above the smallest "
                      "gain of a blow-up")  # fmt: skip
         if lo is not None and lo < lim:
-            text += (".  The onset is therefore earlier than the rigid scalar analysis says "
-                     "(this sweep's plants have a compliant contact, friction and the full "
-                     "two-link dynamics, which the analysis leaves out)")  # fmt: skip
+            text += (".  Some blow-ups lie below the scalar limit (the analysis leaves out "
+                     "the contact's own dynamics, friction, the sensor lag and the "
+                     "coupling of the two joints)")  # fmt: skip
         eps = m["robustness"].get("ranges", {}).get("epsilon")
         drawn = (f"draws ε in [{_g(eps[0])}, {_g(eps[1])}] (each plant's gain uses its own ε "
                  "and Ts), not by the rate rule" if eps and eps[0] != eps[1]

@@ -31,10 +31,12 @@ from .experiments import (
     _complex_list,
     _disturbance_experiment,
     _force_channel,
+    _layer_inertia,
     _random_error_stability,
     _realization_check,
     _stable_scale_range,
     _sweep_boundary_layer_gains,
+    _sweep_contact_model,
     _sweep_linear_stability,
     _try_design,
 )
@@ -199,11 +201,18 @@ class SweepStage:
     boundary_layer_gains : numpy.ndarray
         ``Ts S / A(alpha)`` per sweep plant.
     boundary_layer_nominal : float
-        The same on the nominal plant.
+        The same on the nominal plant, rigid contact (``A = L^T D L``).
     alpha_critical : float
-        The ``alpha`` at which the gain reaches 2 (``beta, eta`` nominal).
+        The ``alpha`` at which the rigid gain reaches 2 (``beta, eta`` nominal).
     linear_unstable : dict of str to int
         Per PD gain, the sweep plants whose linear closed loop is unstable.
+    boundary_layer_contact : str
+        The sweep's contact model (``"rigid"`` or ``"compliant"``): the inertia of
+        ``boundary_layer_gains`` (``1 / (L^T D^-1 L)`` on a compliant contact).
+    boundary_layer_nominal_contact : float
+        ``Ts S / A`` of the nominal plant with that contact model.
+    layer_inertia_nominal : float
+        ``A`` of the nominal plant with that contact model.
     """
 
     sweep: object
@@ -212,6 +221,9 @@ class SweepStage:
     boundary_layer_nominal: float
     alpha_critical: float
     linear_unstable: dict
+    boundary_layer_contact: str = "rigid"
+    boundary_layer_nominal_contact: float = float("nan")
+    layer_inertia_nominal: float = float("nan")
 
 
 @dataclass(frozen=True, eq=False)
@@ -491,11 +503,19 @@ def sweep_stage(
             progress=progress.bar,
         )
     S_bl = _boundary_layer_rate(s.robot, s.reference, paper.T_FINAL)
+    contact = _sweep_contact_model(sweep)
     return SweepStage(
         sweep=sweep,
         boundary_layer_rate=S_bl,
         boundary_layer_gains=_sweep_boundary_layer_gains(sweep, paper.T_FINAL),
         boundary_layer_nominal=float(_boundary_layer_gains(s.robot, S_bl, [s.alpha_nominal])[0]),
+        boundary_layer_contact=contact,
+        boundary_layer_nominal_contact=float(
+            _boundary_layer_gains(s.robot, S_bl, [s.alpha_nominal], contact=contact)[0]
+        ),
+        layer_inertia_nominal=_layer_inertia(
+            s.robot, s.robot.operating_point, s.alpha_nominal, contact
+        ),
         alpha_critical=_alpha_critical(s.robot, S_bl, s.alpha_nominal),
         linear_unstable={
             gain: _sweep_linear_stability(d, config.design_q1, s.lam0, sweep)

@@ -164,7 +164,18 @@ def test_report_labels_and_caveats_of_the_review(study_dir, metrics):
     assert metrics["smc"]["label"].startswith("SMC (paper eps = 0.05")
     assert "outside the protocol" in text and "**Not the protocol comparison.**" in text
     smc_rate = c["smc_paper_epsilon"]["Ts_times_fastest"]
-    assert f"Ts·|p_fast| = {smc_rate:.3g} inside its boundary layer" in text
+    assert f"at 1 kHz its boundary layer has Ts·|p_fast| = {smc_rate:.3g}" in text
+    # the sweep's tables say what the sweep draws (review: they said "eps = 0.05, 1 kHz"
+    # while epsilon and Ts are drawn per sample, sliding.study.physical.DEFAULT_RANGES)
+    rng = metrics["robustness"]["ranges"]
+    assert rng["epsilon"][0] < rng["epsilon"][1] and rng["sample_time"][0] < rng["sample_time"][1]
+    sweep_part = text[text.index("## 7. Robustness") :]
+    assert "| SMC (paper gains; ε drawn in" in sweep_part
+    assert "| SMC (paper eps = 0.05" not in sweep_part and "| PD (1 kHz" not in sweep_part
+    # the ranking of PD against SMC states the information asymmetry
+    assert "the PD has the nominal model α_nom as feedforward, the SMC α̂ = 0" in text
+    # the reproduction states its first force reading (erratum 11 / paper.run() use 0)
+    assert "first force reading here is λ_d = 10" in text
     assert "velocity filter (pole -250 1/s, τ = 4 ms, the same for every design" in text
     assert "RMS force error λ, last 0.5 s" in text and "[N]" in text
     assert "LQR and LQG" in c["protocol"]
@@ -537,3 +548,22 @@ def test_compliant_comparison_starts_pressed_in(study_dir, metrics):
         if d["available"] and not d.get("failed"):
             assert d["initial_force"] == pytest.approx(d["initial_force_desired"], rel=1e-6)
     assert "pressed into the surface with λ_d(0)" in text and "*undeformed*" not in text
+
+
+def test_the_sampled_layer_uses_the_inertia_of_the_sweeps_contact(metrics):
+    """Review: the chattering blow-ups were explained with the rigid reduced inertia
+    L^T D L = alpha + beta + 2 eta cos q2* (1.259), while on the sweep's compliant contact
+    the elbow is free at the sampling rate: A = D11 - D12^2 / D22 (Sec. IV inertia,
+    D12 = beta + eta cos q2*, D22 = beta; 0.785), Ts S / A = 2.29 > 2 at eps = 0.05."""
+    bl = metrics["robustness"]["boundary_layer"]
+    a, b, e = paper.ALPHA_TRUE
+    c = math.cos(paper.Q0[1])
+    rigid = a + b + 2 * e * c
+    free = rigid - (b + e * c) ** 2 / b
+    assert bl["sampled_gain_nominal"] == pytest.approx(1e-3 * bl["rate_S"] / rigid, rel=1e-12)
+    if bl["contact_model"] == "compliant":
+        assert bl["inertia_nominal_contact"] == pytest.approx(free, rel=1e-12)
+        assert bl["sampled_gain_nominal_contact"] == pytest.approx(
+            1e-3 * bl["rate_S"] / free, rel=1e-12
+        )
+        assert bl["inertia_nominal_contact"] < bl["inertia_critical"] < rigid
