@@ -229,6 +229,8 @@ def place_pd(
     floor = pole_floor(A, E)
     p = validate_poles(poles, floor)
     n, m = B.shape
+    if kd is None or isinstance(kd, (bool, np.bool_)):
+        raise ArgumentError(f"kd must be 'search', 'min_norm' or an m x n array, got {kd!r}")
     if not isinstance(kd, str):
         Kd_user = as_matrix(kd, "kd", shape=(m, n))
         E_K = E + B @ Kd_user

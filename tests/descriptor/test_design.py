@@ -610,6 +610,7 @@ def test_bad_poles(poles, err):
         ({"singularity_weight": -1.0}, "singularity_weight"),
         ({"singularity_weight": "x"}, "singularity_weight"),
         ({"kd": "large"}, "kd"),
+        ({"kd": None}, "kd must be 'search', 'min_norm' or an m x n array"),
     ],
 )
 def test_bad_options(kwargs, match):
