@@ -139,7 +139,11 @@ _REPLACEMENTS = {
     "forced_response": "descriptor.forced_response(sys, T, U)",
     "step_info": "descriptor.step_info(sys)",
     "bode_plot": "descriptor.bode_plot(sys) or control.bode_plot(control.frequency_response(sys))",
-    "nyquist_plot": "descriptor.nyquist_plot(sys) or control.nyquist_response(sys).plot()",
+    "nyquist_plot": (
+        "descriptor.nyquist_plot(sys) (control.nyquist_response indents the contour around "
+        "imaginary-axis poles only for StateSpace and TransferFunction: give it "
+        "descriptor.to_ss(sys) for an impulse-free system)"
+    ),
     "balanced_reduction": "descriptor.balanced_reduction(sys, orders)",
     "balred": "descriptor.balanced_reduction(sys, orders)",
     "modred": "descriptor.balanced_reduction(sys, orders, method='matchdc')",
