@@ -60,6 +60,7 @@ from ._validation import system_data
 from .exceptions import (
     ArgumentError,
     DimensionError,
+    IllPosedError,
     NonFiniteError,
     UnsupportedAttributeError,
 )
@@ -494,10 +495,18 @@ class DescriptorStateSpace(_compat.EntryPointGuards, LTI):
             else:
                 from .pencil import pencil_structure
 
-                values = np.asarray(
-                    pencil_structure(self._A, self._E, atol=atol, rtol=rtol).finite_eigenvalues,
-                    dtype=complex,
-                ).ravel()
+                st = pencil_structure(self._A, self._E, atol=atol, rtol=rtol)
+                if not st.regular:
+                    # regular when built (dss), singular at the threshold: no finite poles
+                    # to return, rather than an empty list that would look like an answer
+                    raise IllPosedError(
+                        f"poles: the pencil sE - A is singular at the rank threshold "
+                        f"{st.tol:.3g} (normal rank {st.normal_rank} < {self.nstates}), "
+                        "although it was accepted as regular: its finite eigenvalues are not "
+                        "determined in these units; balance the system (descriptor.balance) "
+                        "or give atol/rtol"
+                    )
+                values = np.asarray(st.finite_eigenvalues, dtype=complex).ravel()
             self._cache[key] = values
         return self._cache[key].copy()
 

@@ -688,3 +688,26 @@ def test_repr_formats_and_html():
     assert "x[k+1]" in Gd._repr_html_()
     big = ds.dss(ct.rss(12, 1, 1))
     assert big._repr_html_() is None  # larger than statesp.latex_maxsize, as StateSpace
+
+
+def test_poles_of_a_system_singular_at_the_threshold_in_its_units_are_refused():
+    """The mass chain of the examples with its states and equations scaled over 1e+-5:
+    accepted as regular (the regularity certificate of dss), but singular at the rank
+    threshold in these units (normal rank 4 < 5 by the staircase): ``poles()`` returned an
+    empty list, as if the system had no finite pole.  It now raises; balanced, the poles
+    are those of the mass chain (reference: the example in its own units)."""
+    import warnings
+
+    from descriptor.exceptions import IllConditionedWarning, IllPosedError
+
+    m = ds.load_example("mass-chain")
+    dl = 1e5 ** np.linspace(-1, 1, 5)
+    dr = 1e5 ** np.linspace(-1, 1, 5) * np.linspace(0.5, 2, 5)
+    M = ds.dss(np.diag(dl) @ m.A @ np.diag(dr), np.diag(dl) @ m.B, m.C @ np.diag(dr), m.D,
+               np.diag(dl) @ m.E @ np.diag(dr))  # fmt: skip
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IllConditionedWarning)
+        with pytest.raises(IllPosedError, match="balance"):
+            M.poles()
+        got = np.sort_complex(ds.balance(M).poles())
+    assert np.allclose(got, np.sort_complex(m.poles()), rtol=1e-10)
