@@ -85,6 +85,8 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
+from descriptor.tolerance import default_rtol
+
 from ._integration import FORCE_LIMIT_FACTOR
 from ._numerics import as_positive, as_vector
 from .exceptions import ArgumentError, DimensionError, NonFiniteError
@@ -180,6 +182,27 @@ def _kernels(robot):
 
 
 # --------------------------------------------------------------------------- helpers
+
+
+def _check_inertia(kern, S, q0, alpha, c, n):
+    """Raise :class:`ArgumentError` naming the samples whose ``D(q0)`` is not positive
+    definite (the test of :meth:`~sliding.model.ConstrainedRobot.check_inertia`, once
+    before the run, all samples at once)."""
+    q = np.asarray(q0, dtype=float).reshape(n, -1)
+    D = kern["D"](S, q, alpha, c).reshape(n, n, S).transpose(2, 0, 1)
+    ev = np.linalg.eigvalsh(0.5 * (D + D.transpose(0, 2, 1)))
+    scale = np.abs(ev).max(axis=1)
+    bad = np.flatnonzero(~(ev[:, 0] > default_rtol(n) * scale))
+    if bad.size:
+        k = int(bad[0])
+        a = alpha[:, k if alpha.shape[1] > 1 else 0]
+        more = "" if bad.size <= 10 else f" (and {bad.size - 10} more)"
+        raise ArgumentError(
+            f"alpha is not a physical parameter set for sample(s) {bad[:10].tolist()}{more}: "
+            f"the inertia matrix D(q0) is not positive definite (sample {k}: alpha = "
+            f"{a.tolist()}, smallest eigenvalue {ev[k, 0]:.3g}, ||D||_2 = {scale[k]:.3g}); "
+            "masses and inertias must be positive"
+        )
 
 
 def _mv(M, v):
@@ -853,7 +876,9 @@ def simulate_batch(
         Bad options (``t_final`` not a multiple of ``sample_time``, ``substeps < 1``, a
         controller without the batched interface, negative friction, nonpositive
         ``sensor_tau``, a nonpositive contact stiffness or negative damping, a contact
-        with a continuous-time controller).
+        with a continuous-time controller); an ``alpha`` that is not a physical parameter
+        set for some sample (``D(q0)`` not positive definite, as
+        :meth:`~sliding.model.ConstrainedRobot.check_inertia`; the message lists them).
     DimensionError, NonFiniteError
         Arrays of the wrong shape or with NaN or Inf.
     OffManifoldError
@@ -937,6 +962,7 @@ def simulate_batch(
     w = as_positive(baumgarte, "baumgarte", allow_zero=True)
     limit = None if divergence_limit is None else as_positive(divergence_limit, "divergence_limit")
     kern = _kernels(robot)
+    _check_inertia(kern, S, q0, alpha, c, n)
     ff = getattr(controller, "feedforward", False)
     cont = bool(getattr(controller, "continuous", False))
     contact, rate = None, None

@@ -29,6 +29,10 @@ error                                     raised when
 :class:`DivergenceError`                  (a :class:`SimulationError`) the closed loop
                                           diverged: a non-finite state, torque or
                                           multiplier, or joints beyond the divergence limit
+:class:`SlidingWarning`                   (warning) the base of the warnings; issued
+                                          itself when a simulation starts on another
+                                          branch of the constraint than its reference
+                                          (:func:`sliding.plant.simulate`)
 :class:`AlgebraicLoopWarning`             (warning) the exact force loop met a loop gain
                                           >= 1: its solution may not be unique
 ========================================  ===============================================

@@ -106,7 +106,9 @@ class ConstrainedRobot:
         arguments of the compiled functions, not baked in, so models that differ only in
         these values share the compiled code.
     nominal : sequence of float, optional
-        Default parameter values used when a numeric method gets no ``alpha``.
+        Default parameter values used when a numeric method gets no ``alpha``.  With an
+        ``operating_point`` they must give a positive definite ``D`` there
+        (:meth:`check_inertia`).
     operating_point : sequence of float, optional
         A configuration on the manifold (checked) at which the partition is chosen.
     independent : sequence of int, optional
@@ -137,7 +139,8 @@ class ConstrainedRobot:
         ``J`` has not full row rank at the operating point, or the chosen ``J2`` is
         singular there.
     DimensionError, ArgumentError
-        Wrong lengths or values of ``operating_point``, ``independent``, ``nominal``.
+        Wrong lengths or values of ``operating_point``, ``independent``, ``nominal``
+        (``nominal`` whose inertia matrix is not positive definite at the operating point).
 
     Notes
     -----
@@ -287,6 +290,8 @@ class ConstrainedRobot:
             q0 = as_vector(operating_point, n, "operating_point")
             self.check_on_manifold(q0)
             self.operating_point = q0
+            if self.nominal is not None:
+                self.check_inertia(q0, self.nominal, name="nominal")
             # the scale of the rank decisions on J and J2 (one threshold per problem)
             self._J_scale = self._jacobian_scale(q0)
         self._set_partition(independent)
@@ -502,7 +507,12 @@ class ConstrainedRobot:
     # public numerics -------------------------------------------------------------
 
     def inertia(self, q, alpha=None):
-        """Inertia matrix ``D(q)``, shape (n, n)."""
+        """Inertia matrix ``D(q)``, shape (n, n).
+
+        ``D`` is linear in ``alpha`` and evaluated for any ``alpha`` (its columns for the
+        unit vectors, say); whether ``alpha`` is a physical parameter set (``D`` positive
+        definite) is checked by :meth:`check_inertia`, which the simulators call.
+        """
         return self._k_D(self._q(q), self._alpha(alpha).tolist())
 
     def coriolis(self, q, dq, alpha=None):
@@ -571,6 +581,59 @@ class ConstrainedRobot:
         return self._k_Y(q, dq, L @ dqr1, L @ ddqr1 + Ld @ dqr1)
 
     # manifold --------------------------------------------------------------------
+
+    def check_inertia(self, q, alpha=None, *, name="alpha"):
+        """Raise :class:`ArgumentError` unless ``D(q, alpha)`` is positive definite.
+
+        Parameters
+        ----------
+        q : sequence of float
+            The configuration (the initial one of a simulation, the operating point).
+        alpha : sequence of float, optional
+            The parameters (default ``nominal``).
+        name : str, optional
+            The argument named in the message.
+
+        Returns
+        -------
+        float
+            The smallest eigenvalue of ``D`` relative to ``||D||_2``.
+
+        Raises
+        ------
+        ArgumentError
+            The smallest eigenvalue of the symmetric ``D`` is not above
+            ``default_rtol(n) ||D||_2`` (``100 n eps`` of the matrix's own scale, the
+            toolbox's tolerance policy): no physical arm has these parameters (a negative
+            or zero mass or inertia), and the constrained dynamics would be meaningless
+            or singular.
+        DimensionError, NonFiniteError
+            ``q`` or ``alpha`` of the wrong length or not finite.
+
+        Examples
+        --------
+        >>> from sliding import paper
+        >>> robot = paper.robot()
+        >>> robot.check_inertia(robot.operating_point, [0.8, 0.32, 0.4]) > 0
+        True
+        >>> robot.check_inertia(robot.operating_point, [-1.0, 0.0, 0.0])
+        Traceback (most recent call last):
+        ...
+        sliding.exceptions.ArgumentError: alpha = [-1.0, 0.0, 0.0] is not a physical ...
+        """
+        q = self._q(q)
+        a = self._alpha(alpha)
+        D = np.asarray(self._k_D(q, a.tolist()), dtype=float)
+        ev = np.linalg.eigvalsh(0.5 * (D + D.T))
+        scale = float(np.max(np.abs(ev)))
+        if not ev[0] > default_rtol(self.n) * scale:
+            raise ArgumentError(
+                f"{name} = {a.tolist()} is not a physical parameter set for {self.name}: the "
+                f"inertia matrix D(q) at q = {q.tolist()} is not positive definite (smallest "
+                f"eigenvalue {ev[0]:.3g}, ||D||_2 = {scale:.3g}); masses and inertias must be "
+                "positive"
+            )
+        return float(ev[0] / scale)
 
     def check_on_manifold(self, q, dq=None, *, tol=None):
         """Raise :class:`OffManifoldError` unless ``psi(q) = 0`` (and ``J q' = 0``)."""

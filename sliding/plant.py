@@ -167,8 +167,10 @@ from .exceptions import (
     DivergenceError,
     NonFiniteError,
     SimulationError,
+    SingularPartitionError,
+    SlidingWarning,
 )
-from .model import require_robot
+from .model import ConstrainedRobot, require_robot
 from .results import SimulationResult, _metrics
 
 __all__ = ["simulate", "ClosedLoop", "OpenLoop"]
@@ -343,6 +345,49 @@ class _Plant:
         return q, dq, True
 
 
+def _warn_if_other_branch(robot, controller, q0):
+    """Warn if ``q0`` and the reference's ``q_d(0)`` have opposite signs of ``det J2``.
+
+    Once per simulation, before the run (not in the right-hand side).  ``J2`` is taken in
+    the partition of the reference's robot when it has one (the coordinates the reference
+    was completed in), else in ``robot``'s; a configuration where ``J2`` is singular by the
+    robot's rank policy (:meth:`~sliding.model.ConstrainedRobot._check_J2`) has no branch
+    and is not compared.
+    """
+    ref = _reference_of(controller)
+    if ref is None or not callable(ref):
+        return
+    q_d = getattr(ref(0.0), "q", None)
+    if q_d is None:
+        return
+    q_d = np.asarray(q_d, dtype=float).ravel()
+    if q_d.shape != (robot.n,) or not np.all(np.isfinite(q_d)):
+        return
+    part = getattr(ref, "robot", None)
+    if not isinstance(part, ConstrainedRobot) or (part.n, part.m) != (robot.n, robot.m):
+        part = robot
+    signs = []
+    for q in (q0, q_d):
+        J = part.jacobian(q)
+        try:
+            part._check_J2(J)
+        except SingularPartitionError:
+            return
+        signs.append(float(np.sign(np.linalg.det(J[:, part._i2]))))
+    if signs[0] != signs[1]:
+        i2 = part._i2
+        warnings.warn(
+            f"the initial configuration q0 = {np.round(q0, 6).tolist()} is on another branch "
+            f"of the constraint than the reference at t = 0 (q_d = {np.round(q_d, 6).tolist()}):"
+            f" det J2 of the dependent coordinates {part.dependent} has the opposite sign, so "
+            "they cannot reach the reference without crossing a singular J2 (|q2 - q2_d| = "
+            f"{np.round(np.abs(q0[i2] - q_d[i2]), 6).tolist()} at t = 0); start on the "
+            "reference's branch, e.g. robot.complete(q1, guess=q_d)",
+            SlidingWarning,
+            stacklevel=3,
+        )
+
+
 def _check_controller(controller, n):
     for name in ("initial_state", "output", "state_derivative"):
         if not callable(getattr(controller, name, None)):
@@ -448,7 +493,10 @@ def simulate(
         The initial state violates ``psi(q0) = 0`` or ``J q0' = 0``.
     DimensionError, NonFiniteError, ArgumentError
         Bad shapes, NaN or Inf in the data, or bad options; ``robot`` not a
-        :class:`~sliding.model.ConstrainedRobot`, a controller without the interface.
+        :class:`~sliding.model.ConstrainedRobot`, a controller without the interface;
+        an ``alpha`` that is not a physical parameter set (``D(q0)`` not positive
+        definite, :meth:`~sliding.model.ConstrainedRobot.check_inertia`; checked once,
+        at ``q0``).
     AlgebraicLoopError
         Continuous mode with an ideal sensor: the force loop has no solution.
     DivergenceError
@@ -460,6 +508,17 @@ def simulate(
         The solver failed (``reason="integrator"``), the constrained dynamics became
         singular (``"singular_dynamics"``) or the model's equations raised an arithmetic
         error such as an overflow (``"arithmetic"``); ``t`` is the time of the failure.
+
+    Warns
+    -----
+    SlidingWarning
+        ``q0`` is on another branch of the constraint than the controller's reference at
+        ``t = 0``: ``det J2`` (the block of the dependent coordinates, in the partition of
+        the reference's robot) has opposite signs at ``q0`` and at ``q_d(0)``.  The
+        dependent coordinates cannot reach ``q2_d`` without crossing a singular ``J2``,
+        which the reduced controllers (they regulate ``q1``) do not do: the run tracks
+        ``q1_d`` on the mirror branch (the paper's arm with the elbow at ``-q2*`` instead
+        of ``+q2*``).  Nothing is checked for a controller without a ``reference``.
 
     Notes
     -----
@@ -520,6 +579,8 @@ def simulate(
     hw = hardware_options(actuator, sensors, friction, contact, sample_time, sensor_tau)
     if contact is None:
         robot.check_on_manifold(q0, dq0)
+    robot.check_inertia(q0, alpha)  # a physical alpha: D(q0) positive definite
+    _warn_if_other_branch(robot, controller, q0)
     if sample_time is not None:
         sample_time = as_positive(sample_time, "sample_time")
         if not sample_time < t_final:

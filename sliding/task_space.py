@@ -753,6 +753,8 @@ class PathReference:
     force : float, sequence or callable, optional
         Desired normal force in N (:func:`normal_force`), constant or ``force(t)``;
         ``lambda_d = force / |grad phi(H(q_d))|`` (:func:`lambda_from_normal_force`).
+        Any sign is accepted, deliberately: the rigid constraint of :mod:`sliding.plant`
+        is bilateral (see the Notes), and ``force < 0`` is a pull along ``n``.
     lam : float, sequence or callable, optional
         The desired multiplier itself (give ``force`` or ``lam``, not both; a float when
         ``m = 1``).
@@ -801,6 +803,18 @@ class PathReference:
     rounding whatever the path; for a path on the constraint the joint values equal those
     of the inverse kinematics (the tests check both).
 
+    One-sided or bilateral contact: the reference does not know which side of the surface
+    the environment is on, and the rigid plant of :mod:`sliding.plant` holds the tip on
+    ``psi = 0`` with a multiplier of either sign (a slot, a pinned tip, or a surface the
+    tip is glued to), so ``force`` and ``lam`` are not restricted in sign (as in
+    :class:`~sliding.reference.Reference`).  ``f > 0`` is a push of the environment on the
+    tip along ``n`` (towards ``phi > 0``; the paper's disc pushing the tip outwards with
+    ``lambda_d = 10``), ``f < 0`` a pull.  A one-sided contact can exert only one sign:
+    the compliant contact :class:`~sliding.contact.Compliant` (environment in ``psi <
+    0``) only pushes, ``lambda >= 0``, so with it a negative ``force`` is not reachable
+    (the tip leaves the surface; :meth:`~sliding.contact.Compliant.pressed_configuration`
+    refuses a negative ``lam`` with :class:`~sliding.exceptions.ArgumentError`).
+
     References
     ----------
     N. H. McClamroch, D. Wang, "Feedback stabilization and tracking of constrained
@@ -822,6 +836,12 @@ class PathReference:
     (0.1, [20.0], (0,))
     >>> round(float(ref.robot.constraint(p.q)[0]), 12)
     0.0
+
+    A pull of 5 N on the bilateral rigid contact (a negative multiplier):
+
+    >>> pull = PathReference(robot, arc_length_path(robot), 0.0, force=-5.0)
+    >>> bool(pull(0.0).lam[0] < 0.0)
+    True
     """
 
     def __init__(
