@@ -66,6 +66,7 @@ from .exceptions import (
 from .pencil._slicot import ag08bd
 from .pencil.evaluation import diagonal_blocks, shifted_schur_solve
 from .pencil.regularity import is_regular_pencil, singular_pencil_error
+from .pencil.zeros import zero_data
 from .tolerance import default_rtol, rank_tolerance
 
 __all__ = ["DescriptorStateSpace", "dss"]
@@ -306,17 +307,31 @@ class DescriptorStateSpace(_compat.EntryPointGuards, LTI):
 
     # ------------------------------------------------------------------ evaluation
     def _schur(self):
-        """Real generalized Schur form of (A, E) and its diagonal blocks, computed once."""
+        """Real generalized Schur form of the balanced pencil and its diagonal blocks,
+        computed once.
+
+        The pencil is first balanced by a diagonal equivalence ``(Dl A Dr, Dl E Dr)``
+        (:func:`descriptor.pencil.balance_pencil`, SLICOT TG01AD checked by Ward's
+        objective, on ``A`` and ``E`` only), then reduced by QZ:
+        ``G(x) = (C Dr Z) (x T_E - T_A)^{-1} (Q^T Dl B) + D``.  A diagonal change of the
+        units of the states or of the equations, ``(Sl A Sr, Sl E Sr, Sl B, C Sr)``, gives
+        (up to rounding of the balancing) the same balanced pencil, so the values and the
+        singularity test of :meth:`_evaluate`, relative to the norms of the *balanced*
+        pencil, do not depend on those units.
+        """
         if "schur" not in self._cache:
-            TA, TE, Q, Z = sla.qz(self._A, self._E, output="real")
+            from .pencil.balance import balance_pencil
+
+            (Ab, Eb), dl, dr = balance_pencil(self._A, self._E)
+            TA, TE, Q, Z = sla.qz(Ab, Eb, output="real")
             self._cache["schur"] = (
                 TA,
                 TE,
-                Q.T @ self._B,
-                self._C @ Z,
+                Q.T @ (dl[:, None] * self._B),
+                (self._C * dr) @ Z,
                 diagonal_blocks(TA),
-                np.linalg.norm(self._A, 1),
-                np.linalg.norm(self._E, 1),
+                np.linalg.norm(Ab, 1),
+                np.linalg.norm(Eb, 1),
             )
         return self._cache["schur"]
 
@@ -534,13 +549,17 @@ class DescriptorStateSpace(_compat.EntryPointGuards, LTI):
         ----------
         atol, rtol : float, optional
             Rank tolerance (see :mod:`descriptor.tolerance`); converted to AG08BD's
-            relative tolerance ``tol / max_k ||M_k||_1`` over the data ``A, E, B 2^kb,
-            C 2^kc, D 2^(kb + kc)``, where the powers of two bring ``||B||_1`` and
-            ``||C||_1`` to ``(s/2, s]``, ``s = max(||A||_1, ||E||_1)`` (without a user
-            ``atol``, which is absolute in the units of the data).  This is a diagonal
-            equivalence of the system pencil, exact in floating point, that leaves the
-            zeros unchanged and makes the rank decisions independent of the units of the
-            inputs and outputs.
+            relative tolerance ``tol / max_k ||M_k||_1`` over the data of
+            :func:`descriptor.pencil.zeros.zero_data`, shared with
+            :func:`descriptor.system_zeros`.  With the default tolerance that is the
+            system pencil balanced by powers of two in the units of the equations, states,
+            inputs, outputs *and time* (Ward's log least-squares objective with a free time
+            factor ``t``: ``t A, t B`` and zeros ``t z``, divided by ``t`` again), an exact
+            strict equivalence: the zeros do not depend on the unit of time
+            (``A, B -> a A, a B`` multiplies them by ``a``) nor on a diagonal scaling of the
+            realization.  With an explicit tolerance the data as given, with ``B 2^kb``,
+            ``C 2^kc``, ``D 2^(kb + kc)`` at the scale of ``(A, E)`` (not with a user
+            ``atol``, which is absolute in the units of the data).
 
         Returns
         -------
@@ -580,12 +599,11 @@ class DescriptorStateSpace(_compat.EntryPointGuards, LTI):
         n, m, p = self.nstates, self.ninputs, self.noutputs
         if n == 0:
             return np.zeros(0, dtype=complex)
-        A, B, C, D, E = self._data()
-        # the zeros of B 2^kb, C 2^kc, D 2^(kb + kc): an exact diagonal equivalence of the
-        # system pencil (same zeros) that brings ||B||_1, ||C||_1 to the scale of (A, E), so
-        # that the rank decisions do not depend on the units of the inputs and outputs
-        kb, kc = _unit_exponent(B, A, E, atol), _unit_exponent(C, A, E, atol)
-        B, C, D = np.ldexp(B, kb), np.ldexp(C, kc), np.ldexp(D, kb + kc)
+        # the data of descriptor.pencil.zeros.zero_data, shared with system_zeros: with the
+        # default tolerance the system pencil balanced by powers of two in the units of the
+        # equations, states, inputs, outputs and time (an exact strict equivalence in the
+        # variable t s: zeros times t), so that no rank decision depends on these units
+        A, B, C, D, E, t = zero_data(*self._data(), atol, rtol)
         scale = max(np.linalg.norm(M, 1) for M in (A, E, B, C, D) if M.size)
         tol_abs = rank_tolerance(A, E, B, C, D, atol=atol, rtol=rtol)
         tol = min(tol_abs / scale, 0.5) if scale > 0 else 0.0
@@ -597,7 +615,7 @@ class DescriptorStateSpace(_compat.EntryPointGuards, LTI):
         Af, Ef = out["Af"], out["Ef"]
         if Af.size == 0:
             return np.zeros(0, dtype=complex)
-        values = sla.eigvals(Af, Ef).astype(complex)
+        values = sla.eigvals(Af, Ef).astype(complex) / t
         return values[np.isfinite(values)]  # Ef is nonsingular: a guard, never a filter
 
     # ------------------------------------------------------------------ printing
@@ -835,18 +853,6 @@ class DescriptorStateSpace(_compat.EntryPointGuards, LTI):
             copy_names=copy_names,
             **kwargs,
         )
-
-
-def _unit_exponent(M, A, E, atol):
-    """``k`` with ``||M 2^k||_1`` in ``(s/2, s]``, ``s = max(||A||_1, ||E||_1)``; 0 for zero
-    data or a user ``atol``."""
-    if atol is not None and float(atol) > 0:
-        return 0
-    norm = float(np.linalg.norm(M, 1)) if M.size else 0.0
-    scale = max(float(np.linalg.norm(A, 1)), float(np.linalg.norm(E, 1)))
-    if norm == 0.0 or scale == 0.0 or not np.isfinite(norm):
-        return 0
-    return int(np.floor(np.log2(scale / norm)))
 
 
 def dss(

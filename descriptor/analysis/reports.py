@@ -24,7 +24,7 @@ from ..pencil.infinity import (
     infinite_structure,
 )
 from ..pencil.regularity import check_regular
-from ..pencil.zeros import SystemZeros, zeros_of
+from ..pencil.zeros import SystemZeros, zero_data, zeros_of
 from ..tolerance import rank_tolerance
 from ._common import (
     DEFAULT_OFFSET,
@@ -33,7 +33,6 @@ from ._common import (
     matrices,
     mode_floor,
     prepare_ctrb,
-    unit_exponent,
     unstable_mask,
 )
 
@@ -604,14 +603,14 @@ def structure_report(sys, *, atol=None, rtol=None, offset=None):
     # the decisions in the time-normalized unit (A, B -> c A, c B; exact), as every
     # function of the analysis layer makes them (see prepare_ctrb and system_zeros)
     c = time_scale(A, E, atol, rtol)
-    An, Bn = c * A, c * B
+    An = c * A
     tol_s = rank_tolerance(An, E, atol=atol, rtol=rtol)
     check_regular(An, E, tol_s, "structure_report")
     st = pencil_structure(A, E, atol=atol, rtol=rtol)
     impulse_free = impulse_controllable(An, E, np.zeros((A.shape[0], 0)), tol_s)
-    kb, kc = unit_exponent(Bn, An, E, atol), unit_exponent(C, An, E, atol)
-    Bz, Cz, Dz = np.ldexp(Bn, kb), np.ldexp(C, kc), np.ldexp(D, kb + kc)
-    tol_z = rank_tolerance(An, E, Bz, Cz, Dz, atol=atol, rtol=rtol)
+    # the zeros on the data shared with system_zeros and DescriptorStateSpace.zeros
+    Az, Bz, Cz, Dz, Ez, tz = zero_data(A, B, C, D, E, atol, rtol)
+    tol_z = rank_tolerance(Az, Ez, Bz, Cz, Dz, atol=atol, rtol=rtol)
     ctrb = controllability_report(sys, atol=atol, rtol=rtol, offset=offset)
     obsv = observability_report(sys, atol=atol, rtol=rtol, offset=offset)
     return StructureReport(
@@ -625,15 +624,15 @@ def structure_report(sys, *, atol=None, rtol=None, offset=None):
         controllability=ctrb,
         observability=obsv,
         zeros=zeros_of(
-            An,
+            Az,
             Bz,
             Cz,
             Dz,
-            E,
+            Ez,
             tol_z,
             atol,
             rtol,
             (ctrb.uncontrollable_eigenvalues, obsv.unobservable_eigenvalues),
-            time_scale=c,
+            time_scale=tz,
         ),
     )

@@ -5,8 +5,9 @@ import numpy as np
 
 from .._coerce import as_descriptor
 from ..pencil._scaling import time_scale
+from ..pencil.controllability import uncontrollable_modes
 from ..pencil.regularity import check_regular
-from ..pencil.zeros import SystemZeros, zeros_of
+from ..pencil.zeros import SystemZeros, zero_data, zeros_of
 from ..tolerance import rank_tolerance
 from ._common import matrices, unit_exponent
 
@@ -73,15 +74,20 @@ def system_zeros(sys, *, atol=None, rtol=None):
     """
     sys = as_descriptor(sys, "system_zeros")
     A, B, C, D, E = matrices(sys)
-    # with the default tolerance, the time-normalized data (c A, c B): the system pencil
-    # times diag(c, 1), its zeros times c (c a power of two: exact); regularity at the
-    # pencil's own threshold; the zeros on B 2^kb, C 2^kc, D 2^(kb + kc) (a diagonal
-    # equivalence of the system pencil by powers of two: exact, same zeros), so that they
-    # do not depend on the units of time, inputs and outputs
+    # regularity at the pencil's own threshold, on the time-normalized pencil (c A, E)
     c = time_scale(A, E, atol, rtol)
-    A, B = c * A, c * B
-    check_regular(A, E, rank_tolerance(A, E, atol=atol, rtol=rtol), "system_zeros")
-    kb, kc = unit_exponent(B, A, E, atol), unit_exponent(C, A, E, atol)
-    B, C, D = np.ldexp(B, kb), np.ldexp(C, kc), np.ldexp(D, kb + kc)
-    tol = rank_tolerance(A, E, B, C, D, atol=atol, rtol=rtol)
-    return zeros_of(A, B, C, D, E, tol, atol, rtol, time_scale=c)
+    check_regular(c * A, E, rank_tolerance(c * A, E, atol=atol, rtol=rtol), "system_zeros")
+    # the zeros on the data of zero_data, shared with DescriptorStateSpace.zeros: with the
+    # default tolerance the system pencil balanced by powers of two in the units of the
+    # equations, states, inputs, outputs and time (zeros times t), so that they do not
+    # depend on any of these units nor on the internal scaling of the realization
+    As, Bs, Cs, Ds, Es, t = zero_data(A, B, C, D, E, atol, rtol)
+    tol = rank_tolerance(As, Es, Bs, Cs, Ds, atol=atol, rtol=rtol)
+    # the decoupling zeros as the reports decide them: on (c A, c B 2^kb, C 2^kc, E)
+    An, Bn = c * A, np.ldexp(c * B, unit_exponent(c * B, c * A, E, atol))
+    Cn = np.ldexp(C, unit_exponent(C, c * A, E, atol))
+    idz = uncontrollable_modes(An, E, Bn, rank_tolerance(An, E, Bn, atol=atol, rtol=rtol),
+                               "system_zeros") / c  # fmt: skip
+    odz = uncontrollable_modes(An.T, E.T, Cn.T, rank_tolerance(An, E, Cn, atol=atol, rtol=rtol),
+                               "system_zeros") / c  # fmt: skip
+    return zeros_of(As, Bs, Cs, Ds, Es, tol, atol, rtol, (idz, odz), time_scale=t)

@@ -19,11 +19,12 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .._results import complex_list, format_values, frozen
-from ..tolerance import rank_tolerance
+from ..tolerance import EPS, rank_tolerance
+from ._scaling import time_normalization
 from .controllability import uncontrollable_modes
 from .structure import PencilStructure, pencil_structure
 
-__all__ = ["SystemZeros", "system_pencil", "zeros_of"]
+__all__ = ["SystemZeros", "system_pencil", "system_pencil_scaling", "zero_data", "zeros_of"]
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -157,3 +158,122 @@ def zeros_of(A, B, C, D, E, tol, atol, rtol, decoupling=None, time_scale=1.0):
         system_pencil=st,
         tol=float(tol),
     )
+
+
+def _unit_exponent(M, A, E):
+    """``k`` with ``||M 2^k||_1`` in ``(s/2, s]``, ``s = max(||A||_1, ||E||_1)`` (0 for
+    zero data)."""
+    norm = float(np.linalg.norm(M, 1)) if M.size else 0.0
+    scale = max(float(np.linalg.norm(A, 1)) if A.size else 0.0,
+                float(np.linalg.norm(E, 1)) if E.size else 0.0)  # fmt: skip
+    if norm == 0.0 or scale == 0.0 or not np.isfinite(norm):
+        return 0
+    return int(np.floor(np.log2(scale / norm)))
+
+
+def system_pencil_scaling(A, B, C, D, E):
+    """Base-2 exponents ``(r, c, g)`` of the log least-squares scaling of the system pencil
+    ``[[A - sE, B], [C, D]]``, with the unit of time free.
+
+    With ``r`` (``n + p``) the row, ``c`` (``n + m``) the column exponents and ``g`` that of
+    the time factor ``t = 2^g`` (``A, B -> t A, t B``: the zeros times ``t``), it minimises
+    Ward's objective
+
+    .. math::
+
+        \\sum_{e_{ij} \\ne 0} (\\log_2|e_{ij}| + r_i + c_j)^2
+        + \\sum_{[A, B]_{ij} \\ne 0} (\\log_2|[A, B]_{ij}| + r_i + c_j + g)^2
+        + \\sum_{[C, D]_{ij} \\ne 0} (\\log_2|[C, D]_{ij}| + r_{n+i} + c_j)^2
+
+    (minimum-norm solution of the normal equations), rounded to integers.  A change of the
+    units of the equations, states, inputs, outputs and time (``Sl E Sr``, ``a Sl A Sr``,
+    ``a Sl B Su``, ``Sy C Sr``, ``Sy D Su``) adds to every logarithm a term that the
+    unknowns absorb exactly, so the scaled data are the same in every unit up to the
+    rounding to powers of two (a factor below 2 per entry).  When no entry of ``E`` ties the
+    magnitude of ``[A, B]`` to a unit of time (the time exponent is not determined by the
+    normal equations), ``g = 0``.
+    """
+    n, m = B.shape
+    p = C.shape[0]
+    rows, cols = n + p, n + m
+    As, Es = system_pencil(A, B, C, D, E)
+    top = np.zeros((rows, cols), dtype=bool)
+    top[:n] = True
+
+    def pattern(M):
+        nz = M != 0
+        logs = np.zeros(M.shape)
+        logs[nz] = np.log2(np.abs(M[nz]))
+        return nz.astype(float), logs
+
+    ze, le = pattern(Es)
+    za, la = pattern(As)
+    zg, lg = za * top, la * top  # the entries of [A, B]: they carry the time exponent
+    z, lsum = ze + za, le + la
+    k = rows + cols + 1
+    N = np.zeros((k, k))
+    rhs = np.zeros(k)
+    N[:rows, :rows] = np.diag(z.sum(axis=1))
+    N[:rows, rows : rows + cols] = z
+    N[rows : rows + cols, :rows] = z.T
+    N[rows : rows + cols, rows : rows + cols] = np.diag(z.sum(axis=0))
+    g = k - 1
+    N[:rows, g] = N[g, :rows] = zg.sum(axis=1)
+    N[rows : rows + cols, g] = N[g, rows : rows + cols] = zg.sum(axis=0)
+    N[g, g] = zg.sum()
+    rhs[:rows] = -lsum.sum(axis=1)
+    rhs[rows : rows + cols] = -lsum.sum(axis=0)
+    rhs[g] = -lg.sum()
+    U, sv, _ = np.linalg.svd(N)
+    big = sv[0] if sv.size and sv[0] > 0 else 1.0
+    null = U[:, sv <= k * EPS * big]
+    if null.size and np.max(np.abs(null[g])) > 1e-8:
+        # the time exponent is free: fix g = 0 and solve for the others
+        keep = np.arange(g)
+        x = np.zeros(k)
+        x[keep] = np.linalg.lstsq(N[np.ix_(keep, keep)], rhs[keep], rcond=None)[0]
+    else:
+        x = np.linalg.lstsq(N, rhs, rcond=None)[0]
+    if not np.all(np.isfinite(x)):  # pragma: no cover - the normal equations are finite
+        x = np.zeros(k)
+    x = np.round(x).astype(int)
+    return x[:rows], x[rows : rows + cols], int(x[g])
+
+
+def zero_data(A, B, C, D, E, atol=None, rtol=None):
+    """The data on which the zeros of a system are decided, shared by
+    :meth:`descriptor.DescriptorStateSpace.zeros` and :func:`descriptor.system_zeros`:
+    ``(A', B', C', D', E', t)``, a system with the zeros of ``(A, B, C, D, E)`` times ``t``.
+
+    With the default tolerance (``atol`` and ``rtol`` both None) the system pencil scaled
+    by :func:`system_pencil_scaling`, exactly (powers of two): ``A' = t Dl A Dr``,
+    ``B' = t Dl B Du``, ``C' = Dy C Dr``, ``D' = Dy D Du``, ``E' = Dl E Dr``, a strict
+    equivalence of the system pencil in the variable ``t s``; the zeros are then the same
+    in every unit of time, states, equations, inputs and outputs, and for every diagonal
+    scaling of a realization.  With an explicit tolerance the data as given, with ``B``,
+    ``C`` (and ``D``) scaled by powers of two to the scale of ``(A, E)`` unless ``atol``
+    is given (absolute in the units of the data), and ``t = 1``; the same with the time
+    normalization of the pencil layer (``t = time_normalization(A, E)``) if the scaled
+    system pencil would overflow or underflow.
+    """
+    A, B, C, D, E = (np.asarray(M, dtype=float) for M in (A, B, C, D, E))
+    n = A.shape[0]
+    if atol is None and rtol is None and n:
+        r, c, g = system_pencil_scaling(A, B, C, D, E)
+        rl, ry, cr, cu = r[:n, None], r[n:, None], c[None, :n], c[None, n:]
+        out = (
+            np.ldexp(A, rl + cr + g),
+            np.ldexp(B, rl + cu + g),
+            np.ldexp(C, ry + cr),
+            np.ldexp(D, ry + cu),
+            np.ldexp(E, rl + cr),
+        )
+        if all(np.all(np.isfinite(M)) and np.count_nonzero(M) == np.count_nonzero(M0)
+               for M, M0 in zip(out, (A, B, C, D, E), strict=True)):  # fmt: skip
+            return (*out, float(2.0**g))
+    if atol is not None and float(atol) > 0:
+        return A, B, C, D, E, 1.0
+    t = time_normalization(A, E) if atol is None and rtol is None else 1.0
+    A, B = t * A, t * B  # the time normalization of the pencil layer (exact)
+    kb, kc = _unit_exponent(B, A, E), _unit_exponent(C, A, E)
+    return A, np.ldexp(B, kb), np.ldexp(C, kc), np.ldexp(D, kb + kc), E, t

@@ -194,3 +194,74 @@ def test_many_frequencies_large_system_matches_statespace():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         np.testing.assert_allclose(G(1j * w), P(1j * w), rtol=1e-9, atol=1e-13)
+
+
+# --------------------------------------------- evaluation under a diagonal equivalence
+
+
+def _rescaled(G, dl, dr):
+    """``(Dl A Dr, Dl B, C Dr, D, Dl E Dr)``: the same transfer matrix in other units of
+    the states (``Dr``) and of the equations (``Dl``)."""
+    dl, dr = np.asarray(dl, float), np.asarray(dr, float)
+    return ds.dss(dl[:, None] * G.A * dr, dl[:, None] * G.B, G.C * dr, G.D, dl[:, None] * G.E * dr)
+
+
+@pytest.mark.parametrize("k", [0, 2, 4, 6])
+@pytest.mark.parametrize("which", ["both", "equations", "states"])
+def test_evaluation_is_invariant_under_a_diagonal_equivalence(k, which):
+    # constructed system: E = diag(1, 0), A = -I, B = [1; 1], C = [1, 1] is
+    # G(s) = 1/(s+1) + 1 = (s+2)/(s+1) (closed form); the new-user reproducer is
+    # k = 4, dl = dr = [1e-4, 1e4] ("both"), where G(1j) and dcgain gave inf+nanj
+    d, one = np.array([10.0**-k, 10.0**k]), np.ones(2)
+    dl, dr = {"both": (d, d), "equations": (d, one), "states": (one, d)}[which]
+    G0 = ds.dss(-np.eye(2), [[1.0], [1.0]], [[1.0, 1.0]], 0, np.diag([1.0, 0.0]))
+    G = _rescaled(G0, dl, dr)
+    x = np.array([1j, 0, -3, 10j, 1e3j, -0.5 + 2j])
+    exact = (x + 2) / (x + 1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no "singular matrix" RuntimeWarning
+        values = G(x)
+        dc = G.dcgain()
+        r = ct.frequency_response(G, np.array([1.0, 10.0]))
+    np.testing.assert_allclose(values, exact, rtol=1e-12)
+    assert dc == pytest.approx(2.0, rel=1e-12)
+    jw = 1j * np.array([1.0, 10.0])
+    np.testing.assert_allclose(r.complex, (jw + 2) / (jw + 1), rtol=1e-12)
+
+
+@pytest.mark.parametrize("k", [0, 4, 8, 12])
+def test_rlc_evaluation_under_state_scalings_and_at_its_poles(k):
+    # rlc example: G(s) = [2; s] / (s^2 + 2 s + 2) (sympy: C (sE - A)^{-1} B of its integer
+    # data); states and equations rescaled over 1e+-k/2; before the fix evaluation failed
+    # (inf+nanj) from k = 4
+    G0 = ds.load_example("rlc")
+    rng = np.random.default_rng(k)
+    d = 10.0 ** np.linspace(-k / 2, k / 2, G0.nstates)
+    G = _rescaled(G0, rng.permutation(d), rng.permutation(d)[::-1])
+
+    def exact(x):
+        return np.array([2 / (x**2 + 2 * x + 2), x / (x**2 + 2 * x + 2)])
+
+    w = np.logspace(-2, 2, 9)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        values = G(1j * w)[:, 0, :]
+        near = G(-1 + 1j + 1e-6)[:, 0]
+    np.testing.assert_allclose(values, exact(1j * w), rtol=1e-9)
+    np.testing.assert_allclose(near, exact(-1 + 1j + 1e-6), rtol=1e-7)  # |G| ~ 1e6 there
+    np.testing.assert_allclose(G.dcgain().ravel(), [1.0, 0.0], atol=1e-12)
+    # a genuine pole stays a pole: inf and the documented RuntimeWarning
+    with pytest.warns(RuntimeWarning, match="singular matrix"):
+        at_pole = G(-1 + 1j)
+    assert np.all(np.isinf(at_pole.real))
+
+
+@pytest.mark.parametrize("k", [0, 6])
+def test_integrator_under_a_diagonal_equivalence_is_infinite_at_the_origin(k):
+    # G(s) = 1/s + 1 (E = diag(1, 0), A = diag(0, -1), closed form): a pole at s = 0
+    dl = np.array([10.0**-k, 10.0**k])
+    G0 = ds.dss(np.diag([0.0, -1.0]), [[1.0], [1.0]], [[1.0, 1.0]], 0, np.diag([1.0, 0.0]))
+    G = _rescaled(G0, dl, 3 * dl[::-1])
+    assert np.isinf(G.dcgain())
+    assert G(1e-9) == pytest.approx(1e9 + 1, rel=1e-12)
+    assert G(1j) == pytest.approx(1 - 1j, rel=1e-12)

@@ -484,8 +484,10 @@ def test_statespace_equivalent_evaluation():
 
 # ---------------------------------------------------------------------- poles and zeros
 def sorted_complex(v):
+    # real parts rounded to 10 digits: a conjugate pair whose real parts differ by rounding
+    # keeps its order (-imag first)
     v = np.asarray(v, complex)
-    return v[np.lexsort((v.imag, v.real))]
+    return v[np.lexsort((v.imag, np.round(v.real, 10)))]
 
 
 @pytest.mark.parametrize("seed", range(4))

@@ -156,7 +156,11 @@ def test_zeros_scale_with_the_time_unit(spec, a, kb, kc):
     if G0 is None:
         return
     z0 = _quietly(ds.system_zeros, G0)
-    z = _quietly(ds.system_zeros, _scaled(G0, a, a * 10.0**kb, 10.0**kc, 10.0 ** (kb + kc)))
+    G = _scaled(G0, a, a * 10.0**kb, 10.0**kc, 10.0 ** (kb + kc))
+    z = _quietly(ds.system_zeros, G)
+    # DescriptorStateSpace.zeros (AG08BD) decides on the same data (one computation)
+    assert_scaled_values(_quietly(G.zeros), z0.invariant_zeros, a, "G.zeros()")
+    assert_scaled_values(_quietly(G0.zeros), z0.invariant_zeros, 1.0, "G0.zeros()")
     assert_same_eigenvalues(z.input_decoupling_zeros / a, _exact(c)["unc"], "decoupling zeros")
     assert z.infinite_zero_orders == z0.infinite_zero_orders
     assert z.normal_rank == z0.normal_rank
@@ -879,3 +883,74 @@ def test_dss_names_the_balancing_for_a_pencil_singular_only_in_bad_units():
     with pytest.raises(ds.SingularPencilError) as err:
         _quietly(ds.dss, A, B, C, G0.D, E, rtol=1e-12)
     assert "balanced" not in str(err.value)
+
+
+# ------------------------------------------------ zeros: time unit and realization scaling
+
+
+def _both_zeros(G):
+    """``G.zeros()`` (AG08BD, what ``control.zeros`` calls) and the invariant zeros of
+    :func:`descriptor.system_zeros` (staircase), sorted."""
+    import control as ct
+
+    z1, z2 = G.zeros(), ds.system_zeros(G).invariant_zeros
+    np.testing.assert_allclose(np.sort_complex(ct.zeros(G)), np.sort_complex(z1))
+    return np.sort_complex(z1), np.sort_complex(z2)
+
+
+@pytest.mark.parametrize("a", [1e-9, 1e-6, 1e-3, 1.0, 1e3, 1e6, 1e9])
+def test_zeros_of_a_polynomial_system_in_every_time_unit(a):
+    """``G(s) = s^2 + 1`` (closed form: zeros +-j) realized by ``dss`` in the time unit
+    ``a`` (``(a A, a B, C, D, E)`` is ``G(s / a)``, zeros ``+-a j``), and the same transfer
+    function ``(s / a)^2 + 1`` realized directly by ``dss`` (its internal scaling: ``C`` of
+    size ``1 / a^2``).  The new-user reproducer (``a = 1e-9``): ``G.zeros()`` gave
+    ``+-1.9e-27`` (real) for the first, ``system_zeros`` gave ``[0, 0]`` for the second."""
+    import control as ct
+
+    s = ct.tf("s")
+    G = ds.dss(s**2 + 1)
+    exact = np.array([-1j * a, 1j * a])
+    for H in (_scaled(G, a, a, 1.0, 1.0), ds.dss((1 / a**2) * s**2 + 1)):
+        for z in _both_zeros(H):
+            np.testing.assert_allclose(z, exact, rtol=1e-9, atol=1e-9 * a)
+
+
+@pytest.mark.parametrize("a", [1e-9, 1e-6, 1e-3, 1.0, 1e3, 1e6, 1e9])
+def test_zeros_of_a_biproper_system_in_every_time_unit(a):
+    """``H(s) = (s^2 + 3 s + 1) / (s + 2)`` (closed form: zeros ``(-3 +- sqrt 5) / 2``) in
+    the time unit ``a``: zeros ``a (-3 +- sqrt 5) / 2``; before, ``G.zeros()`` gave
+    ``[-1e-9, ~0]`` at ``a = 1e-9``."""
+    import control as ct
+
+    s = ct.tf("s")
+    H = ds.dss((s**2 + 3 * s + 1) / (s + 2))
+    exact = np.sort_complex(a * np.array([(-3 - np.sqrt(5)) / 2, (-3 + np.sqrt(5)) / 2]))
+    for z in _both_zeros(_scaled(H, a, a, 1.0, 1.0)):
+        np.testing.assert_allclose(z, exact, rtol=1e-9)
+
+
+@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("a", TIME_UNITS)
+def test_zeros_do_not_depend_on_the_time_unit_nor_on_a_diagonal_scaling(seed, a):
+    """A constructed 2 x 2 system with zeros placed exactly: ``E = I``, ``C = I``,
+    ``D = I`` gives ``G(s) = I + (sI - A)^{-1} B`` whose zeros are the eigenvalues of
+    ``A - B`` (``det G = det(sI - A + B) / det(sI - A)``); here ``A - B`` is
+    ``T diag(z) T^{-1}``.  Rescaled to the time unit ``a`` and by a diagonal equivalence over
+    1e+-3 (states, equations), plus an algebraic state carrying ``D``."""
+    rng = np.random.default_rng(seed)
+    z = np.array([-1.0, -0.25, 2.0])
+    T = rng.standard_normal((3, 3)) + 3 * np.eye(3)
+    A = rng.standard_normal((3, 3))
+    B = A - T @ np.diag(z) @ np.linalg.inv(T)
+    # the feedthrough I through an algebraic block: x4 = -u, y = C x - x4 ... written as
+    # E = diag(I, 0), A = diag(A, -I), B = [B; I], C = [I, I], D = 0
+    E = np.diag([1.0, 1, 1, 0, 0, 0])
+    Af = np.block([[A, np.zeros((3, 3))], [np.zeros((3, 3)), -np.eye(3)]])
+    Bf = np.vstack([B, np.eye(3)])
+    Cf = np.hstack([np.eye(3), np.eye(3)])
+    dl = 10.0 ** rng.uniform(-3, 3, 6)
+    dr = 10.0 ** rng.uniform(-3, 3, 6)
+    G = ds.dss(a * dl[:, None] * Af * dr, a * dl[:, None] * Bf, Cf * dr, np.zeros((3, 3)),
+               dl[:, None] * E * dr)  # fmt: skip
+    for zz in _quietly(_both_zeros, G):
+        np.testing.assert_allclose(np.sort_complex(zz / a), np.sort_complex(z), rtol=1e-8)
