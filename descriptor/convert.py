@@ -42,6 +42,7 @@ part, ``Ci + Cf R``, use ``tol (1 + ||R||_2)``, the image of a perturbation of `
 the size of the threshold.
 """
 
+import math
 import warnings
 
 import numpy as np
@@ -60,6 +61,7 @@ from .exceptions import (
 )
 from .pencil.infinity import DECISION_MARGIN, SIGNIFICANCE, polynomial_part
 from .system import DescriptorStateSpace
+from .tolerance import default_rtol
 
 __all__ = ["tf_to_dss", "to_ss", "to_tf"]
 
@@ -377,13 +379,64 @@ def to_ss(sys, *, atol=None, rtol=None):
     return StateSpace(*data, sys.dt, remove_useless_states=False, **names)
 
 
-def _entry_tf(A, E, b, c, d, coeffs, dt):
-    """Numerator and denominator (highest power first) of one entry."""
+def _flush_rounding(poly, degree, rho, rtol):
+    """``poly`` (highest power first; its last entry the coefficient of ``s^0``) with the
+    coefficients at the rounding level of the polynomial's own scale set to exact zeros.
+
+    The coefficient of ``s^(degree - k)`` is compared in the time unit of the state matrix
+    it was computed from, ``rho = ||A||_1`` (``s = rho s'``): ``|p_k| / rho^k`` against
+    ``rtol * binom(degree, k) * max_j |p_j| / rho^j``, the size of the rounding error of a
+    characteristic-polynomial coefficient of a matrix of norm ``rho`` (``binom(degree, k)``
+    products of ``k`` eigenvalues).  ``A -> a A`` (another unit of time) multiplies
+    ``p_k`` and ``rho^k`` by ``a^k``: the decision is the same in every unit.
+    """
+    poly = np.array(poly, dtype=float)
+    if not (rho > 0 and np.isfinite(rho) and rtol > 0) or poly.size < 2:
+        return poly
+    k = np.arange(degree + 1 - poly.size, degree + 1)  # power s^(degree - k)
+    with np.errstate(over="ignore", under="ignore"):
+        normalized = np.abs(poly) * np.exp2(-k * np.log2(rho))
+    scale = float(np.max(normalized))
+    if not (scale > 0 and np.isfinite(scale)):
+        return poly
+    binom = np.array([math.comb(degree, int(j)) if j >= 0 else 1 for j in k], dtype=float)
+    small = normalized <= rtol * binom * scale
+    small[0] = False  # the leading coefficient fixes the degree: never flushed
+    poly[small] = 0.0
+    return poly
+
+
+def _flush_rtol(n, atol, rtol):
+    """The relative threshold of :func:`_flush_rounding`: the tolerance policy's ``rtol``
+    (default ``default_rtol(n)``; 0 when only a positive ``atol`` is given)."""
+    if rtol is not None:
+        return float(rtol)
+    if atol is not None and float(atol) > 0:
+        return 0.0
+    return default_rtol(n)
+
+
+def _flushed_tf(T, rho, rtol):
+    """``(num, den)`` lists of the entries of ``T`` after :func:`_flush_rounding`."""
+    p, m = T.noutputs, T.ninputs
+    num = [[None] * m for _ in range(p)]
+    den = [[None] * m for _ in range(p)]
+    for i in range(p):
+        for j in range(m):
+            d = np.asarray(T.den_array[i, j], dtype=float)
+            degree = d.size - 1
+            den[i][j] = _flush_rounding(d, degree, rho, rtol)
+            num[i][j] = _flush_rounding(T.num_array[i, j], degree, rho, rtol)
+    return num, den
+
+
+def _entry_tf(A, E, b, c, d, coeffs, dt, rtol=0.0):
+    """Numerator and denominator (highest power first) of one entry; the coefficients at
+    the rounding level of their own scale are exact zeros (:func:`_flush_rounding`)."""
     Ab, Bb, Cb, Db = balanced_state_space(A, E, b, c, d)
     if Ab.shape[0]:
         T = tf(StateSpace(Ab, Bb, Cb, Db, dt, remove_useless_states=False))
-        num = np.asarray(T.num_array[0, 0], dtype=float)
-        den = np.asarray(T.den_array[0, 0], dtype=float)
+        ((num,),), ((den,),) = _flushed_tf(T, float(np.linalg.norm(Ab, 1)), rtol)
     else:
         num, den = np.array([float(Db[0, 0])]), np.ones(1)
     if coeffs:
@@ -469,10 +522,13 @@ def to_tf(sys, *, atol=None, rtol=None):
         return TransferFunction(tf(StateSpace(*data, sys.dt)), **names)
     A, B, C, D, E = sys._data()
     part = polynomial_part(A, B, C, E, atol=atol, rtol=rtol, what="to_tf")
+    flush = _flush_rtol(max(A.shape + B.shape + C.shape), atol, rtol)
     if part.elimination is not None:
         data = index1_state_space(part.elimination, A, B, C, D, E)
         result = tf(StateSpace(*data, sys.dt, remove_useless_states=False))
-        return TransferFunction(result, **names)
+        rho = float(np.linalg.norm(data[0], 1)) if data[0].size else 0.0
+        num, den = _flushed_tf(result, rho, flush)
+        return TransferFunction(num, den, sys.dt, **names)
     Af, Ef, q, Cf, D0, coeffs = _laurent_coefficients(
         part.inf.user_split, part.inf.B, part.inf.C, D
     )
@@ -500,6 +556,6 @@ def to_tf(sys, *, atol=None, rtol=None):
             degree = int(part.degrees[i, j])
             entry = [float(M[i, j]) for M in coeffs[:degree]]
             num[i][j], den[i][j] = _entry_tf(
-                Af, Ef, q[:, [j]], Cf[[i]], D0[[i]][:, [j]], entry, sys.dt
+                Af, Ef, q[:, [j]], Cf[[i]], D0[[i]][:, [j]], entry, sys.dt, flush
             )
     return TransferFunction(num, den, sys.dt, **names)

@@ -735,3 +735,44 @@ def test_small_markov_parameter_of_a_long_chain_is_kept(delta):
     )
     with pytest.raises(ImpulsiveSystemError, match="degree 2"):
         G.to_ss()
+
+
+# ------------------------------------------------ to_tf: exact zeros stay exact
+
+
+def test_to_tf_keeps_an_integrator_at_the_origin_and_the_gain_margin_infinite():
+    """New-user reproducer: ``(2 + 0.5 s) / (s (s + 1))`` (closed form; python-control's
+    ``stability_margins(tf([0.5, 2], [1, 1, 0]))`` has an infinite gain margin).  Before,
+    the denominator was ``[1, 1, -5.55e-17]`` and the gain margin ``2.8e-17``."""
+    s = ct.tf("s")
+    L = ds.dss(2 + 0.5 * s) * ct.tf(1, [1, 1, 0])
+    T = ds.to_tf(L)
+    den = np.asarray(T.den[0][0], dtype=float)
+    num = np.trim_zeros(np.asarray(T.num[0][0], dtype=float), "f")
+    np.testing.assert_allclose(den / den[0], [1.0, 1.0, 0.0], rtol=1e-12, atol=0)
+    assert den[-1] == 0.0  # exactly: the pole at the origin is structural
+    np.testing.assert_allclose(num / den[0], [0.5, 2.0], rtol=1e-12)
+    assert ds.stability_margins(L)[0] == np.inf
+    assert ct.stability_margins(ct.tf([0.5, 2], [1, 1, 0]))[0] == np.inf
+
+
+@pytest.mark.parametrize("a", [1e-9, 1e-6, 1e-3, 1.0, 1e3, 1e6, 1e9])
+def test_to_tf_keeps_a_small_genuine_pole_in_every_time_unit(a):
+    """``1 / ((s + 1)(s + 1e-9))`` in seconds (closed form), in the time unit ``a``
+    (``(a A, a B, C, D, E)``: denominator ``s^2 + a (1 + 1e-9) s + 1e-9 a^2``), given as
+    a transfer function and as a descriptor realization with an algebraic state: the pole
+    at ``1e-9`` is far above the rounding level of the polynomial's own scale and must not
+    be flushed; the integrator's pole at 0 stays exactly 0 in every unit."""
+    G = ds.dss(ct.tf(1, [1, 1 + 1e-9, 1e-9]))
+    He = ds.dss([[-1, 0, 0], [0, -1e-9, 0], [0, 0, 1]], [[1], [1], [0]], [[1, 1, 1]], 0,
+                np.diag([1.0, 1, 0]))  # fmt: skip  # 1/(s+1) + 1/(s+1e-9) - 0
+    for H, want in ((G, [1.0, 1 + 1e-9, 1e-9]), (He, [1.0, 1 + 1e-9, 1e-9])):
+        Ha = ds.dss(a * H.A, a * H.B, H.C, H.D, H.E)
+        den = np.asarray(ds.to_tf(Ha).den[0][0], dtype=float)
+        np.testing.assert_allclose(den / den[0] / a ** np.arange(3), want, rtol=1e-6)
+    s = ct.tf("s")
+    Li = ds.dss(2 + 0.5 * s) * ct.tf(1, [1, 1, 0])
+    La = ds.dss(a * Li.A, a * Li.B, Li.C, Li.D, Li.E)
+    den = np.asarray(ds.to_tf(La).den[0][0], dtype=float)
+    assert den[-1] == 0.0
+    np.testing.assert_allclose(den[:2] / den[0] / a ** np.arange(2), [1.0, 1.0], rtol=1e-12)
