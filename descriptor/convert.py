@@ -61,7 +61,7 @@ from .exceptions import (
 )
 from .pencil.infinity import DECISION_MARGIN, SIGNIFICANCE, polynomial_part
 from .system import DescriptorStateSpace
-from .tolerance import default_rtol
+from .tolerance import EPS
 
 __all__ = ["tf_to_dss", "to_ss", "to_tf"]
 
@@ -406,14 +406,23 @@ def _flush_rounding(poly, degree, rho, rtol):
     return poly
 
 
+#: Default relative threshold of :func:`_flush_rounding`, in units of ``eps``: the rounding
+#: level itself of a characteristic-polynomial coefficient (``binom(degree, k)`` products
+#: of ``k`` eigenvalues of a matrix of norm ``rho``), not the rank tolerance (``100 n eps``)
+#: nor a multiple of it, which zeroed a genuine slow pole next to a fast one (``1e-9`` next
+#: to ``1e6``: ``1e-15`` of the scale, computed to 7 digits by TB04AD) while the integrator
+#: of the reproducer came out as ``5.6e-17`` of its scale.
+FLUSH_EPS = 2.0
+
+
 def _flush_rtol(n, atol, rtol):
-    """The relative threshold of :func:`_flush_rounding`: the tolerance policy's ``rtol``
-    (default ``default_rtol(n)``; 0 when only a positive ``atol`` is given)."""
+    """The relative threshold of :func:`_flush_rounding`: the user's ``rtol`` when given
+    (0 when only a positive ``atol`` is given), otherwise ``FLUSH_EPS * eps``."""
     if rtol is not None:
         return float(rtol)
     if atol is not None and float(atol) > 0:
         return 0.0
-    return default_rtol(n)
+    return FLUSH_EPS * EPS
 
 
 def _flushed_tf(T, rho, rtol):
@@ -494,7 +503,13 @@ def to_tf(sys, *, atol=None, rtol=None):
     coefficient that no perturbation within the tolerance can remove; see
     :func:`descriptor.is_proper`);
     the higher ones are rounding errors of coefficients that vanish at the tolerance.
-    The strictly proper parts are converted by python-control (SLICOT TB04AD).
+    The strictly proper parts are converted by python-control (SLICOT TB04AD), on the
+    balanced state matrix of norm ``rho``; a coefficient of ``s^(d - k)`` at the rounding
+    level of the polynomial's own scale, ``|p_k| / rho^k <= 2 eps binom(d, k) max_j |p_j| /
+    rho^j``, is set to an exact zero (an integrator computed as a pole at ``5.6e-17``
+    would make a gain margin ``3e-17``; the test is the same in every time unit).  A
+    genuine coefficient that small, a slow pole below about ``1e-16`` of the fast ones, is
+    lost with it; an explicit ``rtol`` replaces ``2 eps`` (``atol`` alone: no flush).
 
     References
     ----------

@@ -776,3 +776,13 @@ def test_to_tf_keeps_a_small_genuine_pole_in_every_time_unit(a):
     den = np.asarray(ds.to_tf(La).den[0][0], dtype=float)
     assert den[-1] == 0.0
     np.testing.assert_allclose(den[:2] / den[0] / a ** np.arange(2), [1.0, 1.0], rtol=1e-12)
+
+
+def test_to_tf_keeps_a_slow_pole_next_to_a_fast_one():
+    """``1 / ((s + 1e6)(s + 1e-9))`` (closed form): the constant coefficient ``1e-3`` is
+    ``1e-15`` of the polynomial's scale in the time unit of its state matrix, computed to
+    about 7 digits; a flush threshold of the rank tolerance (``100 n eps``) or of a few
+    ``eps`` zeroed it and made the slow pole an integrator."""
+    G = ds.dss(ct.tf(1, np.polymul([1, 1e6], [1, 1e-9])))
+    den = np.asarray(ds.to_tf(G).den[0][0], dtype=float)
+    np.testing.assert_allclose(den / den[0], [1.0, 1e6 + 1e-9, 1e-3], rtol=1e-5)
