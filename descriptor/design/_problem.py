@@ -24,7 +24,7 @@ from ..exceptions import (
     IllConditionedWarning,
     InfeasiblePlacementError,
 )
-from ..pencil._scaling import time_normalization
+from ..pencil._scaling import log_balance, time_normalization
 from ..pencil.controllability import separate_uncontrollable
 from ..pencil.infinity import infinite_structure
 from ..tolerance import EPS, rank_tolerance
@@ -238,14 +238,6 @@ class Scaling:
 BALANCE_NOISE = EPS
 
 
-def _time_is_determined(N, g):
-    """Whether the normal equations ``N`` fix the time unknown ``g``: no vector of their
-    null space (which leaves every scaled entry unchanged) moves it."""
-    w, V = np.linalg.eigh(N)
-    null = V[:, w <= 1e-10 * max(float(w[-1]), 1.0)]
-    return not np.any(np.abs(null[g]) > 1e-6)
-
-
 def balancing_scaling(A, E, B, pole_scale=None):
     """The :class:`Scaling` that makes the magnitudes of the entries of the design data
     as close to 1 as possible, in the least-squares sense of their logarithms.
@@ -259,7 +251,7 @@ def balancing_scaling(A, E, B, pole_scale=None):
         + \\sum_{a_{ij} \\ne 0} (\\log_2|a_{ij}| + r_i + c_j + g)^2
         + \\sum_{b_{ik} \\ne 0} (\\log_2|b_{ik}| + r_i + b)^2
 
-    (the minimum-norm solution of the normal equations; entries below
+    (:func:`~descriptor.pencil._scaling.log_balance`; entries below
     ``BALANCE_NOISE`` times the largest of their matrix are left out).  A change of the
     units of the equations, states, time and inputs (``Dl E Dr``, ``a Dl A Dr``,
     ``beta Dl B``) adds to every logarithm a term that the unknowns absorb exactly, so the
@@ -280,60 +272,15 @@ def balancing_scaling(A, E, B, pole_scale=None):
     """
     A, E, B = (np.asarray(M, dtype=float) for M in (A, E, B))
     m, n = A.shape
-    k = B.shape[1]
     if m == 0 or n == 0:
         return Scaling(rows=np.ones(m), states=np.ones(n))
-
-    def pattern(M):
-        a = np.abs(M)
-        big = float(a.max()) if a.size else 0.0
-        nz = a > BALANCE_NOISE * big if big > 0 else np.zeros(a.shape, dtype=bool)
-        logs = np.zeros(a.shape)
-        logs[nz] = np.log2(a[nz])
-        return nz.astype(float), logs
-
-    ze, le = pattern(E)
-    za, la = pattern(A)
-    zb, lb = pattern(B)
-    # unknowns [r (m), c (n), g, b]
-    N = np.zeros((m + n + 2, m + n + 2))
-    rhs = np.zeros(m + n + 2)
-    ra, ca = za.sum(axis=1), za.sum(axis=0)
-    rb = zb.sum(axis=1)
-    N[:m, :m] = np.diag(ze.sum(axis=1) + ra + rb)
-    N[:m, m : m + n] = ze + za
-    N[m : m + n, :m] = (ze + za).T
-    N[m : m + n, m : m + n] = np.diag(ze.sum(axis=0) + ca)
-    g, b = m + n, m + n + 1
-    N[:m, g] = N[g, :m] = ra
-    N[m : m + n, g] = N[g, m : m + n] = ca
-    N[:m, b] = N[b, :m] = rb
-    N[g, g], N[b, b] = za.sum(), zb.sum()
-    rhs[:m] = -(le.sum(axis=1) + la.sum(axis=1) + lb.sum(axis=1))
-    rhs[m : m + n] = -(le.sum(axis=0) + la.sum(axis=0))
-    rhs[g], rhs[b] = -la.sum(), -lb.sum()
-    fixed_time = not _time_is_determined(N, g)
-    if fixed_time:
-        # no entry of E ties the magnitude of A to a time unit (E = 0, say): the time
-        # factor is set by the requested poles instead, the rest solved with it fixed
-        x_g = -np.log2(pole_scale) if pole_scale and np.isfinite(pole_scale) else 0.0
-        keep = np.r_[0:g, b]
-        x = np.zeros(m + n + 2)
-        x[g] = x_g
-        x[keep] = sla.lstsq(
-            N[np.ix_(keep, keep)], rhs[keep] - N[keep, g] * x_g, lapack_driver="gelsd",
-            check_finite=False,
-        )[0]  # fmt: skip
-    else:
-        x = sla.lstsq(N, rhs, lapack_driver="gelsd", check_finite=False)[0]
-    if not np.all(np.isfinite(x)):  # pragma: no cover - the normal equations are finite
-        return Scaling(rows=np.ones(m), states=np.ones(n))
-    return Scaling(
-        time=float(2.0 ** x[g]),
-        input=float(2.0 ** x[b]) if zb.any() or k == 0 else 1.0,
-        rows=2.0 ** x[:m],
-        states=2.0 ** x[m : m + n],
-    )
+    # free factors: 0 the time (of A), 1 the input (of B)
+    time = -np.log2(pole_scale) if pole_scale and np.isfinite(pole_scale) else 0.0
+    r, c, (g, b) = log_balance(
+        m, n, [(E, 0, 0, None), (A, 0, 0, 0), (B, 0, None, 1)], n_free=2,
+        fallback=(time, None), noise=BALANCE_NOISE,
+    )  # fmt: skip
+    return Scaling(time=float(2.0**g), input=float(2.0**b), rows=2.0**r, states=2.0**c)
 
 
 def feasibility(A, E, B, atol, rtol, what=None, scaling=None):

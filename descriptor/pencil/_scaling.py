@@ -44,11 +44,13 @@ import sys
 import warnings
 
 import numpy as np
+import scipy.linalg as sla
 
 from ..exceptions import IllConditionedWarning
 from ..tolerance import default_rtol, svd, svd_values
 
 __all__ = [
+    "log_balance",
     "check_scaling",
     "time_constant",
     "time_normalization",
@@ -245,3 +247,87 @@ def _lost_in_A(lost, A, E, tol, tol_A):
         f"with E (||E||_1 = {np.linalg.norm(E, 1):.3g}), and the pencil may be "
         "judged singular or of a too high index"
     )
+
+
+def log_balance(n_rows, n_cols, terms, n_free=0, fallback=None, noise=0.0):
+    """Ward's balancing by least squares on the logarithms of the magnitudes, with free
+    factors: the base-2 exponents ``(r, c, f)`` of row, column and free scalings.
+
+    It minimises
+
+    .. math::
+
+        \\sum_{(M, i_0, j_0, k)} \\sum_{m_{ij} \\ne 0}
+        (\\log_2|m_{ij}| + r_{i_0 + i} + c_{j_0 + j} + f_k)^2
+
+    over the ``terms`` ``(M, i0, j0, k)``: the nonzero entries of the block ``M`` sitting
+    at rows ``i0..`` and columns ``j0..`` (``j0`` None: columns without a scaling of their
+    own, the term ``c`` left out), scaled by the free factor ``2^f_k`` (``k`` None: no free
+    factor), as the time factor of ``A`` or the input factor of ``B``.  Entries at
+    most ``noise`` times the largest of their block are left out (rounding noise that the
+    balancing would magnify; 0 keeps every nonzero).  The minimum-norm solution of the
+    normal equations is returned: a change of units (row and column scalings, a scalar
+    factor of a block that a free factor carries) adds to every logarithm a term the
+    unknowns absorb exactly, and the null space of the normal equations (a uniform
+    scaling of the rows against the columns, disconnected blocks) leaves every scaled
+    entry unchanged.  A free factor whose value matters beyond the scaled data (the time
+    factor, by which the eigenvalues scale) is given a ``fallback[k]``: when a null vector
+    moves it, the data do not determine it, and it is set to that value and the others
+    solved with it fixed (``fallback[k]`` None, or no ``fallback``: the minimum-norm value).
+
+    References
+    ----------
+    R. C. Ward, "Balancing the generalized eigenvalue problem", SIAM J. Sci. Stat.
+    Comput. 2 (1981) 141-152.
+    """
+    size = n_rows + n_cols + n_free
+    N = np.zeros((size, size))
+    rhs = np.zeros(size)
+    for M, i0, j0, k in terms:
+        a = np.abs(np.asarray(M, dtype=float))
+        if a.size == 0:
+            continue
+        big = float(a.max())
+        nz = a > noise * big if big > 0 else np.zeros(a.shape, dtype=bool)
+        z = nz.astype(float)
+        logs = np.zeros(a.shape)
+        logs[nz] = np.log2(a[nz])
+        rows = slice(i0, i0 + a.shape[0])
+        zr, zc = z.sum(axis=1), z.sum(axis=0)
+        N[rows, rows] += np.diag(zr)
+        rhs[rows] -= logs.sum(axis=1)
+        if j0 is not None:
+            cols = slice(n_rows + j0, n_rows + j0 + a.shape[1])
+            N[cols, cols] += np.diag(zc)
+            N[rows, cols] += z
+            N[cols, rows] += z.T
+            rhs[cols] -= logs.sum(axis=0)
+        if k is not None:
+            f = n_rows + n_cols + k
+            N[rows, f] += zr
+            N[f, rows] += zr
+            if j0 is not None:
+                N[cols, f] += zc
+                N[f, cols] += zc
+            N[f, f] += z.sum()
+            rhs[f] -= logs.sum()
+    free = n_rows + n_cols + np.arange(n_free)
+    w, V = np.linalg.eigh(N)
+    null = V[:, w <= 1e-10 * max(float(w[-1]) if w.size else 0.0, 1.0)]
+    fallback = (None,) * n_free if fallback is None else tuple(fallback)
+    fixed = [
+        f
+        for f, value in zip(free, fallback, strict=True)
+        if value is not None and null.size and np.any(np.abs(null[f]) > 1e-6)
+    ]
+    x = np.zeros(size)
+    for f in fixed:
+        x[f] = float(fallback[f - n_rows - n_cols])
+    keep = np.setdiff1d(np.arange(size), fixed)
+    x[keep] = sla.lstsq(
+        N[np.ix_(keep, keep)], rhs[keep] - N[np.ix_(keep, fixed)] @ x[fixed],
+        lapack_driver="gelsd", check_finite=False,
+    )[0]  # fmt: skip
+    if not np.all(np.isfinite(x)):  # pragma: no cover - the normal equations are finite
+        x = np.zeros(size)
+    return x[:n_rows], x[n_rows : n_rows + n_cols], x[n_rows + n_cols :]

@@ -19,8 +19,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .._results import complex_list, format_values, frozen
-from ..tolerance import EPS, rank_tolerance
-from ._scaling import time_normalization
+from ..tolerance import rank_tolerance
+from ._scaling import log_balance, time_normalization
 from .controllability import uncontrollable_modes
 from .structure import PencilStructure, pencil_structure
 
@@ -185,7 +185,7 @@ def system_pencil_scaling(A, B, C, D, E):
         + \\sum_{[A, B]_{ij} \\ne 0} (\\log_2|[A, B]_{ij}| + r_i + c_j + g)^2
         + \\sum_{[C, D]_{ij} \\ne 0} (\\log_2|[C, D]_{ij}| + r_{n+i} + c_j)^2
 
-    (minimum-norm solution of the normal equations), rounded to integers.  A change of the
+    (:func:`~descriptor.pencil._scaling.log_balance`), rounded to integers.  A change of the
     units of the equations, states, inputs, outputs and time (``Sl E Sr``, ``a Sl A Sr``,
     ``a Sl B Su``, ``Sy C Sr``, ``Sy D Su``) adds to every logarithm a term that the
     unknowns absorb exactly, so the scaled data are the same in every unit up to the
@@ -195,49 +195,12 @@ def system_pencil_scaling(A, B, C, D, E):
     """
     n, m = B.shape
     p = C.shape[0]
-    rows, cols = n + p, n + m
-    As, Es = system_pencil(A, B, C, D, E)
-    top = np.zeros((rows, cols), dtype=bool)
-    top[:n] = True
-
-    def pattern(M):
-        nz = M != 0
-        logs = np.zeros(M.shape)
-        logs[nz] = np.log2(np.abs(M[nz]))
-        return nz.astype(float), logs
-
-    ze, le = pattern(Es)
-    za, la = pattern(As)
-    zg, lg = za * top, la * top  # the entries of [A, B]: they carry the time exponent
-    z, lsum = ze + za, le + la
-    k = rows + cols + 1
-    N = np.zeros((k, k))
-    rhs = np.zeros(k)
-    N[:rows, :rows] = np.diag(z.sum(axis=1))
-    N[:rows, rows : rows + cols] = z
-    N[rows : rows + cols, :rows] = z.T
-    N[rows : rows + cols, rows : rows + cols] = np.diag(z.sum(axis=0))
-    g = k - 1
-    N[:rows, g] = N[g, :rows] = zg.sum(axis=1)
-    N[rows : rows + cols, g] = N[g, rows : rows + cols] = zg.sum(axis=0)
-    N[g, g] = zg.sum()
-    rhs[:rows] = -lsum.sum(axis=1)
-    rhs[rows : rows + cols] = -lsum.sum(axis=0)
-    rhs[g] = -lg.sum()
-    U, sv, _ = np.linalg.svd(N)
-    big = sv[0] if sv.size and sv[0] > 0 else 1.0
-    null = U[:, sv <= k * EPS * big]
-    if null.size and np.max(np.abs(null[g])) > 1e-8:
-        # the time exponent is free: fix g = 0 and solve for the others
-        keep = np.arange(g)
-        x = np.zeros(k)
-        x[keep] = np.linalg.lstsq(N[np.ix_(keep, keep)], rhs[keep], rcond=None)[0]
-    else:
-        x = np.linalg.lstsq(N, rhs, rcond=None)[0]
-    if not np.all(np.isfinite(x)):  # pragma: no cover - the normal equations are finite
-        x = np.zeros(k)
-    x = np.round(x).astype(int)
-    return x[:rows], x[rows : rows + cols], int(x[g])
+    AB, CD = np.hstack([A, B]), np.hstack([C, D])
+    # the entries of [A, B] carry the time exponent (free factor 0, fixed at 0 when the
+    # data do not determine it)
+    terms = [(E, 0, 0, None), (AB, 0, 0, 0), (CD, n, 0, None)]
+    r, c, (g,) = log_balance(n + p, n + m, terms, n_free=1, fallback=(0.0,))
+    return np.round(r).astype(int), np.round(c).astype(int), int(np.round(g))
 
 
 def zero_data(A, B, C, D, E, atol=None, rtol=None):
