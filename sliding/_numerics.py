@@ -61,15 +61,16 @@ def as_vector(value, length, name):
     return arr
 
 
-def as_real(value, name):
-    """Return ``value`` as a finite float.
+def as_real(value, name, *, finite=True):
+    """Return ``value`` as a float, finite unless ``finite=False`` (NaN and Inf then pass,
+    for the checks of a caller that expects them, e.g. a simulator's divergence test).
 
     Raises
     ------
     ArgumentError
         ``value`` is not a real number (strings included), or is NaN or infinite.
     """
-    if type(value) is float and math.isfinite(value):  # the common case, first
+    if type(value) is float and (not finite or math.isfinite(value)):  # the common case
         return value
     try:
         if isinstance(value, str | bytes):
@@ -77,7 +78,7 @@ def as_real(value, name):
         v = float(value)
     except (TypeError, ValueError):
         raise ArgumentError(f"{name} must be a real number, got {value!r}") from None
-    if not math.isfinite(v):
+    if finite and not math.isfinite(v):
         raise ArgumentError(f"{name} must be finite, got {value!r}")
     return v
 

@@ -418,14 +418,7 @@ class SlidingModeController(_LastEvaluation):
         lengths ``n, n, m, n_states`` (float arrays; NaN passes, as in numpy, so that the
         simulator's divergence checks see it)."""
         n, m = self.robot.n, self.robot.m
-        if type(t) is not float:
-            try:
-                if isinstance(t, str | bytes):
-                    raise TypeError
-                t = float(t)
-            except (TypeError, ValueError):
-                raise ArgumentError(f"t must be a real number (time in s), got {t!r}") from None
-        out = [t]
+        out = [as_real(t, "t", finite=False)]
         for value, size, name in ((q, n, "q"), (dq, n, "dq"), (lam, m, "lam"),
                                   (z, self.n_states, "z")):  # fmt: skip
             if type(value) is not np.ndarray or value.shape != (size,) or value.dtype != float:
