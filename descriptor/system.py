@@ -307,25 +307,37 @@ class DescriptorStateSpace(_compat.EntryPointGuards, LTI):
             getattr(self, key).flags.writeable = False
 
     # ------------------------------------------------------------------ evaluation
-    def _schur(self):
-        """Real generalized Schur form of the balanced pencil and its diagonal blocks,
-        computed once.
+    def _schur(self, balanced=False):
+        """Real generalized Schur form of ``(A, E)`` and its diagonal blocks, computed once:
+        ``G(x) = (C Dr Z) (x T_E - T_A)^{-1} (Q^T Dl B) + D``.
 
-        The pencil is first balanced by a diagonal equivalence ``(Dl A Dr, Dl E Dr)``
-        (:func:`descriptor.pencil.balance_pencil`, SLICOT TG01AD checked by Ward's
-        objective, on ``A`` and ``E`` only), then reduced by QZ:
-        ``G(x) = (C Dr Z) (x T_E - T_A)^{-1} (Q^T Dl B) + D``.  A diagonal change of the
-        units of the states or of the equations, ``(Sl A Sr, Sl E Sr, Sl B, C Sr)``, gives
-        (up to rounding of the balancing) the same balanced pencil, so the values and the
-        singularity test of :meth:`_evaluate`, relative to the norms of the *balanced*
-        pencil, do not depend on those units.
+        With ``balanced``, of the pencil balanced by a diagonal equivalence
+        ``(Dl A Dr, Dl E Dr)`` by powers of two (exact): Ward's least squares on the
+        logarithms of the entries of ``A`` and ``E``
+        (:func:`~descriptor.pencil._scaling.log_balance`), leaving out the entries at the
+        rounding level of their matrix (``default_rtol(n)`` times its largest).  A diagonal
+        change of the units of the states or of the equations gives (up to the rounding to
+        powers of two) the same balanced pencil, so the singularity test of
+        :meth:`_evaluate` made on it does not depend on those units.  It is not the
+        default: the rounding noise that a reduction leaves in a realization (a minimal
+        realization in staircase form) can be magnified by the balancing far beyond the
+        accuracy of the values.
         """
-        if "schur" not in self._cache:
-            from .pencil.balance import balance_pencil
+        key = "schur balanced" if balanced else "schur"
+        if key not in self._cache:
+            n = self.nstates
+            dl = dr = np.ones(n)
+            if balanced:
+                from .pencil._scaling import log_balance
 
-            (Ab, Eb), dl, dr = balance_pencil(self._A, self._E)
+                r, c, _ = log_balance(
+                    n, n, [(self._E, 0, 0, None), (self._A, 0, 0, None)], noise=default_rtol(n)
+                )
+                dl, dr = np.exp2(np.round(r)), np.exp2(np.round(c))
+            Ab = (dl[:, None] * self._A) * dr
+            Eb = (dl[:, None] * self._E) * dr
             TA, TE, Q, Z = sla.qz(Ab, Eb, output="real")
-            self._cache["schur"] = (
+            self._cache[key] = (
                 TA,
                 TE,
                 Q.T @ (dl[:, None] * self._B),
@@ -334,19 +346,34 @@ class DescriptorStateSpace(_compat.EntryPointGuards, LTI):
                 np.linalg.norm(Ab, 1),
                 np.linalg.norm(Eb, 1),
             )
-        return self._cache["schur"]
+        return self._cache[key]
+
+    def _solve_at(self, x, balanced):
+        """``(G(x_k), singular)`` from :meth:`_schur` (``balanced`` or not)."""
+        n, m, p = self.nstates, self.ninputs, self.noutputs
+        TA, TE, Bt, Ct, blocks, normA, normE = self._schur(balanced)
+        level = default_rtol(n) * (np.abs(x) * normE + normA)
+        X, singular = shifted_schur_solve(TA, TE, blocks, Bt, x, level)
+        Xr = X.reshape(n, m * x.size)
+        out = (Ct @ Xr.view(float)).view(complex).reshape(p, m, x.size) + self._D[:, :, None]
+        return out, singular
 
     def _evaluate(self, x, warn_infinite=True):
-        """``G(x_k)`` for a 1-D complex array ``x``: array of shape ``(p, m, len(x))``."""
+        """``G(x_k)`` for a 1-D complex array ``x``: array of shape ``(p, m, len(x))``.
+
+        The QZ form of the data; a point whose pivot falls below the threshold of the
+        pencil's norms (a pole, or in badly scaled units of the states or equations a
+        regular point whose pivots are all small) is evaluated again on the balanced pencil
+        (:meth:`_schur`), and is a pole only if it is one there too."""
         n, m, p = self.nstates, self.ninputs, self.noutputs
         npts = x.size
         if n == 0:
             return np.broadcast_to(self._D[:, :, None], (p, m, npts)).astype(complex)
-        TA, TE, Bt, Ct, blocks, normA, normE = self._schur()
-        level = default_rtol(n) * (np.abs(x) * normE + normA)
-        X, singular = shifted_schur_solve(TA, TE, blocks, Bt, x, level)
-        Xr = X.reshape(n, m * npts)
-        out = (Ct @ Xr.view(float)).view(complex).reshape(p, m, npts) + self._D[:, :, None]
+        out, singular = self._solve_at(x, False)
+        if np.any(singular):
+            again, still = self._solve_at(x[singular], True)
+            out[:, :, singular] = again
+            singular[singular] = still
         if np.any(singular):
             if warn_infinite:
                 import warnings

@@ -229,11 +229,14 @@ def test_evaluation_is_invariant_under_a_diagonal_equivalence(k, which):
     np.testing.assert_allclose(r.complex, (jw + 2) / (jw + 1), rtol=1e-12)
 
 
-@pytest.mark.parametrize("k", [0, 4, 8, 12])
+@pytest.mark.parametrize("k", [0, 4, 8])
 def test_rlc_evaluation_under_state_scalings_and_at_its_poles(k):
     # rlc example: G(s) = [2; s] / (s^2 + 2 s + 2) (sympy: C (sE - A)^{-1} B of its integer
     # data); states and equations rescaled over 1e+-k/2; before the fix evaluation failed
-    # (inf+nanj) from k = 4
+    # (inf+nanj) from k = 4.  Over 1e+-6 the QZ form of the data loses 5 digits (its
+    # backward error is normwise): such a system is to be balanced (descriptor.balance);
+    # the evaluation balances only to decide whether a point is a pole, since balancing
+    # a realization with rounding noise (a minimal realization) can cost more digits
     G0 = ds.load_example("rlc")
     rng = np.random.default_rng(k)
     d = 10.0 ** np.linspace(-k / 2, k / 2, G0.nstates)
