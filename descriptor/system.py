@@ -65,10 +65,10 @@ from .exceptions import (
     UnsupportedAttributeError,
 )
 from .pencil._slicot import ag08bd
-from .pencil.evaluation import diagonal_blocks, shifted_schur_solve
+from .pencil.evaluation import schur_form, transfer_at
 from .pencil.regularity import is_regular_pencil, singular_pencil_error
 from .pencil.zeros import zero_data
-from .tolerance import default_rtol, rank_tolerance
+from .tolerance import rank_tolerance
 
 __all__ = ["DescriptorStateSpace", "dss"]
 
@@ -308,55 +308,12 @@ class DescriptorStateSpace(_compat.EntryPointGuards, LTI):
 
     # ------------------------------------------------------------------ evaluation
     def _schur(self, balanced=False):
-        """Real generalized Schur form of ``(A, E)`` and its diagonal blocks, computed once:
-        ``G(x) = (C Dr Z) (x T_E - T_A)^{-1} (Q^T Dl B) + D``.
-
-        With ``balanced``, of the pencil balanced by a diagonal equivalence
-        ``(Dl A Dr, Dl E Dr)`` by powers of two (exact): Ward's least squares on the
-        logarithms of the entries of ``A`` and ``E``
-        (:func:`~descriptor.pencil._scaling.log_balance`), leaving out the entries at the
-        rounding level of their matrix (``default_rtol(n)`` times its largest).  A diagonal
-        change of the units of the states or of the equations gives (up to the rounding to
-        powers of two) the same balanced pencil, so the singularity test of
-        :meth:`_evaluate` made on it does not depend on those units.  It is not the
-        default: the rounding noise that a reduction leaves in a realization (a minimal
-        realization in staircase form) can be magnified by the balancing far beyond the
-        accuracy of the values.
-        """
+        """The Schur form of :func:`~descriptor.pencil.evaluation.schur_form` (of the
+        balanced pencil with ``balanced``), computed once."""
         key = "schur balanced" if balanced else "schur"
         if key not in self._cache:
-            n = self.nstates
-            dl = dr = np.ones(n)
-            if balanced:
-                from .pencil._scaling import log_balance
-
-                r, c, _ = log_balance(
-                    n, n, [(self._E, 0, 0, None), (self._A, 0, 0, None)], noise=default_rtol(n)
-                )
-                dl, dr = np.exp2(np.round(r)), np.exp2(np.round(c))
-            Ab = (dl[:, None] * self._A) * dr
-            Eb = (dl[:, None] * self._E) * dr
-            TA, TE, Q, Z = sla.qz(Ab, Eb, output="real")
-            self._cache[key] = (
-                TA,
-                TE,
-                Q.T @ (dl[:, None] * self._B),
-                (self._C * dr) @ Z,
-                diagonal_blocks(TA),
-                np.linalg.norm(Ab, 1),
-                np.linalg.norm(Eb, 1),
-            )
+            self._cache[key] = schur_form(self._A, self._E, self._B, self._C, balanced)
         return self._cache[key]
-
-    def _solve_at(self, x, balanced):
-        """``(G(x_k), singular)`` from :meth:`_schur` (``balanced`` or not)."""
-        n, m, p = self.nstates, self.ninputs, self.noutputs
-        TA, TE, Bt, Ct, blocks, normA, normE = self._schur(balanced)
-        level = default_rtol(n) * (np.abs(x) * normE + normA)
-        X, singular = shifted_schur_solve(TA, TE, blocks, Bt, x, level)
-        Xr = X.reshape(n, m * x.size)
-        out = (Ct @ Xr.view(float)).view(complex).reshape(p, m, x.size) + self._D[:, :, None]
-        return out, singular
 
     def _evaluate(self, x, warn_infinite=True):
         """``G(x_k)`` for a 1-D complex array ``x``: array of shape ``(p, m, len(x))``.
@@ -369,9 +326,9 @@ class DescriptorStateSpace(_compat.EntryPointGuards, LTI):
         npts = x.size
         if n == 0:
             return np.broadcast_to(self._D[:, :, None], (p, m, npts)).astype(complex)
-        out, singular = self._solve_at(x, False)
+        out, singular = transfer_at(self._schur(False), self._D, x)
         if np.any(singular):
-            again, still = self._solve_at(x[singular], True)
+            again, still = transfer_at(self._schur(True), self._D, x[singular])
             out[:, :, singular] = again
             singular[singular] = still
         if np.any(singular):

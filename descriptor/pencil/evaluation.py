@@ -14,8 +14,11 @@ SIAM J. Numer. Anal. 10 (1973) 241-256.
 """
 
 import numpy as np
+import scipy.linalg as sla
 
-__all__ = ["diagonal_blocks", "shifted_schur_solve"]
+from ..tolerance import default_rtol
+
+__all__ = ["diagonal_blocks", "schur_form", "shifted_schur_solve", "transfer_at"]
 
 _PANEL = 32  # rows per panel of the blocked back substitution
 
@@ -114,3 +117,53 @@ def shifted_schur_solve(TA, TE, blocks, R, x, level):
                 X[i] = (top - p12 * X[j]) / p11
             singular |= bad
     return X, singular
+
+
+def schur_form(A, E, B, C, balanced=False):
+    """``(T_A, T_E, Q^T Dl B, C Dr Z, blocks, ||A_b||_1, ||E_b||_1)``: the real generalized
+    Schur form of ``(A_b, E_b) = (Dl A Dr, Dl E Dr)`` with ``G(x) = (C Dr Z)
+    (x T_E - T_A)^{-1} (Q^T Dl B) + D``.
+
+    ``Dl = Dr = I`` unless ``balanced``: then powers of two from Ward's least squares on the
+    logarithms of the entries of ``A`` and ``E``
+    (:func:`~descriptor.pencil._scaling.log_balance`), leaving out the entries at the
+    rounding level of their matrix (``default_rtol(n)`` times its largest).  A diagonal
+    change of the units of the states or of the equations gives (up to the rounding to
+    powers of two) the same balanced pencil, so a singularity test on it does not depend
+    on those units.  It is not the default: the rounding noise that a reduction leaves in a
+    realization (a minimal realization in staircase form) can be magnified by the
+    balancing far beyond the accuracy of the values (errors of order 1 were measured).
+    """
+    n = A.shape[0]
+    dl = dr = np.ones(n)
+    if balanced:
+        from ._scaling import log_balance
+
+        r, c, _ = log_balance(n, n, [(E, 0, 0, None), (A, 0, 0, None)], noise=default_rtol(n))
+        dl, dr = np.exp2(np.round(r)), np.exp2(np.round(c))
+    Ab = (dl[:, None] * A) * dr
+    Eb = (dl[:, None] * E) * dr
+    TA, TE, Q, Z = sla.qz(Ab, Eb, output="real")
+    return (
+        TA,
+        TE,
+        Q.T @ (dl[:, None] * B),
+        (C * dr) @ Z,
+        diagonal_blocks(TA),
+        np.linalg.norm(Ab, 1),
+        np.linalg.norm(Eb, 1),
+    )
+
+
+def transfer_at(schur, D, x):
+    """``(G(x_k), singular)`` for a 1-D complex array ``x`` from a :func:`schur_form`:
+    values of shape ``(p, m, len(x))``, and which points are poles by the threshold
+    ``default_rtol(n) (|x| ||E_b||_1 + ||A_b||_1)`` on the pivots."""
+    TA, TE, Bt, Ct, blocks, normA, normE = schur
+    n, m = Bt.shape
+    p = Ct.shape[0]
+    level = default_rtol(n) * (np.abs(x) * normE + normA)
+    X, singular = shifted_schur_solve(TA, TE, blocks, Bt, x, level)
+    Xr = X.reshape(n, m * x.size)
+    out = (Ct @ Xr.view(float)).view(complex).reshape(p, m, x.size) + D[:, :, None]
+    return out, singular
