@@ -240,7 +240,7 @@ def _search(objective, lo, hi, sigma_star, ts=(0.0, 1.0)):
             lambda x, t=t: objective(float(np.exp(x)), t),
             bounds=(a, b),
             method="bounded",
-            options={"xatol": 1e-6, "maxiter": 100},
+            options={"xatol": 1e-4, "maxiter": 100},
         )
         if res.fun < best[0]:
             best = (float(res.fun), float(np.exp(res.x)), t)
@@ -252,18 +252,36 @@ def _search(objective, lo, hi, sigma_star, ts=(0.0, 1.0)):
 TIE = 1e-8
 
 
-def _search_completions(objective, data, secondary):
-    """:func:`_search` of ``objective(sigma, t, Omega)`` for every ``Omega`` of ``data``;
-    the best ``(sigma, t, Omega)`` (``sigma`` None when no candidate is finite).
+#: Candidates of :func:`_search_completions` whose objective at the canonical scale is
+#: within this much (in the logarithmic units of the objective) of the best are all
+#: searched.
+SEARCH_MARGIN = 0.1
 
-    Values within a relative :data:`TIE` are equally good (a symmetry of the problem can
-    make two sign choices exactly equivalent); among them the smallest
-    ``secondary(sigma, t, Omega)`` is taken, a quantity that does not depend on the signs
-    of the bases (a gain norm), so that the choice does not either.
+
+def _search_completions(objective, data, secondary):
+    """:func:`_search` of ``objective(sigma, t, Omega)`` over the ``Omega`` of ``data``;
+    the best ``(sigma, t, Omega)`` (``sigma`` None when no value is finite).
+
+    With several ``Omega`` (the sign choices of :func:`_polar_factor`) those whose
+    objective at the canonical scale :func:`default_scale` (over ``t = 0, 1``) is within
+    :data:`SEARCH_MARGIN` of the best are searched (the others cannot win but by a
+    distant local minimum).  Final values within a relative :data:`TIE` are equally good
+    (a symmetry of the problem can make two sign choices exactly equivalent); among them
+    the smallest ``secondary(sigma, t, Omega)`` is taken, a quantity that does not depend
+    on the signs of the bases (a gain norm), so that the choice does not either.
     """
     lo, hi, sigma_star = data[2], data[3], data[4]
+    candidates = data[5]
+    if len(candidates) > 1:
+        s0 = default_scale(data)
+        pre = [min(objective(s0, t, cand) for t in (0.0, 1.0)) for cand in candidates]
+        best = min(pre)
+        if np.isfinite(best):
+            candidates = [
+                c for c, v in zip(candidates, pre, strict=True) if v <= best + SEARCH_MARGIN
+            ]
     found = []
-    for Om in data[5]:
+    for Om in candidates:
         sigma, t, val = _search(lambda sg, tt, Om=Om: objective(sg, tt, Om), lo, hi, sigma_star)
         if sigma is not None and np.isfinite(val):
             found.append((val, sigma, t, Om))
@@ -271,10 +289,7 @@ def _search_completions(objective, data, secondary):
         return None, None, data[1]
     best = min(v for v, *_ in found)
     ties = [f for f in found if f[0] <= best + TIE * abs(best)]
-    if len(ties) > 1:
-        _, sigma, t, Om = min(ties, key=lambda f: secondary(*f[1:]))
-    else:
-        _, sigma, t, Om = ties[0]
+    _, sigma, t, Om = min(ties, key=lambda f: secondary(*f[1:])) if len(ties) > 1 else ties[0]
     return sigma, t, Om
 
 
