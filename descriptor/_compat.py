@@ -279,6 +279,15 @@ def guard_type_test(obj):
     if table is not None and frame.f_code.co_name in table:
         from .exceptions import UnsupportedOperationError
 
+        outer = frame.f_back
+        if outer is not None and outer.f_code.co_name == "__truediv__":
+            # TransferFunction / DescriptorStateSpace: python-control converts the divisor
+            # before Python could try DescriptorStateSpace.__rtruediv__
+            raise UnsupportedOperationError(
+                "a python-control system divided by a descriptor system: python-control "
+                "converts the divisor to its own type first, which cannot hold E; write "
+                "descriptor.dss(P) / G (exact) or P * descriptor.inv(G)"
+            )
         raise UnsupportedOperationError(
             unsupported_entry_point_message(table[frame.f_code.co_name])
         )

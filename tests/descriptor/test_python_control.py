@@ -246,3 +246,19 @@ def test_poles_zeros_dcgain_damp_through_python_control():
     assert abs(ct.dcgain(G) - 2.0) < 1e-14
     wn, zeta, _ = ct.damp(G, doprint=False)
     assert np.allclose(wn, [1.0]) and np.allclose(zeta, [1.0])
+
+
+def test_a_control_system_divided_by_a_descriptor_system_names_the_exact_way():
+    """``TransferFunction / DescriptorStateSpace``: python-control converts the divisor
+    before Python can try ``__rtruediv__``; the error named ``control.tf`` (which the user
+    did not call).  It now names ``descriptor.dss(P) / G``, whose value is checked against
+    the quotient of the values (reference: P(jw) / G(jw))."""
+    from descriptor.exceptions import UnsupportedOperationError
+
+    s = ct.tf("s")
+    P, G = ct.tf(1, [1, 1]), ds.dss(2 + 0.5 * s)
+    with pytest.raises(UnsupportedOperationError, match=r"descriptor\.dss\(P\) / G"):
+        P / G
+    Q = ds.dss(P) / G
+    for w in (0.1, 1.0, 10.0):
+        assert complex(Q(1j * w)) == pytest.approx(complex(P(1j * w)) / complex(G(1j * w)))
