@@ -55,6 +55,13 @@ bounds ``bar alpha_i > |alpha_i - hat alpha_i|``.  Substituting into (14) gives
 outside the boundary layer (errata 5, 6: the paper's sign of ``phi`` is right, the final
 bound has a minus sign).
 
+The damping term ``-L s1`` carries the paper's implicit gain of 1 (in SI units,
+1 N m s/rad on a joint torque): it is not invariant under a change of units.  The same
+arm written in millimetres (lengths, gravity and the parameters ``alpha``, ``bar alpha``
+rescaled accordingly) gets relatively 1e6 times less damping, and its tracking error
+changes slightly (0.030500 rad against 0.030460 on the paper's task, measured by a
+review); the law has no parameter for this gain yet, so compare designs in SI units.
+
 Two readings of the force error (erratum 8)
 -------------------------------------------
 ``force_error="multiplier"`` (default) uses ``e_f = int (lambda - lambda_d) dt`` in
