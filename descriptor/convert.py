@@ -42,7 +42,6 @@ part, ``Ci + Cf R``, use ``tol (1 + ||R||_2)``, the image of a perturbation of `
 the size of the threshold.
 """
 
-import math
 import warnings
 
 import numpy as np
@@ -379,39 +378,45 @@ def to_ss(sys, *, atol=None, rtol=None):
     return StateSpace(*data, sys.dt, remove_useless_states=False, **names)
 
 
-def _flush_rounding(poly, degree, rho, rtol):
-    """``poly`` (highest power first; its last entry the coefficient of ``s^0``) with the
-    coefficients at the rounding level of the polynomial's own scale set to exact zeros.
+def _flush_rounding(den, rho, rtol):
+    """The denominator ``den`` (highest power first) with the coefficients that rounding
+    alone can produce set to exact zeros.
 
-    The coefficient of ``s^(degree - k)`` is compared in the time unit of the state matrix
-    it was computed from, ``rho = ||A||_1`` (``s = rho s'``): ``|p_k| / rho^k`` against
-    ``rtol * binom(degree, k) * max_j |p_j| / rho^j``, the size of the rounding error of a
-    characteristic-polynomial coefficient of a matrix of norm ``rho`` (``binom(degree, k)``
-    products of ``k`` eigenvalues).  ``A -> a A`` (another unit of time) multiplies
-    ``p_k`` and ``rho^k`` by ``a^k``: the decision is the same in every unit.
+    The polynomial is the characteristic polynomial of a state matrix of norm
+    ``rho = ||A||_1``, whose eigenvalues are computed to about ``eps rho`` absolutely.  A
+    perturbation of each root ``lambda_i`` by ``delta`` changes the coefficient of
+    ``s^(d - k)`` by at most ``delta (d - k + 1) e_{k-1}(|lambda|)`` to first order
+    (``e_{k-1}`` the elementary symmetric function of the moduli of the computed roots;
+    the sum over ``i`` of ``e_{k-1}`` of the other roots), so
+    ``|p_k| <= rtol rho (d - k + 1) e_{k-1}(|lambda|)`` is rounding: the coefficient is set to
+    zero (an integrator computed as the pole ``5.6e-17`` of a polynomial of scale 1, which
+    made a gain margin ``3e-17``).  The leading coefficient is never flushed.  ``A -> a A``
+    (another unit of time) multiplies ``p_k``, ``rho`` and ``e_{k-1}`` by ``a^k``, ``a`` and
+    ``a^(k-1)``: the decision is the same in every unit.  A genuine coefficient is flushed
+    only if it is below what the eigenvalue errors of the matrix could make: a pole of
+    modulus below about ``rtol rho`` (not resolved by any eigenvalue computation).
     """
-    poly = np.array(poly, dtype=float)
-    if not (rho > 0 and np.isfinite(rho) and rtol > 0) or poly.size < 2:
-        return poly
-    k = np.arange(degree + 1 - poly.size, degree + 1)  # power s^(degree - k)
-    with np.errstate(over="ignore", under="ignore"):
-        normalized = np.abs(poly) * np.exp2(-k * np.log2(rho))
-    scale = float(np.max(normalized))
-    if not (scale > 0 and np.isfinite(scale)):
-        return poly
-    binom = np.array([math.comb(degree, int(j)) if j >= 0 else 1 for j in k], dtype=float)
-    small = normalized <= rtol * binom * scale
-    small[0] = False  # the leading coefficient fixes the degree: never flushed
-    poly[small] = 0.0
-    return poly
+    den = np.array(den, dtype=float)
+    d = den.size - 1
+    if not (rho > 0 and np.isfinite(rho) and rtol > 0) or d < 1 or den[0] == 0:
+        return den
+    roots = np.abs(np.roots(den))
+    if not np.all(np.isfinite(roots)):
+        return den
+    # e_j(|lambda|), j = 0..d, from prod (s + |lambda_i|)
+    sym = np.poly(-roots).real * abs(den[0])
+    k = np.arange(1, d + 1)
+    bound = rtol * rho * (d - k + 1) * sym[:-1]
+    small = np.abs(den[1:]) <= bound
+    den[1:][small] = 0.0
+    return den
 
 
-#: Default relative threshold of :func:`_flush_rounding`, in units of ``eps``: the rounding
-#: level itself of a characteristic-polynomial coefficient (``binom(degree, k)`` products
-#: of ``k`` eigenvalues of a matrix of norm ``rho``), not the rank tolerance (``100 n eps``)
-#: nor a multiple of it, which zeroed a genuine slow pole next to a fast one (``1e-9`` next
-#: to ``1e6``: ``1e-15`` of the scale, computed to 7 digits by TB04AD) while the integrator
-#: of the reproducer came out as ``5.6e-17`` of its scale.
+#: Default relative threshold of :func:`_flush_rounding`, in units of ``eps``: the
+#: eigenvalue errors of a backward stable computation, ``eps ||A||`` with a small factor
+#: (2: the slow pole of ``1/((s + 1e6)(s + 1e-9))``, at ``1e-15`` of the scale and computed
+#: to 7 digits, is kept with a margin of 2; the integrator computed as ``5.6e-17`` of the
+#: scale is flushed with a margin of 16).
 FLUSH_EPS = 2.0
 
 
@@ -426,22 +431,17 @@ def _flush_rtol(n, atol, rtol):
 
 
 def _flushed_tf(T, rho, rtol):
-    """``(num, den)`` lists of the entries of ``T`` after :func:`_flush_rounding`."""
+    """``(num, den)`` lists of the entries of ``T``, the denominators after
+    :func:`_flush_rounding` (the numerators as computed)."""
     p, m = T.noutputs, T.ninputs
-    num = [[None] * m for _ in range(p)]
-    den = [[None] * m for _ in range(p)]
-    for i in range(p):
-        for j in range(m):
-            d = np.asarray(T.den_array[i, j], dtype=float)
-            degree = d.size - 1
-            den[i][j] = _flush_rounding(d, degree, rho, rtol)
-            num[i][j] = _flush_rounding(T.num_array[i, j], degree, rho, rtol)
+    num = [[np.asarray(T.num_array[i, j], dtype=float) for j in range(m)] for i in range(p)]
+    den = [[_flush_rounding(T.den_array[i, j], rho, rtol) for j in range(m)] for i in range(p)]
     return num, den
 
 
 def _entry_tf(A, E, b, c, d, coeffs, dt, rtol=0.0):
-    """Numerator and denominator (highest power first) of one entry; the coefficients at
-    the rounding level of their own scale are exact zeros (:func:`_flush_rounding`)."""
+    """Numerator and denominator (highest power first) of one entry; the denominator's
+    coefficients that rounding alone can produce are exact zeros (:func:`_flush_rounding`)."""
     Ab, Bb, Cb, Db = balanced_state_space(A, E, b, c, d)
     if Ab.shape[0]:
         T = tf(StateSpace(Ab, Bb, Cb, Db, dt, remove_useless_states=False))
@@ -504,12 +504,14 @@ def to_tf(sys, *, atol=None, rtol=None):
     :func:`descriptor.is_proper`);
     the higher ones are rounding errors of coefficients that vanish at the tolerance.
     The strictly proper parts are converted by python-control (SLICOT TB04AD), on the
-    balanced state matrix of norm ``rho``; a coefficient of ``s^(d - k)`` at the rounding
-    level of the polynomial's own scale, ``|p_k| / rho^k <= 2 eps binom(d, k) max_j |p_j| /
-    rho^j``, is set to an exact zero (an integrator computed as a pole at ``5.6e-17``
-    would make a gain margin ``3e-17``; the test is the same in every time unit).  A
-    genuine coefficient that small, a slow pole below about ``1e-16`` of the fast ones, is
-    lost with it; an explicit ``rtol`` replaces ``2 eps`` (``atol`` alone: no flush).
+    balanced state matrix of norm ``rho``; a coefficient ``p_k`` of a denominator (of
+    ``s^(d - k)``) that eigenvalue errors of size ``2 eps rho`` could produce,
+    ``|p_k| <= 2 eps rho (d - k + 1) e_{k-1}(|lambda|)`` with the moduli of its computed
+    roots, is set to an exact zero (an integrator computed as a pole at ``5.6e-17`` would
+    make a gain margin ``3e-17``; the test is the same in every time unit).  A genuine pole
+    of modulus below about ``2 eps rho``, which a normwise backward stable eigenvalue
+    computation does not resolve, is lost with it; an explicit ``rtol`` replaces ``2 eps``
+    (``atol`` alone: no flush).
 
     References
     ----------

@@ -192,7 +192,7 @@ class Scaling:
     """
 
     time: float = 1.0
-    input: float = 1.0
+    input: object = 1.0  # a float, or one factor per input (balanced)
     rows: np.ndarray | None = None
     states: np.ndarray | None = None
 
@@ -220,13 +220,17 @@ class Scaling:
         B = np.asarray(B)
         if self.rows is not None:
             B = self.rows[:, None] * B
-        return self.time * self.equations_states(A), self.equations_states(E), self.input * B
+        # B Du: one factor per input (a vector) or for all of them
+        return self.time * self.equations_states(A), self.equations_states(E), B * self.input
 
     def gains(self, Kp, Kd):
         """Gains of the original data from those of the scaled data:
-        ``A_s - B_s Kp_s = time Dl (A - B Kp) Dr`` with ``Kp = input Kp_s Dr^-1 / time``,
-        and ``E_s + B_s Kd_s = Dl (E + B Kd) Dr`` with ``Kd = input Kd_s Dr^-1``."""
-        Kp, Kd = Kp * (self.input / self.time), Kd * self.input
+        ``A_s - B_s Kp_s = time Dl (A - B Kp) Dr`` with ``Kp = Du Kp_s Dr^-1 / time``,
+        and ``E_s + B_s Kd_s = Dl (E + B Kd) Dr`` with ``Kd = Du Kd_s Dr^-1`` (``Du`` the
+        input factor, one per input when balanced)."""
+        u = np.asarray(self.input, dtype=float)
+        u = u[:, None] if u.ndim else u
+        Kp, Kd = Kp * (u / self.time), Kd * u
         if self.states is not None:
             Kp = Kp / self.states[None, :] if np.ndim(Kp) == 2 else Kp
             Kd = Kd / self.states[None, :] if np.ndim(Kd) == 2 else Kd
@@ -242,24 +246,24 @@ def balancing_scaling(A, E, B, pole_scale=None):
     """The :class:`Scaling` that makes the magnitudes of the entries of the design data
     as close to 1 as possible, in the least-squares sense of their logarithms.
 
-    With ``r_i``, ``c_j``, ``g``, ``b`` the base-2 logarithms of the row and column scalings
-    and of the time and input factors, it minimises
+    With ``r_i``, ``c_j``, ``g``, ``b_k`` the base-2 logarithms of the row and column
+    scalings, of the time factor and of the factor of input ``k``, it minimises
 
     .. math::
 
         \\sum_{e_{ij} \\ne 0} (\\log_2|e_{ij}| + r_i + c_j)^2
         + \\sum_{a_{ij} \\ne 0} (\\log_2|a_{ij}| + r_i + c_j + g)^2
-        + \\sum_{b_{ik} \\ne 0} (\\log_2|b_{ik}| + r_i + b)^2
+        + \\sum_{b_{ik} \\ne 0} (\\log_2|b_{ik}| + r_i + b_k)^2
 
     (:func:`~descriptor.pencil._scaling.log_balance`; entries below
     ``BALANCE_NOISE`` times the largest of their matrix are left out).  A change of the
-    units of the equations, states, time and inputs (``Dl E Dr``, ``a Dl A Dr``,
-    ``beta Dl B``) adds to every logarithm a term that the unknowns absorb exactly, so the
+    units of the equations, states, time and of each input (``Dl E Dr``, ``a Dl A Dr``,
+    ``Dl B Du``) adds to every logarithm a term that the unknowns absorb exactly, so the
     scaled data are the same in every unit (this is Ward's balancing objective for
-    ``A - lambda E`` (Ward 1981, SLICOT TG01AD) with the two free factors and without its
-    rounding to powers of two, which would leave a factor up to 2 of the units in the
+    ``A - lambda E`` (Ward 1981, SLICOT TG01AD) with the time and input factors and without
+    its rounding to powers of two, which would leave a factor up to 2 of the units in the
     scaled data).  The null space of the normal equations (a uniform scaling of the rows
-    against the columns and the input, and disconnected blocks) leaves the scaled data
+    against the columns and the inputs, and disconnected blocks) leaves the scaled data
     unchanged, except for one that moves ``g`` when no entry of ``E`` ties the magnitude
     of ``A`` to a time unit (``E = 0``, or a block of ``A`` without ``E``): then the time
     factor is ``1 / pole_scale`` (the largest requested pole modulus, which scales with
@@ -276,11 +280,12 @@ def balancing_scaling(A, E, B, pole_scale=None):
         return Scaling(rows=np.ones(m), states=np.ones(n))
     # free factors: 0 the time (of A), 1 the input (of B)
     time = -np.log2(pole_scale) if pole_scale and np.isfinite(pole_scale) else 0.0
-    r, c, (g, b) = log_balance(
-        m, n, [(E, 0, 0, None), (A, 0, 0, 0), (B, 0, None, 1)], n_free=2,
-        fallback=(time, None), noise=BALANCE_NOISE,
+    # the columns of B are the inputs: one factor each; one free factor, the time (of A)
+    r, c, (g,) = log_balance(
+        m, n + B.shape[1], [(E, 0, 0, None), (A, 0, 0, 0), (B, 0, n, None)], n_free=1,
+        fallback=(time,), noise=BALANCE_NOISE,
     )  # fmt: skip
-    return Scaling(time=float(2.0**g), input=float(2.0**b), rows=2.0**r, states=2.0**c)
+    return Scaling(time=float(2.0**g), input=2.0 ** c[n:], rows=2.0**r, states=2.0 ** c[:n])
 
 
 def feasibility(A, E, B, atol, rtol, what=None, scaling=None):

@@ -82,8 +82,8 @@ def place_pd(
         structural choice described in the Notes whatever the value.
     eigenvectors, maxiter, weight, balance, atol, rtol
         As in :func:`place` (``balance``: the gains computed in balanced units, so that
-        they do not depend on the units of the states and of the equations; not used with
-        ``sdeg``).
+        the units of the states, equations, time and inputs enter only through the local
+        optimum of the search; not used with ``sdeg``).
     singularity_weight : float, optional
         Weight (default 1, ``>= 0``) of ``log rho``, the reciprocal componentwise distance of
         ``E + B Kd`` to singularity, in ``kd="search"``.  0 drops the term; then, with the

@@ -91,13 +91,16 @@ def place(
         in the choice of the algebraic gain (default 1; 0 ignores the gain size).
     balance : bool, optional
         Compute the gain in balanced units (default True): the data are scaled by the
-        diagonal scalings of the equations and states and the factors of time and input
-        that bring the magnitudes of their entries closest to 1 (least squares on their
-        logarithms, exactly equivariant under a change of units), and the gain is mapped
-        back.  The robust eigenvectors and the gain norms are Euclidean, so without it the
-        gain depends on the units of the states and of the equations (a model in
-        millimetres gets another, often much worse, design than in metres); with it the
-        gain is the same in every unit, up to rounding.  The verdicts (feasibility,
+        diagonal scalings of the equations and states, a time factor and one factor per
+        input that bring the magnitudes of their entries closest to 1 (least squares on
+        their logarithms, exactly equivariant under a change of units), and the gain is
+        mapped back.  The robust eigenvectors and the gain norms are Euclidean, so without
+        it the gain depends on the units of the states, equations and inputs (the arm of
+        the study with its equations scaled by 1e6 got a PD design 3e-6 componentwise from
+        singular, against 0.64 in SI units); with it the units enter only through the local
+        optimum that the robust eigenvectors reach (mostly the same gain to rounding; see
+        :doc:`/theory`).  On data already in good units the balanced design is another
+        local optimum, about as good.  The verdicts (feasibility,
         uncontrollable modes) are always decided on the data in their own units, and the
         balanced units are used only when they reach the same verdicts (a tiny entry may
         be rounding noise that balancing would magnify).  Not used with ``sdeg`` or with

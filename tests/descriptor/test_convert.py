@@ -786,3 +786,22 @@ def test_to_tf_keeps_a_slow_pole_next_to_a_fast_one():
     G = ds.dss(ct.tf(1, np.polymul([1, 1e6], [1, 1e-9])))
     den = np.asarray(ds.to_tf(G).den[0][0], dtype=float)
     np.testing.assert_allclose(den / den[0], [1.0, 1e6 + 1e-9, 1e-3], rtol=1e-5)
+
+
+@pytest.mark.parametrize("a", [1e-3, 1.0, 1e3])
+def test_to_tf_keeps_the_coefficients_of_spread_poles(a):
+    """Poles spread over 4 and 9 decades (reported by a review of the flush): the low
+    coefficients of the denominator are products of many poles, far below ``rho^k`` but
+    far above their rounding; a threshold relative to ``rho^k`` zeroed them (DC gain NaN,
+    an integrator in a stable system).  Reference: ``np.poly`` of the poles (exact to
+    rounding), the DC gain ``sum 1 / |p|``."""
+    p = -np.logspace(-1, 3, 10) * a
+    G = ds.dss(np.diag(p), np.ones((10, 1)), np.ones((1, 10)), [[0.0]], np.eye(10))
+    T = ds.to_tf(G)
+    num, den = T.num_array[0, 0], T.den_array[0, 0]
+    np.testing.assert_allclose(den / den[0], np.poly(p), rtol=1e-9)
+    assert ct.dcgain(ct.tf(num, den)) == pytest.approx(np.sum(-1 / p), rel=1e-9)
+    q = np.array([-1e-3, -1.0, -1e3, -1e6]) * a
+    H = ds.dss(np.diag(q), np.ones((4, 1)), np.ones((1, 4)), 0, np.eye(4))
+    d = np.asarray(ds.to_tf(H).den[0][0], dtype=float)
+    assert d[-1] / d[0] == pytest.approx(np.prod(-q), rel=1e-6)

@@ -430,7 +430,7 @@ def test_pd_designs_are_as_good_in_every_unit_of_states_and_equations(seed, nc, 
     componentwise measure, the same for equivalent gains) agrees within a factor 10.
     Reference: the hidden-structure systems of ``test_design_cases`` with a nonsingular
     ``E`` (C-controllable).  Measured on 150 such draws (units up to 1e+-3): the same
-    distance to 1e-6 in 106, within a factor 3.5 in all (the robust eigenvectors are a
+    distance to 1e-6 in 105, within a factor 3.7 in all (the robust eigenvectors are a
     local optimum, which the coordinates of the separation can change); without balancing
     60 differed by more than 2 times, 27 by more than 10 times and one design was
     singular."""
@@ -457,3 +457,27 @@ def test_pd_designs_are_as_good_in_every_unit_of_states_and_equations(seed, nc, 
     assert _rel_pole_error(d1.poles, a * np.asarray(poles)) < 1e-6
     ratio = d1.singularity_distance / d0.singularity_distance
     assert 0.1 <= ratio <= 10.0, ratio
+
+
+def test_gains_do_not_depend_on_the_unit_of_each_input():
+    """The second input in other units (``B -> B diag(1, 1e3)``): the gains are those of
+    the original inputs, ``diag(1, 1e3) K_new = K``, to rounding (reported by a review
+    when the balancing had one factor for all inputs: 12 % apart).  Reference: the design
+    in the units as given."""
+    rng = np.random.default_rng(7)
+    n = 5
+    E = rng.standard_normal((n, 3)) @ rng.standard_normal((3, n))
+    A, B = rng.standard_normal((n, n)), rng.standard_normal((n, 2))
+    for s2 in (1e3, 1e-3):
+        S = np.diag([1.0, s2])
+        K0 = ds.place(ds.dss(A, B, np.eye(n), np.zeros((n, 2)), E), [-1.0, -2.0, -3.0]).K
+        K1 = ds.place(ds.dss(A, B @ S, np.eye(n), np.zeros((n, 2)), E), [-1.0, -2.0, -3.0]).K
+        assert np.linalg.norm(S @ K1 - K0) <= 1e-9 * np.linalg.norm(K0)
+        poles = [-1.0, -2.0, -3.0, -4.0, -5.0]
+        G0 = ds.dss(A - np.eye(n), B, np.eye(n), np.zeros((n, 2)), np.eye(n))
+        G1 = ds.dss(A - np.eye(n), B @ S, np.eye(n), np.zeros((n, 2)), np.eye(n))
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", IllConditionedWarning)
+            d0, d1 = ds.place_pd(G0, poles), ds.place_pd(G1, poles)
+        assert np.linalg.norm(S @ d1.Kp - d0.Kp) <= 1e-9 * np.linalg.norm(d0.Kp)
+        assert np.linalg.norm(S @ d1.Kd - d0.Kd) <= 1e-9 * max(np.linalg.norm(d0.Kd), 1.0)
