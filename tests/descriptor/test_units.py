@@ -454,7 +454,10 @@ def test_pd_designs_are_as_good_in_every_unit_of_states_and_equations(seed, nc, 
             d1 = ds.place_pd(G1, a * np.asarray(poles))
         except (InfeasiblePlacementError, SingularPencilError):
             assume(False)  # verdicts taken in bad units (not what is tested here)
-    assert _rel_pole_error(d1.poles, a * np.asarray(poles)) < 1e-6
+    # the poles as accurate as in the original units (nearly repeated requested poles of a
+    # single-input system are ill-conditioned in every unit: the design's own accuracy)
+    e0 = _rel_pole_error(d0.poles, poles)
+    assert _rel_pole_error(d1.poles, a * np.asarray(poles)) < max(1e-6, 100 * e0)
     ratio = d1.singularity_distance / d0.singularity_distance
     assert 0.1 <= ratio <= 10.0, ratio
 
