@@ -420,7 +420,7 @@ def _flush_rounding(den, rho, rtol):
 FLUSH_EPS = 2.0
 
 
-def _flush_rtol(n, atol, rtol):
+def _flush_rtol(atol, rtol):
     """The relative threshold of :func:`_flush_rounding`: the user's ``rtol`` when given
     (0 when only a positive ``atol`` is given), otherwise ``FLUSH_EPS * eps``."""
     if rtol is not None:
@@ -539,7 +539,7 @@ def to_tf(sys, *, atol=None, rtol=None):
         return TransferFunction(tf(StateSpace(*data, sys.dt)), **names)
     A, B, C, D, E = sys._data()
     part = polynomial_part(A, B, C, E, atol=atol, rtol=rtol, what="to_tf")
-    flush = _flush_rtol(max(A.shape + B.shape + C.shape), atol, rtol)
+    flush = _flush_rtol(atol, rtol)
     if part.elimination is not None:
         data = index1_state_space(part.elimination, A, B, C, D, E)
         result = tf(StateSpace(*data, sys.dt, remove_useless_states=False))

@@ -80,13 +80,10 @@ class DesignProblem:
         The rank threshold of the design problem.
     atol, rtol : float or None
         The user's tolerances, applied again to the closed loop's own data.
-    time : float
-        The time scaling of the design's units (:class:`Scaling`), also used for the rank
-        decisions of the verification of the closed loop.
-    scaling : Scaling or None
-        The balanced units the gains were computed in (:func:`design_units`), in which the
-        verification then makes its rank decisions (time included); None when the gains
-        were computed in the data's own units.
+    scaling : Scaling
+        The units the gains were computed in (:func:`design_units`: balanced, or those of
+        :meth:`Scaling.of`), in which the verification of the closed loop makes its rank
+        decisions; :attr:`time` is its time factor.
     """
 
     sys: object = field(repr=False)
@@ -100,8 +97,12 @@ class DesignProblem:
     tol: float
     atol: object = None
     rtol: object = None
-    time: float = 1.0
     scaling: object = None
+
+    @property
+    def time(self):
+        """The time factor of :attr:`scaling` (1 without one)."""
+        return 1.0 if self.scaling is None else self.scaling.time
 
     def __post_init__(self):
         if self.feedback not in _FEEDBACKS:
@@ -164,9 +165,10 @@ def _power_of_two(ratio):
 class Scaling:
     """The units in which a design is computed.
 
-    ``A_s = time * Dl A Dr``, ``E_s = Dl E Dr``, ``B_s = input * Dl B`` with the diagonal
+    ``A_s = time * Dl A Dr``, ``E_s = Dl E Dr``, ``B_s = Dl B Du`` with the diagonal
     scalings ``Dl = diag(rows)`` of the equations and ``Dr = diag(states)`` of the states
-    (the identity when ``rows``/``states`` are None).
+    (the identity when ``rows``/``states`` are None) and ``Du = input`` (one factor for
+    all inputs, or one per input).
 
     From :meth:`of`, both factors are powers of two
     (exact scalings) and there is no diagonal scaling: ``time`` is the factor of the rule
@@ -278,7 +280,6 @@ def balancing_scaling(A, E, B, pole_scale=None):
     m, n = A.shape
     if m == 0 or n == 0:
         return Scaling(rows=np.ones(m), states=np.ones(n))
-    # free factors: 0 the time (of A), 1 the input (of B)
     time = -np.log2(pole_scale) if pole_scale and np.isfinite(pole_scale) else 0.0
     # the columns of B are the inputs: one factor each; one free factor, the time (of A)
     r, c, (g,) = log_balance(
@@ -393,7 +394,7 @@ def finish(problem, Kp, Kd, method):
     A_K = A - B @ Kp
     E_K = E + B @ Kd
     target = problem.target
-    sc = problem.scaling if problem.scaling is not None else Scaling(time=problem.time)
+    sc = problem.scaling if problem.scaling is not None else Scaling()
     rep = analyse(
         A_K, E_K, target, atol=atol, rtol=rtol, time=sc.time, rows=sc.rows, states=sc.states
     )

@@ -266,8 +266,7 @@ def place_pd(
             tol=tol,
             atol=atol,
             rtol=rtol,
-            time=sc.time,
-            scaling=None if dsc is sc else dsc,
+            scaling=dsc,
         )
         return finish(problem, Kp, Kd_user, used)
     if kd not in ("search", "min_norm"):
@@ -350,8 +349,7 @@ def place_pd(
         tol=tol,
         atol=atol,
         rtol=rtol,
-        time=sc.time,
-        scaling=None if dsc is sc else dsc,
+        scaling=dsc,
     )
     return finish(problem, Kp, Kd, used)
 
@@ -407,7 +405,7 @@ def _stabilize_pd(sys, poles, sdeg, atol, rtol):
         tol=tol,
         atol=atol,
         rtol=rtol,
-        time=sc.time,
+        scaling=sc,
     )
     return finish(problem, Kp, Kd, "stabilize")
 
@@ -491,6 +489,6 @@ def pd_design_from_gains(sys, Kp, Kd, poles, *, atol=None, rtol=None):
         tol=tol,
         atol=atol,
         rtol=rtol,
-        time=sc.time,
+        scaling=sc,
     )
     return finish(problem, Kp, Kd, "given")

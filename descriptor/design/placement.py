@@ -255,8 +255,7 @@ def place(
         tol=tol,
         atol=atol,
         rtol=rtol,
-        time=sc.time,
-        scaling=None if dsc is sc else dsc,
+        scaling=dsc,
     )
     return finish(problem, K, np.zeros((m, n)), used)
 
@@ -294,6 +293,6 @@ def _stabilize(sys, poles, sdeg, atol, rtol):
         tol=tol,
         atol=atol,
         rtol=rtol,
-        time=t,
+        scaling=sc,
     )
     return finish(problem, K, np.zeros((m, n)), "stabilize")

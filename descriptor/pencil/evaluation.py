@@ -17,6 +17,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from ..tolerance import default_rtol
+from ._scaling import log_balance
 
 __all__ = ["diagonal_blocks", "schur_form", "shifted_schur_solve", "transfer_at"]
 
@@ -137,8 +138,6 @@ def schur_form(A, E, B, C, balanced=False):
     n = A.shape[0]
     dl = dr = np.ones(n)
     if balanced:
-        from ._scaling import log_balance
-
         r, c, _ = log_balance(n, n, [(E, 0, 0, None), (A, 0, 0, None)], noise=default_rtol(n))
         dl, dr = np.exp2(np.round(r)), np.exp2(np.round(c))
     Ab = (dl[:, None] * A) * dr
